@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(octoarm VERSION 0.1.0 LANGUAGES CXX)
+
+# Stages build in pipeline order; see README.md for the data flow.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OCTOARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OCTOARM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(OCTOARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(OCTOARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Ceres 2.1 REQUIRED)
+if(OCTOARM_BUILD_TESTS)
+  find_package(GTest 1.12 REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+if(OCTOARM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+include(cmake/octoarm_helpers.cmake)
+
+# Includes are written from the repository root: "core/scenario.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+if(OCTOARM_BUILD_TESTS)
+  # Shared test main: fixes the random seed before every test (COLMAP's gtest_main).
+  add_library(octoarm_gtest_main STATIC tests/testing/gtest_main.cc)
+  target_link_libraries(octoarm_gtest_main PUBLIC GTest::gtest)
+endif()
+
+foreach(dir core simulation tracking reconstruction compare app)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(OCTOARM_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()
+if(OCTOARM_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,39 @@
+#pragma once
+// A simulated (or reconstructed) arm over time: per-frame arrays sampled at
+// the arc lengths `s` (base to tip). This is what simulation/ produces and
+// compare/ and the synthetic renderer consume.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace octoarm {
+
+// One output frame. Every array has one entry per arc length of the owning
+// trajectory's `s` grid.
+struct ArmFrame {
+  double t_s = 0.0;
+  std::vector<double> x_m, y_m;              // centerline, lab frame.
+  std::vector<double> theta_rad;             // tangent angle.
+  std::vector<double> kappa_per_m;           // curvature theta_s.
+  std::vector<double> u;                     // control couple u(s) [N m]; empty when passive.
+  std::vector<double> vx_m_per_s, vy_m_per_s;  // material velocity r_t; empty when unknown.
+  double s_bar_m = 0.0;                      // arc length closest to the target.
+  Eigen::Vector2d target_m = Eigen::Vector2d::Zero();
+  bool has_target = false;
+};
+
+struct ArmTrajectory {
+  std::vector<double> s_m;  // arc lengths of every per-frame array, base to tip.
+  std::vector<ArmFrame> frames;
+};
+
+// Remark 1: the couple u splits into the top and bottom longitudinal muscles,
+// u_top = u 1{u >= 0}, u_bottom = u 1{u < 0}.
+struct MuscleSplit {
+  std::vector<double> top, bottom;
+};
+MuscleSplit SplitLongitudinalMuscles(const std::vector<double>& u);
+
+}  // namespace octoarm
