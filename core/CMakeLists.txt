@@ -1,5 +1,19 @@
+# Shared vocabulary (units, scenario, session, trajectory) and file I/O.
 octoarm_add_library(NAME core
   SRCS
     scenario.cc
     trajectory.cc
-  PUBLIC_LINK_LIBS Eigen3::Eigen)
+    logging.cc
+    progress.cc
+    io/json_reader.cc
+    io/overrides.cc
+    io/scenario_io.cc
+    io/session_io.cc
+    io/output_writer.cc
+  PUBLIC_LINK_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE_LINK_LIBS spdlog::spdlog OpenSSL::Crypto)
+target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")
+
+octoarm_add_test(NAME core/scenario_io_test SRCS io/scenario_io_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/session_io_test SRCS io/session_io_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/output_writer_test SRCS io/output_writer_test.cc LINK_LIBS octoarm::core)

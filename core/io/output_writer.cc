@@ -1,0 +1,162 @@
+#include "core/io/output_writer.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include <openssl/evp.h>
+
+#include "core/error.h"
+#include "core/io/json_reader.h"
+
+namespace fs = std::filesystem;
+
+namespace octoarm::io {
+namespace {
+
+// Incremental SHA-256 over OpenSSL's EVP interface.
+class Sha256 {
+ public:
+  Sha256() : context_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!context_ || EVP_DigestInit_ex(context_.get(), EVP_sha256(), nullptr) != 1) {
+      throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
+    }
+  }
+  void Update(std::string_view bytes) { EVP_DigestUpdate(context_.get(), bytes.data(), bytes.size()); }
+  std::string HexDigest() {
+    std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+    unsigned int length = 0;
+    EVP_DigestFinal_ex(context_.get(), digest.data(), &length);
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string hex;
+    for (unsigned int i = 0; i < length; ++i) {
+      hex += kHex[digest[i] >> 4];
+      hex += kHex[digest[i] & 15];
+    }
+    return hex;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> context_;
+};
+
+void HashFileInto(const fs::path& path, Sha256& hash) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open file");
+  std::array<char, 1 << 16> buffer{};
+  while (in) {
+    in.read(buffer.data(), buffer.size());
+    hash.Update(std::string_view(buffer.data(), static_cast<std::size_t>(in.gcount())));
+  }
+}
+
+}  // namespace
+
+const char* Version() { return OCTOARM_VERSION; }
+
+std::string Sha256OfBytes(std::string_view bytes) {
+  Sha256 hash;
+  hash.Update(bytes);
+  return hash.HexDigest();
+}
+
+std::string Sha256OfFile(const fs::path& path) {
+  Sha256 hash;
+  HashFileInto(path, hash);
+  return hash.HexDigest();
+}
+
+InputRecord DescribeInput(const fs::path& path) {
+  if (!fs::is_directory(path)) return {path.string(), Sha256OfFile(path)};
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(path)) {
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  Sha256 hash;
+  for (const fs::path& file : files) {
+    hash.Update(fs::relative(file, path).generic_string());
+    hash.Update(std::string_view("\0", 1));
+    HashFileInto(file, hash);
+  }
+  return {path.string(), hash.HexDigest()};
+}
+
+void WriteFileAtomic(const fs::path& path, std::string_view contents) {
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) throw std::runtime_error(path.string() + ": cannot create folder: " + error.message());
+  // Hidden temporary beside the target, so the rename stays on one file system.
+  std::string temp_name = ".";
+  temp_name += path.filename().string();
+  temp_name += ".XXXXXX";
+  std::string temp = (folder / temp_name).string();
+  const int fd = mkstemp(temp.data());
+  if (fd < 0) throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
+  auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    close(fd);
+    unlink(temp.c_str());
+    throw std::runtime_error(path.string() + ": " + what + ": " + reason);
+  };
+  std::size_t written = 0;
+  while (written < contents.size()) {
+    const ssize_t n = write(fd, contents.data() + written, contents.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (fsync(fd) != 0) fail("fsync failed");
+  // mkstemp creates 0600; outputs are ordinary files.
+  fchmod(fd, 0644);
+  if (close(fd) != 0) {
+    unlink(temp.c_str());
+    throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    unlink(temp.c_str());
+    throw std::runtime_error(path.string() + ": cannot replace the file: " + reason);
+  }
+}
+
+void CheckAllFinite(const nlohmann::json& value, const std::string& path) {
+  if (value.is_number_float()) {
+    if (!std::isfinite(value.get<double>())) {
+      throw std::runtime_error("refusing to write a non-finite number at " + (path.empty() ? "<root>" : path));
+    }
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) CheckAllFinite(value[i], IndexPath(path, i));
+  } else if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) CheckAllFinite(item, ChildPath(path, key));
+  }
+}
+
+void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::json body,
+                     const std::vector<InputRecord>& inputs) {
+  nlohmann::json document = nlohmann::json::object();
+  document["schema"] = "octoarm." + kind + "/1";
+  document["octoarm_version"] = Version();
+  nlohmann::json records = nlohmann::json::array();
+  for (const InputRecord& input : inputs) records.push_back({{"path", input.path}, {"sha256", input.sha256}});
+  document["inputs"] = records;
+  for (auto& [key, item] : body.items()) document[key] = std::move(item);
+  CheckAllFinite(document);
+  WriteFileAtomic(path, document.dump() + "\n");
+}
+
+}  // namespace octoarm::io

@@ -1,0 +1,281 @@
+#include "core/io/scenario_io.h"
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/io/json_reader.h"
+
+namespace octoarm::io {
+namespace {
+
+constexpr int kMaxElements = 10000;
+
+RodParameters ParseRod(JsonObject rod) {
+  RodParameters p;
+  auto positive = [&](const char* key, double fallback) {
+    const std::optional<JsonValue> value = rod.Optional(key);
+    if (!value) return fallback;
+    const double number = value->Number();
+    CheckPositive(*value, number);
+    return number;
+  };
+  p.length_m = positive("length", p.length_m);
+  p.base_radius_m = positive("base_radius", p.base_radius_m);
+  p.tip_radius_m = positive("tip_radius", p.tip_radius_m);
+  p.density_kg_per_m3 = positive("density", p.density_kg_per_m3);
+  p.youngs_modulus_pa = positive("youngs_modulus", p.youngs_modulus_pa);
+  if (const auto value = rod.Optional("damping")) {
+    p.damping = value->Number();
+    CheckNonNegative(*value, p.damping);
+  }
+  if (const auto value = rod.Optional("damping_model")) {
+    const std::string name = value->String();
+    if (name == "paper") {
+      p.damping_model = DampingModel::kPaper;
+    } else if (name == "inertia_scaled") {
+      p.damping_model = DampingModel::kInertiaScaled;
+    } else {
+      value->Fail("unknown damping model \"" + name + "\" (expected \"paper\" or \"inertia_scaled\")");
+    }
+  }
+  if (const auto value = rod.Optional("elements")) {
+    p.elements = value->Integer();
+    if (p.elements < 2 || p.elements > kMaxElements) {
+      value->Fail("must be between 2 and " + std::to_string(kMaxElements) + ", got " + std::to_string(p.elements));
+    }
+  }
+  rod.Finish();
+  for (const char* key : {"base_radius", "tip_radius"}) {
+    const double radius = std::string(key) == "base_radius" ? p.base_radius_m : p.tip_radius_m;
+    if (radius >= p.length_m / 2) {
+      JsonValue where = rod.Has(key) ? *rod.Optional(key) : rod.value();
+      where.Fail(std::string(key) + " " + FormatNumber(radius) + " m is not small against the length " +
+                 FormatNumber(p.length_m) + " m: a rod model needs a slender arm");
+    }
+  }
+  return p;
+}
+
+FluidParameters ParseFluid(JsonObject fluid) {
+  FluidParameters p;
+  auto non_negative = [&](const char* key, double fallback) {
+    const std::optional<JsonValue> value = fluid.Optional(key);
+    if (!value) return fallback;
+    const double number = value->Number();
+    CheckNonNegative(*value, number);
+    return number;
+  };
+  p.density_kg_per_m3 = non_negative("density", p.density_kg_per_m3);
+  p.c_tan = non_negative("c_tan", p.c_tan);
+  p.c_per = non_negative("c_per", p.c_per);
+  fluid.Finish();
+  return p;
+}
+
+ControlParameters ParseControl(JsonObject control) {
+  ControlParameters p;
+  if (const auto value = control.Optional("mu_tilde")) {
+    p.mu_tilde_per_m = value->Number();
+    CheckNonNegative(*value, p.mu_tilde_per_m);
+  }
+  if (const auto value = control.Optional("indicator_width")) {
+    p.indicator_width_m = value->Number();
+    CheckPositive(*value, p.indicator_width_m);
+  }
+  control.Finish();
+  return p;
+}
+
+TargetParameters ParseTarget(JsonObject target) {
+  TargetParameters p;
+  const auto position = target.Optional("position");
+  const auto velocity = target.Optional("velocity");
+  const auto at_infinity = target.Optional("at_infinity");
+  if (position && at_infinity) target.value().Fail("give either position or at_infinity, not both");
+  if (!position && !at_infinity) target.value().Fail("needs position or at_infinity");
+  if (at_infinity) {
+    if (velocity) velocity->Fail("a target at infinity has no velocity");
+    JsonObject infinity(*at_infinity);
+    p.at_infinity_slope = infinity.Required("slope").Number();
+    infinity.Finish();
+  } else {
+    p.position_m = position->Vector2();
+    if (velocity) p.velocity_m_per_s = velocity->Vector2();
+  }
+  target.Finish();
+  return p;
+}
+
+InitialState ParseInitial(JsonObject initial, double length_m) {
+  InitialState p;
+  if (const auto curvature = initial.Optional("curvature")) {
+    for (const JsonValue& pair : curvature->Array()) {
+      if (!pair.raw().is_array() || pair.raw().size() != 2) pair.Fail("expected a pair [s, kappa]");
+      const std::vector<JsonValue> items = pair.Array();
+      const double s = items[0].Number();
+      const double kappa = items[1].Number();
+      if (s < 0 || s > length_m) {
+        items[0].Fail("arc length must lie in [0, " + FormatNumber(length_m) + "], got " + FormatNumber(s));
+      }
+      if (!p.curvature.empty() && s <= p.curvature.back().x()) {
+        items[0].Fail("arc lengths must increase, got " + FormatNumber(s) + " after " +
+                      FormatNumber(p.curvature.back().x()));
+      }
+      p.curvature.emplace_back(s, kappa);
+    }
+  }
+  p.base_angle_rad = initial.Number("base_angle", 0.0);
+  initial.Finish();
+  return p;
+}
+
+Obstacle ParseObstacle(JsonObject obstacle) {
+  Obstacle p;
+  p.center_m = obstacle.Required("center").Vector2();
+  const JsonValue radius = obstacle.Required("radius");
+  p.radius_m = radius.Number();
+  CheckPositive(radius, p.radius_m);
+  obstacle.Finish();
+  return p;
+}
+
+TimeParameters ParseTime(JsonObject time) {
+  TimeParameters p;
+  auto positive = [&](const char* key, double fallback) {
+    const std::optional<JsonValue> value = time.Optional(key);
+    if (!value) return fallback;
+    const double number = value->Number();
+    CheckPositive(*value, number);
+    return number;
+  };
+  p.duration_s = positive("duration", p.duration_s);
+  p.output_interval_s = positive("output_interval", p.output_interval_s);
+  if (const auto dt = time.Optional("dt"); dt && !dt->IsNull()) {
+    p.dt_s = dt->Number();
+    CheckPositive(*dt, *p.dt_s);
+  }
+  p.tolerance = positive("tolerance", p.tolerance);
+  time.Finish();
+  if (p.output_interval_s > p.duration_s) {
+    JsonValue where = *time.Optional("output_interval");
+    where.Fail("must not exceed time.duration " + FormatNumber(p.duration_s) + ", got " +
+               FormatNumber(p.output_interval_s));
+  }
+  return p;
+}
+
+}  // namespace
+
+const char* DampingModelName(DampingModel model) {
+  switch (model) {
+    case DampingModel::kPaper:
+      return "paper";
+    case DampingModel::kInertiaScaled:
+      return "inertia_scaled";
+  }
+  return "unknown";
+}
+
+Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source) {
+  JsonObject root(JsonValue(document, source, ""));
+  Scenario scenario;
+  const JsonValue schema = root.Required("schema");
+  if (schema.String() != kScenarioSchema) {
+    schema.Fail("expected \"" + std::string(kScenarioSchema) + "\", got \"" + schema.String() + "\"");
+  }
+  scenario.name = root.String("name", std::filesystem::path(source.file).stem().string());
+  scenario.comment = root.String("comment", "");
+  if (const auto rod = root.Optional("rod")) scenario.rod = ParseRod(JsonObject(*rod));
+  if (const auto fluid = root.Optional("fluid")) {
+    scenario.fluid = fluid->IsNull() ? std::nullopt : std::optional(ParseFluid(JsonObject(*fluid)));
+  }
+  if (const auto control = root.Optional("control")) {
+    scenario.control = control->IsNull() ? std::nullopt : std::optional(ParseControl(JsonObject(*control)));
+  }
+  const auto target = root.Optional("target");
+  if (target && !target->IsNull()) scenario.target = ParseTarget(JsonObject(*target));
+  if (scenario.control && !scenario.target) {
+    JsonValue(nlohmann::json(), source, "target").Fail("required field is missing (the control law needs a target)");
+  }
+  if (const auto initial = root.Optional("initial")) {
+    scenario.initial = ParseInitial(JsonObject(*initial), scenario.rod.length_m);
+  }
+  std::vector<JsonValue> obstacle_values;
+  if (const auto obstacles = root.Optional("obstacles")) {
+    obstacle_values = obstacles->Array();
+    for (const JsonValue& obstacle : obstacle_values) scenario.obstacles.push_back(ParseObstacle(JsonObject(obstacle)));
+  }
+  if (const auto time = root.Optional("time")) scenario.time = ParseTime(JsonObject(*time));
+  root.Finish();
+
+  // Cross-field checks.
+  for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
+    const Obstacle& obstacle = scenario.obstacles[i];
+    if (obstacle.center_m.norm() <= obstacle.radius_m + scenario.rod.base_radius_m) {
+      obstacle_values[i].Fail("the obstacle covers the arm's base at the origin");
+    }
+    if (scenario.target && !scenario.target->AtInfinity() &&
+        (scenario.target->position_m - obstacle.center_m).norm() <= obstacle.radius_m) {
+      JsonValue(document.at("target").at("position"), source, "target.position")
+          .Fail("the target lies inside obstacles[" + std::to_string(i) + "]");
+    }
+  }
+  return scenario;
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<Override>& overrides) {
+  nlohmann::json document = ReadJsonFile(path, path);
+  JsonSource source{path, {}};
+  ApplyOverrides(overrides, document, source);
+  return ParseScenario(document, source);
+}
+
+nlohmann::json ScenarioToJson(const Scenario& scenario) {
+  using nlohmann::json;
+  auto vec = [](const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); };
+  json out;
+  out["schema"] = kScenarioSchema;
+  out["name"] = scenario.name;
+  if (!scenario.comment.empty()) out["comment"] = scenario.comment;
+  const RodParameters& rod = scenario.rod;
+  out["rod"] = {{"length", rod.length_m},
+                {"base_radius", rod.base_radius_m},
+                {"tip_radius", rod.tip_radius_m},
+                {"density", rod.density_kg_per_m3},
+                {"youngs_modulus", rod.youngs_modulus_pa},
+                {"damping", rod.damping},
+                {"damping_model", DampingModelName(rod.damping_model)},
+                {"elements", rod.elements}};
+  out["fluid"] = scenario.fluid ? json{{"density", scenario.fluid->density_kg_per_m3},
+                                       {"c_tan", scenario.fluid->c_tan},
+                                       {"c_per", scenario.fluid->c_per}}
+                                : json(nullptr);
+  out["control"] = scenario.control ? json{{"mu_tilde", scenario.control->mu_tilde_per_m},
+                                           {"indicator_width", scenario.control->indicator_width_m}}
+                                    : json(nullptr);
+  if (scenario.target) {
+    if (scenario.target->AtInfinity()) {
+      out["target"] = {{"at_infinity", {{"slope", *scenario.target->at_infinity_slope}}}};
+    } else {
+      out["target"] = {{"position", vec(scenario.target->position_m)},
+                       {"velocity", vec(scenario.target->velocity_m_per_s)}};
+    }
+  } else {
+    out["target"] = nullptr;
+  }
+  json curvature = json::array();
+  for (const Eigen::Vector2d& pair : scenario.initial.curvature) curvature.push_back(vec(pair));
+  out["initial"] = {{"curvature", curvature}, {"base_angle", scenario.initial.base_angle_rad}};
+  json obstacles = json::array();
+  for (const Obstacle& obstacle : scenario.obstacles) {
+    obstacles.push_back({{"center", vec(obstacle.center_m)}, {"radius", obstacle.radius_m}});
+  }
+  out["obstacles"] = obstacles;
+  out["time"] = {{"duration", scenario.time.duration_s},
+                 {"output_interval", scenario.time.output_interval_s},
+                 {"dt", scenario.time.dt_s ? json(*scenario.time.dt_s) : json(nullptr)},
+                 {"tolerance", scenario.time.tolerance}};
+  return out;
+}
+
+}  // namespace octoarm::io

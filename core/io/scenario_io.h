@@ -1,0 +1,30 @@
+#pragma once
+// Scenario files (`"schema": "octoarm.scenario/1"`, SPEC.md): defaults for
+// omitted fields, strict validation, `--set` overrides, and the resolved
+// scenario written back as JSON for provenance.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/overrides.h"
+#include "core/scenario.h"
+
+namespace octoarm::io {
+
+inline constexpr char kScenarioSchema[] = "octoarm.scenario/1";
+
+// Reads, overrides and validates a scenario file. Throws InputError whose
+// message names the file (or the `--set` option) and the JSON path.
+Scenario LoadScenario(const std::string& path, const std::vector<Override>& overrides = {});
+
+// Validates an in-memory document; `source.file` names it in errors.
+Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source);
+
+// Every field, defaults included, in the file layout.
+nlohmann::json ScenarioToJson(const Scenario& scenario);
+
+const char* DampingModelName(DampingModel model);
+
+}  // namespace octoarm::io
