@@ -1,0 +1,8 @@
+# The `octoarm` executable: the command table and one file per command.
+add_executable(octoarm
+  main.cc
+  cli.cc
+  validate_command.cc)
+target_link_libraries(octoarm PRIVATE octoarm::core CLI11::CLI11)
+# SPEC.md: the binary is build/octoarm.
+set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,57 @@
+#include "app/cli.h"
+
+#include <cstdio>
+#include <exception>
+
+#include "core/error.h"
+#include "core/logging.h"
+
+namespace octoarm::app {
+
+void SetUpCommand(CLI::App& app, CommonOptions& common, const std::string& example) {
+  app.add_option("--out", common.out, "output folder (created if missing)")->capture_default_str();
+  app.add_flag("--quiet", common.quiet, "no progress line; only warnings and errors");
+  app.add_option("--log-level", common.log_level, "debug, info, warning, error or off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"debug", "info", "warning", "warn", "error", "off"}));
+  app.footer("Example:\n  " + example);
+}
+
+void AddOverrideOption(CLI::App& app, std::vector<std::string>& overrides) {
+  app.add_option("--set", overrides,
+                 "override one scenario field, value read as JSON, e.g. --set control.mu_tilde=40 "
+                 "--set 'target.position=[0.1,0.08]' (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts) {
+  std::vector<io::Override> overrides;
+  for (const std::string& text : texts) overrides.push_back(io::ParseOverride(text));
+  return overrides;
+}
+
+int RunCommand(CLI::App& app, const CommonOptions& common, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  log::Level level = log::Level::kInfo;
+  log::ParseLevel(common.log_level, level);
+  if (common.quiet && level < log::Level::kWarning) level = log::Level::kWarning;
+  log::SetLevel(level);
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  return kExitFailure;
+}
+
+}  // namespace octoarm::app

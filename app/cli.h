@@ -1,0 +1,41 @@
+#pragma once
+// What every `octoarm` subcommand shares: the global options of SPEC.md
+// (--out, --quiet, --log-level), the exit codes, and the one place that
+// turns errors into them.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/io/overrides.h"
+
+namespace octoarm::app {
+
+// Exit status (SPEC.md): 0 success, 1 bad input or a failed run, 2 bad command line.
+inline constexpr int kExitSuccess = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+struct CommonOptions {
+  std::string out = ".";           // --out DIR, created if missing.
+  bool quiet = false;              // --quiet: no progress, warnings and errors only.
+  std::string log_level = "info";  // --log-level.
+};
+
+// A subcommand's parser with the global options already added. `example`
+// is printed at the end of --help.
+void SetUpCommand(CLI::App& app, CommonOptions& common, const std::string& example);
+
+// Adds `--set key.path=value` (repeatable).
+void AddOverrideOption(CLI::App& app, std::vector<std::string>& overrides);
+std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts);
+
+// Parses the command line, applies the log level, runs `body`, and maps
+// failures to exit codes: a command-line error prints CLI11's message and
+// returns 2; an InputError or any other exception prints "error: <cause>" on
+// one line and returns 1.
+int RunCommand(CLI::App& app, const CommonOptions& common, int argc, char** argv, const std::function<int()>& body);
+
+}  // namespace octoarm::app

@@ -1,0 +1,10 @@
+#pragma once
+// The subcommands of `octoarm`, one function each (COLMAP's command table):
+// parse the command line, read inputs through core/io, call the stage, write
+// outputs, return an exit code of app/cli.h.
+
+namespace octoarm::app {
+
+int RunValidate(int argc, char** argv);
+
+}  // namespace octoarm::app

@@ -1,0 +1,59 @@
+// `octoarm <command> ...`: one binary, git-style subcommands (SPEC.md).
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "core/io/output_writer.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int argc, char** argv);
+};
+
+// Commands appear here as their stages land.
+constexpr Command kCommands[] = {
+    {"validate", "check a scenario file or a session folder and print the resolved values",
+     octoarm::app::RunValidate},
+};
+
+void PrintUsage(std::FILE* stream) {
+  std::fprintf(stream,
+               "octoarm %s: octopus arm videos against a simulated soft arm under the sensory feedback law\n"
+               "(Wang et al., 2022).\n\n"
+               "Usage: octoarm <command> [options]   (octoarm <command> --help for each)\n\nCommands:\n",
+               octoarm::io::Version());
+  for (const Command& command : kCommands) std::fprintf(stream, "  %-12s %s\n", command.name, command.summary);
+  std::fprintf(stream,
+               "\nEvery command takes --out DIR, --quiet and --log-level LEVEL.\n"
+               "Exit status: 0 success, 1 bad input or failed run, 2 bad command line.\n\n"
+               "Example:\n  octoarm validate data/scenarios/bend_formation.json --set control.mu_tilde=40\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return octoarm::app::kExitUsage;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(stdout);
+    return octoarm::app::kExitSuccess;
+  }
+  if (name == "--version" || name == "version") {
+    std::printf("octoarm %s\n", octoarm::io::Version());
+    return octoarm::app::kExitSuccess;
+  }
+  for (const Command& command : kCommands) {
+    if (name == command.name) return command.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "error: unknown command '%s' (octoarm --help lists the commands)\n", name.c_str());
+  return octoarm::app::kExitUsage;
+}

@@ -1,0 +1,13 @@
+# Shared by scripts/demo and scripts/test: configure and build one tree.
+# Usage: octoarm_build BUILD_DIR [cmake options...]
+
+octoarm_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+octoarm_build() {
+  local dir="$1"
+  shift
+  local jobs
+  jobs="$(nproc 2>/dev/null || echo 2)"
+  cmake -S "$octoarm_root" -B "$octoarm_root/$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$octoarm_root/$dir" -j "$jobs"
+}

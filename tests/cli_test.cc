@@ -1,0 +1,89 @@
+// The command line as a user meets it: help, version, exit codes, and
+// one-line errors that name the file and the field.
+
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/testing/run_command.h"
+#include "tests/testing/temp_dir.h"
+
+namespace octoarm {
+namespace {
+
+using testing::RunShell;
+
+const std::string kOctoarm = OCTOARM_BINARY;
+
+TEST(Cli, HelpListsCommandsWithAnExample) {
+  const auto result = RunShell(kOctoarm + " --help");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_NE(result.output.find("validate"), std::string::npos);
+  EXPECT_NE(result.output.find("Example:"), std::string::npos);
+}
+
+TEST(Cli, EverySubcommandHelpHasAnExampleAndTheGlobalOptions) {
+  const auto list = RunShell(kOctoarm + " --help");
+  std::size_t position = list.output.find("Commands:\n");
+  ASSERT_NE(position, std::string::npos);
+  std::istringstream lines(list.output.substr(position + 10));
+  std::string line;
+  int commands = 0;
+  while (std::getline(lines, line) && !line.empty()) {
+    const std::string name = line.substr(2, line.find(' ', 2) - 2);
+    const auto help = RunShell(kOctoarm + " " + name + " --help");
+    EXPECT_EQ(help.exit_code, 0) << name;
+    for (const char* expected : {"--out", "--quiet", "--log-level", "Example:\n  octoarm " }) {
+      EXPECT_NE(help.output.find(expected), std::string::npos) << name << " --help lacks " << expected;
+    }
+    ++commands;
+  }
+  EXPECT_GE(commands, 1);
+}
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  const auto result = RunShell(kOctoarm + " --version");
+  EXPECT_EQ(result.exit_code, 0);
+  EXPECT_EQ(result.output.rfind("octoarm ", 0), 0u);
+}
+
+TEST(Cli, BadCommandLinesExitWithTwo) {
+  EXPECT_EQ(RunShell(kOctoarm).exit_code, 2);
+  const auto unknown = RunShell(kOctoarm + " frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_EQ(unknown.output, "error: unknown command 'frobnicate' (octoarm --help lists the commands)\n");
+  EXPECT_EQ(RunShell(kOctoarm + " validate").exit_code, 2);
+  EXPECT_EQ(RunShell(kOctoarm + " validate x.json --no-such-flag").exit_code, 2);
+  EXPECT_EQ(RunShell(kOctoarm + " validate x.json --log-level loud").exit_code, 2);
+}
+
+TEST(Cli, BadInputExitsWithOneAndOneLineNamingFileAndField) {
+  testing::TempDir dir;
+  const std::string file = dir.Write("case.json", R"({"schema": "octoarm.scenario/1", "rod": {"length": -1},
+      "target": {"position": [0.1, 0.1]}})");
+  const auto result = RunShell(kOctoarm + " validate " + file);
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.output, "error: " + file + ": rod.length: must be > 0, got -1\n");
+  const auto missing = RunShell(kOctoarm + " validate " + dir.path().string() + "/absent.json");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.output, "error: " + dir.path().string() + "/absent.json: cannot open file\n");
+}
+
+TEST(Cli, SetOverridesAreAppliedAndValidated) {
+  testing::TempDir dir;
+  const std::string file = dir.Write("case.json", R"({"schema": "octoarm.scenario/1", "target": {"position": [0.1, 0.1]}})");
+  const auto ok = RunShell(kOctoarm + " validate --quiet " + file + " --set control.mu_tilde=40 --set 'target.position=[0.1,0.08]' --write --out " +
+                           dir.path().string() + "/out");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const auto resolved = nlohmann::json::parse(std::ifstream(dir.path() / "out" / "scenario.json"));
+  EXPECT_EQ(resolved["control"]["mu_tilde"], 40);
+  EXPECT_EQ(resolved["target"]["position"], nlohmann::json::parse("[0.1, 0.08]"));
+  const auto bad = RunShell(kOctoarm + " validate " + file + " --set obstacles=5");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output, "error: --set obstacles: expected an array, got a number\n");
+}
+
+}  // namespace
+}  // namespace octoarm
