@@ -1,12 +1,14 @@
 # Shared vocabulary (units, scenario, session, trajectory) and file I/O.
 octoarm_add_library(NAME core
   SRCS
+    camera.cc
     scenario.cc
     trajectory.cc
     logging.cc
     progress.cc
     io/json_reader.cc
     io/overrides.cc
+    io/render_io.cc
     io/scenario_io.cc
     io/session_io.cc
     io/output_writer.cc
@@ -17,3 +19,4 @@ target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSI
 octoarm_add_test(NAME core/scenario_io_test SRCS io/scenario_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/session_io_test SRCS io/session_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/output_writer_test SRCS io/output_writer_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::core)

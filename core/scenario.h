@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "core/render.h"
+
 namespace octoarm {
 
 // How the rod's internal dissipation is distributed along the arm.
@@ -109,6 +111,8 @@ struct Scenario {
   InitialState initial;
   std::vector<Obstacle> obstacles;
   TimeParameters time;
+  // How `octoarm synth` films the arm; unset: synth uses the defaults.
+  std::optional<RenderParameters> render;
 };
 
 }  // namespace octoarm

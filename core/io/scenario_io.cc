@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/io/render_io.h"
 
 namespace octoarm::io {
 namespace {
@@ -206,6 +207,9 @@ Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source)
     for (const JsonValue& obstacle : obstacle_values) scenario.obstacles.push_back(ParseObstacle(JsonObject(obstacle)));
   }
   if (const auto time = root.Optional("time")) scenario.time = ParseTime(JsonObject(*time));
+  if (const auto render = root.Optional("render"); render && !render->IsNull()) {
+    scenario.render = ParseRender(JsonObject(*render), scenario.rod.length_m);
+  }
   root.Finish();
 
   // Cross-field checks.
@@ -275,6 +279,7 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
                  {"output_interval", scenario.time.output_interval_s},
                  {"dt", scenario.time.dt_s ? json(*scenario.time.dt_s) : json(nullptr)},
                  {"tolerance", scenario.time.tolerance}};
+  if (scenario.render) out["render"] = RenderToJson(*scenario.render);
   return out;
 }
 

@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
                       R"(s.json: schema: expected "octoarm.scenario/1", got "octoarm.session/1")"},
         MalformedCase{"unknown_top_key", WithField("obstacle", "[]"),
                       "s.json: obstacle: unknown key (known here: schema, name, comment, rod, fluid, control, "
-                      "target, initial, obstacles, time)"},
+                      "target, initial, obstacles, time, render)"},
         MalformedCase{"unknown_rod_key", WithField("rod", R"({"lenght": 0.2})"),
                       "s.json: rod.lenght: unknown key (known here: length, base_radius, tip_radius, density, "
                       "youngs_modulus, damping, damping_model, elements)"},

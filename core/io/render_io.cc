@@ -1,0 +1,147 @@
+#include "core/io/render_io.h"
+
+namespace octoarm::io {
+namespace {
+
+int PositiveInteger(JsonObject& object, const char* key, int fallback) {
+  const auto value = object.Optional(key);
+  if (!value) return fallback;
+  const int number = value->Integer();
+  if (number <= 0) value->Fail("must be > 0, got " + std::to_string(number));
+  return number;
+}
+
+double NonNegative(JsonObject& object, const char* key, double fallback) {
+  const auto value = object.Optional(key);
+  if (!value) return fallback;
+  const double number = value->Number();
+  CheckNonNegative(*value, number);
+  return number;
+}
+
+bool Flag(JsonObject& object, const char* key, bool fallback) {
+  const auto value = object.Optional(key);
+  return value ? value->Boolean() : fallback;
+}
+
+std::string OneOf(JsonObject& object, const char* key, const std::string& fallback, const char* first,
+                  const char* second) {
+  const auto value = object.Optional(key);
+  if (!value) return fallback;
+  const std::string text = value->String();
+  if (text != first && text != second) {
+    value->Fail("expected \"" + std::string(first) + "\" or \"" + second + "\", got \"" + text + "\"");
+  }
+  return text;
+}
+
+MarkingParameters ParseMarks(JsonObject marks, double arm_length_m) {
+  MarkingParameters p;
+  if (const auto arclengths = marks.Optional("arclengths")) {
+    for (const JsonValue& value : arclengths->Array()) {
+      const double s = value.Number();
+      if (s < 0 || s > arm_length_m) {
+        value.Fail("must lie in [0, rod.length = " + FormatNumber(arm_length_m) + "], got " + FormatNumber(s));
+      }
+      if (!p.arclengths_m.empty() && s <= p.arclengths_m.back()) {
+        value.Fail("arc lengths must increase from base to tip, got " + FormatNumber(s) + " after " +
+                   FormatNumber(p.arclengths_m.back()));
+      }
+      p.arclengths_m.push_back(s);
+    }
+  }
+  p.first_marker_m = NonNegative(marks, "first", p.first_marker_m);
+  if (const auto spacing = marks.Optional("spacing")) {
+    p.marker_spacing_m = spacing->Number();
+    CheckPositive(*spacing, p.marker_spacing_m);
+  }
+  p.noise_px = NonNegative(marks, "noise_px", p.noise_px);
+  if (const auto drop = marks.Optional("drop_probability")) {
+    p.drop_probability = drop->Number();
+    if (p.drop_probability < 0 || p.drop_probability >= 1) {
+      drop->Fail("must lie in [0, 1), got " + FormatNumber(p.drop_probability));
+    }
+  }
+  p.layout = OneOf(marks, "layout", p.layout, "simple", "deeplabcut");
+  marks.Finish();
+  return p;
+}
+
+}  // namespace
+
+RenderParameters ParseRender(JsonObject render, double arm_length_m) {
+  RenderParameters p;
+  p.width_px = PositiveInteger(render, "width", p.width_px);
+  p.height_px = PositiveInteger(render, "height", p.height_px);
+  if (const auto fps = render.Optional("fps")) {
+    p.fps = fps->Number();
+    CheckPositive(*fps, p.fps);
+  }
+  if (const auto scale = render.Optional("meters_per_pixel")) {
+    p.meters_per_pixel = scale->Number();
+    CheckPositive(*scale, p.meters_per_pixel);
+  }
+  if (const auto base = render.Optional("base_px")) p.base_px = base->Vector2();
+  if (const auto direction = render.Optional("base_direction_px")) {
+    p.base_direction_px = direction->Vector2();
+    if (p.base_direction_px.norm() == 0) direction->Fail("must not be the zero vector");
+  }
+  if (const auto seed = render.Optional("seed")) {
+    const int value = seed->Integer();
+    if (value < 0) seed->Fail("must be >= 0, got " + std::to_string(value));
+    p.seed = static_cast<std::uint64_t>(value);
+  }
+  p.format = OneOf(render, "format", p.format, "mp4", "png");
+  p.supersample = PositiveInteger(render, "supersample", p.supersample);
+  p.textured_background = Flag(render, "textured_background", p.textured_background);
+  if (const auto stones = render.Optional("stones")) {
+    p.stones = stones->Integer();
+    if (p.stones < 0) stones->Fail("must be >= 0, got " + std::to_string(p.stones));
+  }
+  p.skin_texture = Flag(render, "skin_texture", p.skin_texture);
+  if (const auto suckers = render.Optional("suckers")) {
+    p.suckers = suckers->Integer();
+    if (p.suckers < 0) suckers->Fail("must be >= 0, got " + std::to_string(p.suckers));
+  }
+  p.sensor_noise_sigma = NonNegative(render, "sensor_noise", p.sensor_noise_sigma);
+  p.flicker_amplitude = NonNegative(render, "flicker_amplitude", p.flicker_amplitude);
+  p.flicker_frequency_hz = NonNegative(render, "flicker_frequency", p.flicker_frequency_hz);
+  p.motion_blur_samples = PositiveInteger(render, "motion_blur_samples", p.motion_blur_samples);
+  p.distractor = Flag(render, "distractor", p.distractor);
+  p.write_background = Flag(render, "write_background", p.write_background);
+  if (const auto marks = render.Optional("marks")) p.marks = ParseMarks(JsonObject(*marks), arm_length_m);
+  render.Finish();
+  return p;
+}
+
+nlohmann::json RenderToJson(const RenderParameters& p) {
+  const MarkingParameters& m = p.marks;
+  return {{"width", p.width_px},
+          {"height", p.height_px},
+          {"fps", p.fps},
+          {"meters_per_pixel", p.meters_per_pixel},
+          {"base_px", {p.base_px.x(), p.base_px.y()}},
+          {"base_direction_px", {p.base_direction_px.x(), p.base_direction_px.y()}},
+          {"seed", p.seed},
+          {"format", p.format},
+          {"supersample", p.supersample},
+          {"textured_background", p.textured_background},
+          {"stones", p.stones},
+          {"skin_texture", p.skin_texture},
+          {"suckers", p.suckers},
+          {"sensor_noise", p.sensor_noise_sigma},
+          {"flicker_amplitude", p.flicker_amplitude},
+          {"flicker_frequency", p.flicker_frequency_hz},
+          {"motion_blur_samples", p.motion_blur_samples},
+          {"distractor", p.distractor},
+          {"write_background", p.write_background},
+          {"marks",
+           {{"arclengths", m.arclengths_m},
+            {"first", m.first_marker_m},
+            {"spacing", m.marker_spacing_m},
+            {"noise_px", m.noise_px},
+            {"drop_probability", m.drop_probability},
+            {"layout", m.layout}}}};
+}
+
+}  // namespace octoarm::io
