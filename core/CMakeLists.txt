@@ -1,8 +1,10 @@
 # Shared vocabulary (units, scenario, session, trajectory) and file I/O.
 octoarm_add_library(NAME core
   SRCS
+    bend.cc
     camera.cc
     scenario.cc
+    signal.cc
     trajectory.cc
     logging.cc
     progress.cc
@@ -20,3 +22,5 @@ octoarm_add_test(NAME core/scenario_io_test SRCS io/scenario_io_test.cc LINK_LIB
 octoarm_add_test(NAME core/session_io_test SRCS io/session_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/output_writer_test SRCS io/output_writer_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/signal_test SRCS signal_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/bend_test SRCS bend_test.cc LINK_LIBS octoarm::core)

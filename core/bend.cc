@@ -1,0 +1,216 @@
+#include "core/bend.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace octoarm {
+namespace {
+
+// Linear interpolation of `values` (given at `grid`) at `s`.
+double Interpolate(const std::vector<double>& grid, const std::vector<double>& values, double s) {
+  if (s <= grid.front()) return values.front();
+  if (s >= grid.back()) return values.back();
+  const auto upper = std::upper_bound(grid.begin(), grid.end(), s);
+  const std::size_t i = static_cast<std::size_t>(upper - grid.begin());
+  const double f = (s - grid[i - 1]) / (grid[i] - grid[i - 1]);
+  return values[i - 1] + f * (values[i] - values[i - 1]);
+}
+
+// Interior local maxima of |kappa| at or above `floor`, as arc lengths.
+std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<double>& kappa, double floor) {
+  std::vector<double> peaks;
+  for (std::size_t i = 1; i + 1 < kappa.size(); ++i) {
+    const double k = std::abs(kappa[i]);
+    if (k >= floor && k >= std::abs(kappa[i - 1]) && k > std::abs(kappa[i + 1])) peaks.push_back(s[i]);
+  }
+  return peaks;
+}
+
+double Nearest(const std::vector<double>& candidates, double s) {
+  double best = candidates.front();
+  for (double c : candidates) {
+    if (std::abs(c - s) < std::abs(best - s)) best = c;
+  }
+  return best;
+}
+
+// Central differences in time (one-sided at the ends) of a sampled series.
+std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v) {
+  const std::size_t n = v.size();
+  std::vector<double> d(n, 0.0);
+  if (n < 2) return d;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t a = j == 0 ? 0 : j - 1;
+    const std::size_t b = j + 1 == n ? n - 1 : j + 1;
+    d[j] = (v[b] - v[a]) / (t[b] - t[a]);
+  }
+  return d;
+}
+
+double MedianStep(const std::vector<double>& t) {
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < t.size(); ++i) steps.push_back(t[i] - t[i - 1]);
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  return steps[steps.size() / 2];
+}
+
+std::vector<double> FilterSeries(const std::vector<double>& t, const std::vector<double>& v,
+                                 const LowPassOptions& filter) {
+  if (v.size() < 2) return v;
+  const double rate = 1.0 / MedianStep(t);
+  if (!(filter.cutoff_hz < rate / 2)) {
+    throw std::invalid_argument("bend: a " + std::to_string(filter.cutoff_hz) + " Hz low-pass needs more than " +
+                                std::to_string(2 * filter.cutoff_hz) + " frames per second, got " +
+                                std::to_string(rate));
+  }
+  return LowPassZeroPhase(v, rate, filter);
+}
+
+// Material velocity at arc length s in frame k.
+Eigen::Vector2d MaterialVelocity(const ArmTrajectory& trajectory, std::size_t k, double s) {
+  const ArmFrame& frame = trajectory.frames[k];
+  const std::vector<double>& grid = trajectory.s_m;
+  if (!frame.vx_m_per_s.empty()) {
+    return {Interpolate(grid, frame.vx_m_per_s, s), Interpolate(grid, frame.vy_m_per_s, s)};
+  }
+  const std::size_t n = trajectory.frames.size();
+  if (n < 2) return Eigen::Vector2d::Zero();
+  const std::size_t a = k == 0 ? 0 : k - 1;
+  const std::size_t b = k + 1 == n ? n - 1 : k + 1;
+  const ArmFrame& fa = trajectory.frames[a];
+  const ArmFrame& fb = trajectory.frames[b];
+  const double dt = fb.t_s - fa.t_s;
+  return {(Interpolate(grid, fb.x_m, s) - Interpolate(grid, fa.x_m, s)) / dt,
+          (Interpolate(grid, fb.y_m, s) - Interpolate(grid, fa.y_m, s)) / dt};
+}
+
+}  // namespace
+
+bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa, double& peak_s_m,
+                           double& peak_kappa) {
+  const std::size_t n = kappa.size();
+  if (n < 3) return false;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (std::abs(kappa[i]) > std::abs(kappa[best])) best = i;
+  }
+  if (best == 0 || best == n - 1) return false;
+  const double left = std::abs(kappa[best - 1]), mid = std::abs(kappa[best]), right = std::abs(kappa[best + 1]);
+  const double curvature = left - 2 * mid + right;
+  // Vertex of the parabola through the three samples, in units of the local spacing.
+  double offset = curvature < 0 ? 0.5 * (left - right) / curvature : 0.0;
+  offset = std::clamp(offset, -0.5, 0.5);
+  const double spacing = offset < 0 ? s_m[best] - s_m[best - 1] : s_m[best + 1] - s_m[best];
+  peak_s_m = s_m[best] + offset * spacing;
+  const double magnitude = mid - 0.25 * (left - right) * offset;
+  peak_kappa = std::copysign(magnitude, kappa[best]);
+  return true;
+}
+
+BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
+  BendTrack track;
+  const std::vector<double>& grid = trajectory.s_m;
+  const std::size_t frames = trajectory.frames.size();
+
+  // Largest interior peak of the whole series: the scale for "is there a bend".
+  double largest = 0.0;
+  std::vector<char> has_peak(frames, 0);
+  std::vector<double> peak_s(frames, 0.0), peak_kappa(frames, 0.0);
+  for (std::size_t k = 0; k < frames; ++k) {
+    has_peak[k] = InteriorCurvaturePeak(grid, trajectory.frames[k].kappa_per_m, peak_s[k], peak_kappa[k]);
+    if (has_peak[k]) largest = std::max(largest, std::abs(peak_kappa[k]));
+  }
+  if (largest == 0.0) return track;
+  const double floor = options.min_peak_fraction * largest;
+
+  // Split into segments: frame k+1 continues frame k when each peak is the
+  // other frame's local maximum nearest to it (mutual nearest neighbours).
+  std::vector<int> segment_of(frames, -1);
+  int segments = 0;
+  for (std::size_t k = 0; k < frames; ++k) {
+    if (!has_peak[k] || std::abs(peak_kappa[k]) < floor) continue;
+    bool continues = false;
+    if (k > 0 && segment_of[k - 1] >= 0) {
+      const std::vector<double> here = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor);
+      const std::vector<double> before = LocalPeaks(grid, trajectory.frames[k - 1].kappa_per_m, floor);
+      if (!here.empty() && !before.empty()) {
+        const double forward = Nearest(here, peak_s[k - 1]);
+        const double backward = Nearest(before, peak_s[k]);
+        const double tolerance = 1.0001 * (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
+        continues = std::abs(forward - peak_s[k]) <= tolerance && std::abs(backward - peak_s[k - 1]) <= tolerance;
+      }
+    }
+    segment_of[k] = continues ? segment_of[k - 1] : segments++;
+  }
+
+  // Speeds within each segment of at least two frames.
+  std::vector<std::size_t> lengths(segments, 0);
+  for (int id : segment_of) {
+    if (id >= 0) ++lengths[id];
+  }
+  int next_id = 0;
+  std::size_t main_length = 0;
+  for (int id = 0; id < segments; ++id) {
+    if (lengths[id] < 2) continue;
+    std::vector<double> t, s, x, y, kappa, material;
+    for (std::size_t k = 0; k < frames; ++k) {
+      if (segment_of[k] != id) continue;
+      const ArmFrame& frame = trajectory.frames[k];
+      t.push_back(frame.t_s);
+      s.push_back(peak_s[k]);
+      x.push_back(Interpolate(grid, frame.x_m, peak_s[k]));
+      y.push_back(Interpolate(grid, frame.y_m, peak_s[k]));
+      kappa.push_back(peak_kappa[k]);
+      material.push_back(MaterialVelocity(trajectory, k, peak_s[k]).norm());
+    }
+    const std::vector<double> vx = TimeDerivative(t, x), vy = TimeDerivative(t, y), vs = TimeDerivative(t, s);
+    std::vector<double> speed(t.size());
+    for (std::size_t j = 0; j < t.size(); ++j) speed[j] = std::hypot(vx[j], vy[j]);
+    const std::vector<double> filtered = FilterSeries(t, speed, options.filter);
+    const std::vector<double> material_filtered = FilterSeries(t, material, options.filter);
+
+    if (t.size() > main_length) {
+      main_length = t.size();
+      track.main_segment = next_id;
+      const auto peak = std::max_element(filtered.begin(), filtered.end()) - filtered.begin();
+      track.peak_speed_m_per_s = filtered[peak];
+      track.peak_time_s = t[peak];
+      const double threshold = options.onset_fraction * filtered[peak];
+      std::size_t onset = static_cast<std::size_t>(peak), end = static_cast<std::size_t>(peak);
+      while (onset > 0 && filtered[onset - 1] >= threshold) --onset;
+      while (end + 1 < t.size() && filtered[end + 1] >= threshold) ++end;
+      track.onset_time_s = t[onset];
+      track.end_time_s = t[end];
+    }
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      track.t_s.push_back(t[j]);
+      track.s_m.push_back(s[j]);
+      track.x_m.push_back(x[j]);
+      track.y_m.push_back(y[j]);
+      track.kappa_per_m.push_back(kappa[j]);
+      track.segment.push_back(next_id);
+      track.speed_m_per_s.push_back(speed[j]);
+      track.speed_filtered_m_per_s.push_back(filtered[j]);
+      track.arclength_speed_m_per_s.push_back(vs[j]);
+      track.material_speed_m_per_s.push_back(material[j]);
+      track.material_speed_filtered_m_per_s.push_back(material_filtered[j]);
+    }
+    ++next_id;
+  }
+  return track;
+}
+
+PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
+                                 const LowPassOptions& filter) {
+  PointSpeedSeries series;
+  for (std::size_t k = 0; k < trajectory.frames.size(); ++k) {
+    series.t_s.push_back(trajectory.frames[k].t_s);
+    series.s_m.push_back(s_m[k]);
+    series.speed_m_per_s.push_back(MaterialVelocity(trajectory, k, s_m[k]).norm());
+  }
+  series.speed_filtered_m_per_s = FilterSeries(series.t_s, series.speed_m_per_s, filter);
+  return series;
+}
+
+}  // namespace octoarm

@@ -1,0 +1,71 @@
+#pragma once
+// The bend point of an arm over time (paper Sec. VI-B): per frame the
+// curvature peak (sub-grid), its position and lab-frame speed, and the 1 Hz
+// zero-phase low-pass of that speed. Shared by simulation (simulation.json)
+// and reconstruction (reconstruction.json) so both sides are measured alike.
+//
+// The bend point is a geometric point: it can move faster than any material
+// point, and it jumps when the bend leaves the tip, dissolves, or another
+// bend takes over. A jump is never differentiated into a speed: the track
+// splits into segments there, and speeds are computed within segments only.
+
+#include <vector>
+
+#include "core/signal.h"
+#include "core/trajectory.h"
+
+namespace octoarm {
+
+struct BendOptions {
+  LowPassOptions filter;  // 1 Hz, 2nd order (the paper; the authors' filtfilt).
+  // A frame has a bend when its interior curvature peak is at least this
+  // fraction of the largest peak of the whole series (scale-free, so it
+  // holds for any arm and any units of curvature).
+  double min_peak_fraction = 0.25;
+  // Onset and end of the movement: where the filtered speed of the main
+  // segment first rises above / last falls below this fraction of its peak.
+  double onset_fraction = 0.1;
+};
+
+// One value per frame that has a bend and belongs to a segment of two or
+// more frames, in time order.
+struct BendTrack {
+  std::vector<double> t_s;
+  std::vector<double> s_m;          // arc length of the curvature peak.
+  std::vector<double> x_m, y_m;     // its lab position.
+  std::vector<double> kappa_per_m;  // the peak curvature (signed).
+  std::vector<int> segment;         // 0, 1, ...: a new id wherever the peak jumps.
+  std::vector<double> speed_m_per_s;            // |d(x, y)/dt| of the bend point.
+  std::vector<double> speed_filtered_m_per_s;   // zero-phase low-pass, per segment.
+  std::vector<double> arclength_speed_m_per_s;  // ds/dt of the bend point.
+  std::vector<double> material_speed_m_per_s;   // |r_t| of the material point at the bend.
+  std::vector<double> material_speed_filtered_m_per_s;
+
+  // The main segment (most frames) and its filtered profile.
+  int main_segment = -1;  // -1: no bend was found.
+  double peak_speed_m_per_s = 0.0;
+  double peak_time_s = 0.0;
+  double onset_time_s = 0.0;
+  double end_time_s = 0.0;
+};
+
+// Tracks the bend over `trajectory`. Material velocities come from the
+// frames' vx/vy when present, else from central differences in time.
+// Throws std::invalid_argument when the frame rate is too low for the filter.
+BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
+
+// The speed of the material point at arc length `s_m[k]` in frame k (for
+// the simulation: s_bar, the authors' "bend velocity"), and its low-pass.
+struct PointSpeedSeries {
+  std::vector<double> t_s, s_m, speed_m_per_s, speed_filtered_m_per_s;
+};
+PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
+                                 const LowPassOptions& filter = {});
+
+// Sub-grid location of the largest |kappa| among interior nodes by a
+// parabola through the peak and its neighbours; false when the largest
+// |kappa| sits at an end node (no interior peak).
+bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa, double& peak_s_m,
+                           double& peak_kappa);
+
+}  // namespace octoarm

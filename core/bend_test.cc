@@ -1,0 +1,138 @@
+#include "core/bend.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace octoarm {
+namespace {
+
+// An arm of length 0.2 m on `nodes` nodes whose curvature is a sum of
+// Gaussian bumps; positions by integrating theta (trapezoid, fine enough).
+struct Bump {
+  double amplitude_per_m, center_m, width_m;
+};
+
+ArmFrame MakeFrame(double t, const std::vector<double>& s, const std::vector<Bump>& bumps) {
+  ArmFrame frame;
+  frame.t_s = t;
+  const std::size_t n = s.size();
+  frame.kappa_per_m.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const Bump& b : bumps) {
+      frame.kappa_per_m[i] += b.amplitude_per_m * std::exp(-0.5 * std::pow((s[i] - b.center_m) / b.width_m, 2));
+    }
+  }
+  frame.theta_rad.assign(n, 0.0);
+  frame.x_m.assign(n, 0.0);
+  frame.y_m.assign(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double h = s[i] - s[i - 1];
+    frame.theta_rad[i] = frame.theta_rad[i - 1] + 0.5 * h * (frame.kappa_per_m[i] + frame.kappa_per_m[i - 1]);
+    const double mid = 0.5 * (frame.theta_rad[i] + frame.theta_rad[i - 1]);
+    frame.x_m[i] = frame.x_m[i - 1] + h * std::cos(mid);
+    frame.y_m[i] = frame.y_m[i - 1] + h * std::sin(mid);
+  }
+  return frame;
+}
+
+std::vector<double> Grid(int nodes) {
+  std::vector<double> s(nodes);
+  for (int i = 0; i < nodes; ++i) s[i] = 0.2 * i / (nodes - 1);
+  return s;
+}
+
+TEST(InteriorCurvaturePeak, SubGridLocationOfASampledParabola) {
+  const std::vector<double> s = Grid(11);  // spacing 0.02
+  std::vector<double> kappa(11);
+  for (int i = 0; i < 11; ++i) kappa[i] = -(30.0 - 1e3 * std::pow(s[i] - 0.113, 2));  // peak |kappa| 30 at 0.113
+  double peak_s = 0, peak_kappa = 0;
+  ASSERT_TRUE(InteriorCurvaturePeak(s, kappa, peak_s, peak_kappa));
+  EXPECT_NEAR(peak_s, 0.113, 1e-12);
+  EXPECT_NEAR(peak_kappa, -30.0, 1e-9);
+  // A peak at an end node is no interior bend.
+  std::vector<double> ramp = {0, 1, 2, 3, 4};
+  EXPECT_FALSE(InteriorCurvaturePeak(Grid(5), ramp, peak_s, peak_kappa));
+}
+
+TEST(TrackBend, ConstantSpeedBendIsMeasuredAtThatSpeed) {
+  // A small bump travelling at 0.15 m/s: the arm stays nearly straight, so the
+  // lab speed lies between c cos(turn) and c; the arclength speed is c.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  const double c = 0.15;
+  for (int k = 0; k <= 60; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{5.0, 0.05 + c * k * 0.01, 0.012}}));
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 61u);
+  EXPECT_EQ(track.main_segment, 0);
+  for (std::size_t j = 0; j < track.t_s.size(); ++j) {
+    EXPECT_NEAR(track.s_m[j], 0.05 + c * track.t_s[j], 2e-4) << j;
+    EXPECT_NEAR(track.arclength_speed_m_per_s[j], c, 0.02 * c) << j;
+    EXPECT_LE(track.speed_m_per_s[j], 1.02 * c) << j;
+    EXPECT_GE(track.speed_m_per_s[j], 0.97 * c) << j;
+    EXPECT_NEAR(track.speed_filtered_m_per_s[j], c, 0.03 * c) << j;
+  }
+}
+
+TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 100; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{8.0, 0.1 + 0.2 * k * 0.01, 0.01}}));
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_FALSE(track.t_s.empty());
+  // Once the peak is the tip node the frames carry no bend.
+  EXPECT_LT(track.s_m.back(), 0.2);
+  EXPECT_LT(track.t_s.back(), 0.51);
+  for (double v : track.arclength_speed_m_per_s) EXPECT_NEAR(v, 0.2, 0.02);
+}
+
+TEST(TrackBend, ASecondBendTakingOverSplitsTheTrack) {
+  // Bend A at 0.05 m fades while bend B at 0.15 m grows: the global peak jumps
+  // 0.1 m between two frames. That jump must not become a speed.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k * 0.01;
+    const double fade = 1.0 - k / 40.0;
+    trajectory.frames.push_back(MakeFrame(t, s, {{10.0 * fade + 1.0, 0.05 + 0.05 * t, 0.01},
+                                                 {10.0 * (1 - fade) + 1.0, 0.15 + 0.05 * t, 0.01}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_FALSE(track.segment.empty());
+  EXPECT_EQ(track.segment.front(), 0);
+  EXPECT_EQ(track.segment.back(), 1);
+  for (double v : track.arclength_speed_m_per_s) EXPECT_NEAR(v, 0.05, 0.01);
+}
+
+TEST(MaterialSpeedAt, RigidRotationGivesOmegaTimesS) {
+  // A straight arm turning about its base at 2 rad/s: |r_t(s)| = 2 s. No vx/vy
+  // given, so the speed comes from central differences of positions.
+  const std::vector<double> s = Grid(41);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 50; ++k) {
+    ArmFrame frame;
+    frame.t_s = k * 0.002;
+    const double angle = 2.0 * frame.t_s;
+    for (double si : s) {
+      frame.x_m.push_back(si * std::cos(angle));
+      frame.y_m.push_back(si * std::sin(angle));
+      frame.kappa_per_m.push_back(0.0);
+    }
+    trajectory.frames.push_back(frame);
+  }
+  const PointSpeedSeries series = MaterialSpeedAt(trajectory, std::vector<double>(51, 0.15), {1.0, 2});
+  for (double v : series.speed_m_per_s) EXPECT_NEAR(v, 0.3, 1e-5);
+  for (double v : series.speed_filtered_m_per_s) EXPECT_NEAR(v, 0.3, 1e-5);
+}
+
+TEST(TrackBend, StraightArmHasNoBend) {
+  const std::vector<double> s = Grid(21);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k < 10; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {}));
+  const BendTrack track = TrackBend(trajectory);
+  EXPECT_TRUE(track.t_s.empty());
+  EXPECT_EQ(track.main_segment, -1);
+}
+
+}  // namespace
+}  // namespace octoarm
