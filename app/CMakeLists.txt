@@ -2,7 +2,9 @@
 add_executable(octoarm
   main.cc
   cli.cc
+  equilibrium_command.cc
+  simulate_command.cc
   validate_command.cc)
-target_link_libraries(octoarm PRIVATE octoarm::core CLI11::CLI11)
+target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::core CLI11::CLI11)
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,5 +6,7 @@
 namespace octoarm::app {
 
 int RunValidate(int argc, char** argv);
+int RunSimulate(int argc, char** argv);
+int RunEquilibrium(int argc, char** argv);
 
 }  // namespace octoarm::app

@@ -18,6 +18,8 @@ struct Command {
 
 // Commands appear here as their stages land.
 constexpr Command kCommands[] = {
+    {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::RunSimulate},
+    {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::RunEquilibrium},
     {"validate", "check a scenario file or a session folder and print the resolved values",
      octoarm::app::RunValidate},
 };

@@ -14,6 +14,7 @@ octoarm_add_library(NAME core
     io/scenario_io.cc
     io/session_io.cc
     io/output_writer.cc
+    io/trajectory_io.cc
   PUBLIC_LINK_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_LINK_LIBS spdlog::spdlog OpenSSL::Crypto)
 target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,91 @@
+#include "core/io/trajectory_io.h"
+
+#include "core/error.h"
+#include "core/io/json_reader.h"
+
+namespace octoarm::io {
+
+nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (const ArmFrame& frame : trajectory.frames) {
+    nlohmann::json f = {{"t", frame.t_s},
+                        {"x", frame.x_m},
+                        {"y", frame.y_m},
+                        {"theta", frame.theta_rad},
+                        {"kappa", frame.kappa_per_m}};
+    if (!frame.u.empty()) {
+      const MuscleSplit split = SplitLongitudinalMuscles(frame.u);
+      f["u"] = frame.u;
+      f["muscle_top"] = split.top;
+      f["muscle_bottom"] = split.bottom;
+    }
+    if (frame.has_target) {
+      f["s_bar"] = frame.s_bar_m;
+      f["target"] = {frame.target_m.x(), frame.target_m.y()};
+    }
+    frames.push_back(std::move(f));
+  }
+  return {{"s", trajectory.s_m}, {"frames", std::move(frames)}};
+}
+
+nlohmann::json BendToJson(const BendTrack& bend) {
+  return {{"t", bend.t_s},
+          {"s", bend.s_m},
+          {"x", bend.x_m},
+          {"y", bend.y_m},
+          {"kappa", bend.kappa_per_m},
+          {"segment", bend.segment},
+          {"speed", bend.speed_m_per_s},
+          {"speed_filtered", bend.speed_filtered_m_per_s},
+          {"arclength_speed", bend.arclength_speed_m_per_s},
+          {"material_speed", bend.material_speed_m_per_s},
+          {"material_speed_filtered", bend.material_speed_filtered_m_per_s},
+          {"main_segment", bend.main_segment},
+          {"peak_speed", bend.peak_speed_m_per_s},
+          {"peak_time", bend.peak_time_s},
+          {"onset_time", bend.onset_time_s},
+          {"end_time", bend.end_time_s}};
+}
+
+ArmTrajectory LoadTrajectory(const std::string& path) {
+  const nlohmann::json document = ReadJsonFile(path, path);
+  const JsonSource source{path, {}};
+  const JsonValue root(document, source, "");
+  if (!document.is_object()) root.Fail("expected an object");
+  auto numbers = [](const JsonValue& value) {
+    std::vector<double> out;
+    for (const JsonValue& item : value.Array()) out.push_back(item.Number());
+    return out;
+  };
+  auto field = [&](const JsonValue& object, const char* key) {
+    const auto it = object.raw().find(key);
+    if (it == object.raw().end()) JsonValue(nlohmann::json(), source, ChildPath(object.path(), key)).Fail("required field is missing");
+    return JsonValue(*it, source, ChildPath(object.path(), key));
+  };
+  ArmTrajectory trajectory;
+  trajectory.s_m = numbers(field(root, "s"));
+  for (const JsonValue& frame_value : field(root, "frames").Array()) {
+    ArmFrame frame;
+    frame.t_s = field(frame_value, "t").Number();
+    frame.x_m = numbers(field(frame_value, "x"));
+    frame.y_m = numbers(field(frame_value, "y"));
+    frame.theta_rad = numbers(field(frame_value, "theta"));
+    frame.kappa_per_m = numbers(field(frame_value, "kappa"));
+    for (const auto* array : {&frame.x_m, &frame.y_m, &frame.theta_rad, &frame.kappa_per_m}) {
+      if (array->size() != trajectory.s_m.size()) {
+        frame_value.Fail("arrays must have one value per arc length of s (" + std::to_string(trajectory.s_m.size()) +
+                         ")");
+      }
+    }
+    if (frame_value.raw().contains("u")) frame.u = numbers(field(frame_value, "u"));
+    if (frame_value.raw().contains("s_bar")) {
+      frame.has_target = true;
+      frame.s_bar_m = field(frame_value, "s_bar").Number();
+      frame.target_m = field(frame_value, "target").Vector2();
+    }
+    trajectory.frames.push_back(std::move(frame));
+  }
+  return trajectory;
+}
+
+}  // namespace octoarm::io
