@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
@@ -67,6 +66,15 @@ bool ParseDouble(const std::string& text, double& value) {
 bool ParseInt(const std::string& text, int& value) {
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   return ec == std::errc() && ptr == text.data() + text.size();
+}
+
+// The last run of digits in an image path: "labeled-data/arm/img0012.png" -> 12.
+bool TrailingNumber(const std::string& text, int& value) {
+  const auto last_digit = text.find_last_of("0123456789");
+  if (last_digit == std::string::npos) return false;
+  const auto before = text.find_last_not_of("0123456789", last_digit);
+  const std::size_t first = before == std::string::npos ? 0 : before + 1;
+  return ParseInt(text.substr(first, last_digit - first + 1), value);
 }
 
 bool IsMissing(const std::string& text) { return text.empty() || text == "nan" || text == "NaN" || text == "NAN"; }
@@ -165,7 +173,6 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
     columns[c] = {ids[name], axis};
   }
   table.marker_count = static_cast<int>(table.names.size());
-  const std::regex trailing_number("([0-9]+)[^0-9]*$");
   for (std::size_t i = 3; i < lines.size(); ++i) {
     const std::string where = path + ":" + std::to_string(i + 1);
     if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -176,11 +183,8 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
     }
     int frame = 0;
     if (!ParseInt(fields[0], frame)) {
-      std::smatch match;
       const std::string& index = fields[first_column - 1];
-      if (!std::regex_search(index, match, trailing_number) || !ParseInt(match[1].str(), frame)) {
-        throw InputError(where, "cannot read a frame number from '" + index + "'");
-      }
+      if (!TrailingNumber(index, frame)) throw InputError(where, "cannot read a frame number from '" + index + "'");
     }
     std::vector<Mark> row(table.names.size());
     std::vector<int> seen(table.names.size(), 0);

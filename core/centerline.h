@@ -1,0 +1,36 @@
+#pragma once
+// What tracking hands to reconstruction: per video frame the arm's ordered
+// centerline (base to tip) and the marks seen in it (SPEC.md tracking.json).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace octoarm {
+
+// A mark in one frame, in both frames of reference.
+struct FrameMark {
+  int marker = 0;  // id, base (0) to tip.
+  Eigen::Vector2d position_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // lab frame
+  double likelihood = 1.0;
+};
+
+struct TrackedFrame {
+  int index = 0;     // frame number in the video.
+  double t_s = 0.0;  // index / fps.
+  bool ok = false;   // false: later stages skip this frame.
+  std::string reason;  // why not ok ("arm not found", "touches the image border", ...).
+  // Ordered base to tip, uniformly resampled in arc length.
+  std::vector<Eigen::Vector2d> centerline_px;
+  std::vector<Eigen::Vector2d> centerline_m;  // the same points, lab frame.
+  std::vector<FrameMark> marks;
+};
+
+struct CenterlineTrack {
+  double fps = 0.0;
+  std::vector<TrackedFrame> frames;
+};
+
+}  // namespace octoarm

@@ -1,0 +1,57 @@
+#include "simulation/control.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace octoarm::simulation {
+
+double SmoothIndicator(double s_m, double s_bar_m, double width_m) {
+  if (width_m <= 0.0) {
+    if (s_m < s_bar_m) return 1.0;
+    return s_m > s_bar_m ? 0.0 : 0.5;
+  }
+  // x runs from 0 at s_bar - w/2 to 1 at s_bar + w/2.
+  const double x = std::clamp((s_m - s_bar_m) / width_m + 0.5, 0.0, 1.0);
+  const double smootherstep = x * x * x * (x * (6.0 * x - 15.0) + 10.0);
+  return 1.0 - smootherstep;
+}
+
+double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,
+                        const Eigen::Vector2d& target_m, double* distance_m) {
+  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_s = 0.0;
+  const int n = static_cast<int>(position_m.cols()) - 1;
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector2d p = position_m.col(j);
+    const Eigen::Vector2d e = position_m.col(j + 1) - p;
+    const double e2 = e.squaredNorm();
+    const double t = e2 > 0.0 ? std::clamp((target_m - p).dot(e) / e2, 0.0, 1.0) : 0.0;
+    const double d2 = (target_m - p - t * e).squaredNorm();
+    // Strictly smaller: on a tie the proximal point wins.
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_s = (j + t) * h_m;
+    }
+  }
+  if (distance_m != nullptr) *distance_m = std::sqrt(best_d2);
+  return best_s;
+}
+
+Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m,
+                  const Eigen::Vector2d& target_m) {
+  const Eigen::Vector2d rho = target_m - point_m;  // eq. (4)
+  const double d = rho.norm();
+  if (!(d > 0.0)) return {};
+  // eq. (5): alpha is the counter-clockwise angle from t to rho_hat.
+  return {(tangent.x() * rho.y() - tangent.y() * rho.x()) / d, tangent.dot(rho) / d};
+}
+
+Bearing BearingToInfinity(const Eigen::Vector2d& tangent, double slope) {
+  const double norm = std::sqrt(1.0 + slope * slope);
+  const Eigen::Vector2d dir(1.0 / norm, slope / norm);
+  // eq. (13): sin(alpha) = (m cos(theta) - sin(theta)) / sqrt(1 + m^2).
+  return {tangent.x() * dir.y() - tangent.y() * dir.x(), tangent.dot(dir)};
+}
+
+}  // namespace octoarm::simulation

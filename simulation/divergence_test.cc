@@ -1,0 +1,60 @@
+// A diverging run returns summary.diverged with a time and a cause; it never
+// throws (issue 3, item 10). Bad scenarios throw InputError.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "simulation/simulation.h"
+#include "simulation/testing_cases.h"
+
+namespace octoarm::simulation {
+namespace {
+
+TEST(Divergence, NonFiniteStateIsReportedNotThrown) {
+  Scenario s = testing::BendFormation();
+  s.time.duration_s = 0.2;
+  s.initial.curvature = {{0.0, 0.0}, {0.1, std::numeric_limits<double>::quiet_NaN()}, {0.2, 0.0}};
+  SimulationResult r;
+  ASSERT_NO_THROW(r = Simulate(s));
+  EXPECT_TRUE(r.summary.diverged);
+  EXPECT_FALSE(r.summary.divergence_reason.empty());
+  EXPECT_LT(r.summary.diverged_at_s, 0.2);
+}
+
+TEST(Divergence, HugeFixedStepIsReported) {
+  Scenario s = testing::BendPropagation();
+  s.time.dt_s = 0.5;
+  s.time.output_interval_s = 0.5;
+  SimulationResult r;
+  ASSERT_NO_THROW(r = Simulate(s));
+  EXPECT_TRUE(r.summary.diverged) << r.summary.BriefReport();
+  EXPECT_NE(r.summary.divergence_reason.find("fixed time step"), std::string::npos) << r.summary.divergence_reason;
+}
+
+TEST(Divergence, ContactBlowUpIsReported) {
+  Scenario s = testing::ObstacleCase();
+  SimulationOptions options;
+  options.contact_stiffness_n_per_m = 1e-4;  // far too soft: the arm sinks through the disc.
+  SimulationResult r;
+  ASSERT_NO_THROW(r = Simulate(s, options));
+  EXPECT_TRUE(r.summary.diverged);
+  EXPECT_NE(r.summary.divergence_reason.find("contact blow-up"), std::string::npos) << r.summary.divergence_reason;
+  EXPECT_GT(r.summary.diverged_at_s, 0.0);
+}
+
+TEST(Divergence, BadInputThrows) {
+  Scenario s = testing::BendFormation();
+  s.rod.elements = 1;
+  EXPECT_THROW(Simulate(s), InputError);
+  SimulationOptions options;
+  options.min_step_s = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_NE(error.find("min_step_s"), std::string::npos);
+  EXPECT_THROW(Simulate(testing::BendFormation(), options), InputError);
+}
+
+}  // namespace
+}  // namespace octoarm::simulation

@@ -1,0 +1,447 @@
+#include "simulation/equilibrium.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace octoarm::simulation {
+namespace {
+
+// log(cosh(x)) without overflow for large |x|.
+double LogCosh(double x) {
+  const double a = std::abs(x);
+  return a + std::log1p(std::exp(-2.0 * a)) - std::numbers::ln2;
+}
+
+// Wraps an angle to (-pi, pi].
+double WrapAngle(double a_rad) {
+  const double two_pi = 2.0 * std::numbers::pi;
+  a_rad = std::fmod(a_rad + std::numbers::pi, two_pi);
+  if (a_rad <= 0.0) a_rad += two_pi;
+  return a_rad - std::numbers::pi;
+}
+
+// State of the shooting ODE (eq. 1): position and tangent angle.
+struct State {
+  double x_m = 0.0, y_m = 0.0, theta_rad = 0.0;
+};
+
+// One closed-loop static problem: everything the right-hand side needs.
+struct Problem {
+  const RodParameters* rod = nullptr;
+  double length_m = 0.0;
+  double base_angle_rad = 0.0;
+  bool active = false;  // control set
+  double mu_tilde_per_m = 0.0;
+  double width_m = 0.0;  // <= 0: sharp indicator
+  IndicatorShape shape = IndicatorShape::kTanh;
+  bool at_infinity = false;
+  double slope = 0.0;                                  // at infinity
+  Eigen::Vector2d target_m = Eigen::Vector2d::Zero();  // finite target
+  bool has_target = false;
+  // Set: kappa is this initial curvature instead of the feedback law (the
+  // initial shape, for the root selection).
+  const InitialState* prescribed = nullptr;
+
+  // sin(alpha) of eq. (5) (finite target) or eq. (13) (target at infinity).
+  double SinAlpha(const State& q) const {
+    const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
+    if (at_infinity) return (slope * c - s) / std::sqrt(1.0 + slope * slope);
+    const double rx = target_m.x() - q.x_m, ry = target_m.y() - q.y_m;
+    const double rho = std::hypot(rx, ry);
+    // On the target alpha is undefined; kappa is bounded, take 0.
+    if (rho == 0.0) return 0.0;
+    return (c * ry - s * rx) / rho;  // t x rho_hat
+  }
+  double CosAlpha(const State& q) const {
+    const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
+    if (at_infinity) return (c + slope * s) / std::sqrt(1.0 + slope * slope);
+    const double rx = target_m.x() - q.x_m, ry = target_m.y() - q.y_m;
+    const double rho = std::hypot(rx, ry);
+    if (rho == 0.0) return 1.0;
+    return (c * rx + s * ry) / rho;  // t . rho_hat
+  }
+
+  // Eq. (10): kappa = mu/EI sin(alpha), mu = mu_tilde EI chi (eq. 7). For the
+  // sharp indicator chi is evaluated at s_chi (a point inside the current RK4
+  // step, which never straddles s_bar) so its jump is taken one-sidedly.
+  double Kappa(double s_m, double s_chi_m, const State& q, double s_bar_m) const {
+    if (prescribed) return prescribed->CurvatureAt(s_m);
+    if (!active) return 0.0;
+    const double chi = ActiveIndicator(width_m > 0.0 ? s_m : s_chi_m, s_bar_m, width_m, shape);
+    if (chi == 0.0) return 0.0;
+    const double ei = rod->BendingStiffnessAt(s_m);
+    const double mu = mu_tilde_per_m * ei * chi;
+    return mu / ei * SinAlpha(q);
+  }
+
+  State Rhs(double s_m, double s_chi_m, const State& q, double s_bar_m) const {
+    return {std::cos(q.theta_rad), std::sin(q.theta_rad), Kappa(s_m, s_chi_m, q, s_bar_m)};
+  }
+};
+
+State Axpy(const State& q, double h, const State& d) {
+  return {q.x_m + h * d.x_m, q.y_m + h * d.y_m, q.theta_rad + h * d.theta_rad};
+}
+
+// Classical RK4 step over [s, s + h]; chi (sharp) is taken at the step's midpoint.
+State Rk4Step(const Problem& p, double s_m, double h_m, const State& q, double s_bar_m) {
+  const double mid = s_m + 0.5 * h_m;
+  const State k1 = p.Rhs(s_m, mid, q, s_bar_m);
+  const State k2 = p.Rhs(mid, mid, Axpy(q, 0.5 * h_m, k1), s_bar_m);
+  const State k3 = p.Rhs(mid, mid, Axpy(q, 0.5 * h_m, k2), s_bar_m);
+  const State k4 = p.Rhs(s_m + h_m, mid, Axpy(q, h_m, k3), s_bar_m);
+  return {q.x_m + h_m / 6.0 * (k1.x_m + 2.0 * k2.x_m + 2.0 * k3.x_m + k4.x_m),
+          q.y_m + h_m / 6.0 * (k1.y_m + 2.0 * k2.y_m + 2.0 * k3.y_m + k4.y_m),
+          q.theta_rad + h_m / 6.0 * (k1.theta_rad + 2.0 * k2.theta_rad + 2.0 * k3.theta_rad + k4.theta_rad)};
+}
+
+// A shot: the fine samples (uniform grid plus s_bar as a break point), the
+// curvature just right of each sample (for the Hermite refinement of the
+// argmin) and just left of it (for output), and the state at s_bar.
+struct Shot {
+  std::vector<double> s_m;
+  std::vector<State> q;
+  std::vector<double> kappa_right_per_m, kappa_left_per_m;
+  std::vector<size_t> grid_index;  // sample index of the uniform grid point j
+  State at_s_bar;
+};
+
+// Shoots from the base (r(0) = 0, theta(0) = base angle) over [0, L] with
+// `steps` uniform RK4 steps plus the break point s_bar.
+Shot Shoot(const Problem& p, int steps, double s_bar_m) {
+  Shot shot;
+  shot.s_m.reserve(steps + 2);
+  shot.q.reserve(steps + 2);
+  const double h = p.length_m / steps;
+  State q{0.0, 0.0, p.base_angle_rad};
+  double s = 0.0;
+  shot.s_m.push_back(0.0);
+  shot.q.push_back(q);
+  shot.grid_index.push_back(0);
+  shot.at_s_bar = q;
+  for (int j = 0; j < steps; ++j) {
+    const double s_next = (j + 1 == steps) ? p.length_m : (j + 1) * h;
+    // Break points closer than 1e-9 of a step to a grid point would give
+    // degenerate intervals; the jump then falls on the grid point itself.
+    const double snap = 1e-9 * h;
+    if (s_bar_m > s + snap && s_bar_m < s_next - snap) {
+      // Break at s_bar: the sharp indicator jumps there.
+      q = Rk4Step(p, s, s_bar_m - s, q, s_bar_m);
+      s = s_bar_m;
+      shot.s_m.push_back(s);
+      shot.q.push_back(q);
+      shot.at_s_bar = q;
+    }
+    q = Rk4Step(p, s, s_next - s, q, s_bar_m);
+    s = s_next;
+    shot.s_m.push_back(s);
+    shot.q.push_back(q);
+    shot.grid_index.push_back(shot.s_m.size() - 1);
+    if (std::abs(s - s_bar_m) <= snap) shot.at_s_bar = q;
+  }
+  const size_t n = shot.s_m.size();
+  shot.kappa_right_per_m.resize(n);
+  shot.kappa_left_per_m.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double si = shot.s_m[i];
+    // One-sided indicator points for the sharp case: inside the neighbouring intervals.
+    const double right = i + 1 < n ? 0.5 * (si + shot.s_m[i + 1]) : si;
+    const double left = i > 0 ? 0.5 * (si + shot.s_m[i - 1]) : si;
+    shot.kappa_right_per_m[i] = p.Kappa(si, right, shot.q[i], s_bar_m);
+    shot.kappa_left_per_m[i] = p.Kappa(si, left, shot.q[i], s_bar_m);
+  }
+  return shot;
+}
+
+// h(s) = rho . t (the half-derivative -d(rho^2)/ds / 2) and its derivative
+// h_s = -1 + kappa rho . n, with n = (-sin theta, cos theta).
+void HAndSlope(const Eigen::Vector2d& target, const State& q, double kappa, double* h, double* dh) {
+  const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
+  const double rx = target.x() - q.x_m, ry = target.y() - q.y_m;
+  *h = rx * c + ry * s;
+  *dh = -1.0 + kappa * (-rx * s + ry * c);
+}
+
+// argmin_s |target - r(s)| over the shot, continuous in s: the nearest
+// sample, then the root of h on the adjacent interval where it falls from
+// + to -, on the cubic Hermite interpolant of h (h and h_s at both ends).
+double ClosestArcLength(const Shot& shot, const Eigen::Vector2d& target) {
+  const size_t n = shot.s_m.size();
+  size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    const double d2 = (target - Eigen::Vector2d(shot.q[i].x_m, shot.q[i].y_m)).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  auto h_at = [&](size_t i, bool right_side, double* h, double* dh) {
+    HAndSlope(target, shot.q[i], right_side ? shot.kappa_right_per_m[i] : shot.kappa_left_per_m[i], h, dh);
+  };
+  // Root of the Hermite cubic of h on [i, i+1], given h(i) > 0 >= h(i+1).
+  auto refine = [&](size_t i) {
+    double h0, d0, h1, d1;
+    h_at(i, true, &h0, &d0);
+    h_at(i + 1, false, &h1, &d1);
+    const double a = shot.s_m[i], len = shot.s_m[i + 1] - a;
+    auto cubic = [&](double u) {
+      const double u2 = u * u, u3 = u2 * u;
+      return (2 * u3 - 3 * u2 + 1) * h0 + (u3 - 2 * u2 + u) * len * d0 + (-2 * u3 + 3 * u2) * h1 + (u3 - u2) * len * d1;
+    };
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (cubic(mid) > 0.0 ? lo : hi) = mid;
+    }
+    return a + 0.5 * (lo + hi) * len;
+  };
+  // h > 0: the distance still decreases along s. Walk from the nearest
+  // sample to the sign change of h (near-ties of the sample distances can
+  // leave it one sample off).
+  auto h_of = [&](size_t i, bool right_side) {
+    double h, dh;
+    h_at(i, right_side, &h, &dh);
+    return h;
+  };
+  size_t i = best;
+  while (i + 1 < n && h_of(i, true) > 0.0 && h_of(i + 1, false) > 0.0) ++i;
+  while (i > 0 && h_of(i, true) <= 0.0 && h_of(i - 1, true) <= 0.0) --i;
+  if (h_of(i, true) > 0.0) return i + 1 < n ? refine(i) : shot.s_m[i];  // i + 1 == n: the tip
+  if (i > 0 && h_of(i - 1, true) > 0.0) return refine(i - 1);
+  return shot.s_m[i];  // the base
+}
+
+}  // namespace
+
+double ActiveIndicator(double s_m, double s_bar_m, double width_m) {
+  return ActiveIndicator(s_m, s_bar_m, width_m, IndicatorShape::kTanh);
+}
+
+double ActiveIndicator(double s_m, double s_bar_m, double width_m, IndicatorShape shape) {
+  if (width_m <= 0.0) return s_m <= s_bar_m ? 1.0 : 0.0;
+  if (shape == IndicatorShape::kTanh) return 0.5 * (1.0 - std::tanh(2.0 * (s_m - s_bar_m) / width_m));
+  const double x = (s_m - s_bar_m) / width_m + 0.5;
+  if (x <= 0.0) return 1.0;
+  if (x >= 1.0) return 0.0;  // exactly passive beyond s_bar + w/2
+  return std::clamp(1.0 - x * x * x * (x * (6.0 * x - 15.0) + 10.0), 0.0, 1.0);
+}
+
+namespace {
+
+// An antiderivative of chi: F(s) with F' = chi, so int_0^s chi = F(s) - F(0).
+double IndicatorAntiderivative(double s_m, double s_bar_m, double w, IndicatorShape shape) {
+  if (shape == IndicatorShape::kTanh)  // d/ds logcosh(2(s - s_bar)/w) = (2/w) tanh(.)
+    return 0.5 * s_m - 0.25 * w * LogCosh(2.0 * (s_m - s_bar_m) / w);
+  // Smootherstep: chi = 1 - S(x), int S dx = x^6 - 3 x^5 + 5/2 x^4.
+  const double a = s_bar_m - 0.5 * w;
+  if (s_m <= a) return s_m;
+  const double x = std::min((s_m - a) / w, 1.0);
+  const double x4 = x * x * x * x;
+  return a + w * (x - (x4 * x * x - 3.0 * x4 * x + 2.5 * x4));
+}
+
+}  // namespace
+
+double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, double s_bar_m, double base_angle_rad,
+                             double indicator_width_m, IndicatorShape shape) {
+  // J(s) = mu_tilde int_0^s chi (eq. 7 divided by EI).
+  const double j = indicator_width_m <= 0.0
+                       ? mu_tilde_per_m * std::min(s_m, s_bar_m)
+                       : mu_tilde_per_m * (IndicatorAntiderivative(s_m, s_bar_m, indicator_width_m, shape) -
+                                           IndicatorAntiderivative(0.0, s_bar_m, indicator_width_m, shape));
+  const double phi = std::atan(slope);
+  const double psi0 = WrapAngle(phi - base_angle_rad);
+  return phi - 2.0 * std::atan(std::tan(0.5 * psi0) * std::exp(-j));
+}
+
+bool EquilibriumOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (elements < 0) return fail("equilibrium: elements must be >= 0 (0 = scenario.rod.elements)");
+  if (!(tolerance_m > 0.0) || !std::isfinite(tolerance_m)) return fail("equilibrium: tolerance_m must be > 0");
+  if (min_integration_steps < 1) return fail("equilibrium: min_integration_steps must be >= 1");
+  if (scan_points < 2) return fail("equilibrium: scan_points must be >= 2");
+  return true;
+}
+
+EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const EquilibriumOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw InputError("", error);
+  const RodParameters& rod = scenario.rod;
+  const double length = rod.length_m;
+  if (!(length > 0.0) || !std::isfinite(length)) throw InputError("scenario: rod.length", "must be > 0");
+  if (!(rod.base_radius_m > 0.0) || !(rod.tip_radius_m > 0.0))
+    throw InputError("scenario: rod", "radii must be > 0 (EI > 0 along the arm)");
+  if (!(rod.youngs_modulus_pa > 0.0)) throw InputError("scenario: rod.youngs_modulus", "must be > 0");
+  const int n_elements = options.elements > 0 ? options.elements : rod.elements;
+  if (n_elements < 1) throw InputError("scenario: rod.elements", "must be >= 1");
+  if (scenario.control && !scenario.target) throw InputError("scenario: target", "required when control is set");
+  if (scenario.control && (!(scenario.control->mu_tilde_per_m >= 0.0) || !(scenario.control->indicator_width_m >= 0.0)))
+    throw InputError("scenario: control", "mu_tilde and indicator_width must be >= 0");
+
+  Problem p;
+  p.rod = &rod;
+  p.length_m = length;
+  p.base_angle_rad = scenario.initial.base_angle_rad;
+  p.active = scenario.control.has_value();
+  if (p.active) {
+    p.mu_tilde_per_m = scenario.control->mu_tilde_per_m;
+    p.width_m = options.sharp_indicator ? 0.0 : scenario.control->indicator_width_m;
+    p.shape = options.indicator_shape;
+  }
+  EquilibriumSolution sol;
+  sol.sharp_indicator = !p.active || p.width_m <= 0.0;
+  sol.indicator_shape = options.indicator_shape;
+  sol.obstacles_ignored = !scenario.obstacles.empty();
+  if (scenario.target) {
+    p.has_target = true;
+    if (scenario.target->AtInfinity()) {
+      p.at_infinity = true;
+      p.slope = *scenario.target->at_infinity_slope;
+    } else {
+      p.target_m = scenario.target->PositionAt(0.0);  // moving target: its t = 0 position
+      sol.target_moving = scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
+    }
+  }
+  sol.target_at_infinity = p.at_infinity;
+
+  const int k = (options.min_integration_steps + n_elements - 1) / n_elements;
+  const int steps = k * n_elements;
+  sol.integration_steps = steps;
+
+  // g(s_bar) = argmin_s rho(s; s_bar) - s_bar for a finite target.
+  auto residual = [&](double s_bar) { return ClosestArcLength(Shoot(p, steps, s_bar), p.target_m) - s_bar; };
+
+  std::ostringstream msg;
+  double s_bar = length;
+  if (!p.has_target) {
+    s_bar = 0.0;
+    sol.converged = true;
+    msg << "passive arm without a target: straight";
+  } else if (p.at_infinity) {
+    s_bar = length;  // the tip is the closest point to a target at infinity
+    sol.converged = true;
+    sol.s_bar_roots_m = {length};
+    msg << "target at infinity: s_bar = L";
+  } else if (!p.active) {
+    s_bar = ClosestArcLength(Shoot(p, steps, length), p.target_m);
+    sol.converged = true;
+    sol.s_bar_roots_m = {s_bar};
+    msg << "passive arm: straight, s_bar = closest point";
+  } else {
+    // Scan, bracket the downward sign changes, bisect (see the header).
+    const int m = options.scan_points;
+    std::vector<double> grid(m), g(m);
+    for (int i = 0; i < m; ++i) {
+      grid[i] = (i + 1 == m) ? length : length * i / (m - 1);
+      g[i] = residual(grid[i]);
+    }
+    // An argmin jump larger than this is not a root.
+    const double continuity_m = std::max(1e-6, 1e3 * options.tolerance_m);
+    struct Root {
+      double s_bar_m;
+      int iterations;
+    };
+    std::vector<Root> roots;
+    if (g[0] <= continuity_m) roots.push_back({0.0, 0});  // the base is the closest point
+    for (int i = 0; i + 1 < m; ++i) {
+      const bool last = i + 2 == m;
+      if (last && g[i + 1] >= -continuity_m) break;  // handled as the tip root below
+      if (!(g[i] > 0.0 && g[i + 1] <= 0.0)) continue;
+      double lo = grid[i], hi = grid[i + 1];
+      int it = 0;
+      while (hi - lo > options.tolerance_m && it < 200) {
+        const double mid = 0.5 * (lo + hi);
+        const double gm = residual(mid);
+        ++it;
+        (gm > 0.0 ? lo : hi) = mid;
+      }
+      const double root = 0.5 * (lo + hi);
+      if (std::abs(residual(root)) <= continuity_m) roots.push_back({root, it});
+    }
+    if (g[m - 1] >= -continuity_m) roots.push_back({length, 0});  // out of reach: the tip is closest
+    for (const Root& r : roots) sol.s_bar_roots_m.push_back(r.s_bar_m);
+
+    if (roots.empty()) {
+      sol.converged = false;
+      s_bar = grid[std::min_element(g.begin(), g.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) -
+                   g.begin()];
+      msg << "no self-consistent s_bar found; using the scan point with the smallest |argmin - s_bar|";
+    } else {
+      // Start of a dynamic run: the closest point of the initial shape.
+      Problem initial = p;
+      initial.prescribed = &scenario.initial;
+      const Shot init_shot = Shoot(initial, steps, length);
+      const double s0 = ClosestArcLength(init_shot, p.target_m);
+      const double g0 = residual(s0);
+      const Root* chosen = nullptr;
+      if (g0 > 0.0) {
+        for (const Root& r : roots)
+          if (r.s_bar_m >= s0) {
+            chosen = &r;
+            break;
+          }
+      } else if (g0 < 0.0) {
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+          if (it->s_bar_m <= s0) {
+            chosen = &*it;
+            break;
+          }
+      }
+      if (!chosen) {
+        chosen = &roots.front();
+        for (const Root& r : roots)
+          if (std::abs(r.s_bar_m - s0) < std::abs(chosen->s_bar_m - s0)) chosen = &r;
+      }
+      s_bar = chosen->s_bar_m;
+      sol.iterations = chosen->iterations;
+      sol.converged = true;
+      msg << roots.size() << " self-consistent s_bar found; chose the one reached from the initial shape's closest "
+          << "point s0 = " << s0 << " m; |argmin - s_bar| = " << std::abs(residual(s_bar)) << " m";
+    }
+  }
+  if (sol.target_moving) msg << "; moving target: solved for its t = 0 position";
+  if (sol.obstacles_ignored) msg << "; obstacles ignored";
+  sol.message = msg.str();
+  sol.s_bar_m = s_bar;
+
+  // The final shape, sampled at the nodes s_i = i L / N (every k-th fine step).
+  const Shot shot = Shoot(p, steps, s_bar);
+  sol.s_m.reserve(n_elements + 1);
+  for (int i = 0; i <= n_elements; ++i) {
+    const size_t fine = shot.grid_index[static_cast<size_t>(i) * k];
+    const State& q = shot.q[fine];
+    sol.s_m.push_back(shot.s_m[fine]);
+    sol.x_m.push_back(q.x_m);
+    sol.y_m.push_back(q.y_m);
+    sol.theta_rad.push_back(q.theta_rad);
+    sol.kappa_per_m.push_back(shot.kappa_left_per_m[fine]);
+  }
+  const State& tip = shot.q.back();
+  if (p.has_target) sol.tip_alignment = p.CosAlpha(tip);
+  if (p.has_target && !p.at_infinity) {
+    sol.has_distance = true;
+    sol.distance_to_target_m = (p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
+  }
+  if (p.at_infinity) {
+    sol.theta_closed_form_rad.reserve(sol.s_m.size());
+    for (size_t i = 0; i < sol.s_m.size(); ++i) {
+      const double th = p.active ? TargetAtInfinityTheta(sol.s_m[i], p.slope, p.mu_tilde_per_m, s_bar, p.base_angle_rad,
+                                                         p.width_m, p.shape)
+                                 : p.base_angle_rad;
+      sol.theta_closed_form_rad.push_back(th);
+      sol.closed_form_max_error_rad = std::max(sol.closed_form_max_error_rad, std::abs(th - sol.theta_rad[i]));
+    }
+  }
+  return sol;
+}
+
+}  // namespace octoarm::simulation

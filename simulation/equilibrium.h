@@ -1,0 +1,146 @@
+#pragma once
+// Static solution of the closed loop (paper Sec. IV-A, eqs. 10-11) computed
+// directly, without dynamics: `octoarm equilibrium` (SPEC.md).
+//
+// Statics of the fixed-free rod (eqs. 2-3) with no external load: n_s = 0
+// and the free tip give n = 0; then (EI kappa + u)_s = 0 with zero total couple at the
+// tip gives EI kappa = -u = mu sin(alpha), i.e. eq. (10)
+//     kappa(s) = mu(s)/EI(s) sin(alpha(s)) = mu_tilde chi(s; s_bar) sin(alpha(s)),
+// with chi the indicator of eq. (7) (EI cancels, so the shape does not depend
+// on the taper; the code keeps the general form mu/EI). Beyond s_bar chi = 0
+// and the passive arm is straight (no load, no couple). The shape is found by
+// shooting from the base, r(0) = 0, theta(0) = initial.base_angle_rad,
+// theta_s = kappa, r_s = (cos theta, sin theta) (eq. 1), with s_bar solved
+// self-consistently: s_bar = argmin_s |r_target - r(s)| of the shape it
+// produces (Sec. III-A, continuous in s, not snapped to nodes).
+//
+// Scope and conventions:
+//  * alpha (eq. 5): R(alpha) t = rho_hat, alpha = atan2(t x rho_hat, t . rho_hat)
+//    with t = (cos theta, sin theta): a target above a straight arm has
+//    alpha > 0 and curls the arm toward it (kappa > 0).
+//  * Moving target (velocity != 0): solved for the target's position at
+//    t = 0 (`target_moving` is set). The statics of a moving target are not
+//    defined; this is the equilibrium the arm would settle to if the target
+//    stopped at its initial position.
+//  * Target at infinity with slope m (Sec. IV-C): sin(alpha) from eq. (13),
+//    the closest point is the tip, s_bar = L; distance_to_target_m is not
+//    defined (`has_distance` = false, distance set to 0) and `tip_alignment`
+//    = cos(alpha(L)) measures the pointing; the closed form of Sec. IV-C is
+//    returned alongside for comparison.
+//  * Passive arm (control unset): no load and no couple, so the static arm
+//    is straight along the base angle (the initial curvature is not a rest
+//    curvature of the model, which has m = EI kappa, eq. 2); s_bar is then the
+//    closest point of the straight arm when a target is given.
+//  * Obstacles are ignored (`obstacles_ignored` is set when the scenario has
+//    any): the statics of contact are out of scope here.
+//
+// Discretisation: RK4 on a fine uniform grid of M = k N steps (k >= 1 chosen so
+// M >= EquilibriumOptions::min_integration_steps), with s_bar inserted as a
+// break point so the sharp indicator's jump falls on a step boundary. Output
+// is sampled at the N + 1 nodes s_i = i L / N.
+//
+// Root selection for s_bar: g(s_bar) = argmin_s rho(s; s_bar) - s_bar is
+// scanned on a grid over [0, L]; roots are its downward sign changes (g above
+// s_bar below the root, below it above: the quasi-static iteration
+// s_bar <- argmin converges to them), refined by bisection and kept only if
+// g is continuous there (|g| < tolerance; an argmin jump between two local
+// minima is not a root), plus s_bar = L when the tip is the closest point
+// (out of reach, Prop. 1(ii)) and s_bar = 0 when the base is. Among the
+// roots the one a dynamic run from the scenario's initial shape would reach
+// is chosen by the same quasi-static argument: start from the closest point
+// s0 of the initial shape (the straight arm's projection of the target when
+// initial.curvature is empty) and take the first root in the direction of
+// sign(g(s0)); if there is none that way, the root nearest to s0.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+
+namespace octoarm::simulation {
+
+// Smooth indicator 1{s <= s_bar} of eq. (7), shared with the dynamic
+// simulator so both solve the same closed loop:
+//     chi(s) = 0.5 (1 - tanh(2 (s - s_bar) / width)),
+// equal to 1/2 at s_bar and falling from ~0.88 to ~0.12 over s_bar -+ width/2.
+// width_m <= 0 gives the sharp indicator 1{s <= s_bar}.
+double ActiveIndicator(double s_m, double s_bar_m, double width_m);
+
+// Shape of the smooth indicator. kTanh is ActiveIndicator above. kSmootherstep
+// is 1 - S(x), S(x) = x^3 (10 - 15 x + 6 x^2), x = (s - s_bar)/width + 1/2
+// clamped to [0, 1]: C2, 1/2 at s_bar, exactly 0 beyond s_bar + width/2 (the
+// form simulation/control.h's SmoothIndicator uses). The equilibrium matches a
+// dynamic run only when both use the same shape and width.
+enum class IndicatorShape { kTanh, kSmootherstep };
+double ActiveIndicator(double s_m, double s_bar_m, double width_m, IndicatorShape shape);
+
+struct EquilibriumOptions {
+  // Number of output elements N (nodes s_i = i L / N); 0 = scenario.rod.elements.
+  int elements = 0;
+  // Absolute tolerance on the self-consistent s_bar [m].
+  double tolerance_m = 1e-10;
+  // Least number of RK4 steps over [0, L]; rounded up to a multiple of N.
+  int min_integration_steps = 4000;
+  // Grid points of the s_bar scan over [0, L] that brackets the roots.
+  int scan_points = 201;
+  // Use the sharp indicator 1{s <= s_bar} instead of the smooth one of width
+  // control.indicator_width_m (the closed form of Sec. IV-C assumes it).
+  bool sharp_indicator = false;
+  IndicatorShape indicator_shape = IndicatorShape::kTanh;
+
+  bool Check(std::string* error) const;
+};
+
+struct EquilibriumSolution {
+  // At the N + 1 nodes s_i = i L / N.
+  std::vector<double> s_m, x_m, y_m, theta_rad, kappa_per_m;
+  double s_bar_m = 0.0;
+  // |r_target - r(s_bar)|; meaningful only when has_distance (a finite
+  // target). JSON cannot hold NaN or infinity, so it is 0 otherwise.
+  double distance_to_target_m = 0.0;
+  bool has_distance = false;
+  // cos(alpha(L)): 1 when the tip points at the target (Prop. 1(ii)); for a
+  // target at infinity from eq. (13). 0 when there is no target.
+  double tip_alignment = 0.0;
+  bool converged = false;
+  // Bisection iterations spent on the chosen root.
+  int iterations = 0;
+  std::string message;
+  // All self-consistent s_bar found, increasing; s_bar_m is one of them.
+  std::vector<double> s_bar_roots_m;
+  // RK4 steps used over [0, L].
+  int integration_steps = 0;
+  bool sharp_indicator = false;
+  IndicatorShape indicator_shape = IndicatorShape::kTanh;  // when not sharp
+  bool obstacles_ignored = false;
+  bool target_moving = false;
+  bool target_at_infinity = false;
+  // Target at infinity only: the Sec. IV-C closed form at the nodes (with
+  // the indicator actually used) and its largest deviation from theta_rad.
+  std::vector<double> theta_closed_form_rad;
+  double closed_form_max_error_rad = 0.0;
+};
+
+// Solves the static closed loop for `scenario` (see the top of this file).
+// Throws InputError when the options or the scenario's rod are invalid.
+EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const EquilibriumOptions& options = {});
+
+// Closed form of Sec. IV-C: theta(s) for a target at infinity with slope m,
+// the equilibrium of theta_s = mu_tilde chi(s) (m cos theta - sin theta)/sqrt(1+m^2)
+// (eqs. 10, 13). With phi = atan(m) the right side is mu_tilde chi sin(phi - theta),
+// separable:  tan((phi - theta)/2) = tan((phi - theta0)/2) exp(-J(s)),
+// J(s) = integral_0^s mu_tilde chi(s') ds'. For theta0 = 0 and m != 0 this
+// is the paper's formula
+//   theta = 2 atan( sqrt(1+m^2)/m tanh(J/2 + atanh(1/sqrt(1+m^2))) - 1/m )
+// (checked to round-off; no typo). The paper's aside theta(s_bar) -> atan(-1/m)
+// is the interior closest-point condition alpha(s_bar) = +-pi/2; with the tip
+// as closest point (s_bar = L, used here) it does not apply, and theta -> atan(m)
+// as J grows. The form above is used because it also covers m = 0 and a base angle. indicator_width_m <= 0: sharp indicator,
+// J = mu_tilde min(s, s_bar); otherwise the smooth ActiveIndicator of the
+// given shape, integrated exactly.
+double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, double s_bar_m,
+                             double base_angle_rad = 0.0, double indicator_width_m = 0.0,
+                             IndicatorShape shape = IndicatorShape::kTanh);
+
+}  // namespace octoarm::simulation

@@ -1,0 +1,83 @@
+#pragma once
+// The dynamic simulation stage: a Scenario in, an ArmTrajectory out.
+//
+// The planar inextensible, unshearable rod of the paper (eqs. 1-3) under the
+// sensory feedback law (eqs. 4-7), in reduced coordinates (one tangent angle
+// per element), integrated by the L-stable, second-order TR-BDF2 method with
+// an O(n) Newton solve per iteration and, when time.dt is unset, local error
+// control to time.tolerance. docs/simulation.md gives the equations, the
+// discretisation and the stability study.
+//
+//   SimulationResult result = Simulate(scenario);
+//   if (result.summary.diverged) { ... result.summary.divergence_reason ... }
+
+#include <functional>
+#include <string>
+
+#include "core/scenario.h"
+#include "core/trajectory.h"
+
+namespace octoarm::simulation {
+
+struct SimulationOptions {
+  // Called with the simulated time and the steps taken so far, at most once
+  // per progress_period_s of wall time (and once at the end). Unset: silent.
+  std::function<void(double t_s, long steps)> progress;
+  double progress_period_s = 0.25;  // wall-clock seconds between progress calls.
+
+  // Obstacle contact (a penalty treated implicitly, so it does not limit the
+  // step): normal stiffness per contact point and damping ratio against the
+  // local node mass. The default keeps penetration well below 5 % of the
+  // local radius for the forces the feedback law produces (docs/simulation.md).
+  double contact_stiffness_n_per_m = 2e3;
+  double contact_damping_ratio = 1.0;
+  // A penetration deeper than this fraction of the local radius is a contact
+  // blow-up: the run stops as diverged.
+  double blowup_penetration_ratio = 1.0;
+
+  // Automatic step size: first trial step and bounds. max_step_s <= 0 means
+  // the output interval.
+  double initial_step_s = 1e-4;
+  double min_step_s = 1e-10;
+  double max_step_s = 0.0;
+  int max_newton_iterations = 12;  // per implicit stage.
+  long max_steps = 100'000'000;     // a safety net: more steps is a divergence.
+
+  // True if every field is usable; otherwise writes "field = value, violated
+  // constraint" into *error (when given) and returns false.
+  bool Check(std::string* error = nullptr) const;
+};
+
+struct SimulationSummary {
+  bool diverged = false;
+  std::string divergence_reason;  // e.g. "non-finite state", "contact blow-up ...".
+  double diverged_at_s = 0.0;     // simulated time of the last good state.
+  double simulated_s = 0.0;       // time reached.
+  long steps = 0;                 // accepted steps.
+  long rejected_steps = 0;        // steps repeated with a smaller dt.
+  long newton_iterations = 0;     // over all stages of all attempts.
+  double min_step_s = 0.0, max_step_s = 0.0;  // over accepted steps (clipped ones excluded).
+  double wall_seconds = 0.0;
+  double max_penetration_ratio = 0.0;  // deepest obstacle penetration / local radius, over all steps.
+  int warnings = 0;                    // penetration above 5 % of the local radius, counted per step.
+  // At the final state (NaN without a point target).
+  double final_distance_to_target_m = 0.0;
+  double final_s_bar_m = 0.0;
+
+  // One line: steps, rejections, wall time, real-time factor, contact, outcome.
+  std::string BriefReport() const;
+};
+
+struct SimulationResult {
+  // Frames at t = 0, output_interval, 2 output_interval, ..., duration; each
+  // array at the n + 1 node arc lengths s_i = i L / n.
+  ArmTrajectory trajectory;
+  SimulationSummary summary;
+};
+
+// Runs the scenario. Throws InputError (core/error.h) for a scenario or
+// options it cannot run (e.g. fewer than 2 elements); a run that diverges
+// does not throw but returns summary.diverged = true with the frames so far.
+SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
+
+}  // namespace octoarm::simulation

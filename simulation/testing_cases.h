@@ -1,0 +1,128 @@
+#pragma once
+// The six cases of the paper's Sec. V as Scenario structs, for tests and the
+// benchmark. Kept identical to data/scenarios/*.json (the lead's tests load
+// those files once the JSON parser exists); change both together.
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/scenario.h"
+
+namespace octoarm::simulation::testing {
+
+// The paper's Table I arm (core defaults), 100 elements, 2 s, 100 frames/s.
+inline Scenario PaperArm(const char* name) {
+  Scenario s;
+  s.name = name;
+  s.rod = RodParameters{};
+  s.rod.elements = 100;
+  s.fluid = FluidParameters{};
+  s.control = ControlParameters{};
+  s.control->mu_tilde_per_m = 30.0;
+  s.control->indicator_width_m = 0.01;
+  s.time.duration_s = 2.0;
+  s.time.output_interval_s = 0.01;
+  s.time.tolerance = 1e-6;
+  return s;
+}
+
+// The initial hairpin bend of the authors' bend-propagation example
+// (literature.md 3.4): kappa samples every 0.01 m, peak 80.9 1/m at
+// s = 0.06 m, about 188 degrees of total turn, base tangent -0.7 degrees.
+inline InitialState HairpinBend() {
+  InitialState initial;
+  const double kappa[] = {16.0, 10.5, 13.8, 34.0, 64.8, 80.9, 65.1, 34.4, 12.8, 4.4,
+                          2.8,  4.5,  9.0,  11.7, 7.4,  -9.6, -28.1, -12.7, -0.9};
+  for (int i = 0; i < 19; ++i) initial.curvature.emplace_back(0.01 * (i + 1), kappa[i]);
+  initial.base_angle_rad = -0.7 * M_PI / 180.0;
+  return initial;
+}
+
+// Sec. V-A.1: straight arm, static target above the mid-section, in reach.
+inline Scenario BendFormation() {
+  Scenario s = PaperArm("bend_formation");
+  s.comment = "Sec. V-A.1, bend formation: straight arm, target (0.1, 0.1) m in reach (Prop. 1(i)).";
+  s.target = TargetParameters{};
+  s.target->position_m = Eigen::Vector2d(0.1, 0.1);
+  s.time.duration_s = 3.0;
+  return s;
+}
+
+// Sec. V-A.2: initial hairpin bend, target out of reach in the direction the
+// bend points to (Prop. 1(ii)).
+inline Scenario BendPropagation() {
+  Scenario s = PaperArm("bend_propagation");
+  s.comment =
+      "Sec. V-A.2, bend propagation: initial hairpin bend (188 deg, kappa peak 81 1/m at s = 0.06 m), "
+      "target (0.2, 0.1) m out of reach (Prop. 1(ii)).";
+  s.target = TargetParameters{};
+  s.target->position_m = Eigen::Vector2d(0.2, 0.1);
+  s.initial = HairpinBend();
+  s.control->mu_tilde_per_m = 40.0;
+  s.time.duration_s = 3.0;
+  return s;
+}
+
+// Sec. V-A.3: straight arm, one disc in the way of the passive distal part.
+inline Scenario ObstacleCase() {
+  Scenario s = PaperArm("obstacle");
+  s.comment =
+      "Sec. V-A.3, one obstacle: straight arm, target (0.1, 0.1) m; the disc stands in the path of the "
+      "passive distal part, which slides past it.";
+  s.target = TargetParameters{};
+  s.target->position_m = Eigen::Vector2d(0.1, 0.1);
+  s.obstacles.push_back(Obstacle{Eigen::Vector2d(0.16, 0.045), 0.015});
+  s.time.duration_s = 3.0;
+  return s;
+}
+
+// Sec. V-A.4: arm straight along +y, two discs forming a gap to its left, the
+// target on the far side of the gap.
+inline Scenario HoleCase() {
+  Scenario s = PaperArm("hole");
+  s.comment =
+      "Sec. V-A.4, squeezing through a hole: arm straight along the vertical, two discs leave a gap "
+      "to its left, target beyond the gap.";
+  s.initial.base_angle_rad = M_PI / 2.0;
+  s.target = TargetParameters{};
+  s.target->position_m = Eigen::Vector2d(-0.1, 0.12);
+  s.obstacles.push_back(Obstacle{Eigen::Vector2d(-0.063, 0.052), 0.015});
+  s.obstacles.push_back(Obstacle{Eigen::Vector2d(-0.033, 0.092), 0.015});
+  s.time.duration_s = 3.0;
+  return s;
+}
+
+// Sec. V-B: target above the mid-section moving left at 0.2 m/s.
+inline Scenario MovingTarget() {
+  Scenario s = PaperArm("moving_target");
+  s.comment = "Sec. V-B, moving target: starts above the mid-section, moves left at 0.2 m/s for 1 s.";
+  s.target = TargetParameters{};
+  s.target->position_m = Eigen::Vector2d(0.12, 0.08);
+  s.target->velocity_m_per_s = Eigen::Vector2d(-0.2, 0.0);
+  s.control->mu_tilde_per_m = 100.0;
+  s.time.duration_s = 1.0;
+  return s;
+}
+
+// Sec. IV-C: the bend-propagation primitive, target at infinity along slope m.
+inline Scenario TargetAtInfinity() {
+  Scenario s = PaperArm("target_at_infinity");
+  s.comment =
+      "Sec. IV-C, target at infinity along slope m = 0.5 (eq. 13): from the initial hairpin bend the "
+      "whole arm is active and the bend propagates to the tip.";
+  s.target = TargetParameters{};
+  s.target->at_infinity_slope = 0.5;
+  s.initial = HairpinBend();
+  s.control->mu_tilde_per_m = 40.0;
+  s.time.duration_s = 3.0;
+  return s;
+}
+
+inline std::vector<Scenario> AllCases() {
+  return {BendFormation(), BendPropagation(), ObstacleCase(), HoleCase(), MovingTarget(), TargetAtInfinity()};
+}
+
+}  // namespace octoarm::simulation::testing
