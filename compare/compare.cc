@@ -1,0 +1,137 @@
+#include "compare/compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+namespace octoarm::compare {
+namespace {
+
+double Interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (at <= x.front()) return y.front();
+  if (at >= x.back()) return y.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
+  const double f = (at - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + f * (y[i] - y[i - 1]);
+}
+
+double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const Eigen::Map<const Eigen::VectorXd> x(a.data(), static_cast<Eigen::Index>(a.size()));
+  const Eigen::Map<const Eigen::VectorXd> y(b.data(), static_cast<Eigen::Index>(b.size()));
+  const Eigen::VectorXd dx = x.array() - x.mean();
+  const Eigen::VectorXd dy = y.array() - y.mean();
+  const double denominator = dx.norm() * dy.norm();
+  return denominator > 0 ? dx.dot(dy) / denominator : 0.0;
+}
+
+}  // namespace
+
+bool ComparisonOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (grid_points < 3) return fail("grid_points = " + std::to_string(grid_points) + ", violated constraint >= 3");
+  if (!(onset_fraction > 0 && onset_fraction < 1)) {
+    return fail("onset_fraction = " + std::to_string(onset_fraction) + ", violated constraint in (0, 1)");
+  }
+  return true;
+}
+
+BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed) {
+  BellFit fit;
+  if (t_s.size() < 3) return fit;
+  // Caruana's method: ln v is a parabola for a Gaussian; weighting each row by
+  // v (Guo's refinement) keeps the noisy low tails from dominating.
+  const double peak = *std::max_element(speed.begin(), speed.end());
+  Eigen::MatrixXd a(t_s.size(), 3);
+  Eigen::VectorXd b(t_s.size());
+  Eigen::Index rows = 0;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    if (!(speed[i] > 0.05 * peak)) continue;
+    a.row(rows) << speed[i], speed[i] * t_s[i], speed[i] * t_s[i] * t_s[i];
+    b(rows) = speed[i] * std::log(speed[i]);
+    ++rows;
+  }
+  if (rows < 3) return fit;
+  const Eigen::Vector3d c = a.topRows(rows).colPivHouseholderQr().solve(b.head(rows));
+  if (!(c(2) < 0)) return fit;  // ln v opens upward: no bell.
+  fit.center_s = -c(1) / (2 * c(2));
+  fit.width_s = std::sqrt(-1 / (2 * c(2)));
+  fit.peak_m_per_s = std::exp(c(0) - c(1) * c(1) / (4 * c(2)));
+  double mean = 0;
+  for (double v : speed) mean += v;
+  mean /= static_cast<double>(speed.size());
+  double residual = 0, total = 0;
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    const double model = fit.peak_m_per_s * std::exp(-0.5 * std::pow((t_s[i] - fit.center_s) / fit.width_s, 2));
+    residual += std::pow(speed[i] - model, 2);
+    total += std::pow(speed[i] - mean, 2);
+  }
+  fit.r2 = total > 0 ? 1 - residual / total : 0.0;
+  fit.bell = fit.center_s > t_s.front() && fit.center_s < t_s.back();
+  return fit;
+}
+
+SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& options) {
+  std::string error;
+  if (!options.Check(&error)) throw std::invalid_argument("compare: " + error);
+  SpeedProfile profile;
+  for (std::size_t i = 0; i < bend.t_s.size(); ++i) {
+    if (bend.segment[i] != bend.main_segment) continue;
+    profile.t_s.push_back(bend.t_s[i]);
+    profile.speed_filtered_m_per_s.push_back(bend.speed_filtered_m_per_s[i]);
+  }
+  if (profile.t_s.size() < 3) throw std::invalid_argument("compare: the bend track has no segment of 3 or more frames");
+  const std::vector<double>& v = profile.speed_filtered_m_per_s;
+  const std::size_t peak = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+  profile.peak_speed_m_per_s = v[peak];
+  profile.peak_time_s = profile.t_s[peak];
+  const double threshold = options.onset_fraction * v[peak];
+  std::size_t onset = peak, end = peak;
+  while (onset > 0 && v[onset - 1] >= threshold) --onset;
+  while (end + 1 < v.size() && v[end + 1] >= threshold) ++end;
+  profile.onset_s = profile.t_s[onset];
+  profile.duration_s = profile.t_s[end] - profile.t_s[onset];
+  std::vector<double> span_t, span_v;
+  for (std::size_t i = onset; i <= end; ++i) {
+    span_t.push_back(profile.t_s[i]);
+    span_v.push_back(v[i]);
+    profile.t_norm.push_back(profile.duration_s > 0 ? (profile.t_s[i] - profile.onset_s) / profile.duration_s : 0.0);
+    profile.speed_norm.push_back(v[i] / v[peak]);
+  }
+  profile.bell_fit = FitBell(span_t, span_v);
+  return profile;
+}
+
+ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
+                                 const ComparisonOptions& options) {
+  ComparisonResult result;
+  result.experiment = ExtractProfile(experiment, options);
+  result.simulation = ExtractProfile(simulation, options);
+  const SpeedProfile& e = result.experiment;
+  const SpeedProfile& s = result.simulation;
+  if (e.t_norm.size() < 2 || s.t_norm.size() < 2) {
+    throw std::invalid_argument("compare: a profile's movement spans fewer than 2 samples");
+  }
+  std::vector<double> ve, vs;
+  double squared = 0;
+  for (int i = 0; i < options.grid_points; ++i) {
+    const double tau = static_cast<double>(i) / (options.grid_points - 1);
+    ve.push_back(Interpolate(e.t_norm, e.speed_norm, tau));
+    vs.push_back(Interpolate(s.t_norm, s.speed_norm, tau));
+    squared += std::pow(ve.back() - vs.back(), 2);
+  }
+  ComparisonMetrics& m = result.metrics;
+  m.correlation = Pearson(ve, vs);
+  m.nrmse = std::sqrt(squared / options.grid_points);
+  auto peak_norm = [](const SpeedProfile& p) { return p.duration_s > 0 ? (p.peak_time_s - p.onset_s) / p.duration_s : 0.0; };
+  m.peak_time_shift = peak_norm(s) - peak_norm(e);
+  m.peak_time_shift_s = (s.peak_time_s - s.onset_s) - (e.peak_time_s - e.onset_s);
+  m.peak_speed_ratio = s.peak_speed_m_per_s / e.peak_speed_m_per_s;
+  return result;
+}
+
+}  // namespace octoarm::compare

@@ -1,0 +1,69 @@
+#pragma once
+// The compare stage: bend-speed profiles of the video (reconstruction) and
+// of the simulation, each normalised as in the octopus literature (speed by
+// its peak, time by the movement's duration: Gutfreund et al. 1996), a bell
+// fit per profile, and agreement metrics between the two (paper Sec. VI-B,
+// Fig. 6c).
+
+#include <string>
+#include <vector>
+
+#include "core/bend.h"
+
+namespace octoarm::compare {
+
+struct ComparisonOptions {
+  // Samples of the common normalised-time grid on [0, 1] where the two
+  // profiles are compared.
+  int grid_points = 101;
+  // The movement spans where the filtered speed exceeds this fraction of
+  // its peak (the same rule as core/bend.h's onset and end).
+  double onset_fraction = 0.1;
+
+  bool Check(std::string* error = nullptr) const;
+};
+
+// A bell-shaped fit v(t) = peak exp(-(t - center)^2 / (2 width^2)).
+struct BellFit {
+  double peak_m_per_s = 0.0;
+  double center_s = 0.0;
+  double width_s = 0.0;
+  double r2 = 0.0;  // coefficient of determination over the movement span.
+  // The profile rises and falls: the fitted centre lies inside the samples'
+  // time span (a monotone ramp is well fitted by a Gaussian's flank, but it
+  // is no bell).
+  bool bell = false;
+};
+
+// One side's profile: the main segment of a bend track.
+struct SpeedProfile {
+  std::vector<double> t_s, speed_filtered_m_per_s;  // the main segment, as tracked
+  std::vector<double> t_norm, speed_norm;           // (t - onset) / duration, speed / peak, over the movement
+  double peak_speed_m_per_s = 0.0;
+  double peak_time_s = 0.0;
+  double onset_s = 0.0;
+  double duration_s = 0.0;
+  BellFit bell_fit;
+};
+
+struct ComparisonMetrics {
+  double correlation = 0.0;            // Pearson r of the normalised profiles on the common grid.
+  double nrmse = 0.0;                  // RMS difference of the normalised profiles (speeds are in [0, 1]).
+  double peak_time_shift = 0.0;        // simulation minus experiment, in normalised time.
+  double peak_time_shift_s = 0.0;      // the same from each onset, in seconds.
+  double peak_speed_ratio = 0.0;       // simulation peak / experiment peak.
+};
+
+struct ComparisonResult {
+  SpeedProfile experiment, simulation;
+  ComparisonMetrics metrics;
+};
+
+// Throws std::invalid_argument when a track has no main segment of at least
+// three samples (no bend to compare).
+SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& options = {});
+BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed);
+ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
+                                 const ComparisonOptions& options = {});
+
+}  // namespace octoarm::compare

@@ -1,0 +1,79 @@
+#include "compare/compare.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace octoarm::compare {
+namespace {
+
+// A bend track with one segment whose filtered speed is `speed(t)`.
+BendTrack Track(double rate_hz, double duration_s, double (*speed)(double)) {
+  BendTrack track;
+  track.main_segment = 0;
+  for (int i = 0; i <= static_cast<int>(duration_s * rate_hz); ++i) {
+    const double t = i / rate_hz;
+    track.t_s.push_back(t);
+    track.segment.push_back(0);
+    track.speed_filtered_m_per_s.push_back(speed(t));
+  }
+  return track;
+}
+
+double Gaussian(double t) { return 0.15 * std::exp(-0.5 * std::pow((t - 0.4) / 0.12, 2)); }
+// The same bell, twice as fast and twice as long, delayed by 0.3 s.
+double SlowGaussian(double t) { return 0.3 * std::exp(-0.5 * std::pow((t - 1.1) / 0.24, 2)); }
+double Ramp(double t) { return 0.01 + 0.1 * t; }
+
+TEST(FitBell, RecoversAGaussianExactly) {
+  const BendTrack track = Track(100, 1.0, Gaussian);
+  const BellFit fit = FitBell(track.t_s, track.speed_filtered_m_per_s);
+  EXPECT_NEAR(fit.peak_m_per_s, 0.15, 1e-9);
+  EXPECT_NEAR(fit.center_s, 0.4, 1e-9);
+  EXPECT_NEAR(fit.width_s, 0.12, 1e-9);
+  EXPECT_NEAR(fit.r2, 1.0, 1e-9);
+  EXPECT_TRUE(fit.bell);
+}
+
+TEST(FitBell, AMonotoneRampIsNoBell) {
+  const BendTrack track = Track(100, 1.0, Ramp);
+  // ln(ramp) is concave, so a Gaussian flank fits it closely; its centre lies
+  // beyond the data, which is what tells a ramp from a bell.
+  const BellFit fit = FitBell(track.t_s, track.speed_filtered_m_per_s);
+  EXPECT_FALSE(fit.bell);
+  EXPECT_GT(fit.center_s, 1.0);
+}
+
+TEST(CompareProfiles, NormalisationMakesScaledBellsIdentical) {
+  const ComparisonResult result = CompareProfiles(Track(60, 1.0, Gaussian), Track(100, 2.5, SlowGaussian));
+  EXPECT_NEAR(result.metrics.correlation, 1.0, 1e-3);
+  // Onsets fall on 60 Hz and 100 Hz samples: up to one sample of misalignment.
+  EXPECT_LT(result.metrics.nrmse, 0.02);
+  EXPECT_NEAR(result.metrics.peak_time_shift, 0.0, 0.02);
+  EXPECT_NEAR(result.metrics.peak_speed_ratio, 2.0, 1e-3);
+  // Peaks 1 sigma-multiple later from their onsets: the slow bell's is twice as far.
+  const double e_offset = result.experiment.peak_time_s - result.experiment.onset_s;
+  EXPECT_NEAR(result.metrics.peak_time_shift_s, e_offset, 0.03);
+  // Onset at 10 % of the peak: center - sigma sqrt(2 ln 10).
+  EXPECT_NEAR(result.experiment.onset_s, 0.4 - 0.12 * std::sqrt(2 * std::log(10.0)), 1.0 / 60);
+  EXPECT_NEAR(result.experiment.bell_fit.r2, 1.0, 1e-6);
+}
+
+TEST(CompareProfiles, ABellAgainstARampCorrelatesPoorly) {
+  const ComparisonResult result = CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Ramp));
+  EXPECT_LT(result.metrics.correlation, 0.5);
+  EXPECT_GT(result.metrics.nrmse, 0.2);
+}
+
+TEST(CompareProfiles, RejectsATrackWithoutABend) {
+  BendTrack empty;
+  EXPECT_THROW(CompareProfiles(empty, Track(100, 1.0, Gaussian)), std::invalid_argument);
+  ComparisonOptions bad;
+  bad.grid_points = 1;
+  std::string error;
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_EQ(error, "grid_points = 1, violated constraint >= 3");
+}
+
+}  // namespace
+}  // namespace octoarm::compare
