@@ -23,5 +23,6 @@ octoarm_add_test(NAME core/scenario_io_test SRCS io/scenario_io_test.cc LINK_LIB
 octoarm_add_test(NAME core/session_io_test SRCS io/session_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/output_writer_test SRCS io/output_writer_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/render_io_test SRCS io/render_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/signal_test SRCS signal_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/bend_test SRCS bend_test.cc LINK_LIBS octoarm::core)

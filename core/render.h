@@ -1,8 +1,9 @@
 #pragma once
 // The `render` section of a scenario: how `octoarm synth` films a simulated
 // arm (camera, appearance, marks). Every field has a documented default;
-// files are read by core/io/render_io.h.
+// files are read by core/io/render_io.h, the renderer is tracking/render/.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -13,35 +14,52 @@ namespace octoarm {
 
 struct MarkingParameters {
   // Arc lengths [m] of the suckers chosen as markers (ids base to tip);
-  // empty: every `marker_spacing_m` from `first_marker_m`.
+  // empty: every `marker_spacing_m` from `first_marker_m`, ending at least
+  // half a spacing before the tip.
   std::vector<double> arclengths_m;
-  double first_marker_m = 0.02;
-  double marker_spacing_m = 0.02;
-  double noise_px = 0.0;          // sigma of the Gaussian displacement of each mark.
-  double drop_probability = 0.0;  // chance that a mark is missing in a frame.
-  std::string layout = "simple";  // "simple" (frame,marker,x_px,y_px) or "deeplabcut".
+  double first_marker_m = 0.02;    // arc length [m] of the first default marker.
+  double marker_spacing_m = 0.02;  // arc length [m] between default markers.
+  double noise_px = 0.0;           // sigma [px] of the Gaussian displacement of each mark, per axis.
+  double drop_probability = 0.0;   // chance that a mark is missing in a frame.
+  std::string layout = "simple";   // "simple" (frame,marker,x_px,y_px) or "deeplabcut".
+
+  // The markers' arc lengths [m] for an arm of `arm_length_m`, base to tip.
+  std::vector<double> ArcLengths(double arm_length_m) const {
+    if (!arclengths_m.empty()) return arclengths_m;
+    std::vector<double> s;
+    for (int k = 0;; ++k) {
+      // Rounded to 1e-12 m so 0.02 + 5 * 0.02 is written as 0.12, not 0.12000000000000001.
+      const double value = std::round((first_marker_m + k * marker_spacing_m) * 1e12) / 1e12;
+      if (value > arm_length_m - 0.5 * marker_spacing_m) break;
+      s.push_back(value);
+    }
+    return s;
+  }
 };
 
 struct RenderParameters {
-  int width_px = 640;
-  int height_px = 480;
-  double fps = 30;                    // video frame rate; simulation frames are interpolated in time.
-  double meters_per_pixel = 0.0005;
-  Eigen::Vector2d base_px = {80, 300};
-  Eigen::Vector2d base_direction_px = {1, 0};
-  std::uint64_t seed = 1;
+  int width_px = 640;                 // image width.
+  int height_px = 480;                // image height.
+  double fps = 30;                    // video frame rate [1/s]; simulation frames are interpolated in time.
+  double meters_per_pixel = 0.0005;   // image scale [m/px].
+  Eigen::Vector2d base_px = {80, 300};          // the arm's base in the image [px].
+  Eigen::Vector2d base_direction_px = {1, 0};   // lab x (the arm's rest direction) in the image; any length.
+  std::uint64_t seed = 1;             // seeds every random choice (texture, noise, marks, distractor).
   std::string format = "mp4";         // "mp4" (OpenCV FFmpeg backend) or "png" (an image sequence).
-  int supersample = 4;                // anti-aliasing factor per axis.
-  bool textured_background = true;    // low-frequency blotches and a few stones.
-  int stones = 5;
-  bool skin_texture = true;           // mottled skin.
-  int suckers = 30;                   // pale suckers along one side, at fixed material points.
-  double sensor_noise_sigma = 2.0;    // grey levels (of 255).
-  double flicker_amplitude = 0.0;     // relative illumination change.
-  double flicker_frequency_hz = 1.0;
-  int motion_blur_samples = 1;        // > 1: average that many sub-frame renders.
+  int supersample = 4;                // anti-aliasing: coverage sampled on a grid this many times finer per axis.
+  bool textured_background = true;    // low-frequency blotches and stones; false: a flat grey tank.
+  int stones = 5;                     // static stones / clutter on the background.
+  bool skin_texture = true;           // mottled skin; false: a flat arm colour.
+  int suckers = 30;                   // pale suckers along one side, at fixed material points (plus one per marker).
+  double sensor_noise_sigma = 2.0;    // sigma of the Gaussian sensor noise [grey levels of 255].
+  double flicker_amplitude = 0.0;     // relative illumination change, gain 1 + a sin(2 pi f t + phase).
+  double flicker_frequency_hz = 1.0;  // flicker frequency f [Hz].
+  int motion_blur_samples = 1;        // > 1: average that many sub-frame renders over the exposure.
+  double motion_blur_exposure = 0.5;  // shutter-open time as a fraction of the frame interval.
   bool distractor = false;            // a moving object that never touches the arm.
-  bool write_background = true;       // background.png in the session.
+  double distractor_radius_px = 10;   // the distractor's radius [px].
+  double distractor_clearance_px = 10;  // least gap [px] between the distractor and the arm in every frame.
+  bool write_background = true;       // background.png (the empty scene) in the session.
   MarkingParameters marks;
 };
 

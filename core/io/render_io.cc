@@ -92,7 +92,13 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
     p.seed = static_cast<std::uint64_t>(value);
   }
   p.format = OneOf(render, "format", p.format, "mp4", "png");
-  p.supersample = PositiveInteger(render, "supersample", p.supersample);
+  if (const auto supersample = render.Optional("supersample")) {
+    p.supersample = supersample->Integer();
+    // 16 x 16 samples per pixel already resolve coverage to 1/256.
+    if (p.supersample < 1 || p.supersample > 16) {
+      supersample->Fail("must lie in [1, 16], got " + std::to_string(p.supersample));
+    }
+  }
   p.textured_background = Flag(render, "textured_background", p.textured_background);
   if (const auto stones = render.Optional("stones")) {
     p.stones = stones->Integer();
@@ -107,7 +113,19 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
   p.flicker_amplitude = NonNegative(render, "flicker_amplitude", p.flicker_amplitude);
   p.flicker_frequency_hz = NonNegative(render, "flicker_frequency", p.flicker_frequency_hz);
   p.motion_blur_samples = PositiveInteger(render, "motion_blur_samples", p.motion_blur_samples);
+  if (const auto exposure = render.Optional("motion_blur_exposure")) {
+    p.motion_blur_exposure = exposure->Number();
+    if (p.motion_blur_exposure < 0 || p.motion_blur_exposure > 1) {
+      exposure->Fail("must lie in [0, 1] (a fraction of the frame interval), got " +
+                     FormatNumber(p.motion_blur_exposure));
+    }
+  }
   p.distractor = Flag(render, "distractor", p.distractor);
+  if (const auto radius = render.Optional("distractor_radius_px")) {
+    p.distractor_radius_px = radius->Number();
+    CheckPositive(*radius, p.distractor_radius_px);
+  }
+  p.distractor_clearance_px = NonNegative(render, "distractor_clearance_px", p.distractor_clearance_px);
   p.write_background = Flag(render, "write_background", p.write_background);
   if (const auto marks = render.Optional("marks")) p.marks = ParseMarks(JsonObject(*marks), arm_length_m);
   render.Finish();
@@ -133,7 +151,10 @@ nlohmann::json RenderToJson(const RenderParameters& p) {
           {"flicker_amplitude", p.flicker_amplitude},
           {"flicker_frequency", p.flicker_frequency_hz},
           {"motion_blur_samples", p.motion_blur_samples},
+          {"motion_blur_exposure", p.motion_blur_exposure},
           {"distractor", p.distractor},
+          {"distractor_radius_px", p.distractor_radius_px},
+          {"distractor_clearance_px", p.distractor_clearance_px},
           {"write_background", p.write_background},
           {"marks",
            {{"arclengths", m.arclengths_m},

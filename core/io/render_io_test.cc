@@ -1,0 +1,126 @@
+#include "core/io/render_io.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace octoarm::io {
+namespace {
+
+RenderParameters Parse(const std::string& text, double arm_length_m = 0.2) {
+  const nlohmann::json document = nlohmann::json::parse(text);
+  const JsonSource source{"s.json", {}};
+  return ParseRender(JsonObject(JsonValue(document, source, "render")), arm_length_m);
+}
+
+// The error text of parsing `text`, or "" when it parses.
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RenderIo, EmptySectionGivesTheDefaults) {
+  const RenderParameters p = Parse("{}");
+  const RenderParameters defaults;
+  EXPECT_EQ(p.width_px, 640);
+  EXPECT_EQ(p.height_px, 480);
+  EXPECT_EQ(p.fps, 30);
+  EXPECT_EQ(p.meters_per_pixel, 0.0005);
+  EXPECT_EQ(p.base_px, defaults.base_px);
+  EXPECT_EQ(p.format, "mp4");
+  EXPECT_EQ(p.supersample, 4);
+  EXPECT_EQ(p.motion_blur_samples, 1);
+  EXPECT_FALSE(p.distractor);
+  EXPECT_TRUE(p.marks.arclengths_m.empty());
+  EXPECT_EQ(p.marks.layout, "simple");
+}
+
+TEST(RenderIo, ParsesEveryField) {
+  const RenderParameters p = Parse(R"({
+    "width": 320, "height": 240, "fps": 25, "meters_per_pixel": 0.001,
+    "base_px": [10, 200], "base_direction_px": [0, -2], "seed": 7, "format": "png",
+    "supersample": 3, "textured_background": false, "stones": 2, "skin_texture": false,
+    "suckers": 12, "sensor_noise": 1.5, "flicker_amplitude": 0.05, "flicker_frequency": 0.5,
+    "motion_blur_samples": 4, "motion_blur_exposure": 0.8, "distractor": true,
+    "distractor_radius_px": 7, "distractor_clearance_px": 12, "write_background": false,
+    "marks": {"arclengths": [0.01, 0.05, 0.2], "noise_px": 2, "drop_probability": 0.2,
+              "layout": "deeplabcut"}})");
+  EXPECT_EQ(p.width_px, 320);
+  EXPECT_EQ(p.height_px, 240);
+  EXPECT_EQ(p.fps, 25);
+  EXPECT_EQ(p.meters_per_pixel, 0.001);
+  EXPECT_EQ(p.base_px, Eigen::Vector2d(10, 200));
+  EXPECT_EQ(p.base_direction_px, Eigen::Vector2d(0, -2));
+  EXPECT_EQ(p.seed, 7u);
+  EXPECT_EQ(p.format, "png");
+  EXPECT_EQ(p.supersample, 3);
+  EXPECT_FALSE(p.textured_background);
+  EXPECT_EQ(p.stones, 2);
+  EXPECT_FALSE(p.skin_texture);
+  EXPECT_EQ(p.suckers, 12);
+  EXPECT_EQ(p.sensor_noise_sigma, 1.5);
+  EXPECT_EQ(p.flicker_amplitude, 0.05);
+  EXPECT_EQ(p.flicker_frequency_hz, 0.5);
+  EXPECT_EQ(p.motion_blur_samples, 4);
+  EXPECT_EQ(p.motion_blur_exposure, 0.8);
+  EXPECT_TRUE(p.distractor);
+  EXPECT_EQ(p.distractor_radius_px, 7);
+  EXPECT_EQ(p.distractor_clearance_px, 12);
+  EXPECT_FALSE(p.write_background);
+  EXPECT_EQ(p.marks.arclengths_m, (std::vector<double>{0.01, 0.05, 0.2}));
+  EXPECT_EQ(p.marks.noise_px, 2);
+  EXPECT_EQ(p.marks.drop_probability, 0.2);
+  EXPECT_EQ(p.marks.layout, "deeplabcut");
+}
+
+TEST(RenderIo, RoundTripsThroughJson) {
+  RenderParameters p;
+  p.width_px = 100;
+  p.fps = 12.5;
+  p.seed = 99;
+  p.format = "png";
+  p.motion_blur_exposure = 0.25;
+  p.distractor_radius_px = 4;
+  p.marks.arclengths_m = {0.03, 0.07};
+  p.marks.layout = "deeplabcut";
+  const RenderParameters q = Parse(RenderToJson(p).dump());
+  EXPECT_EQ(RenderToJson(q), RenderToJson(p));
+}
+
+TEST(RenderIo, ErrorsNameTheField) {
+  EXPECT_EQ(ErrorOf(R"({"fps": -1})"), "s.json: render.fps: must be > 0, got -1");
+  EXPECT_EQ(ErrorOf(R"({"width": 0})"), "s.json: render.width: must be > 0, got 0");
+  EXPECT_NE(ErrorOf(R"({"format": "avi"})").find("render.format: expected \"mp4\" or \"png\""), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"supersample": 32})").find("render.supersample: must lie in [1, 16]"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"motion_blur_exposure": 1.5})").find("render.motion_blur_exposure: must lie in [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"distractor_radius_px": 0})").find("render.distractor_radius_px: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"base_direction_px": [0, 0]})").find("render.base_direction_px: must not be the zero vector"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"colour": 3})").find("render.colour: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"marks": {"drop_probability": 1}})").find("render.marks.drop_probability: must lie in [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.1, 0.05]}})").find("render.marks.arclengths[1]: arc lengths must increase"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.3]}})").find("render.marks.arclengths[0]: must lie in [0, rod.length = 0.2]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"marks": {"layout": "sleap"}})").find("render.marks.layout"), std::string::npos);
+}
+
+TEST(RenderIo, DefaultMarkersEndHalfASpacingBeforeTheTip) {
+  MarkingParameters marks;
+  const std::vector<double> s = marks.ArcLengths(0.2);
+  ASSERT_EQ(s.size(), 9u);
+  EXPECT_DOUBLE_EQ(s.front(), 0.02);
+  EXPECT_DOUBLE_EQ(s.back(), 0.18);
+  marks.arclengths_m = {0.05};
+  EXPECT_EQ(marks.ArcLengths(0.2), std::vector<double>{0.05});
+}
+
+}  // namespace
+}  // namespace octoarm::io

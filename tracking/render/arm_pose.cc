@@ -1,0 +1,82 @@
+#include <algorithm>
+#include <cmath>
+
+#include "tracking/render/renderer.h"
+
+#include "core/bend.h"
+
+namespace octoarm::tracking {
+namespace {
+
+ArmPose PoseOf(const ArmFrame& frame, const std::vector<double>& s_m) {
+  ArmPose pose;
+  pose.t_s = frame.t_s;
+  pose.s_m = s_m;
+  pose.x_m = frame.x_m;
+  pose.y_m = frame.y_m;
+  pose.kappa_per_m = frame.kappa_per_m;
+  pose.kappa_per_m.resize(s_m.size(), 0.0);
+  return pose;
+}
+
+}  // namespace
+
+std::vector<double> VideoFrameTimes(const ArmTrajectory& trajectory, double fps) {
+  std::vector<double> times;
+  if (trajectory.frames.empty() || !(fps > 0)) return times;
+  const double first = trajectory.frames.front().t_s;
+  const double last = trajectory.frames.back().t_s;
+  // The small slack keeps a last frame that lands on the end up to rounding.
+  const int count = static_cast<int>(std::floor((last - first) * fps + 1e-9)) + 1;
+  times.reserve(count);
+  for (int k = 0; k < count; ++k) times.push_back(first + k / fps);
+  return times;
+}
+
+ArmPose InterpolatePose(const ArmTrajectory& trajectory, double t_s) {
+  const std::vector<ArmFrame>& frames = trajectory.frames;
+  if (t_s <= frames.front().t_s) return PoseOf(frames.front(), trajectory.s_m);
+  if (t_s >= frames.back().t_s) return PoseOf(frames.back(), trajectory.s_m);
+  const auto after = std::upper_bound(frames.begin(), frames.end(), t_s,
+                                      [](double t, const ArmFrame& frame) { return t < frame.t_s; });
+  const ArmFrame& b = *after;
+  const ArmFrame& a = *(after - 1);
+  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
+  ArmPose pose = PoseOf(a, trajectory.s_m);
+  pose.t_s = t_s;
+  if (w == 0) return pose;
+  auto blend = [w](std::vector<double>& into, const std::vector<double>& other) {
+    for (std::size_t i = 0; i < into.size() && i < other.size(); ++i) into[i] = (1 - w) * into[i] + w * other[i];
+  };
+  blend(pose.x_m, b.x_m);
+  blend(pose.y_m, b.y_m);
+  blend(pose.kappa_per_m, b.kappa_per_m);
+  return pose;
+}
+
+Eigen::Vector2d PointAt(const ArmPose& pose, double s_m) {
+  const std::vector<double>& s = pose.s_m;
+  if (s_m <= s.front()) return {pose.x_m.front(), pose.y_m.front()};
+  if (s_m >= s.back()) return {pose.x_m.back(), pose.y_m.back()};
+  const std::size_t i = std::upper_bound(s.begin(), s.end(), s_m) - s.begin() - 1;
+  const double w = (s_m - s[i]) / (s[i + 1] - s[i]);
+  return {(1 - w) * pose.x_m[i] + w * pose.x_m[i + 1], (1 - w) * pose.y_m[i] + w * pose.y_m[i + 1]};
+}
+
+BendPoint FindBendPoint(const ArmPose& pose) {
+  BendPoint bend;
+  // core/bend's peak finder, so truth and the pipeline locate a bend alike.
+  if (!InteriorCurvaturePeak(pose.s_m, pose.kappa_per_m, bend.s_m, bend.kappa_per_m)) {
+    // The largest |kappa| sits at an end node: report that node.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < pose.kappa_per_m.size(); ++i) {
+      if (std::abs(pose.kappa_per_m[i]) > std::abs(pose.kappa_per_m[best])) best = i;
+    }
+    bend.s_m = pose.s_m[best];
+    bend.kappa_per_m = pose.kappa_per_m[best];
+  }
+  bend.position_m = PointAt(pose, bend.s_m);
+  return bend;
+}
+
+}  // namespace octoarm::tracking
