@@ -4,7 +4,9 @@ add_executable(octoarm
   cli.cc
   equilibrium_command.cc
   simulate_command.cc
+  simulation_run.cc
+  synth_command.cc
   validate_command.cc)
-target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::core CLI11::CLI11)
+target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::core CLI11::CLI11)
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

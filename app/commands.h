@@ -8,5 +8,6 @@ namespace octoarm::app {
 int RunValidate(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
 int RunEquilibrium(int argc, char** argv);
+int RunSynth(int argc, char** argv);
 
 }  // namespace octoarm::app

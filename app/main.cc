@@ -20,6 +20,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::RunSimulate},
     {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::RunEquilibrium},
+    {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::RunSynth},
     {"validate", "check a scenario file or a session folder and print the resolved values",
      octoarm::app::RunValidate},
 };

@@ -1,6 +1,7 @@
 // The command line as a user meets it: help, version, exit codes, and
 // one-line errors that name the file and the field.
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -83,6 +84,35 @@ TEST(Cli, SetOverridesAreAppliedAndValidated) {
   const auto bad = RunShell(kOctoarm + " validate " + file + " --set obstacles=5");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.output, "error: --set obstacles: expected an array, got a number\n");
+}
+
+}  // namespace
+}  // namespace octoarm
+
+namespace octoarm {
+namespace {
+
+TEST(CliSynth, WritesASessionThatLoadsAndFailsCleanlyOnBadInput) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("tiny.json", R"({"schema": "octoarm.scenario/1",
+      "rod": {"elements": 20}, "target": {"position": [0.1, 0.1]}, "time": {"duration": 0.2},
+      "render": {"width": 160, "height": 120, "meters_per_pixel": 0.002, "base_px": [40, 100], "fps": 10,
+                 "supersample": 2}})");
+  const std::string session = (dir.path() / "session").string();
+  const auto ok = RunShell(kOctoarm + " synth --quiet " + scenario + " --out " + session);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  for (const char* file : {"session.json", "video.mp4", "markers.csv", "truth.json", "scenario.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(session) / file)) << file;
+  }
+  EXPECT_EQ(RunShell(kOctoarm + " validate --quiet " + session).exit_code, 0);
+  const auto truth = nlohmann::json::parse(std::ifstream(std::filesystem::path(session) / "truth.json"));
+  EXPECT_EQ(truth["schema"], "octoarm.truth/1");
+  EXPECT_EQ(truth["frames"].size(), 3u);  // 0, 0.1, 0.2 s at 10 fps
+
+  const auto bad = RunShell(kOctoarm + " synth " + scenario + " --set render.width=0 --out " + session + "2");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output, "error: --set render.width: must be > 0, got 0\n");
+  EXPECT_FALSE(std::filesystem::exists(session + "2/session.json"));
 }
 
 }  // namespace

@@ -1,0 +1,32 @@
+#pragma once
+// Running a scenario's simulation for a command: progress on the terminal,
+// the one-line report, and the divergence message of SPEC.md. Shared by
+// `simulate`, `synth` and (later) `compare`/`run`.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario.h"
+#include "simulation/simulation.h"
+
+namespace octoarm::app {
+
+struct SimulationRun {
+  simulation::SimulationOptions options;
+  simulation::SimulationResult result;
+};
+
+// Simulates with a progress line (unless quiet or not a terminal) and logs
+// the summary.
+SimulationRun RunSimulation(const Scenario& scenario, bool quiet);
+
+// Prints "error: simulation diverged at t = ... s (...)" with a hint and
+// what was not written; returns the failure exit code.
+int ReportDivergence(const simulation::SimulationSummary& summary, const std::string& not_written);
+
+// simulation.json's body: s, frames, bend (with s_bar_speed), summary, the
+// resolved scenario and solver settings.
+nlohmann::json SimulationToJson(const Scenario& scenario, const SimulationRun& run);
+
+}  // namespace octoarm::app
