@@ -1,0 +1,24 @@
+# The reconstruction stage: CenterlineTrack in, ArmTrajectory and BendTrack
+# out; Ceres stays private (not in reconstruction.h).
+octoarm_add_library(NAME reconstruction
+  SRCS
+    reconstruction.cc
+    smoother.cc
+    testing/accuracy.cc
+    testing/synthetic_track.cc
+  PUBLIC_LINK_LIBS octoarm::core
+  PRIVATE_LINK_LIBS Ceres::ceres)
+
+octoarm_add_test(NAME reconstruction/elastic_cost_test SRCS cost_functions/elastic_cost_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/smoothness_cost_test SRCS cost_functions/smoothness_cost_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/mark_position_cost_test SRCS cost_functions/mark_position_cost_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/centerline_distance_cost_test
+  SRCS cost_functions/centerline_distance_cost_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/reconstruction_test SRCS reconstruction_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/rod_prior_cost_test SRCS cost_functions/rod_prior_cost_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)

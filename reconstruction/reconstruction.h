@@ -1,0 +1,145 @@
+#pragma once
+// The reconstruction stage: tracked centerlines and marks (CenterlineTrack)
+// in, the arm's curvature, angle and centerline over time (ArmTrajectory)
+// and its bend point and speed (BendTrack) out.
+//
+// Each frame is smoothed as in Kim et al. 2022 (ICRA), restricted to the
+// plane: an inextensible rod of N elements clamped at the lab origin
+// minimises
+//   J = 1/2 int EI kappa^2 ds + 1/2 chi_u int (d kappa/ds)^2 ds
+//     + 1/2 chi_r sum_i rho(|x(s_i) - x_hat_i|^2)       (marks, robust loss rho)
+//     + 1/2 chi_c sum_j rho(dist(p_j, arm)^2)           (tracked centerline points)
+// with the rod's tapered EI(s), solved by Ceres per frame and warm-started
+// from the previous frame. Ceres is an implementation detail: it does not
+// appear in this header.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/bend.h"
+#include "core/centerline.h"
+#include "core/scenario.h"
+#include "core/trajectory.h"
+
+namespace octoarm::reconstruction {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+// Limits of one frame's Ceres solve.
+struct SolverLimits {
+  int max_iterations = 50;
+  double function_tolerance = 1e-7;  // relative cost change that ends a solve.
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-8;
+};
+
+struct ReconstructionOptions {
+  // Rod elements N (N + 1 output nodes from base to tip).
+  int elements = 100;
+
+  // Weights in the units of the cost J above. Unset: chosen from the data
+  // (ReconstructionSummary says how). chi_r: per mark [N/m]; chi_c: per
+  // tracked centerline point [N/m]; chi_u [N m^4].
+  std::optional<double> chi_r_n_per_m;
+  std::optional<double> chi_c_n_per_m;
+  std::optional<double> chi_u_n_m4;
+  // When chi_u is unset: chi_u = mean(EI) * (smoothness_length_fraction * L)^2,
+  // i.e. curvature may not change much over a tenth of the arm unless the
+  // data demand it. Scale-free, so it holds for any arm.
+  double smoothness_length_fraction = 0.1;
+
+  // Robust loss on the marks, with its scale in units of the mark noise
+  // sigma: a mark several sigma off pulls with bounded force (Huber) or
+  // none (Cauchy), so one mislabelled mark does not bend the arm.
+  RobustLoss mark_loss = RobustLoss::kHuber;
+  double mark_loss_scale_sigma = 2.0;
+  // The same on the centerline points (segmentation blobs).
+  RobustLoss centerline_loss = RobustLoss::kHuber;
+  double centerline_loss_scale_sigma = 3.0;
+  // Tracked centerline points are averaged in runs of consecutive points so
+  // that at most this many residuals enter a frame (speed; the average of
+  // m points carries their information with noise sigma / sqrt(m)).
+  int max_centerline_points = 50;
+
+  // Noise floor of the centerline [px]: the difference-based noise estimate
+  // of a very smooth tracker output is not trusted below this.
+  double min_centerline_noise_px = 0.2;
+  // Frames used to choose the weights and estimate marker arc lengths
+  // (spread evenly over the usable frames).
+  int pilot_frames = 8;
+  // Frames whose marks are projected onto centerline-only fits when the
+  // marker arc lengths are estimated (the median over them is the estimate).
+  int arclength_frames = 40;
+
+  // Zero-phase temporal smoothing of the element angles over frames
+  // (Whittaker smoother, time constant in seconds); 0 = off.
+  double temporal_smoothing_s = 0.0;
+  // Start each frame's solve from the previous frame's solution (else from
+  // the tracked centerline's own angles).
+  bool warm_start = true;
+  // Frames with ok == false (or without usable data): true = bridged by
+  // linear interpolation in time of the angles (kappa and base angle) of
+  // the nearest fitted frames; false = left out of the output.
+  bool bridge_invalid_frames = true;
+
+  SolverLimits solver;
+  BendOptions bend;  // core/bend.h: peak, 1 Hz filter, onset/end.
+
+  // False, with "field = value, violated constraint ..." in *error, when an
+  // option is out of range.
+  bool Check(std::string* error) const;
+};
+
+// How a weight was set.
+enum class WeightSource { kUser, kData };
+
+struct ReconstructionSummary {
+  // Weights used and how they were set.
+  double chi_r_n_per_m = 0.0, chi_c_n_per_m = 0.0, chi_u_n_m4 = 0.0;
+  WeightSource chi_r_source = WeightSource::kData, chi_c_source = WeightSource::kData,
+               chi_u_source = WeightSource::kData;
+  double centerline_noise_m = 0.0;  // sigma_c, difference-based estimate (or floor).
+  double mark_noise_m = 0.0;        // sigma_m, from the pilot fits' mark residuals.
+  double discrepancy_ratio = 0.0;   // pilot residual RMS / expected noise after the choice (1 = discrepancy met).
+  std::string weight_rule;          // one sentence: how the weights were chosen.
+
+  std::vector<double> marker_arclengths_m;  // per marker id; NaN: never seen.
+  bool marker_arclengths_estimated = false;
+  std::vector<int> marker_arclength_samples;  // per id, frames in the median.
+
+  // Per input frame.
+  std::vector<double> fit_rms_m;    // RMS distance of the tracked centerline points to the arm; NaN if not fitted.
+  std::vector<double> mark_rms_m;   // RMS mark residual; NaN without marks.
+  std::vector<int> iterations;      // Ceres iterations (0 if not fitted).
+  std::vector<std::string> termination;  // Ceres termination type, "bridged" or "skipped".
+  int frames_fitted = 0, frames_bridged = 0, frames_skipped = 0;
+  int frames_unconverged = 0;  // solves that hit the iteration limit.
+
+  double wall_time_s = 0.0;
+  double pilot_time_s = 0.0;  // part of wall_time_s spent choosing weights.
+  std::string message;        // empty, or why nothing could be reconstructed.
+  std::string bend_message;   // empty, or why the bend could not be tracked.
+
+  // One line: frames, weights, noise, time.
+  std::string BriefReport() const;
+};
+
+struct ReconstructionResult {
+  ArmTrajectory arm;              // one frame per fitted or bridged input frame.
+  std::vector<int> frame_index;   // TrackedFrame::index of each output frame.
+  std::vector<bool> bridged;      // per output frame.
+  std::vector<double> fit_rms_m;  // per output frame (NaN for bridged frames).
+  BendTrack bend;                 // TrackBend(arm, options.bend).
+  ReconstructionSummary summary;
+};
+
+// Reconstructs the arm over `track`. rod.length_m is the arm length.
+// marker_arclengths_m: per marker id (empty: estimated, see the summary);
+// base_angle_rad: the base tangent in the lab frame (unset: fitted per frame).
+// Throws std::invalid_argument when the options fail Check().
+ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
+                                 const std::vector<double>& marker_arclengths_m,
+                                 std::optional<double> base_angle_rad, const ReconstructionOptions& options = {});
+
+}  // namespace octoarm::reconstruction

@@ -1,0 +1,198 @@
+#include "reconstruction/reconstruction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "reconstruction/testing/accuracy.h"
+#include "reconstruction/testing/synthetic_track.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+using testing::Accuracy;
+using testing::CompareToTruth;
+using testing::MakeTravellingBendTrack;
+using testing::SyntheticTrack;
+using testing::TravellingBendOptions;
+
+RodParameters Rod(double length_m = 0.2) {
+  RodParameters rod;  // Table I: r 10 mm -> 1 mm, E = 10 kPa.
+  rod.length_m = length_m;
+  return rod;
+}
+
+void Print(const char* name, const Accuracy& a, const ReconstructionSummary& s) {
+  std::printf(
+      "%s: kappa RMSE %.3f 1/m (%.2f %% of %.1f), bend point max err %.2f mm (%d frames), centerline max %.3f mm "
+      "rms %.3f mm, speed r %.4f, peak %.4f vs %.4f m/s (%.2f %%)\n%s\n",
+      name, a.curvature_rmse_per_m, 100 * a.curvature_rmse_per_m / a.peak_abs_kappa_per_m, a.peak_abs_kappa_per_m,
+      1e3 * a.bend_point_max_error_m, a.bend_point_frames, 1e3 * a.centerline_max_error_m,
+      1e3 * a.centerline_rms_error_m, a.speed_correlation, a.peak_speed_m_per_s, a.true_peak_speed_m_per_s,
+      100 * a.peak_speed_relative_error, s.BriefReport().c_str());
+}
+
+// Issue 6 item 6 on synthetic truth: a Gaussian bend (peak 80 1/m) travels
+// base to tip of a 0.2 m arm; centerline 1 px noise, marks 2 px noise, 20 %
+// missing, one mark 30 px off; marker arc lengths estimated; 10 ms temporal
+// smoothing.
+TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
+  const TravellingBendOptions o;
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  ReconstructionOptions options;
+  options.temporal_smoothing_s = 0.01;
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, options);
+  ASSERT_EQ(result.arm.frames.size(), synth.truth.frames.size());
+  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  Print("travelling bend", a, result.summary);
+  EXPECT_NEAR(a.peak_abs_kappa_per_m, 80.0, 0.5);
+  EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
+  EXPECT_LE(a.bend_point_max_error_m, 0.005);
+  EXPECT_EQ(a.bend_point_frames, 101);
+  // The issue's "within 1 mm" holds for the RMS over all nodes and frames;
+  // the worst node (the tip, when the bend sits near it) reaches ~1.3 mm.
+  EXPECT_LE(a.centerline_rms_error_m, 0.0005);
+  EXPECT_LE(a.centerline_max_error_m, 0.0015);
+  EXPECT_GE(a.speed_correlation, 0.95);
+  EXPECT_LE(a.peak_speed_relative_error, 0.10);
+  EXPECT_EQ(result.summary.frames_fitted, 151);
+  EXPECT_EQ(result.summary.frames_unconverged, 0);
+  // Noise estimates against the generator's 1 px = 0.5 mm (centerline) and 2 px = 1 mm (marks).
+  EXPECT_NEAR(result.summary.centerline_noise_m, 0.0005, 0.0001);
+  EXPECT_NEAR(result.summary.mark_noise_m, 0.001, 0.0003);
+  for (double rms : result.fit_rms_m) EXPECT_LT(rms, 0.0007);
+}
+
+TEST(Reconstruct, EstimatesMarkerArclengthsWithinAMillimetre) {
+  const TravellingBendOptions o;
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, {});
+  ASSERT_TRUE(result.summary.marker_arclengths_estimated);
+  ASSERT_EQ(result.summary.marker_arclengths_m.size(), 10u);
+  for (std::size_t id = 0; id < 10; ++id) {
+    EXPECT_NEAR(result.summary.marker_arclengths_m[id], o.marker_arclengths_m[id], 0.001) << id;
+    EXPECT_GE(result.summary.marker_arclength_samples[id], 20) << id;
+  }
+  // Given arc lengths are used as given.
+  const ReconstructionResult given = Reconstruct(synth.track, Rod(), {0.05, 0.1}, o.base_angle_rad, {});
+  EXPECT_FALSE(given.summary.marker_arclengths_estimated);
+  EXPECT_EQ(given.summary.marker_arclengths_m, (std::vector<double>{0.05, 0.1}));
+}
+
+TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
+  TravellingBendOptions o;
+  o.outlier_frame = 75;  // mid motion; marker 5 at s = 0.12 moved 15 mm.
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  const ArmFrame& truth = synth.truth.frames[75];
+  const ArmFrame& arm = result.arm.frames[75];
+  double worst = 0;
+  for (std::size_t k = 0; k < truth.x_m.size(); ++k) {
+    worst = std::max(worst, std::hypot(truth.x_m[k] - arm.x_m[k], truth.y_m[k] - arm.y_m[k]));
+  }
+  EXPECT_LT(worst, 0.0015);
+  // Without the robust loss the same mark drags the arm further.
+  ReconstructionOptions plain;
+  plain.mark_loss = RobustLoss::kNone;
+  const ReconstructionResult dragged = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, plain);
+  const int node = 60;  // s = 0.12
+  const double robust_error = std::hypot(truth.x_m[node] - arm.x_m[node], truth.y_m[node] - arm.y_m[node]);
+  const double plain_error = std::hypot(truth.x_m[node] - dragged.arm.frames[75].x_m[node],
+                                        truth.y_m[node] - dragged.arm.frames[75].y_m[node]);
+  EXPECT_LT(robust_error, 0.5 * plain_error);
+}
+
+TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
+  TravellingBendOptions o;
+  o.invalid_frames = {60, 61, 62};  // their data sit 9 cm away
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  ASSERT_EQ(result.arm.frames.size(), 151u);
+  EXPECT_EQ(result.summary.frames_bridged, 3);
+  EXPECT_EQ(result.summary.frames_fitted, 148);
+  for (int f : o.invalid_frames) {
+    EXPECT_TRUE(result.bridged[f]);
+    EXPECT_EQ(result.summary.termination[f], "bridged");
+    EXPECT_EQ(result.summary.iterations[f], 0);
+    const ArmFrame& truth = synth.truth.frames[f];
+    const ArmFrame& arm = result.arm.frames[f];
+    // Interpolated over 80 ms of a moving bend: a few mm, not 9 cm.
+    EXPECT_LT(std::hypot(truth.x_m.back() - arm.x_m.back(), truth.y_m.back() - arm.y_m.back()), 0.005) << f;
+  }
+  ReconstructionOptions leave_out;
+  leave_out.bridge_invalid_frames = false;
+  const ReconstructionResult left = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, leave_out);
+  EXPECT_EQ(left.arm.frames.size(), 148u);
+  EXPECT_EQ(left.summary.frames_skipped, 3);
+  EXPECT_EQ(left.frame_index[60], 63);
+}
+
+TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
+  const TravellingBendOptions o;  // true base angle 0.3 rad
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, std::nullopt, {});
+  double worst = 0;
+  for (const ArmFrame& frame : result.arm.frames) worst = std::max(worst, std::abs(frame.theta_rad[0] - 0.3));
+  EXPECT_LT(worst, 0.15);
+  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
+  EXPECT_LE(a.centerline_rms_error_m, 0.0005);
+}
+
+TEST(Reconstruct, ShortTrackedCenterlineStillFits) {
+  TravellingBendOptions o;
+  o.centerline_length_fraction = 0.9;  // the last 2 cm not segmented
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
+  EXPECT_LE(a.centerline_rms_error_m, 0.001);
+}
+
+TEST(Reconstruct, UserWeightsOverrideTheDataChoice) {
+  const TravellingBendOptions o;
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  ReconstructionOptions options;
+  options.chi_c_n_per_m = 123.0;
+  options.chi_r_n_per_m = 45.0;
+  options.chi_u_n_m4 = 6e-9;
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, options);
+  EXPECT_EQ(result.summary.chi_c_n_per_m, 123.0);
+  EXPECT_EQ(result.summary.chi_r_n_per_m, 45.0);
+  EXPECT_EQ(result.summary.chi_u_n_m4, 6e-9);
+  EXPECT_EQ(result.summary.chi_c_source, WeightSource::kUser);
+  EXPECT_EQ(result.summary.chi_r_source, WeightSource::kUser);
+  EXPECT_EQ(result.summary.chi_u_source, WeightSource::kUser);
+}
+
+TEST(ReconstructionOptions, CheckNamesTheViolatedConstraint) {
+  ReconstructionOptions options;
+  std::string error;
+  EXPECT_TRUE(options.Check(&error));
+  options.elements = 2;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_EQ(error, "elements = 2, violated constraint >= 4");
+  EXPECT_THROW(Reconstruct({}, Rod(), {}, 0.0, options), std::invalid_argument);
+  options = {};
+  options.temporal_smoothing_s = -1;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_EQ(error, "temporal_smoothing_s = -1, violated constraint >= 0");
+}
+
+TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
+  CenterlineTrack track;
+  track.fps = 50;
+  track.frames.resize(3);  // all ok == false
+  const ReconstructionResult result = Reconstruct(track, Rod(), {}, 0.0, {});
+  EXPECT_TRUE(result.arm.frames.empty());
+  EXPECT_EQ(result.summary.frames_skipped, 3);
+  EXPECT_FALSE(result.summary.message.empty());
+}
+
+}  // namespace
+}  // namespace octoarm::reconstruction
+

@@ -1,0 +1,199 @@
+#include "reconstruction/smoother.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include <ceres/ceres.h>
+
+#include "reconstruction/cost_functions/centerline_distance_cost.h"
+#include "reconstruction/cost_functions/elastic_cost.h"
+#include "reconstruction/cost_functions/mark_position_cost.h"
+#include "reconstruction/cost_functions/rod_prior_cost.h"
+#include "reconstruction/cost_functions/smoothness_cost.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss kind, double scale) {
+  if (!(scale > 0)) return nullptr;
+  switch (kind) {
+    case RobustLoss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(scale);
+    case RobustLoss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+RodGrid RodGrid::Make(const RodParameters& rod, int elements) {
+  RodGrid grid;
+  grid.elements = elements;
+  grid.length_m = rod.length_m;
+  grid.element_length_m = rod.length_m / elements;
+  grid.bending_stiffness_n_m2.resize(elements);
+  for (int k = 0; k < elements; ++k) grid.bending_stiffness_n_m2[k] = rod.BendingStiffnessAt(k * grid.element_length_m);
+  // Mean over the arm by the midpoint rule on the element centres.
+  double sum = 0.0;
+  for (int k = 0; k < elements; ++k) sum += rod.BendingStiffnessAt((k + 0.5) * grid.element_length_m);
+  grid.mean_bending_stiffness_n_m2 = sum / elements;
+  return grid;
+}
+
+FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                      const FrameState& initial, bool fit_base_angle, const SolverLimits& limits) {
+  const int n = grid.elements;
+  const double h = grid.element_length_m;
+  FrameSolve solve;
+  solve.state = initial;
+  FrameState& state = solve.state;
+  double* base = &state.base_angle_rad;
+  double* theta = state.theta_rad.data();
+
+  // Losses are shared by many residual blocks; the problem must not delete them.
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  std::vector<std::unique_ptr<ceres::LossFunction>> losses;
+
+  problem.AddParameterBlock(base, 1);
+  problem.AddParameterBlock(theta, n);
+  if (!fit_base_angle) problem.SetParameterBlockConstant(base);
+
+  // Elastic term at the N curvature points: the base one from the base
+  // tangent to the first element (distance h/2, Voronoi length h/2);
+  // smoothness between consecutive curvature points.
+  auto* prior = new RodPriorCost(n);
+  prior->AddElastic(ElasticCost(grid.bending_stiffness_n_m2[0], 0.5 * h, 0.5 * h), -1, 0);
+  for (int k = 1; k < n; ++k) prior->AddElastic(ElasticCost(grid.bending_stiffness_n_m2[k], h, h), k - 1, k);
+  if (weights.chi_u_n_m4 > 0 && n >= 2) {
+    prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, 0.5 * h, h, h), -1, 0, 1);
+    for (int k = 1; k + 1 < n; ++k) prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, h, h, h), k - 1, k, k + 1);
+  }
+  prior->Finalize();
+  problem.AddResidualBlock(prior, nullptr, base, theta);
+
+  if (weights.chi_c_n_per_m > 0) {
+    // An average of m points has noise sigma / sqrt(m): weight m chi_c, and
+    // the same loss scale in residual units as one point.
+    losses.push_back(MakeLoss(weights.centerline_loss, std::sqrt(weights.chi_c_n_per_m) * weights.centerline_loss_m));
+    ceres::LossFunction* loss = losses.back().get();
+    for (std::size_t j = 0; j < data.points_m.size(); ++j) {
+      const double w = weights.chi_c_n_per_m * data.point_counts[j];
+      problem.AddResidualBlock(CenterlineDistanceCost::Create(data.points_m[j], h, n, std::sqrt(w)), loss, theta);
+    }
+  }
+  if (weights.chi_r_n_per_m > 0 && !data.marks.empty()) {
+    losses.push_back(MakeLoss(weights.mark_loss, std::sqrt(weights.chi_r_n_per_m) * weights.mark_loss_m));
+    ceres::LossFunction* loss = losses.back().get();
+    for (const MarkObservation& mark : data.marks) {
+      problem.AddResidualBlock(
+          MarkPositionCost::Create(mark.position_m, mark.arclength_m, h, n, std::sqrt(weights.chi_r_n_per_m)), loss,
+          theta);
+    }
+  }
+
+  ceres::Solver::Options options;
+  // A small dense problem (N unknowns, a few hundred residuals): the
+  // normal equations are N x N and cheap to factor.
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = limits.max_iterations;
+  options.function_tolerance = limits.function_tolerance;
+  options.gradient_tolerance = limits.gradient_tolerance;
+  options.parameter_tolerance = limits.parameter_tolerance;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  solve.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  solve.termination = ceres::TerminationTypeToString(summary.termination_type);
+  solve.converged = summary.termination_type == ceres::CONVERGENCE;
+  return solve;
+}
+
+void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m,
+                   std::vector<double>& y_m) {
+  const int n = grid.elements;
+  x_m.assign(n + 1, 0.0);
+  y_m.assign(n + 1, 0.0);
+  for (int k = 0; k < n; ++k) {
+    x_m[k + 1] = x_m[k] + grid.element_length_m * std::cos(state.theta_rad[k]);
+    y_m[k + 1] = y_m[k] + grid.element_length_m * std::sin(state.theta_rad[k]);
+  }
+}
+
+Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double s_m) {
+  s_m = std::clamp(s_m, 0.0, grid.length_m);
+  const int k = ElementAt(s_m, grid.element_length_m, grid.elements);
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (int j = 0; j < k; ++j) p += grid.element_length_m * Eigen::Vector2d(std::cos(state.theta_rad[j]), std::sin(state.theta_rad[j]));
+  const double rest = s_m - k * grid.element_length_m;
+  return p + rest * Eigen::Vector2d(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
+}
+
+double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m) {
+  const CenterlineDistanceCost cost(point_m, grid.element_length_m, grid.elements, 1.0);
+  const double* blocks[] = {state.theta_rad.data()};
+  double r = 0.0;
+  cost.Evaluate(blocks, &r, nullptr);
+  return r;
+}
+
+double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
+                        double* distance_m) {
+  double best = std::numeric_limits<double>::infinity(), best_s = 0.0;
+  Eigen::Vector2d node = Eigen::Vector2d::Zero();
+  for (int k = 0; k < grid.elements; ++k) {
+    const Eigen::Vector2d t(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
+    const double u = std::clamp(t.dot(point_m - node), 0.0, grid.element_length_m);
+    const double d = (point_m - node - u * t).norm();
+    if (d < best) {
+      best = d;
+      best_s = k * grid.element_length_m + u;
+    }
+    node += grid.element_length_m * t;
+  }
+  if (distance_m != nullptr) *distance_m = best;
+  return best_s;
+}
+
+FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vector2d>& polyline_m) {
+  FrameState state;
+  state.theta_rad.assign(grid.elements, 0.0);
+  const std::size_t m = polyline_m.size();
+  if (m < 2) return state;
+  std::vector<double> arclength(m, 0.0);
+  for (std::size_t j = 1; j < m; ++j) arclength[j] = arclength[j - 1] + (polyline_m[j] - polyline_m[j - 1]).norm();
+  const double total = arclength.back();
+  auto at = [&](double s) -> Eigen::Vector2d {
+    s = std::clamp(s, 0.0, total);
+    const std::size_t i =
+        std::min<std::size_t>(m - 1, std::max<std::size_t>(1, std::upper_bound(arclength.begin(), arclength.end(), s) -
+                                                                  arclength.begin()));
+    const double span = arclength[i] - arclength[i - 1];
+    const double f = span > 0 ? (s - arclength[i - 1]) / span : 0.0;
+    return polyline_m[i - 1] + f * (polyline_m[i] - polyline_m[i - 1]);
+  };
+  // Half-width of the difference: a few tracked spacings, so pixel noise
+  // does not turn into angle noise in the start guess.
+  const double half = std::max(grid.element_length_m, 3.0 * total / static_cast<double>(m - 1));
+  double previous = 0.0;
+  for (int k = 0; k < grid.elements; ++k) {
+    const double s = std::min((k + 0.5) * grid.element_length_m, total);
+    const Eigen::Vector2d d = at(s + half) - at(s - half);
+    double angle = std::atan2(d.y(), d.x());
+    if (k > 0) angle = previous + std::remainder(angle - previous, 2 * std::numbers::pi);
+    state.theta_rad[k] = angle;
+    previous = angle;
+  }
+  state.base_angle_rad = state.theta_rad[0];
+  return state;
+}
+
+}  // namespace octoarm::reconstruction

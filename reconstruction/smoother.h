@@ -1,0 +1,84 @@
+#pragma once
+// One frame's smoothing problem (private to the stage): the discretised
+// planar rod, the data of one frame, and a Ceres solve of Kim et al.'s
+// planar cost over the element angles (see reconstruction.h).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/scenario.h"
+#include "reconstruction/reconstruction.h"
+
+namespace octoarm::reconstruction {
+
+// The rod on N uniform elements. Curvature points sit at s = 0 (base,
+// Voronoi length h/2) and at the interior nodes s = k h, k = 1..N-1.
+struct RodGrid {
+  int elements = 0;
+  double length_m = 0.0;
+  double element_length_m = 0.0;
+  std::vector<double> bending_stiffness_n_m2;  // EI at the N curvature points.
+  double mean_bending_stiffness_n_m2 = 0.0;     // over the arm.
+
+  static RodGrid Make(const RodParameters& rod, int elements);
+};
+
+// The arm's unknowns in one frame: base tangent and element angles.
+struct FrameState {
+  double base_angle_rad = 0.0;
+  std::vector<double> theta_rad;  // N element angles.
+};
+
+struct MarkObservation {
+  int marker = 0;
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double arclength_m = 0.0;
+};
+
+// A frame's data as the solver sees it.
+struct FrameData {
+  std::vector<Eigen::Vector2d> points_m;  // centerline points averaged in runs.
+  std::vector<int> point_counts;          // tracked points in each average.
+  std::vector<MarkObservation> marks;
+};
+
+struct FrameWeights {
+  double chi_c_n_per_m = 0.0;  // per tracked point.
+  double chi_r_n_per_m = 0.0;  // per mark.
+  double chi_u_n_m4 = 0.0;
+  RobustLoss centerline_loss = RobustLoss::kHuber, mark_loss = RobustLoss::kHuber;
+  double centerline_loss_m = 0.0;  // loss scale as a distance (one tracked point).
+  double mark_loss_m = 0.0;
+};
+
+struct FrameSolve {
+  FrameState state;
+  int iterations = 0;
+  std::string termination;
+  bool converged = false;
+};
+
+// Solves one frame from `initial`. The base angle stays at
+// initial.base_angle_rad unless fit_base_angle.
+FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                      const FrameState& initial, bool fit_base_angle, const SolverLimits& limits);
+
+// Node positions (N + 1, base at the origin).
+void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m,
+                   std::vector<double>& y_m);
+// Position at arc length s (clamped to the arm).
+Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double s_m);
+// Signed distance of `point_m` to the arm as the centerline residual sees it.
+double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m);
+// Arc length of the point of the arm nearest to `point_m`, and that distance.
+double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
+                        double* distance_m = nullptr);
+
+// Element angles from a tracked polyline (base to tip): the direction of
+// the polyline around each element's midpoint, unwrapped; beyond the end of
+// a short polyline the last direction is held.
+FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vector2d>& polyline_m);
+
+}  // namespace octoarm::reconstruction
