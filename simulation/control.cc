@@ -14,7 +14,28 @@ double SmoothIndicator(double s_m, double s_bar_m, double width_m) {
   // x runs from 0 at s_bar - w/2 to 1 at s_bar + w/2.
   const double x = std::clamp((s_m - s_bar_m) / width_m + 0.5, 0.0, 1.0);
   const double smootherstep = x * x * x * (x * (6.0 * x - 15.0) + 10.0);
-  return 1.0 - smootherstep;
+  // Rounding can put S(x) a few ulp above 1 just below x = 1; chi stays in [0, 1].
+  return std::clamp(1.0 - smootherstep, 0.0, 1.0);
+}
+
+namespace {
+
+// An antiderivative F of the indicator (F' = chi). With x = (s - a)/w,
+// a = s_bar - w/2, chi = 1 - S(x), S(x) = 10 x^3 - 15 x^4 + 6 x^5 and
+// integral_0^x S = 5/2 x^4 - 3 x^5 + x^6; chi = 0 beyond x = 1.
+double IndicatorAntiderivative(double s_m, double s_bar_m, double width_m) {
+  if (width_m <= 0.0) return std::min(s_m, s_bar_m);
+  const double a = s_bar_m - 0.5 * width_m;
+  if (s_m <= a) return s_m;
+  const double x = std::min((s_m - a) / width_m, 1.0);
+  const double x4 = x * x * x * x;
+  return a + width_m * (x - (2.5 * x4 - 3.0 * x4 * x + x4 * x * x));
+}
+
+}  // namespace
+
+double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m) {
+  return IndicatorAntiderivative(s_m, s_bar_m, width_m) - IndicatorAntiderivative(0.0, s_bar_m, width_m);
 }
 
 double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,

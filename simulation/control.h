@@ -13,6 +13,12 @@ namespace octoarm::simulation {
 // step, with value 1/2 at s = s_bar.
 double SmoothIndicator(double s_m, double s_bar_m, double width_m);
 
+// Exact integral_0^s SmoothIndicator(s'; s_bar, width) ds': min(s, s_bar)
+// for the sharp step (width 0, s_bar >= 0), and the closed-form antiderivative
+// of the smootherstep otherwise. The closed-form equilibrium at infinity
+// (Sec. IV-C, J(s) = mu_tilde * this) needs it.
+double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m);
+
 // The closest point to `target_m` on the polyline through the nodes
 // `position_m` (2 x (n+1), spacing h_m): every segment is projected on, so
 // s_bar is continuous along segments, not snapped to nodes (Sec. III-A).

@@ -7,15 +7,10 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "simulation/control.h"
 
 namespace octoarm::simulation {
 namespace {
-
-// log(cosh(x)) without overflow for large |x|.
-double LogCosh(double x) {
-  const double a = std::abs(x);
-  return a + std::log1p(std::exp(-2.0 * a)) - std::numbers::ln2;
-}
 
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double a_rad) {
@@ -38,7 +33,6 @@ struct Problem {
   bool active = false;  // control set
   double mu_tilde_per_m = 0.0;
   double width_m = 0.0;  // <= 0: sharp indicator
-  IndicatorShape shape = IndicatorShape::kTanh;
   bool at_infinity = false;
   double slope = 0.0;                                  // at infinity
   Eigen::Vector2d target_m = Eigen::Vector2d::Zero();  // finite target
@@ -72,7 +66,9 @@ struct Problem {
   double Kappa(double s_m, double s_chi_m, const State& q, double s_bar_m) const {
     if (prescribed) return prescribed->CurvatureAt(s_m);
     if (!active) return 0.0;
-    const double chi = ActiveIndicator(width_m > 0.0 ? s_m : s_chi_m, s_bar_m, width_m, shape);
+    // The dynamics' indicator (control.h). The sharp step is taken at s_chi,
+    // never equal to s_bar, so its value 1/2 at the jump never enters.
+    const double chi = SmoothIndicator(width_m > 0.0 ? s_m : s_chi_m, s_bar_m, width_m);
     if (chi == 0.0) return 0.0;
     const double ei = rod->BendingStiffnessAt(s_m);
     const double mu = mu_tilde_per_m * ei * chi;
@@ -219,42 +215,10 @@ double ClosestArcLength(const Shot& shot, const Eigen::Vector2d& target) {
 
 }  // namespace
 
-double ActiveIndicator(double s_m, double s_bar_m, double width_m) {
-  return ActiveIndicator(s_m, s_bar_m, width_m, IndicatorShape::kTanh);
-}
-
-double ActiveIndicator(double s_m, double s_bar_m, double width_m, IndicatorShape shape) {
-  if (width_m <= 0.0) return s_m <= s_bar_m ? 1.0 : 0.0;
-  if (shape == IndicatorShape::kTanh) return 0.5 * (1.0 - std::tanh(2.0 * (s_m - s_bar_m) / width_m));
-  const double x = (s_m - s_bar_m) / width_m + 0.5;
-  if (x <= 0.0) return 1.0;
-  if (x >= 1.0) return 0.0;  // exactly passive beyond s_bar + w/2
-  return std::clamp(1.0 - x * x * x * (x * (6.0 * x - 15.0) + 10.0), 0.0, 1.0);
-}
-
-namespace {
-
-// An antiderivative of chi: F(s) with F' = chi, so int_0^s chi = F(s) - F(0).
-double IndicatorAntiderivative(double s_m, double s_bar_m, double w, IndicatorShape shape) {
-  if (shape == IndicatorShape::kTanh)  // d/ds logcosh(2(s - s_bar)/w) = (2/w) tanh(.)
-    return 0.5 * s_m - 0.25 * w * LogCosh(2.0 * (s_m - s_bar_m) / w);
-  // Smootherstep: chi = 1 - S(x), int S dx = x^6 - 3 x^5 + 5/2 x^4.
-  const double a = s_bar_m - 0.5 * w;
-  if (s_m <= a) return s_m;
-  const double x = std::min((s_m - a) / w, 1.0);
-  const double x4 = x * x * x * x;
-  return a + w * (x - (x4 * x * x - 3.0 * x4 * x + 2.5 * x4));
-}
-
-}  // namespace
-
 double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, double s_bar_m, double base_angle_rad,
-                             double indicator_width_m, IndicatorShape shape) {
+                             double indicator_width_m) {
   // J(s) = mu_tilde int_0^s chi (eq. 7 divided by EI).
-  const double j = indicator_width_m <= 0.0
-                       ? mu_tilde_per_m * std::min(s_m, s_bar_m)
-                       : mu_tilde_per_m * (IndicatorAntiderivative(s_m, s_bar_m, indicator_width_m, shape) -
-                                           IndicatorAntiderivative(0.0, s_bar_m, indicator_width_m, shape));
+  const double j = mu_tilde_per_m * SmoothIndicatorIntegral(s_m, s_bar_m, std::max(indicator_width_m, 0.0));
   const double phi = std::atan(slope);
   const double psi0 = WrapAngle(phi - base_angle_rad);
   return phi - 2.0 * std::atan(std::tan(0.5 * psi0) * std::exp(-j));
@@ -295,11 +259,9 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
   if (p.active) {
     p.mu_tilde_per_m = scenario.control->mu_tilde_per_m;
     p.width_m = options.sharp_indicator ? 0.0 : scenario.control->indicator_width_m;
-    p.shape = options.indicator_shape;
   }
   EquilibriumSolution sol;
   sol.sharp_indicator = !p.active || p.width_m <= 0.0;
-  sol.indicator_shape = options.indicator_shape;
   sol.obstacles_ignored = !scenario.obstacles.empty();
   if (scenario.target) {
     p.has_target = true;
@@ -435,7 +397,7 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
     sol.theta_closed_form_rad.reserve(sol.s_m.size());
     for (size_t i = 0; i < sol.s_m.size(); ++i) {
       const double th = p.active ? TargetAtInfinityTheta(sol.s_m[i], p.slope, p.mu_tilde_per_m, s_bar, p.base_angle_rad,
-                                                         p.width_m, p.shape)
+                                                         p.width_m)
                                  : p.base_angle_rad;
       sol.theta_closed_form_rad.push_back(th);
       sol.closed_form_max_error_rad = std::max(sol.closed_form_max_error_rad, std::abs(th - sol.theta_rad[i]));

@@ -60,20 +60,11 @@
 
 namespace octoarm::simulation {
 
-// Smooth indicator 1{s <= s_bar} of eq. (7), shared with the dynamic
-// simulator so both solve the same closed loop:
-//     chi(s) = 0.5 (1 - tanh(2 (s - s_bar) / width)),
-// equal to 1/2 at s_bar and falling from ~0.88 to ~0.12 over s_bar -+ width/2.
-// width_m <= 0 gives the sharp indicator 1{s <= s_bar}.
-double ActiveIndicator(double s_m, double s_bar_m, double width_m);
-
-// Shape of the smooth indicator. kTanh is ActiveIndicator above. kSmootherstep
-// is 1 - S(x), S(x) = x^3 (10 - 15 x + 6 x^2), x = (s - s_bar)/width + 1/2
-// clamped to [0, 1]: C2, 1/2 at s_bar, exactly 0 beyond s_bar + width/2 (the
-// form simulation/control.h's SmoothIndicator uses). The equilibrium matches a
-// dynamic run only when both use the same shape and width.
-enum class IndicatorShape { kTanh, kSmootherstep };
-double ActiveIndicator(double s_m, double s_bar_m, double width_m, IndicatorShape shape);
+// The indicator 1{s <= s_bar} of eq. (7) is simulation/control.h's
+// SmoothIndicator (quintic smootherstep of width control.indicator_width, or
+// the sharp step), the same function the dynamic simulator uses, so a
+// settled run and this solution are the same closed loop (checked by
+// settling_long_test).
 
 struct EquilibriumOptions {
   // Number of output elements N (nodes s_i = i L / N); 0 = scenario.rod.elements.
@@ -87,7 +78,6 @@ struct EquilibriumOptions {
   // Use the sharp indicator 1{s <= s_bar} instead of the smooth one of width
   // control.indicator_width_m (the closed form of Sec. IV-C assumes it).
   bool sharp_indicator = false;
-  IndicatorShape indicator_shape = IndicatorShape::kTanh;
 
   bool Check(std::string* error) const;
 };
@@ -112,7 +102,6 @@ struct EquilibriumSolution {
   // RK4 steps used over [0, L].
   int integration_steps = 0;
   bool sharp_indicator = false;
-  IndicatorShape indicator_shape = IndicatorShape::kTanh;  // when not sharp
   bool obstacles_ignored = false;
   bool target_moving = false;
   bool target_at_infinity = false;
@@ -136,11 +125,11 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
 // (checked to round-off; no typo). The paper's aside theta(s_bar) -> atan(-1/m)
 // is the interior closest-point condition alpha(s_bar) = +-pi/2; with the tip
 // as closest point (s_bar = L, used here) it does not apply, and theta -> atan(m)
-// as J grows. The form above is used because it also covers m = 0 and a base angle. indicator_width_m <= 0: sharp indicator,
-// J = mu_tilde min(s, s_bar); otherwise the smooth ActiveIndicator of the
-// given shape, integrated exactly.
+// as J grows. The form above is used because it also covers m = 0 and a
+// base angle. J = mu_tilde SmoothIndicatorIntegral(s; s_bar, width)
+// (control.h): mu_tilde min(s, s_bar) for indicator_width_m <= 0 (sharp),
+// otherwise the exact integral of the smootherstep indicator.
 double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, double s_bar_m,
-                             double base_angle_rad = 0.0, double indicator_width_m = 0.0,
-                             IndicatorShape shape = IndicatorShape::kTanh);
+                             double base_angle_rad = 0.0, double indicator_width_m = 0.0);
 
 }  // namespace octoarm::simulation

@@ -5,6 +5,8 @@
 
 #include "simulation/equilibrium.h"
 
+#include "simulation/control.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -72,19 +74,35 @@ double PolylineClosest(const EquilibriumSolution& sol, const Eigen::Vector2d& ta
   return best_s;
 }
 
-TEST(ActiveIndicator, SmoothAndSharp) {
-  EXPECT_DOUBLE_EQ(ActiveIndicator(0.1, 0.1, 0.01), 0.5);
-  EXPECT_NEAR(ActiveIndicator(0.095, 0.1, 0.01), 0.5 * (1.0 + std::tanh(1.0)), 1e-15);
-  EXPECT_NEAR(ActiveIndicator(0.2, 0.1, 0.01), 0.0, 1e-8);
-  EXPECT_EQ(ActiveIndicator(0.1, 0.1, 0.0), 1.0);
-  EXPECT_EQ(ActiveIndicator(0.1000001, 0.1, 0.0), 0.0);
-  const auto kS = IndicatorShape::kSmootherstep;
-  EXPECT_DOUBLE_EQ(ActiveIndicator(0.1, 0.1, 0.01, kS), 0.5);
-  EXPECT_EQ(ActiveIndicator(0.095, 0.1, 0.01, kS), 1.0);
-  EXPECT_EQ(ActiveIndicator(0.1051, 0.1, 0.01, kS), 0.0);
-  EXPECT_GE(ActiveIndicator(0.105, 0.1, 0.01, kS), 0.0);
+// The indicator the equilibrium shares with the dynamics (control.h): the
+// quintic smootherstep written out here, and its integral against a
+// composite Simpson rule.
+TEST(SmoothIndicator, ValuesAndExactIntegral) {
+  EXPECT_DOUBLE_EQ(SmoothIndicator(0.1, 0.1, 0.01), 0.5);
+  EXPECT_EQ(SmoothIndicator(0.095, 0.1, 0.01), 1.0);
+  EXPECT_NEAR(SmoothIndicator(0.105, 0.1, 0.01), 0.0, 1e-15);
+  EXPECT_EQ(SmoothIndicator(0.10501, 0.1, 0.01), 0.0);  // exactly passive beyond s_bar + w/2
+  EXPECT_GE(SmoothIndicator(0.105, 0.1, 0.01), 0.0);
   // x = 0.75: 1 - (10 x^3 - 15 x^4 + 6 x^5) = 0.103515625.
-  EXPECT_NEAR(ActiveIndicator(0.1025, 0.1, 0.01, kS), 0.103515625, 1e-14);
+  EXPECT_NEAR(SmoothIndicator(0.1025, 0.1, 0.01), 0.103515625, 1e-14);
+  EXPECT_EQ(SmoothIndicator(0.0999999, 0.1, 0.0), 1.0);
+  EXPECT_EQ(SmoothIndicator(0.1000001, 0.1, 0.0), 0.0);
+  for (double w : {0.0, 0.01, 0.04}) {
+    for (double s_bar : {0.003, 0.1, 0.2}) {
+      for (double s : {0.0, 0.05, 0.098, 0.1, 0.103, 0.2}) {
+        const int n = 20000;  // even
+        double simpson = 0.0;
+        for (int i = 0; i <= n; ++i) {
+          const double wgt = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+          simpson += wgt * SmoothIndicator(s * i / n, s_bar, w);
+        }
+        simpson *= s / n / 3.0;
+        // The sharp step's jump costs Simpson O(h).
+        EXPECT_NEAR(SmoothIndicatorIntegral(s, s_bar, w), simpson, w == 0.0 ? 2.0 * s / n : 1e-12)
+            << "w " << w << " s_bar " << s_bar << " s " << s;
+      }
+    }
+  }
 }
 
 // The closed form solves theta_s = mu_tilde chi (m cos theta - sin theta)/sqrt(1+m^2)
@@ -94,20 +112,18 @@ TEST(TargetAtInfinityTheta, SatisfiesOdeAndMatchesPaperFormula) {
   for (double m : {0.5, 1.0, 2.0, -1.5, 0.0}) {
     for (double mu : {10.0, 30.0}) {
       for (double width : {0.0, 0.01}) {
-        for (auto shape : {IndicatorShape::kTanh, IndicatorShape::kSmootherstep}) {
+        {
           for (double base : {0.0, 0.3}) {
             const double s_bar = 0.15;
             for (double s = 0.0025; s < 0.2; s += 0.005) {
               if (width == 0.0 && std::abs(s - s_bar) < 2 * ds) continue;
-              const double th = TargetAtInfinityTheta(s, m, mu, s_bar, base, width, shape);
-              const double dth = (TargetAtInfinityTheta(s + ds, m, mu, s_bar, base, width, shape) -
-                                  TargetAtInfinityTheta(s - ds, m, mu, s_bar, base, width, shape)) /
+              const double th = TargetAtInfinityTheta(s, m, mu, s_bar, base, width);
+              const double dth = (TargetAtInfinityTheta(s + ds, m, mu, s_bar, base, width) -
+                                  TargetAtInfinityTheta(s - ds, m, mu, s_bar, base, width)) /
                                  (2 * ds);
               double chi;
               if (width == 0.0) {
                 chi = s <= s_bar ? 1.0 : 0.0;
-              } else if (shape == IndicatorShape::kTanh) {
-                chi = 0.5 * (1.0 - std::tanh(2 * (s - s_bar) / width));
               } else {
                 const double x = std::clamp((s - s_bar) / width + 0.5, 0.0, 1.0);
                 chi = 1.0 - (10 * std::pow(x, 3) - 15 * std::pow(x, 4) + 6 * std::pow(x, 5));
@@ -118,7 +134,7 @@ TEST(TargetAtInfinityTheta, SatisfiesOdeAndMatchesPaperFormula) {
                 EXPECT_NEAR(th, PaperClosedForm(s, m, mu, s_bar), 1e-12);
               }
             }
-            EXPECT_NEAR(TargetAtInfinityTheta(0.0, m, mu, s_bar, base, width, shape), base, 1e-14);
+            EXPECT_NEAR(TargetAtInfinityTheta(0.0, m, mu, s_bar, base, width), base, 1e-14);
           }
         }
       }
@@ -157,12 +173,10 @@ TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
 // Smooth indicators at infinity: the reported closed form (exact integral of
 // the indicator) still matches; checked here also against the ODE residual.
 TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
-  for (auto shape : {IndicatorShape::kTanh, IndicatorShape::kSmootherstep}) {
+  {
     Scenario sc = BaseScenario(30.0);
     sc.target->at_infinity_slope = 1.0;
-    EquilibriumOptions opt;
-    opt.indicator_shape = shape;
-    const EquilibriumSolution sol = SolveEquilibrium(sc, opt);
+    const EquilibriumSolution sol = SolveEquilibrium(sc);
     ASSERT_EQ(sol.theta_closed_form_rad.size(), sol.theta_rad.size());
     EXPECT_LT(sol.closed_form_max_error_rad, 1e-6);
     EXPECT_FALSE(sol.sharp_indicator);
@@ -172,20 +186,23 @@ TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
   }
 }
 
-// The two smooth shapes (same width) give slightly different equilibria; the
-// difference is printed for the choice of a shared convention.
-TEST(SolveEquilibrium, IndicatorShapeSensitivity) {
+// The smooth indicator (width 0.01) against the sharp one: the width moves
+// the effective end of the active part by O(w^2) only (the smootherstep is
+// symmetric about s_bar), so the two equilibria are close; printed for
+// docs/simulation.md.
+TEST(SolveEquilibrium, SmoothIndicatorIsCloseToSharp) {
   const Scenario sc = FiniteTarget(0.1, 0.1, 30.0);
-  EquilibriumOptions tanh_opt, step_opt;
-  step_opt.indicator_shape = IndicatorShape::kSmootherstep;
-  const EquilibriumSolution a = SolveEquilibrium(sc, tanh_opt), b = SolveEquilibrium(sc, step_opt);
+  EquilibriumOptions sharp_opt;
+  sharp_opt.sharp_indicator = true;
+  const EquilibriumSolution a = SolveEquilibrium(sc, sharp_opt), b = SolveEquilibrium(sc);
+  EXPECT_TRUE(a.sharp_indicator);
+  EXPECT_FALSE(b.sharp_indicator);
   double diff = 0.0;
   for (size_t i = 0; i < a.s_m.size(); ++i) diff = std::max(diff, std::hypot(a.x_m[i] - b.x_m[i], a.y_m[i] - b.y_m[i]));
   std::printf(
-      "target (0.1, 0.1), mu 30, w 0.01: tanh s_bar %.5f |rho| %.3e; smootherstep s_bar %.5f |rho| %.3e; "
+      "target (0.1, 0.1), mu 30: sharp s_bar %.5f |rho| %.3e; smootherstep w 0.01 s_bar %.5f |rho| %.3e; "
       "max position difference %.3e m\n",
       a.s_bar_m, a.distance_to_target_m, b.s_bar_m, b.distance_to_target_m, diff);
-  EXPECT_EQ(b.indicator_shape, IndicatorShape::kSmootherstep);
   EXPECT_LT(diff, 5e-3);
 }
 

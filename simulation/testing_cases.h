@@ -79,30 +79,51 @@ inline Scenario ObstacleCase() {
   return s;
 }
 
-// Sec. V-A.4: arm straight along +y, two discs forming a gap to its left, the
-// target on the far side of the gap.
+// Sec. V-A.4: arm straight along +y (base angle pi/2), threaded through a
+// hole between two discs of radius 15 mm whose centres lie on the line
+// y = 0.08 m at x = -+0.022 m: the gap between their surfaces is 14 mm,
+// 1.09 times the local arm diameter there (gamma(0.08) = 6.4 mm), so the
+// arm starts through the hole with 0.6 mm of clearance on each side. The
+// target (-0.07, 0.15) m is beyond the hole and to the left: without the
+// discs the arm would curl from the base and cross y = 0.08 at x = -30 mm,
+// inside the left disc; with them the part below the gap is held and the
+// part beyond it bends toward the target. mu_tilde 40: the hole acts as a
+// second clamp and the run settles (1.2 mm from the target from 2 s on; no
+// limit cycle, unlike bend formation at 40).
 inline Scenario HoleCase() {
   Scenario s = PaperArm("hole");
   s.comment =
-      "Sec. V-A.4, squeezing through a hole: arm straight along the vertical, two discs leave a gap "
-      "to its left, target beyond the gap.";
+      "Sec. V-A.4, squeezing through a hole: arm straight along the vertical through a 14 mm gap (1.09 local "
+      "arm diameters) between two discs (r 15 mm, centres (-+0.022, 0.08) m); target (-0.07, 0.15) m beyond "
+      "the hole to the left; the part beyond the gap bends to the target, the part below is held by the discs.";
   s.initial.base_angle_rad = M_PI / 2.0;
   s.target = TargetParameters{};
-  s.target->position_m = Eigen::Vector2d(-0.1, 0.12);
-  s.obstacles.push_back(Obstacle{Eigen::Vector2d(-0.063, 0.052), 0.015});
-  s.obstacles.push_back(Obstacle{Eigen::Vector2d(-0.033, 0.092), 0.015});
+  s.target->position_m = Eigen::Vector2d(-0.07, 0.15);
+  s.obstacles.push_back(Obstacle{Eigen::Vector2d(-0.022, 0.08), 0.015});
+  s.obstacles.push_back(Obstacle{Eigen::Vector2d(0.022, 0.08), 0.015});
+  s.control->mu_tilde_per_m = 40.0;
   s.time.duration_s = 3.0;
   return s;
 }
 
-// Sec. V-B: target above the mid-section moving left at 0.2 m/s.
+// Sec. V-B: target above the mid-section moving left at 0.2 m/s for 1 s
+// (the paper's figure shows t = 0 to 1 s). Our arm is slower than the
+// authors' (docs/simulation.md): at mu_tilde 100 the target outruns it (the
+// distance grows from 80 to 96 mm); at 200 the distance falls to 42 mm by
+// 1 s, the closest point moves 0.18 m left with the target, and the bend
+// (a kink of about -170 1/m just beyond s_bar, where the passive part trails
+// in the water) moves from s = 0.12 to 0.17 m. The gain only has to hold for
+// this 1-s transient; the static limit cycle above ~35 does not apply.
 inline Scenario MovingTarget() {
   Scenario s = PaperArm("moving_target");
-  s.comment = "Sec. V-B, moving target: starts above the mid-section, moves left at 0.2 m/s for 1 s.";
+  s.comment =
+      "Sec. V-B, moving target: starts at (0.1, 0.08) m, above the mid-section, and moves left at 0.2 m/s for 1 s; "
+      "mu_tilde 200: a bend forms at s_bar and propagates toward the tip (s_bar 0.10 -> 0.16 m) while the closest "
+      "point follows the target 0.18 m to the left and the distance falls from 80 to 42 mm.";
   s.target = TargetParameters{};
-  s.target->position_m = Eigen::Vector2d(0.12, 0.08);
+  s.target->position_m = Eigen::Vector2d(0.1, 0.08);
   s.target->velocity_m_per_s = Eigen::Vector2d(-0.2, 0.0);
-  s.control->mu_tilde_per_m = 100.0;
+  s.control->mu_tilde_per_m = 200.0;
   s.time.duration_s = 1.0;
   return s;
 }
