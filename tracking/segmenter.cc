@@ -1,0 +1,415 @@
+#include "tracking/segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "tracking/video_source.h"
+
+namespace octoarm::tracking {
+namespace {
+
+// A component smaller than a disc of radius 3 px cannot be thinned into a path.
+constexpr double kMinArmAreaPx = 28.0;
+// Grid step [px] of the pixels that estimate a frame's brightness gain.
+constexpr int kGainGridPx = 4;
+// Margin [px] around the component's bounding box kept for the later stages.
+constexpr int kRoiMarginPx = 3;
+
+// Median of the ratio frame / background over a sparse grid: the arm covers
+// a small part of the image, so the median follows the illumination only.
+double BrightnessGain(const cv::Mat& frame, const cv::Mat& background) {
+  std::vector<float> ratios;
+  ratios.reserve((frame.rows / kGainGridPx + 1) * (frame.cols / kGainGridPx + 1));
+  const int channels = frame.channels();
+  for (int y = kGainGridPx / 2; y < frame.rows; y += kGainGridPx) {
+    const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
+    const std::uint8_t* b = background.ptr<std::uint8_t>(y);
+    for (int x = kGainGridPx / 2; x < frame.cols; x += kGainGridPx) {
+      int sf = 0, sb = 0;
+      for (int c = 0; c < channels; ++c) {
+        sf += f[x * channels + c];
+        sb += b[x * channels + c];
+      }
+      // Very dark pixels carry no brightness information.
+      if (sb >= 8 * channels) ratios.push_back(static_cast<float>(sf) / static_cast<float>(sb));
+    }
+  }
+  if (ratios.empty()) return 1.0;
+  auto middle = ratios.begin() + ratios.size() / 2;
+  std::nth_element(ratios.begin(), middle, ratios.end());
+  return *middle;
+}
+
+// max over channels of |frame - gain * background|: each channel's difference
+// is proportional to the arm's coverage of a pixel, so the maximum is too
+// (anti-aliased edges stay linear), and no channel's contrast is averaged away.
+cv::Mat Difference(const cv::Mat& frame, const cv::Mat& background, double gain) {
+  cv::Mat out(frame.size(), CV_8U);
+  const int channels = frame.channels();
+  const int fixed_gain = static_cast<int>(std::lround(gain * 65536.0));
+  for (int y = 0; y < frame.rows; ++y) {
+    const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
+    const std::uint8_t* b = background.ptr<std::uint8_t>(y);
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < frame.cols; ++x) {
+      int best = 0;
+      for (int c = 0; c < channels; ++c) {
+        const int scaled = (b[x * channels + c] * fixed_gain + 32768) >> 16;
+        best = std::max(best, std::abs(f[x * channels + c] - scaled));
+      }
+      o[x] = static_cast<std::uint8_t>(std::min(best, 255));
+    }
+  }
+  return out;
+}
+
+std::vector<double> Histogram(const cv::Mat& image) {
+  std::vector<double> histogram(256, 0.0);
+  std::vector<std::uint32_t> counts(256, 0);
+  for (int y = 0; y < image.rows; ++y) {
+    const std::uint8_t* row = image.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x) ++counts[row[x]];
+  }
+  for (int i = 0; i < 256; ++i) histogram[i] = counts[i];
+  return histogram;
+}
+
+// The per-frame threshold: Otsu splits the difference histogram into
+// background and arm; the threshold is Otsu's, or lower when the background
+// class is tight: `noise_sigmas` of its standard deviations above its mean.
+// A low threshold keeps the thin, low-contrast tip; the centre of a chord
+// across the arm is unbiased by the level anyway (both edges move alike).
+double ChooseThreshold(const cv::Mat& difference, double noise_sigmas) {
+  const std::vector<double> histogram = Histogram(difference);
+  const int otsu = OtsuThreshold(histogram);
+  double weight = 0, sum = 0, sum2 = 0;
+  for (int i = 0; i <= otsu; ++i) {
+    weight += histogram[i];
+    sum += i * histogram[i];
+    sum2 += static_cast<double>(i) * i * histogram[i];
+  }
+  if (weight == 0) return std::max(1, otsu);
+  const double mean = sum / weight;
+  const double sigma = std::sqrt(std::max(0.0, sum2 / weight - mean * mean));
+  return std::max(1.0, std::min<double>(otsu, mean + noise_sigmas * std::max(sigma, 0.5)));
+}
+
+cv::Mat SmoothedDifference(const cv::Mat& frame, const cv::Mat& background, double gain, int blur_px) {
+  cv::Mat difference = Difference(frame, background, gain);
+  if (blur_px > 1) cv::GaussianBlur(difference, difference, cv::Size(blur_px, blur_px), 0);
+  return difference;
+}
+
+cv::Mat CleanMask(const cv::Mat& difference, double threshold) {
+  cv::Mat binary;
+  cv::threshold(difference, binary, threshold, 255, cv::THRESH_BINARY);
+  // Closing with a 3x3 cross bridges one-pixel cracks. No opening: it would
+  // cut the tip (under 3 px wide), and specks off the arm are dropped anyway
+  // when the component at the base is chosen.
+  static const cv::Mat cross = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
+  cv::morphologyEx(binary, binary, cv::MORPH_CLOSE, cross);
+  return binary;
+}
+
+// Per-pixel, per-channel median over `frames`, skipping pixels where
+// `exclude[k]` is set (when given). `known` counts the frames used.
+cv::Mat PixelMedian(const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>* exclude, cv::Mat* known) {
+  const cv::Mat& first = frames.front();
+  const int channels = first.channels();
+  cv::Mat out(first.size(), first.type(), cv::Scalar::all(0));
+  if (known) *known = cv::Mat::zeros(first.size(), CV_32S);
+  std::vector<std::uint8_t> values(frames.size());
+  for (int y = 0; y < first.rows; ++y) {
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < first.cols; ++x) {
+      for (int c = 0; c < channels; ++c) {
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+          if (exclude && (*exclude)[k].at<std::uint8_t>(y, x)) continue;
+          values[n++] = frames[k].ptr<std::uint8_t>(y)[x * channels + c];
+        }
+        if (c == 0 && known) known->at<int>(y, x) = static_cast<int>(n);
+        if (n == 0) continue;
+        std::nth_element(values.begin(), values.begin() + n / 2, values.begin() + n);
+        o[x * channels + c] = values[n / 2];
+      }
+    }
+  }
+  return out;
+}
+
+// Fills the pixels of `image` where `unknown` is set from the known pixels
+// around them, ring by ring inwards: each pass gives the unknown pixels next
+// to known ones the mean of their known 3x3 neighbours.
+void FillUnknown(cv::Mat& image, const cv::Mat& unknown) {
+  if (cv::countNonZero(unknown) == 0) return;
+  cv::Mat weight;
+  cv::Mat known = unknown == 0;
+  if (cv::countNonZero(known) == 0) return;  // nothing to fill from.
+  known.convertTo(weight, CV_32F, 1.0 / 255.0);
+  cv::Mat value;
+  image.convertTo(value, CV_32F);
+  std::vector<cv::Mat> planes;
+  cv::split(value, planes);
+  for (cv::Mat& plane : planes) plane = plane.mul(weight);
+  cv::Mat remaining = unknown.clone();
+  while (cv::countNonZero(remaining) > 0) {
+    cv::Mat weight_sum;
+    cv::boxFilter(weight, weight_sum, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false);
+    const cv::Mat ready = (weight_sum > 0.5f) & remaining;
+    for (cv::Mat& plane : planes) {
+      cv::Mat sum;
+      cv::boxFilter(plane, sum, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false);
+      cv::Mat mean = sum / cv::max(weight_sum, 1e-6f);
+      mean.copyTo(plane, ready);
+    }
+    weight.setTo(1.0f, ready);
+    remaining.setTo(0, ready);
+  }
+  cv::merge(planes, value);
+  value.convertTo(image, image.type());
+}
+
+// The label of the component with a pixel nearest to `base` within `radius`; 0: none.
+int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double radius) {
+  const int x0 = std::max(0, static_cast<int>(std::floor(base.x() - radius)));
+  const int x1 = std::min(labels.cols - 1, static_cast<int>(std::ceil(base.x() + radius)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(base.y() - radius)));
+  const int y1 = std::min(labels.rows - 1, static_cast<int>(std::ceil(base.y() + radius)));
+  int best = 0;
+  double best_d2 = radius * radius;
+  for (int y = y0; y <= y1; ++y) {
+    const int* row = labels.ptr<int>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if (row[x] == 0) continue;
+      const double d2 = (x - base.x()) * (x - base.x()) + (y - base.y()) * (y - base.y());
+      if (d2 <= best_d2) {
+        best_d2 = d2;
+        best = row[x];
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+bool SegmenterOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (background_samples < 3) return fail("segmenter.background_samples = " + std::to_string(background_samples) + ", must be >= 3");
+  if (blur_px < 1 || blur_px % 2 == 0) return fail("segmenter.blur_px = " + std::to_string(blur_px) + ", must be odd and >= 1");
+  if (!(noise_sigmas > 0)) return fail("segmenter.noise_sigmas must be > 0");
+  if (!(base_search_fraction > 0 && base_search_fraction <= 1)) return fail("segmenter.base_search_fraction must be in (0, 1]");
+  return true;
+}
+
+int OtsuThreshold(const std::vector<double>& histogram) {
+  double total = 0, sum = 0;
+  for (int i = 0; i < 256; ++i) {
+    total += histogram[i];
+    sum += i * histogram[i];
+  }
+  double weight_low = 0, sum_low = 0, best = -1;
+  int threshold = 0;
+  for (int t = 0; t < 255; ++t) {
+    weight_low += histogram[t];
+    sum_low += t * histogram[t];
+    const double weight_high = total - weight_low;
+    if (weight_low == 0 || weight_high == 0) continue;
+    const double mean_low = sum_low / weight_low, mean_high = (sum - sum_low) / weight_high;
+    const double between = weight_low * weight_high * (mean_low - mean_high) * (mean_low - mean_high);
+    if (between > best) {
+      best = between;
+      threshold = t;
+    }
+  }
+  return threshold;
+}
+
+cv::Mat LoadBackgroundImage(const std::string& path, cv::Size frame_size, int channels) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  if (image.empty()) throw InputError(path, "cannot read the background image");
+  image = ToWorkingImage(image);
+  if (image.size() != frame_size) {
+    throw InputError(path, "the background is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                               " px, the video " + std::to_string(frame_size.width) + "x" +
+                               std::to_string(frame_size.height));
+  }
+  if (image.channels() != channels) cv::cvtColor(image, image, channels == 1 ? cv::COLOR_BGR2GRAY : cv::COLOR_GRAY2BGR);
+  return image;
+}
+
+cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
+                           const SegmenterOptions& options) {
+  CV_Assert(!samples.empty());
+  // 1. Bring every sample to a common brightness (flicker), then a first median.
+  std::vector<double> levels;
+  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
+  std::vector<double> sorted = levels;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double reference = sorted[sorted.size() / 2];
+  std::vector<cv::Mat> normalized(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  cv::Mat first = PixelMedian(normalized, nullptr, nullptr);
+
+  // 2. Where the arm is seen in each sample (dilated for its soft edges), and its colour there.
+  std::vector<cv::Mat> arm(samples.size());
+  const int channels = first.channels();
+  std::vector<double> arm_sum(channels, 0.0), arm_sum2(channels, 0.0);
+  double arm_count = 0;
+  const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
+    const double t = ChooseThreshold(difference, options.noise_sigmas);
+    const cv::Mat mask = CleanMask(difference, t);
+    cv::Mat core;
+    cv::erode(mask, core, grow);
+    for (int y = 0; y < core.rows; ++y) {
+      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
+      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
+      for (int x = 0; x < core.cols; ++x) {
+        if (!m[x]) continue;
+        for (int c = 0; c < channels; ++c) {
+          arm_sum[c] += v[x * channels + c];
+          arm_sum2[c] += v[x * channels + c] * v[x * channels + c];
+        }
+        ++arm_count;
+      }
+    }
+    cv::dilate(mask, arm[k], grow);
+  }
+
+  // 3. The median again, without the arm.
+  cv::Mat known;
+  cv::Mat background = PixelMedian(normalized, &arm, &known);
+  cv::Mat unknown = known == 0;
+
+  // 4. Pixels covered in every sample show the arm itself: classified as
+  // arm rather than background by two per-channel Gaussian colour models
+  // (the arm's from where it was seen, the background's from the rest), and
+  // connected to the base.
+  if (arm_count > 0) {
+    std::vector<double> arm_mean(channels), arm_var(channels), bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
+    double bg_count = 0;
+    for (int y = 0; y < background.rows; ++y) {
+      const std::uint8_t* v = background.ptr<std::uint8_t>(y);
+      const std::uint8_t* u = unknown.ptr<std::uint8_t>(y);
+      for (int x = 0; x < background.cols; ++x) {
+        if (u[x]) continue;
+        for (int c = 0; c < channels; ++c) {
+          bg_sum[c] += v[x * channels + c];
+          bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
+        }
+        ++bg_count;
+      }
+    }
+    std::vector<double> bg_mean(channels), bg_var(channels);
+    double log_ratio = 0;  // log of the two models' normalisations.
+    for (int c = 0; c < channels; ++c) {
+      arm_mean[c] = arm_sum[c] / arm_count;
+      arm_var[c] = std::max(1.0, arm_sum2[c] / arm_count - arm_mean[c] * arm_mean[c]);
+      bg_mean[c] = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
+      bg_var[c] = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean[c] * bg_mean[c]) : 1e9;
+      log_ratio += std::log(arm_var[c]) - std::log(bg_var[c]);
+    }
+    cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
+    for (int y = 0; y < background.rows; ++y) {
+      const std::uint8_t* v = background.ptr<std::uint8_t>(y);
+      std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
+      for (int x = 0; x < background.cols; ++x) {
+        double arm_d2 = 0, bg_d2 = 0;
+        for (int c = 0; c < channels; ++c) {
+          const double value = v[x * channels + c];
+          arm_d2 += (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c];
+          bg_d2 += (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
+        }
+        a[x] = arm_d2 + log_ratio < bg_d2 ? 255 : 0;
+      }
+    }
+    armlike |= unknown;
+    cv::Mat labels;
+    cv::connectedComponents(armlike, labels, 8, CV_32S);
+    const double radius = options.base_search_fraction * std::hypot(background.cols, background.rows);
+    const int label = LabelNearBase(labels, base_px, radius);
+    if (label > 0) unknown |= labels == label;
+  }
+  cv::dilate(unknown, unknown, grow);
+  FillUnknown(background, unknown);
+  return background;
+}
+
+Segmenter::Segmenter(cv::Mat background, const Eigen::Vector2d& base_px, const SegmenterOptions& options)
+    : background_(std::move(background)), base_px_(base_px), options_(options) {
+  search_radius_px_ = options_.base_search_fraction * std::hypot(background_.cols, background_.rows);
+}
+
+Segmentation Segmenter::Segment(const cv::Mat& input) const {
+  Segmentation out;
+  cv::Mat frame = input;
+  if (frame.channels() != background_.channels()) {
+    cv::cvtColor(input, frame, background_.channels() == 1 ? cv::COLOR_BGR2GRAY : cv::COLOR_GRAY2BGR);
+  }
+  out.gain = options_.normalize_illumination ? BrightnessGain(frame, background_) : 1.0;
+  const cv::Mat difference = SmoothedDifference(frame, background_, out.gain, options_.blur_px);
+  out.threshold = ChooseThreshold(difference, options_.noise_sigmas);
+  const cv::Mat binary = CleanMask(difference, out.threshold);
+
+  cv::Mat labels, stats, centroids;
+  cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
+  const int label = LabelNearBase(labels, base_px_, search_radius_px_);
+  if (label == 0 || stats.at<int>(label, cv::CC_STAT_AREA) < kMinArmAreaPx) return out;
+
+  const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                     stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+  out.roi = cv::Rect(box.x - kRoiMarginPx, box.y - kRoiMarginPx, box.width + 2 * kRoiMarginPx,
+                     box.height + 2 * kRoiMarginPx) &
+            cv::Rect(0, 0, frame.cols, frame.rows);
+  cv::Mat component = labels(out.roi) == label;
+
+  // Holes (pale suckers, texture) are filled; the largest is kept for the
+  // self-crossing test (a loop of the arm encloses background).
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(component.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+  out.mask = cv::Mat::zeros(out.roi.size(), CV_8U);
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] >= 0) {
+      out.largest_hole_px = std::max(out.largest_hole_px, cv::contourArea(contours[i]));
+      continue;
+    }
+    cv::drawContours(out.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+    std::vector<cv::Point> outline = contours[i];
+    for (cv::Point& p : outline) p += out.roi.tl();
+    out.outline.push_back(std::move(outline));
+  }
+  out.difference = difference(out.roi).clone();
+
+  // Border contact: the farthest component pixel from the base on the image edge.
+  if (box.x == 0 || box.y == 0 || box.x + box.width == frame.cols || box.y + box.height == frame.rows) {
+    auto visit = [&](int x, int y) {
+      if (labels.at<int>(y, x) != label) return;
+      out.border_distance_from_base_px =
+          std::max(out.border_distance_from_base_px, std::hypot(x - base_px_.x(), y - base_px_.y()));
+    };
+    for (int x = 0; x < frame.cols; ++x) {
+      visit(x, 0);
+      visit(x, frame.rows - 1);
+    }
+    for (int y = 0; y < frame.rows; ++y) {
+      visit(0, y);
+      visit(frame.cols - 1, y);
+    }
+  }
+  out.found = true;
+  return out;
+}
+
+}  // namespace octoarm::tracking

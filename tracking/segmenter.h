@@ -1,0 +1,65 @@
+#pragma once
+// Tracking-internal: background subtraction and binarization (issue 5,
+// items 2-3). The background is the session's image of the empty scene or
+// an estimate from the video; each frame is scaled to the background's
+// brightness (flicker), differenced, thresholded by Otsu, cleaned by
+// morphology, and reduced to the connected component at the arm's base
+// with its holes filled.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "tracking/tracking.h"
+
+namespace octoarm::tracking {
+
+
+// Loads the background image; throws InputError naming the file when it
+// cannot be read or its size differs from the video's.
+cv::Mat LoadBackgroundImage(const std::string& path, cv::Size frame_size, int channels);
+
+// The empty scene estimated from sample frames (8-bit, their channels):
+// a per-pixel temporal median of brightness-normalised frames, recomputed
+// without the pixels where the arm was seen; pixels the arm covers in every
+// sample (near the base) are recognised by their arm-like appearance,
+// connected to `base_px`, and filled from the surrounding background.
+cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
+                           const SegmenterOptions& options);
+
+struct Segmentation {
+  bool found = false;    // a component was found near the base.
+  cv::Rect roi;          // the component's bounding box plus a margin, frame pixels.
+  cv::Mat mask;          // CV_8U 0/255 over `roi`: the component, holes filled.
+  cv::Mat difference;    // CV_8U over `roi`: the smoothed difference image.
+  double threshold = 0;  // on `difference`: foreground above.
+  double gain = 1;       // brightness scale applied to the background.
+  double largest_hole_px = 0;  // area of the largest hole that was filled.
+  // Largest distance from the base of a component pixel on the image border; -1: none.
+  double border_distance_from_base_px = -1;
+  std::vector<std::vector<cv::Point>> outline;  // outer contour(s), frame pixels.
+};
+
+class Segmenter {
+ public:
+  Segmenter(cv::Mat background, const Eigen::Vector2d& base_px, const SegmenterOptions& options);
+
+  // Thread-safe (const, no shared scratch).
+  Segmentation Segment(const cv::Mat& frame) const;
+
+  const cv::Mat& background() const { return background_; }
+
+ private:
+  cv::Mat background_;
+  Eigen::Vector2d base_px_;
+  SegmenterOptions options_;
+  double search_radius_px_;
+};
+
+// Otsu's threshold of a 256-bin histogram: the level t maximising the
+// between-class variance of {<= t} and {> t}.
+int OtsuThreshold(const std::vector<double>& histogram);
+
+}  // namespace octoarm::tracking

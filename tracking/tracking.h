@@ -1,0 +1,117 @@
+#pragma once
+// The tracking stage (issue 5): a session's video -> the arm's ordered
+// centerline in every frame (core/centerline.h). One entry point, TrackArm;
+// OpenCV stays behind this header.
+//
+// Per frame: background subtraction with illumination normalisation,
+// Otsu binarization, the connected component at the base with its holes
+// filled, ximgproc thinning into a skeleton graph, the base-to-tip path that
+// best agrees with the frame's marks (without marks: the longest geodesic
+// from the base), spurs pruned, ends recovered, sub-pixel refinement across
+// the mask, uniform resampling, and pixels -> lab metres by core/camera.h.
+
+#include <map>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/centerline.h"
+#include "core/session.h"
+
+namespace octoarm::tracking {
+
+struct SegmenterOptions {
+  // Frames sampled evenly over the range to estimate the background when the
+  // session has no background image.
+  int background_samples = 31;
+  // Scale every frame to the background's brightness before differencing, so
+  // a global illumination change (flicker) does not flood the mask.
+  bool normalize_illumination = true;
+  // Side [px] of the Gaussian kernel that smooths the difference image (odd; 1: none).
+  int blur_px = 3;
+  // The threshold is Otsu's, or lower when the background class below it is
+  // tight: this many of its standard deviations above its mean.
+  double noise_sigmas = 5.0;
+  // Radius, as a fraction of the image diagonal, within which the component
+  // nearest to the base is taken as the arm.
+  double base_search_fraction = 0.03;
+
+  bool Check(std::string* error) const;
+};
+
+enum class ThinningMethod { kZhangSuen, kGuoHall };
+
+struct CenterlineOptions {
+  ThinningMethod thinning = ThinningMethod::kZhangSuen;
+  // End branches shorter than this many local radii (the distance transform
+  // at their junction) are thinning artefacts and pruned.
+  double spur_radii = 2.0;
+  // The tip lies this many local radii (measured across the mask just
+  // before the end) inside the mask's end. A sharply imaged rounded tip is
+  // 1, a cut one 0; a tip only a few pixels wide loses its cap's contrast to
+  // blur and compression, and on rendered 640x480 mp4 its visible end lies
+  // about half a radius past the tip (tracking_accuracy_test).
+  double tip_inset_radii = 0.5;
+  // Points of the output centerline, base to tip, uniform in arc length.
+  int points = 101;
+  // A mark farther than this many local radii (+1 px for its own placement)
+  // from the centerline flags the frame.
+  double mark_tolerance_radii = 2.0;
+  // Marks below this likelihood (DeepLabCut's pcutoff) are ignored.
+  double min_mark_likelihood = 0.6;
+
+  bool Check(std::string* error) const;
+};
+
+struct TrackingOptions {
+  SegmenterOptions segmenter;
+  CenterlineOptions centerline;
+  // Threads that process frames, besides the one that decodes; 0: one per core.
+  int threads = 2;
+  // Frames in flight (decoded, in processing, waiting for the overlay): bounds memory.
+  int queue_frames = 8;
+  // Draw a progress line on a terminal (stderr).
+  bool progress = true;
+  // FourCC of overlay.mp4: "mp4v" (MPEG-4 Part 2, fast) or "avc1" (H.264).
+  std::string overlay_codec = "mp4v";
+  // Without base_direction_px in the session: fitted over this many first ok frames...
+  int base_direction_frames = 10;
+  // ...from the base to the centerline point at this fraction of its length.
+  double base_direction_arc_fraction = 0.1;
+
+  bool Check(std::string* error) const;
+};
+
+struct TrackingSummary {
+  int frames = 0;     // frames in the track (the range, as decoded).
+  int ok_frames = 0;  // frames with ok = true.
+  // Frames not ok, by reason (the text before any ':' detail).
+  std::map<std::string, int> reasons;
+  int decode_errors = 0;  // frames that failed to decode (also in `reasons`).
+  std::string video_kind;  // "video", "folder", "pattern" or "tiff".
+  std::string background;  // "session image" or "estimated from N frames".
+  double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
+  Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);
+  bool base_direction_fitted = false;  // true: the session gave none; fitted from the data.
+  double wall_seconds = 0.0;
+  double frames_per_second = 0.0;  // frames / wall_seconds, decode and overlay included.
+
+  // One line: "tracked 90/90 frames ok in 1.2 s (75 frames/s); background: ...".
+  std::string BriefReport() const;
+};
+
+struct TrackingResult {
+  CenterlineTrack track;
+  TrackingSummary summary;
+};
+
+// Tracks the arm through `session.video` over `session.frames`. `marks`
+// (nullable) are the session's marks (io::LoadMarkers). `overlay_path`
+// non-empty: also writes the overlay video there. Throws InputError for bad
+// input (unreadable video or background, base outside the image, no fps for
+// an image sequence, bad options); a frame that cannot be tracked or
+// decoded is a frame with ok = false and a reason, not an exception.
+TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
+                        const std::string& overlay_path);
+
+}  // namespace octoarm::tracking
