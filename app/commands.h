@@ -9,5 +9,7 @@ int RunValidate(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
 int RunEquilibrium(int argc, char** argv);
 int RunSynth(int argc, char** argv);
+int RunTrack(int argc, char** argv);
+int RunReconstruct(int argc, char** argv);
 
 }  // namespace octoarm::app

@@ -21,6 +21,10 @@ constexpr Command kCommands[] = {
     {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::RunSimulate},
     {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::RunEquilibrium},
     {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::RunSynth},
+    {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
+     octoarm::app::RunTrack},
+    {"reconstruct", "smooth arm, curvature, bend point and speed of a session (reconstruction.json)",
+     octoarm::app::RunReconstruct},
     {"validate", "check a scenario file or a session folder and print the resolved values",
      octoarm::app::RunValidate},
 };

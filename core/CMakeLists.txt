@@ -15,6 +15,7 @@ octoarm_add_library(NAME core
     io/session_io.cc
     io/output_writer.cc
     io/trajectory_io.cc
+    io/tracking_io.cc
   PUBLIC_LINK_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_LINK_LIBS spdlog::spdlog OpenSSL::Crypto)
 target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")
@@ -26,3 +27,4 @@ octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::co
 octoarm_add_test(NAME core/render_io_test SRCS io/render_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/signal_test SRCS signal_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/bend_test SRCS bend_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/tracking_io_test SRCS io/tracking_io_test.cc LINK_LIBS octoarm::core)
