@@ -2,14 +2,16 @@
 add_executable(octoarm
   main.cc
   cli.cc
+  compare_command.cc
   equilibrium_command.cc
   reconstruct_command.cc
+  run_command.cc
   session_run.cc
   simulate_command.cc
   simulation_run.cc
   synth_command.cc
   track_command.cc
   validate_command.cc)
-target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::core CLI11::CLI11)
+target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare octoarm::core CLI11::CLI11)
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -11,5 +11,7 @@ int RunEquilibrium(int argc, char** argv);
 int RunSynth(int argc, char** argv);
 int RunTrack(int argc, char** argv);
 int RunReconstruct(int argc, char** argv);
+int RunCompare(int argc, char** argv);
+int RunRun(int argc, char** argv);
 
 }  // namespace octoarm::app

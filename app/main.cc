@@ -25,6 +25,9 @@ constexpr Command kCommands[] = {
      octoarm::app::RunTrack},
     {"reconstruct", "smooth arm, curvature, bend point and speed of a session (reconstruction.json)",
      octoarm::app::RunReconstruct},
+    {"compare", "video against simulation: bend-speed profiles, metrics (comparison.json, report.html)",
+     octoarm::app::RunCompare},
+    {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunRun},
     {"validate", "check a scenario file or a session folder and print the resolved values",
      octoarm::app::RunValidate},
 };
@@ -39,7 +42,7 @@ void PrintUsage(std::FILE* stream) {
   std::fprintf(stream,
                "\nEvery command takes --out DIR, --quiet and --log-level LEVEL.\n"
                "Exit status: 0 success, 1 bad input or failed run, 2 bad command line.\n\n"
-               "Example:\n  octoarm validate data/scenarios/bend_formation.json --set control.mu_tilde=40\n");
+               "Example:\n  octoarm run data/sessions --out runs/all\n");
 }
 
 }  // namespace

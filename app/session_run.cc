@@ -1,14 +1,39 @@
 #include "app/session_run.h"
 
+#include <cmath>
+#include <fstream>
+
+#include "app/simulation_run.h"
+#include "compare/report.h"
+#include "core/error.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
 #include "core/io/tracking_io.h"
+#include "core/io/trajectory_io.h"
 #include "core/logging.h"
+#include "reconstruction/reconstruction.h"
 #include "tracking/tracking.h"
 
 namespace fs = std::filesystem;
 
 namespace octoarm::app {
+namespace {
+
+// NaN marks "not defined" inside the stage; files say it with null.
+nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+
+nlohmann::json NumbersOrNull(const std::vector<double>& values) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : values) out.push_back(NumberOrNull(v));
+  return out;
+}
+
+const char* SourceName(reconstruction::WeightSource source) {
+  return source == reconstruction::WeightSource::kUser ? "user" : "data";
+}
+
+
+}  // namespace
 
 SessionInputs LoadSessionInputs(const std::string& folder) {
   SessionInputs inputs;
@@ -60,6 +85,154 @@ RodParameters SessionRod(const Session& session) {
   }
   rod.length_m = session.arm_length_m;
   return rod;
+}
+
+void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
+                      const reconstruction::ReconstructionOptions& options, bool quiet) {
+  const fs::path tracking_file = out / "tracking.json";
+  CenterlineTrack track;
+  if (fs::exists(tracking_file)) {
+    track = io::LoadTrack(tracking_file.string());
+    log::Info("using {}", tracking_file.string());
+  } else {
+    track = TrackSession(inputs, out, /*overlay=*/true, quiet);
+  }
+  const Session& session = inputs.session;
+  // With a given base direction the lab x axis is that direction: base angle 0.
+  const std::optional<double> base_angle =
+      session.base_direction_px ? std::optional<double>(0.0) : std::nullopt;
+  const reconstruction::ReconstructionResult result =
+      reconstruction::Reconstruct(track, SessionRod(session), session.marker_arclengths_m, base_angle, options);
+  const reconstruction::ReconstructionSummary& summary = result.summary;
+  if (result.arm.frames.empty()) {
+    throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");
+  }
+
+  nlohmann::json body = io::TrajectoryToJson(result.arm);
+  for (std::size_t k = 0; k < result.arm.frames.size(); ++k) {
+    nlohmann::json& frame = body["frames"][k];
+    frame["index"] = result.frame_index[k];
+    frame["bridged"] = static_cast<bool>(result.bridged[k]);
+    frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
+  }
+  body["bend"] = io::BendToJson(result.bend);
+  if (!summary.bend_message.empty()) body["bend"]["message"] = summary.bend_message;
+  body["summary"] = {{"chi_r", summary.chi_r_n_per_m},
+                     {"chi_c", summary.chi_c_n_per_m},
+                     {"chi_u", summary.chi_u_n_m4},
+                     {"chi_r_source", SourceName(summary.chi_r_source)},
+                     {"chi_c_source", SourceName(summary.chi_c_source)},
+                     {"chi_u_source", SourceName(summary.chi_u_source)},
+                     {"centerline_noise", summary.centerline_noise_m},
+                     {"mark_noise", summary.mark_noise_m},
+                     {"discrepancy_ratio", summary.discrepancy_ratio},
+                     {"weight_rule", summary.weight_rule},
+                     {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
+                     {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
+                     {"frames_fitted", summary.frames_fitted},
+                     {"frames_bridged", summary.frames_bridged},
+                     {"frames_skipped", summary.frames_skipped},
+                     {"frames_unconverged", summary.frames_unconverged},
+                     {"wall_seconds", summary.wall_time_s}};
+  std::vector<io::InputRecord> records = inputs.records;
+  records.push_back(io::DescribeInput(tracking_file));
+  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", std::move(body), records);
+}
+
+
+namespace {
+
+nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
+  return {{"t", p.t_s},
+          {"speed_filtered", p.speed_filtered_m_per_s},
+          {"t_norm", p.t_norm},
+          {"speed_norm", p.speed_norm},
+          {"peak_speed", p.peak_speed_m_per_s},
+          {"peak_time", p.peak_time_s},
+          {"onset", p.onset_s},
+          {"duration", p.duration_s},
+          {"bell_fit",
+           {{"peak", p.bell_fit.peak_m_per_s},
+            {"center", p.bell_fit.center_s},
+            {"width", p.bell_fit.width_s},
+            {"r2", p.bell_fit.r2},
+            {"bell", p.bell_fit.bell}}}};
+}
+
+// The simulation.json to compare with, simulating the session's scenario when needed.
+fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const std::optional<std::string>& sim_dir,
+                        bool quiet) {
+  if (sim_dir) {
+    const fs::path file = fs::path(*sim_dir) / "simulation.json";
+    if (!fs::exists(file)) throw InputError("--sim " + *sim_dir, "no simulation.json in this folder");
+    return file;
+  }
+  const Session& session = inputs.session;
+  const std::string where = (fs::path(session.folder) / "session.json").string() + ": simulation";
+  if (!session.simulation) {
+    throw InputError(where, "no simulation to compare with: set this field or give --sim SIM_DIR");
+  }
+  if (fs::is_directory(*session.simulation)) {
+    const fs::path file = fs::path(*session.simulation) / "simulation.json";
+    if (!fs::exists(file)) throw InputError(where, "no simulation.json in " + *session.simulation);
+    return file;
+  }
+  const Scenario scenario = io::LoadScenario(*session.simulation);
+  const SimulationRun run = RunSimulation(scenario, quiet);
+  if (run.result.summary.diverged) {
+    ReportDivergence(run.result.summary, "nothing was compared");
+    throw std::runtime_error(*session.simulation + ": the simulation diverged");
+  }
+  const fs::path file = out / "simulation.json";
+  io::WriteJsonOutput(file, "simulation", SimulationToJson(scenario, run), {io::DescribeInput(*session.simulation)});
+  return file;
+}
+
+}  // namespace
+
+compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::path& out,
+                                         const std::optional<std::string>& sim_dir, bool quiet) {
+  const fs::path reconstruction_file = out / "reconstruction.json";
+  if (!fs::exists(reconstruction_file)) ReconstructSession(inputs, out, {}, quiet);
+  const fs::path simulation_file = SimulationFile(inputs, out, sim_dir, quiet);
+  const BendTrack experiment = io::LoadBend(reconstruction_file.string());
+  const BendTrack simulated = io::LoadBend(simulation_file.string());
+  compare::ComparisonResult result;
+  try {
+    result = compare::CompareProfiles(experiment, simulated);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(inputs.session.folder, std::string(e.what()) + " (video: " + reconstruction_file.string() +
+                                                 ", simulation: " + simulation_file.string() + ")");
+  }
+  const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),
+                                                io::DescribeInput(simulation_file)};
+  nlohmann::json body = {{"experiment", ProfileToJson(result.experiment)},
+                         {"simulation", ProfileToJson(result.simulation)},
+                         {"metrics",
+                          {{"correlation", result.metrics.correlation},
+                           {"nrmse", result.metrics.nrmse},
+                           {"peak_time_shift", result.metrics.peak_time_shift},
+                           {"peak_time_shift_s", result.metrics.peak_time_shift_s},
+                           {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+  io::WriteJsonOutput(out / "comparison.json", "comparison", std::move(body), records);
+
+  const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
+  const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());
+  compare::ReportInputs report;
+  report.title = fs::path(inputs.session.folder).filename().string();
+  if (report.title.empty()) report.title = inputs.session.folder;
+  report.comparison = &result;
+  report.experiment_arm = &experiment_arm;
+  report.simulation_arm = &simulation_arm;
+  report.provenance = {{"session", inputs.session.folder},
+                       {"video", inputs.session.video},
+                       {"reconstruction", reconstruction_file.string()},
+                       {"simulation", simulation_file.string()}};
+  io::WriteFileAtomic(out / "report.html", compare::RenderReportHtml(report));
+  log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s",
+            report.title, result.metrics.correlation, result.metrics.nrmse, result.experiment.peak_speed_m_per_s,
+            result.simulation.peak_speed_m_per_s);
+  return result;
 }
 
 }  // namespace octoarm::app

@@ -11,7 +11,9 @@
 #include "core/centerline.h"
 #include "core/io/output_writer.h"
 #include "core/scenario.h"
+#include "compare/compare.h"
 #include "core/session.h"
+#include "reconstruction/reconstruction.h"
 
 namespace octoarm::app {
 
@@ -27,6 +29,20 @@ SessionInputs LoadSessionInputs(const std::string& folder);
 // Tracks the session, writes `out/tracking.json` (and `out/overlay.mp4`
 // unless `overlay` is false) and returns the track.
 CenterlineTrack TrackSession(const SessionInputs& inputs, const std::filesystem::path& out, bool overlay, bool quiet);
+
+// Reconstructs the session into `out/reconstruction.json`, reading
+// `out/tracking.json` or tracking first (with overlay) when it is missing.
+// Throws when no frame can be reconstructed.
+void ReconstructSession(const SessionInputs& inputs, const std::filesystem::path& out,
+                        const reconstruction::ReconstructionOptions& options, bool quiet);
+
+// Compares the session's reconstruction (made first when `out` has none)
+// with a simulation: `sim_dir`/simulation.json when given, else the
+// session's `simulation` field (a simulation folder, or a scenario that is
+// simulated into `out/simulation.json`). Writes `out/comparison.json` and
+// `out/report.html`. Throws InputError when there is nothing to compare.
+compare::ComparisonResult CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
+                                         const std::optional<std::string>& sim_dir, bool quiet);
 
 // The arm model for reconstruction: the rod of the session's scenario when
 // `simulation` names a scenario file, else Table I; its length is the

@@ -1,6 +1,8 @@
 // Tracking speed end to end (issue 5, item 9): decode + segment + skeleton +
 // centerline (+ overlay), frames/s on a rendered 640x480 mp4 session.
 // Usage: tracking_bench [frames=300] [threads...]; prints one line per run.
+//        tracking_bench SESSION_DIR [threads...]: an existing session
+//        (e.g. data/sessions/clean), 3 runs per thread count, no overlay.
 
 #include <cmath>
 #include <cstdio>
@@ -46,6 +48,26 @@ ArmTrajectory SwingingArm(double length_m, int frames, double fps) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::filesystem::is_directory(argv[1])) {
+    const Session session = io::LoadSession(argv[1]);
+    MarkerTable marks;
+    if (session.markers) marks = io::LoadMarkers(*session.markers);
+    std::vector<int> counts;
+    for (int i = 2; i < argc; ++i) counts.push_back(std::atoi(argv[i]));
+    if (counts.empty()) counts = {1, 2};
+    for (int threads : counts) {
+      for (int run = 0; run < 3; ++run) {
+        tracking::TrackingOptions options;
+        options.progress = false;
+        options.threads = threads;
+        const tracking::TrackingResult result = tracking::TrackArm(session, session.markers ? &marks : nullptr, options, "");
+        std::printf("%s, %d frames, background %s, %d worker thread(s) + decoder: %6.1f frames/s (%d ok)\n", argv[1],
+                    result.summary.frames, result.summary.background.c_str(), threads,
+                    result.summary.frames_per_second, result.summary.ok_frames);
+      }
+    }
+    return 0;
+  }
   const int frames = argc > 1 ? std::atoi(argv[1]) : 300;
   const std::filesystem::path folder =
       std::filesystem::temp_directory_path() / ("octoarm_tracking_bench_" + std::to_string(::getpid()));

@@ -82,7 +82,9 @@ SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& opti
   for (std::size_t i = 0; i < bend.t_s.size(); ++i) {
     if (bend.segment[i] != bend.main_segment) continue;
     profile.t_s.push_back(bend.t_s[i]);
-    profile.speed_filtered_m_per_s.push_back(bend.speed_filtered_m_per_s[i]);
+    profile.speed_filtered_m_per_s.push_back(options.quantity == BendSpeed::kMaterial
+                                                 ? bend.material_speed_filtered_m_per_s[i]
+                                                 : bend.speed_filtered_m_per_s[i]);
   }
   if (profile.t_s.size() < 3) throw std::invalid_argument("compare: the bend track has no segment of 3 or more frames");
   const std::vector<double>& v = profile.speed_filtered_m_per_s;

@@ -16,6 +16,7 @@ BendTrack Track(double rate_hz, double duration_s, double (*speed)(double)) {
     track.t_s.push_back(t);
     track.segment.push_back(0);
     track.speed_filtered_m_per_s.push_back(speed(t));
+    track.material_speed_filtered_m_per_s.push_back(speed(t));
   }
   return track;
 }
@@ -63,6 +64,16 @@ TEST(CompareProfiles, ABellAgainstARampCorrelatesPoorly) {
   const ComparisonResult result = CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Ramp));
   EXPECT_LT(result.metrics.correlation, 0.5);
   EXPECT_GT(result.metrics.nrmse, 0.2);
+}
+
+TEST(CompareProfiles, ComparesTheChosenSpeedOnBothSides) {
+  BendTrack bell = Track(100, 1.0, Gaussian);
+  for (double& v : bell.speed_filtered_m_per_s) v = 0.2;  // geometric speed flat, material speed a bell
+  ComparisonOptions options;
+  options.quantity = BendSpeed::kMaterial;
+  EXPECT_NEAR(ExtractProfile(bell, options).peak_speed_m_per_s, 0.15, 1e-9);
+  options.quantity = BendSpeed::kBendPoint;
+  EXPECT_NEAR(ExtractProfile(bell, options).peak_speed_m_per_s, 0.2, 1e-12);
 }
 
 TEST(CompareProfiles, RejectsATrackWithoutABend) {

@@ -24,3 +24,5 @@ octoarm_add_test(NAME tracking/renderer_test SRCS render/renderer_test.cc LINK_L
 octoarm_add_test(NAME tracking/video_source_test SRCS video_source_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/tracking_accuracy_test SRCS tracking_accuracy_test.cc
   LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/samples_test SRCS samples_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/bad_input_test SRCS bad_input_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})

@@ -296,18 +296,23 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   if (direction.norm() == 0) direction = points.back() - points.front();
   direction.normalize();
   const double max_extension = 4 * end_radius + 6;
+  const double tip_radius = half_width.back() > 0 ? half_width.back() : end_radius;
   const double mask_end = EdgeDistance(mask, segmentation.difference, segmentation.threshold, points.back(), direction,
                                        max_extension);
   Vec tip_point = points.back();
-  const double tip_radius = half_width.back() > 0 ? half_width.back() : end_radius;
   if (mask_end >= 0) tip_point = points.back() + (mask_end - options.tip_inset_radii * tip_radius) * direction;
-  std::vector<Vec> line;
-  std::vector<double> widths;
+  std::vector<Vec> line(points.begin(), points.end());
+  std::vector<double> widths(half_width.begin(), half_width.end());
+  // When the tip moves back (a negative extension), drop the last points
+  // that now lie beyond it. Only the tail is examined, walking from the end:
+  // on a curled arm, points far from the tip (the base among them) can lie
+  // "beyond" it along the tip's direction without belonging to the tip.
   const double tip_along = (tip_point - points.back()).dot(direction);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (i > 0 && (points[i] - points.back()).dot(direction) > tip_along - 0.5) break;
-    line.push_back(points[i]);
-    widths.push_back(half_width[i]);
+  const double tail_px = std::max(0.0, -tip_along) + 2 * tip_radius + 2;
+  while (line.size() > 1 && (line.back() - points.back()).norm() <= tail_px &&
+         (line.back() - points.back()).dot(direction) > tip_along - 0.5) {
+    line.pop_back();
+    widths.pop_back();
   }
   line.push_back(tip_point);
   widths.push_back(tip_radius);

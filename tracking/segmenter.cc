@@ -116,27 +116,80 @@ cv::Mat CleanMask(const cv::Mat& difference, double threshold) {
   return binary;
 }
 
-// Per-pixel, per-channel median over `frames`, skipping pixels where
-// `exclude[k]` is set (when given). `known` counts the frames used.
-cv::Mat PixelMedian(const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>* exclude, cv::Mat* known) {
+// The temporal noise of the samples: 1.4826 x the median over a sparse grid
+// of each pixel's median absolute deviation over time, on the sum of the
+// channels. Most pixels show the background, so this is the sensor noise
+// (plus what brightness normalisation left of the flicker).
+double TemporalNoise(const std::vector<cv::Mat>& frames) {
+  const int channels = frames.front().channels();
+  std::vector<double> deviations, values(frames.size());
+  for (int y = kGainGridPx / 2; y < frames.front().rows; y += kGainGridPx) {
+    for (int x = kGainGridPx / 2; x < frames.front().cols; x += kGainGridPx) {
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
+        values[k] = 0;
+        for (int c = 0; c < channels; ++c) values[k] += v[c];
+      }
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      const double median = values[values.size() / 2];
+      for (double& v : values) v = std::abs(v - median);
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      deviations.push_back(values[values.size() / 2]);
+    }
+  }
+  if (deviations.empty()) return 0.0;
+  std::nth_element(deviations.begin(), deviations.begin() + deviations.size() / 2, deviations.end());
+  return 1.4826 * deviations[deviations.size() / 2];
+}
+
+// Per pixel, the background from `frames` (skipping pixels where
+// `exclude[k]` is set, when given): the per-channel median of the samples in
+// the densest brightness window of half-width `window` (on the sum of the
+// channels). The background holds still, so its samples agree within the
+// noise; an arm lying over the pixel in many samples moves and changes, so
+// its samples spread. Where the arm covers a pixel in most samples a plain
+// median would take the arm's colour (a ghost); the densest window does
+// not, unless the arm held still there. `known` counts the samples used.
+cv::Mat PixelBackground(const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>* exclude, double window,
+                        cv::Mat* known) {
   const cv::Mat& first = frames.front();
   const int channels = first.channels();
   cv::Mat out(first.size(), first.type(), cv::Scalar::all(0));
   if (known) *known = cv::Mat::zeros(first.size(), CV_32S);
+  std::vector<std::pair<int, std::size_t>> lum(frames.size());
   std::vector<std::uint8_t> values(frames.size());
   for (int y = 0; y < first.rows; ++y) {
     std::uint8_t* o = out.ptr<std::uint8_t>(y);
     for (int x = 0; x < first.cols; ++x) {
-      for (int c = 0; c < channels; ++c) {
-        std::size_t n = 0;
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-          if (exclude && (*exclude)[k].at<std::uint8_t>(y, x)) continue;
-          values[n++] = frames[k].ptr<std::uint8_t>(y)[x * channels + c];
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        if (exclude && (*exclude)[k].at<std::uint8_t>(y, x)) continue;
+        const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
+        int sum = 0;
+        for (int c = 0; c < channels; ++c) sum += v[c];
+        lum[n++] = {sum, k};
+      }
+      if (known) known->at<int>(y, x) = static_cast<int>(n);
+      if (n == 0) continue;
+      std::sort(lum.begin(), lum.begin() + n);
+      // Densest window [i, j]: the most samples within 2 x window; ties: the first.
+      std::size_t best_i = 0, best_j = n - 1;
+      if (window > 0) {
+        std::size_t best = 0;
+        for (std::size_t i = 0, j = 0; i < n; ++i) {
+          while (j + 1 < n && lum[j + 1].first - lum[i].first <= 2 * window) ++j;
+          if (j - i + 1 > best) {
+            best = j - i + 1;
+            best_i = i;
+            best_j = j;
+          }
         }
-        if (c == 0 && known) known->at<int>(y, x) = static_cast<int>(n);
-        if (n == 0) continue;
-        std::nth_element(values.begin(), values.begin() + n / 2, values.begin() + n);
-        o[x * channels + c] = values[n / 2];
+      }
+      const std::size_t m = best_j - best_i + 1;
+      for (int c = 0; c < channels; ++c) {
+        for (std::size_t q = 0; q < m; ++q) values[q] = frames[lum[best_i + q].second].ptr<std::uint8_t>(y)[x * channels + c];
+        std::nth_element(values.begin(), values.begin() + m / 2, values.begin() + m);
+        o[x * channels + c] = values[m / 2];
       }
     }
   }
@@ -258,7 +311,9 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   const double reference = sorted[sorted.size() / 2];
   std::vector<cv::Mat> normalized(samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
-  cv::Mat first = PixelMedian(normalized, nullptr, nullptr);
+  // The window: 3 noise sigmas, at least a grey level per channel.
+  const double window = std::max<double>(samples.front().channels(), 3.0 * TemporalNoise(normalized));
+  cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
 
   // 2. Where the arm is seen in each sample (dilated for its soft edges), and its colour there.
   std::vector<cv::Mat> arm(samples.size());
@@ -287,10 +342,69 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
     cv::dilate(mask, arm[k], grow);
   }
 
-  // 3. The median again, without the arm.
+  // 3. The median again, without the arm. Where the arm covers a pixel in
+  // most samples, the first median there is the arm's colour: the samples
+  // that show the background differ from it and are excluded, the ones that
+  // show the arm do not, and the arm would stay in the background as a
+  // ghost. So a sample's pixel is also excluded when its colour is the
+  // arm's rather than the background's (models as in step 4); a pixel whose
+  // every sample is arm-coloured (arm-like texture, or the arm near its base
+  // in every sample) keeps the difference-only median and step 4 decides.
   cv::Mat known;
-  cv::Mat background = PixelMedian(normalized, &arm, &known);
+  cv::Mat background = PixelBackground(normalized, &arm, window, &known);
   cv::Mat unknown = known == 0;
+  if (arm_count > 0) {
+    cv::Mat seen = cv::Mat::zeros(first.size(), CV_8U);
+    for (const cv::Mat& a : arm) seen |= a;
+    std::vector<double> arm_mean(channels), arm_var(channels), bg_mean(channels), bg_var(channels);
+    std::vector<double> bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
+    double bg_count = 0;
+    for (int y = 0; y < first.rows; ++y) {
+      const std::uint8_t* v = first.ptr<std::uint8_t>(y);
+      const std::uint8_t* s = seen.ptr<std::uint8_t>(y);
+      for (int x = 0; x < first.cols; ++x) {
+        if (s[x]) continue;
+        for (int c = 0; c < channels; ++c) {
+          bg_sum[c] += v[x * channels + c];
+          bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
+        }
+        ++bg_count;
+      }
+    }
+    double log_ratio = 0;
+    for (int c = 0; c < channels; ++c) {
+      arm_mean[c] = arm_sum[c] / arm_count;
+      arm_var[c] = std::max(1.0, arm_sum2[c] / arm_count - arm_mean[c] * arm_mean[c]);
+      bg_mean[c] = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
+      bg_var[c] = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean[c] * bg_mean[c]) : 1e9;
+      log_ratio += std::log(arm_var[c]) - std::log(bg_var[c]);
+    }
+    std::vector<cv::Mat> exclude(samples.size());
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      cv::Mat armlike(first.size(), CV_8U, cv::Scalar(0));
+      for (int y = 0; y < first.rows; ++y) {
+        const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
+        std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
+        for (int x = 0; x < first.cols; ++x) {
+          double arm_d2 = 0, bg_d2 = 0;
+          for (int c = 0; c < channels; ++c) {
+            const double value = v[x * channels + c];
+            arm_d2 += (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c];
+            bg_d2 += (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
+          }
+          a[x] = arm_d2 + log_ratio < bg_d2 ? 255 : 0;
+        }
+      }
+      // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
+      cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, grow);
+      cv::dilate(armlike, armlike, grow);
+      exclude[k] = arm[k] | armlike;
+    }
+    cv::Mat known_by_colour;
+    const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour);
+    by_colour.copyTo(background, known_by_colour > 0);
+    unknown &= known_by_colour == 0;
+  }
 
   // 4. Pixels covered in every sample show the arm itself: classified as
   // arm rather than background by two per-channel Gaussian colour models

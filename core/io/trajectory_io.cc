@@ -47,6 +47,48 @@ nlohmann::json BendToJson(const BendTrack& bend) {
           {"end_time", bend.end_time_s}};
 }
 
+BendTrack LoadBend(const std::string& path) {
+  const nlohmann::json document = ReadJsonFile(path, path);
+  const JsonSource source{path, {}};
+  const JsonValue root(document, source, "");
+  if (!document.is_object() || !document.contains("bend")) root.Fail("has no bend track (field bend)");
+  const JsonValue bend(document.at("bend"), source, "bend");
+  if (!bend.raw().is_object()) bend.Fail("expected an object");
+  auto field = [&](const char* key) {
+    const auto it = bend.raw().find(key);
+    if (it == bend.raw().end()) JsonValue(nlohmann::json(), source, ChildPath("bend", key)).Fail("required field is missing");
+    return JsonValue(*it, source, ChildPath("bend", key));
+  };
+  auto numbers = [&](const char* key) {
+    std::vector<double> out;
+    for (const JsonValue& item : field(key).Array()) out.push_back(item.Number());
+    return out;
+  };
+  BendTrack track;
+  track.t_s = numbers("t");
+  track.s_m = numbers("s");
+  track.x_m = numbers("x");
+  track.y_m = numbers("y");
+  track.kappa_per_m = numbers("kappa");
+  for (const JsonValue& item : field("segment").Array()) track.segment.push_back(item.Integer());
+  track.speed_m_per_s = numbers("speed");
+  track.speed_filtered_m_per_s = numbers("speed_filtered");
+  track.arclength_speed_m_per_s = numbers("arclength_speed");
+  track.material_speed_m_per_s = numbers("material_speed");
+  track.material_speed_filtered_m_per_s = numbers("material_speed_filtered");
+  for (const auto* series : {&track.s_m, &track.x_m, &track.y_m, &track.kappa_per_m, &track.speed_m_per_s,
+                             &track.speed_filtered_m_per_s}) {
+    if (series->size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
+  }
+  if (track.segment.size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
+  track.main_segment = field("main_segment").Integer();
+  track.peak_speed_m_per_s = field("peak_speed").Number();
+  track.peak_time_s = field("peak_time").Number();
+  track.onset_time_s = field("onset_time").Number();
+  track.end_time_s = field("end_time").Number();
+  return track;
+}
+
 ArmTrajectory LoadTrajectory(const std::string& path) {
   const nlohmann::json document = ReadJsonFile(path, path);
   const JsonSource source{path, {}};

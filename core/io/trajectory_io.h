@@ -21,6 +21,10 @@ nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory);
 // segment's peak_speed, peak_time, onset_time, end_time.
 nlohmann::json BendToJson(const BendTrack& bend);
 
+// Reads the `bend` object of a simulation.json or reconstruction.json.
+// Throws InputError naming the file and JSON path.
+BendTrack LoadBend(const std::string& path);
+
 // Reads `s` and `frames` back from a simulation.json or reconstruction.json.
 // Throws InputError naming the file and JSON path.
 ArmTrajectory LoadTrajectory(const std::string& path);

@@ -1,0 +1,38 @@
+#pragma once
+// report.html: one self-contained page (inline SVG, no scripts, no network)
+// that shows a person how the video's bend movement compares with the
+// simulation's: the two speed profiles, their normalised shapes with bell
+// fits, the curvature kappa(s, t) of both arms, and the numbers.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "compare/compare.h"
+#include "core/trajectory.h"
+
+namespace octoarm::compare {
+
+struct ReportInputs {
+  std::string title;                   // e.g. the session's name.
+  const ComparisonResult* comparison = nullptr;
+  const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
+  const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).
+  // Rows of the "how this was made" table: (what, value), shown as given.
+  std::vector<std::pair<std::string, std::string>> provenance;
+};
+
+std::string RenderReportHtml(const ReportInputs& inputs);
+
+// One row of index.html: a session, a link to its report, its numbers or why it failed.
+struct IndexRow {
+  std::string session;
+  std::string report_link;  // relative path; empty when the run failed.
+  std::string error;        // empty when it succeeded.
+  ComparisonMetrics metrics;
+  double experiment_peak_speed_m_per_s = 0.0;
+  double simulation_peak_speed_m_per_s = 0.0;
+};
+std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows);
+
+}  // namespace octoarm::compare
