@@ -117,3 +117,53 @@ TEST(CliSynth, WritesASessionThatLoadsAndFailsCleanlyOnBadInput) {
 
 }  // namespace
 }  // namespace octoarm
+
+namespace octoarm {
+namespace {
+
+// A short bend propagation filmed small: enough frames for a bend track.
+constexpr char kShortPropagation[] = R"({"schema": "octoarm.scenario/1", "name": "short",
+    "rod": {"elements": 40}, "control": {"mu_tilde": 40, "indicator_width": 0.01},
+    "target": {"position": [0.2, 0.1]},
+    "initial": {"curvature": [[0.0, 10], [0.03, 10], [0.06, 80], [0.09, 10], [0.2, 0]]},
+    "time": {"duration": 0.8, "output_interval": 0.01},
+    "render": {"width": 320, "height": 240, "meters_per_pixel": 0.001, "base_px": [110, 200], "fps": 20}})";
+
+TEST(CliPipeline, RunWritesEveryStageAndTheIndex) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("short.json", kShortPropagation);
+  const std::string session = (dir.path() / "sessions" / "short").string();
+  ASSERT_EQ(RunShell(kOctoarm + " synth --quiet " + scenario + " --out " + session).exit_code, 0);
+  const std::string out = (dir.path() / "runs").string();
+  const auto run = RunShell(kOctoarm + " run --quiet " + (dir.path() / "sessions").string() + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* file : {"tracking.json", "overlay.mp4", "reconstruction.json", "simulation.json", "comparison.json",
+                           "report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "short" / file)) << file;
+  }
+  const auto comparison = nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "short" / "comparison.json"));
+  EXPECT_EQ(comparison["schema"], "octoarm.comparison/1");
+  // The video is the simulation filmed: its profile must follow the simulation's.
+  EXPECT_GT(comparison["metrics"]["correlation"].get<double>(), 0.8);
+  std::ifstream index(std::filesystem::path(out) / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(index)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("href=\"short/report.html\""), std::string::npos);
+}
+
+TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("short.json", kShortPropagation);
+  const std::string session = (dir.path() / "short").string();
+  ASSERT_EQ(RunShell(kOctoarm + " synth --quiet " + scenario + " --out " + session).exit_code, 0);
+  const auto session_file = std::filesystem::path(session) / "session.json";
+  auto document = nlohmann::json::parse(std::ifstream(session_file));
+  document.erase("simulation");
+  std::ofstream(session_file) << document.dump();
+  const auto result = RunShell(kOctoarm + " compare --quiet " + session + " --out " + (dir.path() / "out").string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.output, "error: " + session_file.string() +
+                               ": simulation: no simulation to compare with: set this field or give --sim SIM_DIR\n");
+}
+
+}  // namespace
+}  // namespace octoarm
