@@ -206,7 +206,9 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   }
   const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),
                                                 io::DescribeInput(simulation_file)};
-  nlohmann::json body = {{"experiment", ProfileToJson(result.experiment)},
+  nlohmann::json body = {{"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend"
+                                                                                    : "bend_point_speed"},
+                         {"experiment", ProfileToJson(result.experiment)},
                          {"simulation", ProfileToJson(result.simulation)},
                          {"metrics",
                           {{"correlation", result.metrics.correlation},

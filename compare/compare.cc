@@ -111,6 +111,7 @@ SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& opti
 ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
                                  const ComparisonOptions& options) {
   ComparisonResult result;
+  result.quantity = options.quantity;
   result.experiment = ExtractProfile(experiment, options);
   result.simulation = ExtractProfile(simulation, options);
   const SpeedProfile& e = result.experiment;

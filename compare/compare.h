@@ -67,6 +67,7 @@ struct ComparisonMetrics {
 };
 
 struct ComparisonResult {
+  BendSpeed quantity = BendSpeed::kMaterial;  // what was compared
   SpeedProfile experiment, simulation;
   ComparisonMetrics metrics;
 };

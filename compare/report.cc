@@ -136,7 +136,7 @@ std::string MetricsRows(const ComparisonResult& c) {
   rows += row("correlation of the normalised profiles", fmt::format("{:.3f}", m.correlation), "Pearson r on a common normalised-time grid");
   rows += row("NRMSE of the normalised profiles", fmt::format("{:.3f}", m.nrmse), "RMS difference, speeds scaled to their peaks");
   rows += row("peak time shift", fmt::format("{:+.3f} (normalised), {:+.3f} s", m.peak_time_shift, m.peak_time_shift_s), "simulation minus video, from each onset");
-  rows += row("peak speed, video / simulation", fmt::format("{:.4f} / {:.4f} m/s (ratio {:.2f})", c.experiment.peak_speed_m_per_s, c.simulation.peak_speed_m_per_s, m.peak_speed_ratio), "1 Hz zero-phase low-pass of the bend point's lab speed");
+  rows += row("peak speed, video / simulation", fmt::format("{:.4f} / {:.4f} m/s (ratio {:.2f})", c.experiment.peak_speed_m_per_s, c.simulation.peak_speed_m_per_s, m.peak_speed_ratio), "the compared speed, 1 Hz zero-phase low-pass");
   rows += row("movement duration, video / simulation", fmt::format("{:.2f} / {:.2f} s", c.experiment.duration_s, c.simulation.duration_s), "filtered speed above 10 % of its peak");
   rows += row("bell fit R², video / simulation", fmt::format("{:.3f}{} / {:.3f}{}", c.experiment.bell_fit.r2, c.experiment.bell_fit.bell ? "" : " (no bell)", c.simulation.bell_fit.r2, c.simulation.bell_fit.bell ? "" : " (no bell)"), "Gaussian fit over the movement");
   return rows;
@@ -149,12 +149,15 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " +
                      Escape(inputs.title) + "</title>" + kStyle + "</head><body>";
   html += "<h1>" + Escape(inputs.title) + ": bend movement, video against simulation</h1>";
-  html += "<p>The bend point is the curvature peak of each arm; its lab-frame speed is low-passed at 1 Hz "
-          "(2nd-order Butterworth, zero phase), as in Wang et al. 2022, Sec. VI-B. Profiles are compared after "
-          "normalising speed by its peak and time by the movement's duration (Gutfreund et al. 1996).</p>";
+  html += std::string("<p>The bend point is the curvature peak of each arm. Compared here: ") +
+          (c.quantity == BendSpeed::kMaterial ? "the speed of the arm's material at the bend point"
+                                              : "the speed of the bend point itself (a geometric point)") +
+          ", low-passed at 1 Hz (2nd-order Butterworth, zero phase) as in Wang et al. 2022, Sec. VI-B. Profiles are "
+          "compared after normalising speed by its peak and time by the movement's duration "
+          "(Gutfreund et al. 1996).</p>";
   html += "<h2>Numbers</h2><table><tr><th>what</th><th>value</th><th>how</th></tr>" + MetricsRows(c) + "</table>";
   html += "<h2>Bend speed</h2><div class=\"plots\">";
-  html += LinePlot("filtered bend-point speed", "time (s)", "speed (m/s)",
+  html += LinePlot("filtered bend speed", "time (s)", "speed (m/s)",
                    {{"video (reconstruction)", "#1f6fb4", "", c.experiment.t_s, c.experiment.speed_filtered_m_per_s},
                     {"simulation", "#d2552a", "", c.simulation.t_s, c.simulation.speed_filtered_m_per_s}});
   std::vector<double> tau;
