@@ -7,6 +7,7 @@
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/io/scenario_io.h"
+#include "core/io/stage_io.h"
 #include "core/io/session_io.h"
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
@@ -73,6 +74,13 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
                      {"base_direction_fitted", summary.base_direction_fitted},
                      {"wall_seconds", summary.wall_seconds},
                      {"frames_per_second", summary.frames_per_second}};
+  body["stage"] = io::StageToJson({"track",
+                                   summary.ok_frames > 0,
+                                   summary.BriefReport(),
+                                   summary.wall_seconds,
+                                   {{"frames", summary.frames},
+                                    {"frames ok", summary.ok_frames},
+                                    {"frames per second", summary.frames_per_second}}});
   io::WriteJsonOutput(out / "tracking.json", "tracking", std::move(body), inputs.records);
   if (summary.ok_frames == 0) log::Warning("no frame of {} could be tracked", inputs.session.folder);
   return result.track;
@@ -134,6 +142,15 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
                      {"frames_skipped", summary.frames_skipped},
                      {"frames_unconverged", summary.frames_unconverged},
                      {"wall_seconds", summary.wall_time_s}};
+  body["stage"] = io::StageToJson({"reconstruct",
+                                   true,
+                                   summary.BriefReport(),
+                                   summary.wall_time_s,
+                                   {{"frames fitted", summary.frames_fitted},
+                                    {"frames bridged", summary.frames_bridged},
+                                    {"chi_r [N/m]", summary.chi_r_n_per_m},
+                                    {"chi_c [N/m]", summary.chi_c_n_per_m},
+                                    {"chi_u [N m^4]", summary.chi_u_n_m4}}});
   std::vector<io::InputRecord> records = inputs.records;
   records.push_back(io::DescribeInput(tracking_file));
   io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", std::move(body), records);
@@ -226,6 +243,10 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   report.comparison = &result;
   report.experiment_arm = &experiment_arm;
   report.simulation_arm = &simulation_arm;
+  for (const fs::path& file : {out / "tracking.json", reconstruction_file, simulation_file}) {
+    if (!fs::exists(file)) continue;
+    if (std::optional<StageSummary> stage = io::LoadStage(file.string())) report.stages.push_back(*stage);
+  }
   report.provenance = {{"session", inputs.session.folder},
                        {"video", inputs.session.video},
                        {"reconstruction", reconstruction_file.string()},

@@ -8,6 +8,7 @@
 #include "app/cli.h"
 #include "core/bend.h"
 #include "core/io/scenario_io.h"
+#include "core/io/stage_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/logging.h"
 #include "core/progress.h"
@@ -96,6 +97,14 @@ nlohmann::json SimulationToJson(const Scenario& scenario, const SimulationRun& r
   body["summary"] = SummaryToJson(scenario, result);
   body["scenario"] = io::ScenarioToJson(scenario);
   body["solver"] = SolverToJson(run.options);
+  const simulation::SimulationSummary& summary = result.summary;
+  body["stage"] = io::StageToJson({"simulate",
+                                   !summary.diverged,
+                                   summary.BriefReport(),
+                                   summary.wall_seconds,
+                                   {{"steps", static_cast<double>(summary.steps)},
+                                    {"simulated seconds", summary.simulated_s},
+                                    {"final s_bar [m]", summary.final_s_bar_m}}});
   return body;
 }
 

@@ -177,7 +177,19 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   html += "</div><h2>Curvature kappa(s, t)</h2><div class=\"plots\">";
   if (inputs.experiment_arm) html += CurvatureMap("video (reconstruction)", *inputs.experiment_arm);
   if (inputs.simulation_arm) html += CurvatureMap("simulation", *inputs.simulation_arm);
-  html += "</div><h2>How this was made</h2><table>";
+  html += "</div>";
+  if (!inputs.stages.empty()) {
+    html += "<h2>Stages</h2><table><tr><th>stage</th><th>summary</th><th>figures</th><th>wall time</th></tr>";
+    for (const StageSummary& stage : inputs.stages) {
+      std::string figures;
+      for (const auto& [name, value] : stage.figures) figures += Escape(name) + fmt::format(" {:.4g}<br>", value);
+      html += "<tr><td" + std::string(stage.usable ? "" : " class=\"bad\"") + ">" + Escape(stage.stage) + "</td><td>" +
+              Escape(stage.brief) + "</td><td>" + figures + "</td><td>" + fmt::format("{:.2f} s", stage.wall_seconds) +
+              "</td></tr>";
+    }
+    html += "</table>";
+  }
+  html += "<h2>How this was made</h2><table>";
   for (const auto& [what, value] : inputs.provenance) html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
   html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", io::Version());
   return html;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "core/stage_summary.h"
 #include "core/trajectory.h"
 
 namespace octoarm::compare {
@@ -18,6 +19,8 @@ struct ReportInputs {
   const ComparisonResult* comparison = nullptr;
   const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
   const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).
+  // The stages that made the inputs, from their own summaries.
+  std::vector<StageSummary> stages;
   // Rows of the "how this was made" table: (what, value), shown as given.
   std::vector<std::pair<std::string, std::string>> provenance;
 };

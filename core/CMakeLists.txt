@@ -16,6 +16,7 @@ octoarm_add_library(NAME core
     io/output_writer.cc
     io/trajectory_io.cc
     io/tracking_io.cc
+    io/stage_io.cc
   PUBLIC_LINK_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_LINK_LIBS spdlog::spdlog OpenSSL::Crypto)
 target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")

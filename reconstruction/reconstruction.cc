@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -142,7 +143,7 @@ std::vector<double> Whittaker(const std::vector<double>& y, const std::vector<do
   return z;
 }
 
-ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s) {
+ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s, bool free_tip) {
   const int n = grid.elements;
   const double h = grid.element_length_m;
   ArmFrame frame;
@@ -153,11 +154,11 @@ ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s) {
   frame.theta_rad[0] = state.base_angle_rad;
   for (int k = 1; k < n; ++k) frame.theta_rad[k] = 0.5 * (state.theta_rad[k - 1] + state.theta_rad[k]);
   frame.theta_rad[n] = state.theta_rad[n - 1];
-  // The same discrete curvatures as the elastic term; the tip node repeats
-  // its neighbour (the data say nothing about a curvature at the very end).
+  // The same discrete curvatures as the elastic term; the tip node is 0 for
+  // a moment-free tip, else repeats its neighbour.
   frame.kappa_per_m[0] = (state.theta_rad[0] - state.base_angle_rad) / (0.5 * h);
   for (int k = 1; k < n; ++k) frame.kappa_per_m[k] = (state.theta_rad[k] - state.theta_rad[k - 1]) / h;
-  frame.kappa_per_m[n] = frame.kappa_per_m[n - 1];
+  frame.kappa_per_m[n] = free_tip ? 0.0 : frame.kappa_per_m[n - 1];
   return frame;
 }
 
@@ -180,7 +181,8 @@ bool ReconstructionOptions::Check(std::string* error) const {
                      error) &&
          CheckOption(pilot_frames >= 1, "pilot_frames", pilot_frames, ">= 1", error) &&
          CheckOption(arclength_frames >= 1, "arclength_frames", arclength_frames, ">= 1", error) &&
-         CheckOption(temporal_smoothing_s >= 0, "temporal_smoothing_s", temporal_smoothing_s, ">= 0", error) &&
+         CheckOption(!temporal_smoothing_s || *temporal_smoothing_s >= 0, "temporal_smoothing_s",
+                     temporal_smoothing_s.value_or(0), ">= 0", error) &&
          CheckOption(solver.max_iterations >= 1, "solver.max_iterations", solver.max_iterations, ">= 1", error) &&
          CheckOption(solver.function_tolerance > 0, "solver.function_tolerance", solver.function_tolerance, "> 0",
                      error);
@@ -191,10 +193,11 @@ std::string ReconstructionSummary::BriefReport() const {
   return fmt::format(
       "reconstruction: {} fitted, {} bridged, {} skipped, {} unconverged; chi_c {:.3g} N/m ({}), chi_r {:.3g} N/m "
       "({}), chi_u {:.3g} N m^4 ({}); noise centerline {:.3g} mm, marks {:.3g} mm; marker arc lengths {}; "
-      "{:.3f} s ({:.3f} s choosing weights)",
+      "temporal smoothing {:.3g} s ({}); {:.3f} s ({:.3f} s choosing weights)",
       frames_fitted, frames_bridged, frames_skipped, frames_unconverged, chi_c_n_per_m, SourceName(chi_c_source),
       chi_r_n_per_m, SourceName(chi_r_source), chi_u_n_m4, SourceName(chi_u_source), 1e3 * centerline_noise_m,
-      1e3 * mark_noise_m, marker_arclengths_estimated ? "estimated" : "given", wall_time_s, pilot_time_s);
+      1e3 * mark_noise_m, marker_arclengths_estimated ? "estimated" : "given", temporal_smoothing_s,
+      SourceName(temporal_smoothing_source), wall_time_s, pilot_time_s);
 }
 
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
@@ -266,6 +269,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
     w.chi_c_n_per_m = chi_c;
     w.chi_r_n_per_m = chi_r;
     w.chi_u_n_m4 = summary.chi_u_n_m4;
+    w.free_tip = options.free_tip;
     w.centerline_loss = options.centerline_loss;
     w.mark_loss = options.mark_loss;
     w.centerline_loss_m = options.centerline_loss_scale_sigma * sigma_c;
@@ -425,31 +429,78 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
   }
   summary.frames_skipped = static_cast<int>(frames) - summary.frames_fitted - summary.frames_bridged;
 
-  if (options.temporal_smoothing_s > 0 && output.size() > 2) {
+  // Temporal smoothing: the time constant given, or chosen by generalised
+  // cross-validation over all angle series jointly (one lambda for all).
+  summary.temporal_smoothing_source =
+      options.temporal_smoothing_s ? WeightSource::kUser : WeightSource::kData;
+  if (output.size() > 2) {
     std::vector<double> steps;
     for (std::size_t i = 1; i < output.size(); ++i) {
       steps.push_back(track.frames[output[i]].t_s - track.frames[output[i - 1]].t_s);
     }
     const double dt = Median(steps);
-    const double lambda = dt > 0 ? std::pow(options.temporal_smoothing_s / dt, 2) : 0.0;
-    std::vector<double> w(output.size()), y(output.size());
+    std::vector<double> w(output.size());
     for (std::size_t i = 0; i < output.size(); ++i) w[i] = fitted[output[i]] ? 1.0 : 0.0;
+    std::vector<std::vector<double>> series(grid.elements + 1, std::vector<double>(output.size()));
     for (int k = -1; k < grid.elements; ++k) {
       for (std::size_t i = 0; i < output.size(); ++i) {
-        y[i] = k < 0 ? states[output[i]].base_angle_rad : states[output[i]].theta_rad[k];
+        series[k + 1][i] = k < 0 ? states[output[i]].base_angle_rad : states[output[i]].theta_rad[k];
       }
-      const std::vector<double> z = Whittaker(y, w, lambda);
-      for (std::size_t i = 0; i < output.size(); ++i) {
-        (k < 0 ? states[output[i]].base_angle_rad : states[output[i]].theta_rad[k]) = z[i];
+    }
+    double lambda = 0.0;
+    if (options.temporal_smoothing_s) {
+      lambda = dt > 0 ? std::pow(*options.temporal_smoothing_s / dt, 2) : 0.0;
+    } else if (dt > 0) {
+      // GCV(lambda) = n RSS / (n - tr H)^2. The hat matrix of the
+      // first-difference smoother with unit weights is (I + lambda L)^-1,
+      // L the path-graph Laplacian with eigenvalues 2 - 2 cos(pi j / n):
+      // its trace is exact without forming H (bridged frames, weight 0,
+      // are left out of n and RSS). Search: lambda = (tau / dt)^2 on a
+      // log grid of tau from dt/10 to 10 dt.
+      const int n = summary.frames_fitted;
+      double best = std::numeric_limits<double>::infinity();
+      int best_step = -1;
+      for (int step = 0; step <= 40 && n > 2; ++step) {
+        const double candidate = std::pow(10.0, -2.0 + 4.0 * step / 40.0);
+        double trace = 0.0;
+        for (int j = 0; j < n; ++j) trace += 1.0 / (1.0 + candidate * (2.0 - 2.0 * std::cos(std::numbers::pi * j / n)));
+        double rss = 0.0;
+        for (const std::vector<double>& y : series) {
+          const std::vector<double> z = Whittaker(y, w, candidate);
+          for (std::size_t i = 0; i < y.size(); ++i) rss += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
+        }
+        const double gcv = n * rss / std::pow(n - trace, 2);
+        if (gcv < best) {
+          best = gcv;
+          lambda = candidate;
+          best_step = step;
+        }
+      }
+      // The minimum at the grid's lower edge: the data ask for no smoothing.
+      if (best_step == 0) lambda = 0.0;
+    }
+    summary.temporal_smoothing_s = std::sqrt(lambda) * dt;
+    if (lambda > 0) {
+      for (int k = -1; k < grid.elements; ++k) {
+        const std::vector<double> z = Whittaker(series[k + 1], w, lambda);
+        for (std::size_t i = 0; i < output.size(); ++i) {
+          (k < 0 ? states[output[i]].base_angle_rad : states[output[i]].theta_rad[k]) = z[i];
+        }
       }
     }
   }
+  summary.weight_rule += fmt::format(
+      "; temporal smoothing {:.4g} s ({})", summary.temporal_smoothing_s,
+      summary.temporal_smoothing_source == WeightSource::kUser
+          ? "user"
+          : "GCV of a first-difference Whittaker smoother over all element angles, tau from dt/10 to 10 dt, "
+            "0 when the minimum is at dt/10");
 
   // --- Output (and item 5: the shared bend tracker) ---------------------
   result.arm.s_m.resize(grid.elements + 1);
   for (int k = 0; k <= grid.elements; ++k) result.arm.s_m[k] = k * grid.element_length_m;
   for (int f : output) {
-    result.arm.frames.push_back(ToArmFrame(grid, states[f], track.frames[f].t_s));
+    result.arm.frames.push_back(ToArmFrame(grid, states[f], track.frames[f].t_s, options.free_tip));
     result.frame_index.push_back(track.frames[f].index);
     result.bridged.push_back(!fitted[f]);
     result.fit_rms_m.push_back(summary.fit_rms_m[f]);

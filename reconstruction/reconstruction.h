@@ -48,6 +48,13 @@ struct ReconstructionOptions {
   // i.e. curvature may not change much over a tenth of the arm unless the
   // data demand it. Scale-free, so it holds for any arm.
   double smoothness_length_fraction = 0.1;
+  // The free end carries no moment, EI kappa = 0 at s = L: the smoothness
+  // term ends at kappa(L) = 0 instead of its natural d kappa/ds = 0, so the
+  // fitted curvature decays towards the tip as far as the data allow
+  // instead of holding the last value (which turns the thin tip by up to
+  // 0.25 rad when a bend sits near it). The output's tip node then has
+  // kappa 0. False: the natural end, tip node repeating its neighbour.
+  bool free_tip = true;
 
   // Robust loss on the marks, with its scale in units of the mark noise
   // sigma: a mark several sigma off pulls with bounded force (Huber) or
@@ -73,8 +80,10 @@ struct ReconstructionOptions {
   int arclength_frames = 40;
 
   // Zero-phase temporal smoothing of the element angles over frames
-  // (Whittaker smoother, time constant in seconds); 0 = off.
-  double temporal_smoothing_s = 0.0;
+  // (first-difference Whittaker smoother, time constant tau in seconds,
+  // lambda = (tau / frame interval)^2); 0 = off. Unset: chosen from the
+  // data by generalised cross-validation (ReconstructionSummary reports it).
+  std::optional<double> temporal_smoothing_s;
   // Start each frame's solve from the previous frame's solution (else from
   // the tracked centerline's own angles).
   bool warm_start = true;
@@ -103,6 +112,8 @@ struct ReconstructionSummary {
   double mark_noise_m = 0.0;        // sigma_m, from the pilot fits' mark residuals.
   double discrepancy_ratio = 0.0;   // pilot residual RMS / expected noise after the choice (1 = discrepancy met).
   std::string weight_rule;          // one sentence: how the weights were chosen.
+  double temporal_smoothing_s = 0.0;  // time constant used (0: none).
+  WeightSource temporal_smoothing_source = WeightSource::kData;
 
   std::vector<double> marker_arclengths_m;  // per marker id; NaN: never seen.
   bool marker_arclengths_estimated = false;

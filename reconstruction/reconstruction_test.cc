@@ -38,13 +38,12 @@ void Print(const char* name, const Accuracy& a, const ReconstructionSummary& s) 
 
 // Issue 6 item 6 on synthetic truth: a Gaussian bend (peak 80 1/m) travels
 // base to tip of a 0.2 m arm; centerline 1 px noise, marks 2 px noise, 20 %
-// missing, one mark 30 px off; marker arc lengths estimated; 10 ms temporal
-// smoothing.
+// missing, one mark 30 px off; marker arc lengths estimated; default
+// options (temporal smoothing chosen by GCV).
 TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
   const TravellingBendOptions o;
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
   ReconstructionOptions options;
-  options.temporal_smoothing_s = 0.01;
   const ReconstructionResult result = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, options);
   ASSERT_EQ(result.arm.frames.size(), synth.truth.frames.size());
   const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
@@ -53,10 +52,15 @@ TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
   EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
   EXPECT_LE(a.bend_point_max_error_m, 0.005);
   EXPECT_EQ(a.bend_point_frames, 101);
-  // The issue's "within 1 mm" holds for the RMS over all nodes and frames;
-  // the worst node (the tip, when the bend sits near it) reaches ~1.3 mm.
+  // Within 1 mm at every node of every frame (the worst is the tip when the
+  // bend sits near it; the moment-free tip keeps it below 1 mm).
   EXPECT_LE(a.centerline_rms_error_m, 0.0005);
-  EXPECT_LE(a.centerline_max_error_m, 0.0015);
+  EXPECT_LE(a.centerline_max_error_m, 0.001);
+  // GCV's time constant: the frame interval is 20 ms; a half to one frame
+  // removes the 1 px noise without lagging the 2 s motion.
+  EXPECT_EQ(result.summary.temporal_smoothing_source, WeightSource::kData);
+  EXPECT_GE(result.summary.temporal_smoothing_s, 0.005);
+  EXPECT_LE(result.summary.temporal_smoothing_s, 0.03);
   EXPECT_GE(a.speed_correlation, 0.95);
   EXPECT_LE(a.peak_speed_relative_error, 0.10);
   EXPECT_EQ(result.summary.frames_fitted, 151);
@@ -87,7 +91,11 @@ TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
   TravellingBendOptions o;
   o.outlier_frame = 75;  // mid motion; marker 5 at s = 0.12 moved 15 mm.
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
-  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  // Per-frame robustness: temporal smoothing off (it would spread the
+  // outlier's pull over the neighbouring frames in both fits).
+  ReconstructionOptions robust;
+  robust.temporal_smoothing_s = 0.0;
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, robust);
   const ArmFrame& truth = synth.truth.frames[75];
   const ArmFrame& arm = result.arm.frames[75];
   double worst = 0;
@@ -96,7 +104,7 @@ TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
   }
   EXPECT_LT(worst, 0.0015);
   // Without the robust loss the same mark drags the arm further.
-  ReconstructionOptions plain;
+  ReconstructionOptions plain = robust;
   plain.mark_loss = RobustLoss::kNone;
   const ReconstructionResult dragged = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, plain);
   const int node = 60;  // s = 0.12
@@ -153,6 +161,31 @@ TEST(Reconstruct, ShortTrackedCenterlineStillFits) {
   EXPECT_LE(a.centerline_rms_error_m, 0.001);
 }
 
+// The tip carries no moment: with the bend resting near the tip (frames
+// after the motion, bend centre at 0.17 m of 0.2 m) the fitted curvature
+// decays to 0 at s = L instead of holding its last value, and the tip stays
+// within 1 mm; the natural end (free_tip false) turns the tip further off.
+TEST(Reconstruct, MomentFreeTipKeepsTheTipOnTheArm) {
+  const TravellingBendOptions o;
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  ReconstructionOptions natural;
+  natural.free_tip = false;
+  const ReconstructionResult free = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  const ReconstructionResult held = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, natural);
+  double free_worst = 0, held_worst = 0;
+  for (std::size_t f = 125; f < synth.truth.frames.size(); ++f) {
+    const ArmFrame& t = synth.truth.frames[f];
+    free_worst = std::max(free_worst, std::hypot(t.x_m.back() - free.arm.frames[f].x_m.back(),
+                                                 t.y_m.back() - free.arm.frames[f].y_m.back()));
+    held_worst = std::max(held_worst, std::hypot(t.x_m.back() - held.arm.frames[f].x_m.back(),
+                                                 t.y_m.back() - held.arm.frames[f].y_m.back()));
+    EXPECT_EQ(free.arm.frames[f].kappa_per_m.back(), 0.0);
+    EXPECT_EQ(held.arm.frames[f].kappa_per_m.back(), held.arm.frames[f].kappa_per_m[99]);
+  }
+  EXPECT_LT(free_worst, 0.001);
+  EXPECT_GT(held_worst, free_worst);
+}
+
 TEST(Reconstruct, UserWeightsOverrideTheDataChoice) {
   const TravellingBendOptions o;
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
@@ -167,6 +200,16 @@ TEST(Reconstruct, UserWeightsOverrideTheDataChoice) {
   EXPECT_EQ(result.summary.chi_c_source, WeightSource::kUser);
   EXPECT_EQ(result.summary.chi_r_source, WeightSource::kUser);
   EXPECT_EQ(result.summary.chi_u_source, WeightSource::kUser);
+  // Temporal smoothing: a given time constant is used as given; 0 is off.
+  ReconstructionOptions off;
+  off.temporal_smoothing_s = 0.0;
+  const ReconstructionResult unsmoothed = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, off);
+  EXPECT_EQ(unsmoothed.summary.temporal_smoothing_s, 0.0);
+  EXPECT_EQ(unsmoothed.summary.temporal_smoothing_source, WeightSource::kUser);
+  ReconstructionOptions given;
+  given.temporal_smoothing_s = 0.04;
+  const ReconstructionResult smoothed = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, given);
+  EXPECT_DOUBLE_EQ(smoothed.summary.temporal_smoothing_s, 0.04);
 }
 
 TEST(ReconstructionOptions, CheckNamesTheViolatedConstraint) {

@@ -74,6 +74,9 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
   if (weights.chi_u_n_m4 > 0 && n >= 2) {
     prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, 0.5 * h, h, h), -1, 0, 1);
     for (int k = 1; k + 1 < n; ++k) prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, h, h, h), k - 1, k, k + 1);
+    // kappa at the tip is zero: the "right" curvature (theta_c - theta_b)
+    // vanishes with c = b, and the residual is (0 - kappa_{N-1}) / h.
+    if (weights.free_tip) prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, h, h, h), n - 2, n - 1, n - 1);
   }
   prior->Finalize();
   problem.AddResidualBlock(prior, nullptr, base, theta);

@@ -48,6 +48,9 @@ struct FrameWeights {
   double chi_c_n_per_m = 0.0;  // per tracked point.
   double chi_r_n_per_m = 0.0;  // per mark.
   double chi_u_n_m4 = 0.0;
+  // Moment-free tip: kappa(L) = 0 closes the smoothness term at the tip
+  // (one more difference, from the last curvature point to the tip).
+  bool free_tip = false;
   RobustLoss centerline_loss = RobustLoss::kHuber, mark_loss = RobustLoss::kHuber;
   double centerline_loss_m = 0.0;  // loss scale as a distance (one tracked point).
   double mark_loss_m = 0.0;
