@@ -182,7 +182,7 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     html += "<h2>Stages</h2><table><tr><th>stage</th><th>summary</th><th>figures</th><th>wall time</th></tr>";
     for (const StageSummary& stage : inputs.stages) {
       std::string figures;
-      for (const auto& [name, value] : stage.figures) figures += Escape(name) + fmt::format(" {:.4g}<br>", value);
+      for (const auto& [name, value] : stage.figures) figures += Escape(name) + fmt::format(": {:.4g}<br>", value);
       html += "<tr><td" + std::string(stage.usable ? "" : " class=\"bad\"") + ">" + Escape(stage.stage) + "</td><td>" +
               Escape(stage.brief) + "</td><td>" + figures + "</td><td>" + fmt::format("{:.2f} s", stage.wall_seconds) +
               "</td></tr>";
