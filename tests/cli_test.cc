@@ -167,3 +167,37 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
 
 }  // namespace
 }  // namespace octoarm
+
+namespace octoarm {
+namespace {
+
+TEST(CliSimulate, WritesSimulationJsonWithTheResolvedScenario) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("bf.json", R"({"schema": "octoarm.scenario/1", "rod": {"elements": 30},
+      "target": {"position": [0.1, 0.1]}, "time": {"duration": 0.3}})");
+  const auto ok = RunShell(kOctoarm + " simulate --quiet " + scenario + " --out " + dir.path().string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const auto sim = nlohmann::json::parse(std::ifstream(dir.path() / "simulation.json"));
+  EXPECT_EQ(sim["schema"], "octoarm.simulation/1");
+  EXPECT_EQ(sim["s"].size(), 31u);
+  EXPECT_EQ(sim["frames"].size(), 31u);  // t = 0, 0.01, ..., 0.3
+  EXPECT_EQ(sim["scenario"]["rod"]["elements"], 30);
+  EXPECT_EQ(sim["scenario"]["rod"]["damping_model"], "inertia_scaled");
+  EXPECT_EQ(sim["frames"][0]["muscle_top"].size(), 31u);
+  EXPECT_EQ(sim["stage"]["stage"], "simulate");
+}
+
+TEST(CliSimulate, ADivergingRunExitsOneAndWritesNothing) {
+  testing::TempDir dir;
+  // A fixed step of half a second cannot follow the dynamics: Newton fails.
+  const std::string scenario = dir.Write("bad.json", R"({"schema": "octoarm.scenario/1", "rod": {"elements": 30},
+      "target": {"position": [0.1, 0.1]}, "time": {"duration": 2.0, "dt": 0.5, "output_interval": 0.5}})");
+  const auto result = RunShell(kOctoarm + " simulate --quiet " + scenario + " --out " + dir.path().string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.output.rfind("error: simulation diverged at t = ", 0), 0u) << result.output;
+  EXPECT_NE(result.output.find("hint: "), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "simulation.json"));
+}
+
+}  // namespace
+}  // namespace octoarm
