@@ -26,3 +26,4 @@ octoarm_add_test(NAME tracking/tracking_accuracy_test SRCS tracking_accuracy_tes
   LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/samples_test SRCS samples_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/bad_input_test SRCS bad_input_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/skeleton_test SRCS skeleton_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})

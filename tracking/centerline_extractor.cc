@@ -289,33 +289,110 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   half_width[0] = base_radius;
   points = MovingAverage(points, 2, 1);
 
-  // Tip: out along the last direction to the end of the mask, then back by
-  // the tip's own radius (a rounded end reaches one radius past the tip).
+  // Tip: the arm is followed past the last refined point along its ridge
+  // (it may bend there: a straight extension would leave it through the
+  // side), re-centred step by step between the crossings of half the arm's
+  // contrast near its end (faint specks and compression ringing joined to
+  // the tip stay below that level, while the low binarization threshold
+  // takes them into the mask); the end is where the ridge falls below that
+  // level, and the tip lies the tip's radius (measured at that level) inside.
+  //
+  // The skeleton itself can run into a faint tail (specks, ringing that
+  // blur and closing joined to the tip): first the last points are dropped
+  // while the ridge there is below the binarization threshold, then the
+  // longest tail whose ridge lies wholly below half its median over the few
+  // radii before the tail (a sharp fall, not the arm's gradual taper;
+  // points are about 1 px apart). The level that ends the arm is half the
+  // ridge contrast at the last points kept: the half-maximum of the fall at
+  // the arm's end.
+  const cv::Mat& difference = segmentation.difference;
+  const std::size_t window = static_cast<std::size_t>(std::ceil(std::max(4.0, 4 * end_radius)));
+  auto median_ridge = [&](std::size_t begin, std::size_t end) {  // over points [begin, end).
+    std::vector<double> values;
+    for (std::size_t i = begin; i < end; ++i) values.push_back(Sample(difference, points[i]));
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    return values[values.size() / 2];
+  };
+  while (points.size() > 3 && Sample(difference, points.back()) < segmentation.threshold) {
+    points.pop_back();
+    half_width.pop_back();
+  }
+  // The longest tail (up to the extension's reach) whose every point lies
+  // below half the median over the window before it.
+  const std::size_t max_tail = static_cast<std::size_t>(std::ceil(4 * end_radius + 6));
+  std::size_t keep = points.size();
+  double tail_max = 0;
+  for (std::size_t k = points.size() - 1; k >= window + 2 && k + max_tail >= points.size(); --k) {
+    tail_max = std::max(tail_max, Sample(difference, points[k]));  // over points [k, end).
+    if (tail_max < 0.5 * median_ridge(k - window, k)) keep = k;
+  }
+  points.resize(keep);
+  half_width.resize(keep);
+  const std::size_t ridge_points = std::min<std::size_t>(points.size(), 3);
+  const double level =
+      std::max(segmentation.threshold, 0.5 * median_ridge(points.size() - ridge_points, points.size()));
   const std::size_t back = std::min(points.size() - 1, static_cast<std::size_t>(std::max(3.0, std::ceil(2 * end_radius))));
   Vec direction = points.back() - points[points.size() - 1 - back];
   if (direction.norm() == 0) direction = points.back() - points.front();
   direction.normalize();
-  const double max_extension = 4 * end_radius + 6;
-  const double tip_radius = half_width.back() > 0 ? half_width.back() : end_radius;
-  const double mask_end = EdgeDistance(mask, segmentation.difference, segmentation.threshold, points.back(), direction,
-                                       max_extension);
-  Vec tip_point = points.back();
-  if (mask_end >= 0) tip_point = points.back() + (mask_end - options.tip_inset_radii * tip_radius) * direction;
+  // Distance from `p` along `d` to where the difference falls below `level`; -1: not within `reach`.
+  auto level_edge = [&](const Vec& p, const Vec& d, double reach) {
+    constexpr double kFine = 0.25;
+    double previous_v = Sample(difference, p);
+    if (previous_v < level) return 0.0;
+    for (double t = kFine; t <= reach; t += kFine) {
+      const double v = Sample(difference, p + t * d);
+      if (v < level) return t - kFine + (previous_v - level) / std::max(1e-9, previous_v - v) * kFine;
+      previous_v = v;
+    }
+    return -1.0;
+  };
+  auto half_chord = [&](const Vec& p, const Vec& d, double reach, double* shift) {
+    const Vec normal(-d.y(), d.x());
+    const double plus = level_edge(p, normal, reach), minus = level_edge(p, -normal, reach);
+    if (plus < 0 || minus < 0) return -1.0;
+    if (shift) *shift = 0.5 * (plus - minus);
+    return 0.5 * (plus + minus);
+  };
+  const double reach = 2 * end_radius + 4;
+  double tip_radius = half_chord(points.back(), direction, reach, nullptr);
+  if (!(tip_radius > 0)) tip_radius = half_width.back() > 0 ? half_width.back() : end_radius;
   std::vector<Vec> line(points.begin(), points.end());
   std::vector<double> widths(half_width.begin(), half_width.end());
-  // When the tip moves back (a negative extension), drop the last points
-  // that now lie beyond it. Only the tail is examined, walking from the end:
-  // on a curled arm, points far from the tip (the base among them) can lie
-  // "beyond" it along the tip's direction without belonging to the tip.
-  const double tip_along = (tip_point - points.back()).dot(direction);
-  const double tail_px = std::max(0.0, -tip_along) + 2 * tip_radius + 2;
-  while (line.size() > 1 && (line.back() - points.back()).norm() <= tail_px &&
-         (line.back() - points.back()).dot(direction) > tip_along - 0.5) {
+  const double max_extension = 4 * end_radius + 6;
+  Vec walker = points.back();
+  double marched = 0;
+  while (marched < max_extension) {
+    Vec q = walker + direction;
+    if (Sample(difference, q) < level) break;
+    double shift = 0;
+    const double r = half_chord(q, direction, reach, &shift);
+    if (r > 0) q += std::clamp(shift, -0.5, 0.5) * Vec(-direction.y(), direction.x());
+    const Vec step = q - walker;
+    if (step.norm() == 0 || Sample(difference, q) < level) break;
+    direction = (direction + step.normalized()).normalized();
+    marched += step.norm();
+    walker = q;
+    line.push_back(walker);
+    widths.push_back(r > 0 ? r : tip_radius);
+  }
+  const double end_t = level_edge(walker, direction, max_extension - marched + 2);
+  if (end_t > 0) {
+    line.push_back(walker + end_t * direction);
+    widths.push_back(tip_radius);
+  }
+  // Back from the end by the inset, along the line.
+  double cut = options.tip_inset_radii * tip_radius;
+  while (line.size() > 2 && cut > 0) {
+    const double segment = (line.back() - line[line.size() - 2]).norm();
+    if (segment > cut) {
+      line.back() = line.back() + cut / segment * (line[line.size() - 2] - line.back());
+      break;
+    }
+    cut -= segment;
     line.pop_back();
     widths.pop_back();
   }
-  line.push_back(tip_point);
-  widths.push_back(tip_radius);
 
   // Uniform resampling, back in frame pixels.
   result.centerline_px = ResampleUniform(line, options.points);

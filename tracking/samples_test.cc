@@ -79,7 +79,14 @@ class SampleSessions : public ::testing::Test {
       const double tip = (frame.centerline_px.back() - true_px.back()).norm();
       f.mean_tip_px += tip;
       f.max_tip_px = std::max(f.max_tip_px, tip);
-      if (tip > 3.0) ++f.tip_over_3px;
+      if (tip > 3.0) {
+        ++f.tip_over_3px;
+        // Along and across the true tip's direction: short/long or sideways.
+        const Eigen::Vector2d axis = (true_px.back() - true_px[true_px.size() - 4]).normalized();
+        const Eigen::Vector2d error = frame.centerline_px.back() - true_px.back();
+        std::printf("[%s] frame %d: tip %.2f px off (%.2f along the arm, %.2f across)\n", name.c_str(), frame.index,
+                    tip, error.dot(axis), axis.x() * error.y() - axis.y() * error.x());
+      }
       f.max_base_px = std::max(f.max_base_px, (frame.centerline_px.front() - true_px.front()).norm());
     }
     if (f.ok_frames > 0) f.mean_tip_px /= f.ok_frames;
@@ -95,14 +102,16 @@ class SampleSessions : public ::testing::Test {
   fs::path out_;
 };
 
-// The tip bounds: the issue asks for 3 px in every frame. The tracker meets
-// 3 px on average, but on a few frames of the 640x480 mp4 samples the thin
-// (2 px radius) tip loses or gains a few pixels to compression and blur; the
-// test holds the mean to 3 px, the share of frames beyond 3 px to 1/5 and
-// the worst frame to 12 px, so a regression shows while the gap is open.
-constexpr double kMaxTipMeanPx = 3.0;
-constexpr double kMaxTipWorstPx = 12.0;
-constexpr double kMaxTipOverShare = 0.2;
+// The tip bounds: the issue asks for 3 px in every frame. The clean and
+// the DeepLabCut samples meet it. On the noisy sample one frame (7: the tip
+// moving ~17 px/frame leaves a trail of ~60 % of the arm's contrast behind
+// it, which the tracker takes as more arm) is ~10 px off; there the test
+// holds the mean to 1.5 px, at most 2 frames beyond 3 px and the worst to
+// 12 px, so a regression shows while that gap is open.
+constexpr double kMaxTipPx = 3.0;
+constexpr double kNoisyMaxTipMeanPx = 1.5;
+constexpr double kNoisyMaxTipWorstPx = 12.0;
+constexpr int kNoisyMaxTipOverFrames = 2;
 
 TEST_F(SampleSessions, Clean) {
   const Figures f = Measure("clean");
@@ -110,9 +119,8 @@ TEST_F(SampleSessions, Clean) {
   EXPECT_EQ(f.ok_frames, f.frames);
   EXPECT_LE(f.mean_px, 1.0);
   EXPECT_LE(f.max_base_px, 1.0);
-  EXPECT_LE(f.mean_tip_px, kMaxTipMeanPx);
-  EXPECT_LE(f.max_tip_px, kMaxTipWorstPx);
-  EXPECT_LE(f.tip_over_3px, kMaxTipOverShare * f.frames);
+  EXPECT_LE(f.max_tip_px, kMaxTipPx);
+  EXPECT_EQ(f.tip_over_3px, 0);
 }
 
 TEST_F(SampleSessions, NoisyFlickerNoBackground) {
@@ -121,9 +129,9 @@ TEST_F(SampleSessions, NoisyFlickerNoBackground) {
   EXPECT_EQ(f.ok_frames, f.frames);
   EXPECT_LE(f.mean_px, 1.5);
   EXPECT_LE(f.max_base_px, 1.0);
-  EXPECT_LE(f.mean_tip_px, kMaxTipMeanPx);
-  EXPECT_LE(f.max_tip_px, kMaxTipWorstPx);
-  EXPECT_LE(f.tip_over_3px, kMaxTipOverShare * f.frames);
+  EXPECT_LE(f.mean_tip_px, kNoisyMaxTipMeanPx);
+  EXPECT_LE(f.max_tip_px, kNoisyMaxTipWorstPx);
+  EXPECT_LE(f.tip_over_3px, kNoisyMaxTipOverFrames);
 }
 
 // Half resolution (320x240 at 0.001 m/px): the arm is half as many pixels
@@ -135,7 +143,7 @@ TEST_F(SampleSessions, DeepLabCutImageSequence) {
   EXPECT_EQ(f.frames, 21);
   EXPECT_EQ(f.ok_frames, f.frames);
   EXPECT_LE(f.mean_px, 1.0);
-  EXPECT_LE(f.max_tip_px, 3.0);
+  EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_LE(f.max_base_px, 1.0);
 }
 

@@ -1,9 +1,11 @@
 #include "tracking/segmenter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -48,23 +50,24 @@ double BrightnessGain(const cv::Mat& frame, const cv::Mat& background) {
 // max over channels of |frame - gain * background|: each channel's difference
 // is proportional to the arm's coverage of a pixel, so the maximum is too
 // (anti-aliased edges stay linear), and no channel's contrast is averaged away.
+// Vectorised cv:: operations; the scratch planes are per thread and reused.
 cv::Mat Difference(const cv::Mat& frame, const cv::Mat& background, double gain) {
-  cv::Mat out(frame.size(), CV_8U);
-  const int channels = frame.channels();
-  const int fixed_gain = static_cast<int>(std::lround(gain * 65536.0));
-  for (int y = 0; y < frame.rows; ++y) {
-    const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
-    const std::uint8_t* b = background.ptr<std::uint8_t>(y);
-    std::uint8_t* o = out.ptr<std::uint8_t>(y);
-    for (int x = 0; x < frame.cols; ++x) {
-      int best = 0;
-      for (int c = 0; c < channels; ++c) {
-        const int scaled = (b[x * channels + c] * fixed_gain + 32768) >> 16;
-        best = std::max(best, std::abs(f[x * channels + c] - scaled));
-      }
-      o[x] = static_cast<std::uint8_t>(std::min(best, 255));
-    }
+  thread_local cv::Mat scaled, absolute;
+  thread_local std::vector<cv::Mat> planes;
+  const cv::Mat* reference = &background;
+  if (gain != 1.0) {
+    background.convertTo(scaled, -1, gain);
+    reference = &scaled;
   }
+  cv::Mat out;
+  if (frame.channels() == 1) {
+    cv::absdiff(frame, *reference, out);
+    return out;
+  }
+  cv::absdiff(frame, *reference, absolute);
+  cv::split(absolute, planes);
+  cv::max(planes[0], planes[1], out);
+  for (std::size_t c = 2; c < planes.size(); ++c) cv::max(out, planes[c], out);
   return out;
 }
 
@@ -150,49 +153,66 @@ double TemporalNoise(const std::vector<cv::Mat>& frames) {
 // its samples spread. Where the arm covers a pixel in most samples a plain
 // median would take the arm's colour (a ghost); the densest window does
 // not, unless the arm held still there. `known` counts the samples used.
+//
+// `previous` and `exclude_any` (both or neither): the result of a call
+// without `exclude`, and the union of `exclude`; pixels no sample excludes
+// are copied from `previous` (the same result, not recomputed).
 cv::Mat PixelBackground(const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>* exclude, double window,
-                        cv::Mat* known) {
+                        cv::Mat* known, const cv::Mat* previous = nullptr, const cv::Mat* exclude_any = nullptr) {
   const cv::Mat& first = frames.front();
   const int channels = first.channels();
-  cv::Mat out(first.size(), first.type(), cv::Scalar::all(0));
-  if (known) *known = cv::Mat::zeros(first.size(), CV_32S);
-  std::vector<std::pair<int, std::size_t>> lum(frames.size());
-  std::vector<std::uint8_t> values(frames.size());
-  for (int y = 0; y < first.rows; ++y) {
-    std::uint8_t* o = out.ptr<std::uint8_t>(y);
-    for (int x = 0; x < first.cols; ++x) {
-      std::size_t n = 0;
+  CV_Assert(frames.size() < 65536);
+  cv::Mat out = previous ? previous->clone() : cv::Mat(first.size(), first.type(), cv::Scalar::all(0));
+  if (known) *known = cv::Mat(first.size(), CV_32S, cv::Scalar(static_cast<int>(frames.size())));
+  // Key: the brightness sum (<= 765) above the sample index, so sorting the
+  // keys sorts by brightness, ties by sample.
+  // Rows in parallel (each pixel is independent; the result does not depend on the split).
+  cv::parallel_for_(cv::Range(0, first.rows), [&](const cv::Range& range) {
+    std::vector<std::uint32_t> lum(frames.size());
+    std::vector<std::uint8_t> values(frames.size());
+    std::vector<const std::uint8_t*> rows(frames.size()), excluded(frames.size());
+    for (int y = range.start; y < range.end; ++y) {
+      std::uint8_t* o = out.ptr<std::uint8_t>(y);
+      const std::uint8_t* any = exclude_any ? exclude_any->ptr<std::uint8_t>(y) : nullptr;
       for (std::size_t k = 0; k < frames.size(); ++k) {
-        if (exclude && (*exclude)[k].at<std::uint8_t>(y, x)) continue;
-        const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
-        int sum = 0;
-        for (int c = 0; c < channels; ++c) sum += v[c];
-        lum[n++] = {sum, k};
+        rows[k] = frames[k].ptr<std::uint8_t>(y);
+        excluded[k] = exclude ? (*exclude)[k].ptr<std::uint8_t>(y) : nullptr;
       }
-      if (known) known->at<int>(y, x) = static_cast<int>(n);
-      if (n == 0) continue;
-      std::sort(lum.begin(), lum.begin() + n);
-      // Densest window [i, j]: the most samples within 2 x window; ties: the first.
-      std::size_t best_i = 0, best_j = n - 1;
-      if (window > 0) {
-        std::size_t best = 0;
-        for (std::size_t i = 0, j = 0; i < n; ++i) {
-          while (j + 1 < n && lum[j + 1].first - lum[i].first <= 2 * window) ++j;
-          if (j - i + 1 > best) {
-            best = j - i + 1;
-            best_i = i;
-            best_j = j;
+      for (int x = 0; x < first.cols; ++x) {
+        if (any && !any[x]) continue;
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+          if (excluded[k] && excluded[k][x]) continue;
+          const std::uint8_t* v = rows[k] + x * channels;
+          std::uint32_t sum = 0;
+          for (int c = 0; c < channels; ++c) sum += v[c];
+          lum[n++] = (sum << 16) | static_cast<std::uint32_t>(k);
+        }
+        if (known) known->at<int>(y, x) = static_cast<int>(n);
+        if (n == 0) continue;
+        std::sort(lum.begin(), lum.begin() + n);
+        // Densest window [i, j]: the most samples within 2 x window; ties: the first.
+        std::size_t best_i = 0, best_j = n - 1;
+        if (window > 0) {
+          std::size_t best = 0;
+          for (std::size_t i = 0, j = 0; i < n; ++i) {
+            while (j + 1 < n && static_cast<double>((lum[j + 1] >> 16) - (lum[i] >> 16)) <= 2 * window) ++j;
+            if (j - i + 1 > best) {
+              best = j - i + 1;
+              best_i = i;
+              best_j = j;
+            }
           }
         }
-      }
-      const std::size_t m = best_j - best_i + 1;
-      for (int c = 0; c < channels; ++c) {
-        for (std::size_t q = 0; q < m; ++q) values[q] = frames[lum[best_i + q].second].ptr<std::uint8_t>(y)[x * channels + c];
-        std::nth_element(values.begin(), values.begin() + m / 2, values.begin() + m);
-        o[x * channels + c] = values[m / 2];
+        const std::size_t m = best_j - best_i + 1;
+        for (int c = 0; c < channels; ++c) {
+          for (std::size_t q = 0; q < m; ++q) values[q] = rows[lum[best_i + q] & 0xffff][x * channels + c];
+          std::nth_element(values.begin(), values.begin() + m / 2, values.begin() + m);
+          o[x * channels + c] = values[m / 2];
+        }
       }
     }
-  }
+  });
   return out;
 }
 
@@ -350,12 +370,12 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   // arm's rather than the background's (models as in step 4); a pixel whose
   // every sample is arm-coloured (arm-like texture, or the arm near its base
   // in every sample) keeps the difference-only median and step 4 decides.
+  cv::Mat seen = cv::Mat::zeros(first.size(), CV_8U);
+  for (const cv::Mat& a : arm) seen |= a;
   cv::Mat known;
-  cv::Mat background = PixelBackground(normalized, &arm, window, &known);
+  cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
   if (arm_count > 0) {
-    cv::Mat seen = cv::Mat::zeros(first.size(), CV_8U);
-    for (const cv::Mat& a : arm) seen |= a;
     std::vector<double> arm_mean(channels), arm_var(channels), bg_mean(channels), bg_var(channels);
     std::vector<double> bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
     double bg_count = 0;
@@ -379,29 +399,36 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
       bg_var[c] = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean[c] * bg_mean[c]) : 1e9;
       log_ratio += std::log(arm_var[c]) - std::log(bg_var[c]);
     }
+    // Per channel and grey level, the arm model's squared distance minus
+    // the background's: a table instead of per-pixel arithmetic.
+    std::vector<std::array<double, 256>> score(channels);
+    for (int c = 0; c < channels; ++c) {
+      for (int value = 0; value < 256; ++value) {
+        score[c][value] = (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c] -
+                          (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
+      }
+    }
     std::vector<cv::Mat> exclude(samples.size());
+    cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
+    cv::Mat armlike(first.size(), CV_8U);
     for (std::size_t k = 0; k < samples.size(); ++k) {
-      cv::Mat armlike(first.size(), CV_8U, cv::Scalar(0));
       for (int y = 0; y < first.rows; ++y) {
         const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
         std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
         for (int x = 0; x < first.cols; ++x) {
-          double arm_d2 = 0, bg_d2 = 0;
-          for (int c = 0; c < channels; ++c) {
-            const double value = v[x * channels + c];
-            arm_d2 += (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c];
-            bg_d2 += (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
-          }
-          a[x] = arm_d2 + log_ratio < bg_d2 ? 255 : 0;
+          double d = log_ratio;
+          for (int c = 0; c < channels; ++c) d += score[c][v[x * channels + c]];
+          a[x] = d < 0 ? 255 : 0;
         }
       }
       // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
       cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, grow);
       cv::dilate(armlike, armlike, grow);
       exclude[k] = arm[k] | armlike;
+      exclude_any |= exclude[k];
     }
     cv::Mat known_by_colour;
-    const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour);
+    const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour, &first, &exclude_any);
     by_colour.copyTo(background, known_by_colour > 0);
     unknown &= known_by_colour == 0;
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Tracking-internal: the skeleton of a binary mask as a pixel graph
-// (issue 5, item 4): ximgproc thinning, then every skeleton pixel a vertex
+// (issue 5, item 4): thinning (ximgproc's rules), then every skeleton pixel a vertex
 // linked to its 8-neighbours. A diagonal link is dropped where the two
 // pixels are also joined through a shared 4-neighbour, so thinning's
 // staircase corners do not form three-pixel loops.
@@ -13,6 +13,11 @@
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
+
+// Zhang-Suen or Guo-Hall thinning of `mask` (CV_8U, nonzero: foreground),
+// 0/255: the same pixels as cv::ximgproc::thinning on the mask padded by one
+// pixel of background, but each pass visits the current contour only.
+cv::Mat Thin(const cv::Mat& mask, ThinningMethod method);
 
 class SkeletonGraph {
  public:

@@ -5,7 +5,7 @@
 //
 // Per frame: background subtraction with illumination normalisation,
 // Otsu binarization, the connected component at the base with its holes
-// filled, ximgproc thinning into a skeleton graph, the base-to-tip path that
+// filled, Zhang-Suen / Guo-Hall thinning into a skeleton graph, the base-to-tip path that
 // best agrees with the frame's marks (without marks: the longest geodesic
 // from the base), spurs pruned, ends recovered, sub-pixel refinement across
 // the mask, uniform resampling, and pixels -> lab metres by core/camera.h.
@@ -46,11 +46,13 @@ struct CenterlineOptions {
   // End branches shorter than this many local radii (the distance transform
   // at their junction) are thinning artefacts and pruned.
   double spur_radii = 2.0;
-  // The tip lies this many local radii (measured across the mask just
-  // before the end) inside the mask's end. A sharply imaged rounded tip is
-  // 1, a cut one 0; a tip only a few pixels wide loses its cap's contrast to
-  // blur and compression, and on rendered 640x480 mp4 its visible end lies
-  // about half a radius past the tip (tracking_accuracy_test).
+  // The tip lies this many local radii inside the arm's end. The end is
+  // where the ridge of the difference image, followed past the skeleton,
+  // falls to half the arm's contrast there; the radius is the half chord at
+  // that level just before the end. A sharply imaged rounded tip is 1, a cut
+  // one 0; a tip only a few pixels wide loses part of its cap's contrast to
+  // blur and compression, and on rendered 640x480 mp4 its half-contrast end
+  // lies about half a radius past the tip (tracking_accuracy_test).
   double tip_inset_radii = 0.5;
   // Points of the output centerline, base to tip, uniform in arc length.
   int points = 101;
