@@ -23,6 +23,10 @@ add_compile_options(-Wall -Wextra)
 if(OCTOARM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting glibc's 16-byte malloc alignment under ASan and then
+  # frees with its own aligned scheme; matrices allocated inside the
+  # (uninstrumented) Ceres library would be freed wrongly. Keep one scheme.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
