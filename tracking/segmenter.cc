@@ -270,6 +270,54 @@ int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double rad
   return best;
 }
 
+// Two per-channel Gaussian colour models, the arm's (from its accumulated
+// moments) and the background's (from `image` where `skip` is 0), as a table
+// of per-grey-level score differences: Armlike() is true where the arm model
+// explains a pixel better.
+struct ColourModels {
+  double log_ratio = 0;  // log of the two models' normalisations.
+  std::vector<std::array<double, 256>> score;  // per channel: arm d^2 - background d^2.
+
+  bool Armlike(const std::uint8_t* pixel) const {
+    double d = log_ratio;
+    for (std::size_t c = 0; c < score.size(); ++c) d += score[c][pixel[c]];
+    return d < 0;
+  }
+};
+
+ColourModels FitColourModels(const std::vector<double>& arm_sum, const std::vector<double>& arm_sum2,
+                             double arm_count, const cv::Mat& image, const cv::Mat& skip) {
+  const int channels = image.channels();
+  std::vector<double> bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
+  double bg_count = 0;
+  for (int y = 0; y < image.rows; ++y) {
+    const std::uint8_t* v = image.ptr<std::uint8_t>(y);
+    const std::uint8_t* k = skip.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      if (k[x]) continue;
+      for (int c = 0; c < channels; ++c) {
+        bg_sum[c] += v[x * channels + c];
+        bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
+      }
+      ++bg_count;
+    }
+  }
+  ColourModels models;
+  models.score.resize(channels);
+  for (int c = 0; c < channels; ++c) {
+    const double arm_mean = arm_sum[c] / arm_count;
+    const double arm_var = std::max(1.0, arm_sum2[c] / arm_count - arm_mean * arm_mean);
+    const double bg_mean = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
+    const double bg_var = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean * bg_mean) : 1e9;
+    models.log_ratio += std::log(arm_var) - std::log(bg_var);
+    for (int value = 0; value < 256; ++value) {
+      models.score[c][value] =
+          (value - arm_mean) * (value - arm_mean) / arm_var - (value - bg_mean) * (value - bg_mean) / bg_var;
+    }
+  }
+  return models;
+}
+
 }  // namespace
 
 bool SegmenterOptions::Check(std::string* error) const {
@@ -376,38 +424,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
   if (arm_count > 0) {
-    std::vector<double> arm_mean(channels), arm_var(channels), bg_mean(channels), bg_var(channels);
-    std::vector<double> bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
-    double bg_count = 0;
-    for (int y = 0; y < first.rows; ++y) {
-      const std::uint8_t* v = first.ptr<std::uint8_t>(y);
-      const std::uint8_t* s = seen.ptr<std::uint8_t>(y);
-      for (int x = 0; x < first.cols; ++x) {
-        if (s[x]) continue;
-        for (int c = 0; c < channels; ++c) {
-          bg_sum[c] += v[x * channels + c];
-          bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
-        }
-        ++bg_count;
-      }
-    }
-    double log_ratio = 0;
-    for (int c = 0; c < channels; ++c) {
-      arm_mean[c] = arm_sum[c] / arm_count;
-      arm_var[c] = std::max(1.0, arm_sum2[c] / arm_count - arm_mean[c] * arm_mean[c]);
-      bg_mean[c] = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
-      bg_var[c] = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean[c] * bg_mean[c]) : 1e9;
-      log_ratio += std::log(arm_var[c]) - std::log(bg_var[c]);
-    }
-    // Per channel and grey level, the arm model's squared distance minus
-    // the background's: a table instead of per-pixel arithmetic.
-    std::vector<std::array<double, 256>> score(channels);
-    for (int c = 0; c < channels; ++c) {
-      for (int value = 0; value < 256; ++value) {
-        score[c][value] = (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c] -
-                          (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
-      }
-    }
+    const ColourModels models = FitColourModels(arm_sum, arm_sum2, arm_count, first, seen);
     std::vector<cv::Mat> exclude(samples.size());
     cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
     cv::Mat armlike(first.size(), CV_8U);
@@ -415,11 +432,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
       for (int y = 0; y < first.rows; ++y) {
         const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
         std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-        for (int x = 0; x < first.cols; ++x) {
-          double d = log_ratio;
-          for (int c = 0; c < channels; ++c) d += score[c][v[x * channels + c]];
-          a[x] = d < 0 ? 255 : 0;
-        }
+        for (int x = 0; x < first.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
       }
       // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
       cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, grow);
@@ -438,42 +451,12 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   // (the arm's from where it was seen, the background's from the rest), and
   // connected to the base.
   if (arm_count > 0) {
-    std::vector<double> arm_mean(channels), arm_var(channels), bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
-    double bg_count = 0;
-    for (int y = 0; y < background.rows; ++y) {
-      const std::uint8_t* v = background.ptr<std::uint8_t>(y);
-      const std::uint8_t* u = unknown.ptr<std::uint8_t>(y);
-      for (int x = 0; x < background.cols; ++x) {
-        if (u[x]) continue;
-        for (int c = 0; c < channels; ++c) {
-          bg_sum[c] += v[x * channels + c];
-          bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
-        }
-        ++bg_count;
-      }
-    }
-    std::vector<double> bg_mean(channels), bg_var(channels);
-    double log_ratio = 0;  // log of the two models' normalisations.
-    for (int c = 0; c < channels; ++c) {
-      arm_mean[c] = arm_sum[c] / arm_count;
-      arm_var[c] = std::max(1.0, arm_sum2[c] / arm_count - arm_mean[c] * arm_mean[c]);
-      bg_mean[c] = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
-      bg_var[c] = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean[c] * bg_mean[c]) : 1e9;
-      log_ratio += std::log(arm_var[c]) - std::log(bg_var[c]);
-    }
+    const ColourModels models = FitColourModels(arm_sum, arm_sum2, arm_count, background, unknown);
     cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
     for (int y = 0; y < background.rows; ++y) {
       const std::uint8_t* v = background.ptr<std::uint8_t>(y);
       std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-      for (int x = 0; x < background.cols; ++x) {
-        double arm_d2 = 0, bg_d2 = 0;
-        for (int c = 0; c < channels; ++c) {
-          const double value = v[x * channels + c];
-          arm_d2 += (value - arm_mean[c]) * (value - arm_mean[c]) / arm_var[c];
-          bg_d2 += (value - bg_mean[c]) * (value - bg_mean[c]) / bg_var[c];
-        }
-        a[x] = arm_d2 + log_ratio < bg_d2 ? 255 : 0;
-      }
+      for (int x = 0; x < background.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
     }
     armlike |= unknown;
     cv::Mat labels;
