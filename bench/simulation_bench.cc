@@ -4,6 +4,7 @@
 // (real_time_factor), accepted and rejected steps, Newton iterations.
 #include <benchmark/benchmark.h>
 
+#include "simulation/equilibrium.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
 
@@ -30,6 +31,19 @@ void BM_BendFormation(benchmark::State& state) {
       benchmark::Counter(summary.simulated_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_BendFormation)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+// The static solve of the same case (`octoarm equilibrium`): shooting with the
+// self-consistent s_bar, at N output elements.
+void BM_Equilibrium(benchmark::State& state) {
+  octoarm::Scenario scenario = octoarm::simulation::testing::BendFormation();
+  scenario.rod.elements = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const octoarm::simulation::EquilibriumSolution solution = octoarm::simulation::SolveEquilibrium(scenario);
+    if (!solution.converged) state.SkipWithError(solution.message.c_str());
+    benchmark::DoNotOptimize(solution.x_m.data());
+  }
+}
+BENCHMARK(BM_Equilibrium)->Arg(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

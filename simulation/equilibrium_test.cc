@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -383,17 +382,6 @@ TEST(EquilibriumOptions, Check) {
   EXPECT_FALSE(bad.Check(&err));
   EXPECT_FALSE(err.empty());
   EXPECT_THROW(SolveEquilibrium(FiniteTarget(0.1, 0.1, 30), bad), std::runtime_error);
-}
-
-TEST(SolveEquilibrium, RunTimeAtN100) {
-  const Scenario sc = FiniteTarget(0.1, 0.1, 30.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const EquilibriumSolution sol = SolveEquilibrium(sc);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("SolveEquilibrium N=100 (%d RK4 steps): %.1f ms, s_bar %.6f m, |rho| %.3e m, roots %zu\n",
-              sol.integration_steps, ms, sol.s_bar_m, sol.distance_to_target_m, sol.s_bar_roots_m.size());
-  std::printf("message: %s\n", sol.message.c_str());
-  EXPECT_TRUE(sol.converged);
 }
 
 }  // namespace
