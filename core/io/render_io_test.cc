@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "tests/testing/input_error.h"
 
 namespace octoarm::io {
 namespace {
@@ -15,12 +16,7 @@ RenderParameters Parse(const std::string& text, double arm_length_m = 0.2) {
 
 // The error text of parsing `text`, or "" when it parses.
 std::string ErrorOf(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return octoarm::testing::InputErrorOf([&] { Parse(text); });
 }
 
 TEST(RenderIo, EmptySectionGivesTheDefaults) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "tests/testing/input_error.h"
 #include "tests/testing/temp_dir.h"
 
 namespace octoarm::io {
@@ -28,12 +29,7 @@ Scenario Parse(const std::string& text) {
 
 // The error text of parsing `text`, or "" when it parses.
 std::string ErrorOf(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return octoarm::testing::InputErrorOf([&] { Parse(text); });
 }
 
 // SPEC example with one top-level field replaced (or removed when value is empty).
