@@ -67,6 +67,7 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
                      {"ok_frames", summary.ok_frames},
                      {"reasons", reasons},
                      {"decode_errors", summary.decode_errors},
+                     {"tips_cut", summary.tips_cut},
                      {"video_kind", summary.video_kind},
                      {"background", summary.background},
                      {"mean_threshold", summary.mean_threshold},

@@ -26,6 +26,9 @@ struct TrackedFrame {
   std::vector<Eigen::Vector2d> centerline_px;
   std::vector<Eigen::Vector2d> centerline_m;  // the same points, lab frame.
   std::vector<FrameMark> marks;
+  // Pixels of arc length the in-order tip check cut from this frame's
+  // tracked tip (longer than its neighbours allowed); 0: untouched.
+  double tip_cut_px = 0.0;
 };
 
 struct CenterlineTrack {

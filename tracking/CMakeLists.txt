@@ -11,6 +11,7 @@ octoarm_add_library(NAME tracking
     skeleton.cc
     centerline_extractor.cc
     tracker.cc
+    tip_filter.cc
     overlay.cc
     render/arm_pose.cc
     render/frame_renderer.cc
@@ -27,3 +28,4 @@ octoarm_add_test(NAME tracking/tracking_accuracy_test SRCS tracking_accuracy_tes
 octoarm_add_test(NAME tracking/samples_test SRCS samples_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/bad_input_test SRCS bad_input_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/skeleton_test SRCS skeleton_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/tip_filter_test SRCS tip_filter_test.cc LINK_LIBS octoarm::tracking)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -42,7 +43,8 @@ cv::Mat DrawOverlay(const cv::Mat& image, cv::Size size, const TrackedFrame& fra
                 cv::Point(static_cast<int>(mark.position_px.x()) + 4, static_cast<int>(mark.position_px.y()) - 4),
                 cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
   }
-  const std::string text = "frame " + std::to_string(frame.index) + (frame.ok ? "  ok" : "  " + frame.reason);
+  std::string text = "frame " + std::to_string(frame.index) + (frame.ok ? "  ok" : "  " + frame.reason);
+  if (frame.tip_cut_px > 0) text += fmt::format("  (tip cut {:.1f} px)", frame.tip_cut_px);
   cv::putText(canvas, text, cv::Point(6, 16), cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(canvas, text, cv::Point(6, 16), cv::FONT_HERSHEY_PLAIN, 1.0,
               frame.ok ? cv::Scalar(255, 255, 255) : cv::Scalar(80, 80, 255), 1, cv::LINE_AA);

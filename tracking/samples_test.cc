@@ -34,6 +34,7 @@ struct Figures {
   double mean_tip_px = 0, max_tip_px = 0;
   int tip_over_3px = 0;  // frames whose tip is more than 3 px from the true tip.
   double max_base_px = 0;
+  int tips_cut = 0;  // by the in-order tip check.
 };
 
 class SampleSessions : public ::testing::Test {
@@ -89,12 +90,13 @@ class SampleSessions : public ::testing::Test {
       }
       f.max_base_px = std::max(f.max_base_px, (frame.centerline_px.front() - true_px.front()).norm());
     }
+    f.tips_cut = result.summary.tips_cut;
     if (f.ok_frames > 0) f.mean_tip_px /= f.ok_frames;
     if (count > 0) f.mean_px = sum / count;
     std::printf("[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px, "
-                "%d frames over 3 px | base max %.2f px | %.0f frames/s\n",
+                "%d frames over 3 px | base max %.2f px | %d tips cut | %.0f frames/s\n",
                 name.c_str(), f.ok_frames, f.frames, f.mean_px, f.worst_frame_mean_px, f.mean_tip_px, f.max_tip_px,
-                f.tip_over_3px, f.max_base_px, result.summary.frames_per_second);
+                f.tip_over_3px, f.max_base_px, f.tips_cut, result.summary.frames_per_second);
     if (result_out) *result_out = result;
     return f;
   }
@@ -102,16 +104,12 @@ class SampleSessions : public ::testing::Test {
   fs::path out_;
 };
 
-// The tip bounds: the issue asks for 3 px in every frame. The clean and
-// the DeepLabCut samples meet it. On the noisy sample one frame (7: the tip
-// moving ~17 px/frame leaves a trail of ~60 % of the arm's contrast behind
-// it, which the tracker takes as more arm) is ~10 px off; there the test
-// holds the mean to 1.5 px, at most 2 frames beyond 3 px and the worst to
-// 12 px, so a regression shows while that gap is open.
+// The tip: within 3 px of the true tip in every frame (the issue's bound).
+// On the noisy sample one frame's tip (7: moving ~17 px/frame, it leaves a
+// compression trail of ~60 % of the arm's contrast) reads 10 px long from
+// its own pixels; the in-order TipFilter cuts it back to its neighbours'
+// length, and the summary counts that one cut.
 constexpr double kMaxTipPx = 3.0;
-constexpr double kNoisyMaxTipMeanPx = 1.5;
-constexpr double kNoisyMaxTipWorstPx = 12.0;
-constexpr int kNoisyMaxTipOverFrames = 2;
 
 TEST_F(SampleSessions, Clean) {
   const Figures f = Measure("clean");
@@ -121,6 +119,7 @@ TEST_F(SampleSessions, Clean) {
   EXPECT_LE(f.max_base_px, 1.0);
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_EQ(f.tip_over_3px, 0);
+  EXPECT_EQ(f.tips_cut, 0);  // the tip check leaves good tracking alone.
 }
 
 TEST_F(SampleSessions, NoisyFlickerNoBackground) {
@@ -129,9 +128,8 @@ TEST_F(SampleSessions, NoisyFlickerNoBackground) {
   EXPECT_EQ(f.ok_frames, f.frames);
   EXPECT_LE(f.mean_px, 1.5);
   EXPECT_LE(f.max_base_px, 1.0);
-  EXPECT_LE(f.mean_tip_px, kNoisyMaxTipMeanPx);
-  EXPECT_LE(f.max_tip_px, kNoisyMaxTipWorstPx);
-  EXPECT_LE(f.tip_over_3px, kNoisyMaxTipOverFrames);
+  EXPECT_LE(f.max_tip_px, kMaxTipPx);
+  EXPECT_EQ(f.tip_over_3px, 0);
 }
 
 // Half resolution (320x240 at 0.001 m/px): the arm is half as many pixels
@@ -145,6 +143,7 @@ TEST_F(SampleSessions, DeepLabCutImageSequence) {
   EXPECT_LE(f.mean_px, 1.0);
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_LE(f.max_base_px, 1.0);
+  EXPECT_EQ(f.tips_cut, 0);
 }
 
 // Item 7: one overlay frame per input frame, and the centerline drawn in its

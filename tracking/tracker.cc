@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include "core/logging.h"
 #include "core/progress.h"
 #include "tracking/overlay.h"
+#include "tracking/tip_filter.h"
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
@@ -162,7 +164,7 @@ bool TrackingOptions::Check(std::string* error) const {
     if (error) *error = message;
     return false;
   };
-  if (!segmenter.Check(error) || !centerline.Check(error)) return false;
+  if (!segmenter.Check(error) || !centerline.Check(error) || !tip_filter.Check(error)) return false;
   if (threads < 0) return fail(fmt::format("threads = {}, must be >= 0", threads));
   if (queue_frames < 1) return fail(fmt::format("queue_frames = {}, must be >= 1", queue_frames));
   if (overlay_codec.size() != 4) return fail("overlay_codec = '" + overlay_codec + "', must be a four-character code");
@@ -176,6 +178,7 @@ bool TrackingOptions::Check(std::string* error) const {
 std::string TrackingSummary::BriefReport() const {
   std::string text = fmt::format("tracked {}/{} frames ok in {:.2f} s ({:.0f} frames/s); {} input, background {}, mean threshold {:.1f}",
                                  ok_frames, frames, wall_seconds, frames_per_second, video_kind, background, mean_threshold);
+  if (tips_cut > 0) text += fmt::format("; {} tips cut back to their neighbours' length", tips_cut);
   for (const auto& [reason, count] : reasons) text += fmt::format("; {} x {}", count, reason);
   return text;
 }
@@ -297,6 +300,24 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   const int expected = info.last >= 0 ? info.last - info.first + 1 : -1;
   double threshold_sum = 0;
   int threshold_count = 0;
+  // In order: a frame waits for the TipFilter's look-ahead, then is final
+  // (its tip possibly cut back) and goes to the overlay and the track.
+  TipFilter tip_filter(options.tip_filter);
+  std::deque<FrameOutput> pending;
+  auto finish = [&](FrameOutput& output, double length_px) {
+    const double tracked_px = output.frame.ok ? PolylineLength(output.frame.centerline_px) : 0.0;
+    if (output.frame.ok && length_px < tracked_px) {
+      output.frame.centerline_px = CutPolyline(output.frame.centerline_px, length_px);
+      output.frame.tip_cut_px = tracked_px - length_px;
+    }
+    if (overlay) overlay->Write(output.image, output.frame, output.outline);
+    if (output.threshold > 0) {
+      threshold_sum += output.threshold;
+      ++threshold_count;
+    }
+    if (!output.frame.ok && output.frame.reason.rfind("frame failed to decode", 0) == 0) ++summary.decode_errors;
+    result.track.frames.push_back(std::move(output.frame));
+  };
   while (true) {
     FrameOutput output;
     {
@@ -308,19 +329,24 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
       ++next_emit;
       done_changed.notify_all();
     }
-    if (overlay) overlay->Write(output.image, output.frame, output.outline);
-    if (output.threshold > 0) {
-      threshold_sum += output.threshold;
-      ++threshold_count;
+    tip_filter.Add(output.frame.ok ? PolylineLength(output.frame.centerline_px)
+                                   : std::numeric_limits<double>::quiet_NaN());
+    pending.push_back(std::move(output));
+    while (const std::optional<double> length = tip_filter.Decide(false)) {
+      finish(pending.front(), *length);
+      pending.pop_front();
     }
-    if (!output.frame.ok && output.frame.reason.rfind("frame failed to decode", 0) == 0) ++summary.decode_errors;
-    result.track.frames.push_back(std::move(output.frame));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.Update(expected > 0 ? fmt::format("tracking frame {} / {}, {:.0f} frames/s", next_emit, expected,
                                                next_emit / std::max(1e-9, elapsed))
                                  : fmt::format("tracking frame {}, {:.0f} frames/s", next_emit,
                                                next_emit / std::max(1e-9, elapsed)));
   }
+  while (const std::optional<double> length = tip_filter.Decide(true)) {
+    finish(pending.front(), *length);
+    pending.pop_front();
+  }
+  summary.tips_cut = tip_filter.trimmed();
   decoder.join();
   for (std::thread& thread : pool) thread.join();
   progress.Finish();

@@ -65,9 +65,23 @@ struct CenterlineOptions {
   bool Check(std::string* error) const;
 };
 
+// The in-order check of the tips (tracking/tip_filter.h): a frame whose
+// centerline is longer than its neighbours predict is cut back.
+struct TipFilterOptions {
+  bool enabled = true;
+  // A length is cut when it exceeds every prediction by more than
+  // max(floor_px, sigmas * sigma), sigma the robust spread of the lengths'
+  // deviations from their predictions over the frames so far.
+  double sigmas = 5.0;
+  double floor_px = 2.0;
+
+  bool Check(std::string* error) const;
+};
+
 struct TrackingOptions {
   SegmenterOptions segmenter;
   CenterlineOptions centerline;
+  TipFilterOptions tip_filter;
   // Threads that process frames, besides the one that decodes; 0: one per core.
   int threads = 2;
   // Frames in flight (decoded, in processing, waiting for the overlay): bounds memory.
@@ -90,6 +104,7 @@ struct TrackingSummary {
   // Frames not ok, by reason (the text before any ':' detail).
   std::map<std::string, int> reasons;
   int decode_errors = 0;  // frames that failed to decode (also in `reasons`).
+  int tips_cut = 0;       // ok frames whose tip TipFilterOptions cut back.
   std::string video_kind;  // "video", "folder", "pattern" or "tiff".
   std::string background;  // "session image" or "estimated from N frames".
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].

@@ -31,6 +31,7 @@ nlohmann::json TrackToJson(const CenterlineTrack& track) {
     }
     nlohmann::json f = {{"index", frame.index}, {"t", frame.t_s}, {"ok", frame.ok}};
     if (!frame.ok) f["reason"] = frame.reason;
+    if (frame.tip_cut_px > 0) f["tip_cut_px"] = frame.tip_cut_px;
     f["centerline_px"] = Points(frame.centerline_px);
     f["centerline"] = Points(frame.centerline_m);
     f["markers_px"] = std::move(marks_px);
@@ -59,6 +60,7 @@ CenterlineTrack LoadTrack(const std::string& path) {
     frame.t_s = f.Required("t").Number();
     frame.ok = f.Required("ok").Boolean();
     frame.reason = f.String("reason", "");
+    frame.tip_cut_px = f.Number("tip_cut_px", 0.0);
     frame.centerline_px = ReadPoints(f.Required("centerline_px"));
     frame.centerline_m = ReadPoints(f.Required("centerline"));
     if (frame.centerline_px.size() != frame.centerline_m.size()) {

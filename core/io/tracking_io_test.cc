@@ -19,6 +19,7 @@ CenterlineTrack SmallTrack() {
   ok.centerline_px = {{200, 390}, {210, 389.5}};
   ok.centerline_m = {{0, 0}, {0.005, 0.00025}};
   ok.marks = {{2, {205, 389}, {0.0025, 0.0005}, 0.9}};
+  ok.tip_cut_px = 9.5;
   TrackedFrame lost;
   lost.index = 5;
   lost.t_s = 5 / 30.0;
@@ -43,7 +44,9 @@ TEST(TrackingIo, RoundTripThroughTheWrittenFile) {
   EXPECT_EQ(f.marks[0].marker, 2);
   EXPECT_EQ(f.marks[0].position_m, Eigen::Vector2d(0.0025, 0.0005));
   EXPECT_DOUBLE_EQ(f.marks[0].likelihood, 0.9);
+  EXPECT_DOUBLE_EQ(f.tip_cut_px, 9.5);
   EXPECT_FALSE(back.frames[1].ok);
+  EXPECT_EQ(back.frames[1].tip_cut_px, 0.0);
   EXPECT_EQ(back.frames[1].reason, "arm not found");
 }
 

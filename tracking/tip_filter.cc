@@ -1,0 +1,122 @@
+#include "tracking/tip_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "tracking/centerline_extractor.h"
+
+namespace octoarm::tracking {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMadToSigma = 1.4826;
+
+double Median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+bool TipFilterOptions::Check(std::string* error) const {
+  auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (!(sigmas > 0)) return fail(fmt::format("tip_filter.sigmas = {}, must be > 0", sigmas));
+  if (!(floor_px >= 0)) return fail(fmt::format("tip_filter.floor_px = {}, must be >= 0", floor_px));
+  return true;
+}
+
+void TipFilter::Add(double length_px) {
+  lengths_.push_back(length_px);
+  raw_.push_back(length_px);
+  // The frame whose look-ahead is now complete: its deviation from the
+  // nearest symmetric-pair prediction, in units of one length's noise
+  // (the pair mean carries half a length's variance). The nearest: a
+  // cut-worthy length in a neighbour spoils one prediction, not the
+  // frame's own noise figure.
+  const long f = static_cast<long>(raw_.size()) - 1 - kLookahead;
+  if (f < 0 || !std::isfinite(raw_[f])) return;
+  double deviation = kNaN;
+  for (long k = 1; k <= kLookahead; ++k) {
+    if (f - k < 0 || !std::isfinite(raw_[f - k]) || !std::isfinite(raw_[f + k])) continue;
+    const double d = raw_[f] - 0.5 * (raw_[f - k] + raw_[f + k]);
+    if (!std::isfinite(deviation) || std::abs(d) < std::abs(deviation)) deviation = d;
+  }
+  if (std::isfinite(deviation)) deviations_.push_back(deviation / std::sqrt(1.5));
+}
+
+std::optional<double> TipFilter::Decide(bool at_end) {
+  if (next_ >= lengths_.size()) return std::nullopt;
+  if (!at_end && (next_ + kLookahead >= lengths_.size() || deviations_.size() < kMinDeviations)) return std::nullopt;
+  const std::size_t f = next_++;
+  const double length = lengths_[f];
+  if (!options_.enabled || !std::isfinite(length)) return length;
+  auto at = [&](long k) { return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : kNaN; };
+  const long i = static_cast<long>(f);
+  // Predictions that a steady lengthening or shortening does not bias:
+  // the mean of symmetric pairs, or a linear extrapolation from one side
+  // when no pair exists (the first and last frames); each with its noise
+  // in units of one length's.
+  struct Prediction {
+    double length, noise;
+  };
+  std::vector<Prediction> predictions;
+  for (long k = 1; k <= kLookahead; ++k) {
+    if (std::isfinite(at(i - k)) && std::isfinite(at(i + k))) {
+      predictions.push_back({0.5 * (at(i - k) + at(i + k)), std::sqrt(1.5)});
+    }
+  }
+  if (predictions.empty()) {
+    if (std::isfinite(at(i + 1)) && std::isfinite(at(i + 2))) predictions.push_back({2 * at(i + 1) - at(i + 2), std::sqrt(6.0)});
+    if (std::isfinite(at(i - 1)) && std::isfinite(at(i - 2))) predictions.push_back({2 * at(i - 1) - at(i - 2), std::sqrt(6.0)});
+  }
+  if (predictions.empty()) return length;
+  // One length's noise: the deviations' robust spread (MAD about their median).
+  double sigma = 0.0;
+  if (deviations_.size() >= 3) {
+    const double center = Median(deviations_);
+    std::vector<double> spread;
+    for (double d : deviations_) spread.push_back(std::abs(d - center));
+    sigma = kMadToSigma * Median(spread);
+  }
+  // Cut only when the length exceeds every prediction beyond its noise.
+  double cut_to = -std::numeric_limits<double>::infinity();
+  for (const Prediction& p : predictions) {
+    if (length - p.length <= std::max(options_.floor_px, options_.sigmas * sigma * p.noise)) return length;
+    cut_to = std::max(cut_to, p.length);
+  }
+  lengths_[f] = cut_to;
+  ++trimmed_;
+  return cut_to;
+}
+
+double PolylineLength(const std::vector<Eigen::Vector2d>& polyline) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < polyline.size(); ++i) length += (polyline[i] - polyline[i - 1]).norm();
+  return length;
+}
+
+std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length) {
+  if (polyline.size() < 2) return polyline;
+  std::vector<Eigen::Vector2d> cut = {polyline.front()};
+  double s = 0.0;
+  for (std::size_t i = 1; i < polyline.size(); ++i) {
+    const double segment = (polyline[i] - polyline[i - 1]).norm();
+    if (s + segment >= length) {
+      const double f = segment > 0 ? (length - s) / segment : 0.0;
+      cut.push_back(polyline[i - 1] + f * (polyline[i] - polyline[i - 1]));
+      break;
+    }
+    s += segment;
+    cut.push_back(polyline[i]);
+  }
+  return ResampleUniform(cut, static_cast<int>(polyline.size()));
+}
+
+}  // namespace octoarm::tracking

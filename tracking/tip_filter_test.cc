@@ -1,0 +1,172 @@
+// The in-order tip check (tracking/tip_filter.h): a one-frame excess of
+// length is cut back to what the neighbours predict; steady lengthening,
+// pixel noise and short tips are left alone.
+
+#include "tracking/tip_filter.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace octoarm::tracking {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Runs the filter over `lengths` and returns the final lengths, in order.
+std::vector<double> Filter(const std::vector<double>& lengths, TipFilter& filter) {
+  std::vector<double> out;
+  for (double length : lengths) {
+    filter.Add(length);
+    while (const auto decided = filter.Decide(false)) out.push_back(*decided);
+  }
+  while (const auto decided = filter.Decide(true)) out.push_back(*decided);
+  return out;
+}
+
+std::vector<double> NoisyLengths(int frames, double mean, double slope, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> lengths;
+  for (int f = 0; f < frames; ++f) lengths.push_back(mean + slope * f + noise(rng));
+  return lengths;
+}
+
+TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
+  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 1);
+  lengths[7] += 10.0;
+  TipFilter filter({});
+  const std::vector<double> out = Filter(lengths, filter);
+  ASSERT_EQ(out.size(), lengths.size());
+  EXPECT_EQ(filter.trimmed(), 1);
+  // The largest of the symmetric-pair predictions.
+  const double expected = std::max(0.5 * (lengths[6] + lengths[8]), 0.5 * (lengths[5] + lengths[9]));
+  EXPECT_DOUBLE_EQ(out[7], expected);
+  for (std::size_t f = 0; f < lengths.size(); ++f) {
+    if (f != 7) {
+      EXPECT_EQ(out[f], lengths[f]) << "frame " << f;
+    }
+  }
+}
+
+TEST(TipFilter, CutsAnExcessInTheFirstAndLastFrames) {
+  std::vector<double> lengths = NoisyLengths(20, 300.0, 0.0, 0.5, 2);
+  lengths.front() += 8.0;
+  lengths.back() += 8.0;
+  TipFilter filter({});
+  const std::vector<double> out = Filter(lengths, filter);
+  EXPECT_EQ(filter.trimmed(), 2);
+  EXPECT_DOUBLE_EQ(out.front(), 2 * lengths[1] - lengths[2]);  // linear extrapolation from one side.
+  EXPECT_DOUBLE_EQ(out.back(), 2 * lengths[18] - lengths[17]);
+}
+
+TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
+  // An arm that elongates by 6 px per frame (an extension of 45 % over the
+  // second at 30 frames/s), with 1 px of length noise.
+  const std::vector<double> lengths = NoisyLengths(60, 400.0, 6.0, 1.0, 3);
+  TipFilter filter({});
+  EXPECT_EQ(Filter(lengths, filter), lengths);
+  EXPECT_EQ(filter.trimmed(), 0);
+}
+
+TEST(TipFilter, LeavesAShortTipAlone) {
+  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 4);
+  lengths[12] -= 20.0;  // the tip lost for a frame: nothing to restore it from.
+  TipFilter filter({});
+  EXPECT_EQ(Filter(lengths, filter), lengths);
+}
+
+TEST(TipFilter, TheThresholdFollowsTheVideosOwnNoise) {
+  // 4 px of length noise: a 10 px excess is within 5 sigma and stays.
+  std::vector<double> lengths = NoisyLengths(60, 400.0, 0.0, 4.0, 5);
+  lengths[30] = 0.5 * (lengths[29] + lengths[31]) + 10.0;
+  TipFilter filter({});
+  const std::vector<double> out = Filter(lengths, filter);
+  EXPECT_EQ(out[30], lengths[30]);
+}
+
+TEST(TipFilter, FramesWithoutACenterlineNeitherPredictNorGetCut) {
+  std::vector<double> lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 6);
+  lengths[9] = kNaN;
+  lengths[10] += 10.0;  // predicted by the pair (8, 12) only.
+  TipFilter filter({});
+  const std::vector<double> out = Filter(lengths, filter);
+  EXPECT_TRUE(std::isnan(out[9]));
+  EXPECT_DOUBLE_EQ(out[10], 0.5 * (lengths[8] + lengths[12]));
+}
+
+TEST(TipFilter, DisabledKeepsEveryLength) {
+  std::vector<double> lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 7);
+  lengths[7] += 20.0;
+  TipFilterOptions options;
+  options.enabled = false;
+  TipFilter filter(options);
+  EXPECT_EQ(Filter(lengths, filter), lengths);
+}
+
+TEST(TipFilter, DecidesOnceItsLookAheadAndTheNoiseAreKnown) {
+  // The first decision needs the deviations of kMinDeviations frames (the
+  // first frame has no symmetric pair, so frames 1 .. kMinDeviations), the
+  // last of which needs its own kLookahead successors.
+  TipFilter filter({});
+  const std::size_t first = TipFilter::kMinDeviations + TipFilter::kLookahead + 1;
+  for (std::size_t f = 0; f < first - 1; ++f) {
+    filter.Add(100.0);
+    EXPECT_FALSE(filter.Decide(false).has_value()) << "after frame " << f;
+  }
+  filter.Add(100.0);
+  EXPECT_EQ(filter.Decide(false), 100.0);
+  for (std::size_t f = 1; f + TipFilter::kLookahead < first; ++f) EXPECT_EQ(filter.Decide(false), 100.0);
+  EXPECT_FALSE(filter.Decide(false).has_value());
+  for (int k = 0; k < TipFilter::kLookahead; ++k) EXPECT_EQ(filter.Decide(true), 100.0);
+  EXPECT_FALSE(filter.Decide(true).has_value());
+}
+
+TEST(TipFilter, AShortVideoIsDecidedAtItsEnd) {
+  TipFilter filter({});
+  for (int f = 0; f < 3; ++f) filter.Add(100.0);
+  EXPECT_FALSE(filter.Decide(false).has_value());
+  for (int f = 0; f < 3; ++f) EXPECT_EQ(filter.Decide(true), 100.0);
+  EXPECT_FALSE(filter.Decide(true).has_value());
+}
+
+TEST(TipFilter, OptionErrorsNameTheField) {
+  std::string error;
+  TipFilterOptions options;
+  options.sigmas = 0;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_EQ(error, "tip_filter.sigmas = 0, must be > 0");
+  options = {};
+  options.floor_px = -1;
+  EXPECT_FALSE(options.Check(&error));
+  EXPECT_EQ(error, "tip_filter.floor_px = -1, must be >= 0");
+}
+
+TEST(CutPolyline, CutsAtTheArcLengthAndKeepsThePointCount) {
+  // A quarter circle of radius 100 px in 0.5 px steps (a tracked centerline
+  // is dense and smooth): cut at 100 px of arc, i.e. at 1 rad.
+  constexpr double kRadius = 100.0;
+  std::vector<Eigen::Vector2d> arc;
+  for (int i = 0; i <= 314; ++i) {
+    const double a = 0.005 * i;
+    arc.emplace_back(kRadius * std::sin(a), kRadius * (1 - std::cos(a)));
+  }
+  const std::vector<Eigen::Vector2d> cut = CutPolyline(arc, 100.0);
+  ASSERT_EQ(cut.size(), arc.size());
+  EXPECT_EQ(cut.front(), arc.front());
+  EXPECT_LT((cut.back() - Eigen::Vector2d(kRadius * std::sin(1.0), kRadius * (1 - std::cos(1.0)))).norm(), 1e-3);  // chords vs arc
+  EXPECT_NEAR(PolylineLength(cut), 100.0, 1e-3);
+  const double spacing = 100.0 / (cut.size() - 1);
+  for (std::size_t i = 1; i < cut.size(); ++i) EXPECT_NEAR((cut[i] - cut[i - 1]).norm(), spacing, 1e-4);
+}
+
+TEST(CutPolyline, BeyondTheEndKeepsTheLine) {
+  const std::vector<Eigen::Vector2d> line = {{0, 0}, {1, 0}, {2, 0}};
+  EXPECT_EQ(CutPolyline(line, 5.0), line);
+}
+
+}  // namespace
+}  // namespace octoarm::tracking
