@@ -35,15 +35,30 @@ double Nearest(const std::vector<double>& candidates, double s) {
   return best;
 }
 
-// Central differences in time (one-sided at the ends) of a sampled series.
-std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v) {
+// The time derivative of a sampled series as the slope of a least-squares
+// line through the samples within `half_window_s` of each one (at least its
+// neighbours), the window cut at the ends of the series. Inside it is a
+// smoothed central difference; at an end it uses the few samples there
+// instead of a single one-sided difference, whose noise the zero-phase
+// filter's end padding (odd reflection about the end sample) would double.
+std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v, double half_window_s) {
   const std::size_t n = v.size();
   std::vector<double> d(n, 0.0);
   if (n < 2) return d;
   for (std::size_t j = 0; j < n; ++j) {
-    const std::size_t a = j == 0 ? 0 : j - 1;
-    const std::size_t b = j + 1 == n ? n - 1 : j + 1;
-    d[j] = (v[b] - v[a]) / (t[b] - t[a]);
+    std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? n - 1 : j + 1;
+    while (a > 0 && t[j] - t[a - 1] <= half_window_s) --a;
+    while (b + 1 < n && t[b + 1] - t[j] <= half_window_s) ++b;
+    double mean_t = 0, mean_v = 0;
+    for (std::size_t i = a; i <= b; ++i) mean_t += t[i], mean_v += v[i];
+    mean_t /= static_cast<double>(b - a + 1);
+    mean_v /= static_cast<double>(b - a + 1);
+    double stt = 0, stv = 0;
+    for (std::size_t i = a; i <= b; ++i) {
+      stt += (t[i] - mean_t) * (t[i] - mean_t);
+      stv += (t[i] - mean_t) * (v[i] - mean_v);
+    }
+    d[j] = stt > 0 ? stv / stt : 0.0;
   }
   return d;
 }
@@ -164,7 +179,9 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
       kappa.push_back(peak_kappa[k]);
       material.push_back(MaterialVelocity(trajectory, k, peak_s[k]).norm());
     }
-    const std::vector<double> vx = TimeDerivative(t, x), vy = TimeDerivative(t, y), vs = TimeDerivative(t, s);
+    const double window = options.derivative_half_window_periods / options.filter.cutoff_hz;
+    const std::vector<double> vx = TimeDerivative(t, x, window), vy = TimeDerivative(t, y, window),
+                              vs = TimeDerivative(t, s, window);
     std::vector<double> speed(t.size());
     for (std::size_t j = 0; j < t.size(); ++j) speed[j] = std::hypot(vx[j], vy[j]);
     const std::vector<double> filtered = FilterSeries(t, speed, options.filter);

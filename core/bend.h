@@ -25,6 +25,13 @@ struct BendOptions {
   // Onset and end of the movement: where the filtered speed of the main
   // segment first rises above / last falls below this fraction of its peak.
   double onset_fraction = 0.1;
+  // The bend point's velocity: the slope of a line fitted over this
+  // fraction of the filter's cutoff period on either side of each frame
+  // (0.1 at 1 Hz: +-0.1 s, 7 frames at 30 frames/s; at least the two
+  // neighbours). Its smoothing lies far above the cutoff, so the filtered
+  // profile keeps its shape, while the ends of a segment no longer hang on
+  // one difference.
+  double derivative_half_window_periods = 0.1;
 };
 
 // One value per frame that has a bend and belongs to a segment of two or

@@ -74,6 +74,33 @@ TEST(TrackBend, ConstantSpeedBendIsMeasuredAtThatSpeed) {
   }
 }
 
+TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
+  // A bump travelling at 0.1 m/s filmed at 30 frames/s, its last frame's
+  // peak 2 mm off (a reconstruction's noise). The velocity by a line fit
+  // over +-0.1 s uses the last four frames there; a one-sided difference
+  // (window 0: the neighbours only) would carry the whole error, and the
+  // filter's end padding doubles what the last sample carries.
+  const std::vector<double> s = Grid(201);
+  const double c = 0.1, fps = 30;
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 30; ++k) {
+    const double center = 0.05 + c * k / fps + (k == 30 ? 0.002 : 0.0);
+    trajectory.frames.push_back(MakeFrame(k / fps, s, {{5.0, center, 0.012}}));
+  }
+  BendOptions plain;
+  plain.derivative_half_window_periods = 0.0;
+  const BendTrack fitted = TrackBend(trajectory), differenced = TrackBend(trajectory, plain);
+  ASSERT_EQ(fitted.t_s.size(), 31u);
+  ASSERT_EQ(differenced.t_s.size(), 31u);
+  const double fitted_error = std::abs(fitted.speed_filtered_m_per_s.back() - c);
+  const double differenced_error = std::abs(differenced.speed_filtered_m_per_s.back() - c);
+  EXPECT_LT(fitted_error, 0.25 * c);
+  EXPECT_LT(fitted_error, 0.5 * differenced_error);
+  // Away from the end both follow the bump.
+  EXPECT_NEAR(fitted.speed_filtered_m_per_s[10], c, 0.05 * c);
+  EXPECT_NEAR(fitted.arclength_speed_m_per_s[10], c, 0.02 * c);
+}
+
 TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {
   const std::vector<double> s = Grid(101);
   ArmTrajectory trajectory{s, {}};

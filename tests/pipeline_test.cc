@@ -281,22 +281,18 @@ Figures Measure(const std::string& name) {
 // Issue 6 item 6 bounds. The figures the samples do not meet yet are
 // asserted at their measured level (plus a margin) so that a regression
 // shows, and named here:
-// - centerline max on the noisy sample (no background image): nodes 4-9
-//   (8-18 mm from the base) in frames 0-3, where a stone touches the arm's
-//   edge beside the base; the estimated background loses it and the mask
-//   bulges by 2-5 px there (tracking's share; the clean sample, with its
-//   background image, is within 0.5 mm everywhere);
 // - bend point: the simulated bend has a sharp proximal front (curvature
 //   20 -> 55 1/m within 4 mm) and a long distal tail (55 -> 50 1/m over
 //   8 mm); every smoothing that the position data (0.1-0.3 mm noise) allow
 //   rounds the front and puts the peak 2-5 mm distally on the plateau (up
 //   to 9 mm in single frames). Reconstructing from the true centerline with
 //   0.1 mm of white noise gives the same (best 6.3 mm over the weights and
-//   smoothness lengths tried; 1.3 mm only with 1 um of noise), so the limit is the
-//   information in the positions, not the tracker;
-// - peak speed: the true profile peaks at the first frame of its segment
-//   (the filter's edge), where the reconstructed bend point, following the
-//   rounding above as the front sharpens, moves faster.
+//   smoothness lengths tried; 1.3 mm only with 1 um of noise), so the limit
+//   is the information in the positions, not the tracker;
+// - peak speed (12-14 %): the true profile peaks at the first frame of its
+//   segment (the filter's edge), where the reconstructed bend point moves
+//   faster: its distal offset grows from 1 to 6 mm over the first 0.2 s as
+//   the front sharpens.
 struct Bounds {
   double centerline_max_m = 0.001, bend_point_m = 0.005, peak_speed = 0.10, speed_r = 0.95;
   int bend_point_missing = 0, speed_pairs = 40;
@@ -320,21 +316,19 @@ TEST(Pipeline, CleanSession) {
   Bounds b;
   b.centerline_max_m = 0.001;   // issue bound
   b.bend_point_m = 0.012;       // issue: 0.005 (not met)
-  b.bend_point_missing = 10;
-  b.speed_pairs = 20;
+  b.bend_point_missing = 3;
   b.speed_r = 0.95;             // issue bound
-  b.peak_speed = 0.40;          // issue: 0.10 (not met)
+  b.peak_speed = 0.20;          // issue: 0.10 (not met)
   ExpectAccuracy(Measure("clean"), b);
 }
 
 TEST(Pipeline, NoisySession) {
   Bounds b;
-  b.centerline_max_m = 0.002;   // issue: 0.001 (not met: the stone beside the base)
+  b.centerline_max_m = 0.001;   // issue bound
   b.bend_point_m = 0.012;       // issue: 0.005 (not met)
-  b.bend_point_missing = 10;
-  b.speed_pairs = 20;
+  b.bend_point_missing = 3;
   b.speed_r = 0.95;             // issue bound
-  b.peak_speed = 0.60;          // issue: 0.10 (not met)
+  b.peak_speed = 0.20;          // issue: 0.10 (not met)
   ExpectAccuracy(Measure("noisy"), b);
 }
 

@@ -270,49 +270,51 @@ int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double rad
   return best;
 }
 
-// Two per-channel Gaussian colour models, the arm's (from its accumulated
-// moments) and the background's (from `image` where `skip` is 0), as a table
-// of per-grey-level score differences: Armlike() is true where the arm model
-// explains a pixel better.
-struct ColourModels {
-  double log_ratio = 0;  // log of the two models' normalisations.
-  std::vector<std::array<double, 256>> score;  // per channel: arm d^2 - background d^2.
+// Colour histograms of the arm (accumulated where it was seen) and of the
+// background (`image` where `skip` is 0), kBinBits bits per channel:
+// Armlike() where the arm's normalised histogram is the larger. Histograms,
+// not Gaussians: the arm is several colours (skin, pale suckers) and so is
+// the scene (stones, sand); a Gaussian hands every colour far from both
+// means to the wider model, which is the textured arm's, and a stone next
+// to the base would be taken for arm. A colour never seen on the arm is
+// not arm.
+class ColourHistogram {
+ public:
+  explicit ColourHistogram(int channels)
+      : channels_(channels), bits_(channels == 1 ? 6 : 4), counts_(std::size_t{1} << (bits_ * std::min(channels, 3)), 0.0) {}
+  std::size_t Bin(const std::uint8_t* pixel) const {
+    std::size_t bin = 0;
+    for (int c = 0; c < std::min(channels_, 3); ++c) bin |= static_cast<std::size_t>(pixel[c] >> (8 - bits_)) << (bits_ * c);
+    return bin;
+  }
+  void Add(const std::uint8_t* pixel) {
+    counts_[Bin(pixel)] += 1;
+    total_ += 1;
+  }
+  double Frequency(std::size_t bin) const { return total_ > 0 ? counts_[bin] / total_ : 0.0; }
 
+ private:
+  int channels_, bits_;
+  std::vector<double> counts_;
+  double total_ = 0;
+};
+
+struct ColourModels {
+  ColourHistogram arm, background;
   bool Armlike(const std::uint8_t* pixel) const {
-    double d = log_ratio;
-    for (std::size_t c = 0; c < score.size(); ++c) d += score[c][pixel[c]];
-    return d < 0;
+    const std::size_t bin = arm.Bin(pixel);
+    return arm.Frequency(bin) > background.Frequency(bin);
   }
 };
 
-ColourModels FitColourModels(const std::vector<double>& arm_sum, const std::vector<double>& arm_sum2,
-                             double arm_count, const cv::Mat& image, const cv::Mat& skip) {
+ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, const cv::Mat& skip) {
   const int channels = image.channels();
-  std::vector<double> bg_sum(channels, 0.0), bg_sum2(channels, 0.0);
-  double bg_count = 0;
+  ColourModels models{arm, ColourHistogram(channels)};
   for (int y = 0; y < image.rows; ++y) {
     const std::uint8_t* v = image.ptr<std::uint8_t>(y);
     const std::uint8_t* k = skip.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.cols; ++x) {
-      if (k[x]) continue;
-      for (int c = 0; c < channels; ++c) {
-        bg_sum[c] += v[x * channels + c];
-        bg_sum2[c] += v[x * channels + c] * v[x * channels + c];
-      }
-      ++bg_count;
-    }
-  }
-  ColourModels models;
-  models.score.resize(channels);
-  for (int c = 0; c < channels; ++c) {
-    const double arm_mean = arm_sum[c] / arm_count;
-    const double arm_var = std::max(1.0, arm_sum2[c] / arm_count - arm_mean * arm_mean);
-    const double bg_mean = bg_count > 0 ? bg_sum[c] / bg_count : 0.0;
-    const double bg_var = bg_count > 0 ? std::max(1.0, bg_sum2[c] / bg_count - bg_mean * bg_mean) : 1e9;
-    models.log_ratio += std::log(arm_var) - std::log(bg_var);
-    for (int value = 0; value < 256; ++value) {
-      models.score[c][value] =
-          (value - arm_mean) * (value - arm_mean) / arm_var - (value - bg_mean) * (value - bg_mean) / bg_var;
+      if (!k[x]) models.background.Add(v + x * channels);
     }
   }
   return models;
@@ -386,7 +388,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   // 2. Where the arm is seen in each sample (dilated for its soft edges), and its colour there.
   std::vector<cv::Mat> arm(samples.size());
   const int channels = first.channels();
-  std::vector<double> arm_sum(channels, 0.0), arm_sum2(channels, 0.0);
+  ColourHistogram arm_colours(channels);
   double arm_count = 0;
   const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -400,10 +402,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
       const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
       for (int x = 0; x < core.cols; ++x) {
         if (!m[x]) continue;
-        for (int c = 0; c < channels; ++c) {
-          arm_sum[c] += v[x * channels + c];
-          arm_sum2[c] += v[x * channels + c] * v[x * channels + c];
-        }
+        arm_colours.Add(v + x * channels);
         ++arm_count;
       }
     }
@@ -424,7 +423,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
   if (arm_count > 0) {
-    const ColourModels models = FitColourModels(arm_sum, arm_sum2, arm_count, first, seen);
+    const ColourModels models = FitColourModels(arm_colours, first, seen);
     std::vector<cv::Mat> exclude(samples.size());
     cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
     cv::Mat armlike(first.size(), CV_8U);
@@ -451,7 +450,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   // (the arm's from where it was seen, the background's from the rest), and
   // connected to the base.
   if (arm_count > 0) {
-    const ColourModels models = FitColourModels(arm_sum, arm_sum2, arm_count, background, unknown);
+    const ColourModels models = FitColourModels(arm_colours, background, unknown);
     cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
     for (int y = 0; y < background.rows; ++y) {
       const std::uint8_t* v = background.ptr<std::uint8_t>(y);

@@ -1,0 +1,86 @@
+// The background estimated from the video (tracking/segmenter.h) next to an
+// arm that never leaves it: a stone touching the arm's base in every sample
+// stays in the background (the colour models are histograms, so a colour
+// far from both the arm's and the scene's usual ones is not taken for arm),
+// while the part of the scene the arm covers in every sample is filled from
+// its surroundings.
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "tracking/segmenter.h"
+
+namespace octoarm::tracking {
+namespace {
+
+const cv::Scalar kScene(110, 140, 120);  // BGR: greenish grey.
+const cv::Scalar kStone(175, 165, 150);  // bluish grey, far from the scene and the arm.
+const cv::Scalar kArm(60, 85, 175);      // reddish skin...
+const cv::Scalar kSucker(235, 235, 230);  // ...with pale suckers: a wide per-channel spread.
+const cv::Point kStoneCenter(60, 50);
+constexpr int kStoneRadius = 9;
+
+// The scene with a stone, and an arm whose proximal part (x < 75, rows
+// 60-80) lies still beside the stone in every sample while its distal part
+// sweeps. Suckers make the arm's colours as spread as a real arm's.
+std::vector<cv::Mat> Samples(int count) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  std::vector<cv::Mat> samples;
+  for (int k = 0; k < count; ++k) {
+    cv::Mat image(120, 200, CV_8UC3, kScene);
+    cv::circle(image, kStoneCenter, kStoneRadius, kStone, cv::FILLED, cv::LINE_8);
+    cv::rectangle(image, cv::Point(0, 60), cv::Point(75, 80), kArm, cv::FILLED);
+    const double angle = -0.5 + 1.0 * k / (count - 1);
+    const cv::Point2f joint(75, 70);
+    const cv::Point2f tip = joint + 100.0f * cv::Point2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+    cv::line(image, joint, tip, kArm, 16, cv::LINE_8);
+    for (int x = 8; x < 75; x += 10) cv::circle(image, cv::Point(x, 70), 4, kSucker, cv::FILLED, cv::LINE_8);
+    for (int d = 10; d < 100; d += 10) {
+      cv::circle(image, joint + static_cast<float>(d) * (tip - joint) / 100.0f, 4, kSucker, cv::FILLED, cv::LINE_8);
+    }
+    cv::Mat grain(image.size(), CV_16SC3);
+    for (int y = 0; y < grain.rows; ++y) {
+      for (int x = 0; x < grain.cols; ++x) {
+        for (int c = 0; c < 3; ++c) grain.at<cv::Vec3s>(y, x)[c] = static_cast<short>(std::lround(noise(rng)));
+      }
+    }
+    cv::Mat noisy;
+    image.convertTo(noisy, CV_16SC3);
+    noisy += grain;
+    noisy.convertTo(image, CV_8UC3);
+    samples.push_back(image);
+  }
+  return samples;
+}
+
+double ColourDistance(const cv::Vec3b& pixel, const cv::Scalar& colour) {
+  return std::sqrt(std::pow(pixel[0] - colour[0], 2) + std::pow(pixel[1] - colour[1], 2) +
+                   std::pow(pixel[2] - colour[2], 2));
+}
+
+TEST(EstimateBackground, KeepsAStoneBesideTheArmAndFillsWhatTheArmAlwaysCovers) {
+  const cv::Mat background = EstimateBackground(Samples(21), Eigen::Vector2d(0, 70), {});
+  // The stone's visible part (above the arm's edge at row 60).
+  int stone = 0, kept = 0;
+  for (int y = kStoneCenter.y - kStoneRadius + 2; y < 58; ++y) {
+    for (int x = kStoneCenter.x - kStoneRadius + 2; x <= kStoneCenter.x + kStoneRadius - 2; ++x) {
+      if (std::hypot(x - kStoneCenter.x, y - kStoneCenter.y) > kStoneRadius - 2) continue;
+      ++stone;
+      kept += ColourDistance(background.at<cv::Vec3b>(y, x), kStone) < 15.0;
+    }
+  }
+  ASSERT_GT(stone, 50);
+  EXPECT_GE(kept, 0.9 * stone) << kept << " of " << stone << " stone pixels kept";
+  // Under the arm's still part: the scene, not the arm.
+  for (const cv::Point p : {cv::Point(20, 70), cv::Point(40, 65), cv::Point(65, 75)}) {
+    EXPECT_LT(ColourDistance(background.at<cv::Vec3b>(p), kScene), 25.0) << "at " << p;
+  }
+}
+
+}  // namespace
+}  // namespace octoarm::tracking
