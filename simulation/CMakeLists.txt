@@ -1,20 +1,20 @@
 # The simulation stage: core types in, ArmTrajectory out; Eigen only.
-file(GLOB simulation_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER simulation_srcs EXCLUDE REGEX "_test\\.cc$")
-if(NOT simulation_srcs)
-  return()
-endif()
 octoarm_add_library(NAME simulation
-  SRCS ${simulation_srcs}
+  SRCS
+    chain_solver.cc
+    control.cc
+    equilibrium.cc
+    integrator.cc
+    rod_model.cc
+    simulation.cc
   PUBLIC_LINK_LIBS octoarm::core)
 
-# One test executable per *_test.cc: simulation/<name>.
-file(GLOB simulation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(test_src ${simulation_tests})
-  get_filename_component(test_name ${test_src} NAME_WE)
-  set(labels "")
-  if(test_name MATCHES "_long_test$")
-    set(labels long)
-  endif()
-  octoarm_add_test(NAME simulation/${test_name} SRCS ${test_src} LINK_LIBS octoarm::simulation LABELS ${labels})
+# One test executable per file: simulation/<name>.
+foreach(test_name bend_shape_test cantilever_test cases_test chain_solver_test convergence_test divergence_test
+                  equilibrium_test settling_test)
+  octoarm_add_test(NAME simulation/${test_name} SRCS ${test_name}.cc LINK_LIBS octoarm::simulation)
 endforeach()
+# The limit-cycle study is in the `long` verification group (scripts/test
+# runs it; the sanitizer pass leaves it out).
+octoarm_add_test(NAME simulation/stability_long_test SRCS stability_long_test.cc LINK_LIBS octoarm::simulation
+  LABELS long)
