@@ -53,7 +53,11 @@ void TipFilter::Add(double length_px) {
 
 std::optional<double> TipFilter::Decide(bool at_end) {
   if (next_ >= lengths_.size()) return std::nullopt;
-  if (!at_end && (next_ + kLookahead >= lengths_.size() || deviations_.size() < kMinDeviations)) return std::nullopt;
+  const std::size_t waiting = lengths_.size() - next_;
+  if (!at_end && (next_ + kLookahead >= lengths_.size() ||
+                  (deviations_.size() < kMinDeviations && waiting <= kMaxWaiting))) {
+    return std::nullopt;
+  }
   const std::size_t f = next_++;
   const double length = lengths_[f];
   if (!options_.enabled || !std::isfinite(length)) return length;

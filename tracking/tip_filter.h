@@ -24,14 +24,17 @@ class TipFilter {
   static constexpr int kLookahead = 2;
   // Decisions wait (at the start) until this many frames give the noise.
   static constexpr std::size_t kMinDeviations = 5;
+  // ...but never more than this many frames wait (a video whose first
+  // frames have no centerline would otherwise hold them all).
+  static constexpr std::size_t kMaxWaiting = 16;
 
   explicit TipFilter(const TipFilterOptions& options) : options_(options) {}
 
   // The next frame's centerline length [px]; NaN for a frame without one.
   void Add(double length_px);
   // The oldest undecided frame's final length (NaN stays NaN), once it has
-  // kLookahead successors and kMinDeviations frames measured the noise, or
-  // `at_end`; nullopt while it must wait.
+  // kLookahead successors and kMinDeviations frames measured the noise (or
+  // kMaxWaiting frames wait), or `at_end`; nullopt while it must wait.
   std::optional<double> Decide(bool at_end);
 
   int trimmed() const { return trimmed_; }

@@ -125,6 +125,21 @@ TEST(TipFilter, DecidesOnceItsLookAheadAndTheNoiseAreKnown) {
   EXPECT_FALSE(filter.Decide(true).has_value());
 }
 
+TEST(TipFilter, FramesWithoutCenterlinesDoNotPileUp) {
+  // The noise is never measured; decisions still come, at most
+  // kMaxWaiting frames behind.
+  TipFilter filter({});
+  std::size_t decided = 0;
+  for (int f = 0; f < 100; ++f) {
+    filter.Add(kNaN);
+    while (const auto length = filter.Decide(false)) {
+      EXPECT_TRUE(std::isnan(*length));
+      ++decided;
+    }
+    EXPECT_LE(static_cast<std::size_t>(f + 1) - decided, TipFilter::kMaxWaiting + 1) << "after frame " << f;
+  }
+}
+
 TEST(TipFilter, AShortVideoIsDecidedAtItsEnd) {
   TipFilter filter({});
   for (int f = 0; f < 3; ++f) filter.Add(100.0);
