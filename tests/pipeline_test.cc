@@ -52,7 +52,7 @@ namespace fs = std::filesystem;
 struct Figures {
   int frames = 0, ok_frames = 0;
   double peak_abs_kappa = 0, kappa_rmse = 0;
-  double bend_point_max_error_m = 0;
+  double bend_point_max_error_m = 0, bend_point_rms_error_m = 0, bend_point_mean_error_m = 0;
   int bend_point_frames = 0, bend_point_missing = 0;
   double centerline_max_m = 0, centerline_rms_m = 0;
   int centerline_worst_node = 0, centerline_worst_frame = 0;
@@ -219,7 +219,14 @@ Figures Measure(const std::string& name) {
       continue;
     }
     ++a.bend_point_frames;
-    a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(rb.s_m[it->second] - bs[j]));
+    const double error = rb.s_m[it->second] - bs[j];
+    a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(error));
+    a.bend_point_rms_error_m += error * error;
+    a.bend_point_mean_error_m += error;
+  }
+  if (a.bend_point_frames > 0) {
+    a.bend_point_rms_error_m = std::sqrt(a.bend_point_rms_error_m / a.bend_point_frames);
+    a.bend_point_mean_error_m /= a.bend_point_frames;
   }
   // Speed: the reconstructed arm over the true main segment's frames,
   // through the same core TrackBend, so that both filtered profiles cover
@@ -268,10 +275,11 @@ Figures Measure(const std::string& name) {
   }
   std::printf(
       "[%s] frames ok %d/%d, tracked points %.3f px from the truth | kappa RMSE %.3f 1/m = %.2f %% of %.1f 1/m | "
-      "bend point max err %.2f mm (%d frames, %d missing) | centerline max %.3f mm (node %d, frame %d) rms %.3f mm "
+      "bend point max err %.2f mm, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm (node %d, frame %d) rms %.3f mm "
       "| speed r %.4f (%d pairs), peak %.4f vs %.4f m/s (%.2f %%)\n",
       name.c_str(), a.ok_frames, a.frames, a.tracked_mean_px, a.kappa_rmse, 100 * a.kappa_rmse / a.peak_abs_kappa,
-      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, a.bend_point_frames, a.bend_point_missing,
+      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_rms_error_m,
+      1e3 * a.bend_point_mean_error_m, a.bend_point_frames, a.bend_point_missing,
       1e3 * a.centerline_max_m, a.centerline_worst_node, a.centerline_worst_frame, 1e3 * a.centerline_rms_m, a.speed_r,
       a.speed_pairs, a.peak_speed, a.true_peak_speed, 100 * a.peak_speed_error);
   std::fflush(stdout);
