@@ -47,8 +47,10 @@ std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vect
   if (n < 2) return d;
   for (std::size_t j = 0; j < n; ++j) {
     std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? n - 1 : j + 1;
-    while (a > 0 && t[j] - t[a - 1] <= half_window_s) --a;
-    while (b + 1 < n && t[b + 1] - t[j] <= half_window_s) ++b;
+    // A relative tolerance: frame times are multiples of 1/fps, rounded.
+    const double reach = half_window_s * (1 + 1e-9);
+    while (a > 0 && t[j] - t[a - 1] <= reach) --a;
+    while (b + 1 < n && t[b + 1] - t[j] <= reach) ++b;
     double mean_t = 0, mean_v = 0;
     for (std::size_t i = a; i <= b; ++i) mean_t += t[i], mean_v += v[i];
     mean_t /= static_cast<double>(b - a + 1);
@@ -124,6 +126,10 @@ bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<dou
 }
 
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
+  if (!(options.derivative_half_window_periods >= 0)) {
+    throw std::invalid_argument("bend: derivative_half_window_periods = " +
+                                std::to_string(options.derivative_half_window_periods) + ", must be >= 0");
+  }
   BendTrack track;
   const std::vector<double>& grid = trajectory.s_m;
   const std::size_t frames = trajectory.frames.size();

@@ -58,7 +58,8 @@ struct BendTrack {
 
 // Tracks the bend over `trajectory`. Material velocities come from the
 // frames' vx/vy when present, else from central differences in time.
-// Throws std::invalid_argument when the frame rate is too low for the filter.
+// Throws std::invalid_argument when the frame rate is too low for the filter
+// or derivative_half_window_periods is negative.
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
 
 // The speed of the material point at arc length `s_m[k]` in frame k (for

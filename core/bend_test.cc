@@ -96,9 +96,31 @@ TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
   const double differenced_error = std::abs(differenced.speed_filtered_m_per_s.back() - c);
   EXPECT_LT(fitted_error, 0.25 * c);
   EXPECT_LT(fitted_error, 0.5 * differenced_error);
+  BendOptions negative;
+  negative.derivative_half_window_periods = -0.1;
+  EXPECT_THROW(TrackBend(trajectory, negative), std::invalid_argument);
   // Away from the end both follow the bump.
   EXPECT_NEAR(fitted.speed_filtered_m_per_s[10], c, 0.05 * c);
   EXPECT_NEAR(fitted.arclength_speed_m_per_s[10], c, 0.02 * c);
+}
+
+TEST(TrackBend, TheVelocityWindowIsSymmetricInside) {
+  // A bend accelerating at 0.2 m/s^2 filmed at 30 frames/s: a line fitted
+  // over a symmetric window gives a quadratic's derivative exactly; a
+  // window one frame short on one side (frame times rounded against the
+  // +-0.1 s edge) would be 0.0033 m/s off.
+  const std::vector<double> s = Grid(401);
+  const double a = 0.2, fps = 30;
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 30; ++k) {
+    const double t = k / fps;
+    trajectory.frames.push_back(MakeFrame(t, s, {{5.0, 0.05 + 0.5 * a * t * t, 0.012}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 31u);
+  for (std::size_t j = 3; j + 3 < track.t_s.size(); ++j) {
+    EXPECT_NEAR(track.arclength_speed_m_per_s[j], a * track.t_s[j], 1e-3) << "frame " << j;
+  }
 }
 
 TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {

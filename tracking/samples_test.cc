@@ -130,6 +130,7 @@ TEST_F(SampleSessions, NoisyFlickerNoBackground) {
   EXPECT_LE(f.max_base_px, 1.0);
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_EQ(f.tip_over_3px, 0);
+  EXPECT_LE(f.tips_cut, 1);  // frame 7 only.
 }
 
 // Half resolution (320x240 at 0.001 m/px): the arm is half as many pixels

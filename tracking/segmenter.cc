@@ -292,6 +292,7 @@ class ColourHistogram {
     total_ += 1;
   }
   double Frequency(std::size_t bin) const { return total_ > 0 ? counts_[bin] / total_ : 0.0; }
+  int channels() const { return channels_; }
 
  private:
   int channels_, bits_;
@@ -309,6 +310,7 @@ struct ColourModels {
 
 ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, const cv::Mat& skip) {
   const int channels = image.channels();
+  CV_Assert(arm.channels() == channels);
   ColourModels models{arm, ColourHistogram(channels)};
   for (int y = 0; y < image.rows; ++y) {
     const std::uint8_t* v = image.ptr<std::uint8_t>(y);
@@ -446,9 +448,9 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   }
 
   // 4. Pixels covered in every sample show the arm itself: classified as
-  // arm rather than background by two per-channel Gaussian colour models
-  // (the arm's from where it was seen, the background's from the rest), and
-  // connected to the base.
+  // arm rather than background by the two colour histograms (the arm's
+  // from where it was seen, the background's from the rest), and connected
+  // to the base.
   if (arm_count > 0) {
     const ColourModels models = FitColourModels(arm_colours, background, unknown);
     cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));

@@ -6,6 +6,7 @@
 // its surroundings.
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -58,28 +59,51 @@ std::vector<cv::Mat> Samples(int count) {
   return samples;
 }
 
-double ColourDistance(const cv::Vec3b& pixel, const cv::Scalar& colour) {
-  return std::sqrt(std::pow(pixel[0] - colour[0], 2) + std::pow(pixel[1] - colour[1], 2) +
-                   std::pow(pixel[2] - colour[2], 2));
-}
-
-TEST(EstimateBackground, KeepsAStoneBesideTheArmAndFillsWhatTheArmAlwaysCovers) {
-  const cv::Mat background = EstimateBackground(Samples(21), Eigen::Vector2d(0, 70), {});
+// The checks on an estimated background; `colour` maps a BGR colour to the image's.
+void ExpectStoneKeptAndBaseFilled(const cv::Mat& background, const std::function<cv::Scalar(cv::Scalar)>& colour) {
+  auto distance = [&](const cv::Point& p, const cv::Scalar& expected) {
+    const cv::Scalar c = colour(expected);
+    double sum = 0;
+    for (int k = 0; k < background.channels(); ++k) {
+      const double v = background.channels() == 1 ? background.at<std::uint8_t>(p) : background.at<cv::Vec3b>(p)[k];
+      sum += (v - c[k]) * (v - c[k]);
+    }
+    return std::sqrt(sum);
+  };
   // The stone's visible part (above the arm's edge at row 60).
   int stone = 0, kept = 0;
   for (int y = kStoneCenter.y - kStoneRadius + 2; y < 58; ++y) {
     for (int x = kStoneCenter.x - kStoneRadius + 2; x <= kStoneCenter.x + kStoneRadius - 2; ++x) {
       if (std::hypot(x - kStoneCenter.x, y - kStoneCenter.y) > kStoneRadius - 2) continue;
       ++stone;
-      kept += ColourDistance(background.at<cv::Vec3b>(y, x), kStone) < 15.0;
+      kept += distance(cv::Point(x, y), kStone) < 15.0;
     }
   }
   ASSERT_GT(stone, 50);
   EXPECT_GE(kept, 0.9 * stone) << kept << " of " << stone << " stone pixels kept";
   // Under the arm's still part: the scene, not the arm.
   for (const cv::Point p : {cv::Point(20, 70), cv::Point(40, 65), cv::Point(65, 75)}) {
-    EXPECT_LT(ColourDistance(background.at<cv::Vec3b>(p), kScene), 25.0) << "at " << p;
+    EXPECT_LT(distance(p, kScene), 25.0) << "at " << p;
   }
+}
+
+TEST(EstimateBackground, KeepsAStoneBesideTheArmAndFillsWhatTheArmAlwaysCovers) {
+  const cv::Mat background = EstimateBackground(Samples(21), Eigen::Vector2d(0, 70), {});
+  ExpectStoneKeptAndBaseFilled(background, [](cv::Scalar c) { return c; });
+}
+
+TEST(EstimateBackground, TheSameInGrey) {
+  std::vector<cv::Mat> grey;
+  for (const cv::Mat& sample : Samples(21)) {
+    cv::Mat g;
+    cv::cvtColor(sample, g, cv::COLOR_BGR2GRAY);
+    grey.push_back(g);
+  }
+  const cv::Mat background = EstimateBackground(grey, Eigen::Vector2d(0, 70), {});
+  ASSERT_EQ(background.channels(), 1);
+  ExpectStoneKeptAndBaseFilled(background, [](cv::Scalar c) {
+    return cv::Scalar(0.114 * c[0] + 0.587 * c[1] + 0.299 * c[2]);  // OpenCV's BGR to grey.
+  });
 }
 
 }  // namespace

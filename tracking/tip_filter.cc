@@ -36,10 +36,9 @@ void TipFilter::Add(double length_px) {
   lengths_.push_back(length_px);
   raw_.push_back(length_px);
   // The frame whose look-ahead is now complete: its deviation from the
-  // nearest symmetric-pair prediction, in units of one length's noise
-  // (the pair mean carries half a length's variance). The nearest: a
-  // cut-worthy length in a neighbour spoils one prediction, not the
-  // frame's own noise figure.
+  // nearest of its pairs' means. The nearest, so that a cut-worthy length
+  // in one neighbour does not inflate the noise figure of the frames
+  // beside it (the scale in Decide() undoes the bias of taking it).
   const long f = static_cast<long>(raw_.size()) - 1 - kLookahead;
   if (f < 0 || !std::isfinite(raw_[f])) return;
   double deviation = kNaN;
@@ -48,7 +47,9 @@ void TipFilter::Add(double length_px) {
     const double d = raw_[f] - 0.5 * (raw_[f - k] + raw_[f + k]);
     if (!std::isfinite(deviation) || std::abs(d) < std::abs(deviation)) deviation = d;
   }
-  if (std::isfinite(deviation)) deviations_.push_back(deviation / std::sqrt(1.5));
+  if (!std::isfinite(deviation)) return;
+  deviations_.push_back(deviation);
+  if (deviations_.size() > kNoiseWindow) deviations_.pop_front();
 }
 
 std::optional<double> TipFilter::Decide(bool at_end) {
@@ -60,41 +61,34 @@ std::optional<double> TipFilter::Decide(bool at_end) {
   }
   const std::size_t f = next_++;
   const double length = lengths_[f];
-  if (!options_.enabled || !std::isfinite(length)) return length;
+  // Too few frames to know the noise: nothing is cut.
+  if (!options_.enabled || !std::isfinite(length) || deviations_.size() < kMinDeviations) return length;
   auto at = [&](long k) { return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : kNaN; };
   const long i = static_cast<long>(f);
-  // Predictions that a steady lengthening or shortening does not bias:
-  // the mean of symmetric pairs, or a linear extrapolation from one side
-  // when no pair exists (the first and last frames); each with its noise
-  // in units of one length's.
-  struct Prediction {
-    double length, noise;
-  };
-  std::vector<Prediction> predictions;
+  // Predictions that a steady lengthening or shortening does not bias: the
+  // means of symmetric pairs. At least two, which share no frame: one
+  // neighbour that lost its tip spoils one prediction, and a frame is cut
+  // only when it exceeds all of them (so the first and last two frames,
+  // and frames beside several without a centerline, are never cut).
+  std::vector<double> predictions;
   for (long k = 1; k <= kLookahead; ++k) {
-    if (std::isfinite(at(i - k)) && std::isfinite(at(i + k))) {
-      predictions.push_back({0.5 * (at(i - k) + at(i + k)), std::sqrt(1.5)});
-    }
+    if (std::isfinite(at(i - k)) && std::isfinite(at(i + k))) predictions.push_back(0.5 * (at(i - k) + at(i + k)));
   }
-  if (predictions.empty()) {
-    if (std::isfinite(at(i + 1)) && std::isfinite(at(i + 2))) predictions.push_back({2 * at(i + 1) - at(i + 2), std::sqrt(6.0)});
-    if (std::isfinite(at(i - 1)) && std::isfinite(at(i - 2))) predictions.push_back({2 * at(i - 1) - at(i - 2), std::sqrt(6.0)});
-  }
-  if (predictions.empty()) return length;
-  // One length's noise: the deviations' robust spread (MAD about their median).
-  double sigma = 0.0;
-  if (deviations_.size() >= 3) {
-    const double center = Median(deviations_);
-    std::vector<double> spread;
-    for (double d : deviations_) spread.push_back(std::abs(d - center));
-    sigma = kMadToSigma * Median(spread);
-  }
-  // Cut only when the length exceeds every prediction beyond its noise.
-  double cut_to = -std::numeric_limits<double>::infinity();
-  for (const Prediction& p : predictions) {
-    if (length - p.length <= std::max(options_.floor_px, options_.sigmas * sigma * p.noise)) return length;
-    cut_to = std::max(cut_to, p.length);
-  }
+  if (predictions.size() < 2) return length;
+  // One length's noise from the deviations' robust spread (MAD about their
+  // median). For white noise of one length's sigma, 1.4826 MAD of the
+  // nearest of three pair deviations is 0.523 sigma (simulated with 2e5
+  // frames), hence the scale.
+  constexpr double kNearestOfThreeScale = 1.0 / 0.523;
+  static_assert(kLookahead == 3, "kNearestOfThreeScale holds for three pairs");
+  const std::vector<double> deviations(deviations_.begin(), deviations_.end());
+  const double center = Median(deviations);
+  std::vector<double> spread;
+  for (double d : deviations) spread.push_back(std::abs(d - center));
+  const double sigma = kNearestOfThreeScale * kMadToSigma * Median(spread);
+  const double threshold = std::max(options_.floor_px, options_.sigmas * sigma * std::sqrt(1.5));
+  const double cut_to = *std::max_element(predictions.begin(), predictions.end());
+  if (length - cut_to <= threshold) return length;
   lengths_[f] = cut_to;
   ++trimmed_;
   return cut_to;
@@ -108,6 +102,7 @@ double PolylineLength(const std::vector<Eigen::Vector2d>& polyline) {
 
 std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length) {
   if (polyline.size() < 2) return polyline;
+  length = std::max(0.0, length);
   std::vector<Eigen::Vector2d> cut = {polyline.front()};
   double s = 0.0;
   for (std::size_t i = 1; i < polyline.size(); ++i) {

@@ -4,10 +4,11 @@
 // only (a compression trail behind a fast tip, a speck, a passing particle)
 // that its own pixels cannot tell from the arm. Its neighbours can: the
 // arm's length changes smoothly in time, so a length that exceeds what the
-// two frames on either side predict (by more than the video's own length
+// frames on either side predict (by more than the video's own length
 // noise) is cut back to the prediction. Shorter tips are left alone (a tip
 // lost for a frame has nothing to be restored from).
 
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -18,15 +19,19 @@
 namespace octoarm::tracking {
 
 // Lengths go in in frame order; each frame's decision comes out once the
-// two frames after it are in (or at the end).
+// kLookahead frames after it are in (or at the end).
 class TipFilter {
  public:
-  static constexpr int kLookahead = 2;
-  // Decisions wait (at the start) until this many frames give the noise.
+  // Frames on either side whose pairs predict a frame's length.
+  static constexpr int kLookahead = 3;
+  // Decisions wait (at the start) until this many frames give the noise;
+  // without them nothing is cut...
   static constexpr std::size_t kMinDeviations = 5;
-  // ...but never more than this many frames wait (a video whose first
+  // ...but at most kMaxWaiting + 1 frames are held (a video whose first
   // frames have no centerline would otherwise hold them all).
   static constexpr std::size_t kMaxWaiting = 16;
+  // The noise is measured over the latest this many frames.
+  static constexpr std::size_t kNoiseWindow = 256;
 
   explicit TipFilter(const TipFilterOptions& options) : options_(options) {}
 
@@ -43,7 +48,7 @@ class TipFilter {
   TipFilterOptions options_;
   std::vector<double> lengths_;     // per frame: final once decided, raw after.
   std::vector<double> raw_;         // per frame, as added.
-  std::vector<double> deviations_;  // from the nearest pair prediction, in units of one length's noise.
+  std::deque<double> deviations_;   // from the nearest pair's mean [px], latest kNoiseWindow.
   std::size_t next_ = 0;           // the oldest undecided frame.
   int trimmed_ = 0;
 };

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -27,12 +28,25 @@ std::vector<double> Filter(const std::vector<double>& lengths, TipFilter& filter
   return out;
 }
 
+// Lengths with Gaussian-like noise that every standard library draws alike
+// (std::normal_distribution does not): the sum of 12 uniforms from
+// mt19937, whose sequence the standard fixes, minus 6.
 std::vector<double> NoisyLengths(int frames, double mean, double slope, double sigma, unsigned seed) {
   std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
   std::vector<double> lengths;
-  for (int f = 0; f < frames; ++f) lengths.push_back(mean + slope * f + noise(rng));
+  for (int f = 0; f < frames; ++f) {
+    double sum = 0.0;
+    for (int k = 0; k < 12; ++k) sum += static_cast<double>(rng()) / 4294967296.0;
+    lengths.push_back(mean + slope * f + sigma * (sum - 6.0));
+  }
   return lengths;
+}
+
+// The largest mean of the symmetric pairs around frame f (what a cut frame gets).
+double LargestPairMean(const std::vector<double>& lengths, int f) {
+  double largest = -1e300;
+  for (int k = 1; k <= TipFilter::kLookahead; ++k) largest = std::max(largest, 0.5 * (lengths[f - k] + lengths[f + k]));
+  return largest;
 }
 
 TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
@@ -42,9 +56,7 @@ TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
   const std::vector<double> out = Filter(lengths, filter);
   ASSERT_EQ(out.size(), lengths.size());
   EXPECT_EQ(filter.trimmed(), 1);
-  // The largest of the symmetric-pair predictions.
-  const double expected = std::max(0.5 * (lengths[6] + lengths[8]), 0.5 * (lengths[5] + lengths[9]));
-  EXPECT_DOUBLE_EQ(out[7], expected);
+  EXPECT_DOUBLE_EQ(out[7], LargestPairMean(lengths, 7));
   for (std::size_t f = 0; f < lengths.size(); ++f) {
     if (f != 7) {
       EXPECT_EQ(out[f], lengths[f]) << "frame " << f;
@@ -52,15 +64,30 @@ TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
   }
 }
 
-TEST(TipFilter, CutsAnExcessInTheFirstAndLastFrames) {
-  std::vector<double> lengths = NoisyLengths(20, 300.0, 0.0, 0.5, 2);
-  lengths.front() += 8.0;
-  lengths.back() += 8.0;
+TEST(TipFilter, ACorrectTipBesideALostOneIsNotCut) {
+  // Frame 1 lost 20 px of its tip: the predictions built from it are short,
+  // but a frame is cut only when it exceeds every pair's prediction.
+  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.5, 2);
+  lengths[1] -= 20.0;
+  lengths[15] -= 150.0;
   TipFilter filter({});
-  const std::vector<double> out = Filter(lengths, filter);
-  EXPECT_EQ(filter.trimmed(), 2);
-  EXPECT_DOUBLE_EQ(out.front(), 2 * lengths[1] - lengths[2]);  // linear extrapolation from one side.
-  EXPECT_DOUBLE_EQ(out.back(), 2 * lengths[18] - lengths[17]);
+  EXPECT_EQ(Filter(lengths, filter), lengths);
+  EXPECT_EQ(filter.trimmed(), 0);
+}
+
+TEST(TipFilter, TheFirstAndLastTwoFramesAreNeverCut) {
+  // Fewer than two symmetric pairs: no safe prediction.
+  std::vector<double> lengths = NoisyLengths(20, 300.0, 0.0, 0.5, 2);
+  for (int f : {0, 1, 18, 19}) lengths[f] += 10.0;
+  TipFilter filter({});
+  EXPECT_EQ(Filter(lengths, filter), lengths);
+}
+
+TEST(TipFilter, NothingIsCutBeforeTheNoiseIsKnown) {
+  // Six frames give only two noise samples (kMinDeviations is 5).
+  std::vector<double> lengths = {400.0, 400.5, 399.5, 420.0, 400.2, 399.8};
+  TipFilter filter({});
+  EXPECT_EQ(Filter(lengths, filter), lengths);
 }
 
 TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
@@ -69,6 +96,18 @@ TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
   const std::vector<double> lengths = NoisyLengths(60, 400.0, 6.0, 1.0, 3);
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
+  EXPECT_EQ(filter.trimmed(), 0);
+}
+
+TEST(TipFilter, WhiteLengthNoiseIsNeverCut) {
+  // 20000 frames of 1 px length noise: the threshold (5 sigma of a pair
+  // deviation, 6.1 px) must come from a well-scaled noise figure; at the
+  // scale of the bare nearest-pair MAD (0.52 sigma) 5 of them are cut.
+  const std::vector<double> lengths = NoisyLengths(20000, 400.0, 0.0, 1.0, 9);
+  TipFilterOptions options;
+  options.floor_px = 0.0;  // the noise figure alone decides.
+  TipFilter filter(options);
+  Filter(lengths, filter);
   EXPECT_EQ(filter.trimmed(), 0);
 }
 
@@ -91,11 +130,11 @@ TEST(TipFilter, TheThresholdFollowsTheVideosOwnNoise) {
 TEST(TipFilter, FramesWithoutACenterlineNeitherPredictNorGetCut) {
   std::vector<double> lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 6);
   lengths[9] = kNaN;
-  lengths[10] += 10.0;  // predicted by the pair (8, 12) only.
+  lengths[10] += 10.0;  // predicted by the pairs (8, 12) and (7, 13).
   TipFilter filter({});
   const std::vector<double> out = Filter(lengths, filter);
   EXPECT_TRUE(std::isnan(out[9]));
-  EXPECT_DOUBLE_EQ(out[10], 0.5 * (lengths[8] + lengths[12]));
+  EXPECT_DOUBLE_EQ(out[10], std::max(0.5 * (lengths[8] + lengths[12]), 0.5 * (lengths[7] + lengths[13])));
 }
 
 TEST(TipFilter, DisabledKeepsEveryLength) {

@@ -69,9 +69,10 @@ struct CenterlineOptions {
 // centerline is longer than its neighbours predict is cut back.
 struct TipFilterOptions {
   bool enabled = true;
-  // A length is cut when it exceeds every prediction by more than
-  // max(floor_px, sigmas * sigma), sigma the robust spread of the lengths'
-  // deviations from their predictions over the frames so far.
+  // A length is cut when it exceeds the mean of every symmetric pair of
+  // neighbours (at least two pairs) by more than max(floor_px, sigmas *
+  // sigma), sigma the robust spread of the lengths' deviations from their
+  // neighbours' mean over the latest frames.
   double sigmas = 5.0;
   double floor_px = 2.0;
 
@@ -84,7 +85,8 @@ struct TrackingOptions {
   TipFilterOptions tip_filter;
   // Threads that process frames, besides the one that decodes; 0: one per core.
   int threads = 2;
-  // Frames in flight (decoded, in processing, waiting for the overlay): bounds memory.
+  // Frames in flight (decoded, in processing, waiting for the overlay):
+  // bounds memory, with at most 17 more held by the tip check's look-ahead.
   int queue_frames = 8;
   // Draw a progress line on a terminal (stderr).
   bool progress = true;
