@@ -5,6 +5,7 @@ octoarm_add_library(NAME core
     camera.cc
     scenario.cc
     signal.cc
+    statistics.cc
     trajectory.cc
     logging.cc
     progress.cc
@@ -28,4 +29,5 @@ octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::co
 octoarm_add_test(NAME core/render_io_test SRCS io/render_io_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/signal_test SRCS signal_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/bend_test SRCS bend_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/statistics_test SRCS statistics_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/tracking_io_test SRCS io/tracking_io_test.cc LINK_LIBS octoarm::core)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/statistics.h"
+
 namespace octoarm {
 namespace {
 
@@ -68,8 +70,7 @@ std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vect
 double MedianStep(const std::vector<double>& t) {
   std::vector<double> steps;
   for (std::size_t i = 1; i < t.size(); ++i) steps.push_back(t[i] - t[i - 1]);
-  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-  return steps[steps.size() / 2];
+  return Median(std::move(steps));
 }
 
 std::vector<double> FilterSeries(const std::vector<double>& t, const std::vector<double>& v,

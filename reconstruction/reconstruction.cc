@@ -12,27 +12,18 @@
 #include <fmt/format.h>
 
 #include "core/logging.h"
+#include "core/statistics.h"
 #include "reconstruction/smoother.h"
 
 namespace octoarm::reconstruction {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// MAD -> standard deviation for Gaussian noise.
-constexpr double kMadToSigma = 1.4826;
 
 template <typename T>
 bool CheckOption(bool ok, const char* field, T value, const char* constraint, std::string* error) {
   if (!ok && error != nullptr) *error = fmt::format("{} = {}, violated constraint {}", field, value, constraint);
   return ok;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2 == 1) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
 bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
@@ -92,9 +83,7 @@ double CenterlineNoise(const CenterlineTrack& track, const std::vector<int>& fra
     }
   }
   if (d.empty()) return 0.0;
-  const double center = Median(d);
-  for (double& v : d) v = std::abs(v - center);
-  return kMadToSigma * Median(d) / std::sqrt(6.0);
+  return MadSigma(d) / std::sqrt(6.0);
 }
 
 // Frames spread evenly over `usable`.

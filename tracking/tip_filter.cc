@@ -6,19 +6,13 @@
 
 #include <fmt/format.h>
 
+#include "core/statistics.h"
 #include "tracking/centerline_extractor.h"
 
 namespace octoarm::tracking {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kMadToSigma = 1.4826;
-
-double Median(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 }  // namespace
 
@@ -81,11 +75,7 @@ std::optional<double> TipFilter::Decide(bool at_end) {
   // frames), hence the scale.
   constexpr double kNearestOfThreeScale = 1.0 / 0.523;
   static_assert(kLookahead == 3, "kNearestOfThreeScale holds for three pairs");
-  const std::vector<double> deviations(deviations_.begin(), deviations_.end());
-  const double center = Median(deviations);
-  std::vector<double> spread;
-  for (double d : deviations) spread.push_back(std::abs(d - center));
-  const double sigma = kNearestOfThreeScale * kMadToSigma * Median(spread);
+  const double sigma = kNearestOfThreeScale * MadSigma({deviations_.begin(), deviations_.end()});
   const double threshold = std::max(options_.floor_px, options_.sigmas * sigma * std::sqrt(1.5));
   const double cut_to = *std::max_element(predictions.begin(), predictions.end());
   if (length - cut_to <= threshold) return length;

@@ -1,0 +1,21 @@
+#pragma once
+// Robust location and scale of a sample, shared by the stages that estimate
+// noise from their own data (tracking's tip check, reconstruction's weights).
+
+#include <vector>
+
+namespace octoarm {
+
+// 1.4826 x the median absolute deviation is the standard deviation of
+// Gaussian data.
+inline constexpr double kMadToSigma = 1.4826;
+
+// The median (the mean of the two middle values for an even count); NaN
+// for an empty sample.
+double Median(std::vector<double> values);
+
+// kMadToSigma x the median absolute deviation about the median: a standard
+// deviation that a minority of outliers does not move. NaN when empty.
+double MadSigma(const std::vector<double>& values);
+
+}  // namespace octoarm

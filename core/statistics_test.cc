@@ -1,0 +1,26 @@
+#include "core/statistics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace octoarm {
+namespace {
+
+TEST(Median, OddEvenAndEmpty) {
+  EXPECT_EQ(Median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(Median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(Median({7.0}), 7.0);
+  EXPECT_TRUE(std::isnan(Median({})));
+}
+
+TEST(MadSigma, IsTheStandardDeviationOfGaussianQuantilesAndIgnoresAnOutlier) {
+  // The quartiles of N(0, 1) are +-0.6745: a sample of them and 0 has MAD 0.6745.
+  EXPECT_NEAR(MadSigma({-0.6745, 0.0, 0.6745}), 1.0, 1e-4);
+  // Deviations 1, 1, 0, 1, 1 about the median 10, whatever the outlier's size.
+  EXPECT_NEAR(MadSigma({9.0, 11.0, 10.0, 9.0, 1e6}), kMadToSigma, 1e-12);
+  EXPECT_TRUE(std::isnan(MadSigma({})));
+}
+
+}  // namespace
+}  // namespace octoarm
