@@ -47,10 +47,10 @@ std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vect
   const std::size_t n = v.size();
   std::vector<double> d(n, 0.0);
   if (n < 2) return d;
+  // A relative tolerance: frame times are multiples of 1/fps, rounded.
+  const double reach = half_window_s * (1 + 1e-9);
   for (std::size_t j = 0; j < n; ++j) {
     std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? n - 1 : j + 1;
-    // A relative tolerance: frame times are multiples of 1/fps, rounded.
-    const double reach = half_window_s * (1 + 1e-9);
     while (a > 0 && t[j] - t[a - 1] <= reach) --a;
     while (b + 1 < n && t[b + 1] - t[j] <= reach) ++b;
     double mean_t = 0, mean_v = 0;

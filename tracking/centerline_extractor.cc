@@ -115,6 +115,30 @@ std::vector<Vec> ResampleUniform(const std::vector<Vec>& polyline, int count) {
   return out;
 }
 
+double PolylineLength(const std::vector<Vec>& polyline) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < polyline.size(); ++i) length += (polyline[i] - polyline[i - 1]).norm();
+  return length;
+}
+
+std::vector<Vec> CutPolyline(const std::vector<Vec>& polyline, double length) {
+  if (polyline.size() < 2) return polyline;
+  length = std::max(0.0, length);
+  std::vector<Vec> cut = {polyline.front()};
+  double s = 0.0;
+  for (std::size_t i = 1; i < polyline.size(); ++i) {
+    const double segment = (polyline[i] - polyline[i - 1]).norm();
+    if (s + segment >= length) {
+      const double f = segment > 0 ? (length - s) / segment : 0.0;
+      cut.push_back(polyline[i - 1] + f * (polyline[i] - polyline[i - 1]));
+      break;
+    }
+    s += segment;
+    cut.push_back(polyline[i]);
+  }
+  return ResampleUniform(cut, static_cast<int>(polyline.size()));
+}
+
 double DistanceToPolyline(const Vec& point, const std::vector<Vec>& polyline, int* segment) {
   double best = std::numeric_limits<double>::infinity();
   if (polyline.size() == 1) best = (point - polyline[0]).norm();
@@ -260,11 +284,7 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   // Sub-pixel refinement: each point moves to the middle of the chord
   // across the mask along the local normal (edges at the difference
   // image's threshold crossing: an equal bias on both sides cancels).
-  const double length_px = [&] {
-    double s = 0;
-    for (std::size_t i = 1; i < polyline.size(); ++i) s += (polyline[i] - polyline[i - 1]).norm();
-    return s;
-  }();
+  const double length_px = PolylineLength(polyline);
   std::vector<Vec> points = ResampleUniform(polyline, std::max(3, static_cast<int>(std::ceil(length_px)) + 1));
   const std::vector<Vec> smooth = MovingAverage(points, 3, 0);
   std::vector<double> half_width(points.size(), 0.0);

@@ -271,7 +271,7 @@ int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double rad
 }
 
 // Colour histograms of the arm (accumulated where it was seen) and of the
-// background (`image` where `skip` is 0), kBinBits bits per channel:
+// background (`image` where `skip` is 0), 4 bits per channel (6 for grey):
 // Armlike() where the arm's normalised histogram is the larger. Histograms,
 // not Gaussians: the arm is several colours (skin, pale suckers) and so is
 // the scene (stones, sand); a Gaussian hands every colour far from both
@@ -281,10 +281,10 @@ int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double rad
 class ColourHistogram {
  public:
   explicit ColourHistogram(int channels)
-      : channels_(channels), bits_(channels == 1 ? 6 : 4), counts_(std::size_t{1} << (bits_ * std::min(channels, 3)), 0.0) {}
+      : channels_(std::min(channels, 3)), bits_(channels == 1 ? 6 : 4), counts_(std::size_t{1} << (bits_ * channels_), 0.0) {}
   std::size_t Bin(const std::uint8_t* pixel) const {
     std::size_t bin = 0;
-    for (int c = 0; c < std::min(channels_, 3); ++c) bin |= static_cast<std::size_t>(pixel[c] >> (8 - bits_)) << (bits_ * c);
+    for (int c = 0; c < channels_; ++c) bin |= static_cast<std::size_t>(pixel[c] >> (8 - bits_)) << (bits_ * c);
     return bin;
   }
   void Add(const std::uint8_t* pixel) {
@@ -292,7 +292,8 @@ class ColourHistogram {
     total_ += 1;
   }
   double Frequency(std::size_t bin) const { return total_ > 0 ? counts_[bin] / total_ : 0.0; }
-  int channels() const { return channels_; }
+  std::size_t bins() const { return counts_.size(); }
+  bool empty() const { return total_ == 0; }
 
  private:
   int channels_, bits_;
@@ -300,25 +301,26 @@ class ColourHistogram {
   double total_ = 0;
 };
 
+// The arm's binning and, per bin, whether its colour is more the arm's.
 struct ColourModels {
-  ColourHistogram arm, background;
-  bool Armlike(const std::uint8_t* pixel) const {
-    const std::size_t bin = arm.Bin(pixel);
-    return arm.Frequency(bin) > background.Frequency(bin);
-  }
+  ColourHistogram arm;
+  std::vector<char> armlike;
+  bool Armlike(const std::uint8_t* pixel) const { return armlike[arm.Bin(pixel)]; }
 };
 
 ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, const cv::Mat& skip) {
   const int channels = image.channels();
-  CV_Assert(arm.channels() == channels);
-  ColourModels models{arm, ColourHistogram(channels)};
+  ColourHistogram background(channels);
+  CV_Assert(background.bins() == arm.bins());
   for (int y = 0; y < image.rows; ++y) {
     const std::uint8_t* v = image.ptr<std::uint8_t>(y);
     const std::uint8_t* k = skip.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.cols; ++x) {
-      if (!k[x]) models.background.Add(v + x * channels);
+      if (!k[x]) background.Add(v + x * channels);
     }
   }
+  ColourModels models{arm, std::vector<char>(arm.bins())};
+  for (std::size_t bin = 0; bin < arm.bins(); ++bin) models.armlike[bin] = arm.Frequency(bin) > background.Frequency(bin);
   return models;
 }
 
@@ -391,7 +393,6 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   std::vector<cv::Mat> arm(samples.size());
   const int channels = first.channels();
   ColourHistogram arm_colours(channels);
-  double arm_count = 0;
   const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
@@ -405,7 +406,6 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
       for (int x = 0; x < core.cols; ++x) {
         if (!m[x]) continue;
         arm_colours.Add(v + x * channels);
-        ++arm_count;
       }
     }
     cv::dilate(mask, arm[k], grow);
@@ -424,7 +424,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat known;
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
-  if (arm_count > 0) {
+  if (!arm_colours.empty()) {
     const ColourModels models = FitColourModels(arm_colours, first, seen);
     std::vector<cv::Mat> exclude(samples.size());
     cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
@@ -451,7 +451,7 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   // arm rather than background by the two colour histograms (the arm's
   // from where it was seen, the background's from the rest), and connected
   // to the base.
-  if (arm_count > 0) {
+  if (!arm_colours.empty()) {
     const ColourModels models = FitColourModels(arm_colours, background, unknown);
     cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
     for (int y = 0; y < background.rows; ++y) {

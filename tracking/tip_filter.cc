@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 #include "core/statistics.h"
-#include "tracking/centerline_extractor.h"
 
 namespace octoarm::tracking {
 namespace {
@@ -82,30 +81,6 @@ std::optional<double> TipFilter::Decide(bool at_end) {
   lengths_[f] = cut_to;
   ++trimmed_;
   return cut_to;
-}
-
-double PolylineLength(const std::vector<Eigen::Vector2d>& polyline) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < polyline.size(); ++i) length += (polyline[i] - polyline[i - 1]).norm();
-  return length;
-}
-
-std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length) {
-  if (polyline.size() < 2) return polyline;
-  length = std::max(0.0, length);
-  std::vector<Eigen::Vector2d> cut = {polyline.front()};
-  double s = 0.0;
-  for (std::size_t i = 1; i < polyline.size(); ++i) {
-    const double segment = (polyline[i] - polyline[i - 1]).norm();
-    if (s + segment >= length) {
-      const double f = segment > 0 ? (length - s) / segment : 0.0;
-      cut.push_back(polyline[i - 1] + f * (polyline[i] - polyline[i - 1]));
-      break;
-    }
-    s += segment;
-    cut.push_back(polyline[i]);
-  }
-  return ResampleUniform(cut, static_cast<int>(polyline.size()));
 }
 
 }  // namespace octoarm::tracking

@@ -12,8 +12,6 @@
 #include <optional>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
@@ -52,11 +50,5 @@ class TipFilter {
   std::size_t next_ = 0;           // the oldest undecided frame.
   int trimmed_ = 0;
 };
-
-// Arc length of a polyline.
-double PolylineLength(const std::vector<Eigen::Vector2d>& polyline);
-// The polyline cut at arc length `length` from its start, resampled to its
-// former number of points (uniform in arc length).
-std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length);
 
 }  // namespace octoarm::tracking

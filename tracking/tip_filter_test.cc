@@ -4,13 +4,15 @@
 
 #include "tracking/tip_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <algorithm>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "tracking/centerline_extractor.h"
 
 namespace octoarm::tracking {
 namespace {

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
@@ -20,6 +21,7 @@
 #include "core/error.h"
 #include "core/logging.h"
 #include "core/progress.h"
+#include "tracking/centerline_extractor.h"
 #include "tracking/overlay.h"
 #include "tracking/tip_filter.h"
 #include "tracking/tracking.h"
@@ -303,9 +305,8 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   // In order: a frame waits for the TipFilter's look-ahead, then is final
   // (its tip possibly cut back) and goes to the overlay and the track.
   TipFilter tip_filter(options.tip_filter);
-  std::deque<FrameOutput> pending;
-  auto finish = [&](FrameOutput& output, double length_px) {
-    const double tracked_px = output.frame.ok ? PolylineLength(output.frame.centerline_px) : 0.0;
+  std::deque<std::pair<FrameOutput, double>> pending;  // with its tracked length (NaN: not ok).
+  auto finish = [&](FrameOutput& output, double tracked_px, double length_px) {
     if (output.frame.ok && length_px < tracked_px) {
       output.frame.centerline_px = CutPolyline(output.frame.centerline_px, length_px);
       output.frame.tip_cut_px = tracked_px - length_px;
@@ -329,11 +330,12 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
       ++next_emit;
       done_changed.notify_all();
     }
-    tip_filter.Add(output.frame.ok ? PolylineLength(output.frame.centerline_px)
-                                   : std::numeric_limits<double>::quiet_NaN());
-    pending.push_back(std::move(output));
+    const double tracked_px =
+        output.frame.ok ? PolylineLength(output.frame.centerline_px) : std::numeric_limits<double>::quiet_NaN();
+    tip_filter.Add(tracked_px);
+    pending.emplace_back(std::move(output), tracked_px);
     while (const std::optional<double> length = tip_filter.Decide(false)) {
-      finish(pending.front(), *length);
+      finish(pending.front().first, pending.front().second, *length);
       pending.pop_front();
     }
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -343,7 +345,7 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
                                                next_emit / std::max(1e-9, elapsed)));
   }
   while (const std::optional<double> length = tip_filter.Decide(true)) {
-    finish(pending.front(), *length);
+    finish(pending.front().first, pending.front().second, *length);
     pending.pop_front();
   }
   summary.tips_cut = tip_filter.trimmed();
