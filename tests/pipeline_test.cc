@@ -30,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/bend.h"
+#include "core/camera.h"
 #include "core/io/session_io.h"
 #include "core/io/tracking_io.h"
 #include "core/scenario.h"
@@ -105,10 +107,52 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
   return result.track;
 }
 
-Figures Measure(const std::string& name) {
+// Not the tracker: the true centerline (truth.json's nodes) and the true
+// marks, each coordinate with white noise of `noise_m` (portable: sums of
+// 12 mt19937 uniforms), so a figure measured on it is the reconstruction's
+// own limit with data that good.
+CenterlineTrack TrueTrack(const std::string& name, const Session& session, double noise_m) {
+  std::ifstream in("data/sessions/" + name + "/truth.json");
+  const nlohmann::json truth = nlohmann::json::parse(in);
+  std::mt19937 rng(1);
+  auto noise = [&] {
+    double sum = 0.0;
+    for (int k = 0; k < 12; ++k) sum += static_cast<double>(rng()) / 4294967296.0;
+    return noise_m * (sum - 6.0);
+  };
+  const Camera camera(session.meters_per_pixel, session.base_px, session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
+  const std::vector<double> s = truth.at("s"), arclengths = truth.at("marker_arclengths");
+  CenterlineTrack track;
+  track.fps = truth.at("fps").get<double>();
+  for (const auto& f : truth.at("frames")) {
+    TrackedFrame frame;
+    frame.index = f.at("index").get<int>();
+    frame.t_s = f.at("t").get<double>();
+    frame.ok = true;
+    const std::vector<double> x = f.at("x"), y = f.at("y");
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      frame.centerline_m.emplace_back(x[k] + noise(), y[k] + noise());
+      frame.centerline_px.push_back(camera.PixelFromLab(frame.centerline_m.back()));
+    }
+    for (std::size_t m = 0; m < arclengths.size(); ++m) {
+      const auto k = static_cast<std::size_t>(std::lround(arclengths[m] / (s[1] - s[0])));
+      FrameMark mark;
+      mark.marker = static_cast<int>(m);
+      mark.position_m = Eigen::Vector2d(x[k] + noise(), y[k] + noise());
+      mark.position_px = camera.PixelFromLab(mark.position_m);
+      frame.marks.push_back(mark);
+    }
+    track.frames.push_back(std::move(frame));
+  }
+  return track;
+}
+
+// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of the tracked video.
+Figures Measure(const std::string& name, double true_centerline_noise_m = -1) {
   const std::string folder = "data/sessions/" + name;
   const Session session = io::LoadSession(folder);
-  const CenterlineTrack track = Track(name, session);
+  const CenterlineTrack track =
+      true_centerline_noise_m >= 0 ? TrueTrack(name, session, true_centerline_noise_m) : Track(name, session);
 
   RodParameters rod;  // Table I, the sample scenario's rod.
   rod.length_m = session.arm_length_m;
@@ -294,9 +338,9 @@ Figures Measure(const std::string& name) {
 //   8 mm); every smoothing that the position data (0.1-0.3 mm noise) allow
 //   rounds the front and puts the peak 2-5 mm distally on the plateau (up
 //   to 9 mm in single frames). Reconstructing from the true centerline with
-//   0.1 mm of white noise gives the same (best 6.3 mm over the weights and
-//   smoothness lengths tried; 1.3 mm only with 1 um of noise), so the limit
-//   is the information in the positions, not the tracker;
+//   0.1 mm of white noise gives the same (FromTheTrueCenterlineWithWhiteNoise
+//   below: 7.6 mm), so the limit is the information in the positions, not
+//   the tracker;
 // - peak speed (12-14 %): the true profile peaks at the first frame of its
 //   segment (the filter's edge), where the reconstructed bend point moves
 //   faster: its distal offset grows from 1 to 6 mm over the first 0.2 s as
@@ -338,6 +382,20 @@ TEST(Pipeline, NoisySession) {
   b.speed_r = 0.95;             // issue bound
   b.peak_speed = 0.20;          // issue: 0.10 (not met)
   ExpectAccuracy(Measure("noisy"), b);
+}
+
+// The bend-point limit of the reconstruction itself: the true centerline
+// and marks with 0.1 mm of white noise (about the tracker's 0.2 px), with
+// the tracked sessions' treatment (base angle 0). The curvature and the
+// speed profile meet the issue's bounds; the bend point is as far off as
+// from the tracked video (7.6 mm: the sharp front, see the bounds' comment
+// above), which is what the test is for, so it is printed, not asserted;
+// so is the centerline, whose worst node (the tip in frame 1, 2.0 mm, not
+// investigated) is worse than from the tracked video.
+TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
+  const Figures a = Measure("clean", 1e-4);
+  EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
+  EXPECT_GE(a.speed_r, 0.95);
 }
 
 // 10 fps, half resolution, 5 of 21 frames not ok (the arm crosses itself):
