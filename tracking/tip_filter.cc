@@ -68,13 +68,8 @@ std::optional<double> TipFilter::Decide(bool at_end) {
     if (std::isfinite(at(i - k)) && std::isfinite(at(i + k))) predictions.push_back(0.5 * (at(i - k) + at(i + k)));
   }
   if (predictions.size() < 2) return length;
-  // One length's noise from the deviations' robust spread (MAD about their
-  // median). For white noise of one length's sigma, 1.4826 MAD of the
-  // nearest of three pair deviations is 0.523 sigma (simulated with 2e5
-  // frames), hence the scale.
-  constexpr double kNearestOfThreeScale = 1.0 / 0.523;
-  static_assert(kLookahead == 3, "kNearestOfThreeScale holds for three pairs");
-  const double sigma = kNearestOfThreeScale * MadSigma({deviations_.begin(), deviations_.end()});
+  // One length's noise from the deviations' robust spread (MAD about their median).
+  const double sigma = MadSigma({deviations_.begin(), deviations_.end()}) / kNearestDeviationSpread;
   const double threshold = std::max(options_.floor_px, options_.sigmas * sigma * std::sqrt(1.5));
   const double cut_to = *std::max_element(predictions.begin(), predictions.end());
   if (length - cut_to <= threshold) return length;

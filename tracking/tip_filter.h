@@ -30,6 +30,10 @@ class TipFilter {
   static constexpr std::size_t kMaxWaiting = 16;
   // The noise is measured over the latest this many frames.
   static constexpr std::size_t kNoiseWindow = 256;
+  // MadSigma of the deviations from the nearest of the kLookahead pair
+  // means, in units of one length's noise, for white noise (the nearest is
+  // narrower than any one pair's sqrt(1.5)); tip_filter_test measures it.
+  static constexpr double kNearestDeviationSpread = 0.523;
 
   explicit TipFilter(const TipFilterOptions& options) : options_(options) {}
 

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/statistics.h"
 #include "tracking/centerline_extractor.h"
 
 namespace octoarm::tracking {
@@ -99,6 +100,24 @@ TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
   EXPECT_EQ(filter.trimmed(), 0);
+}
+
+TEST(TipFilter, TheNoiseScaleIsThatOfTheNearestPairDeviation) {
+  // 2e5 frames of unit white noise: MadSigma of each frame's deviation from
+  // the nearest of its kLookahead pair means. The constant is Gaussian
+  // noise's (0.523); this sum of 12 uniforms, a little lighter in the
+  // tails, gives 0.528: within 0.01 (2 %, a 2 % change of the threshold).
+  const std::vector<double> lengths = NoisyLengths(200000, 0.0, 0.0, 1.0, 11);
+  std::vector<double> deviations;
+  for (std::size_t f = TipFilter::kLookahead; f + TipFilter::kLookahead < lengths.size(); ++f) {
+    double nearest = 1e300;
+    for (std::size_t k = 1; k <= TipFilter::kLookahead; ++k) {
+      const double d = lengths[f] - 0.5 * (lengths[f - k] + lengths[f + k]);
+      if (std::abs(d) < std::abs(nearest)) nearest = d;
+    }
+    deviations.push_back(nearest);
+  }
+  EXPECT_NEAR(MadSigma(deviations), TipFilter::kNearestDeviationSpread, 0.01);
 }
 
 TEST(TipFilter, WhiteLengthNoiseIsNeverCut) {
