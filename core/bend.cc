@@ -19,12 +19,35 @@ double Interpolate(const std::vector<double>& grid, const std::vector<double>& v
   return values[i - 1] + f * (values[i] - values[i - 1]);
 }
 
-// Interior local maxima of |kappa| at or above `floor`, as arc lengths.
+// Interior local maxima of |kappa| that make a bend of their own, as arc
+// lengths: at least `floor` high and standing at least `floor` above the
+// col towards any higher peak (topographic prominence). A wiggle on the
+// flat top of one bend is not a second bend; the highest peak always counts.
 std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<double>& kappa, double floor) {
   std::vector<double> peaks;
-  for (std::size_t i = 1; i + 1 < kappa.size(); ++i) {
+  const std::size_t n = kappa.size();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
     const double k = std::abs(kappa[i]);
-    if (k >= floor && k >= std::abs(kappa[i - 1]) && k > std::abs(kappa[i + 1])) peaks.push_back(s[i]);
+    if (k < floor || k < std::abs(kappa[i - 1]) || k <= std::abs(kappa[i + 1])) continue;
+    // The lowest |kappa| on the way to higher ground on each side.
+    double col = -1.0;
+    double low = k;
+    for (std::size_t j = i; j-- > 0;) {
+      if (std::abs(kappa[j]) > k) {
+        col = std::max(col, low);
+        break;
+      }
+      low = std::min(low, std::abs(kappa[j]));
+    }
+    low = k;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (std::abs(kappa[j]) > k) {
+        col = std::max(col, low);
+        break;
+      }
+      low = std::min(low, std::abs(kappa[j]));
+    }
+    if (col < 0 || k - col >= floor) peaks.push_back(s[i]);
   }
   return peaks;
 }
@@ -37,22 +60,36 @@ double Nearest(const std::vector<double>& candidates, double s) {
   return best;
 }
 
-// The time derivative of a sampled series as the slope of a least-squares
-// line through the samples within `half_window_s` of each one (at least its
-// neighbours), the window cut at the ends of the series. Inside it is a
-// smoothed central difference; at an end it uses the few samples there
-// instead of a single one-sided difference, whose noise the zero-phase
-// filter's end padding (odd reflection about the end sample) would double.
-std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v, double half_window_s) {
+// A least-squares line through the samples of a series around each one:
+// its value and slope there. The window spans `half_window_s` either side
+// (at least the two neighbours); near an end of the series it keeps its
+// length and shifts inwards (Savitzky-Golay end handling), so the end
+// frames are estimated from as many samples as the inner ones instead of
+// the few one-sided ones, whose noise the zero-phase filter's end padding
+// (odd reflection about the end sample) would carry into the profile.
+struct LineFit {
+  std::vector<double> value, slope;
+};
+
+LineFit LocalLineFit(const std::vector<double>& t, const std::vector<double>& v, double half_window_s) {
   const std::size_t n = v.size();
-  std::vector<double> d(n, 0.0);
-  if (n < 2) return d;
+  LineFit fit{v, std::vector<double>(n, 0.0)};
+  if (n < 2) return fit;
   // A relative tolerance: frame times are multiples of 1/fps, rounded.
   const double reach = half_window_s * (1 + 1e-9);
+  const double span = 2 * reach;
   for (std::size_t j = 0; j < n; ++j) {
     std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? n - 1 : j + 1;
-    while (a > 0 && t[j] - t[a - 1] <= reach) --a;
-    while (b + 1 < n && t[b + 1] - t[j] <= reach) ++b;
+    if (t[j] - t.front() < reach) {
+      a = 0;
+      while (b + 1 < n && t[b + 1] - t.front() <= span) ++b;
+    } else if (t.back() - t[j] < reach) {
+      b = n - 1;
+      while (a > 0 && t.back() - t[a - 1] <= span) --a;
+    } else {
+      while (a > 0 && t[j] - t[a - 1] <= reach) --a;
+      while (b + 1 < n && t[b + 1] - t[j] <= reach) ++b;
+    }
     double mean_t = 0, mean_v = 0;
     for (std::size_t i = a; i <= b; ++i) mean_t += t[i], mean_v += v[i];
     mean_t /= static_cast<double>(b - a + 1);
@@ -62,9 +99,11 @@ std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vect
       stt += (t[i] - mean_t) * (t[i] - mean_t);
       stv += (t[i] - mean_t) * (v[i] - mean_v);
     }
-    d[j] = stt > 0 ? stv / stt : 0.0;
+    fit.slope[j] = stt > 0 ? stv / stt : 0.0;
+    // Window 0 keeps each sample (the slope is then a plain difference).
+    if (half_window_s > 0) fit.value[j] = mean_v + fit.slope[j] * (t[j] - mean_t);
   }
-  return d;
+  return fit;
 }
 
 double MedianStep(const std::vector<double>& t) {
@@ -127,9 +166,9 @@ bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<dou
 }
 
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
-  if (!(options.derivative_half_window_periods >= 0)) {
-    throw std::invalid_argument("bend: derivative_half_window_periods = " +
-                                std::to_string(options.derivative_half_window_periods) + ", must be >= 0");
+  if (!(options.line_fit_half_window_periods >= 0)) {
+    throw std::invalid_argument("bend: line_fit_half_window_periods = " +
+                                std::to_string(options.line_fit_half_window_periods) + ", must be >= 0");
   }
   BendTrack track;
   const std::vector<double>& grid = trajectory.s_m;
@@ -175,22 +214,27 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
   std::size_t main_length = 0;
   for (int id = 0; id < segments; ++id) {
     if (lengths[id] < 2) continue;
-    std::vector<double> t, s, x, y, kappa, material;
+    std::vector<std::size_t> members;
+    std::vector<double> t, s_peak, x_peak, y_peak, kappa;
     for (std::size_t k = 0; k < frames; ++k) {
       if (segment_of[k] != id) continue;
       const ArmFrame& frame = trajectory.frames[k];
+      members.push_back(k);
       t.push_back(frame.t_s);
-      s.push_back(peak_s[k]);
-      x.push_back(Interpolate(grid, frame.x_m, peak_s[k]));
-      y.push_back(Interpolate(grid, frame.y_m, peak_s[k]));
+      s_peak.push_back(peak_s[k]);
+      x_peak.push_back(Interpolate(grid, frame.x_m, peak_s[k]));
+      y_peak.push_back(Interpolate(grid, frame.y_m, peak_s[k]));
       kappa.push_back(peak_kappa[k]);
-      material.push_back(MaterialVelocity(trajectory, k, peak_s[k]).norm());
     }
-    const double window = options.derivative_half_window_periods / options.filter.cutoff_hz;
-    const std::vector<double> vx = TimeDerivative(t, x, window), vy = TimeDerivative(t, y, window),
-                              vs = TimeDerivative(t, s, window);
-    std::vector<double> speed(t.size());
-    for (std::size_t j = 0; j < t.size(); ++j) speed[j] = std::hypot(vx[j], vy[j]);
+    const double window = options.line_fit_half_window_periods / options.filter.cutoff_hz;
+    const LineFit fs = LocalLineFit(t, s_peak, window), fx = LocalLineFit(t, x_peak, window),
+                  fy = LocalLineFit(t, y_peak, window);
+    const std::vector<double>& s = fs.value;
+    std::vector<double> speed(t.size()), material(t.size());
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      speed[j] = std::hypot(fx.slope[j], fy.slope[j]);
+      material[j] = MaterialVelocity(trajectory, members[j], s[j]).norm();
+    }
     const std::vector<double> filtered = FilterSeries(t, speed, options.filter);
     const std::vector<double> material_filtered = FilterSeries(t, material, options.filter);
 
@@ -210,13 +254,14 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
     for (std::size_t j = 0; j < t.size(); ++j) {
       track.t_s.push_back(t[j]);
       track.s_m.push_back(s[j]);
-      track.x_m.push_back(x[j]);
-      track.y_m.push_back(y[j]);
+      track.s_peak_m.push_back(s_peak[j]);
+      track.x_m.push_back(fx.value[j]);
+      track.y_m.push_back(fy.value[j]);
       track.kappa_per_m.push_back(kappa[j]);
       track.segment.push_back(next_id);
       track.speed_m_per_s.push_back(speed[j]);
       track.speed_filtered_m_per_s.push_back(filtered[j]);
-      track.arclength_speed_m_per_s.push_back(vs[j]);
+      track.arclength_speed_m_per_s.push_back(fs.slope[j]);
       track.material_speed_m_per_s.push_back(material[j]);
       track.material_speed_filtered_m_per_s.push_back(material_filtered[j]);
     }

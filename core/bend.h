@@ -25,21 +25,25 @@ struct BendOptions {
   // Onset and end of the movement: where the filtered speed of the main
   // segment first rises above / last falls below this fraction of its peak.
   double onset_fraction = 0.1;
-  // The bend point's velocity: the slope of a line fitted over this
-  // fraction of the filter's cutoff period on either side of each frame
-  // (0.1 at 1 Hz: +-0.1 s, 7 frames at 30 frames/s; at least the two
-  // neighbours). Its smoothing lies far above the cutoff, so the filtered
-  // profile keeps its shape, while the ends of a segment no longer hang on
-  // one difference.
-  double derivative_half_window_periods = 0.1;
+  // The bend point's position and velocity in each frame: the value and
+  // slope of a line fitted to the frames' curvature peaks over this
+  // fraction of the filter's cutoff period on either side (0.1 at 1 Hz:
+  // +-0.1 s, 7 frames at 30 frames/s; at least the two neighbours; shifted
+  // inwards, not cut, at a segment's ends). Its smoothing lies far above
+  // the cutoff, so the filtered profile keeps its shape, while a frame's
+  // peak, which noise moves along a flat-topped bend, counts one in seven,
+  // and the ends of a segment no longer hang on one or two frames. 0: the
+  // frames' own peaks and differences to the neighbours.
+  double line_fit_half_window_periods = 0.1;
 };
 
 // One value per frame that has a bend and belongs to a segment of two or
 // more frames, in time order.
 struct BendTrack {
   std::vector<double> t_s;
-  std::vector<double> s_m;          // arc length of the curvature peak.
-  std::vector<double> x_m, y_m;     // its lab position.
+  std::vector<double> s_m;          // arc length of the bend point (line fit, see BendOptions).
+  std::vector<double> s_peak_m;     // the frame's own curvature peak (sub-grid).
+  std::vector<double> x_m, y_m;     // the bend point's lab position (line fit).
   std::vector<double> kappa_per_m;  // the peak curvature (signed).
   std::vector<int> segment;         // 0, 1, ...: a new id wherever the peak jumps.
   std::vector<double> speed_m_per_s;            // |d(x, y)/dt| of the bend point.
@@ -59,7 +63,7 @@ struct BendTrack {
 // Tracks the bend over `trajectory`. Material velocities come from the
 // frames' vx/vy when present, else from central differences in time.
 // Throws std::invalid_argument when the frame rate is too low for the filter
-// or derivative_half_window_periods is negative.
+// or line_fit_half_window_periods is negative.
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
 
 // The speed of the material point at arc length `s_m[k]` in frame k (for

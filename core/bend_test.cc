@@ -88,7 +88,7 @@ TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
     trajectory.frames.push_back(MakeFrame(k / fps, s, {{5.0, center, 0.012}}));
   }
   BendOptions plain;
-  plain.derivative_half_window_periods = 0.0;
+  plain.line_fit_half_window_periods = 0.0;
   const BendTrack fitted = TrackBend(trajectory), differenced = TrackBend(trajectory, plain);
   ASSERT_EQ(fitted.t_s.size(), 31u);
   ASSERT_EQ(differenced.t_s.size(), 31u);
@@ -96,8 +96,12 @@ TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
   const double differenced_error = std::abs(differenced.speed_filtered_m_per_s.back() - c);
   EXPECT_LT(fitted_error, 0.25 * c);
   EXPECT_LT(fitted_error, 0.5 * differenced_error);
+  // The end frame's position too: its 2 mm weigh about half in a line fit
+  // over the last seven frames, fully in its own peak.
+  EXPECT_NEAR(differenced.s_m.back(), 0.05 + c + 0.002, 2e-4);
+  EXPECT_LT(std::abs(fitted.s_m.back() - (0.05 + c)), 0.0012);
   BendOptions negative;
-  negative.derivative_half_window_periods = -0.1;
+  negative.line_fit_half_window_periods = -0.1;
   EXPECT_THROW(TrackBend(trajectory, negative), std::invalid_argument);
   // Away from the end both follow the bump.
   EXPECT_NEAR(fitted.speed_filtered_m_per_s[10], c, 0.05 * c);
@@ -121,6 +125,57 @@ TEST(TrackBend, TheVelocityWindowIsSymmetricInside) {
   for (std::size_t j = 3; j + 3 < track.t_s.size(); ++j) {
     EXPECT_NEAR(track.arclength_speed_m_per_s[j], a * track.t_s[j], 1e-3) << "frame " << j;
   }
+}
+
+TEST(TrackBend, TheBendPointIsTheLineFitOfTheFramesPeaks) {
+  // A bump travelling at 0.1 m/s at 30 frames/s whose peak noise moves by up
+  // to 1.5 mm from frame to frame (a reconstruction's flat-topped bend): the
+  // frames' own peaks (s_peak) carry it, the bend point (the line fitted
+  // over +-0.1 s, 7 frames, shifted inwards at the ends) about a third.
+  const std::vector<double> s = Grid(401);
+  const double c = 0.1, fps = 30, noise = 0.0015;
+  ArmTrajectory trajectory{s, {}};
+  std::vector<double> truth;
+  for (int k = 0; k <= 30; ++k) {
+    const double center = 0.05 + c * k / fps;
+    truth.push_back(center);
+    trajectory.frames.push_back(MakeFrame(k / fps, s, {{5.0, center + noise * std::sin(2.4 * k), 0.012}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 31u);
+  double peak_error = 0, fit_error = 0;
+  for (std::size_t j = 0; j < track.t_s.size(); ++j) {
+    peak_error = std::max(peak_error, std::abs(track.s_peak_m[j] - truth[j]));
+    fit_error = std::max(fit_error, std::abs(track.s_m[j] - truth[j]));
+    // The lab position is the fit's too: on the straight arm it is s itself.
+    EXPECT_NEAR(track.x_m[j], track.s_m[j], 1e-3 * track.s_m[j]) << j;
+  }
+  EXPECT_GT(peak_error, 0.9 * noise);
+  EXPECT_LT(fit_error, 0.4 * noise);
+  // Window 0: the frames' own peaks.
+  BendOptions plain;
+  plain.line_fit_half_window_periods = 0.0;
+  const BendTrack raw = TrackBend(trajectory, plain);
+  for (std::size_t j = 0; j < raw.t_s.size(); ++j) EXPECT_EQ(raw.s_m[j], raw.s_peak_m[j]) << j;
+}
+
+TEST(TrackBend, AWiggleOnTheTopOfOneBendIsNoSecondBend) {
+  // Two close maxima on one bend, 15 mm apart over a shallow col, trading
+  // the highest place every frame (reconstruction noise on a flat top):
+  // neither stands a quarter of the peak above the col, so the track is one
+  // segment. Far apart over a deep valley they are two bends (next test).
+  const std::vector<double> s = Grid(201);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 30; ++k) {
+    const double shift = 0.002 * k / 30.0, swap = k % 2 == 0 ? 0.5 : -0.5;
+    trajectory.frames.push_back(
+        MakeFrame(k / 30.0, s, {{10.0 + swap, 0.100 + shift, 0.006}, {10.0 - swap, 0.115 + shift, 0.006}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 31u);
+  for (int id : track.segment) EXPECT_EQ(id, 0);
+  // The peak itself still alternates: s_peak keeps the frames' own maxima.
+  EXPECT_GT(std::abs(track.s_peak_m[1] - track.s_peak_m[0]), 0.01);
 }
 
 TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {

@@ -31,6 +31,7 @@ nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory) {
 nlohmann::json BendToJson(const BendTrack& bend) {
   return {{"t", bend.t_s},
           {"s", bend.s_m},
+          {"s_peak", bend.s_peak_m},
           {"x", bend.x_m},
           {"y", bend.y_m},
           {"kappa", bend.kappa_per_m},
@@ -67,6 +68,8 @@ BendTrack LoadBend(const std::string& path) {
   BendTrack track;
   track.t_s = numbers("t");
   track.s_m = numbers("s");
+  // Files written before the line fit have only the peaks, in "s".
+  track.s_peak_m = bend.raw().contains("s_peak") ? numbers("s_peak") : track.s_m;
   track.x_m = numbers("x");
   track.y_m = numbers("y");
   track.kappa_per_m = numbers("kappa");
@@ -76,7 +79,7 @@ BendTrack LoadBend(const std::string& path) {
   track.arclength_speed_m_per_s = numbers("arclength_speed");
   track.material_speed_m_per_s = numbers("material_speed");
   track.material_speed_filtered_m_per_s = numbers("material_speed_filtered");
-  for (const auto* series : {&track.s_m, &track.x_m, &track.y_m, &track.kappa_per_m, &track.speed_m_per_s,
+  for (const auto* series : {&track.s_m, &track.s_peak_m, &track.x_m, &track.y_m, &track.kappa_per_m, &track.speed_m_per_s,
                              &track.speed_filtered_m_per_s}) {
     if (series->size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
   }
