@@ -59,7 +59,7 @@ struct FluidParameters {
 // The sensory feedback law, eqs. (6)-(7).
 struct ControlParameters {
   double mu_tilde_per_m = 30;      // gain mu_tilde of eq. (7) [1/m].
-  double indicator_width_m = 0.01;  // length over which the smooth 1{s <= s_bar} falls from 1 to 0.
+  double indicator_width_m = 0.02;  // length over which the smooth 1{s <= s_bar} falls from 1 to 0.
 };
 
 // A static or constant-velocity target, or a target at infinity (Sec. IV-C).

@@ -304,7 +304,8 @@ TEST(Cases, MovingTargetIsFollowed) {
   EXPECT_GT(m.closest_shift_m, 0.6 * target_shift);
   EXPECT_GT(m.s_bar_final_m - m.s_bar0_m, 0.05);  // toward the tip
   EXPECT_GT(m.s_bar_min_m, 0.05);                 // the target never gets behind the base
-  EXPECT_GT(m.peak_final_m - m.peak_first_m, 0.03);
+  // The bend travels toward the tip by more than the indicator's width.
+  EXPECT_GT(m.peak_final_m - m.peak_first_m, s.control->indicator_width_m);
   EXPECT_LT(m.peak_lag_median_m, 0.01);  // the bend sits at s_bar (within the indicator width)
   EXPECT_GT(m.pursuit_cos_mean, 0.5);
   if (std::getenv("OCTOARM_PURSUIT_SWEEP") != nullptr) {

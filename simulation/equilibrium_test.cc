@@ -199,9 +199,9 @@ TEST(SolveEquilibrium, SmoothIndicatorIsCloseToSharp) {
   double diff = 0.0;
   for (size_t i = 0; i < a.s_m.size(); ++i) diff = std::max(diff, std::hypot(a.x_m[i] - b.x_m[i], a.y_m[i] - b.y_m[i]));
   std::printf(
-      "target (0.1, 0.1), mu 30: sharp s_bar %.5f |rho| %.3e; smootherstep w 0.01 s_bar %.5f |rho| %.3e; "
+      "target (0.1, 0.1), mu 30: sharp s_bar %.5f |rho| %.3e; smootherstep w %g s_bar %.5f |rho| %.3e; "
       "max position difference %.3e m\n",
-      a.s_bar_m, a.distance_to_target_m, b.s_bar_m, b.distance_to_target_m, diff);
+      a.s_bar_m, a.distance_to_target_m, sc.control->indicator_width_m, b.s_bar_m, b.distance_to_target_m, diff);
   EXPECT_LT(diff, 5e-3);
 }
 
@@ -210,7 +210,7 @@ TEST(SolveEquilibrium, SmoothIndicatorIsCloseToSharp) {
 TEST(SolveEquilibrium, Prop1InReachDistanceDecreasesWithGain) {
   const Eigen::Vector2d target(0.1, 0.1);
   double previous = std::numeric_limits<double>::infinity();
-  std::printf("mu_tilde [1/m]   s_bar [m]   |rho(s_bar)| sharp [m]   smooth w=0.01 [m]\n");
+  std::printf("mu_tilde [1/m]   s_bar [m]   |rho(s_bar)| sharp [m]   smooth (default width) [m]\n");
   for (double mu : {10.0, 20.0, 40.0, 80.0, 160.0}) {
     Scenario sc = FiniteTarget(target.x(), target.y(), mu);
     EquilibriumOptions opt;

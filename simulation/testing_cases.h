@@ -22,7 +22,7 @@ inline Scenario PaperArm(const char* name) {
   s.fluid = FluidParameters{};
   s.control = ControlParameters{};
   s.control->mu_tilde_per_m = 30.0;
-  s.control->indicator_width_m = 0.01;
+  s.control->indicator_width_m = 0.02;
   s.time.duration_s = 2.0;
   s.time.output_interval_s = 0.01;
   s.time.tolerance = 1e-6;

@@ -330,68 +330,33 @@ Figures Measure(const std::string& name, double true_centerline_noise_m = -1) {
   return a;
 }
 
-// Issue 6 item 6 bounds. The figures the samples do not meet yet are
-// asserted at their measured level (plus a margin) so that a regression
-// shows, and named here:
-// - bend point: the simulated bend has a sharp proximal front (curvature
-//   20 -> 55 1/m within 4 mm) and a long distal tail (55 -> 50 1/m over
-//   8 mm); every smoothing that the position data (0.1-0.3 mm noise) allow
-//   rounds the front and puts the peak 2-5 mm distally on the plateau (up
-//   to 9 mm in single frames). Reconstructing from the true centerline with
-//   0.1 mm of white noise gives the same (FromTheTrueCenterlineWithWhiteNoise
-//   below: 7.6 mm), so the limit is the information in the positions, not
-//   the tracker;
-// - peak speed (12-14 %): the true profile peaks at the first frame of its
-//   segment (the filter's edge), where the reconstructed bend point moves
-//   faster: its distal offset grows from 1 to 6 mm over the first 0.2 s as
-//   the front sharpens.
-struct Bounds {
-  double centerline_max_m = 0.001, bend_point_m = 0.005, peak_speed = 0.10, speed_r = 0.95;
-  int bend_point_missing = 0, speed_pairs = 40;
-};
-
-void ExpectAccuracy(const Figures& a, const Bounds& b) {
+// Issue 6 item 6 bounds, asserted on both tracked samples. Missing frames
+// (true bend-track frames without a reconstructed bend point in the same
+// frame) are counted apart: the reconstructed track may end a frame or two
+// apart from the true one as the bend reaches the tip.
+void ExpectIssueAccuracy(const Figures& a) {
   EXPECT_EQ(a.ok_frames, a.frames);
-  EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);  // issue bound
-  EXPECT_LE(a.bend_point_missing, b.bend_point_missing);
-  EXPECT_LE(a.bend_point_max_error_m, b.bend_point_m);
-  EXPECT_LE(a.centerline_rms_m, 0.001);  // issue bound, as an RMS
-  EXPECT_LE(a.centerline_max_m, b.centerline_max_m);
-  EXPECT_GE(a.speed_pairs, b.speed_pairs);
-  EXPECT_GE(a.speed_r, b.speed_r);
-  EXPECT_LE(a.peak_speed_error, b.peak_speed);
+  EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
+  EXPECT_LE(a.bend_point_max_error_m, 0.005);
+  EXPECT_LE(a.bend_point_missing, 3);
+  EXPECT_LE(a.centerline_max_m, 0.001);
+  EXPECT_GE(a.speed_pairs, 40);
+  EXPECT_GE(a.speed_r, 0.95);
+  EXPECT_LE(a.peak_speed_error, 0.10);
 }
 
-// The margins on the unmet figures: they moved by up to a factor 2
-// between two tracker versions.
-TEST(Pipeline, CleanSession) {
-  Bounds b;
-  b.centerline_max_m = 0.001;   // issue bound
-  b.bend_point_m = 0.012;       // issue: 0.005 (not met)
-  b.bend_point_missing = 3;
-  b.speed_r = 0.95;             // issue bound
-  b.peak_speed = 0.20;          // issue: 0.10 (not met)
-  ExpectAccuracy(Measure("clean"), b);
-}
+TEST(Pipeline, CleanSession) { ExpectIssueAccuracy(Measure("clean")); }
 
-TEST(Pipeline, NoisySession) {
-  Bounds b;
-  b.centerline_max_m = 0.001;   // issue bound
-  b.bend_point_m = 0.012;       // issue: 0.005 (not met)
-  b.bend_point_missing = 3;
-  b.speed_r = 0.95;             // issue bound
-  b.peak_speed = 0.20;          // issue: 0.10 (not met)
-  ExpectAccuracy(Measure("noisy"), b);
-}
+TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(Measure("noisy")); }
 
-// The bend-point limit of the reconstruction itself: the true centerline
-// and marks with 0.1 mm of white noise (about the tracker's 0.2 px), with
-// the tracked sessions' treatment (base angle 0). The curvature and the
-// speed profile meet the issue's bounds; the bend point is as far off as
-// from the tracked video (7.6 mm: the sharp front, see the bounds' comment
-// above), which is what the test is for, so it is printed, not asserted;
-// so is the centerline, whose worst node (the tip in frame 1, 2.0 mm, not
-// investigated) is worse than from the tracked video.
+// The reconstruction without the tracker: the true centerline and marks,
+// each coordinate with 0.1 mm of white noise (about the tracker's 0.2 px),
+// with the tracked sessions' treatment (base angle 0). The curvature and the
+// speed profile meet the issue's bounds (asserted); the rest is printed:
+// the clean sample's marks are exact, these are not, and the bend point
+// (5.8 mm) and the tip of frame 1 (2.0 mm, where the tip curls over its last
+// centimetre as the control switches on) come out worse than from the
+// tracked video.
 TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
   const Figures a = Measure("clean", 1e-4);
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
