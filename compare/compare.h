@@ -14,11 +14,11 @@ namespace octoarm::compare {
 
 // Which speed of the bend is compared (the same on both sides).
 enum class BendSpeed {
-  // |r_t| of the material point at the curvature peak: rises and falls once
+  // |r_t| of the material point at the bend point: rises and falls once
   // in a bend propagation (the authors' code measures the material point at
   // s_bar, which follows the bend within millimetres: docs/simulation.md).
   kMaterial,
-  // |d/dt| of the curvature peak's position: a geometric speed, dominated by
+  // |d/dt| of the bend point's position: a geometric speed, dominated by
   // the start-up transient of an arm set in motion at once.
   kBendPoint,
 };

@@ -149,7 +149,7 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " +
                      Escape(inputs.title) + "</title>" + kStyle + "</head><body>";
   html += "<h1>" + Escape(inputs.title) + ": bend movement, video against simulation</h1>";
-  html += std::string("<p>The bend point is the curvature peak of each arm. Compared here: ") +
+  html += std::string("<p>The bend point is the curvature peak of each arm, followed in time by a line fit over 0.2 s. Compared here: ") +
           (c.quantity == BendSpeed::kMaterial ? "the speed of the arm's material at the bend point"
                                               : "the speed of the bend point itself (a geometric point)") +
           ", low-passed at 1 Hz (2nd-order Butterworth, zero phase) as in Wang et al. 2022, Sec. VI-B. Profiles are "

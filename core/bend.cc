@@ -20,15 +20,19 @@ double Interpolate(const std::vector<double>& grid, const std::vector<double>& v
 }
 
 // Interior local maxima of |kappa| that make a bend of their own, as arc
-// lengths: at least `floor` high and standing at least `floor` above the
-// col towards any higher peak (topographic prominence). A wiggle on the
-// flat top of one bend is not a second bend; the highest peak always counts.
-std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<double>& kappa, double floor) {
+// lengths: at least `floor` high and standing above the col towards any
+// higher peak (topographic prominence) by at least `prominence_fraction`
+// of the frame's highest one, which always counts. A wiggle on the flat
+// top of one bend is not a second bend.
+std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<double>& kappa, double floor,
+                               double prominence_fraction) {
   std::vector<double> peaks;
   const std::size_t n = kappa.size();
+  double highest = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) highest = std::max(highest, std::abs(kappa[i]));
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const double k = std::abs(kappa[i]);
-    if (k < floor || k < std::abs(kappa[i - 1]) || k <= std::abs(kappa[i + 1])) continue;
+    if (k < std::abs(kappa[i - 1]) || k <= std::abs(kappa[i + 1])) continue;
     // The lowest |kappa| on the way to higher ground on each side.
     double col = -1.0;
     double low = k;
@@ -47,7 +51,7 @@ std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<d
       }
       low = std::min(low, std::abs(kappa[j]));
     }
-    if (col < 0 || k - col >= floor) peaks.push_back(s[i]);
+    if (col < 0 || (k >= floor && k - col >= prominence_fraction * highest)) peaks.push_back(s[i]);
   }
   return peaks;
 }
@@ -61,47 +65,44 @@ double Nearest(const std::vector<double>& candidates, double s) {
 }
 
 // A least-squares line through the samples of a series around each one:
-// its value and slope there. The window spans `half_window_s` either side
-// (at least the two neighbours); near an end of the series it keeps its
+// its value and slope there. The window holds `half_window` samples on
+// either side; near an end of the series it keeps its
 // length and shifts inwards (Savitzky-Golay end handling), so the end
 // frames are estimated from as many samples as the inner ones instead of
 // the few one-sided ones, whose noise the zero-phase filter's end padding
-// (odd reflection about the end sample) would carry into the profile.
+// (odd reflection about the end sample) would carry into the profile. A
+// series shorter than the window gets one line through all of it.
+// half_window 0: each sample as it is, the slope a difference to the
+// neighbours (central inside, one-sided at the ends).
 struct LineFit {
   std::vector<double> value, slope;
 };
 
-LineFit LocalLineFit(const std::vector<double>& t, const std::vector<double>& v, double half_window_s) {
+LineFit LocalLineFit(const std::vector<double>& t, const std::vector<double>& v, std::size_t half_window) {
   const std::size_t n = v.size();
   LineFit fit{v, std::vector<double>(n, 0.0)};
   if (n < 2) return fit;
-  // A relative tolerance: frame times are multiples of 1/fps, rounded.
-  const double reach = half_window_s * (1 + 1e-9);
-  const double span = 2 * reach;
+  const std::size_t length = std::min(n, 2 * half_window + 1);
   for (std::size_t j = 0; j < n; ++j) {
-    std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 == n ? n - 1 : j + 1;
-    if (t[j] - t.front() < reach) {
-      a = 0;
-      while (b + 1 < n && t[b + 1] - t.front() <= span) ++b;
-    } else if (t.back() - t[j] < reach) {
-      b = n - 1;
-      while (a > 0 && t.back() - t[a - 1] <= span) --a;
-    } else {
-      while (a > 0 && t[j] - t[a - 1] <= reach) --a;
-      while (b + 1 < n && t[b + 1] - t[j] <= reach) ++b;
+    if (half_window == 0) {
+      // The neighbours only: the sample stays, the slope is their difference.
+      const std::size_t lo = j == 0 ? 0 : j - 1, hi = j + 1 == n ? n - 1 : j + 1;
+      fit.slope[j] = t[hi] > t[lo] ? (v[hi] - v[lo]) / (t[hi] - t[lo]) : 0.0;
+      continue;
     }
+    const std::size_t a = std::min(j > half_window ? j - half_window : 0, n - length);
+    const std::size_t b = a + length - 1;
     double mean_t = 0, mean_v = 0;
     for (std::size_t i = a; i <= b; ++i) mean_t += t[i], mean_v += v[i];
-    mean_t /= static_cast<double>(b - a + 1);
-    mean_v /= static_cast<double>(b - a + 1);
+    mean_t /= static_cast<double>(length);
+    mean_v /= static_cast<double>(length);
     double stt = 0, stv = 0;
     for (std::size_t i = a; i <= b; ++i) {
       stt += (t[i] - mean_t) * (t[i] - mean_t);
       stv += (t[i] - mean_t) * (v[i] - mean_v);
     }
     fit.slope[j] = stt > 0 ? stv / stt : 0.0;
-    // Window 0 keeps each sample (the slope is then a plain difference).
-    if (half_window_s > 0) fit.value[j] = mean_v + fit.slope[j] * (t[j] - mean_t);
+    fit.value[j] = mean_v + fit.slope[j] * (t[j] - mean_t);
   }
   return fit;
 }
@@ -193,8 +194,9 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
     if (!has_peak[k] || std::abs(peak_kappa[k]) < floor) continue;
     bool continues = false;
     if (k > 0 && segment_of[k - 1] >= 0) {
-      const std::vector<double> here = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor);
-      const std::vector<double> before = LocalPeaks(grid, trajectory.frames[k - 1].kappa_per_m, floor);
+      const double prominence = options.min_peak_fraction;
+      const std::vector<double> here = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor, prominence);
+      const std::vector<double> before = LocalPeaks(grid, trajectory.frames[k - 1].kappa_per_m, floor, prominence);
       if (!here.empty() && !before.empty()) {
         const double forward = Nearest(here, peak_s[k - 1]);
         const double backward = Nearest(before, peak_s[k]);
@@ -226,7 +228,11 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
       y_peak.push_back(Interpolate(grid, frame.y_m, peak_s[k]));
       kappa.push_back(peak_kappa[k]);
     }
-    const double window = options.line_fit_half_window_periods / options.filter.cutoff_hz;
+    // The window in frames: the nearest whole number to the half-width
+    // over the frame step (3 at 30 frames/s and at 29.97).
+    const std::size_t window = t.size() < 2 ? 0
+        : static_cast<std::size_t>(std::lround(options.line_fit_half_window_periods / options.filter.cutoff_hz /
+                                               MedianStep(t)));
     const LineFit fs = LocalLineFit(t, s_peak, window), fx = LocalLineFit(t, x_peak, window),
                   fy = LocalLineFit(t, y_peak, window);
     const std::vector<double>& s = fs.value;

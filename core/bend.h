@@ -1,7 +1,8 @@
 #pragma once
 // The bend point of an arm over time (paper Sec. VI-B): per frame the
-// curvature peak (sub-grid), its position and lab-frame speed, and the 1 Hz
-// zero-phase low-pass of that speed. Shared by simulation (simulation.json)
+// curvature peak (sub-grid), the bend point as a short line fit of those
+// peaks in time, its position and lab-frame speed, and the 1 Hz zero-phase
+// low-pass of that speed. Shared by simulation (simulation.json)
 // and reconstruction (reconstruction.json) so both sides are measured alike.
 //
 // The bend point is a geometric point: it can move faster than any material
@@ -20,20 +21,23 @@ struct BendOptions {
   LowPassOptions filter;  // 1 Hz, 2nd order (the paper; the authors' filtfilt).
   // A frame has a bend when its interior curvature peak is at least this
   // fraction of the largest peak of the whole series (scale-free, so it
-  // holds for any arm and any units of curvature).
+  // holds for any arm and any units of curvature). The same fraction tells
+  // a second bend from a wiggle: another local maximum must stand above the
+  // col between it and a higher one by this fraction of the frame's peak.
   double min_peak_fraction = 0.25;
   // Onset and end of the movement: where the filtered speed of the main
   // segment first rises above / last falls below this fraction of its peak.
   double onset_fraction = 0.1;
   // The bend point's position and velocity in each frame: the value and
   // slope of a line fitted to the frames' curvature peaks over this
-  // fraction of the filter's cutoff period on either side (0.1 at 1 Hz:
-  // +-0.1 s, 7 frames at 30 frames/s; at least the two neighbours; shifted
-  // inwards, not cut, at a segment's ends). Its smoothing lies far above
-  // the cutoff, so the filtered profile keeps its shape, while a frame's
-  // peak, which noise moves along a flat-topped bend, counts one in seven,
-  // and the ends of a segment no longer hang on one or two frames. 0: the
-  // frames' own peaks and differences to the neighbours.
+  // fraction of the filter's cutoff period on either side, in whole frames
+  // (0.1 at 1 Hz: +-0.1 s, +-3 frames at 30 frames/s; the window keeps its
+  // length and shifts inwards at a segment's ends). Its smoothing lies far
+  // above the cutoff, so the filtered profile keeps its shape, while a
+  // frame's peak, which noise moves along a flat-topped bend, counts one in
+  // seven, and the ends of a segment no longer hang on one or two frames.
+  // Below half a frame: the frames' own peaks and differences to the
+  // neighbours.
   double line_fit_half_window_periods = 0.1;
 };
 
@@ -43,13 +47,15 @@ struct BendTrack {
   std::vector<double> t_s;
   std::vector<double> s_m;          // arc length of the bend point (line fit, see BendOptions).
   std::vector<double> s_peak_m;     // the frame's own curvature peak (sub-grid).
-  std::vector<double> x_m, y_m;     // the bend point's lab position (line fit).
-  std::vector<double> kappa_per_m;  // the peak curvature (signed).
+  // The bend point's lab position: the line fit of the peaks' lab positions,
+  // so it may lie off the frame's centerline by the fit's residual.
+  std::vector<double> x_m, y_m;
+  std::vector<double> kappa_per_m;  // the curvature at the frame's own peak (signed).
   std::vector<int> segment;         // 0, 1, ...: a new id wherever the peak jumps.
   std::vector<double> speed_m_per_s;            // |d(x, y)/dt| of the bend point.
   std::vector<double> speed_filtered_m_per_s;   // zero-phase low-pass, per segment.
   std::vector<double> arclength_speed_m_per_s;  // ds/dt of the bend point.
-  std::vector<double> material_speed_m_per_s;   // |r_t| of the material point at the bend.
+  std::vector<double> material_speed_m_per_s;   // |r_t| of the material point at s_m.
   std::vector<double> material_speed_filtered_m_per_s;
 
   // The main segment (most frames) and its filtered profile.

@@ -76,10 +76,10 @@ TEST(TrackBend, ConstantSpeedBendIsMeasuredAtThatSpeed) {
 
 TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
   // A bump travelling at 0.1 m/s filmed at 30 frames/s, its last frame's
-  // peak 2 mm off (a reconstruction's noise). The velocity by a line fit
-  // over +-0.1 s uses the last four frames there; a one-sided difference
-  // (window 0: the neighbours only) would carry the whole error, and the
-  // filter's end padding doubles what the last sample carries.
+  // peak 2 mm off (a reconstruction's noise). The line fit over +-0.1 s
+  // uses the last seven frames there; a one-sided difference (window 0: the
+  // neighbours only) would carry the whole error, and the filter's end
+  // padding doubles what the last sample carries.
   const std::vector<double> s = Grid(201);
   const double c = 0.1, fps = 30;
   ArmTrajectory trajectory{s, {}};
@@ -131,7 +131,7 @@ TEST(TrackBend, TheBendPointIsTheLineFitOfTheFramesPeaks) {
   // A bump travelling at 0.1 m/s at 30 frames/s whose peak noise moves by up
   // to 1.5 mm from frame to frame (a reconstruction's flat-topped bend): the
   // frames' own peaks (s_peak) carry it, the bend point (the line fitted
-  // over +-0.1 s, 7 frames, shifted inwards at the ends) about a third.
+  // over +-0.1 s, 7 frames, shifted inwards at the ends) a tenth of it.
   const std::vector<double> s = Grid(401);
   const double c = 0.1, fps = 30, noise = 0.0015;
   ArmTrajectory trajectory{s, {}};
@@ -152,6 +152,21 @@ TEST(TrackBend, TheBendPointIsTheLineFitOfTheFramesPeaks) {
   }
   EXPECT_GT(peak_error, 0.9 * noise);
   EXPECT_LT(fit_error, 0.4 * noise);
+  // Exactly the least-squares line through seven frames' peaks: frames 0-6
+  // for frame 0 (shifted, not cut), 12-18 for frame 15, 24-30 for frame 30.
+  auto line_at = [&](std::size_t first, std::size_t j) {
+    double mt = 0, ms = 0;
+    for (std::size_t i = first; i < first + 7; ++i) mt += track.t_s[i] / 7, ms += track.s_peak_m[i] / 7;
+    double stt = 0, sts = 0;
+    for (std::size_t i = first; i < first + 7; ++i) {
+      stt += std::pow(track.t_s[i] - mt, 2);
+      sts += (track.t_s[i] - mt) * (track.s_peak_m[i] - ms);
+    }
+    return ms + sts / stt * (track.t_s[j] - mt);
+  };
+  EXPECT_NEAR(track.s_m[0], line_at(0, 0), 1e-12);
+  EXPECT_NEAR(track.s_m[15], line_at(12, 15), 1e-12);
+  EXPECT_NEAR(track.s_m[30], line_at(24, 30), 1e-12);
   // Window 0: the frames' own peaks.
   BendOptions plain;
   plain.line_fit_half_window_periods = 0.0;
@@ -163,7 +178,8 @@ TEST(TrackBend, AWiggleOnTheTopOfOneBendIsNoSecondBend) {
   // Two close maxima on one bend, 15 mm apart over a shallow col, trading
   // the highest place every frame (reconstruction noise on a flat top):
   // neither stands a quarter of the peak above the col, so the track is one
-  // segment. Far apart over a deep valley they are two bends (next test).
+  // segment. Far apart over a deep valley they are two bends
+  // (ASecondBendTakingOverSplitsTheTrack).
   const std::vector<double> s = Grid(201);
   ArmTrajectory trajectory{s, {}};
   for (int k = 0; k <= 30; ++k) {
@@ -176,6 +192,27 @@ TEST(TrackBend, AWiggleOnTheTopOfOneBendIsNoSecondBend) {
   for (int id : track.segment) EXPECT_EQ(id, 0);
   // The peak itself still alternates: s_peak keeps the frames' own maxima.
   EXPECT_GT(std::abs(track.s_peak_m[1] - track.s_peak_m[0]), 0.01);
+}
+
+TEST(TrackBend, AWeakBendTakingOverEarlySplitsTheTrack) {
+  // Bend A at 0.05 m fades while bend B at 0.15 m grows, on a broad
+  // curvature of 12 1/m, and they trade places at 32 1/m; later B grows to
+  // about 100 1/m. At the trade each stands 20 1/m above the col between
+  // them: a second bend for that frame (a quarter of its 32 1/m), though
+  // less than a quarter of the series' 100. The jump must split the track,
+  // not become a 3 m/s speed.
+  const std::vector<double> s = Grid(201);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 40; ++k) {
+    const double a = k <= 20 ? 30.0 - k : 10.0;
+    const double b = k <= 20 ? 10.0 + k : 30.0 + 3.0 * (k - 20);
+    trajectory.frames.push_back(
+        MakeFrame(k / 30.0, s, {{12.0, 0.10, 0.08}, {a, 0.05, 0.01}, {b, 0.15 + 0.0005 * k, 0.01}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_FALSE(track.segment.empty());
+  EXPECT_NE(track.segment.front(), track.segment.back());
+  for (double v : track.arclength_speed_m_per_s) EXPECT_LT(std::abs(v), 0.5);
 }
 
 TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {

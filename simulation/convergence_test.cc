@@ -67,10 +67,10 @@ TEST(Convergence, SpatialOrderPassiveArm) {
 }
 
 TEST(Convergence, SpatialOrderBendFormation) {
-  // The controlled case: the indicator (width 0.01 m) must be resolved, so
-  // the orders are taken from N = 50, 100, 200, 400. Observed: 2.6, then
-  // 1.5 at the finest pair (the time error is not the cause: it is the same
-  // at tolerance 1e-11); the sampled indicator and the moving s_bar make the
+  // The controlled case: the indicator (width 0.02 m) must be resolved, so
+  // the orders are taken from N = 50, 100, 200, 400. Observed: 1.72, 1.59
+  // (2.6, 1.5 with the earlier width 0.01; the time error is not the cause:
+  // the same at tolerance 1e-11); the sampled indicator and the moving s_bar make the
   // controlled error less regular, so this case asserts a looser 1.25 and the
   // passive case above carries the >= 1.5 requirement (docs/simulation.md).
   std::vector<Eigen::Vector2d> tip;

@@ -185,7 +185,7 @@ TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
   }
 }
 
-// The smooth indicator (width 0.01) against the sharp one: the width moves
+// The smooth indicator (the default width) against the sharp one: the width moves
 // the effective end of the active part by O(w^2) only (the smootherstep is
 // symmetric about s_bar), so the two equilibria are close; printed for
 // docs/simulation.md.
