@@ -188,15 +188,18 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
 
   // Split into segments: frame k+1 continues frame k when each peak is the
   // other frame's local maximum nearest to it (mutual nearest neighbours).
+  std::vector<std::vector<double>> bends(frames);  // each frame's bends (LocalPeaks).
+  for (std::size_t k = 0; k < frames; ++k) {
+    bends[k] = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor, options.min_peak_fraction);
+  }
   std::vector<int> segment_of(frames, -1);
   int segments = 0;
   for (std::size_t k = 0; k < frames; ++k) {
     if (!has_peak[k] || std::abs(peak_kappa[k]) < floor) continue;
     bool continues = false;
     if (k > 0 && segment_of[k - 1] >= 0) {
-      const double prominence = options.min_peak_fraction;
-      const std::vector<double> here = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor, prominence);
-      const std::vector<double> before = LocalPeaks(grid, trajectory.frames[k - 1].kappa_per_m, floor, prominence);
+      const std::vector<double>& here = bends[k];
+      const std::vector<double>& before = bends[k - 1];
       if (!here.empty() && !before.empty()) {
         const double forward = Nearest(here, peak_s[k - 1]);
         const double backward = Nearest(before, peak_s[k]);
