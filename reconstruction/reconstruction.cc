@@ -400,17 +400,16 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
     for (std::size_t g = f + 1; g < frames && after < 0; ++g) {
       if (fitted[g]) after = static_cast<int>(g);
     }
-    if (before < 0 && after < 0) continue;
-    if (before < 0 || after < 0) {
-      states[f] = states[before >= 0 ? before : after];
-    } else {
-      const double t0 = track.frames[before].t_s, t1 = track.frames[after].t_s;
-      const double a = t1 > t0 ? (track.frames[f].t_s - t0) / (t1 - t0) : 0.5;
-      states[f] = states[before];
-      states[f].base_angle_rad += a * (states[after].base_angle_rad - states[before].base_angle_rad);
-      for (int k = 0; k < grid.elements; ++k) {
-        states[f].theta_rad[k] += a * (states[after].theta_rad[k] - states[before].theta_rad[k]);
-      }
+    // Before the first or after the last fitted frame there is nothing to
+    // interpolate: holding the nearest fit would show a moving arm standing
+    // still (and a bend that waits, then jumps). Left out.
+    if (before < 0 || after < 0) continue;
+    const double t0 = track.frames[before].t_s, t1 = track.frames[after].t_s;
+    const double a = t1 > t0 ? (track.frames[f].t_s - t0) / (t1 - t0) : 0.5;
+    states[f] = states[before];
+    states[f].base_angle_rad += a * (states[after].base_angle_rad - states[before].base_angle_rad);
+    for (int k = 0; k < grid.elements; ++k) {
+      states[f].theta_rad[k] += a * (states[after].theta_rad[k] - states[before].theta_rad[k]);
     }
     summary.termination[f] = "bridged";
     ++summary.frames_bridged;

@@ -89,7 +89,9 @@ struct ReconstructionOptions {
   bool warm_start = true;
   // Frames with ok == false (or without usable data): true = bridged by
   // linear interpolation in time of the angles (kappa and base angle) of
-  // the nearest fitted frames; false = left out of the output.
+  // the nearest fitted frames before and after; false = left out of the
+  // output. Frames before the first or after the last fitted one are left
+  // out either way (there is nothing to interpolate between).
   bool bridge_invalid_frames = true;
 
   SolverLimits solver;

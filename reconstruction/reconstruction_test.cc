@@ -139,6 +139,27 @@ TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
   EXPECT_EQ(left.frame_index[60], 63);
 }
 
+TEST(Reconstruct, FramesNotOkAtTheEndsAreLeftOutNotHeld) {
+  // The first three and the last two frames unusable (the arm outside the
+  // image): nothing to interpolate between, so they are not in the output,
+  // and the bend track starts and ends with the fitted frames.
+  TravellingBendOptions o;
+  o.invalid_frames = {0, 1, 2, 149, 150};
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
+  ASSERT_EQ(result.arm.frames.size(), 146u);
+  EXPECT_EQ(result.summary.frames_fitted, 146);
+  EXPECT_EQ(result.summary.frames_bridged, 0);
+  EXPECT_EQ(result.summary.frames_skipped, 5);
+  EXPECT_EQ(result.frame_index.front(), 3);
+  EXPECT_EQ(result.frame_index.back(), 148);
+  EXPECT_EQ(result.summary.termination[0], "skipped");
+  EXPECT_EQ(result.summary.termination[150], "skipped");
+  ASSERT_FALSE(result.bend.t_s.empty());
+  EXPECT_GE(result.bend.t_s.front(), synth.track.frames[3].t_s);
+  EXPECT_LE(result.bend.t_s.back(), synth.track.frames[148].t_s);
+}
+
 TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
   const TravellingBendOptions o;  // true base angle 0.3 rad
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
