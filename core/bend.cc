@@ -33,24 +33,17 @@ std::vector<double> LocalPeaks(const std::vector<double>& s, const std::vector<d
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const double k = std::abs(kappa[i]);
     if (k < std::abs(kappa[i - 1]) || k <= std::abs(kappa[i + 1])) continue;
-    // The lowest |kappa| on the way to higher ground on each side.
-    double col = -1.0;
-    double low = k;
-    for (std::size_t j = i; j-- > 0;) {
-      if (std::abs(kappa[j]) > k) {
-        col = std::max(col, low);
-        break;
+    // The lowest |kappa| on the way to higher ground in one direction (-1:
+    // there is none that way); the col is the higher of the two.
+    auto col_towards = [&](long step) {
+      double low = k;
+      for (long j = static_cast<long>(i) + step; j >= 0 && j < static_cast<long>(n); j += step) {
+        if (std::abs(kappa[j]) > k) return low;
+        low = std::min(low, std::abs(kappa[j]));
       }
-      low = std::min(low, std::abs(kappa[j]));
-    }
-    low = k;
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (std::abs(kappa[j]) > k) {
-        col = std::max(col, low);
-        break;
-      }
-      low = std::min(low, std::abs(kappa[j]));
-    }
+      return -1.0;
+    };
+    const double col = std::max(col_towards(-1), col_towards(+1));
     if (col < 0 || (k >= floor && k - col >= prominence_fraction * highest)) peaks.push_back(s[i]);
   }
   return peaks;
