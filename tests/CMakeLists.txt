@@ -13,4 +13,4 @@ set_tests_properties(layering/detects_a_stage_including_another PROPERTIES
 octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::core)
 target_compile_definitions(tests_cli_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_cli_test octoarm)
-octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::core)
+octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::core ${OpenCV_LIBS})

@@ -30,12 +30,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "core/bend.h"
 #include "core/camera.h"
@@ -108,18 +108,14 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
 }
 
 // Not the tracker: the true centerline (truth.json's nodes) and the true
-// marks, each coordinate with white noise of `noise_m` (portable: sums of
-// 12 mt19937 uniforms), so a figure measured on it is the reconstruction's
-// own limit with data that good.
+// marks, each coordinate with white Gaussian noise of `noise_m` (OpenCV's
+// generator, the same on every platform), so a figure measured on it is the
+// reconstruction's own limit with data that good.
 CenterlineTrack TrueTrack(const std::string& name, const Session& session, double noise_m) {
   std::ifstream in("data/sessions/" + name + "/truth.json");
   const nlohmann::json truth = nlohmann::json::parse(in);
-  std::mt19937 rng(1);
-  auto noise = [&] {
-    double sum = 0.0;
-    for (int k = 0; k < 12; ++k) sum += static_cast<double>(rng()) / 4294967296.0;
-    return noise_m * (sum - 6.0);
-  };
+  cv::RNG rng(1);
+  auto noise = [&] { return rng.gaussian(noise_m); };
   const Camera camera(session.meters_per_pixel, session.base_px, session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
   const std::vector<double> s = truth.at("s"), arclengths = truth.at("marker_arclengths");
   CenterlineTrack track;
@@ -354,7 +350,7 @@ TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(Measure("noisy")); }
 // with the tracked sessions' treatment (base angle 0). The curvature and the
 // speed profile meet the issue's bounds (asserted); the rest is printed:
 // the clean sample's marks are exact, these are not, and the bend point
-// (5.8 mm) and the tip of frame 1 (2.0 mm, where the tip curls over its last
+// (6.3 mm) and the tip of frame 1 (2.1 mm, where the tip curls over its last
 // centimetre as the control switches on) come out worse than from the
 // tracked video.
 TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include "core/statistics.h"
 #include "tracking/centerline_extractor.h"
@@ -31,17 +31,12 @@ std::vector<double> Filter(const std::vector<double>& lengths, TipFilter& filter
   return out;
 }
 
-// Lengths with Gaussian-like noise that every standard library draws alike
-// (std::normal_distribution does not): the sum of 12 uniforms from
-// mt19937, whose sequence the standard fixes, minus 6.
+// Lengths with Gaussian noise that every platform draws alike: OpenCV's
+// generator (std::normal_distribution differs between standard libraries).
 std::vector<double> NoisyLengths(int frames, double mean, double slope, double sigma, unsigned seed) {
-  std::mt19937 rng(seed);
+  cv::RNG rng(seed);
   std::vector<double> lengths;
-  for (int f = 0; f < frames; ++f) {
-    double sum = 0.0;
-    for (int k = 0; k < 12; ++k) sum += static_cast<double>(rng()) / 4294967296.0;
-    lengths.push_back(mean + slope * f + sigma * (sum - 6.0));
-  }
+  for (int f = 0; f < frames; ++f) lengths.push_back(mean + slope * f + rng.gaussian(sigma));
   return lengths;
 }
 
@@ -105,8 +100,8 @@ TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
 TEST(TipFilter, TheNoiseScaleIsThatOfTheNearestPairDeviation) {
   // 2e5 frames of unit white noise: MadSigma of each frame's deviation from
   // the nearest of its kLookahead pair means. The constant is Gaussian
-  // noise's (0.523); this sum of 12 uniforms, a little lighter in the
-  // tails, gives 0.528: within 0.01 (2 %, a 2 % change of the threshold).
+  // noise's (0.523); this sample gives 0.528: within 0.01 (2 %, a 2 %
+  // change of the threshold).
   const std::vector<double> lengths = NoisyLengths(200000, 0.0, 0.0, 1.0, 11);
   std::vector<double> deviations;
   for (std::size_t f = TipFilter::kLookahead; f + TipFilter::kLookahead < lengths.size(); ++f) {
@@ -123,7 +118,7 @@ TEST(TipFilter, TheNoiseScaleIsThatOfTheNearestPairDeviation) {
 TEST(TipFilter, WhiteLengthNoiseIsNeverCut) {
   // 20000 frames of 1 px length noise: the threshold (5 sigma of a pair
   // deviation, 6.1 px) must come from a well-scaled noise figure; at the
-  // scale of the bare nearest-pair MAD (0.52 sigma) 5 of them are cut.
+  // scale of the bare nearest-pair MAD (0.52 sigma) 9 of them are cut.
   const std::vector<double> lengths = NoisyLengths(20000, 400.0, 0.0, 1.0, 9);
   TipFilterOptions options;
   options.floor_px = 0.0;  // the noise figure alone decides.
