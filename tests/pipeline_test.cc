@@ -111,8 +111,8 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
 // marks, each coordinate with white Gaussian noise of `noise_m` (OpenCV's
 // generator, the same on every platform), so a figure measured on it is the
 // reconstruction's own limit with data that good.
-CenterlineTrack TrueTrack(const std::string& name, const Session& session, double noise_m) {
-  std::ifstream in("data/sessions/" + name + "/truth.json");
+CenterlineTrack TrueTrack(const std::string& folder, const Session& session, double noise_m) {
+  std::ifstream in(fs::path(folder) / "truth.json");
   const nlohmann::json truth = nlohmann::json::parse(in);
   cv::RNG rng(1);
   auto noise = [&] { return rng.gaussian(noise_m); };
@@ -143,12 +143,13 @@ CenterlineTrack TrueTrack(const std::string& name, const Session& session, doubl
   return track;
 }
 
-// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of the tracked video.
-Figures Measure(const std::string& name, double true_centerline_noise_m = -1) {
-  const std::string folder = "data/sessions/" + name;
+// The session `name` in `folder` (with a truth.json, as synth writes it).
+// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
+// the tracked video.
+Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1) {
   const Session session = io::LoadSession(folder);
   const CenterlineTrack track =
-      true_centerline_noise_m >= 0 ? TrueTrack(name, session, true_centerline_noise_m) : Track(name, session);
+      true_centerline_noise_m >= 0 ? TrueTrack(folder, session, true_centerline_noise_m) : Track(name, session);
 
   RodParameters rod;  // Table I, the sample scenario's rod.
   rod.length_m = session.arm_length_m;
@@ -341,9 +342,13 @@ void ExpectIssueAccuracy(const Figures& a) {
   EXPECT_LE(a.peak_speed_error, 0.10);
 }
 
-TEST(Pipeline, CleanSession) { ExpectIssueAccuracy(Measure("clean")); }
+Figures MeasureSample(const std::string& name, double true_centerline_noise_m = -1) {
+  return Measure(name, "data/sessions/" + name, true_centerline_noise_m);
+}
 
-TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(Measure("noisy")); }
+TEST(Pipeline, CleanSession) { ExpectIssueAccuracy(MeasureSample("clean")); }
+
+TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(MeasureSample("noisy")); }
 
 // The reconstruction without the tracker: the true centerline and marks,
 // each coordinate with 0.1 mm of white noise (about the tracker's 0.2 px),
@@ -354,7 +359,7 @@ TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(Measure("noisy")); }
 // centimetre as the control switches on) come out worse than from the
 // tracked video.
 TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
-  const Figures a = Measure("clean", 1e-4);
+  const Figures a = MeasureSample("clean", 1e-4);
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
   EXPECT_GE(a.speed_r, 0.95);
 }
@@ -362,7 +367,18 @@ TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
 // 10 fps, half resolution, 5 of 21 frames not ok (the arm crosses itself):
 // printed only. At 10 fps the 1 Hz filter has 5 samples per cycle and the
 // hairpin of the first frames is not tracked; no issue bound is meaningful.
-TEST(Pipeline, DeepLabCutSequenceAtHalfResolution) { Measure("dlc_sequence"); }
+TEST(Pipeline, DeepLabCutSequenceAtHalfResolution) { MeasureSample("dlc_sequence"); }
+
+// Any session with a truth.json (e.g. `octoarm synth data/scenarios/
+// bend_formation.json --out /tmp/bf`): OCTOARM_PIPELINE_SESSION=/tmp/bf
+// prints the same figures; nothing is asserted beyond tracked frames, as
+// no bound is known for an arbitrary case.
+TEST(PipelineExternal, SessionFromEnvironment) {
+  const char* folder = std::getenv("OCTOARM_PIPELINE_SESSION");
+  if (folder == nullptr) GTEST_SKIP() << "set OCTOARM_PIPELINE_SESSION to a session folder with a truth.json";
+  const Figures a = Measure(fs::path(folder).filename().string(), folder);
+  EXPECT_GT(a.ok_frames, 0);
+}
 
 }  // namespace
 }  // namespace octoarm
