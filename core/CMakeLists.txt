@@ -3,6 +3,8 @@ octoarm_add_library(NAME core
   SRCS
     bend.cc
     camera.cc
+    check.cc
+    polyline.cc
     scenario.cc
     signal.cc
     statistics.cc
@@ -31,3 +33,5 @@ octoarm_add_test(NAME core/signal_test SRCS signal_test.cc LINK_LIBS octoarm::co
 octoarm_add_test(NAME core/bend_test SRCS bend_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/statistics_test SRCS statistics_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/tracking_io_test SRCS io/tracking_io_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/polyline_test SRCS polyline_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/check_test SRCS check_test.cc LINK_LIBS octoarm::core)

@@ -1,0 +1,43 @@
+#include "core/check.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "tests/testing/input_error.h"
+
+namespace octoarm {
+namespace {
+
+using testing::InputErrorOf;
+
+TEST(OptionsCheck, NamesTheOptionsTheFieldTheValueAndTheRule) {
+  const OptionsCheck check("tracking options");
+  EXPECT_EQ(InputErrorOf([&] { check.Member("centerline").AtLeast("points", 1, 2); }),
+            "tracking options: centerline.points = 1, must be >= 2");
+  EXPECT_EQ(InputErrorOf([&] { check.Positive("threads", -0.5); }), "tracking options: threads = -0.5, must be > 0");
+  EXPECT_EQ(InputErrorOf([&] { check.Within("f", 1.25, 0, 1); }), "tracking options: f = 1.25, must be in [0, 1]");
+  EXPECT_EQ(InputErrorOf([&] { check.Between("f", 1, 0, 1); }), "tracking options: f = 1, must be in (0, 1)");
+  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", -1e308); }), "tracking options: x = -1e+308, must be >= 0");
+  EXPECT_EQ(InputErrorOf([&] { check.AtMost("min_step_s", 0.2, 0.1); }),
+            "tracking options: min_step_s = 0.2, must be <= 0.1");
+  EXPECT_EQ(InputErrorOf([&] { check.Member("a").Member("b").Require(false, "c", "2", "<= d"); }),
+            "tracking options: a.b.c = 2, must be <= d");
+}
+
+TEST(OptionsCheck, ANanFailsEveryRuleAndPassingRulesChain) {
+  const OptionsCheck check("options");
+  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", std::nan("")); }), "options: x = nan, must be >= 0");
+  EXPECT_EQ(InputErrorOf([&] { check.Positive("a", 1).AtLeast("b", 2, 2).Within("c", 0, 0, 1); }), "");
+}
+
+TEST(FormatNumber, ShortestRoundTrip) {
+  EXPECT_EQ(FormatNumber(0.1), "0.1");
+  EXPECT_EQ(FormatNumber(30), "30");
+  EXPECT_EQ(FormatNumber(1e308), "1e+308");
+  EXPECT_EQ(FormatNumber(-std::numeric_limits<double>::infinity()), "-inf");
+}
+
+}  // namespace
+}  // namespace octoarm
