@@ -6,12 +6,14 @@ add_executable(octoarm
   equilibrium_command.cc
   reconstruct_command.cc
   run_command.cc
+  scenario_file.cc
   session_run.cc
   simulate_command.cc
   simulation_run.cc
   synth_command.cc
   track_command.cc
   validate_command.cc)
-target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare octoarm::core CLI11::CLI11)
+target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare
+  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core CLI11::CLI11 fmt::fmt)
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "core/error.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 
 namespace octoarm::app {
 

@@ -5,10 +5,11 @@
 #include <filesystem>
 
 #include "app/cli.h"
+#include "app/scenario_file.h"
 #include "app/commands.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "simulation/equilibrium.h"
 
 namespace octoarm::app {
@@ -25,7 +26,7 @@ int RunEquilibrium(int argc, char** argv) {
   app.add_flag("--sharp", sharp, "use the sharp indicator 1{s <= s_bar} instead of the smooth one");
   SetUpCommand(app, common, "octoarm equilibrium data/scenarios/target_at_infinity.json --out runs/eq");
   return RunCommand(app, common, argc, argv, [&] {
-    const Scenario scenario = io::LoadScenario(scenario_path, ParseOverrides(overrides));
+    const Scenario scenario = LoadScenarioFile(scenario_path, ParseOverrides(overrides)).scenario;
     simulation::EquilibriumOptions options;
     options.sharp_indicator = sharp;
     const simulation::EquilibriumSolution solution = simulation::SolveEquilibrium(scenario, options);

@@ -6,7 +6,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "core/io/output_writer.h"
+#include "core/version.h"
 
 namespace {
 
@@ -37,7 +37,7 @@ void PrintUsage(std::FILE* stream) {
                "octoarm %s: octopus arm videos against a simulated soft arm under the sensory feedback law\n"
                "(Wang et al., 2022).\n\n"
                "Usage: octoarm <command> [options]   (octoarm <command> --help for each)\n\nCommands:\n",
-               octoarm::io::Version());
+               octoarm::Version());
   for (const Command& command : kCommands) std::fprintf(stream, "  %-12s %s\n", command.name, command.summary);
   std::fprintf(stream,
                "\nEvery command takes --out DIR, --quiet and --log-level LEVEL.\n"
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     return octoarm::app::kExitSuccess;
   }
   if (name == "--version" || name == "version") {
-    std::printf("octoarm %s\n", octoarm::io::Version());
+    std::printf("octoarm %s\n", octoarm::Version());
     return octoarm::app::kExitSuccess;
   }
   for (const Command& command : kCommands) {

@@ -14,7 +14,7 @@
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/io/output_writer.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 
 namespace fs = std::filesystem;
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "app/scenario_file.h"
 #include "app/simulation_run.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -11,7 +12,7 @@
 #include "core/io/session_io.h"
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
 #include "tracking/tracking.h"
 
@@ -90,7 +91,7 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
 RodParameters SessionRod(const Session& session) {
   RodParameters rod;
   if (session.simulation && fs::is_regular_file(*session.simulation)) {
-    rod = io::LoadScenario(*session.simulation).rod;
+    rod = LoadScenarioFile(*session.simulation).scenario.rod;
   }
   rod.length_m = session.arm_length_m;
   return rod;
@@ -195,7 +196,7 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     if (!fs::exists(file)) throw InputError(where, "no simulation.json in " + *session.simulation);
     return file;
   }
-  const Scenario scenario = io::LoadScenario(*session.simulation);
+  const Scenario scenario = LoadScenarioFile(*session.simulation).scenario;
   const SimulationRun run = RunSimulation(scenario, quiet);
   if (run.result.summary.diverged) {
     ReportDivergence(run.result.summary, "nothing was compared");

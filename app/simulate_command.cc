@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/cli.h"
+#include "app/scenario_file.h"
 #include "app/commands.h"
 #include "app/simulation_run.h"
 #include "core/io/output_writer.h"
@@ -23,7 +24,7 @@ int RunSimulate(int argc, char** argv) {
   SetUpCommand(app, common,
                "octoarm simulate data/scenarios/bend_formation.json --set control.mu_tilde=40 --out runs/bend");
   return RunCommand(app, common, argc, argv, [&] {
-    const Scenario scenario = io::LoadScenario(scenario_path, ParseOverrides(overrides));
+    const Scenario scenario = LoadScenarioFile(scenario_path, ParseOverrides(overrides)).scenario;
     const SimulationRun run = RunSimulation(scenario, common.quiet);
     if (run.result.summary.diverged) return ReportDivergence(run.result.summary, "no simulation.json was written");
     const auto out = std::filesystem::path(common.out) / "simulation.json";

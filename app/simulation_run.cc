@@ -6,11 +6,11 @@
 #include <fmt/format.h>
 
 #include "app/cli.h"
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/io/scenario_io.h"
 #include "core/io/stage_io.h"
 #include "core/io/trajectory_io.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "core/progress.h"
 
 namespace octoarm::app {

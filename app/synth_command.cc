@@ -8,13 +8,14 @@
 #include <fmt/format.h>
 
 #include "app/cli.h"
+#include "app/scenario_file.h"
 #include "app/commands.h"
 #include "app/simulation_run.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "core/progress.h"
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 
 namespace octoarm::app {
 
@@ -31,22 +32,23 @@ int RunSynth(int argc, char** argv) {
   SetUpCommand(app, common,
                "octoarm synth data/scenarios/bend_propagation.json --set render.marks.noise_px=2 --out sessions/bp");
   return RunCommand(app, common, argc, argv, [&] {
-    const Scenario scenario = io::LoadScenario(scenario_path, ParseOverrides(overrides));
+    const ScenarioFile file = LoadScenarioFile(scenario_path, ParseOverrides(overrides));
+    const Scenario& scenario = file.scenario;
     const std::filesystem::path folder = common.out;
     const SimulationRun run = RunSimulation(scenario, common.quiet);
     if (run.result.summary.diverged) return ReportDivergence(run.result.summary, "no session was written");
 
     // The resolved scenario travels with the session: `compare` re-simulates it.
-    io::WriteFileAtomic(folder / "scenario.json", io::ScenarioToJson(scenario).dump(2) + "\n");
+    io::WriteFileAtomic(folder / "scenario.json", ScenarioFileToJson(file).dump(2) + "\n");
     ProgressLine progress(!common.quiet);
-    tracking::SynthOptions options;
+    synth::SynthOptions options;
     options.simulation = "scenario.json";
     options.inputs = {io::DescribeInput(scenario_path)};
     options.progress = [&](int done, int total) {
       progress.Update(fmt::format("synth {}: frame {} / {}", scenario.name, done, total));
     };
-    const tracking::SynthSummary summary =
-        tracking::RenderSession(run.result.trajectory, scenario.rod, scenario.render.value_or(RenderParameters{}),
+    const synth::SynthSummary summary =
+        synth::RenderSession(run.result.trajectory, scenario.rod, file.render.value_or(synth::RenderParameters{}),
                                 folder.string(), options);
     progress.Finish();
     log::Info("synth {}: {} frames ({}), {} marks written, {} dropped, {:.2f} s", scenario.name, summary.frames,

@@ -6,11 +6,12 @@
 #include <filesystem>
 
 #include "app/cli.h"
+#include "app/scenario_file.h"
 #include "app/commands.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 
 namespace octoarm::app {
 
@@ -35,12 +36,12 @@ int RunValidate(int argc, char** argv) {
         log::Info("{}: {} marks of {} markers", *session.markers, markers.marks.size(), markers.marker_count);
       }
       if (session.simulation && std::filesystem::is_regular_file(*session.simulation)) {
-        io::LoadScenario(*session.simulation);
+        LoadScenarioFile(*session.simulation);
       }
       resolved = io::SessionToJson(session);
       file_name = "session.json";
     } else {
-      resolved = io::ScenarioToJson(io::LoadScenario(path, ParseOverrides(overrides)));
+      resolved = ScenarioFileToJson(LoadScenarioFile(path, ParseOverrides(overrides)));
       file_name = "scenario.json";
     }
     std::printf("%s\n", resolved.dump(2).c_str());

@@ -4,7 +4,7 @@
 // and the per-frame smoothing alone with the weights given.
 #include <benchmark/benchmark.h>
 
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/testing/synthetic_track.h"
 

@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 
-#include "tracking/render/frame_renderer.h"
+#include "synth/frame_renderer.h"
 
 namespace {
 
@@ -50,17 +50,17 @@ void RenderFrames(benchmark::State& state, int blur_samples, int threads = -1) {
   const int previous_threads = cv::getNumThreads();
   cv::setNumThreads(threads < 0 ? previous_threads : threads);
   const octoarm::RodParameters rod;
-  octoarm::RenderParameters render;  // 640 x 480, supersample 4, noise 2 grey levels.
+  octoarm::synth::RenderParameters render;  // 640 x 480, supersample 4, noise 2 grey levels.
   render.flicker_amplitude = 0.05;
   render.motion_blur_samples = blur_samples;
   std::mt19937_64 rng(render.seed);
-  const octoarm::tracking::FrameRenderer renderer(rod, render, render.marks.ArcLengths(rod.length_m), rng);
+  const octoarm::synth::FrameRenderer renderer(rod, render, render.marks.ArcLengths(rod.length_m), rng);
   constexpr int kFrames = 90;
   const ArmTrajectory arm = BendingArm(rod, kFrames);
-  std::vector<std::vector<octoarm::tracking::ArmPose>> poses(kFrames);
+  std::vector<std::vector<octoarm::synth::ArmPose>> poses(kFrames);
   for (int k = 0; k < kFrames; ++k) {
     for (int j = 0; j < blur_samples; ++j) {
-      poses[k].push_back(octoarm::tracking::InterpolatePose(arm, (k + 0.1 * j) / 30.0));
+      poses[k].push_back(octoarm::synth::InterpolatePose(arm, (k + 0.1 * j) / 30.0));
     }
   }
   int k = 0;

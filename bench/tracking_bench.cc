@@ -14,7 +14,7 @@
 #include "core/io/session_io.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 #include "tracking/tracking.h"
 
 namespace {
@@ -72,9 +72,9 @@ int main(int argc, char** argv) {
   const std::filesystem::path folder =
       std::filesystem::temp_directory_path() / ("octoarm_tracking_bench_" + std::to_string(::getpid()));
   RodParameters rod;
-  RenderParameters render;  // 640x480 mp4
+  synth::RenderParameters render;  // 640x480 mp4
   render.fps = 30;
-  tracking::RenderSession(SwingingArm(rod.length_m, frames, render.fps), rod, render, folder.string());
+  synth::RenderSession(SwingingArm(rod.length_m, frames, render.fps), rod, render, folder.string());
   const Session session = io::LoadSession(folder.string());
   const MarkerTable marks = io::LoadMarkers(*session.markers);
   std::vector<int> thread_counts;

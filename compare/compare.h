@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 
 namespace octoarm::compare {
 
@@ -29,7 +29,7 @@ struct ComparisonOptions {
   // profiles are compared.
   int grid_points = 101;
   // The movement spans where the filtered speed exceeds this fraction of
-  // its peak (the same rule as core/bend.h's onset and end).
+  // its peak (the same rule as core/analysis/bend.h's onset and end).
   double onset_fraction = 0.1;
 
   bool Check(std::string* error = nullptr) const;

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/io/output_writer.h"
+#include "core/version.h"
 
 namespace octoarm::compare {
 namespace {
@@ -191,7 +191,7 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   }
   html += "<h2>How this was made</h2><table>";
   for (const auto& [what, value] : inputs.provenance) html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
-  html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", io::Version());
+  html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", Version());
   return html;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The one form of every options and parameter check. A failed rule throws
-// InputError "<what>: <field> = <value>, must be <rule>", e.g.
-// "tracking options: centerline.points = 1, must be >= 2".
+// The one form of every options and parameter check, the same as a file
+// field's ("scenario.json: rod.length: must be > 0, got -0.2"): a failed
+// rule throws InputError "<what>: <field>: must be <rule>, got <value>", e.g.
+// "tracking options: centerline.points: must be >= 2, got 1".
 //
 //   void SegmenterOptions::Check(const OptionsCheck& check) const {
 //     check.AtLeast("min_area_px", min_area_px, 1).Within("threshold", threshold, 0, 1);
@@ -23,7 +24,7 @@ class OptionsCheck {
 
   // Throws unless `holds`; `rule` is the requirement as read ("> 0", "in [0, 1]").
   const OptionsCheck& Require(bool holds, std::string_view field, double value, std::string_view rule) const;
-  // The same for a requirement between fields: "min_step_s = 2, must be <= initial_step_s".
+  // The same for a requirement between fields: "min_step_s: must be <= initial_step_s (1), got 2".
   const OptionsCheck& Require(bool holds, std::string_view field, std::string_view value,
                               std::string_view rule) const;
 

@@ -15,20 +15,20 @@ using testing::InputErrorOf;
 TEST(OptionsCheck, NamesTheOptionsTheFieldTheValueAndTheRule) {
   const OptionsCheck check("tracking options");
   EXPECT_EQ(InputErrorOf([&] { check.Member("centerline").AtLeast("points", 1, 2); }),
-            "tracking options: centerline.points = 1, must be >= 2");
-  EXPECT_EQ(InputErrorOf([&] { check.Positive("threads", -0.5); }), "tracking options: threads = -0.5, must be > 0");
-  EXPECT_EQ(InputErrorOf([&] { check.Within("f", 1.25, 0, 1); }), "tracking options: f = 1.25, must be in [0, 1]");
-  EXPECT_EQ(InputErrorOf([&] { check.Between("f", 1, 0, 1); }), "tracking options: f = 1, must be in (0, 1)");
-  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", -1e308); }), "tracking options: x = -1e+308, must be >= 0");
+            "tracking options: centerline.points: must be >= 2, got 1");
+  EXPECT_EQ(InputErrorOf([&] { check.Positive("threads", -0.5); }), "tracking options: threads: must be > 0, got -0.5");
+  EXPECT_EQ(InputErrorOf([&] { check.Within("f", 1.25, 0, 1); }), "tracking options: f: must be in [0, 1], got 1.25");
+  EXPECT_EQ(InputErrorOf([&] { check.Between("f", 1, 0, 1); }), "tracking options: f: must be in (0, 1), got 1");
+  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", -1e308); }), "tracking options: x: must be >= 0, got -1e+308");
   EXPECT_EQ(InputErrorOf([&] { check.AtMost("min_step_s", 0.2, 0.1); }),
-            "tracking options: min_step_s = 0.2, must be <= 0.1");
-  EXPECT_EQ(InputErrorOf([&] { check.Member("a").Member("b").Require(false, "c", "2", "<= d"); }),
-            "tracking options: a.b.c = 2, must be <= d");
+            "tracking options: min_step_s: must be <= 0.1, got 0.2");
+  EXPECT_EQ(InputErrorOf([&] { check.Member("a").Member("b").Require(false, "c", "2", "<= d (1)"); }),
+            "tracking options: a.b.c: must be <= d (1), got 2");
 }
 
 TEST(OptionsCheck, ANanFailsEveryRuleAndPassingRulesChain) {
   const OptionsCheck check("options");
-  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", std::nan("")); }), "options: x = nan, must be >= 0");
+  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", std::nan("")); }), "options: x: must be >= 0, got nan");
   EXPECT_EQ(InputErrorOf([&] { check.Positive("a", 1).AtLeast("b", 2, 2).Within("c", 0, 0, 1); }), "");
 }
 

@@ -9,8 +9,6 @@
 
 #include <Eigen/Core>
 
-#include "core/render.h"
-
 namespace octoarm {
 
 // How the rod's internal dissipation is distributed along the arm.
@@ -111,8 +109,8 @@ struct Scenario {
   InitialState initial;
   std::vector<Obstacle> obstacles;
   TimeParameters time;
-  // How `octoarm synth` films the arm; unset: synth uses the defaults.
-  std::optional<RenderParameters> render;
+  // A scenario file's `render` section (how `octoarm synth` films the arm)
+  // is read by synth/render_io.h, not held here: the physics has no camera.
 };
 
 }  // namespace octoarm

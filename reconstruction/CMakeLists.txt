@@ -6,8 +6,8 @@ octoarm_add_library(NAME reconstruction
     smoother.cc
     testing/accuracy.cc
     testing/synthetic_track.cc
-  PUBLIC_LINK_LIBS octoarm::core
-  PRIVATE_LINK_LIBS Ceres::ceres)
+  PUBLIC_LINK_LIBS octoarm::core octoarm::analysis
+  PRIVATE_LINK_LIBS octoarm::log Ceres::ceres)
 
 octoarm_add_test(NAME reconstruction/elastic_cost_test SRCS cost_functions/elastic_cost_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)

@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "core/logging.h"
+#include "core/log/logging.h"
 #include "core/statistics.h"
 #include "reconstruction/smoother.h"
 

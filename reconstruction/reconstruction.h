@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/centerline.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
@@ -95,7 +95,7 @@ struct ReconstructionOptions {
   bool bridge_invalid_frames = true;
 
   SolverLimits solver;
-  BendOptions bend;  // core/bend.h: peak, 1 Hz filter, onset/end.
+  BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
 
   // False, with "field = value, violated constraint ..." in *error, when an
   // option is out of range.

@@ -1,5 +1,5 @@
 // Issue 3, item 5: which bend quantity is bell-shaped in which case
-// (docs/simulation.md). The bend quantities are core/bend.h's (the same code
+// (docs/simulation.md). The bend quantities are core/analysis/bend.h's (the same code
 // `octoarm simulate` writes into simulation.json): the curvature-peak track
 // (lab speed, 1 Hz zero-phase low-pass) and the material speed at s_bar (the
 // authors' "bend velocity"). "Bell" here: one maximum with a prominence above
@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
 

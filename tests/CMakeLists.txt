@@ -1,16 +1,32 @@
-# Cross-stage tests: layering, the command line, and (as they land) the
+# Cross-stage tests: layering, the command line, tracking and the whole
 # pipeline against synthetic ground truth.
 
-add_test(NAME layering/stages_depend_on_core_only
+add_test(NAME layering/every_library_stays_in_its_layer
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
-# The check itself must catch a violation (a fixture tree with one).
-add_test(NAME layering/detects_a_stage_including_another
-  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/testdata/layering_violation
+# The check itself must catch each kind of violation in a fixture tree, and
+# pass a stage's test that reads files.
+foreach(case
+    "stage_including_another|tracking/tracker.cc includes simulation/"
+    "renderer_including_a_stage|synth/renderer.cc includes tracking/"
+    "vocabulary_including_a_file_format|core/trajectory.h includes core/io/"
+    "stage_writing_files|compare/compare.cc includes core/io/")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 expected)
+  add_test(NAME layering/detects_a_${name}
+    COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/testdata/layering_violation
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+  set_tests_properties(layering/detects_a_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}")
+endforeach()
+add_test(NAME layering/allows_a_stage_test_to_read_files
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/testdata/layering_allowed
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
-set_tests_properties(layering/detects_a_stage_including_another PROPERTIES
-  PASS_REGULAR_EXPRESSION "tracking/tracker.cc includes simulation/")
 
-octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::io)
 target_compile_definitions(tests_cli_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_cli_test octoarm)
-octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::core ${OpenCV_LIBS})
+octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
+  LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::io octoarm::log ${OpenCV_LIBS})
+# Tracking against rendered ground truth: the renderer is the tracker's oracle.
+octoarm_add_test(NAME tests/tracking_accuracy_test SRCS tracking_accuracy_test.cc
+  LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})

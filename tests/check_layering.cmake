@@ -1,49 +1,92 @@
-# Fails when a stage folder reaches into another stage (STYLE.md rules 1-3).
-# Data flows one way: core <- simulation; core <- tracking <- reconstruction
-# <- compare; only app/ and tests/ may use several stages. A stage may
-# include core/ and its own headers; its CMakeLists.txt may link only
-# octoarm::core among the project's libraries.
+# Fails when a library reaches past its layer (STYLE.md rules 1-3).
+#
+#   core            vocabulary: types, units, errors, statistics, polylines
+#   core/log        the logging wrapper
+#   core/analysis   bend track, low-pass                       -> core
+#   core/io         file formats                               -> core, core/analysis
+#   simulation, tracking, reconstruction, compare (stages)     -> core, core/analysis, core/log
+#   synth           the renderer of synthetic sessions         -> core, core/analysis, core/log, core/io
+#   app/, tests/, bench/ may use everything.
+#
+# A stage's tests (*_test.cc) may also read files (core/io) and use the
+# shared test helpers (tests/testing); they still may not use another stage
+# or synth. The CMakeLists.txt of a stage, of synth and of core may not link
+# a stage or synth other than itself.
 #
 # Usage: cmake -DROOT=<repository or fixture root> -P check_layering.cmake
 
 cmake_minimum_required(VERSION 3.25)
 set(stages simulation tracking reconstruction compare)
+set(allowed_core core)
+set(allowed_core/log core core/log)
+set(allowed_core/analysis core core/analysis)
+set(allowed_core/io core core/analysis core/io)
+foreach(stage ${stages})
+  set(allowed_${stage} core core/analysis core/log ${stage})
+endforeach()
+set(allowed_synth core core/analysis core/log core/io synth)
+set(test_extras core/io tests)
+set(layers core/log core/analysis core/io core ${stages} synth)
+set(known_roots core ${stages} synth app tests bench)
 set(violations "")
 
-foreach(folder core ${stages})
-  if(NOT IS_DIRECTORY "${ROOT}/${folder}")
+# The layer an include path ("core/io/x.h") or a source path belongs to.
+function(layer_of path out)
+  string(REGEX MATCH "^[^/]+/[^/]+/" two "${path}")
+  foreach(sub log analysis io)
+    if(two STREQUAL "core/${sub}/")
+      set(${out} "core/${sub}" PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+  string(REGEX REPLACE "/.*$" "" first "${path}")
+  set(${out} "${first}" PARENT_SCOPE)
+endfunction()
+
+foreach(root_folder core synth ${stages})
+  if(NOT IS_DIRECTORY "${ROOT}/${root_folder}")
     continue()
   endif()
-  file(GLOB_RECURSE sources "${ROOT}/${folder}/*.h" "${ROOT}/${folder}/*.cc")
+  file(GLOB_RECURSE sources "${ROOT}/${root_folder}/*.h" "${ROOT}/${root_folder}/*.cc")
   foreach(source ${sources})
+    file(RELATIVE_PATH shown "${ROOT}" "${source}")
+    layer_of("${shown}" layer)
+    set(allowed ${allowed_${layer}})
+    if(shown MATCHES "_test\\.cc$")
+      list(APPEND allowed ${test_extras})
+    endif()
     file(STRINGS "${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
     foreach(line ${includes})
-      string(REGEX REPLACE "^[^\"]*\"([^/\"]+)/.*$" "\\1" included "${line}")
-      if(included STREQUAL "${line}")
+      string(REGEX REPLACE "^[^\"]*\"([^\"]+)\".*$" "\\1" included "${line}")
+      if(NOT included MATCHES "/")
         continue()  # an include without a folder
       endif()
-      if(included IN_LIST stages AND NOT included STREQUAL folder)
-        file(RELATIVE_PATH shown "${ROOT}" "${source}")
-        list(APPEND violations "${shown} includes ${included}/: ${line}")
+      layer_of("${included}" target)
+      if(NOT target IN_LIST known_roots AND NOT target IN_LIST layers)
+        continue()  # not one of the project's folders
       endif()
-      if(included STREQUAL "app")
-        file(RELATIVE_PATH shown "${ROOT}" "${source}")
-        list(APPEND violations "${shown} includes app/: ${line}")
+      if(NOT target IN_LIST allowed)
+        list(APPEND violations "${shown} includes ${target}/: ${line}")
       endif()
     endforeach()
   endforeach()
-  if(EXISTS "${ROOT}/${folder}/CMakeLists.txt")
-    file(READ "${ROOT}/${folder}/CMakeLists.txt" listing)
-    foreach(other ${stages})
-      if(NOT other STREQUAL folder AND listing MATCHES "octoarm(::|_)${other}[^_a-z]")
-        list(APPEND violations "${folder}/CMakeLists.txt links the ${other} stage")
-      endif()
-    endforeach()
+endforeach()
+
+# Link lines: no stage or synth links another stage or synth.
+foreach(folder core core/log core/analysis core/io synth ${stages})
+  if(NOT EXISTS "${ROOT}/${folder}/CMakeLists.txt")
+    continue()
   endif()
+  file(READ "${ROOT}/${folder}/CMakeLists.txt" listing)
+  foreach(other ${stages} synth)
+    if(NOT other STREQUAL folder AND listing MATCHES "octoarm(::|_)${other}[^_a-z]")
+      list(APPEND violations "${folder}/CMakeLists.txt links ${other}")
+    endif()
+  endforeach()
 endforeach()
 
 if(violations)
   list(JOIN violations "\n  " message)
   message(FATAL_ERROR "layering violations:\n  ${message}")
 endif()
-message(STATUS "layering: every stage depends on core only")
+message(STATUS "layering: every library stays in its layer")

@@ -13,7 +13,7 @@
 //   frame is counted and reported), max |s - s_true|;
 // - centerline: node distance over every frame (max and RMS);
 // - speed: the two filtered profiles (speed_filtered, 1 Hz zero-phase,
-//   core/bend.h) are paired by frame index (t * fps rounded: no time shift,
+//   core/analysis/bend.h) are paired by frame index (t * fps rounded: no time shift,
 //   no resampling) over the frames that lie in the true main segment and in
 //   the reconstructed main segment; r is Pearson's correlation of the pairs;
 //   peak speed is each track's own peak_speed (the maximum of its main
@@ -37,7 +37,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/camera.h"
 #include "core/io/session_io.h"
 #include "core/io/tracking_io.h"

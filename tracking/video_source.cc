@@ -10,7 +10,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
-#include "core/logging.h"
+#include "core/log/logging.h"
 
 namespace fs = std::filesystem;
 

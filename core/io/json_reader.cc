@@ -5,7 +5,6 @@
 #include <fstream>
 #include <sstream>
 
-#include <fmt/format.h>
 
 #include "core/error.h"
 
@@ -58,8 +57,6 @@ std::string ChildPath(const std::string& parent, const std::string& key) {
 std::string IndexPath(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
-
-std::string FormatNumber(double value) { return fmt::format("{}", value); }
 
 void JsonValue::Fail(const std::string& message) const { throw InputError(source_->Where(path_), message); }
 

@@ -13,6 +13,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "core/check.h"
+
 namespace octoarm::io {
 
 // Where values come from: the file's display name, plus the JSON paths that
@@ -86,8 +88,5 @@ class JsonObject {
 // Range checks in the Ceres style: "must be > 0, got -0.2".
 void CheckPositive(const JsonValue& value, double number);
 void CheckNonNegative(const JsonValue& value, double number);
-
-// Renders a number for messages: shortest form that reads back exactly.
-std::string FormatNumber(double value);
 
 }  // namespace octoarm::io

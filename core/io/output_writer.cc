@@ -18,6 +18,7 @@
 #include <openssl/evp.h>
 
 #include "core/error.h"
+#include "core/version.h"
 #include "core/io/json_reader.h"
 
 namespace fs = std::filesystem;
@@ -62,8 +63,6 @@ void HashFileInto(const fs::path& path, Sha256& hash) {
 }
 
 }  // namespace
-
-const char* Version() { return OCTOARM_VERSION; }
 
 std::string Sha256OfBytes(std::string_view bytes) {
   Sha256 hash;

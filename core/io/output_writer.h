@@ -13,9 +13,6 @@
 
 namespace octoarm::io {
 
-// The project version, from CMake's project(VERSION).
-const char* Version();
-
 // Hex SHA-256 of a file's bytes; throws InputError naming the file.
 std::string Sha256OfFile(const std::filesystem::path& path);
 std::string Sha256OfBytes(std::string_view bytes);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/version.h"
 #include "tests/testing/temp_dir.h"
 
 namespace octoarm::io {

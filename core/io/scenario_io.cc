@@ -4,7 +4,6 @@
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
-#include "core/io/render_io.h"
 
 namespace octoarm::io {
 namespace {
@@ -207,9 +206,7 @@ Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source)
     for (const JsonValue& obstacle : obstacle_values) scenario.obstacles.push_back(ParseObstacle(JsonObject(obstacle)));
   }
   if (const auto time = root.Optional("time")) scenario.time = ParseTime(JsonObject(*time));
-  if (const auto render = root.Optional("render"); render && !render->IsNull()) {
-    scenario.render = ParseRender(JsonObject(*render), scenario.rod.length_m);
-  }
+  root.Optional("render");  // synth's section, read by synth/render_io.h.
   root.Finish();
 
   // Cross-field checks.
@@ -227,11 +224,15 @@ Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source)
   return scenario;
 }
 
+ScenarioDocument ReadScenarioDocument(const std::string& path, const std::vector<Override>& overrides) {
+  ScenarioDocument read{ReadJsonFile(path, path), JsonSource{path, {}}};
+  ApplyOverrides(overrides, read.document, read.source);
+  return read;
+}
+
 Scenario LoadScenario(const std::string& path, const std::vector<Override>& overrides) {
-  nlohmann::json document = ReadJsonFile(path, path);
-  JsonSource source{path, {}};
-  ApplyOverrides(overrides, document, source);
-  return ParseScenario(document, source);
+  const ScenarioDocument read = ReadScenarioDocument(path, overrides);
+  return ParseScenario(read.document, read.source);
 }
 
 nlohmann::json ScenarioToJson(const Scenario& scenario) {
@@ -279,7 +280,6 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
                  {"output_interval", scenario.time.output_interval_s},
                  {"dt", scenario.time.dt_s ? json(*scenario.time.dt_s) : json(nullptr)},
                  {"tolerance", scenario.time.tolerance}};
-  if (scenario.render) out["render"] = RenderToJson(*scenario.render);
   return out;
 }
 

@@ -15,6 +15,14 @@ namespace octoarm::io {
 
 inline constexpr char kScenarioSchema[] = "octoarm.scenario/1";
 
+// A scenario file read and overridden, not yet validated: the scenario and
+// synth's `render` section (synth/render_io.h) are both parsed from it.
+struct ScenarioDocument {
+  nlohmann::json document;
+  JsonSource source;
+};
+ScenarioDocument ReadScenarioDocument(const std::string& path, const std::vector<Override>& overrides = {});
+
 // Reads, overrides and validates a scenario file. Throws InputError whose
 // message names the file (or the `--set` option) and the JSON path.
 Scenario LoadScenario(const std::string& path, const std::vector<Override>& overrides = {});
@@ -22,7 +30,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<Override>& over
 // Validates an in-memory document; `source.file` names it in errors.
 Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source);
 
-// Every field, defaults included, in the file layout.
+// Every field, defaults included, in the file layout (no `render` section).
 nlohmann::json ScenarioToJson(const Scenario& scenario);
 
 const char* DampingModelName(DampingModel model);

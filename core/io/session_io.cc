@@ -1,5 +1,7 @@
 #include "core/io/session_io.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -9,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/io/output_writer.h"
 
 namespace fs = std::filesystem;
 
@@ -311,6 +314,57 @@ nlohmann::json SessionToJson(const Session& session) {
   out["background"] = optional_string(session.background);
   out["simulation"] = optional_string(session.simulation);
   return out;
+}
+
+void WriteSessionFile(const std::filesystem::path& folder, const Session& session) {
+  nlohmann::json file = SessionToJson(session);
+  for (auto it = file.begin(); it != file.end();) it = it->is_null() ? file.erase(it) : std::next(it);
+  CheckAllFinite(file);
+  WriteFileAtomic(folder / "session.json", file.dump(2) + "\n");
+}
+
+namespace {
+
+std::string FormatPixel(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4f", value);
+  return text;
+}
+
+}  // namespace
+
+std::string MarkersCsv(const MarkGrid& marks, MarkerLayout layout) {
+  std::string csv;
+  const std::size_t markers = marks.empty() ? 0 : marks.front().size();
+  if (layout == MarkerLayout::kDeepLabCut) {
+    std::string scorer = "scorer", bodyparts = "bodyparts", coords = "coords";
+    for (std::size_t m = 0; m < markers; ++m) {
+      for (const char* axis : {"x", "y", "likelihood"}) {
+        scorer += ",octoarm_synth";
+        bodyparts += ",sucker" + std::to_string(m);
+        coords += std::string(",") + axis;
+      }
+    }
+    csv = scorer + "\n" + bodyparts + "\n" + coords + "\n";
+    for (std::size_t k = 0; k < marks.size(); ++k) {
+      csv += std::to_string(k);
+      for (const std::optional<Eigen::Vector2d>& mark : marks[k]) {
+        csv += mark ? "," + FormatPixel(mark->x()) + "," + FormatPixel(mark->y()) + ",1" : std::string(",,,");
+      }
+      csv += "\n";
+    }
+    return csv;
+  }
+  csv = "frame,marker,x_px,y_px\n";
+  for (std::size_t k = 0; k < marks.size(); ++k) {
+    for (std::size_t m = 0; m < marks[k].size(); ++m) {
+      const std::optional<Eigen::Vector2d>& mark = marks[k][m];
+      csv += std::to_string(k) + "," + std::to_string(m) + ",";
+      csv += mark ? FormatPixel(mark->x()) + "," + FormatPixel(mark->y()) : std::string(",");
+      csv += '\n';
+    }
+  }
+  return csv;
 }
 
 }  // namespace octoarm::io

@@ -3,8 +3,12 @@
 // session.json, and markers.csv in the simple layout (`frame,marker,x_px,y_px`)
 // or the DeepLabCut layout (scorer/bodyparts/coords header rows).
 
+#include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "core/session.h"
@@ -20,7 +24,21 @@ Session LoadSession(const std::string& folder);
 // Reads a marker file in either layout. Throws InputError naming the file and line.
 MarkerTable LoadMarkers(const std::string& path);
 
-// The resolved session, in the file layout.
+// The resolved session, in the file layout; unset fields are null.
 nlohmann::json SessionToJson(const Session& session);
+
+// Writes FOLDER/session.json atomically as a person writes one: paths as
+// given (relative to the folder), unset optional fields left out. Written
+// last by whoever makes a session: its presence means the folder is complete.
+void WriteSessionFile(const std::filesystem::path& folder, const Session& session);
+
+// The marks of a marker file: per frame, per marker id, a position or
+// nothing (a missing mark).
+using MarkGrid = std::vector<std::vector<std::optional<Eigen::Vector2d>>>;
+enum class MarkerLayout { kSimple, kDeepLabCut };
+// markers.csv in either layout, positions to 1e-4 px. The simple layout
+// writes a missing mark as a row with empty x_px, y_px; DeepLabCut's as
+// empty x, y and likelihood cells (likelihood 1 where marked).
+std::string MarkersCsv(const MarkGrid& marks, MarkerLayout layout);
 
 }  // namespace octoarm::io

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/trajectory.h"
 
 namespace octoarm::io {

@@ -3,7 +3,7 @@
 // states it; shared by this stage's tests and the cross-stage tests.
 // Both trajectories must hold the same frames (same times) on the same s grid.
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/trajectory.h"
 
 namespace octoarm::reconstruction::testing {

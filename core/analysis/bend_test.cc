@@ -1,4 +1,4 @@
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 
 #include <cmath>
 

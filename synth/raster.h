@@ -11,9 +11,9 @@
 
 #include "core/camera.h"
 #include "core/scenario.h"
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 
 struct ArmOutline {
   std::vector<Eigen::Vector2d> center_px;  // nodes, base to tip (pixel centres at integer coordinates).
@@ -43,4 +43,4 @@ cv::Mat RasterizeDiscCoverage(const Eigen::Vector2d& center_px, double radius_px
 void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat& coverage, cv::Mat& s_m,
                          cv::Mat& w);
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

@@ -1,7 +1,7 @@
 #pragma once
 // The `render` section of a scenario: how `octoarm synth` films a simulated
 // arm (camera, appearance, marks). Every field has a documented default;
-// files are read by core/io/render_io.h, the renderer is tracking/render/.
+// files are read by synth/render_io.h, the renderer is synth/.
 
 #include <cmath>
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-namespace octoarm {
+namespace octoarm::synth {
 
 struct MarkingParameters {
   // Arc lengths [m] of the suckers chosen as markers (ids base to tip);
@@ -63,4 +63,4 @@ struct RenderParameters {
   MarkingParameters marks;
 };
 
-}  // namespace octoarm
+}  // namespace octoarm::synth

@@ -1,4 +1,4 @@
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 
 #include <cmath>
 #include <filesystem>
@@ -17,10 +17,10 @@
 #include "core/error.h"
 #include "core/io/session_io.h"
 #include "tests/testing/temp_dir.h"
-#include "tracking/render/frame_renderer.h"
-#include "tracking/render/raster.h"
+#include "synth/frame_renderer.h"
+#include "synth/raster.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 namespace fs = std::filesystem;
@@ -454,4 +454,4 @@ TEST(Renderer, RejectsUnusableInput) {
 }
 
 }  // namespace
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

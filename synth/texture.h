@@ -8,10 +8,10 @@
 
 #include <opencv2/core.hpp>
 
-#include "core/render.h"
+#include "synth/render.h"
 #include "core/scenario.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 
 // The empty tank, BGR CV_8UC3: flat grey, or low-frequency blotches plus
 // `render.stones` stones when render.textured_background.
@@ -43,4 +43,4 @@ class SkinTexture {
   float cols_scale_;  // (cols - 1) / 2
 };
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

@@ -12,7 +12,7 @@
 
 #include <vector>
 
-#include "core/signal.h"
+#include "core/analysis/signal.h"
 #include "core/trajectory.h"
 
 namespace octoarm {

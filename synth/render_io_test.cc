@@ -1,17 +1,17 @@
-#include "core/io/render_io.h"
+#include "synth/render_io.h"
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
 
-namespace octoarm::io {
+namespace octoarm::synth {
 namespace {
 
 RenderParameters Parse(const std::string& text, double arm_length_m = 0.2) {
   const nlohmann::json document = nlohmann::json::parse(text);
-  const JsonSource source{"s.json", {}};
-  return ParseRender(JsonObject(JsonValue(document, source, "render")), arm_length_m);
+  const io::JsonSource source{"s.json", {}};
+  return ParseRender(JsonObject(io::JsonValue(document, source, "render")), arm_length_m);
 }
 
 // The error text of parsing `text`, or "" when it parses.
@@ -119,4 +119,4 @@ TEST(RenderIo, DefaultMarkersEndHalfASpacingBeforeTheTip) {
 }
 
 }  // namespace
-}  // namespace octoarm::io
+}  // namespace octoarm::synth

@@ -1,6 +1,11 @@
-#include "core/io/render_io.h"
+#include "synth/render_io.h"
 
-namespace octoarm::io {
+namespace octoarm::synth {
+
+using io::CheckNonNegative;
+using io::CheckPositive;
+using io::JsonValue;
+
 namespace {
 
 int PositiveInteger(JsonObject& object, const char* key, int fallback) {
@@ -165,4 +170,10 @@ nlohmann::json RenderToJson(const RenderParameters& p) {
             {"layout", m.layout}}}};
 }
 
-}  // namespace octoarm::io
+std::optional<RenderParameters> ParseRenderSection(const io::ScenarioDocument& scenario, double arm_length_m) {
+  const auto render = scenario.document.find("render");
+  if (render == scenario.document.end() || render->is_null()) return std::nullopt;
+  return ParseRender(JsonObject(JsonValue(*render, scenario.source, "render")), arm_length_m);
+}
+
+}  // namespace octoarm::synth

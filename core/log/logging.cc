@@ -1,4 +1,4 @@
-#include "core/logging.h"
+#include "core/log/logging.h"
 
 #include <memory>
 

@@ -1,11 +1,11 @@
-#include "tracking/render/texture.h"
+#include "synth/texture.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 // Smooth random field in [-1, 1] of `size`, varying over about `cell_px`:
@@ -143,4 +143,4 @@ cv::Vec3f SkinTexture::Sample(float s_m, float w) const {
   return (1 - a) * ((1 - b) * row0[c0] + b * row0[c0 + 1]) + a * ((1 - b) * row1[c0] + b * row1[c0 + 1]);
 }
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

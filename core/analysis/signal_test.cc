@@ -1,4 +1,4 @@
-#include "core/signal.h"
+#include "core/analysis/signal.h"
 
 #include <cmath>
 

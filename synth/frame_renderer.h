@@ -10,13 +10,13 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera.h"
-#include "core/render.h"
+#include "synth/render.h"
 #include "core/scenario.h"
-#include "tracking/render/raster.h"
-#include "tracking/render/renderer.h"
-#include "tracking/render/texture.h"
+#include "synth/raster.h"
+#include "synth/renderer.h"
+#include "synth/texture.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 
 class FrameRenderer {
  public:
@@ -61,4 +61,4 @@ class FrameRenderer {
   cv::Mat noise_pool_;  // 1 x n CV_32F standard normal values.
 };
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

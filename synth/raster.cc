@@ -1,4 +1,4 @@
-#include "tracking/render/raster.h"
+#include "synth/raster.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 // Sub-pixel grid coordinates: sub-pixel j covers [j, j + 1) and is sampled
@@ -199,4 +199,4 @@ void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat&
   }
 }
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

@@ -1,11 +1,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 ArmPose PoseOf(const ArmFrame& frame, const std::vector<double>& s_m) {
@@ -79,4 +79,4 @@ BendPoint FindBendPoint(const ArmPose& pose) {
   return bend;
 }
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

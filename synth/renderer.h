@@ -2,7 +2,7 @@
 // Synthetic sessions with ground truth (`octoarm synth`): films a simulated
 // arm into a complete session folder (SPEC.md) plus truth.json. The camera is
 // core/camera.h, the same model the tracker inverts. OpenCV stays behind this
-// header; the frame-level renderer is tracking/render/frame_renderer.h.
+// header; the frame-level renderer is synth/frame_renderer.h.
 
 #include <functional>
 #include <optional>
@@ -12,11 +12,11 @@
 #include <Eigen/Core>
 
 #include "core/io/output_writer.h"
-#include "core/render.h"
+#include "synth/render.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 
 // The arm at one instant, sampled on the trajectory's s grid.
 struct ArmPose {
@@ -39,7 +39,7 @@ Eigen::Vector2d PointAt(const ArmPose& pose, double s_m);
 
 // Where the arm bends most: the arc length of max |kappa|, refined between
 // grid nodes by a parabola through the three nodes around the maximum
-// (core/bend.h's InteriorCurvaturePeak); an end node when the maximum is there.
+// (core/analysis/bend.h's InteriorCurvaturePeak); an end node when the maximum is there.
 struct BendPoint {
   double s_m = 0.0;
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
@@ -88,4 +88,4 @@ struct SynthSummary {
 SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& render,
                            const std::string& session_folder, const SynthOptions& options = {});
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

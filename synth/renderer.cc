@@ -1,4 +1,4 @@
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,15 +13,16 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "core/bend.h"
+#include "core/analysis/bend.h"
 #include "core/error.h"
-#include "core/io/render_io.h"
+#include "core/io/session_io.h"
 #include "core/io/trajectory_io.h"
-#include "tracking/render/frame_renderer.h"
+#include "synth/render_io.h"
+#include "synth/frame_renderer.h"
 
 namespace fs = std::filesystem;
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 constexpr char kVideoFile[] = "video.mp4";
@@ -113,70 +114,6 @@ std::optional<DistractorPath> PlanDistractor(const std::vector<double>& times_s,
   return std::nullopt;
 }
 
-std::string FormatPixel(double value) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.4f", value);
-  return text;
-}
-
-// One drawn mark per (frame, marker); a dropped mark has no position.
-struct DrawnMark {
-  bool present = false;
-  Eigen::Vector2d position_px = Eigen::Vector2d::Zero();
-};
-
-std::string MarkersCsv(const std::vector<std::vector<DrawnMark>>& marks, const std::string& layout) {
-  std::string csv;
-  const std::size_t markers = marks.empty() ? 0 : marks.front().size();
-  if (layout == "deeplabcut") {
-    // DeepLabCut's three header rows; a dropped mark leaves its x, y and likelihood cells empty.
-    std::string scorer = "scorer", bodyparts = "bodyparts", coords = "coords";
-    for (std::size_t m = 0; m < markers; ++m) {
-      for (const char* axis : {"x", "y", "likelihood"}) {
-        scorer += ",octoarm_synth";
-        bodyparts += ",sucker" + std::to_string(m);
-        coords += std::string(",") + axis;
-      }
-    }
-    csv = scorer + "\n" + bodyparts + "\n" + coords + "\n";
-    for (std::size_t k = 0; k < marks.size(); ++k) {
-      csv += std::to_string(k);
-      for (const DrawnMark& mark : marks[k]) {
-        if (!mark.present) {
-          csv += ",,,";
-          continue;
-        }
-        csv += ',';
-        csv += FormatPixel(mark.position_px.x());
-        csv += ',';
-        csv += FormatPixel(mark.position_px.y());
-        csv += ",1";
-      }
-      csv += "\n";
-    }
-    return csv;
-  }
-  csv = "frame,marker,x_px,y_px\n";
-  for (std::size_t k = 0; k < marks.size(); ++k) {
-    for (std::size_t m = 0; m < marks[k].size(); ++m) {
-      const DrawnMark& mark = marks[k][m];
-      csv += std::to_string(k);
-      csv += ',';
-      csv += std::to_string(m);
-      csv += ',';
-      if (mark.present) {
-        csv += FormatPixel(mark.position_px.x());
-        csv += ',';
-        csv += FormatPixel(mark.position_px.y());
-      } else {
-        csv += ',';
-      }
-      csv += '\n';
-    }
-  }
-  return csv;
-}
-
 // Writes frames under a temporary name and moves them into place on
 // Commit(); destroyed uncommitted, it removes what it wrote.
 class FrameSink {
@@ -261,6 +198,137 @@ nlohmann::json PixelList(const std::vector<Eigen::Vector2d>& points) {
   return list;
 }
 
+// Motion-blur sample times, `samples` per frame centred on its time.
+std::vector<double> ExposureTimes(const std::vector<double>& times, const RenderParameters& render) {
+  const int samples = render.motion_blur_samples;
+  std::vector<double> sample_times;
+  for (double t : times) {
+    for (int j = 0; j < samples; ++j) {
+      const double offset = samples == 1 ? 0.0 : (static_cast<double>(j) / (samples - 1) - 0.5);
+      sample_times.push_back(t + offset * render.motion_blur_exposure / render.fps);
+    }
+  }
+  return sample_times;
+}
+
+// The marks a person would have placed: the true sucker positions, noisy,
+// some dropped. Every draw is made whether or not the mark is dropped, so the
+// noise of one mark does not depend on the fate of another.
+struct DrawnMarks {
+  io::MarkGrid marked;                                 // what markers.csv holds.
+  std::vector<std::vector<Eigen::Vector2d>> truth_px;  // where the suckers are.
+};
+DrawnMarks DrawMarks(const std::vector<ArmPose>& poses, const std::vector<double>& marker_s, const Camera& camera,
+                     const RenderParameters& render, std::mt19937_64& rng, SynthSummary& summary) {
+  DrawnMarks marks;
+  marks.marked.assign(poses.size(), std::vector<std::optional<Eigen::Vector2d>>(marker_s.size()));
+  marks.truth_px.resize(poses.size());
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gaussian(0.0, 1.0);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    for (std::size_t m = 0; m < marker_s.size(); ++m) {
+      const Eigen::Vector2d truth_px = camera.PixelFromLab(PointAt(poses[k], marker_s[m]));
+      marks.truth_px[k].push_back(truth_px);
+      const bool dropped = unit(rng) < render.marks.drop_probability;
+      const double dx = gaussian(rng), dy = gaussian(rng);
+      const Eigen::Vector2d marked = truth_px + render.marks.noise_px * Eigen::Vector2d(dx, dy);
+      const bool inside = marked.x() >= -0.5 && marked.y() >= -0.5 && marked.x() < render.width_px - 0.5 &&
+                          marked.y() < render.height_px - 0.5;
+      if (!dropped && inside) marks.marked[k][m] = marked;
+      (!dropped && inside ? summary.marks_written : summary.marks_dropped) += 1;
+    }
+  }
+  return marks;
+}
+
+// truth.json's frame k: the rendered arm, its true marks and bend point.
+nlohmann::json TruthFrame(int k, double t_s, const ArmPose& pose, const Camera& camera, const std::vector<Eigen::Vector2d>& marks_px,
+                          const std::optional<DistractorPath>& distractor) {
+  std::vector<Eigen::Vector2d> centerline_px;
+  for (std::size_t i = 0; i < pose.s_m.size(); ++i) centerline_px.push_back(camera.PixelFromLab({pose.x_m[i], pose.y_m[i]}));
+  nlohmann::json frame = {{"index", k},
+                          {"t", pose.t_s},
+                          {"x", pose.x_m},
+                          {"y", pose.y_m},
+                          {"kappa", pose.kappa_per_m},
+                          {"centerline_px", PixelList(centerline_px)},
+                          {"markers_px", PixelList(marks_px)}};
+  if (distractor) {
+    const Eigen::Vector2d p = distractor->At(t_s);
+    frame["distractor_px"] = {p.x(), p.y()};
+  }
+  const BendPoint point = FindBendPoint(pose);
+  const Eigen::Vector2d point_px = camera.PixelFromLab(point.position_m);
+  frame["bend"] = {{"s", point.s_m},
+                   {"x", point.position_m.x()},
+                   {"y", point.position_m.y()},
+                   {"kappa", point.kappa_per_m},
+                   {"px", {point_px.x(), point_px.y()}}};
+  return frame;
+}
+
+// truth.json: the rendered arm per video frame, and the true bend-speed
+// profile, measured by core/analysis/bend exactly as the pipeline measures
+// the reconstruction (so at the video's frame rate).
+nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<double>& times,
+                         const std::vector<ArmPose>& poses, const RodParameters& rod,
+                         const RenderParameters& render, const Camera& camera, const std::vector<double>& marker_s,
+                         const DrawnMarks& marks, const std::optional<DistractorPath>& distractor) {
+  nlohmann::json frames = nlohmann::json::array();
+  ArmTrajectory filmed;
+  filmed.s_m = trajectory.s_m;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    frames.push_back(TruthFrame(static_cast<int>(k), times[k], poses[k], camera, marks.truth_px[k], distractor));
+    ArmFrame arm;
+    arm.t_s = poses[k].t_s;
+    arm.x_m = poses[k].x_m;
+    arm.y_m = poses[k].y_m;
+    arm.kappa_per_m = poses[k].kappa_per_m;
+    filmed.frames.push_back(std::move(arm));
+  }
+  nlohmann::json bend = nullptr;
+  std::string bend_note;
+  try {
+    bend = io::BendToJson(TrackBend(filmed));
+  } catch (const std::invalid_argument& e) {
+    bend_note = e.what();  // e.g. too few frames for the low-pass filter.
+  }
+  std::vector<double> radius_m;
+  for (double s : trajectory.s_m) radius_m.push_back(rod.RadiusAt(s));
+  return {{"fps", render.fps},
+          {"width", render.width_px},
+          {"height", render.height_px},
+          {"meters_per_pixel", render.meters_per_pixel},
+          {"base_px", {render.base_px.x(), render.base_px.y()}},
+          {"base_direction_px", {render.base_direction_px.x(), render.base_direction_px.y()}},
+          {"arm_length", rod.length_m},
+          {"s", trajectory.s_m},
+          {"radius", radius_m},
+          {"marker_arclengths", marker_s},
+          {"distractor_radius_px", distractor ? nlohmann::json(render.distractor_radius_px) : nlohmann::json(nullptr)},
+          {"frames", std::move(frames)},
+          {"bend", std::move(bend)},
+          {"bend_note", bend_note},
+          {"render", RenderToJson(render)}};
+}
+
+// session.json as a person writes it, naming the files written beside it.
+Session SessionFile(const std::string& video, const RodParameters& rod, const RenderParameters& render,
+                    const std::vector<double>& marker_s, const SynthOptions& options) {
+  Session session;
+  session.video = video;
+  session.fps = render.fps;
+  session.meters_per_pixel = render.meters_per_pixel;
+  session.base_px = render.base_px;
+  session.base_direction_px = render.base_direction_px;
+  session.arm_length_m = rod.length_m;
+  session.markers = "markers.csv";
+  session.marker_arclengths_m = marker_s;
+  if (render.write_background) session.background = "background.png";
+  session.simulation = options.simulation;
+  return session;
+}
+
 }  // namespace
 
 SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& render,
@@ -282,56 +350,26 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   const std::vector<double> times = VideoFrameTimes(trajectory, render.fps);
   const int frame_count = static_cast<int>(times.size());
   const int samples = render.motion_blur_samples;
-  // Motion-blur sample times, centred on each frame's time.
-  std::vector<double> sample_times;
-  for (double t : times) {
-    for (int j = 0; j < samples; ++j) {
-      const double offset = samples == 1 ? 0.0 : (static_cast<double>(j) / (samples - 1) - 0.5);
-      sample_times.push_back(t + offset * render.motion_blur_exposure / render.fps);
-    }
-  }
+  const std::vector<double> sample_times = ExposureTimes(times, render);
   std::vector<ArmPose> sample_poses;
   std::vector<ArmOutline> sample_outlines;
-  sample_poses.reserve(sample_times.size());
   for (double t : sample_times) {
     sample_poses.push_back(InterpolatePose(trajectory, t));
     sample_outlines.push_back(ProjectArm(sample_poses.back(), rod, camera));
   }
   std::vector<ArmPose> poses;
   for (double t : times) poses.push_back(InterpolatePose(trajectory, t));
-
   std::optional<DistractorPath> distractor;
   if (render.distractor) distractor = PlanDistractor(sample_times, sample_outlines, render, rng);
-
-  // Marks: every draw is made whether or not the mark is dropped, so the
-  // noise of one mark does not depend on the fate of another.
   SynthSummary summary;
-  std::vector<std::vector<DrawnMark>> marks(frame_count, std::vector<DrawnMark>(marker_s.size()));
-  std::vector<std::vector<Eigen::Vector2d>> true_marks(frame_count);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> gaussian(0.0, 1.0);
-  for (int k = 0; k < frame_count; ++k) {
-    for (std::size_t m = 0; m < marker_s.size(); ++m) {
-      const Eigen::Vector2d truth_px = camera.PixelFromLab(PointAt(poses[k], marker_s[m]));
-      true_marks[k].push_back(truth_px);
-      const bool dropped = unit(rng) < render.marks.drop_probability;
-      const double dx = gaussian(rng), dy = gaussian(rng);
-      const Eigen::Vector2d marked = truth_px + render.marks.noise_px * Eigen::Vector2d(dx, dy);
-      const bool inside = marked.x() >= -0.5 && marked.y() >= -0.5 && marked.x() < render.width_px - 0.5 &&
-                          marked.y() < render.height_px - 0.5;
-      marks[k][m] = {!dropped && inside, marked};
-      (marks[k][m].present ? summary.marks_written : summary.marks_dropped) += 1;
-    }
-  }
+  const DrawnMarks marks = DrawMarks(poses, marker_s, camera, render, rng, summary);
 
   FrameSink sink(folder, render);
   cv::Mat image;
   for (int k = 0; k < frame_count; ++k) {
     const std::vector<ArmPose> exposure(sample_poses.begin() + k * samples, sample_poses.begin() + (k + 1) * samples);
     std::vector<Eigen::Vector2d> distractor_px;
-    if (distractor) {
-      for (int j = 0; j < samples; ++j) distractor_px.push_back(distractor->At(sample_times[k * samples + j]));
-    }
+    for (int j = 0; distractor && j < samples; ++j) distractor_px.push_back(distractor->At(sample_times[k * samples + j]));
     const std::uint64_t noise_seed = rng();
     renderer.Render(exposure, distractor_px, renderer.GainAt(times[k]), noise_seed, image);
     sink.Write(image);
@@ -342,95 +380,21 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   summary.files.folder = folder.string();
   summary.files.video = (folder / (render.format == "png" ? kFramesFolder : kVideoFile)).string();
   summary.files.markers = (folder / "markers.csv").string();
-  io::WriteFileAtomic(summary.files.markers, MarkersCsv(marks, render.marks.layout));
+  io::WriteFileAtomic(summary.files.markers,
+                      io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
+                                                                                        : io::MarkerLayout::kSimple));
   if (render.write_background) {
     std::vector<unsigned char> png;
     if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
     summary.files.background = (folder / "background.png").string();
     io::WriteFileAtomic(summary.files.background, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   }
-
-  // truth.json: the rendered arm per video frame, and the bend point over time.
-  nlohmann::json frames = nlohmann::json::array();
-  ArmTrajectory filmed;  // the arm at the video's frame times, for the bend-speed profile.
-  filmed.s_m = trajectory.s_m;
-  for (int k = 0; k < frame_count; ++k) {
-    const ArmPose& pose = poses[k];
-    std::vector<Eigen::Vector2d> centerline_px;
-    for (std::size_t i = 0; i < pose.s_m.size(); ++i) centerline_px.push_back(camera.PixelFromLab({pose.x_m[i], pose.y_m[i]}));
-    nlohmann::json frame = {{"index", k},
-                            {"t", pose.t_s},
-                            {"x", pose.x_m},
-                            {"y", pose.y_m},
-                            {"kappa", pose.kappa_per_m},
-                            {"centerline_px", PixelList(centerline_px)},
-                            {"markers_px", PixelList(true_marks[k])}};
-    if (distractor) {
-      const Eigen::Vector2d p = distractor->At(times[k]);
-      frame["distractor_px"] = {p.x(), p.y()};
-    }
-    const BendPoint point = FindBendPoint(pose);
-    const Eigen::Vector2d point_px = camera.PixelFromLab(point.position_m);
-    frame["bend"] = {{"s", point.s_m},
-                     {"x", point.position_m.x()},
-                     {"y", point.position_m.y()},
-                     {"kappa", point.kappa_per_m},
-                     {"px", {point_px.x(), point_px.y()}}};
-    frames.push_back(std::move(frame));
-    ArmFrame arm;
-    arm.t_s = pose.t_s;
-    arm.x_m = pose.x_m;
-    arm.y_m = pose.y_m;
-    arm.kappa_per_m = pose.kappa_per_m;
-    filmed.frames.push_back(std::move(arm));
-  }
-  // The true bend-speed profile, measured by core/bend exactly as the
-  // pipeline measures the reconstruction (so at the video's frame rate).
-  nlohmann::json bend = nullptr;
-  std::string bend_note;
-  try {
-    bend = io::BendToJson(TrackBend(filmed));
-  } catch (const std::invalid_argument& e) {
-    bend_note = e.what();  // e.g. too few frames for the low-pass filter.
-  }
-  std::vector<double> radius_m;
-  for (double s : trajectory.s_m) radius_m.push_back(rod.RadiusAt(s));
-  nlohmann::json truth = {{"fps", render.fps},
-                          {"width", render.width_px},
-                          {"height", render.height_px},
-                          {"meters_per_pixel", render.meters_per_pixel},
-                          {"base_px", {render.base_px.x(), render.base_px.y()}},
-                          {"base_direction_px", {render.base_direction_px.x(), render.base_direction_px.y()}},
-                          {"arm_length", rod.length_m},
-                          {"s", trajectory.s_m},
-                          {"radius", radius_m},
-                          {"marker_arclengths", marker_s},
-                          {"distractor_radius_px", distractor ? nlohmann::json(render.distractor_radius_px) : nlohmann::json(nullptr)},
-                          {"frames", std::move(frames)},
-                          {"bend", std::move(bend)},
-                          {"bend_note", bend_note},
-                          {"render", io::RenderToJson(render)}};
   summary.files.truth = (folder / "truth.json").string();
-  io::WriteJsonOutput(summary.files.truth, "truth", std::move(truth), options.inputs);
-
-  // session.json last: its presence means the folder is complete. It is an
-  // input file of the video side (strictly validated), so it carries only
-  // the SPEC's keys and is not stamped like an output.
-  nlohmann::json session = {{"schema", "octoarm.session/1"},
-                            {"video", video},
-                            {"fps", render.fps},
-                            {"meters_per_pixel", render.meters_per_pixel},
-                            {"base_px", {render.base_px.x(), render.base_px.y()}},
-                            {"base_direction_px", {render.base_direction_px.x(), render.base_direction_px.y()}},
-                            {"arm_length", rod.length_m},
-                            {"frames", {{"first", 0}, {"last", -1}}},
-                            {"markers", "markers.csv"},
-                            {"marker_arclengths", marker_s}};
-  if (render.write_background) session["background"] = "background.png";
-  if (options.simulation) session["simulation"] = *options.simulation;
-  io::CheckAllFinite(session);
+  io::WriteJsonOutput(summary.files.truth, "truth",
+                      TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor), options.inputs);
+  // session.json last: its presence means the folder is complete.
+  io::WriteSessionFile(folder, SessionFile(video, rod, render, marker_s, options));
   summary.files.session_json = (folder / "session.json").string();
-  io::WriteFileAtomic(summary.files.session_json, session.dump(2) + "\n");
 
   summary.frames = frame_count;
   summary.codec = sink.codec();
@@ -439,4 +403,4 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   return summary;
 }
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

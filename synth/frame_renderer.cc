@@ -1,4 +1,4 @@
-#include "tracking/render/frame_renderer.h"
+#include "synth/frame_renderer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace octoarm::tracking {
+namespace octoarm::synth {
 namespace {
 
 // Fixed stripes for the final pass: each reads the noise pool at its own
@@ -168,4 +168,4 @@ void FrameRenderer::Render(const std::vector<ArmPose>& exposure, const std::vect
   });
 }
 
-}  // namespace octoarm::tracking
+}  // namespace octoarm::synth

@@ -1,6 +1,6 @@
 // Issue 5, item 8: accuracy against ground truth. The measurement runs on
 // any session folder with a truth.json (octoarm.truth/1); the tests point it
-// at sessions the renderer (tracking/render/) films into a temp folder.
+// at sessions the renderer (synth/) films into a temp folder.
 // Set OCTOARM_TRACKING_SESSION=DIR to also measure an existing session.
 
 #include <cmath>
@@ -17,7 +17,7 @@
 #include "core/scenario.h"
 #include "core/trajectory.h"
 #include "tracking/centerline_extractor.h"
-#include "tracking/render/renderer.h"
+#include "synth/renderer.h"
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
@@ -141,7 +141,7 @@ class TrackingAccuracy : public ::testing::Test {
 
 TEST_F(TrackingAccuracy, CleanRenderedSession) {
   RodParameters rod;
-  RenderParameters render;  // the renderer's defaults: 640x480 mp4, textured, noise sigma 2, background.png.
+  synth::RenderParameters render;  // the renderer's defaults: 640x480 mp4, textured, noise sigma 2, background.png.
   render.seed = 7;
   const ArmTrajectory arm = BendingArm(rod.length_m, 2.0, 1.0 / 30.0);
   RenderSession(arm, rod, render, (folder_ / "clean").string());
@@ -155,7 +155,7 @@ TEST_F(TrackingAccuracy, CleanRenderedSession) {
 
 TEST_F(TrackingAccuracy, NoisyFlickerNoBackgroundRenderedSession) {
   RodParameters rod;
-  RenderParameters render;
+  synth::RenderParameters render;
   render.seed = 11;
   render.sensor_noise_sigma = 6.0;
   render.flicker_amplitude = 0.15;

@@ -1,0 +1,21 @@
+# Every file format: strict JSON and CSV readers, --set overrides, the
+# writers of scenarios, sessions, trajectories and tracks, atomic writes and
+# the SHA-256 of inputs. nlohmann-json is public (the headers use it);
+# OpenSSL is private.
+octoarm_add_library(NAME io
+  SRCS
+    json_reader.cc
+    overrides.cc
+    scenario_io.cc
+    session_io.cc
+    output_writer.cc
+    trajectory_io.cc
+    tracking_io.cc
+    stage_io.cc
+  PUBLIC_LINK_LIBS octoarm::core octoarm::analysis nlohmann_json::nlohmann_json
+  PRIVATE_LINK_LIBS OpenSSL::Crypto)
+
+octoarm_add_test(NAME core/io/scenario_io_test SRCS scenario_io_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/session_io_test SRCS session_io_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/output_writer_test SRCS output_writer_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/tracking_io_test SRCS tracking_io_test.cc LINK_LIBS octoarm::io)

@@ -1,0 +1,16 @@
+# The renderer of synthetic sessions (`octoarm synth`): a trajectory filmed
+# into a session folder with ground truth, the video side's only source of
+# truth. OpenCV is private: the public headers do not include it.
+octoarm_add_library(NAME synth
+  SRCS
+    arm_pose.cc
+    frame_renderer.cc
+    raster.cc
+    render_io.cc
+    renderer.cc
+    texture.cc
+  PUBLIC_LINK_LIBS octoarm::core octoarm::io
+  PRIVATE_LINK_LIBS octoarm::analysis ${OpenCV_LIBS})
+
+octoarm_add_test(NAME synth/renderer_test SRCS renderer_test.cc LINK_LIBS octoarm::synth ${OpenCV_LIBS})
+octoarm_add_test(NAME synth/render_io_test SRCS render_io_test.cc LINK_LIBS octoarm::synth)
