@@ -216,13 +216,13 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   const fs::path simulation_file = SimulationFile(inputs, out, sim_dir, quiet);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   const BendTrack simulated = io::LoadBend(simulation_file.string());
-  compare::ComparisonResult result;
-  try {
-    result = compare::CompareProfiles(experiment, simulated);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(inputs.session.folder, std::string(e.what()) + " (video: " + reconstruction_file.string() +
-                                                 ", simulation: " + simulation_file.string() + ")");
+  const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);
+  if (!comparison.result) {
+    throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason + " (video: " +
+                                                reconstruction_file.string() + ", simulation: " +
+                                                simulation_file.string() + ")");
   }
+  const compare::ComparisonResult& result = *comparison.result;
   const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),
                                                 io::DescribeInput(simulation_file)};
   nlohmann::json body = {{"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend"

@@ -1,5 +1,5 @@
-// Frames per second of the reconstruction stage at 100 elements (issue 6
-// item 7) on the synthetic travelling bend (151 frames of 150 centerline
+// Frames per second of the reconstruction stage at 100 elements on the
+// synthetic travelling bend (151 frames of 150 centerline
 // points and 10 marks): the whole stage with weights chosen from the data,
 // and the per-frame smoothing alone with the weights given.
 #include <benchmark/benchmark.h>

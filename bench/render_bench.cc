@@ -1,4 +1,4 @@
-// Rendering speed of synthetic sessions (issue: >= 100 frames/s at 640x480).
+// Rendering speed of synthetic sessions at 640x480.
 // Renders frames in memory, without encoding, with the default appearance
 // (textured background, mottled skin, suckers, 4x4 supersampling, sensor
 // noise) plus flicker; items_per_second is frames per second.

@@ -1,4 +1,4 @@
-// Speed of the dynamic simulation (issue 3, item 9): the bend-formation case,
+// Speed of the dynamic simulation: the bend-formation case,
 // 2 s simulated, at N = 50, 100, 200 elements, with the default automatic
 // step (time.tolerance 1e-6 m). Counters: simulated seconds per wall second
 // (real_time_factor), accepted and rejected steps, Newton iterations.

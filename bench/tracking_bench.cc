@@ -1,4 +1,4 @@
-// Tracking speed end to end (issue 5, item 9): decode + segment + skeleton +
+// Tracking speed end to end: decode + segment + skeleton +
 // centerline (+ overlay), frames/s on a rendered 640x480 mp4 session.
 // Usage: tracking_bench [frames=300] [threads...]; prints one line per run.
 //        tracking_bench SESSION_DIR [threads...]: an existing session

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include <Eigen/Dense>
 
@@ -28,16 +27,8 @@ double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-bool ComparisonOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (grid_points < 3) return fail("grid_points = " + std::to_string(grid_points) + ", violated constraint >= 3");
-  if (!(onset_fraction > 0 && onset_fraction < 1)) {
-    return fail("onset_fraction = " + std::to_string(onset_fraction) + ", violated constraint in (0, 1)");
-  }
-  return true;
+void ComparisonOptions::Check(const OptionsCheck& check) const {
+  check.AtLeast("grid_points", grid_points, 3).Between("onset_fraction", onset_fraction, 0, 1);
 }
 
 BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed) {
@@ -75,9 +66,8 @@ BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed
   return fit;
 }
 
-SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument("compare: " + error);
+std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const ComparisonOptions& options) {
+  options.Check();
   SpeedProfile profile;
   for (std::size_t i = 0; i < bend.t_s.size(); ++i) {
     if (bend.segment[i] != bend.main_segment) continue;
@@ -86,7 +76,7 @@ SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& opti
                                                  ? bend.material_speed_filtered_m_per_s[i]
                                                  : bend.speed_filtered_m_per_s[i]);
   }
-  if (profile.t_s.size() < 3) throw std::invalid_argument("compare: the bend track has no segment of 3 or more frames");
+  if (profile.t_s.size() < 3) return std::nullopt;
   const std::vector<double>& v = profile.speed_filtered_m_per_s;
   const std::size_t peak = static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
   profile.peak_speed_m_per_s = v[peak];
@@ -108,17 +98,23 @@ SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& opti
   return profile;
 }
 
-ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
-                                 const ComparisonOptions& options) {
+Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulation, const ComparisonOptions& options) {
+  const std::optional<SpeedProfile> video = ExtractProfile(experiment, options);
+  const std::optional<SpeedProfile> simulated = ExtractProfile(simulation, options);
+  if (!video || !simulated) {
+    return {std::nullopt, std::string(!video ? "the video's" : "the simulation's") +
+                              " bend track has no segment of 3 or more frames"};
+  }
+  if (video->t_norm.size() < 2 || simulated->t_norm.size() < 2) {
+    return {std::nullopt, std::string(video->t_norm.size() < 2 ? "the video's" : "the simulation's") +
+                              " movement spans fewer than 2 samples"};
+  }
   ComparisonResult result;
   result.quantity = options.quantity;
-  result.experiment = ExtractProfile(experiment, options);
-  result.simulation = ExtractProfile(simulation, options);
+  result.experiment = *video;
+  result.simulation = *simulated;
   const SpeedProfile& e = result.experiment;
   const SpeedProfile& s = result.simulation;
-  if (e.t_norm.size() < 2 || s.t_norm.size() < 2) {
-    throw std::invalid_argument("compare: a profile's movement spans fewer than 2 samples");
-  }
   std::vector<double> ve, vs;
   double squared = 0;
   for (int i = 0; i < options.grid_points; ++i) {
@@ -134,7 +130,7 @@ ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& s
   m.peak_time_shift = peak_norm(s) - peak_norm(e);
   m.peak_time_shift_s = (s.peak_time_s - s.onset_s) - (e.peak_time_s - e.onset_s);
   m.peak_speed_ratio = s.peak_speed_m_per_s / e.peak_speed_m_per_s;
-  return result;
+  return {result, ""};
 }
 
 }  // namespace octoarm::compare

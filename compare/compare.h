@@ -5,10 +5,12 @@
 // fit per profile, and agreement metrics between the two (paper Sec. VI-B,
 // Fig. 6c).
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/analysis/bend.h"
+#include "core/check.h"
 
 namespace octoarm::compare {
 
@@ -32,7 +34,8 @@ struct ComparisonOptions {
   // its peak (the same rule as core/analysis/bend.h's onset and end).
   double onset_fraction = 0.1;
 
-  bool Check(std::string* error = nullptr) const;
+  // Throws InputError naming the field.
+  void Check(const OptionsCheck& check = OptionsCheck("compare options")) const;
 };
 
 // A bell-shaped fit v(t) = peak exp(-(t - center)^2 / (2 width^2)).
@@ -72,11 +75,19 @@ struct ComparisonResult {
   ComparisonMetrics metrics;
 };
 
-// Throws std::invalid_argument when a track has no main segment of at least
-// three samples (no bend to compare).
-SpeedProfile ExtractProfile(const BendTrack& bend, const ComparisonOptions& options = {});
+// A comparison is an outcome, not a certainty: a side without a bend leaves
+// nothing to compare, and `reason` says which and why.
+struct Comparison {
+  std::optional<ComparisonResult> result;
+  std::string reason;  // set when result is not.
+};
+
+// The main segment's profile; nullopt when the track has no main segment
+// of at least three samples (no bend).
+std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const ComparisonOptions& options = {});
 BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed);
-ComparisonResult CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
-                                 const ComparisonOptions& options = {});
+// Throws InputError for bad options only.
+Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
+                           const ComparisonOptions& options = {});
 
 }  // namespace octoarm::compare

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/input_error.h"
+
 namespace octoarm::compare {
 namespace {
 
@@ -46,7 +48,7 @@ TEST(FitBell, AMonotoneRampIsNoBell) {
 }
 
 TEST(CompareProfiles, NormalisationMakesScaledBellsIdentical) {
-  const ComparisonResult result = CompareProfiles(Track(60, 1.0, Gaussian), Track(100, 2.5, SlowGaussian));
+  const ComparisonResult result = CompareProfiles(Track(60, 1.0, Gaussian), Track(100, 2.5, SlowGaussian)).result.value();
   EXPECT_NEAR(result.metrics.correlation, 1.0, 1e-3);
   // Onsets fall on 60 Hz and 100 Hz samples: up to one sample of misalignment.
   EXPECT_LT(result.metrics.nrmse, 0.02);
@@ -61,7 +63,7 @@ TEST(CompareProfiles, NormalisationMakesScaledBellsIdentical) {
 }
 
 TEST(CompareProfiles, ABellAgainstARampCorrelatesPoorly) {
-  const ComparisonResult result = CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Ramp));
+  const ComparisonResult result = CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Ramp)).result.value();
   EXPECT_LT(result.metrics.correlation, 0.5);
   EXPECT_GT(result.metrics.nrmse, 0.2);
 }
@@ -71,19 +73,29 @@ TEST(CompareProfiles, ComparesTheChosenSpeedOnBothSides) {
   for (double& v : bell.speed_filtered_m_per_s) v = 0.2;  // geometric speed flat, material speed a bell
   ComparisonOptions options;
   options.quantity = BendSpeed::kMaterial;
-  EXPECT_NEAR(ExtractProfile(bell, options).peak_speed_m_per_s, 0.15, 1e-9);
+  EXPECT_NEAR(ExtractProfile(bell, options)->peak_speed_m_per_s, 0.15, 1e-9);
   options.quantity = BendSpeed::kBendPoint;
-  EXPECT_NEAR(ExtractProfile(bell, options).peak_speed_m_per_s, 0.2, 1e-12);
+  EXPECT_NEAR(ExtractProfile(bell, options)->peak_speed_m_per_s, 0.2, 1e-12);
 }
 
-TEST(CompareProfiles, RejectsATrackWithoutABend) {
-  BendTrack empty;
-  EXPECT_THROW(CompareProfiles(empty, Track(100, 1.0, Gaussian)), std::invalid_argument);
+TEST(CompareProfiles, ATrackWithoutABendIsAnOutcomeWithItsReason) {
+  const BendTrack empty;
+  const Comparison video_without = CompareProfiles(empty, Track(100, 1.0, Gaussian));
+  EXPECT_FALSE(video_without.result);
+  EXPECT_EQ(video_without.reason, "the video's bend track has no segment of 3 or more frames");
+  const Comparison simulation_without = CompareProfiles(Track(100, 1.0, Gaussian), empty);
+  EXPECT_EQ(simulation_without.reason, "the simulation's bend track has no segment of 3 or more frames");
+  EXPECT_FALSE(ExtractProfile(empty));
+}
+
+TEST(CompareProfiles, BadOptionsAreBadInput) {
   ComparisonOptions bad;
   bad.grid_points = 1;
-  std::string error;
-  EXPECT_FALSE(bad.Check(&error));
-  EXPECT_EQ(error, "grid_points = 1, violated constraint >= 3");
+  EXPECT_EQ(testing::InputErrorOf([&] { bad.Check(); }), "compare options: grid_points: must be >= 3, got 1");
+  bad.grid_points = 101;
+  bad.onset_fraction = 1;
+  EXPECT_EQ(testing::InputErrorOf([&] { CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Gaussian), bad); }),
+            "compare options: onset_fraction: must be in (0, 1), got 1");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Issue 6 item 6 on the committed sample sessions: the real tracker
+// The whole video side on the committed sample sessions: the real tracker
 // (tracking::TrackArm) and the reconstruction with default options,
 // against the synthetic truth the sessions were rendered from (truth.json).
 //
@@ -327,11 +327,14 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
   return a;
 }
 
-// Issue 6 item 6 bounds, asserted on both tracked samples. Missing frames
+// The accuracy the video side is held to, asserted on both tracked samples:
+// curvature RMSE within 10 % of the peak, bend point within 5 mm, every
+// centerline node within 1 mm, bend-speed correlation >= 0.95 and peak speed
+// within 10 % of the truth. Missing frames
 // (true bend-track frames without a reconstructed bend point in the same
 // frame) are counted apart: the reconstructed track may end a frame or two
 // apart from the true one as the bend reaches the tip.
-void ExpectIssueAccuracy(const Figures& a) {
+void ExpectVideoSideAccuracy(const Figures& a) {
   EXPECT_EQ(a.ok_frames, a.frames);
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
   EXPECT_LE(a.bend_point_max_error_m, 0.005);
@@ -346,14 +349,14 @@ Figures MeasureSample(const std::string& name, double true_centerline_noise_m = 
   return Measure(name, "data/sessions/" + name, true_centerline_noise_m);
 }
 
-TEST(Pipeline, CleanSession) { ExpectIssueAccuracy(MeasureSample("clean")); }
+TEST(Pipeline, CleanSession) { ExpectVideoSideAccuracy(MeasureSample("clean")); }
 
-TEST(Pipeline, NoisySession) { ExpectIssueAccuracy(MeasureSample("noisy")); }
+TEST(Pipeline, NoisySession) { ExpectVideoSideAccuracy(MeasureSample("noisy")); }
 
 // The reconstruction without the tracker: the true centerline and marks,
 // each coordinate with 0.1 mm of white noise (about the tracker's 0.2 px),
 // with the tracked sessions' treatment (base angle 0). The curvature and the
-// speed profile meet the issue's bounds (asserted); the rest is printed:
+// speed profile meet the same bounds (asserted); the rest is printed:
 // the clean sample's marks are exact, these are not, and the bend point
 // (6.3 mm) and the tip of frame 1 (2.1 mm, where the tip curls over its last
 // centimetre as the control switches on) come out worse than from the
@@ -364,9 +367,9 @@ TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
   EXPECT_GE(a.speed_r, 0.95);
 }
 
-// 10 fps, half resolution, 5 of 21 frames not ok (the arm crosses itself):
-// printed only. At 10 fps the 1 Hz filter has 5 samples per cycle and the
-// hairpin of the first frames is not tracked; no issue bound is meaningful.
+// 10 fps, half resolution: printed only. At 10 fps the 1 Hz filter has 5
+// samples per cycle and the line fit of the bend point spans a third of a
+// second, so the bounds of the 30 fps samples do not apply.
 TEST(Pipeline, DeepLabCutSequenceAtHalfResolution) { MeasureSample("dlc_sequence"); }
 
 // Any session with a truth.json (e.g. `octoarm synth data/scenarios/

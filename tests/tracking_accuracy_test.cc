@@ -1,4 +1,4 @@
-// Issue 5, item 8: accuracy against ground truth. The measurement runs on
+// Tracking accuracy against ground truth. The measurement runs on
 // any session folder with a truth.json (octoarm.truth/1); the tests point it
 // at sessions the renderer (synth/) films into a temp folder.
 // Set OCTOARM_TRACKING_SESSION=DIR to also measure an existing session.

@@ -35,7 +35,7 @@ struct BendOptions {
   // length and shifts inwards at a segment's ends). Its smoothing lies far
   // above the cutoff, so the filtered profile keeps its shape, while a
   // frame's peak, which noise moves along a flat-topped bend, counts one in
-  // seven, and the ends of a segment no longer hang on one or two frames.
+  // seven, and the ends of a segment do not hang on one or two frames.
   // Below half a frame: the frames' own peaks and differences to the
   // neighbours.
   double line_fit_half_window_periods = 0.1;
