@@ -2,6 +2,7 @@
 // throws (issue 3, item 10). Bad scenarios throw InputError.
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -50,10 +51,33 @@ TEST(Divergence, BadInputThrows) {
   EXPECT_THROW(Simulate(s), InputError);
   SimulationOptions options;
   options.min_step_s = -1.0;
-  std::string error;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_NE(error.find("min_step_s"), std::string::npos);
   EXPECT_THROW(Simulate(testing::BendFormation(), options), InputError);
+}
+
+// Every options rule names the field, its value and the rule.
+TEST(SimulationOptions, CheckNamesTheFieldTheValueAndTheRule) {
+  auto message = [](const SimulationOptions& options) {
+    try {
+      options.Check();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(SimulationOptions{}), "no error");
+  SimulationOptions negative;
+  negative.min_step_s = -1.0;
+  EXPECT_EQ(message(negative), "simulation options: min_step_s = -1, must be > 0");
+  SimulationOptions crossed;
+  crossed.initial_step_s = 1.0;
+  crossed.min_step_s = 2.0;
+  EXPECT_EQ(message(crossed), "simulation options: min_step_s = 2, must be <= initial_step_s = 1");
+  SimulationOptions no_newton;
+  no_newton.max_newton_iterations = 0;
+  EXPECT_EQ(message(no_newton), "simulation options: max_newton_iterations = 0, must be >= 1");
+  SimulationOptions soft;
+  soft.contact_stiffness_n_per_m = 0.0;
+  EXPECT_EQ(message(soft), "simulation options: contact_stiffness_n_per_m = 0, must be > 0");
 }
 
 }  // namespace

@@ -224,21 +224,15 @@ double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, do
   return phi - 2.0 * std::atan(std::tan(0.5 * psi0) * std::exp(-j));
 }
 
-bool EquilibriumOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (elements < 0) return fail("equilibrium: elements must be >= 0 (0 = scenario.rod.elements)");
-  if (!(tolerance_m > 0.0) || !std::isfinite(tolerance_m)) return fail("equilibrium: tolerance_m must be > 0");
-  if (min_integration_steps < 1) return fail("equilibrium: min_integration_steps must be >= 1");
-  if (scan_points < 2) return fail("equilibrium: scan_points must be >= 2");
-  return true;
+void EquilibriumOptions::Check(const OptionsCheck& check) const {
+  check.NonNegative("elements", elements)
+      .Require(tolerance_m > 0.0 && std::isfinite(tolerance_m), "tolerance_m", tolerance_m, "> 0 and finite")
+      .AtLeast("min_integration_steps", min_integration_steps, 1)
+      .AtLeast("scan_points", scan_points, 2);
 }
 
 EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const EquilibriumOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw InputError("", error);
+  options.Check();
   const RodParameters& rod = scenario.rod;
   const double length = rod.length_m;
   if (!(length > 0.0) || !std::isfinite(length)) throw InputError("scenario: rod.length", "must be > 0");

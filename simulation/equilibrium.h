@@ -56,6 +56,7 @@
 #include <string>
 #include <vector>
 
+#include "core/check.h"
 #include "core/scenario.h"
 
 namespace octoarm::simulation {
@@ -79,7 +80,9 @@ struct EquilibriumOptions {
   // control.indicator_width_m (the closed form of Sec. IV-C assumes it).
   bool sharp_indicator = false;
 
-  bool Check(std::string* error) const;
+  // Throws InputError "equilibrium options: field = value, must be ..." for
+  // the first unusable field.
+  void Check(const OptionsCheck& check = OptionsCheck("equilibrium options")) const;
 };
 
 struct EquilibriumSolution {

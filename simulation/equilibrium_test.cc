@@ -5,12 +5,14 @@
 
 #include "simulation/equilibrium.h"
 
+#include "core/error.h"
 #include "simulation/control.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 namespace octoarm::simulation {
@@ -374,14 +376,20 @@ TEST(SolveEquilibrium, PassiveMovingObstacles) {
   EXPECT_DOUBLE_EQ(m.s_bar_m, still.s_bar_m);
 }
 
-TEST(EquilibriumOptions, Check) {
-  std::string err;
-  EXPECT_TRUE(EquilibriumOptions{}.Check(&err));
+TEST(EquilibriumOptions, BadFieldThrowsInputErrorNamingIt) {
+  EXPECT_NO_THROW(EquilibriumOptions{}.Check());
   EquilibriumOptions bad;
   bad.scan_points = 1;
-  EXPECT_FALSE(bad.Check(&err));
-  EXPECT_FALSE(err.empty());
-  EXPECT_THROW(SolveEquilibrium(FiniteTarget(0.1, 0.1, 30), bad), std::runtime_error);
+  try {
+    bad.Check();
+    ADD_FAILURE() << "scan_points = 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "equilibrium options: scan_points = 1, must be >= 2");
+  }
+  EquilibriumOptions infinite;
+  infinite.tolerance_m = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(infinite.Check(), InputError);
+  EXPECT_THROW(SolveEquilibrium(FiniteTarget(0.1, 0.1, 30), bad), InputError);
 }
 
 }  // namespace

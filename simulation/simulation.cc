@@ -19,18 +19,6 @@ namespace {
 // contact requirement and counts as a warning.
 constexpr double kPenetrationWarningRatio = 0.05;
 
-#define OCTOARM_CHECK_OPTION(cond, field)                                           \
-  do {                                                                              \
-    if (!(cond)) {                                                                  \
-      if (error != nullptr) {                                                       \
-        std::ostringstream os;                                                      \
-        os << #field " = " << (field) << ", violated constraint " #cond;          \
-        *error = os.str();                                                          \
-      }                                                                             \
-      return false;                                                                 \
-    }                                                                               \
-  } while (false)
-
 void CheckScenario(const Scenario& s) {
   const char* where = "scenario";
   if (s.rod.elements < 2) throw InputError(where, "rod.elements must be at least 2");
@@ -87,17 +75,17 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
 
 }  // namespace
 
-bool SimulationOptions::Check(std::string* error) const {
-  OCTOARM_CHECK_OPTION(progress_period_s >= 0.0, progress_period_s);
-  OCTOARM_CHECK_OPTION(contact_stiffness_n_per_m > 0.0, contact_stiffness_n_per_m);
-  OCTOARM_CHECK_OPTION(contact_damping_ratio >= 0.0, contact_damping_ratio);
-  OCTOARM_CHECK_OPTION(blowup_penetration_ratio > 0.0, blowup_penetration_ratio);
-  OCTOARM_CHECK_OPTION(initial_step_s > 0.0, initial_step_s);
-  OCTOARM_CHECK_OPTION(min_step_s > 0.0, min_step_s);
-  OCTOARM_CHECK_OPTION(min_step_s <= initial_step_s, min_step_s);
-  OCTOARM_CHECK_OPTION(max_newton_iterations >= 1, max_newton_iterations);
-  OCTOARM_CHECK_OPTION(max_steps >= 1, max_steps);
-  return true;
+void SimulationOptions::Check(const OptionsCheck& check) const {
+  check.NonNegative("progress_period_s", progress_period_s)
+      .Positive("contact_stiffness_n_per_m", contact_stiffness_n_per_m)
+      .NonNegative("contact_damping_ratio", contact_damping_ratio)
+      .Positive("blowup_penetration_ratio", blowup_penetration_ratio)
+      .Positive("initial_step_s", initial_step_s)
+      .Positive("min_step_s", min_step_s)
+      .Require(min_step_s <= initial_step_s, "min_step_s", FormatNumber(min_step_s),
+               "<= initial_step_s = " + FormatNumber(initial_step_s))
+      .AtLeast("max_newton_iterations", max_newton_iterations, 1)
+      .AtLeast("max_steps", static_cast<double>(max_steps), 1);
 }
 
 std::string SimulationSummary::BriefReport() const {
@@ -114,8 +102,7 @@ std::string SimulationSummary::BriefReport() const {
 
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
-  std::string option_error;
-  if (!options.Check(&option_error)) throw InputError("simulation options", option_error);
+  options.Check();
   CheckScenario(scenario);
 
   RodModel model = RodModel::FromScenario(scenario);

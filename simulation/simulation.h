@@ -14,6 +14,7 @@
 #include <functional>
 #include <string>
 
+#include "core/check.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
@@ -43,9 +44,9 @@ struct SimulationOptions {
   int max_newton_iterations = 12;  // per implicit stage.
   long max_steps = 100'000'000;     // a safety net: more steps is a divergence.
 
-  // True if every field is usable; otherwise writes "field = value, violated
-  // constraint" into *error (when given) and returns false.
-  bool Check(std::string* error = nullptr) const;
+  // Throws InputError "simulation options: field = value, must be ..." for
+  // the first unusable field.
+  void Check(const OptionsCheck& check = OptionsCheck("simulation options")) const;
 };
 
 struct SimulationSummary {
