@@ -44,8 +44,8 @@ int RunEquilibrium(int argc, char** argv) {
         {"kappa", solution.kappa_per_m},
         {"s_bar", solution.s_bar_m},
         {"distance_to_target",
-         solution.has_distance ? nlohmann::json(solution.distance_to_target_m) : nlohmann::json(nullptr)},
-        {"tip_alignment", solution.tip_alignment},
+         solution.distance_to_target_m ? nlohmann::json(*solution.distance_to_target_m) : nlohmann::json(nullptr)},
+        {"tip_alignment", solution.tip_alignment.value_or(0.0)},
         {"s_bar_roots", solution.s_bar_roots_m},
         {"indicator", solution.sharp_indicator ? "sharp" : "smooth"},
         {"integration_steps", solution.integration_steps},
@@ -53,9 +53,9 @@ int RunEquilibrium(int argc, char** argv) {
         {"target_moving", solution.target_moving},
         {"message", solution.message},
         {"scenario", io::ScenarioToJson(scenario)}};
-    if (solution.target_at_infinity) {
-      body["theta_closed_form"] = solution.theta_closed_form_rad;
-      body["closed_form_max_error"] = solution.closed_form_max_error_rad;
+    if (solution.closed_form) {
+      body["theta_closed_form"] = solution.closed_form->theta_rad;
+      body["closed_form_max_error"] = solution.closed_form->max_error_rad;
     }
     const auto out = std::filesystem::path(common.out) / "equilibrium.json";
     io::WriteJsonOutput(out, "equilibrium", std::move(body), {io::DescribeInput(scenario_path)});

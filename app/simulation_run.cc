@@ -20,15 +20,15 @@ namespace {
 // centerline distance at s_bar is within the local radius there.
 bool Reached(const Scenario& scenario, const simulation::SimulationSummary& summary) {
   if (!scenario.target || scenario.target->AtInfinity()) return false;
-  return summary.final_distance_to_target_m <= scenario.rod.RadiusAt(summary.final_s_bar_m);
+  return *summary.final_distance_to_target_m <= scenario.rod.RadiusAt(summary.final_s_bar_m);
 }
 
 nlohmann::json SummaryToJson(const Scenario& scenario, const simulation::SimulationResult& result) {
   const simulation::SimulationSummary& summary = result.summary;
   const ArmFrame& last = result.trajectory.frames.back();
-  const bool point_target = scenario.target && !scenario.target->AtInfinity();
   return {{"final_distance_to_target",
-           point_target ? nlohmann::json(summary.final_distance_to_target_m) : nlohmann::json(nullptr)},
+           summary.final_distance_to_target_m ? nlohmann::json(*summary.final_distance_to_target_m)
+                                              : nlohmann::json(nullptr)},
           {"final_s_bar", summary.final_s_bar_m},
           {"tip", {last.x_m.back(), last.y_m.back()}},
           {"reached", Reached(scenario, summary)},
@@ -50,7 +50,7 @@ nlohmann::json SolverToJson(const simulation::SimulationOptions& options) {
           {"blowup_penetration_ratio", options.blowup_penetration_ratio},
           {"initial_step", options.initial_step_s},
           {"min_step", options.min_step_s},
-          {"max_step", options.max_step_s},
+          {"max_step", options.max_step_s.value_or(0.0)},
           {"max_newton_iterations", options.max_newton_iterations}};
 }
 

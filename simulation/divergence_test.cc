@@ -75,6 +75,9 @@ TEST(SimulationOptions, CheckNamesTheFieldTheValueAndTheRule) {
   SimulationOptions no_newton;
   no_newton.max_newton_iterations = 0;
   EXPECT_EQ(message(no_newton), "simulation options: max_newton_iterations = 0, must be >= 1");
+  SimulationOptions no_max;
+  no_max.max_step_s = 0.0;
+  EXPECT_EQ(message(no_max), "simulation options: max_step_s = 0, must be > 0");
   SimulationOptions soft;
   soft.contact_stiffness_n_per_m = 0.0;
   EXPECT_EQ(message(soft), "simulation options: contact_stiffness_n_per_m = 0, must be > 0");

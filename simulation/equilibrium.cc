@@ -33,10 +33,9 @@ struct Problem {
   bool active = false;  // control set
   double mu_tilde_per_m = 0.0;
   double width_m = 0.0;  // <= 0: sharp indicator
-  bool at_infinity = false;
-  double slope = 0.0;                                  // at infinity
-  Eigen::Vector2d target_m = Eigen::Vector2d::Zero();  // finite target
-  bool has_target = false;
+  // The target: a point, or at infinity along a slope; neither without one.
+  std::optional<Eigen::Vector2d> target_m;
+  std::optional<double> slope;
   // Set: kappa is this initial curvature instead of the feedback law (the
   // initial shape, for the root selection).
   const InitialState* prescribed = nullptr;
@@ -44,8 +43,8 @@ struct Problem {
   // sin(alpha) of eq. (5) (finite target) or eq. (13) (target at infinity).
   double SinAlpha(const State& q) const {
     const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
-    if (at_infinity) return (slope * c - s) / std::sqrt(1.0 + slope * slope);
-    const double rx = target_m.x() - q.x_m, ry = target_m.y() - q.y_m;
+    if (slope) return (*slope * c - s) / std::sqrt(1.0 + *slope * *slope);
+    const double rx = target_m->x() - q.x_m, ry = target_m->y() - q.y_m;
     const double rho = std::hypot(rx, ry);
     // On the target alpha is undefined; kappa is bounded, take 0.
     if (rho == 0.0) return 0.0;
@@ -53,8 +52,8 @@ struct Problem {
   }
   double CosAlpha(const State& q) const {
     const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
-    if (at_infinity) return (c + slope * s) / std::sqrt(1.0 + slope * slope);
-    const double rx = target_m.x() - q.x_m, ry = target_m.y() - q.y_m;
+    if (slope) return (c + *slope * s) / std::sqrt(1.0 + *slope * *slope);
+    const double rx = target_m->x() - q.x_m, ry = target_m->y() - q.y_m;
     const double rho = std::hypot(rx, ry);
     if (rho == 0.0) return 1.0;
     return (c * rx + s * ry) / rho;  // t . rho_hat
@@ -225,8 +224,8 @@ double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, do
 }
 
 void EquilibriumOptions::Check(const OptionsCheck& check) const {
-  check.NonNegative("elements", elements)
-      .Require(tolerance_m > 0.0 && std::isfinite(tolerance_m), "tolerance_m", tolerance_m, "> 0 and finite")
+  if (elements.has_value()) check.AtLeast("elements", *elements, 1);
+  check.Require(tolerance_m > 0.0 && std::isfinite(tolerance_m), "tolerance_m", tolerance_m, "> 0 and finite")
       .AtLeast("min_integration_steps", min_integration_steps, 1)
       .AtLeast("scan_points", scan_points, 2);
 }
@@ -239,7 +238,7 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
   if (!(rod.base_radius_m > 0.0) || !(rod.tip_radius_m > 0.0))
     throw InputError("scenario: rod", "radii must be > 0 (EI > 0 along the arm)");
   if (!(rod.youngs_modulus_pa > 0.0)) throw InputError("scenario: rod.youngs_modulus", "must be > 0");
-  const int n_elements = options.elements > 0 ? options.elements : rod.elements;
+  const int n_elements = options.elements.value_or(rod.elements);
   if (n_elements < 1) throw InputError("scenario: rod.elements", "must be >= 1");
   if (scenario.control && !scenario.target) throw InputError("scenario: target", "required when control is set");
   if (scenario.control && (!(scenario.control->mu_tilde_per_m >= 0.0) || !(scenario.control->indicator_width_m >= 0.0)))
@@ -258,37 +257,34 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
   sol.sharp_indicator = !p.active || p.width_m <= 0.0;
   sol.obstacles_ignored = !scenario.obstacles.empty();
   if (scenario.target) {
-    p.has_target = true;
     if (scenario.target->AtInfinity()) {
-      p.at_infinity = true;
       p.slope = *scenario.target->at_infinity_slope;
     } else {
       p.target_m = scenario.target->PositionAt(0.0);  // moving target: its t = 0 position
       sol.target_moving = scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
     }
   }
-  sol.target_at_infinity = p.at_infinity;
 
   const int k = (options.min_integration_steps + n_elements - 1) / n_elements;
   const int steps = k * n_elements;
   sol.integration_steps = steps;
 
   // g(s_bar) = argmin_s rho(s; s_bar) - s_bar for a finite target.
-  auto residual = [&](double s_bar) { return ClosestArcLength(Shoot(p, steps, s_bar), p.target_m) - s_bar; };
+  auto residual = [&](double s_bar) { return ClosestArcLength(Shoot(p, steps, s_bar), *p.target_m) - s_bar; };
 
   std::ostringstream msg;
   double s_bar = length;
-  if (!p.has_target) {
+  if (!p.target_m && !p.slope) {
     s_bar = 0.0;
     sol.converged = true;
     msg << "passive arm without a target: straight";
-  } else if (p.at_infinity) {
+  } else if (p.slope) {
     s_bar = length;  // the tip is the closest point to a target at infinity
     sol.converged = true;
     sol.s_bar_roots_m = {length};
     msg << "target at infinity: s_bar = L";
   } else if (!p.active) {
-    s_bar = ClosestArcLength(Shoot(p, steps, length), p.target_m);
+    s_bar = ClosestArcLength(Shoot(p, steps, length), *p.target_m);
     sol.converged = true;
     sol.s_bar_roots_m = {s_bar};
     msg << "passive arm: straight, s_bar = closest point";
@@ -336,7 +332,7 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
       Problem initial = p;
       initial.prescribed = &scenario.initial;
       const Shot init_shot = Shoot(initial, steps, length);
-      const double s0 = ClosestArcLength(init_shot, p.target_m);
+      const double s0 = ClosestArcLength(init_shot, *p.target_m);
       const double g0 = residual(s0);
       const Root* chosen = nullptr;
       if (g0 > 0.0) {
@@ -382,19 +378,17 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
     sol.kappa_per_m.push_back(shot.kappa_left_per_m[fine]);
   }
   const State& tip = shot.q.back();
-  if (p.has_target) sol.tip_alignment = p.CosAlpha(tip);
-  if (p.has_target && !p.at_infinity) {
-    sol.has_distance = true;
-    sol.distance_to_target_m = (p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
-  }
-  if (p.at_infinity) {
-    sol.theta_closed_form_rad.reserve(sol.s_m.size());
+  if (p.target_m || p.slope) sol.tip_alignment = p.CosAlpha(tip);
+  if (p.target_m) sol.distance_to_target_m = (*p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
+  if (p.slope) {
+    EquilibriumSolution::ClosedForm& closed = sol.closed_form.emplace();
+    closed.theta_rad.reserve(sol.s_m.size());
     for (size_t i = 0; i < sol.s_m.size(); ++i) {
-      const double th = p.active ? TargetAtInfinityTheta(sol.s_m[i], p.slope, p.mu_tilde_per_m, s_bar, p.base_angle_rad,
+      const double th = p.active ? TargetAtInfinityTheta(sol.s_m[i], *p.slope, p.mu_tilde_per_m, s_bar, p.base_angle_rad,
                                                          p.width_m)
                                  : p.base_angle_rad;
-      sol.theta_closed_form_rad.push_back(th);
-      sol.closed_form_max_error_rad = std::max(sol.closed_form_max_error_rad, std::abs(th - sol.theta_rad[i]));
+      closed.theta_rad.push_back(th);
+      closed.max_error_rad = std::max(closed.max_error_rad, std::abs(th - sol.theta_rad[i]));
     }
   }
   return sol;

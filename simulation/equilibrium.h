@@ -23,9 +23,8 @@
 //    defined; this is the equilibrium the arm would settle to if the target
 //    stopped at its initial position.
 //  * Target at infinity with slope m (Sec. IV-C): sin(alpha) from eq. (13),
-//    the closest point is the tip, s_bar = L; distance_to_target_m is not
-//    defined (`has_distance` = false, distance set to 0) and `tip_alignment`
-//    = cos(alpha(L)) measures the pointing; the closed form of Sec. IV-C is
+//    the closest point is the tip, s_bar = L; distance_to_target_m is unset
+//    and `tip_alignment` = cos(alpha(L)) measures the pointing; the closed form of Sec. IV-C is
 //    returned alongside for comparison.
 //  * Passive arm (control unset): no load and no couple, so the static arm
 //    is straight along the base angle (the initial curvature is not a rest
@@ -53,6 +52,7 @@
 // sign(g(s0)); if there is none that way, the root nearest to s0.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,8 +68,8 @@ namespace octoarm::simulation {
 // settling_long_test).
 
 struct EquilibriumOptions {
-  // Number of output elements N (nodes s_i = i L / N); 0 = scenario.rod.elements.
-  int elements = 0;
+  // Number of output elements N (nodes s_i = i L / N); unset: scenario.rod.elements.
+  std::optional<int> elements;
   // Absolute tolerance on the self-consistent s_bar [m].
   double tolerance_m = 1e-10;
   // Least number of RK4 steps over [0, L]; rounded up to a multiple of N.
@@ -89,13 +89,12 @@ struct EquilibriumSolution {
   // At the N + 1 nodes s_i = i L / N.
   std::vector<double> s_m, x_m, y_m, theta_rad, kappa_per_m;
   double s_bar_m = 0.0;
-  // |r_target - r(s_bar)|; meaningful only when has_distance (a finite
-  // target). JSON cannot hold NaN or infinity, so it is 0 otherwise.
-  double distance_to_target_m = 0.0;
-  bool has_distance = false;
+  // |r_target - r(s_bar)| for a point target; unset at infinity and without
+  // a target.
+  std::optional<double> distance_to_target_m;
   // cos(alpha(L)): 1 when the tip points at the target (Prop. 1(ii)); for a
-  // target at infinity from eq. (13). 0 when there is no target.
-  double tip_alignment = 0.0;
+  // target at infinity from eq. (13). Unset without a target.
+  std::optional<double> tip_alignment;
   bool converged = false;
   // Bisection iterations spent on the chosen root.
   int iterations = 0;
@@ -107,11 +106,14 @@ struct EquilibriumSolution {
   bool sharp_indicator = false;
   bool obstacles_ignored = false;
   bool target_moving = false;
-  bool target_at_infinity = false;
-  // Target at infinity only: the Sec. IV-C closed form at the nodes (with
-  // the indicator actually used) and its largest deviation from theta_rad.
-  std::vector<double> theta_closed_form_rad;
-  double closed_form_max_error_rad = 0.0;
+  // Target at infinity only (unset otherwise): the Sec. IV-C closed form at
+  // the nodes (with the indicator actually used) and its largest deviation
+  // from theta_rad.
+  struct ClosedForm {
+    std::vector<double> theta_rad;
+    double max_error_rad = 0.0;
+  };
+  std::optional<ClosedForm> closed_form;
 };
 
 // Solves the static closed loop for `scenario` (see the top of this file).

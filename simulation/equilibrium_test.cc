@@ -154,17 +154,17 @@ TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
       opt.sharp_indicator = true;
       const EquilibriumSolution sol = SolveEquilibrium(sc, opt);
       ASSERT_TRUE(sol.converged);
-      EXPECT_TRUE(sol.target_at_infinity);
-      EXPECT_FALSE(sol.has_distance);
+      ASSERT_TRUE(sol.closed_form.has_value());
+      EXPECT_FALSE(sol.distance_to_target_m.has_value());
       EXPECT_DOUBLE_EQ(sol.s_bar_m, 0.2);
       ASSERT_EQ(sol.theta_rad.size(), 101u);
       double err = 0.0;
       for (size_t i = 0; i < sol.s_m.size(); ++i)
         err = std::max(err, std::abs(sol.theta_rad[i] - PaperClosedForm(sol.s_m[i], m, mu, 0.2)));
       EXPECT_LT(err, 1e-3) << "m " << m << " mu " << mu;
-      EXPECT_LT(sol.closed_form_max_error_rad, 1e-3);
+      EXPECT_LT(sol.closed_form->max_error_rad, 1e-3);
       // Tip alignment cos(alpha(L)) = cos(atan(m) - theta(L)).
-      EXPECT_NEAR(sol.tip_alignment, std::cos(std::atan(m) - PaperClosedForm(0.2, m, mu, 0.2)), 1e-6);
+      EXPECT_NEAR(sol.tip_alignment.value(), std::cos(std::atan(m) - PaperClosedForm(0.2, m, mu, 0.2)), 1e-6);
       worst = std::max(worst, err);
     }
   }
@@ -178,8 +178,9 @@ TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
     Scenario sc = BaseScenario(30.0);
     sc.target->at_infinity_slope = 1.0;
     const EquilibriumSolution sol = SolveEquilibrium(sc);
-    ASSERT_EQ(sol.theta_closed_form_rad.size(), sol.theta_rad.size());
-    EXPECT_LT(sol.closed_form_max_error_rad, 1e-6);
+    ASSERT_TRUE(sol.closed_form.has_value());
+    ASSERT_EQ(sol.closed_form->theta_rad.size(), sol.theta_rad.size());
+    EXPECT_LT(sol.closed_form->max_error_rad, 1e-6);
     EXPECT_FALSE(sol.sharp_indicator);
     // Near the tip (s_bar = L) the indicator is about 1/2: kappa(L) = 15 sin(alpha(L)).
     EXPECT_NEAR(sol.kappa_per_m.back(),
@@ -203,7 +204,8 @@ TEST(SolveEquilibrium, SmoothIndicatorIsCloseToSharp) {
   std::printf(
       "target (0.1, 0.1), mu 30: sharp s_bar %.5f |rho| %.3e; smootherstep w %g s_bar %.5f |rho| %.3e; "
       "max position difference %.3e m\n",
-      a.s_bar_m, a.distance_to_target_m, sc.control->indicator_width_m, b.s_bar_m, b.distance_to_target_m, diff);
+      a.s_bar_m, a.distance_to_target_m.value(), sc.control->indicator_width_m, b.s_bar_m,
+      b.distance_to_target_m.value(), diff);
   EXPECT_LT(diff, 5e-3);
 }
 
@@ -221,17 +223,17 @@ TEST(SolveEquilibrium, Prop1InReachDistanceDecreasesWithGain) {
     const EquilibriumSolution sol = SolveEquilibrium(sc, opt);
     const EquilibriumSolution smooth = SolveEquilibrium(sc);
     ASSERT_TRUE(sol.converged) << sol.message;
-    ASSERT_TRUE(sol.has_distance);
-    std::printf("%8.0f   %10.5f   %.3e   %.3e\n", mu, sol.s_bar_m, sol.distance_to_target_m,
-                smooth.distance_to_target_m);
-    EXPECT_LT(sol.distance_to_target_m, previous) << "mu " << mu;
-    previous = sol.distance_to_target_m;
+    ASSERT_TRUE(sol.distance_to_target_m.has_value());
+    const double distance = *sol.distance_to_target_m;
+    std::printf("%8.0f   %10.5f   %.3e   %.3e\n", mu, sol.s_bar_m, distance, smooth.distance_to_target_m.value());
+    EXPECT_LT(distance, previous) << "mu " << mu;
+    previous = distance;
     EXPECT_LT(sol.s_bar_m, 0.2);
     // Independent distance: the node nearest to s_bar bounds it from above.
     double node_min = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < sol.x_m.size(); ++i)
       node_min = std::min(node_min, (target - Eigen::Vector2d(sol.x_m[i], sol.y_m[i])).norm());
-    EXPECT_LE(sol.distance_to_target_m, node_min + 1e-12);
+    EXPECT_LE(distance, node_min + 1e-12);
     // kappa = mu sin(alpha) with alpha from positions (2nd-order differences:
     // error ~ h^2 kappa^2 / 6 relative, and larger where rho ~ h near the target).
     const double h = 0.2 / 400;
@@ -268,13 +270,13 @@ TEST(SolveEquilibrium, Prop1OutOfReachPointsAtTarget) {
     const size_t n = sol.x_m.size();
     const double c = std::cos(AlphaFromPositions(sol, n - 1, target));
     std::printf("%8.0f   %.6f\n", mu, c);
-    EXPECT_NEAR(sol.tip_alignment, c, 1e-4);
+    EXPECT_NEAR(sol.tip_alignment.value(), c, 1e-4);
     EXPECT_GT(c, previous);
     previous = c;
     if (mu >= 20.0) {
       EXPECT_GE(c, 0.99);
     }
-    EXPECT_NEAR(sol.distance_to_target_m, (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(), 1e-12);
+    EXPECT_NEAR(sol.distance_to_target_m.value(), (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(), 1e-12);
   }
 }
 
@@ -295,7 +297,7 @@ TEST(SolveEquilibrium, SBarIsSelfConsistent) {
         ASSERT_TRUE(sol.converged) << target.transpose() << " mu " << mu << " sharp " << sharp << ": " << sol.message;
         double kappa_max = 0.0;
         for (double k : sol.kappa_per_m) kappa_max = std::max(kappa_max, std::abs(k));
-        const double bound = sol.distance_to_target_m * 0.2 / 400 * kappa_max + 1e-7;
+        const double bound = sol.distance_to_target_m.value() * 0.2 / 400 * kappa_max + 1e-7;
         EXPECT_NEAR(PolylineClosest(sol, target), sol.s_bar_m, bound)
             << target.transpose() << " mu " << mu << " sharp " << sharp << ": " << sol.message;
       }
@@ -309,7 +311,7 @@ TEST(SolveEquilibrium, TargetOnAxisKeepsArmStraight) {
   const EquilibriumSolution sol = SolveEquilibrium(FiniteTarget(0.1, 0.0, 30.0));
   ASSERT_TRUE(sol.converged);
   EXPECT_NEAR(sol.s_bar_m, 0.1, 1e-9);
-  EXPECT_NEAR(sol.distance_to_target_m, 0.0, 1e-9);
+  EXPECT_NEAR(sol.distance_to_target_m.value(), 0.0, 1e-9);
   for (size_t i = 0; i < sol.s_m.size(); ++i) {
     EXPECT_NEAR(sol.y_m[i], 0.0, 1e-12);
     EXPECT_NEAR(sol.x_m[i], sol.s_m[i], 1e-12);

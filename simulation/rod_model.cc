@@ -169,8 +169,8 @@ void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Ei
 
 void ComputeControl(const RodModel& model, double t_s, RodEval* e) {
   const int n = model.n;
-  e->has_target = model.target.has_value() && !model.target->AtInfinity();
-  e->target_m = e->has_target ? model.target->PositionAt(t_s) : Eigen::Vector2d::Zero();
+  e->target_m.reset();
+  if (model.target.has_value() && !model.target->AtInfinity()) e->target_m = model.target->PositionAt(t_s);
   if (!model.target.has_value()) {
     e->s_bar_m = 0.0;
     e->sin_alpha.setZero();
@@ -188,9 +188,9 @@ void ComputeControl(const RodModel& model, double t_s, RodEval* e) {
       e->cos_alpha[i] = b.cos_alpha;
     }
   } else {
-    e->s_bar_m = ClosestArcLength(e->position_m, model.h_m, e->target_m);
+    e->s_bar_m = ClosestArcLength(e->position_m, model.h_m, *e->target_m);
     for (int i = 0; i <= n; ++i) {
-      const Bearing b = BearingTo(e->tangent.col(i), e->position_m.col(i), e->target_m);
+      const Bearing b = BearingTo(e->tangent.col(i), e->position_m.col(i), *e->target_m);
       e->sin_alpha[i] = b.sin_alpha;
       e->cos_alpha[i] = b.cos_alpha;
     }

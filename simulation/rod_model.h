@@ -82,8 +82,7 @@ struct RodEval {
 
   // Sensing and control (eqs. 4-7) at every node.
   double s_bar_m = 0.0;
-  Eigen::Vector2d target_m = Eigen::Vector2d::Zero();
-  bool has_target = false;
+  std::optional<Eigen::Vector2d> target_m;  // a point target's position; unset at infinity or without one.
   Eigen::VectorXd sin_alpha, cos_alpha;  // signed bearing, eq. (5).
   Eigen::VectorXd u_n_m;                 // u = -mu sin(alpha), eq. (6); zero when passive.
 

@@ -68,8 +68,8 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
   f.kappa_per_m[n] = 0.0;
   if (with_control) f.u.assign(eval->u_n_m.data(), eval->u_n_m.data() + n + 1);
   f.s_bar_m = eval->s_bar_m;
-  f.target_m = eval->target_m;
-  f.has_target = eval->has_target;
+  f.target_m = eval->target_m.value_or(Eigen::Vector2d::Zero());
+  f.has_target = eval->target_m.has_value();
   return f;
 }
 
@@ -86,6 +86,7 @@ void SimulationOptions::Check(const OptionsCheck& check) const {
                "<= initial_step_s = " + FormatNumber(initial_step_s))
       .AtLeast("max_newton_iterations", max_newton_iterations, 1)
       .AtLeast("max_steps", static_cast<double>(max_steps), 1);
+  if (max_step_s.has_value()) check.Positive("max_step_s", *max_step_s);
 }
 
 std::string SimulationSummary::BriefReport() const {
@@ -142,7 +143,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
   if (!integrator.Initialize(0.0, q0, v0) || !q0.allFinite()) diverge(0.0, "non-finite initial state");
 
   const bool adaptive = !scenario.time.dt_s.has_value();
-  const double max_step = options.max_step_s > 0.0 ? options.max_step_s : interval;
+  const double max_step = options.max_step_s.value_or(interval);
   double dt = adaptive ? std::min(options.initial_step_s, max_step) : *scenario.time.dt_s;
   summary.min_step_s = std::numeric_limits<double>::infinity();
   double last_progress = 0.0;
@@ -241,8 +242,6 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     ComputeKinematics(model, integrator.q(), integrator.v(), &frame_eval);
     ClosestArcLength(frame_eval.position_m, model.h_m, last.target_m, &distance);
     summary.final_distance_to_target_m = distance;
-  } else {
-    summary.final_distance_to_target_m = std::numeric_limits<double>::quiet_NaN();
   }
   summary.wall_seconds = elapsed();
   if (options.progress) options.progress(summary.simulated_s, summary.steps);

@@ -12,6 +12,7 @@
 //   if (result.summary.diverged) { ... result.summary.divergence_reason ... }
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "core/check.h"
@@ -36,11 +37,11 @@ struct SimulationOptions {
   // blow-up: the run stops as diverged.
   double blowup_penetration_ratio = 1.0;
 
-  // Automatic step size: first trial step and bounds. max_step_s <= 0 means
-  // the output interval.
+  // Automatic step size: first trial step and bounds; max_step_s unset: the
+  // output interval.
   double initial_step_s = 1e-4;
   double min_step_s = 1e-10;
-  double max_step_s = 0.0;
+  std::optional<double> max_step_s;
   int max_newton_iterations = 12;  // per implicit stage.
   long max_steps = 100'000'000;     // a safety net: more steps is a divergence.
 
@@ -61,8 +62,9 @@ struct SimulationSummary {
   double wall_seconds = 0.0;
   double max_penetration_ratio = 0.0;  // deepest obstacle penetration / local radius, over all steps.
   int warnings = 0;                    // penetration above 5 % of the local radius, counted per step.
-  // At the final state (NaN without a point target).
-  double final_distance_to_target_m = 0.0;
+  // At the final state: the distance from a point target to the arm (unset
+  // without one) and the closest point s_bar.
+  std::optional<double> final_distance_to_target_m;
   double final_s_bar_m = 0.0;
 
   // One line: steps, rejections, wall time, real-time factor, contact, outcome.
