@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+
+#include "core/polyline.h"
 
 namespace octoarm::simulation {
 
@@ -40,23 +41,10 @@ double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m) {
 
 double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,
                         const Eigen::Vector2d& target_m, double* distance_m) {
-  double best_d2 = std::numeric_limits<double>::infinity();
-  double best_s = 0.0;
-  const int n = static_cast<int>(position_m.cols()) - 1;
-  for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d p = position_m.col(j);
-    const Eigen::Vector2d e = position_m.col(j + 1) - p;
-    const double e2 = e.squaredNorm();
-    const double t = e2 > 0.0 ? std::clamp((target_m - p).dot(e) / e2, 0.0, 1.0) : 0.0;
-    const double d2 = (target_m - p - t * e).squaredNorm();
-    // Strictly smaller: on a tie the proximal point wins.
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best_s = (j + t) * h_m;
-    }
-  }
-  if (distance_m != nullptr) *distance_m = std::sqrt(best_d2);
-  return best_s;
+  // Every segment is projected on; on a tie the proximal point wins.
+  const PolylineProjection nearest = ProjectOntoPolyline(target_m, position_m);
+  if (distance_m != nullptr) *distance_m = nearest.distance;
+  return (nearest.segment + nearest.fraction) * h_m;
 }
 
 Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m,

@@ -20,8 +20,9 @@ double SmoothIndicator(double s_m, double s_bar_m, double width_m);
 double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m);
 
 // The closest point to `target_m` on the polyline through the nodes
-// `position_m` (2 x (n+1), spacing h_m): every segment is projected on, so
-// s_bar is continuous along segments, not snapped to nodes (Sec. III-A).
+// `position_m` (2 x (n+1), spacing h_m): every segment is projected on
+// (core/polyline.h; on a tie the proximal point wins), so s_bar is
+// continuous along segments, not snapped to nodes (Sec. III-A).
 // Returns s_bar; writes the distance rho(s_bar) when `distance_m` is set.
 double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,
                         const Eigen::Vector2d& target_m, double* distance_m = nullptr);

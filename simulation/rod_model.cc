@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/polyline.h"
 #include "core/units.h"
 #include "simulation/control.h"
 
@@ -224,13 +225,12 @@ void ComputeContacts(const RodModel& model, RodEval* e) {
   for (const Obstacle& disc : model.obstacles) {
     for (int j = 0; j < n; ++j) {
       const Eigen::Vector2d p = e->position_m.col(j);
-      const Eigen::Vector2d seg = e->position_m.col(j + 1) - p;
       const double r_max = std::max(model.node_radius_m[j], model.node_radius_m[j + 1]);
       // Cheap rejection: the disc is farther than the segment's reach.
       if ((disc.center_m - p).norm() > disc.radius_m + r_max + model.h_m) continue;
-      const double t = std::clamp((disc.center_m - p).dot(seg) / seg.squaredNorm(), 0.0, 1.0);
-      const Eigen::Vector2d closest = p + t * seg;
-      const Eigen::Vector2d away = closest - disc.center_m;
+      const SegmentProjection foot = ProjectOntoSegment(disc.center_m, p, e->position_m.col(j + 1));
+      const double t = foot.fraction;
+      const Eigen::Vector2d away = foot.nearest - disc.center_m;
       const double d = away.norm();
       const double r_local = (1.0 - t) * model.node_radius_m[j] + t * model.node_radius_m[j + 1];
       const double depth = disc.radius_m + r_local - d;
