@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "core/polyline.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
 
@@ -20,20 +21,18 @@ namespace {
 
 Eigen::Vector2d Node(const ArmFrame& f, int i) { return {f.x_m[i], f.y_m[i]}; }
 
+std::vector<Eigen::Vector2d> Centerline(const ArmFrame& f) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < f.x_m.size(); ++i) points.push_back(Node(f, static_cast<int>(i)));
+  return points;
+}
+
 // Distance from p to the frame's centerline polyline; *s_at the arc length.
 double DistanceToArm(const ArmFrame& f, double length_m, const Eigen::Vector2d& p, double* s_at = nullptr) {
   const int n = static_cast<int>(f.x_m.size()) - 1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d a = Node(f, j), e = Node(f, j + 1) - a;
-    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    const double d = (p - a - t * e).norm();
-    if (d < best) {
-      best = d;
-      if (s_at != nullptr) *s_at = (j + t) * length_m / n;
-    }
-  }
-  return best;
+  const PolylineProjection nearest = ProjectOntoPolyline(p, Centerline(f));
+  if (s_at != nullptr) *s_at = (nearest.segment + nearest.fraction) * length_m / n;
+  return nearest.distance;
 }
 
 // Arc length of the curvature peak over interior nodes.
@@ -157,11 +156,10 @@ double PenetrationRatio(const ArmFrame& f, const Scenario& s, const Obstacle& di
   const int n = static_cast<int>(f.x_m.size()) - 1;
   double worst = -std::numeric_limits<double>::infinity();
   for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d p = Node(f, j), e = Node(f, j + 1) - p;
-    const double t = std::clamp((disc.center_m - p).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    const double s_at = (j + t) * s.rod.length_m / n;
+    const SegmentProjection foot = ProjectOntoSegment(disc.center_m, Node(f, j), Node(f, j + 1));
+    const double s_at = (j + foot.fraction) * s.rod.length_m / n;
     const double gamma = s.rod.base_radius_m + (s.rod.tip_radius_m - s.rod.base_radius_m) * s_at / s.rod.length_m;
-    const double depth = disc.radius_m + gamma - (disc.center_m - p - t * e).norm();
+    const double depth = disc.radius_m + gamma - std::sqrt(foot.squared_distance);
     worst = std::max(worst, depth / gamma);
   }
   return worst;

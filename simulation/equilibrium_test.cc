@@ -6,6 +6,7 @@
 #include "simulation/equilibrium.h"
 
 #include "core/error.h"
+#include "core/polyline.h"
 #include "simulation/control.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 namespace octoarm::simulation {
 namespace {
@@ -61,18 +63,11 @@ double AlphaFromPositions(const EquilibriumSolution& sol, size_t i, const Eigen:
 
 // Closest arc length on the returned polyline (projection on each segment).
 double PolylineClosest(const EquilibriumSolution& sol, const Eigen::Vector2d& target) {
-  double best_d = std::numeric_limits<double>::infinity(), best_s = 0.0;
-  for (size_t i = 0; i + 1 < sol.x_m.size(); ++i) {
-    const Eigen::Vector2d p(sol.x_m[i], sol.y_m[i]), q(sol.x_m[i + 1], sol.y_m[i + 1]);
-    const Eigen::Vector2d d = q - p;
-    const double u = std::clamp((target - p).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    const double dist = (target - (p + u * d)).norm();
-    if (dist < best_d) {
-      best_d = dist;
-      best_s = sol.s_m[i] + u * (sol.s_m[i + 1] - sol.s_m[i]);
-    }
-  }
-  return best_s;
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < sol.x_m.size(); ++i) points.emplace_back(sol.x_m[i], sol.y_m[i]);
+  const PolylineProjection nearest = ProjectOntoPolyline(target, points);
+  const size_t i = static_cast<size_t>(nearest.segment);
+  return sol.s_m[i] + nearest.fraction * (sol.s_m[i + 1] - sol.s_m[i]);
 }
 
 // The indicator the equilibrium shares with the dynamics (control.h): the

@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "core/polyline.h"
 #include "simulation/equilibrium.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
@@ -25,15 +27,11 @@ namespace {
 
 Eigen::Vector2d Node(const ArmFrame& f, size_t i) { return {f.x_m[i], f.y_m[i]}; }
 
-// Distance from p to the frame's centerline polyline.
-double DistanceToArm(const ArmFrame& f, const Eigen::Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j + 1 < f.x_m.size(); ++j) {
-    const Eigen::Vector2d a = Node(f, j), e = Node(f, j + 1) - a;
-    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (p - a - t * e).norm());
-  }
-  return best;
+// Distance from p to the polyline through (x, y).
+double DistanceToPolyline(const std::vector<double>& x, const std::vector<double>& y, const Eigen::Vector2d& p) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < x.size(); ++i) points.emplace_back(x[i], y[i]);
+  return ProjectOntoPolyline(p, points).distance;
 }
 
 struct Comparison {
@@ -61,14 +59,8 @@ Comparison SettleAndCompare(const char* label, Scenario s, double duration_s, Eq
     c.max_speed_m_per_s = std::max(c.max_speed_m_per_s, std::hypot(last.vx_m_per_s[i], last.vy_m_per_s[i]));
   }
   const Eigen::Vector2d target = s.target->position_m;
-  c.distance_dynamic_m = DistanceToArm(last, target);
-  double d_static = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j + 1 < eq.x_m.size(); ++j) {
-    const Eigen::Vector2d a(eq.x_m[j], eq.y_m[j]), e = Eigen::Vector2d(eq.x_m[j + 1], eq.y_m[j + 1]) - a;
-    const double t = std::clamp((target - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    d_static = std::min(d_static, (target - a - t * e).norm());
-  }
-  c.distance_static_m = d_static;
+  c.distance_dynamic_m = DistanceToPolyline(last.x_m, last.y_m, target);
+  c.distance_static_m = DistanceToPolyline(eq.x_m, eq.y_m, target);
   std::printf(
       "%-40s t = %4.0f s: s_bar dyn %.4f / eq %.4f m, error active %.3f mm, whole %.3f mm, "
       "|rho| dyn %.3f / eq %.3f mm, max speed %.2e m/s, %ld steps, %.2f s wall\n",
