@@ -42,6 +42,39 @@ double IntegratedCurvature(const InitialState& initial, double s_m) {
 
 Eigen::Vector2d Perp(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
 
+// The mean of two adjacent elements at their common node: for angles the
+// arithmetic mean, for unit vectors the bisector (the other element's
+// direction when the two are opposite).
+double NodeMean(double a, double b) { return 0.5 * (a + b); }
+Eigen::Vector2d NodeMean(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d sum = a + b;
+  const double norm = sum.norm();
+  return norm > 0.0 ? Eigen::Vector2d(sum / norm) : b;
+}
+double Turned(double angle_rad, double turn_rad) { return angle_rad + turn_rad; }
+Eigen::Vector2d Turned(const Eigen::Vector2d& direction, double turn_rad) {
+  const double c = std::cos(turn_rad), s = std::sin(turn_rad);
+  return {c * direction.x() - s * direction.y(), s * direction.x() + c * direction.y()};
+}
+
+// The element-to-node rule, for element angles (Value = double) and their
+// unit vectors (Value = Eigen::Vector2d, from the cos and sin the kinematics
+// has computed, so no further trigonometry): `base` at node 0, NodeMean of
+// elements i - 1 and i at node i = 1..n-1, and at node n the last element
+// per `tip`. set(i, value) stores node i.
+template <typename Value, typename ElementAt, typename SetNode>
+void ElementsToNodes(const RodModel& model, const Value& base, ElementAt element, NodeTip tip,
+                     double last_kappa_per_m, SetNode set) {
+  const int n = model.n;
+  set(0, base);
+  for (int i = 1; i < n; ++i) set(i, NodeMean(element(i - 1), element(i)));
+  if (tip == NodeTip::kLastElement) {
+    set(n, element(n - 1));
+  } else {
+    set(n, Turned(element(n - 1), model.h_m * last_kappa_per_m / 8.0));
+  }
+}
+
 }  // namespace
 
 RodModel RodModel::FromScenario(const Scenario& scenario) {
@@ -111,6 +144,15 @@ Eigen::VectorXd RodModel::InitialAngles(const InitialState& initial) const {
   return q;
 }
 
+std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip,
+                               double last_kappa_per_m) {
+  std::vector<double> theta(model.n + 1);
+  ElementsToNodes(
+      model, model.base_angle_rad, [&](int j) { return q[j]; }, tip, last_kappa_per_m,
+      [&](int i, double angle) { theta[i] = angle; });
+  return theta;
+}
+
 void RodEval::Resize(int n) {
   cos_theta.resize(n);
   sin_theta.resize(n);
@@ -149,16 +191,10 @@ void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Ei
     e->centripetal_m_per_s2(0, j + 1) = e->centripetal_m_per_s2(0, j) - h * c * w2;
     e->centripetal_m_per_s2(1, j + 1) = e->centripetal_m_per_s2(1, j) - h * s * w2;
   }
-  e->tangent(0, 0) = std::cos(model.base_angle_rad);
-  e->tangent(1, 0) = std::sin(model.base_angle_rad);
-  for (int i = 1; i < n; ++i) {
-    // The bisector of the two adjacent element tangents.
-    Eigen::Vector2d t(e->cos_theta[i - 1] + e->cos_theta[i], e->sin_theta[i - 1] + e->sin_theta[i]);
-    const double norm = t.norm();
-    e->tangent.col(i) = norm > 0.0 ? Eigen::Vector2d(t / norm) : Eigen::Vector2d(e->cos_theta[i], e->sin_theta[i]);
-  }
-  e->tangent(0, n) = e->cos_theta[n - 1];
-  e->tangent(1, n) = e->sin_theta[n - 1];
+  ElementsToNodes(
+      model, Eigen::Vector2d(std::cos(model.base_angle_rad), std::sin(model.base_angle_rad)),
+      [&](int j) { return Eigen::Vector2d(e->cos_theta[j], e->sin_theta[j]); }, NodeTip::kLastElement, 0.0,
+      [&](int i, const Eigen::Vector2d& t) { e->tangent.col(i) = t; });
 
   // Discrete curvature at the couple points; the tip (entry n) has none.
   for (int k = 0; k < n; ++k) {

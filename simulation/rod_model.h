@@ -103,6 +103,26 @@ struct RodEval {
   void Resize(int n);
 };
 
+// How the tip node continues the last element when element angles become
+// node values. Base and interior nodes have one rule (the clamp angle; the
+// bisector of the two adjacent elements); the tip has two on purpose:
+enum class NodeTip {
+  // The last element's own direction. The dynamics' tangent: the tip node
+  // ends that straight element, so its drag and its bearing to the target
+  // act along it, as the discrete equations of motion have it.
+  kLastElement,
+  // The last element's angle plus the turn over its distal half with kappa
+  // falling linearly from kappa_{n-1} to 0 at the free tip, h kappa_{n-1} / 8:
+  // the continuous theta(L) to second order. The output frames' theta.
+  kHalfElementTurn,
+};
+
+// Tangent angles at the n + 1 nodes from the element angles q; the tip by
+// `tip`, with `last_kappa_per_m` = kappa_{n-1} for kHalfElementTurn.
+// ComputeKinematics gives the unit tangents by the same rule (kLastElement).
+std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip,
+                               double last_kappa_per_m = 0.0);
+
 // Stages of one evaluation, in the order of MuJoCo's step: kinematics, then
 // the controller (which sees same-stage positions), then the forces.
 void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

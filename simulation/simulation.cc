@@ -46,8 +46,6 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
   f.t_s = t_s;
   f.x_m.resize(n + 1);
   f.y_m.resize(n + 1);
-  f.theta_rad.resize(n + 1);
-  f.kappa_per_m.resize(n + 1);
   f.vx_m_per_s.resize(n + 1);
   f.vy_m_per_s.resize(n + 1);
   for (int i = 0; i <= n; ++i) {
@@ -56,16 +54,9 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
     f.vx_m_per_s[i] = eval->velocity_m_per_s(0, i);
     f.vy_m_per_s[i] = eval->velocity_m_per_s(1, i);
   }
-  // Element angles to nodes: the clamp angle at the base, the mean of the two
-  // adjacent elements inside, and at the tip the last element plus the turn
-  // over the last half element with kappa falling linearly to 0.
-  f.theta_rad[0] = model.base_angle_rad;
-  for (int i = 1; i < n; ++i) f.theta_rad[i] = 0.5 * (q[i - 1] + q[i]);
-  f.theta_rad[n] = q[n - 1] + model.h_m * eval->kappa_per_m[n - 1] / 8.0;
-  // Couple-point curvature to nodes: node k is couple point k (k = 0 the
-  // clamp cell's value), kappa(L) = 0.
-  for (int i = 0; i < n; ++i) f.kappa_per_m[i] = eval->kappa_per_m[i];
-  f.kappa_per_m[n] = 0.0;
+  f.theta_rad = NodeAngles(model, q, NodeTip::kHalfElementTurn, eval->kappa_per_m[n - 1]);
+  // Node k is couple point k (k = 0 the clamp cell's value); kappa(L) = 0.
+  f.kappa_per_m.assign(eval->kappa_per_m.data(), eval->kappa_per_m.data() + n + 1);
   if (with_control) f.u.assign(eval->u_n_m.data(), eval->u_n_m.data() + n + 1);
   f.s_bar_m = eval->s_bar_m;
   f.target_m = eval->target_m.value_or(Eigen::Vector2d::Zero());
