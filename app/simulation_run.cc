@@ -16,14 +16,7 @@
 namespace octoarm::app {
 namespace {
 
-// The arm reaches a point target when the target touches its surface: the
-// centerline distance at s_bar is within the local radius there.
-bool Reached(const Scenario& scenario, const simulation::SimulationSummary& summary) {
-  if (!scenario.target || scenario.target->AtInfinity()) return false;
-  return *summary.final_distance_to_target_m <= scenario.rod.RadiusAt(summary.final_s_bar_m);
-}
-
-nlohmann::json SummaryToJson(const Scenario& scenario, const simulation::SimulationResult& result) {
+nlohmann::json SummaryToJson(const simulation::SimulationResult& result) {
   const simulation::SimulationSummary& summary = result.summary;
   const ArmFrame& last = result.trajectory.frames.back();
   return {{"final_distance_to_target",
@@ -31,7 +24,7 @@ nlohmann::json SummaryToJson(const Scenario& scenario, const simulation::Simulat
                                               : nlohmann::json(nullptr)},
           {"final_s_bar", summary.final_s_bar_m},
           {"tip", {last.x_m.back(), last.y_m.back()}},
-          {"reached", Reached(scenario, summary)},
+          {"reached", summary.reached},
           {"steps", summary.steps},
           {"rejected_steps", summary.rejected_steps},
           {"newton_iterations", summary.newton_iterations},
@@ -94,7 +87,7 @@ nlohmann::json SimulationToJson(const Scenario& scenario, const SimulationRun& r
                                    {"speed", at_s_bar.speed_m_per_s},
                                    {"speed_filtered", at_s_bar.speed_filtered_m_per_s}};
   }
-  body["summary"] = SummaryToJson(scenario, result);
+  body["summary"] = SummaryToJson(result);
   body["scenario"] = io::ScenarioToJson(scenario);
   body["solver"] = SolverToJson(run.options);
   const simulation::SimulationSummary& summary = result.summary;

@@ -51,6 +51,17 @@ SimulationResult RunCase(const Scenario& s) {
   return r;
 }
 
+// The target touches the arm when it lies within the local radius of the
+// closest point: gamma(0.1 m) = 5.5 mm for the paper's taper (10 -> 1 mm).
+TEST(TouchesTarget, WithinTheLocalRadiusAtTheClosestPoint) {
+  const RodParameters rod = testing::PaperArm("touch").rod;
+  EXPECT_TRUE(TouchesTarget(rod, 0.0, 0.1));
+  EXPECT_TRUE(TouchesTarget(rod, 0.0054, 0.1));
+  EXPECT_FALSE(TouchesTarget(rod, 0.0056, 0.1));
+  EXPECT_TRUE(TouchesTarget(rod, 0.0099, 0.0));
+  EXPECT_FALSE(TouchesTarget(rod, 0.0011, 0.2));
+}
+
 TEST(Cases, BendFormationReachesTheTarget) {
   const Scenario s = testing::BendFormation();
   const SimulationResult r = RunCase(s);
@@ -58,6 +69,7 @@ TEST(Cases, BendFormationReachesTheTarget) {
   const double d = DistanceToArm(last, s.rod.length_m, s.target->position_m);
   std::printf("bend formation: |rho(s_bar)| = %.3f mm at t = %.1f s\n", 1e3 * d, last.t_s);
   EXPECT_LT(d, 2e-3);  // Prop. 1(i).
+  EXPECT_TRUE(r.summary.reached);
   // The arm curled toward the target (counter-clockwise): positive base curvature.
   EXPECT_GT(last.kappa_per_m[0], 0.0);
   // The part beyond s_bar stays passive: u vanishes a width past s_bar.
@@ -105,12 +117,15 @@ TEST(Cases, BendPropagationEndsPointingAtTheTarget) {
   ExpectBendPropagatesAndPoints(r, s);
   // Out of reach: the arm ends straight, s_bar at the tip.
   EXPECT_NEAR(r.trajectory.frames.back().s_bar_m, s.rod.length_m, 1e-9);
+  EXPECT_FALSE(r.summary.reached);
 }
 
 TEST(Cases, TargetAtInfinityPropagatesTheBend) {
   const Scenario s = testing::TargetAtInfinity();
   const SimulationResult r = RunCase(s);
   ExpectBendPropagatesAndPoints(r, s);
+  EXPECT_FALSE(r.summary.final_distance_to_target_m.has_value());
+  EXPECT_FALSE(r.summary.reached);  // no point to reach
 }
 
 TEST(Cases, ObstacleIsPassedWithoutPenetration) {

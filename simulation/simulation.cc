@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
 #include "simulation/control.h"
 #include "simulation/integrator.h"
 #include "simulation/rod_model.h"
+#include "simulation/step_control.h"
 
 namespace octoarm::simulation {
 namespace {
@@ -64,6 +66,162 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
   return f;
 }
 
+// The time loop of one run: the integrator, the step size and the summary
+// it fills. Each attempted step is accepted or rejected; a step that ends
+// the run records why in the summary (step_control.h has the rules).
+class TimeLoop {
+ public:
+  TimeLoop(const RodModel& model, const Scenario& scenario, const SimulationOptions& options,
+           std::chrono::steady_clock::time_point wall_start, SimulationSummary* summary)
+      : model_(model),
+        rod_(scenario.rod),
+        options_(options),
+        summary_(*summary),
+        integrator_(model, Settings(scenario, options)),
+        wall_start_(wall_start),
+        with_control_(model.control.has_value() && model.target.has_value()),
+        adaptive_(!scenario.time.dt_s.has_value()),
+        interval_s_(scenario.time.output_interval_s),
+        max_step_s_(options.max_step_s.value_or(interval_s_)),
+        dt_s_(adaptive_ ? std::min(options.initial_step_s, max_step_s_) : *scenario.time.dt_s) {
+    scratch_.Resize(model.n);
+    summary_.min_step_s = std::numeric_limits<double>::infinity();
+  }
+
+  const TrBdf2Integrator& integrator() const { return integrator_; }
+
+  // The output frame of the state (q, v) at t_s.
+  ArmFrame Frame(double t_s, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    return MakeFrame(model_, t_s, q, v, with_control_, &scratch_);
+  }
+
+  // Sets the initial state; false (the run diverged) when it is not finite.
+  bool Start(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0) {
+    // Initialize first: it also sets the state Finish reads.
+    if (!integrator_.Initialize(0.0, q0, v0) || !q0.allFinite()) return Diverge(0.0, "non-finite initial state");
+    return true;
+  }
+
+  // Integrates up to the output time t_out_s; false when the run diverged on the way.
+  bool AdvanceTo(double t_out_s) {
+    while (t_out_s - integrator_.t_s() > 1e-12 * interval_s_) {
+      if (!AttemptStep(NextTrialStep(t_out_s - integrator_.t_s(), dt_s_, adaptive_))) return false;
+      ReportProgress(false);
+    }
+    return true;
+  }
+
+  // Completes the summary from the last frame and the final state.
+  void Finish(const ArmFrame& last) {
+    summary_.simulated_s = summary_.diverged ? summary_.diverged_at_s : last.t_s;
+    if (!std::isfinite(summary_.min_step_s)) summary_.min_step_s = 0.0;
+    summary_.final_s_bar_m = last.s_bar_m;
+    if (last.has_target) {
+      double distance = 0.0;
+      ComputeKinematics(model_, integrator_.q(), integrator_.v(), &scratch_);
+      ClosestArcLength(scratch_.position_m, model_.h_m, last.target_m, &distance);
+      summary_.final_distance_to_target_m = distance;
+      summary_.reached = TouchesTarget(rod_, distance, summary_.final_s_bar_m);
+    }
+    summary_.wall_seconds = Elapsed();
+    ReportProgress(true);
+  }
+
+ private:
+  static IntegratorSettings Settings(const Scenario& scenario, const SimulationOptions& options) {
+    IntegratorSettings settings;
+    settings.tolerance_m = scenario.time.tolerance;
+    settings.max_newton_iterations = options.max_newton_iterations;
+    return settings;
+  }
+
+  // One attempted step; false when it ends the run.
+  bool AttemptStep(const TrialStep& trial) {
+    const StepStatus status = integrator_.Attempt(trial.dt_s, adaptive_);
+    summary_.newton_iterations += integrator_.last_newton_iterations();
+    if (status == StepStatus::kNonFinite) return Diverge(integrator_.t_s(), "non-finite state");
+    const bool newton_ok = status == StepStatus::kAccepted;
+    const double err = newton_ok ? integrator_.error_ratio() : std::numeric_limits<double>::infinity();
+    if (newton_ok && (!adaptive_ || err <= 1.0)) return Accept(trial, err);
+    return Reject(trial, newton_ok, err);
+  }
+
+  bool Accept(const TrialStep& trial, double err) {
+    integrator_.Commit();
+    ++summary_.steps;
+    if (!trial.clipped) {
+      summary_.min_step_s = std::min(summary_.min_step_s, trial.dt_s);
+      summary_.max_step_s = std::max(summary_.max_step_s, trial.dt_s);
+    }
+    if (!CheckContact()) return false;
+    if (adaptive_) dt_s_ = StepSizeAfterAcceptance(err, trial.dt_s, dt_s_, trial.clipped, max_step_s_);
+    if (summary_.steps >= options_.max_steps) return Diverge(integrator_.t_s(), "step limit reached");
+    return true;
+  }
+
+  bool Reject(const TrialStep& trial, bool newton_ok, double err) {
+    ++summary_.rejected_steps;
+    if (adaptive_) dt_s_ = StepSizeAfterRejection(newton_ok, err, trial.dt_s);
+    const std::optional<std::string> reason =
+        RejectionDivergence(adaptive_, newton_ok, trial.dt_s, dt_s_, options_.min_step_s);
+    return reason ? Diverge(integrator_.t_s(), *reason) : true;
+  }
+
+  // Contact diagnostics at the end of an accepted step (the last Newton
+  // evaluation); false on a contact blow-up.
+  bool CheckContact() {
+    if (model_.obstacles.empty()) return true;
+    ComputeKinematics(model_, integrator_.q(), integrator_.v(), &scratch_);
+    ComputeForces(model_, integrator_.v(), &scratch_);
+    const double ratio = scratch_.max_penetration_ratio;
+    summary_.max_penetration_ratio = std::max(summary_.max_penetration_ratio, ratio);
+    if (ratio > kPenetrationWarningRatio) ++summary_.warnings;
+    const std::optional<std::string> reason = ContactBlowUp(ratio, options_.blowup_penetration_ratio);
+    return reason ? Diverge(integrator_.t_s(), *reason) : true;
+  }
+
+  // Records the divergence; returns false for the callers to pass on.
+  bool Diverge(double t_s, const std::string& reason) {
+    summary_.diverged = true;
+    summary_.diverged_at_s = t_s;
+    summary_.divergence_reason = reason;
+    return false;
+  }
+
+  // At most once per progress_period_s of wall time, checked every 64 steps;
+  // `last` reports unconditionally.
+  void ReportProgress(bool last) {
+    if (!options_.progress) return;
+    if (last) {
+      options_.progress(summary_.simulated_s, summary_.steps);
+      return;
+    }
+    if ((summary_.steps & 63) != 0) return;
+    const double now = Elapsed();
+    if (now - last_progress_s_ < options_.progress_period_s) return;
+    last_progress_s_ = now;
+    options_.progress(integrator_.t_s(), summary_.steps);
+  }
+
+  double Elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  }
+
+  const RodModel& model_;
+  const RodParameters& rod_;
+  const SimulationOptions& options_;
+  SimulationSummary& summary_;
+  TrBdf2Integrator integrator_;
+  RodEval scratch_;  // frames and diagnostics
+  std::chrono::steady_clock::time_point wall_start_;
+  bool with_control_;
+  bool adaptive_;
+  double interval_s_;
+  double max_step_s_;
+  double dt_s_;
+  double last_progress_s_ = 0.0;
+};
+
 }  // namespace
 
 void SimulationOptions::Check(const OptionsCheck& check) const {
@@ -92,6 +250,10 @@ std::string SimulationSummary::BriefReport() const {
   return os.str();
 }
 
+bool TouchesTarget(const RodParameters& rod, double distance_m, double s_bar_m) {
+  return distance_m <= rod.RadiusAt(s_bar_m);
+}
+
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   options.Check();
@@ -100,142 +262,25 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
   RodModel model = RodModel::FromScenario(scenario);
   model.contact_stiffness_n_per_m = options.contact_stiffness_n_per_m;
   model.contact_damping_ratio = options.contact_damping_ratio;
-  const bool with_control = model.control.has_value() && model.target.has_value();
-
   SimulationResult result;
-  SimulationSummary& summary = result.summary;
   ArmTrajectory& trajectory = result.trajectory;
   trajectory.s_m = model.node_s_m;
-
   const double interval = scenario.time.output_interval_s;
-  const long last_frame = static_cast<long>(std::floor(scenario.time.duration_s / interval + 1e-9));
+  const long last_frame = LastOutputFrame(scenario.time.duration_s, interval);
   trajectory.frames.reserve(last_frame + 1);
 
-  IntegratorSettings settings;
-  settings.tolerance_m = scenario.time.tolerance;
-  settings.max_newton_iterations = options.max_newton_iterations;
-  TrBdf2Integrator integrator(model, settings);
-  RodEval frame_eval;
-  frame_eval.Resize(model.n);
-
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  auto diverge = [&](double t_s, const std::string& reason) {
-    summary.diverged = true;
-    summary.diverged_at_s = t_s;
-    summary.divergence_reason = reason;
-  };
-
+  TimeLoop loop(model, scenario, options, wall_start, &result.summary);
   const Eigen::VectorXd q0 = model.InitialAngles(scenario.initial);
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(model.n);
-  trajectory.frames.push_back(MakeFrame(model, 0.0, q0, v0, with_control, &frame_eval));
-  // Initialize first: it also sets the state the summary reads below.
-  if (!integrator.Initialize(0.0, q0, v0) || !q0.allFinite()) diverge(0.0, "non-finite initial state");
-
-  const bool adaptive = !scenario.time.dt_s.has_value();
-  const double max_step = options.max_step_s.value_or(interval);
-  double dt = adaptive ? std::min(options.initial_step_s, max_step) : *scenario.time.dt_s;
-  summary.min_step_s = std::numeric_limits<double>::infinity();
-  double last_progress = 0.0;
-
-  for (long k = 1; k <= last_frame && !summary.diverged; ++k) {
-    const double t_out = k * interval;
-    while (!summary.diverged) {
-      const double remaining = t_out - integrator.t_s();
-      if (remaining <= 1e-12 * interval) break;
-      // Land on the output time: the last step takes the rest, and a rest of
-      // up to 1.5 dt is split in two so no sliver step follows.
-      double trial = dt;
-      bool clipped = false;
-      if (remaining <= trial) {
-        trial = remaining;
-        clipped = true;
-      } else if (adaptive && remaining < 1.5 * trial) {
-        trial = 0.5 * remaining;
-        clipped = true;
-      }
-      const StepStatus status = integrator.Attempt(trial, adaptive);
-      summary.newton_iterations += integrator.last_newton_iterations();
-      if (status == StepStatus::kNonFinite) {
-        diverge(integrator.t_s(), "non-finite state");
-        break;
-      }
-      const bool newton_ok = status == StepStatus::kAccepted;
-      const double err = newton_ok ? integrator.error_ratio() : std::numeric_limits<double>::infinity();
-      if (newton_ok && (!adaptive || err <= 1.0)) {
-        integrator.Commit();
-        ++summary.steps;
-        if (!clipped) {
-          summary.min_step_s = std::min(summary.min_step_s, trial);
-          summary.max_step_s = std::max(summary.max_step_s, trial);
-        }
-        // Contact diagnostics at the end of the step (the last Newton evaluation).
-        ComputeKinematics(model, integrator.q(), integrator.v(), &frame_eval);
-        if (!model.obstacles.empty()) {
-          ComputeForces(model, integrator.v(), &frame_eval);
-          summary.max_penetration_ratio = std::max(summary.max_penetration_ratio, frame_eval.max_penetration_ratio);
-          if (frame_eval.max_penetration_ratio > kPenetrationWarningRatio) ++summary.warnings;
-          if (frame_eval.max_penetration_ratio > options.blowup_penetration_ratio) {
-            std::ostringstream os;
-            os << "contact blow-up: penetration " << frame_eval.max_penetration_ratio << " of the local radius";
-            diverge(integrator.t_s(), os.str());
-            break;
-          }
-        }
-        if (adaptive) {
-          // Step-size controller for a second-order method (error ~ dt^3).
-          const double factor = std::clamp(0.9 * std::pow(std::max(err, 1e-10), -1.0 / 3.0), 0.2, 4.0);
-          const double proposal = std::min(trial * factor, max_step);
-          dt = clipped ? std::max(dt, std::min(proposal, max_step)) : proposal;
-          dt = std::min(dt, max_step);
-        }
-        if (summary.steps >= options.max_steps) {
-          diverge(integrator.t_s(), "step limit reached");
-          break;
-        }
-      } else {
-        ++summary.rejected_steps;
-        if (!adaptive) {
-          std::ostringstream os;
-          os << "Newton iteration failed at the fixed time step " << trial
-             << " s; leave time.dt unset for automatic steps";
-          diverge(integrator.t_s(), os.str());
-          break;
-        }
-        dt = newton_ok ? trial * std::clamp(0.9 * std::pow(err, -1.0 / 3.0), 0.1, 0.9) : 0.25 * trial;
-        if (dt < options.min_step_s) {
-          std::ostringstream os;
-          os << "step size underflow (dt < " << options.min_step_s << " s"
-             << (newton_ok ? "" : ", Newton iteration failing") << ")";
-          diverge(integrator.t_s(), os.str());
-          break;
-        }
-      }
-      if (options.progress && (summary.steps & 63) == 0) {
-        const double now = elapsed();
-        if (now - last_progress >= options.progress_period_s) {
-          last_progress = now;
-          options.progress(integrator.t_s(), summary.steps);
-        }
-      }
+  trajectory.frames.push_back(loop.Frame(0.0, q0, v0));
+  if (loop.Start(q0, v0)) {
+    for (long k = 1; k <= last_frame; ++k) {
+      const double t_out = k * interval;
+      if (!loop.AdvanceTo(t_out)) break;
+      trajectory.frames.push_back(loop.Frame(t_out, loop.integrator().q(), loop.integrator().v()));
     }
-    if (summary.diverged) break;
-    trajectory.frames.push_back(MakeFrame(model, t_out, integrator.q(), integrator.v(), with_control, &frame_eval));
   }
-
-  summary.simulated_s = summary.diverged ? summary.diverged_at_s : trajectory.frames.back().t_s;
-  if (!std::isfinite(summary.min_step_s)) summary.min_step_s = 0.0;
-  const ArmFrame& last = trajectory.frames.back();
-  summary.final_s_bar_m = last.s_bar_m;
-  if (last.has_target) {
-    double distance = 0.0;
-    ComputeKinematics(model, integrator.q(), integrator.v(), &frame_eval);
-    ClosestArcLength(frame_eval.position_m, model.h_m, last.target_m, &distance);
-    summary.final_distance_to_target_m = distance;
-  }
-  summary.wall_seconds = elapsed();
-  if (options.progress) options.progress(summary.simulated_s, summary.steps);
+  loop.Finish(trajectory.frames.back());
   return result;
 }
 

@@ -66,6 +66,9 @@ struct SimulationSummary {
   // without one) and the closest point s_bar.
   std::optional<double> final_distance_to_target_m;
   double final_s_bar_m = 0.0;
+  // The arm reached the point target: TouchesTarget at the final state
+  // (false at infinity and without a target).
+  bool reached = false;
 
   // One line: steps, rejections, wall time, real-time factor, contact, outcome.
   std::string BriefReport() const;
@@ -77,6 +80,11 @@ struct SimulationResult {
   ArmTrajectory trajectory;
   SimulationSummary summary;
 };
+
+// Whether the arm reaches a point target: the target touches the arm's
+// surface, i.e. the centerline distance at s_bar is within the local radius
+// gamma(s_bar) there.
+bool TouchesTarget(const RodParameters& rod, double distance_m, double s_bar_m);
 
 // Runs the scenario. Throws InputError (core/error.h) for a scenario or
 // options it cannot run (e.g. fewer than 2 elements); a run that diverges

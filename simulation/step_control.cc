@@ -1,0 +1,50 @@
+#include "simulation/step_control.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace octoarm::simulation {
+
+long LastOutputFrame(double duration_s, double interval_s) {
+  return static_cast<long>(std::floor(duration_s / interval_s + 1e-9));
+}
+
+TrialStep NextTrialStep(double remaining_s, double dt_s, bool adaptive) {
+  if (remaining_s <= dt_s) return {remaining_s, true};
+  if (adaptive && remaining_s < 1.5 * dt_s) return {0.5 * remaining_s, true};
+  return {dt_s, false};
+}
+
+double StepSizeAfterAcceptance(double error_ratio, double trial_s, double dt_s, bool clipped, double max_step_s) {
+  const double factor = std::clamp(0.9 * std::pow(std::max(error_ratio, 1e-10), -1.0 / 3.0), 0.2, 4.0);
+  const double proposal = std::min(trial_s * factor, max_step_s);
+  const double dt = clipped ? std::max(dt_s, std::min(proposal, max_step_s)) : proposal;
+  return std::min(dt, max_step_s);
+}
+
+double StepSizeAfterRejection(bool newton_converged, double error_ratio, double trial_s) {
+  return newton_converged ? trial_s * std::clamp(0.9 * std::pow(error_ratio, -1.0 / 3.0), 0.1, 0.9) : 0.25 * trial_s;
+}
+
+std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s,
+                                               double next_dt_s, double min_step_s) {
+  std::ostringstream os;
+  if (!adaptive) {
+    os << "Newton iteration failed at the fixed time step " << trial_s << " s; leave time.dt unset for automatic steps";
+    return os.str();
+  }
+  if (!(next_dt_s < min_step_s)) return std::nullopt;
+  os << "step size underflow (dt < " << min_step_s << " s" << (newton_converged ? "" : ", Newton iteration failing")
+     << ")";
+  return os.str();
+}
+
+std::optional<std::string> ContactBlowUp(double penetration_ratio, double blowup_ratio) {
+  if (!(penetration_ratio > blowup_ratio)) return std::nullopt;
+  std::ostringstream os;
+  os << "contact blow-up: penetration " << penetration_ratio << " of the local radius";
+  return os.str();
+}
+
+}  // namespace octoarm::simulation

@@ -1,0 +1,48 @@
+#pragma once
+// The decisions of Simulate's time loop, as free functions so that each is
+// tested alone (step_control_test): when the output frames fall, the next
+// trial step (landing exactly on output times), the step-size controller,
+// and when a step ends the run as diverged.
+
+#include <optional>
+#include <string>
+
+namespace octoarm::simulation {
+
+// Index of the last output frame: frames at t = k interval for
+// k = 0..LastOutputFrame, the duration itself included when it is a multiple
+// of the interval (to 1e-9 of an interval).
+long LastOutputFrame(double duration_s, double interval_s);
+
+// The next trial step toward an output time `remaining_s` ahead, at the
+// current step size dt_s: the whole rest when it is at most dt; with
+// automatic steps half the rest when it is below 1.5 dt (so no sliver step
+// follows); dt otherwise. `clipped` when the output time shortened it.
+struct TrialStep {
+  double dt_s = 0.0;
+  bool clipped = false;
+};
+TrialStep NextTrialStep(double remaining_s, double dt_s, bool adaptive);
+
+// The step size after an accepted trial step with local error ratio `error_ratio`
+// (1 = at tolerance) when dt_s was the step size before it: the controller
+// of a second-order method (error ~ dt^3), dt *= clamp(0.9 err^(-1/3), 0.2, 4),
+// at most max_step_s; a clipped step does not shrink dt.
+double StepSizeAfterAcceptance(double error_ratio, double trial_s, double dt_s, bool clipped, double max_step_s);
+
+// The step size after a rejected trial step: the controller's reduction,
+// clamp(0.9 err^(-1/3), 0.1, 0.9), when the Newton iteration converged (the
+// error was too large), a quarter of the trial when it failed.
+double StepSizeAfterRejection(bool newton_converged, double error_ratio, double trial_s);
+
+// Why a rejected step ends the run; unset when a smaller step is tried.
+// With a fixed time.dt there is no smaller step; with automatic steps the
+// run ends when the next step would be below min_step_s.
+std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s,
+                                               double next_dt_s, double min_step_s);
+
+// Why an obstacle contact ends the run: a penetration deeper than
+// `blowup_ratio` of the local radius. Unset otherwise.
+std::optional<std::string> ContactBlowUp(double penetration_ratio, double blowup_ratio);
+
+}  // namespace octoarm::simulation
