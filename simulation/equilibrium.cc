@@ -165,7 +165,7 @@ void HAndSlope(const Eigen::Vector2d& target, const State& q, double kappa, doub
 // argmin_s |target - r(s)| over the shot, continuous in s: the nearest
 // sample, then the root of h on the adjacent interval where it falls from
 // + to -, on the cubic Hermite interpolant of h (h and h_s at both ends).
-double ClosestArcLength(const Shot& shot, const Eigen::Vector2d& target) {
+double ClosestArcLengthOnShot(const Shot& shot, const Eigen::Vector2d& target) {
   const size_t n = shot.s_m.size();
   size_t best = 0;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -212,6 +212,125 @@ double ClosestArcLength(const Shot& shot, const Eigen::Vector2d& target) {
   return shot.s_m[i];  // the base
 }
 
+// Throws InputError for a scenario the static solver cannot take.
+void CheckScenario(const Scenario& scenario, int n_elements) {
+  const RodParameters& rod = scenario.rod;
+  if (!(rod.length_m > 0.0) || !std::isfinite(rod.length_m)) throw InputError("scenario: rod.length", "must be > 0");
+  if (!(rod.base_radius_m > 0.0) || !(rod.tip_radius_m > 0.0))
+    throw InputError("scenario: rod", "radii must be > 0 (EI > 0 along the arm)");
+  if (!(rod.youngs_modulus_pa > 0.0)) throw InputError("scenario: rod.youngs_modulus", "must be > 0");
+  if (n_elements < 1) throw InputError("scenario: rod.elements", "must be >= 1");
+  if (scenario.control && !scenario.target) throw InputError("scenario: target", "required when control is set");
+  if (scenario.control && (!(scenario.control->mu_tilde_per_m >= 0.0) || !(scenario.control->indicator_width_m >= 0.0)))
+    throw InputError("scenario: control", "mu_tilde and indicator_width must be >= 0");
+}
+
+// The static closed loop of `scenario`; a moving target at its t = 0 position.
+Problem MakeProblem(const Scenario& scenario, const EquilibriumOptions& options) {
+  Problem p;
+  p.rod = &scenario.rod;
+  p.length_m = scenario.rod.length_m;
+  p.base_angle_rad = scenario.initial.base_angle_rad;
+  p.active = scenario.control.has_value();
+  if (p.active) {
+    p.mu_tilde_per_m = scenario.control->mu_tilde_per_m;
+    p.width_m = options.sharp_indicator ? 0.0 : scenario.control->indicator_width_m;
+  }
+  if (scenario.target) {
+    if (scenario.target->AtInfinity()) {
+      p.slope = *scenario.target->at_infinity_slope;
+    } else {
+      p.target_m = scenario.target->PositionAt(0.0);
+    }
+  }
+  return p;
+}
+
+// The chosen s_bar and how it was found.
+struct SBarSolution {
+  double s_bar_m = 0.0;
+  bool converged = false;
+  int iterations = 0;
+  std::vector<double> roots_m;
+  std::string message;
+};
+
+// s_bar of an active arm and a point target: the self-consistent root a
+// dynamic run from the initial shape reaches (see equilibrium.h).
+SBarSolution SolveActiveSBar(const Problem& p, const InitialState& initial, int steps,
+                             const EquilibriumOptions& options) {
+  // g(s_bar) = argmin_s rho(s; s_bar) - s_bar.
+  auto residual = [&](double s_bar) { return ClosestArcLengthOnShot(Shoot(p, steps, s_bar), *p.target_m) - s_bar; };
+  const SBarScan scan = ScanSelfConsistentSBar(residual, p.length_m, options.scan_points, options.tolerance_m);
+  SBarSolution out;
+  for (const SBarRoot& r : scan.roots) out.roots_m.push_back(r.s_bar_m);
+  std::ostringstream msg;
+  if (scan.roots.empty()) {
+    const auto& g = scan.residual_m;
+    const auto smallest =
+        std::min_element(g.begin(), g.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+    out.s_bar_m = scan.grid_m[smallest - g.begin()];
+    msg << "no self-consistent s_bar found; using the scan point with the smallest |argmin - s_bar|";
+  } else {
+    // Start of a dynamic run: the closest point of the initial shape.
+    Problem initial_shape = p;
+    initial_shape.prescribed = &initial;
+    const double s0 = ClosestArcLengthOnShot(Shoot(initial_shape, steps, p.length_m), *p.target_m);
+    const SBarRoot& chosen = ChooseReachedRoot(scan.roots, s0, residual(s0));
+    out.s_bar_m = chosen.s_bar_m;
+    out.iterations = chosen.iterations;
+    out.converged = true;
+    msg << scan.roots.size() << " self-consistent s_bar found; chose the one reached from the initial shape's closest "
+        << "point s0 = " << s0 << " m; |argmin - s_bar| = " << std::abs(residual(out.s_bar_m)) << " m";
+  }
+  out.message = msg.str();
+  return out;
+}
+
+// s_bar for every kind of problem: none without a target, the tip for a
+// target at infinity, the closest point of the straight passive arm, the
+// self-consistent root for an active arm.
+SBarSolution SolveSBar(const Problem& p, const InitialState& initial, int steps, const EquilibriumOptions& options) {
+  if (!p.target_m && !p.slope) return {0.0, true, 0, {}, "passive arm without a target: straight"};
+  // The tip is the closest point to a target at infinity.
+  if (p.slope) return {p.length_m, true, 0, {p.length_m}, "target at infinity: s_bar = L"};
+  if (!p.active) {
+    const double s_bar = ClosestArcLengthOnShot(Shoot(p, steps, p.length_m), *p.target_m);
+    return {s_bar, true, 0, {s_bar}, "passive arm: straight, s_bar = closest point"};
+  }
+  return SolveActiveSBar(p, initial, steps, options);
+}
+
+// The shape at the N + 1 nodes s_i = i L / N: every k-th fine step of the shot.
+void SampleAtNodes(const Shot& shot, int k, int n_elements, EquilibriumSolution* sol) {
+  sol->s_m.reserve(n_elements + 1);
+  for (int i = 0; i <= n_elements; ++i) {
+    const size_t fine = shot.grid_index[static_cast<size_t>(i) * k];
+    const State& q = shot.q[fine];
+    sol->s_m.push_back(shot.s_m[fine]);
+    sol->x_m.push_back(q.x_m);
+    sol->y_m.push_back(q.y_m);
+    sol->theta_rad.push_back(q.theta_rad);
+    sol->kappa_per_m.push_back(shot.kappa_left_per_m[fine]);
+  }
+}
+
+// The Sec. IV-C closed form at the nodes s_m, with the indicator used, and
+// its largest deviation from the shot's theta_rad.
+EquilibriumSolution::ClosedForm ClosedFormAtInfinity(const Problem& p, double s_bar_m, const std::vector<double>& s_m,
+                                                     const std::vector<double>& theta_rad) {
+  EquilibriumSolution::ClosedForm closed;
+  closed.theta_rad.reserve(s_m.size());
+  for (size_t i = 0; i < s_m.size(); ++i) {
+    const double th = p.active ? TargetAtInfinityTheta(s_m[i], *p.slope, p.mu_tilde_per_m, s_bar_m, p.base_angle_rad,
+                                                       p.width_m)
+                               : p.base_angle_rad;
+    closed.theta_rad.push_back(th);
+    closed.max_error_rad = std::max(closed.max_error_rad, std::abs(th - theta_rad[i]));
+  }
+  return closed;
+}
+
 }  // namespace
 
 double TargetAtInfinityTheta(double s_m, double slope, double mu_tilde_per_m, double s_bar_m, double base_angle_rad,
@@ -230,167 +349,82 @@ void EquilibriumOptions::Check(const OptionsCheck& check) const {
       .AtLeast("scan_points", scan_points, 2);
 }
 
+SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
+                                 double tolerance_m) {
+  SBarScan scan;
+  const int m = scan_points;
+  scan.grid_m.resize(m);
+  scan.residual_m.resize(m);
+  for (int i = 0; i < m; ++i) {
+    scan.grid_m[i] = (i + 1 == m) ? length_m : length_m * i / (m - 1);
+    scan.residual_m[i] = residual(scan.grid_m[i]);
+  }
+  const std::vector<double>& grid = scan.grid_m;
+  const std::vector<double>& g = scan.residual_m;
+  // An argmin jump larger than this is not a root.
+  const double continuity_m = std::max(1e-6, 1e3 * tolerance_m);
+  if (g[0] <= continuity_m) scan.roots.push_back({0.0, 0});  // the base is the closest point
+  for (int i = 0; i + 1 < m; ++i) {
+    const bool last = i + 2 == m;
+    if (last && g[i + 1] >= -continuity_m) break;  // handled as the tip root below
+    if (!(g[i] > 0.0 && g[i + 1] <= 0.0)) continue;
+    double lo = grid[i], hi = grid[i + 1];
+    int it = 0;
+    while (hi - lo > tolerance_m && it < 200) {
+      const double mid = 0.5 * (lo + hi);
+      const double gm = residual(mid);
+      ++it;
+      (gm > 0.0 ? lo : hi) = mid;
+    }
+    const double root = 0.5 * (lo + hi);
+    if (std::abs(residual(root)) <= continuity_m) scan.roots.push_back({root, it});
+  }
+  if (g[m - 1] >= -continuity_m) scan.roots.push_back({length_m, 0});  // out of reach: the tip is closest
+  return scan;
+}
+
+const SBarRoot& ChooseReachedRoot(const std::vector<SBarRoot>& roots, double s0_m, double g0_m) {
+  if (g0_m > 0.0) {
+    for (const SBarRoot& r : roots)
+      if (r.s_bar_m >= s0_m) return r;
+  } else if (g0_m < 0.0) {
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+      if (it->s_bar_m <= s0_m) return *it;
+  }
+  const SBarRoot* nearest = &roots.front();
+  for (const SBarRoot& r : roots)
+    if (std::abs(r.s_bar_m - s0_m) < std::abs(nearest->s_bar_m - s0_m)) nearest = &r;
+  return *nearest;
+}
+
 EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const EquilibriumOptions& options) {
   options.Check();
-  const RodParameters& rod = scenario.rod;
-  const double length = rod.length_m;
-  if (!(length > 0.0) || !std::isfinite(length)) throw InputError("scenario: rod.length", "must be > 0");
-  if (!(rod.base_radius_m > 0.0) || !(rod.tip_radius_m > 0.0))
-    throw InputError("scenario: rod", "radii must be > 0 (EI > 0 along the arm)");
-  if (!(rod.youngs_modulus_pa > 0.0)) throw InputError("scenario: rod.youngs_modulus", "must be > 0");
-  const int n_elements = options.elements.value_or(rod.elements);
-  if (n_elements < 1) throw InputError("scenario: rod.elements", "must be >= 1");
-  if (scenario.control && !scenario.target) throw InputError("scenario: target", "required when control is set");
-  if (scenario.control && (!(scenario.control->mu_tilde_per_m >= 0.0) || !(scenario.control->indicator_width_m >= 0.0)))
-    throw InputError("scenario: control", "mu_tilde and indicator_width must be >= 0");
+  const int n_elements = options.elements.value_or(scenario.rod.elements);
+  CheckScenario(scenario, n_elements);
+  const Problem p = MakeProblem(scenario, options);
+  const int k = (options.min_integration_steps + n_elements - 1) / n_elements;
+  const int steps = k * n_elements;
 
-  Problem p;
-  p.rod = &rod;
-  p.length_m = length;
-  p.base_angle_rad = scenario.initial.base_angle_rad;
-  p.active = scenario.control.has_value();
-  if (p.active) {
-    p.mu_tilde_per_m = scenario.control->mu_tilde_per_m;
-    p.width_m = options.sharp_indicator ? 0.0 : scenario.control->indicator_width_m;
-  }
   EquilibriumSolution sol;
   sol.sharp_indicator = !p.active || p.width_m <= 0.0;
   sol.obstacles_ignored = !scenario.obstacles.empty();
-  if (scenario.target) {
-    if (scenario.target->AtInfinity()) {
-      p.slope = *scenario.target->at_infinity_slope;
-    } else {
-      p.target_m = scenario.target->PositionAt(0.0);  // moving target: its t = 0 position
-      sol.target_moving = scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
-    }
-  }
-
-  const int k = (options.min_integration_steps + n_elements - 1) / n_elements;
-  const int steps = k * n_elements;
+  sol.target_moving = scenario.target && !scenario.target->AtInfinity() &&
+                      scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
   sol.integration_steps = steps;
+  const SBarSolution s_bar = SolveSBar(p, scenario.initial, steps, options);
+  sol.s_bar_m = s_bar.s_bar_m;
+  sol.converged = s_bar.converged;
+  sol.iterations = s_bar.iterations;
+  sol.s_bar_roots_m = s_bar.roots_m;
+  sol.message = s_bar.message;
+  if (sol.target_moving) sol.message += "; moving target: solved for its t = 0 position";
+  if (sol.obstacles_ignored) sol.message += "; obstacles ignored";
 
-  // g(s_bar) = argmin_s rho(s; s_bar) - s_bar for a finite target.
-  auto residual = [&](double s_bar) { return ClosestArcLength(Shoot(p, steps, s_bar), *p.target_m) - s_bar; };
-
-  std::ostringstream msg;
-  double s_bar = length;
-  if (!p.target_m && !p.slope) {
-    s_bar = 0.0;
-    sol.converged = true;
-    msg << "passive arm without a target: straight";
-  } else if (p.slope) {
-    s_bar = length;  // the tip is the closest point to a target at infinity
-    sol.converged = true;
-    sol.s_bar_roots_m = {length};
-    msg << "target at infinity: s_bar = L";
-  } else if (!p.active) {
-    s_bar = ClosestArcLength(Shoot(p, steps, length), *p.target_m);
-    sol.converged = true;
-    sol.s_bar_roots_m = {s_bar};
-    msg << "passive arm: straight, s_bar = closest point";
-  } else {
-    // Scan, bracket the downward sign changes, bisect (see the header).
-    const int m = options.scan_points;
-    std::vector<double> grid(m), g(m);
-    for (int i = 0; i < m; ++i) {
-      grid[i] = (i + 1 == m) ? length : length * i / (m - 1);
-      g[i] = residual(grid[i]);
-    }
-    // An argmin jump larger than this is not a root.
-    const double continuity_m = std::max(1e-6, 1e3 * options.tolerance_m);
-    struct Root {
-      double s_bar_m;
-      int iterations;
-    };
-    std::vector<Root> roots;
-    if (g[0] <= continuity_m) roots.push_back({0.0, 0});  // the base is the closest point
-    for (int i = 0; i + 1 < m; ++i) {
-      const bool last = i + 2 == m;
-      if (last && g[i + 1] >= -continuity_m) break;  // handled as the tip root below
-      if (!(g[i] > 0.0 && g[i + 1] <= 0.0)) continue;
-      double lo = grid[i], hi = grid[i + 1];
-      int it = 0;
-      while (hi - lo > options.tolerance_m && it < 200) {
-        const double mid = 0.5 * (lo + hi);
-        const double gm = residual(mid);
-        ++it;
-        (gm > 0.0 ? lo : hi) = mid;
-      }
-      const double root = 0.5 * (lo + hi);
-      if (std::abs(residual(root)) <= continuity_m) roots.push_back({root, it});
-    }
-    if (g[m - 1] >= -continuity_m) roots.push_back({length, 0});  // out of reach: the tip is closest
-    for (const Root& r : roots) sol.s_bar_roots_m.push_back(r.s_bar_m);
-
-    if (roots.empty()) {
-      sol.converged = false;
-      s_bar = grid[std::min_element(g.begin(), g.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) -
-                   g.begin()];
-      msg << "no self-consistent s_bar found; using the scan point with the smallest |argmin - s_bar|";
-    } else {
-      // Start of a dynamic run: the closest point of the initial shape.
-      Problem initial = p;
-      initial.prescribed = &scenario.initial;
-      const Shot init_shot = Shoot(initial, steps, length);
-      const double s0 = ClosestArcLength(init_shot, *p.target_m);
-      const double g0 = residual(s0);
-      const Root* chosen = nullptr;
-      if (g0 > 0.0) {
-        for (const Root& r : roots)
-          if (r.s_bar_m >= s0) {
-            chosen = &r;
-            break;
-          }
-      } else if (g0 < 0.0) {
-        for (auto it = roots.rbegin(); it != roots.rend(); ++it)
-          if (it->s_bar_m <= s0) {
-            chosen = &*it;
-            break;
-          }
-      }
-      if (!chosen) {
-        chosen = &roots.front();
-        for (const Root& r : roots)
-          if (std::abs(r.s_bar_m - s0) < std::abs(chosen->s_bar_m - s0)) chosen = &r;
-      }
-      s_bar = chosen->s_bar_m;
-      sol.iterations = chosen->iterations;
-      sol.converged = true;
-      msg << roots.size() << " self-consistent s_bar found; chose the one reached from the initial shape's closest "
-          << "point s0 = " << s0 << " m; |argmin - s_bar| = " << std::abs(residual(s_bar)) << " m";
-    }
-  }
-  if (sol.target_moving) msg << "; moving target: solved for its t = 0 position";
-  if (sol.obstacles_ignored) msg << "; obstacles ignored";
-  sol.message = msg.str();
-  sol.s_bar_m = s_bar;
-
-  // The final shape, sampled at the nodes s_i = i L / N (every k-th fine step).
-  const Shot shot = Shoot(p, steps, s_bar);
-  sol.s_m.reserve(n_elements + 1);
-  for (int i = 0; i <= n_elements; ++i) {
-    const size_t fine = shot.grid_index[static_cast<size_t>(i) * k];
-    const State& q = shot.q[fine];
-    sol.s_m.push_back(shot.s_m[fine]);
-    sol.x_m.push_back(q.x_m);
-    sol.y_m.push_back(q.y_m);
-    sol.theta_rad.push_back(q.theta_rad);
-    sol.kappa_per_m.push_back(shot.kappa_left_per_m[fine]);
-  }
-  const State& tip = shot.q.back();
-  if (p.target_m || p.slope) sol.tip_alignment = p.CosAlpha(tip);
+  const Shot shot = Shoot(p, steps, sol.s_bar_m);
+  SampleAtNodes(shot, k, n_elements, &sol);
+  if (p.target_m || p.slope) sol.tip_alignment = p.CosAlpha(shot.q.back());
   if (p.target_m) sol.distance_to_target_m = (*p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
-  if (p.slope) {
-    EquilibriumSolution::ClosedForm& closed = sol.closed_form.emplace();
-    closed.theta_rad.reserve(sol.s_m.size());
-    for (size_t i = 0; i < sol.s_m.size(); ++i) {
-      const double th = p.active ? TargetAtInfinityTheta(sol.s_m[i], *p.slope, p.mu_tilde_per_m, s_bar, p.base_angle_rad,
-                                                         p.width_m)
-                                 : p.base_angle_rad;
-      closed.theta_rad.push_back(th);
-      closed.max_error_rad = std::max(closed.max_error_rad, std::abs(th - sol.theta_rad[i]));
-    }
-  }
+  if (p.slope) sol.closed_form = ClosedFormAtInfinity(p, sol.s_bar_m, sol.s_m, sol.theta_rad);
   return sol;
 }
 

@@ -38,19 +38,12 @@
 // break point so the sharp indicator's jump falls on a step boundary. Output
 // is sampled at the N + 1 nodes s_i = i L / N.
 //
-// Root selection for s_bar: g(s_bar) = argmin_s rho(s; s_bar) - s_bar is
-// scanned on a grid over [0, L]; roots are its downward sign changes (g above
-// s_bar below the root, below it above: the quasi-static iteration
-// s_bar <- argmin converges to them), refined by bisection and kept only if
-// g is continuous there (|g| < tolerance; an argmin jump between two local
-// minima is not a root), plus s_bar = L when the tip is the closest point
-// (out of reach, Prop. 1(ii)) and s_bar = 0 when the base is. Among the
-// roots the one a dynamic run from the scenario's initial shape would reach
-// is chosen by the same quasi-static argument: start from the closest point
-// s0 of the initial shape (the straight arm's projection of the target when
-// initial.curvature is empty) and take the first root in the direction of
-// sign(g(s0)); if there is none that way, the root nearest to s0.
+// Root selection for s_bar: the self-consistent s_bar are the roots of
+// g(s_bar) = argmin_s rho(s; s_bar) - s_bar (ScanSelfConsistentSBar below),
+// and of those the solution takes the one a dynamic run from the scenario's
+// initial shape would reach (ChooseReachedRoot).
 
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -115,6 +108,35 @@ struct EquilibriumSolution {
   };
   std::optional<ClosedForm> closed_form;
 };
+
+// A self-consistent s_bar and the bisection iterations spent on it.
+struct SBarRoot {
+  double s_bar_m = 0.0;
+  int iterations = 0;
+};
+
+// The residual g at the scan points and the roots found from them.
+struct SBarScan {
+  std::vector<double> grid_m, residual_m;  // scan_points points, 0 .. L.
+  std::vector<SBarRoot> roots;             // increasing.
+};
+
+// The roots of `residual` g(s_bar) = argmin_s rho(s; s_bar) - s_bar over
+// [0, L]: g is scanned at scan_points uniform points; roots are its downward
+// sign changes (g above 0 below the root, below 0 above it: the quasi-static
+// iteration s_bar <- argmin converges to them), bisected to tolerance_m and
+// kept only where g is continuous (|g| <= max(1e-6, 1e3 tolerance_m) m at the
+// root; an argmin jump between two local minima is not a root); plus s_bar = 0
+// when the base is the closest point (g(0) <= that bound) and s_bar = L when
+// the tip is (g(L) >= -bound: out of reach, Prop. 1(ii)).
+SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
+                                double tolerance_m);
+
+// The root a dynamic run reaches from the closest point s0 of its initial
+// shape, where the residual is g0, by the same quasi-static argument: the
+// first root in the direction of sign(g0); if there is none that way (or
+// g0 = 0), the root nearest to s0. `roots` increasing and not empty.
+const SBarRoot& ChooseReachedRoot(const std::vector<SBarRoot>& roots, double s0_m, double g0_m);
 
 // Solves the static closed loop for `scenario` (see the top of this file).
 // Throws InputError when the options or the scenario's rod are invalid.

@@ -373,6 +373,60 @@ TEST(SolveEquilibrium, PassiveMovingObstacles) {
   EXPECT_DOUBLE_EQ(m.s_bar_m, still.s_bar_m);
 }
 
+// The root scan on residuals written out here: only downward sign changes
+// are roots, bisected to the tolerance; a jump is not a root; the base and
+// the tip are roots when they are the closest point.
+TEST(ScanSelfConsistentSBar, FindsDownwardCrossingsAndTheEnds) {
+  const double tol = 1e-10;
+  // One crossing at 0.1 m.
+  SBarScan scan = ScanSelfConsistentSBar([](double s) { return 0.1 - s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.grid_m.size(), 201u);
+  EXPECT_EQ(scan.grid_m.back(), 0.2);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.1, 1e-9);  // a grid point: bisected all the same
+  EXPECT_GT(scan.roots[0].iterations, 0);
+  // Crossing between grid points: bisected to the tolerance.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.1234567 - s; }, 0.2, 11, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.1234567, tol);
+  // Downward crossings at 0.025 and 0.125 m are roots, the upward ones at
+  // 0.075 and 0.175 m are not; g(L) > 0: the tip too.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1); }, 0.2, 201,
+                                tol);
+  ASSERT_EQ(scan.roots.size(), 3u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.025, 1e-9);
+  EXPECT_NEAR(scan.roots[1].s_bar_m, 0.125, 1e-9);
+  EXPECT_EQ(scan.roots[2].s_bar_m, 0.2);
+  EXPECT_EQ(scan.roots[2].iterations, 0);
+  // argmin beyond s_bar everywhere (out of reach): only the tip.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.3 - s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_EQ(scan.roots[0].s_bar_m, 0.2);
+  // argmin at the base: only the base.
+  scan = ScanSelfConsistentSBar([](double s) { return -s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_EQ(scan.roots[0].s_bar_m, 0.0);
+  // The argmin jumps between two local minima across 0.1 m: a sign change
+  // that is not a root.
+  scan = ScanSelfConsistentSBar([](double s) { return s < 0.1 ? 0.05 : -0.05; }, 0.2, 201, tol);
+  EXPECT_TRUE(scan.roots.empty());
+  EXPECT_EQ(scan.residual_m.front(), 0.05);
+}
+
+TEST(ChooseReachedRoot, FirstRootTowardTheResidualsSignElseTheNearest) {
+  const std::vector<SBarRoot> roots = {{0.025, 30}, {0.125, 31}, {0.2, 0}};
+  // g0 > 0: s_bar grows from s0 to the next root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.05, 0.01).s_bar_m, 0.125);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.125, 0.01).s_bar_m, 0.125);
+  // g0 < 0: s_bar shrinks to the previous root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.05, -0.01).s_bar_m, 0.025);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.15, -0.01).iterations, 31);
+  // Nothing that way, or g0 = 0: the nearest root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.01, -0.01).s_bar_m, 0.025);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.09, 0.0).s_bar_m, 0.125);
+  EXPECT_EQ(ChooseReachedRoot({{0.025, 30}, {0.125, 31}}, 0.19, 0.01).s_bar_m, 0.125);
+}
+
 TEST(EquilibriumOptions, BadFieldThrowsInputErrorNamingIt) {
   EXPECT_NO_THROW(EquilibriumOptions{}.Check());
   EquilibriumOptions bad;
