@@ -1,4 +1,4 @@
-// Issue 3, item 5: which bend quantity is bell-shaped in which case
+// Which bend quantity is bell-shaped in which case
 // (docs/simulation.md). The bend quantities are core/bend.h's (the same code
 // `octoarm simulate` writes into simulation.json): the curvature-peak track
 // (lab speed, 1 Hz zero-phase low-pass) and the material speed at s_bar (the

@@ -1,4 +1,4 @@
-// Verification of the passive rod (issue 3, item 7): a uniform cantilever's
+// Verification of the passive rod: a uniform cantilever's
 // first bending frequency against Euler-Bernoulli, energy conservation
 // without dissipation, and energy decay with damping and drag. Energies are
 // computed here from the output frames with this file's own mass and

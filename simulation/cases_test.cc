@@ -1,4 +1,4 @@
-// The six cases of the paper's Sec. V (issue 3, item 4), each checked for
+// The six cases of the paper's Sec. V, each checked for
 // what the paper says it shows. Distances and bearings are measured here
 // from the output frames (closest point on the output polyline), not taken
 // from the simulator's summary.

@@ -1,4 +1,4 @@
-// Convergence studies (issue 3, item 7): the observed order in space
+// Convergence studies: the observed order in space
 // (N = 25, 50, 100, 200) and in time (fixed dt halved three times), from
 // successive differences p = log2(|x_N - x_2N| / |x_2N - x_4N|), printed and
 // asserted >= 1.5 (the discretisation and TR-BDF2 are second order).
@@ -49,7 +49,7 @@ Scenario PassiveRelease(int elements) {
   return s;
 }
 
-TEST(Convergence, SpatialOrderPassiveArm) {
+TEST(Convergence, PassiveArmIsSecondOrderInSpace) {
   std::vector<Eigen::Vector2d> tip, mid;
   for (int n : {25, 50, 100, 200}) {
     const SimulationResult r = Simulate(PassiveRelease(n));
@@ -66,10 +66,10 @@ TEST(Convergence, SpatialOrderPassiveArm) {
   }
 }
 
-TEST(Convergence, SpatialOrderBendFormation) {
+TEST(Convergence, BendFormationConvergesInSpace) {
   // The controlled case: the indicator (width 0.02 m) must be resolved, so
   // the orders are taken from N = 50, 100, 200, 400. Observed: 1.72, 1.59
-  // (2.6, 1.5 with the earlier width 0.01; the time error is not the cause:
+  // (2.6, 1.5 at width 0.01; the time error is not the cause:
   // the same at tolerance 1e-11); the sampled indicator and the moving s_bar make the
   // controlled error less regular, so this case asserts a looser 1.25 and the
   // passive case above carries the >= 1.5 requirement (docs/simulation.md).
@@ -90,7 +90,7 @@ TEST(Convergence, SpatialOrderBendFormation) {
   for (double order : p) EXPECT_GE(order, 1.25);
 }
 
-TEST(Convergence, TemporalOrderBendFormation) {
+TEST(Convergence, BendFormationIsSecondOrderInTime) {
   std::vector<Eigen::Vector2d> tip;
   for (double dt : {4e-3, 2e-3, 1e-3, 5e-4}) {
     Scenario s = testing::BendFormation();

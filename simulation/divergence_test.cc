@@ -1,5 +1,5 @@
 // A diverging run returns summary.diverged with a time and a cause; it never
-// throws (issue 3, item 10). Bad scenarios throw InputError.
+// throws. Bad scenarios and options throw InputError.
 #include <cmath>
 #include <limits>
 #include <string>

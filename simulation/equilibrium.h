@@ -58,7 +58,7 @@ namespace octoarm::simulation {
 // SmoothIndicator (quintic smootherstep of width control.indicator_width, or
 // the sharp step), the same function the dynamic simulator uses, so a
 // settled run and this solution are the same closed loop (checked by
-// settling_long_test).
+// settling_test).
 
 struct EquilibriumOptions {
   // Number of output elements N (nodes s_i = i L / N); unset: scenario.rod.elements.

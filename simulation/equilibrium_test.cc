@@ -73,7 +73,7 @@ double PolylineClosest(const EquilibriumSolution& sol, const Eigen::Vector2d& ta
 // The indicator the equilibrium shares with the dynamics (control.h): the
 // quintic smootherstep written out here, and its integral against a
 // composite Simpson rule.
-TEST(SmoothIndicator, ValuesAndExactIntegral) {
+TEST(SmoothIndicator, FallsFromOneToZeroOverItsWidthAndIntegratesExactly) {
   EXPECT_DOUBLE_EQ(SmoothIndicator(0.1, 0.1, 0.01), 0.5);
   EXPECT_EQ(SmoothIndicator(0.095, 0.1, 0.01), 1.0);
   EXPECT_NEAR(SmoothIndicator(0.105, 0.1, 0.01), 0.0, 1e-15);
@@ -138,7 +138,7 @@ TEST(TargetAtInfinityTheta, SatisfiesOdeAndMatchesPaperFormula) {
   }
 }
 
-// Item 7: equilibrium theta(s) matches the closed form to 1e-3 rad (sharp indicator).
+// The equilibrium theta(s) matches the closed form to 1e-3 rad (sharp indicator).
 TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
   double worst = 0.0;
   for (double m : {0.5, 1.0, 2.0, -1.0}) {
@@ -168,7 +168,7 @@ TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
 
 // Smooth indicators at infinity: the reported closed form (exact integral of
 // the indicator) still matches; checked here also against the ODE residual.
-TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
+TEST(SolveEquilibrium, TargetAtInfinityWithSmoothIndicatorMatchesItsClosedForm) {
   {
     Scenario sc = BaseScenario(30.0);
     sc.target->at_infinity_slope = 1.0;
@@ -317,7 +317,7 @@ TEST(SolveEquilibrium, TargetOnAxisKeepsArmStraight) {
 // The output at N = 50 and N = 200 agrees at the common nodes (same fine
 // grid of >= 4000 RK4 steps), and refining the fine grid converges at RK4's
 // 4th order: the observed order is asserted >= 3.5.
-TEST(SolveEquilibrium, GridConvergence) {
+TEST(SolveEquilibrium, OutputResolutionsAgreeAndTheFineGridConvergesAtFourthOrder) {
   const Scenario sc = FiniteTarget(0.1, 0.1, 30.0);
   EquilibriumOptions o50, o200;
   o50.elements = 50;
@@ -349,7 +349,7 @@ TEST(SolveEquilibrium, GridConvergence) {
   EXPECT_GE(order, 3.5);
 }
 
-TEST(SolveEquilibrium, PassiveMovingObstacles) {
+TEST(SolveEquilibrium, PassiveArmIsStraightMovingTargetAndObstaclesAreReported) {
   Scenario passive = FiniteTarget(0.1, 0.1, 30.0);
   passive.control.reset();
   passive.initial.base_angle_rad = 0.2;

@@ -1,4 +1,4 @@
-// Issue 3, item 7: the dynamic simulation settles onto the static closed
+// The dynamic simulation settles onto the static closed
 // loop computed directly by SolveEquilibrium (eqs. 10-11), with the same
 // indicator (control.h's SmoothIndicator) and width, and Prop. 1 holds
 // dynamically. Everything compared is recomputed here from the two solvers'
@@ -79,7 +79,7 @@ Scenario Formation(double mu_tilde) {
 
 // Target (0.1, 0.1) in reach, straight start. The active part settles within
 // seconds; the passive distal part (s > s_bar) relaxes more slowly (at
-// mu_tilde 30, 0.34 mm off at 10 s against 0.07 mm for the active part), so
+// mu_tilde 30, 0.36 mm off at 10 s against 0.05 mm for the active part), so
 // the arm is compared at two times. mu_tilde 30 keeps a 0.1 mm, 1 Hz residual
 // oscillation (marginal, docs/simulation.md) and is still within 0.5 mm.
 TEST(Settling, InReachSettlesOntoTheEquilibrium) {

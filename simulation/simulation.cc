@@ -17,8 +17,8 @@
 namespace octoarm::simulation {
 namespace {
 
-// Penetration beyond this fraction of the local radius violates the issue's
-// contact requirement and counts as a warning.
+// Penetration beyond this fraction of the local radius violates the contact
+// requirement (docs/simulation.md, the cases) and counts as a warning.
 constexpr double kPenetrationWarningRatio = 0.05;
 
 void CheckScenario(const Scenario& s) {

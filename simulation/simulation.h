@@ -22,7 +22,7 @@
 namespace octoarm::simulation {
 
 struct SimulationOptions {
-  // Called with the simulated time and the steps taken so far, at most once
+  // Called with the simulated time and the steps accepted up to it, at most once
   // per progress_period_s of wall time (and once at the end). Unset: silent.
   std::function<void(double t_s, long steps)> progress;
   double progress_period_s = 0.25;  // wall-clock seconds between progress calls.
@@ -88,7 +88,8 @@ bool TouchesTarget(const RodParameters& rod, double distance_m, double s_bar_m);
 
 // Runs the scenario. Throws InputError (core/error.h) for a scenario or
 // options it cannot run (e.g. fewer than 2 elements); a run that diverges
-// does not throw but returns summary.diverged = true with the frames so far.
+// does not throw but returns summary.diverged = true with the frames up to the
+// divergence.
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 }  // namespace octoarm::simulation

@@ -1,4 +1,4 @@
-// The stability study of issue 3, item 8 (docs/simulation.md), as a test:
+// The stability study of docs/simulation.md as a test:
 // bend formation, target (0.1, 0.1), 20 s. Prints the late-time metrics of
 // every run and asserts that (a) a moderate gain settles, (b) the limit
 // cycle at mu_tilde = 40 is a property of the closed loop: its amplitude and

@@ -1,7 +1,6 @@
 #pragma once
 // The six cases of the paper's Sec. V as Scenario structs, for tests and the
-// benchmark. Kept identical to data/scenarios/*.json (the lead's tests load
-// those files once the JSON parser exists); change both together.
+// benchmark. Kept identical to data/scenarios/*.json; change both together.
 
 #include <cmath>
 #include <utility>
@@ -109,17 +108,17 @@ inline Scenario HoleCase() {
 // Sec. V-B: target above the mid-section moving left at 0.2 m/s for 1 s
 // (the paper's figure shows t = 0 to 1 s). Our arm is slower than the
 // authors' (docs/simulation.md): at mu_tilde 100 the target outruns it (the
-// distance grows from 80 to 96 mm); at 200 the distance falls to 42 mm by
-// 1 s, the closest point moves 0.18 m left with the target, and the bend
+// distance grows from 80 to 93 mm); at 200 the distance falls to 29 mm by
+// 1 s, the closest point moves 0.19 m left with the target, and the bend
 // (a kink of about -170 1/m just beyond s_bar, where the passive part trails
-// in the water) moves from s = 0.12 to 0.17 m. The gain only has to hold for
+// in the water) moves from s = 0.13 to 0.16 m. The gain only has to hold for
 // this 1-s transient; the static limit cycle above ~35 does not apply.
 inline Scenario MovingTarget() {
   Scenario s = PaperArm("moving_target");
   s.comment =
       "Sec. V-B, moving target: starts at (0.1, 0.08) m, above the mid-section, and moves left at 0.2 m/s for 1 s; "
       "mu_tilde 200: a bend forms at s_bar and propagates toward the tip (s_bar 0.10 -> 0.16 m) while the closest "
-      "point follows the target 0.18 m to the left and the distance falls from 80 to 42 mm.";
+      "point follows the target 0.19 m to the left and the distance falls from 80 to 29 mm.";
   s.target = TargetParameters{};
   s.target->position_m = Eigen::Vector2d(0.1, 0.08);
   s.target->velocity_m_per_s = Eigen::Vector2d(-0.2, 0.0);
