@@ -71,12 +71,6 @@ Comparison SettleAndCompare(const char* label, Scenario s, double duration_s, Eq
   return c;
 }
 
-Scenario Formation(double mu_tilde) {
-  Scenario s = testing::BendFormation();
-  s.control->mu_tilde_per_m = mu_tilde;
-  return s;
-}
-
 // Target (0.1, 0.1) in reach, straight start. The active part settles within
 // seconds; the passive distal part (s > s_bar) relaxes more slowly (at
 // mu_tilde 30, 0.36 mm off at 10 s against 0.05 mm for the active part), so
@@ -86,9 +80,9 @@ TEST(Settling, InReachSettlesOntoTheEquilibrium) {
   for (double mu : {20.0, 30.0}) {
     char label[64];
     std::snprintf(label, sizeof label, "in reach (0.1, 0.1), mu_tilde %.0f", mu);
-    const Comparison early = SettleAndCompare(label, Formation(mu), 10.0);
+    const Comparison early = SettleAndCompare(label, testing::BendFormationWithGain(mu), 10.0);
     EXPECT_LT(early.active_error_m, 5e-4) << "mu " << mu;
-    const Comparison late = SettleAndCompare(label, Formation(mu), 40.0);
+    const Comparison late = SettleAndCompare(label, testing::BendFormationWithGain(mu), 40.0);
     EXPECT_LT(late.active_error_m, 5e-4) << "mu " << mu;
     EXPECT_LT(late.whole_error_m, 5e-4) << "mu " << mu;
     EXPECT_NEAR(late.distance_dynamic_m, late.distance_static_m, 5e-4) << "mu " << mu;
@@ -120,7 +114,7 @@ TEST(Settling, Prop1DistanceDecreasesWithGain) {
   for (double mu : {5.0, 10.0, 15.0, 20.0, 25.0}) {
     char label[64];
     std::snprintf(label, sizeof label, "Prop. 1, mu_tilde %.0f", mu);
-    const Comparison c = SettleAndCompare(label, Formation(mu), 30.0);
+    const Comparison c = SettleAndCompare(label, testing::BendFormationWithGain(mu), 30.0);
     EXPECT_LT(c.max_speed_m_per_s, 1e-5) << "mu " << mu << " did not settle";
     EXPECT_NEAR(c.distance_dynamic_m, c.distance_static_m, 1e-4) << "mu " << mu;
     EXPECT_LT(c.distance_dynamic_m, previous) << "mu " << mu;

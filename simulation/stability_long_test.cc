@@ -57,36 +57,30 @@ LateMetrics RunLate(const char* label, Scenario s) {
   return m;
 }
 
-Scenario Formation(double mu_tilde) {
-  Scenario s = testing::BendFormation();
-  s.control->mu_tilde_per_m = mu_tilde;
-  return s;
-}
-
 TEST(Stability, ModerateGainSettles) {
-  EXPECT_LT(RunLate("mu_tilde 20", Formation(20)).max_speed_m_per_s, 1e-3);
+  EXPECT_LT(RunLate("mu_tilde 20", testing::BendFormationWithGain(20)).max_speed_m_per_s, 1e-3);
 }
 
 TEST(Stability, LimitCycleAtHighGainIsPhysical) {
-  const LateMetrics reference = RunLate("mu_tilde 40", Formation(40));
+  const LateMetrics reference = RunLate("mu_tilde 40", testing::BendFormationWithGain(40));
   ASSERT_GT(reference.tip_amplitude_m, 1e-3) << "expected a limit cycle";
   ASSERT_GT(reference.frequency_hz, 0.5);
 
-  Scenario fine_dt = Formation(40);
+  Scenario fine_dt = testing::BendFormationWithGain(40);
   fine_dt.time.dt_s = 2.5e-4;
   const LateMetrics a = RunLate("mu_tilde 40, fixed dt 0.25 ms", fine_dt);
   EXPECT_NEAR(a.tip_amplitude_m, reference.tip_amplitude_m, 0.02 * reference.tip_amplitude_m);
   EXPECT_NEAR(a.frequency_hz, reference.frequency_hz, 0.02 * reference.frequency_hz);
 
   for (int n : {50, 200}) {
-    Scenario s = Formation(40);
+    Scenario s = testing::BendFormationWithGain(40);
     s.rod.elements = n;
     const LateMetrics b = RunLate(n == 50 ? "mu_tilde 40, N = 50" : "mu_tilde 40, N = 200", s);
     EXPECT_GT(b.tip_amplitude_m, 0.5 * reference.tip_amplitude_m);
     EXPECT_NEAR(b.frequency_hz, reference.frequency_hz, 0.1 * reference.frequency_hz);
   }
   for (double w : {0.0, 0.04}) {
-    Scenario s = Formation(40);
+    Scenario s = testing::BendFormationWithGain(40);
     s.control->indicator_width_m = w;
     const LateMetrics c = RunLate(w == 0.0 ? "mu_tilde 40, sharp indicator" : "mu_tilde 40, width 0.04 m", s);
     EXPECT_GT(c.tip_amplitude_m, 0.5 * reference.tip_amplitude_m);

@@ -19,27 +19,25 @@ TEST(LastOutputFrame, IncludesTheDurationWhenItIsAMultipleOfTheInterval) {
 }
 
 TEST(NextTrialStep, LandsOnTheOutputTimeWithoutASliverStep) {
-  // Far from the output time: the current step, not clipped.
-  TrialStep t = NextTrialStep(1.0, 0.1, true);
-  EXPECT_EQ(t.dt_s, 0.1);
-  EXPECT_FALSE(t.clipped);
-  // The rest fits in one step: take it all.
-  t = NextTrialStep(0.08, 0.1, true);
-  EXPECT_EQ(t.dt_s, 0.08);
-  EXPECT_TRUE(t.clipped);
-  t = NextTrialStep(0.1, 0.1, false);
-  EXPECT_EQ(t.dt_s, 0.1);
-  EXPECT_TRUE(t.clipped);
-  // A rest below 1.5 dt is split in two halves (automatic steps only).
-  t = NextTrialStep(0.14, 0.1, true);
-  EXPECT_DOUBLE_EQ(t.dt_s, 0.07);
-  EXPECT_TRUE(t.clipped);
-  t = NextTrialStep(0.14, 0.1, false);
-  EXPECT_EQ(t.dt_s, 0.1);
-  EXPECT_FALSE(t.clipped);
-  t = NextTrialStep(0.16, 0.1, true);
-  EXPECT_EQ(t.dt_s, 0.1);
-  EXPECT_FALSE(t.clipped);
+  struct Case {
+    double remaining_s, dt_s;
+    bool adaptive;
+    double trial_s;
+    bool clipped;
+  };
+  const Case cases[] = {
+      {1.0, 0.1, true, 0.1, false},    // far from the output time: the current step
+      {0.08, 0.1, true, 0.08, true},   // the rest fits in one step: all of it
+      {0.1, 0.1, false, 0.1, true},    // exactly one fixed step
+      {0.14, 0.1, true, 0.07, true},   // a rest below 1.5 dt: two halves ...
+      {0.14, 0.1, false, 0.1, false},  // ... with automatic steps only
+      {0.16, 0.1, true, 0.1, false},
+  };
+  for (const Case& c : cases) {
+    const TrialStep t = NextTrialStep(c.remaining_s, c.dt_s, c.adaptive);
+    EXPECT_DOUBLE_EQ(t.dt_s, c.trial_s) << "rest " << c.remaining_s << " adaptive " << c.adaptive;
+    EXPECT_EQ(t.clipped, c.clipped) << "rest " << c.remaining_s << " adaptive " << c.adaptive;
+  }
 }
 
 TEST(StepSizeAfterAcceptance, GrowsWithTheCubeRootOfTheErrorWithinBounds) {

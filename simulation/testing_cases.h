@@ -50,6 +50,13 @@ inline Scenario BendFormation() {
   return s;
 }
 
+// Bend formation at another gain mu_tilde [1/m].
+inline Scenario BendFormationWithGain(double mu_tilde_per_m) {
+  Scenario s = BendFormation();
+  s.control->mu_tilde_per_m = mu_tilde_per_m;
+  return s;
+}
+
 // Sec. V-A.2: initial hairpin bend, target out of reach in the direction the
 // bend points to (Prop. 1(ii)).
 inline Scenario BendPropagation() {
