@@ -1,4 +1,4 @@
-// The six cases of the paper's Sec. V (issue 3, item 4), each checked for
+// The six cases of the paper's Sec. V, each checked for
 // what the paper says it shows. Distances and bearings are measured here
 // from the output frames (closest point on the output polyline), not taken
 // from the simulator's summary.
@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "core/polyline.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
 
@@ -20,20 +21,18 @@ namespace {
 
 Eigen::Vector2d Node(const ArmFrame& f, int i) { return {f.x_m[i], f.y_m[i]}; }
 
+std::vector<Eigen::Vector2d> Centerline(const ArmFrame& f) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < f.x_m.size(); ++i) points.push_back(Node(f, static_cast<int>(i)));
+  return points;
+}
+
 // Distance from p to the frame's centerline polyline; *s_at the arc length.
 double DistanceToArm(const ArmFrame& f, double length_m, const Eigen::Vector2d& p, double* s_at = nullptr) {
   const int n = static_cast<int>(f.x_m.size()) - 1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d a = Node(f, j), e = Node(f, j + 1) - a;
-    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    const double d = (p - a - t * e).norm();
-    if (d < best) {
-      best = d;
-      if (s_at != nullptr) *s_at = (j + t) * length_m / n;
-    }
-  }
-  return best;
+  const PolylineProjection nearest = ProjectOntoPolyline(p, Centerline(f));
+  if (s_at != nullptr) *s_at = (nearest.segment + nearest.fraction) * length_m / n;
+  return nearest.distance;
 }
 
 // Arc length of the curvature peak over interior nodes.
@@ -52,6 +51,17 @@ SimulationResult RunCase(const Scenario& s) {
   return r;
 }
 
+// The target touches the arm when it lies within the local radius of the
+// closest point: gamma(0.1 m) = 5.5 mm for the paper's taper (10 -> 1 mm).
+TEST(TouchesTarget, WithinTheLocalRadiusAtTheClosestPoint) {
+  const RodParameters rod = testing::PaperArm("touch").rod;
+  EXPECT_TRUE(TouchesTarget(rod, 0.0, 0.1));
+  EXPECT_TRUE(TouchesTarget(rod, 0.0054, 0.1));
+  EXPECT_FALSE(TouchesTarget(rod, 0.0056, 0.1));
+  EXPECT_TRUE(TouchesTarget(rod, 0.0099, 0.0));
+  EXPECT_FALSE(TouchesTarget(rod, 0.0011, 0.2));
+}
+
 TEST(Cases, BendFormationReachesTheTarget) {
   const Scenario s = testing::BendFormation();
   const SimulationResult r = RunCase(s);
@@ -59,6 +69,7 @@ TEST(Cases, BendFormationReachesTheTarget) {
   const double d = DistanceToArm(last, s.rod.length_m, s.target->position_m);
   std::printf("bend formation: |rho(s_bar)| = %.3f mm at t = %.1f s\n", 1e3 * d, last.t_s);
   EXPECT_LT(d, 2e-3);  // Prop. 1(i).
+  EXPECT_TRUE(r.summary.reached);
   // The arm curled toward the target (counter-clockwise): positive base curvature.
   EXPECT_GT(last.kappa_per_m[0], 0.0);
   // The part beyond s_bar stays passive: u vanishes a width past s_bar.
@@ -106,12 +117,15 @@ TEST(Cases, BendPropagationEndsPointingAtTheTarget) {
   ExpectBendPropagatesAndPoints(r, s);
   // Out of reach: the arm ends straight, s_bar at the tip.
   EXPECT_NEAR(r.trajectory.frames.back().s_bar_m, s.rod.length_m, 1e-9);
+  EXPECT_FALSE(r.summary.reached);
 }
 
 TEST(Cases, TargetAtInfinityPropagatesTheBend) {
   const Scenario s = testing::TargetAtInfinity();
   const SimulationResult r = RunCase(s);
   ExpectBendPropagatesAndPoints(r, s);
+  EXPECT_FALSE(r.summary.final_distance_to_target_m.has_value());
+  EXPECT_FALSE(r.summary.reached);  // no point to reach
 }
 
 TEST(Cases, ObstacleIsPassedWithoutPenetration) {
@@ -157,11 +171,10 @@ double PenetrationRatio(const ArmFrame& f, const Scenario& s, const Obstacle& di
   const int n = static_cast<int>(f.x_m.size()) - 1;
   double worst = -std::numeric_limits<double>::infinity();
   for (int j = 0; j < n; ++j) {
-    const Eigen::Vector2d p = Node(f, j), e = Node(f, j + 1) - p;
-    const double t = std::clamp((disc.center_m - p).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    const double s_at = (j + t) * s.rod.length_m / n;
+    const SegmentProjection foot = ProjectOntoSegment(disc.center_m, Node(f, j), Node(f, j + 1));
+    const double s_at = (j + foot.fraction) * s.rod.length_m / n;
     const double gamma = s.rod.base_radius_m + (s.rod.tip_radius_m - s.rod.base_radius_m) * s_at / s.rod.length_m;
-    const double depth = disc.radius_m + gamma - (disc.center_m - p - t * e).norm();
+    const double depth = disc.radius_m + gamma - std::sqrt(foot.squared_distance);
     worst = std::max(worst, depth / gamma);
   }
   return worst;

@@ -23,9 +23,8 @@
 //    defined; this is the equilibrium the arm would settle to if the target
 //    stopped at its initial position.
 //  * Target at infinity with slope m (Sec. IV-C): sin(alpha) from eq. (13),
-//    the closest point is the tip, s_bar = L; distance_to_target_m is not
-//    defined (`has_distance` = false, distance set to 0) and `tip_alignment`
-//    = cos(alpha(L)) measures the pointing; the closed form of Sec. IV-C is
+//    the closest point is the tip, s_bar = L; distance_to_target_m is unset
+//    and `tip_alignment` = cos(alpha(L)) measures the pointing; the closed form of Sec. IV-C is
 //    returned alongside for comparison.
 //  * Passive arm (control unset): no load and no couple, so the static arm
 //    is straight along the base angle (the initial curvature is not a rest
@@ -39,23 +38,18 @@
 // break point so the sharp indicator's jump falls on a step boundary. Output
 // is sampled at the N + 1 nodes s_i = i L / N.
 //
-// Root selection for s_bar: g(s_bar) = argmin_s rho(s; s_bar) - s_bar is
-// scanned on a grid over [0, L]; roots are its downward sign changes (g above
-// s_bar below the root, below it above: the quasi-static iteration
-// s_bar <- argmin converges to them), refined by bisection and kept only if
-// g is continuous there (|g| < tolerance; an argmin jump between two local
-// minima is not a root), plus s_bar = L when the tip is the closest point
-// (out of reach, Prop. 1(ii)) and s_bar = 0 when the base is. Among the
-// roots the one a dynamic run from the scenario's initial shape would reach
-// is chosen by the same quasi-static argument: start from the closest point
-// s0 of the initial shape (the straight arm's projection of the target when
-// initial.curvature is empty) and take the first root in the direction of
-// sign(g(s0)); if there is none that way, the root nearest to s0.
+// Root selection for s_bar: the self-consistent s_bar are the roots of
+// g(s_bar) = argmin_s rho(s; s_bar) - s_bar (ScanSelfConsistentSBar below),
+// and of those the solution takes the one a dynamic run from the scenario's
+// initial shape would reach (ChooseReachedRoot).
 
+#include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/check.h"
 #include "core/scenario.h"
 
 namespace octoarm::simulation {
@@ -64,11 +58,11 @@ namespace octoarm::simulation {
 // SmoothIndicator (quintic smootherstep of width control.indicator_width, or
 // the sharp step), the same function the dynamic simulator uses, so a
 // settled run and this solution are the same closed loop (checked by
-// settling_long_test).
+// settling_test).
 
 struct EquilibriumOptions {
-  // Number of output elements N (nodes s_i = i L / N); 0 = scenario.rod.elements.
-  int elements = 0;
+  // Number of output elements N (nodes s_i = i L / N); unset: scenario.rod.elements.
+  std::optional<int> elements;
   // Absolute tolerance on the self-consistent s_bar [m].
   double tolerance_m = 1e-10;
   // Least number of RK4 steps over [0, L]; rounded up to a multiple of N.
@@ -79,20 +73,21 @@ struct EquilibriumOptions {
   // control.indicator_width_m (the closed form of Sec. IV-C assumes it).
   bool sharp_indicator = false;
 
-  bool Check(std::string* error) const;
+  // Throws InputError "equilibrium options: field = value, must be ..." for
+  // the first unusable field.
+  void Check(const OptionsCheck& check = OptionsCheck("equilibrium options")) const;
 };
 
 struct EquilibriumSolution {
   // At the N + 1 nodes s_i = i L / N.
   std::vector<double> s_m, x_m, y_m, theta_rad, kappa_per_m;
   double s_bar_m = 0.0;
-  // |r_target - r(s_bar)|; meaningful only when has_distance (a finite
-  // target). JSON cannot hold NaN or infinity, so it is 0 otherwise.
-  double distance_to_target_m = 0.0;
-  bool has_distance = false;
+  // |r_target - r(s_bar)| for a point target; unset at infinity and without
+  // a target.
+  std::optional<double> distance_to_target_m;
   // cos(alpha(L)): 1 when the tip points at the target (Prop. 1(ii)); for a
-  // target at infinity from eq. (13). 0 when there is no target.
-  double tip_alignment = 0.0;
+  // target at infinity from eq. (13). Unset without a target.
+  std::optional<double> tip_alignment;
   bool converged = false;
   // Bisection iterations spent on the chosen root.
   int iterations = 0;
@@ -104,12 +99,44 @@ struct EquilibriumSolution {
   bool sharp_indicator = false;
   bool obstacles_ignored = false;
   bool target_moving = false;
-  bool target_at_infinity = false;
-  // Target at infinity only: the Sec. IV-C closed form at the nodes (with
-  // the indicator actually used) and its largest deviation from theta_rad.
-  std::vector<double> theta_closed_form_rad;
-  double closed_form_max_error_rad = 0.0;
+  // Target at infinity only (unset otherwise): the Sec. IV-C closed form at
+  // the nodes (with the indicator actually used) and its largest deviation
+  // from theta_rad.
+  struct ClosedForm {
+    std::vector<double> theta_rad;
+    double max_error_rad = 0.0;
+  };
+  std::optional<ClosedForm> closed_form;
 };
+
+// A self-consistent s_bar and the bisection iterations spent on it.
+struct SBarRoot {
+  double s_bar_m = 0.0;
+  int iterations = 0;
+};
+
+// The residual g at the scan points and the roots found from them.
+struct SBarScan {
+  std::vector<double> grid_m, residual_m;  // scan_points points, 0 .. L.
+  std::vector<SBarRoot> roots;             // increasing.
+};
+
+// The roots of `residual` g(s_bar) = argmin_s rho(s; s_bar) - s_bar over
+// [0, L]: g is scanned at scan_points uniform points; roots are its downward
+// sign changes (g above 0 below the root, below 0 above it: the quasi-static
+// iteration s_bar <- argmin converges to them), bisected to tolerance_m and
+// kept only where g is continuous (|g| <= max(1e-6, 1e3 tolerance_m) m at the
+// root; an argmin jump between two local minima is not a root); plus s_bar = 0
+// when the base is the closest point (g(0) <= that bound) and s_bar = L when
+// the tip is (g(L) >= -bound: out of reach, Prop. 1(ii)).
+SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
+                                double tolerance_m);
+
+// The root a dynamic run reaches from the closest point s0 of its initial
+// shape, where the residual is g0, by the same quasi-static argument: the
+// first root in the direction of sign(g0); if there is none that way (or
+// g0 = 0), the root nearest to s0. `roots` increasing and not empty.
+const SBarRoot& ChooseReachedRoot(const std::vector<SBarRoot>& roots, double s0_m, double g0_m);
 
 // Solves the static closed loop for `scenario` (see the top of this file).
 // Throws InputError when the options or the scenario's rod are invalid.

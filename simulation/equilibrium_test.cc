@@ -5,13 +5,17 @@
 
 #include "simulation/equilibrium.h"
 
+#include "core/error.h"
+#include "core/polyline.h"
 #include "simulation/control.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 namespace octoarm::simulation {
 namespace {
@@ -59,24 +63,17 @@ double AlphaFromPositions(const EquilibriumSolution& sol, size_t i, const Eigen:
 
 // Closest arc length on the returned polyline (projection on each segment).
 double PolylineClosest(const EquilibriumSolution& sol, const Eigen::Vector2d& target) {
-  double best_d = std::numeric_limits<double>::infinity(), best_s = 0.0;
-  for (size_t i = 0; i + 1 < sol.x_m.size(); ++i) {
-    const Eigen::Vector2d p(sol.x_m[i], sol.y_m[i]), q(sol.x_m[i + 1], sol.y_m[i + 1]);
-    const Eigen::Vector2d d = q - p;
-    const double u = std::clamp((target - p).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    const double dist = (target - (p + u * d)).norm();
-    if (dist < best_d) {
-      best_d = dist;
-      best_s = sol.s_m[i] + u * (sol.s_m[i + 1] - sol.s_m[i]);
-    }
-  }
-  return best_s;
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < sol.x_m.size(); ++i) points.emplace_back(sol.x_m[i], sol.y_m[i]);
+  const PolylineProjection nearest = ProjectOntoPolyline(target, points);
+  const size_t i = static_cast<size_t>(nearest.segment);
+  return sol.s_m[i] + nearest.fraction * (sol.s_m[i + 1] - sol.s_m[i]);
 }
 
 // The indicator the equilibrium shares with the dynamics (control.h): the
 // quintic smootherstep written out here, and its integral against a
 // composite Simpson rule.
-TEST(SmoothIndicator, ValuesAndExactIntegral) {
+TEST(SmoothIndicator, FallsFromOneToZeroOverItsWidthAndIntegratesExactly) {
   EXPECT_DOUBLE_EQ(SmoothIndicator(0.1, 0.1, 0.01), 0.5);
   EXPECT_EQ(SmoothIndicator(0.095, 0.1, 0.01), 1.0);
   EXPECT_NEAR(SmoothIndicator(0.105, 0.1, 0.01), 0.0, 1e-15);
@@ -141,7 +138,7 @@ TEST(TargetAtInfinityTheta, SatisfiesOdeAndMatchesPaperFormula) {
   }
 }
 
-// Item 7: equilibrium theta(s) matches the closed form to 1e-3 rad (sharp indicator).
+// The equilibrium theta(s) matches the closed form to 1e-3 rad (sharp indicator).
 TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
   double worst = 0.0;
   for (double m : {0.5, 1.0, 2.0, -1.0}) {
@@ -152,17 +149,17 @@ TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
       opt.sharp_indicator = true;
       const EquilibriumSolution sol = SolveEquilibrium(sc, opt);
       ASSERT_TRUE(sol.converged);
-      EXPECT_TRUE(sol.target_at_infinity);
-      EXPECT_FALSE(sol.has_distance);
+      ASSERT_TRUE(sol.closed_form.has_value());
+      EXPECT_FALSE(sol.distance_to_target_m.has_value());
       EXPECT_DOUBLE_EQ(sol.s_bar_m, 0.2);
       ASSERT_EQ(sol.theta_rad.size(), 101u);
       double err = 0.0;
       for (size_t i = 0; i < sol.s_m.size(); ++i)
         err = std::max(err, std::abs(sol.theta_rad[i] - PaperClosedForm(sol.s_m[i], m, mu, 0.2)));
       EXPECT_LT(err, 1e-3) << "m " << m << " mu " << mu;
-      EXPECT_LT(sol.closed_form_max_error_rad, 1e-3);
+      EXPECT_LT(sol.closed_form->max_error_rad, 1e-3);
       // Tip alignment cos(alpha(L)) = cos(atan(m) - theta(L)).
-      EXPECT_NEAR(sol.tip_alignment, std::cos(std::atan(m) - PaperClosedForm(0.2, m, mu, 0.2)), 1e-6);
+      EXPECT_NEAR(sol.tip_alignment.value(), std::cos(std::atan(m) - PaperClosedForm(0.2, m, mu, 0.2)), 1e-6);
       worst = std::max(worst, err);
     }
   }
@@ -171,13 +168,14 @@ TEST(SolveEquilibrium, TargetAtInfinityMatchesClosedForm) {
 
 // Smooth indicators at infinity: the reported closed form (exact integral of
 // the indicator) still matches; checked here also against the ODE residual.
-TEST(SolveEquilibrium, TargetAtInfinitySmoothIndicator) {
+TEST(SolveEquilibrium, TargetAtInfinityWithSmoothIndicatorMatchesItsClosedForm) {
   {
     Scenario sc = BaseScenario(30.0);
     sc.target->at_infinity_slope = 1.0;
     const EquilibriumSolution sol = SolveEquilibrium(sc);
-    ASSERT_EQ(sol.theta_closed_form_rad.size(), sol.theta_rad.size());
-    EXPECT_LT(sol.closed_form_max_error_rad, 1e-6);
+    ASSERT_TRUE(sol.closed_form.has_value());
+    ASSERT_EQ(sol.closed_form->theta_rad.size(), sol.theta_rad.size());
+    EXPECT_LT(sol.closed_form->max_error_rad, 1e-6);
     EXPECT_FALSE(sol.sharp_indicator);
     // Near the tip (s_bar = L) the indicator is about 1/2: kappa(L) = 15 sin(alpha(L)).
     EXPECT_NEAR(sol.kappa_per_m.back(),
@@ -201,7 +199,8 @@ TEST(SolveEquilibrium, SmoothIndicatorIsCloseToSharp) {
   std::printf(
       "target (0.1, 0.1), mu 30: sharp s_bar %.5f |rho| %.3e; smootherstep w %g s_bar %.5f |rho| %.3e; "
       "max position difference %.3e m\n",
-      a.s_bar_m, a.distance_to_target_m, sc.control->indicator_width_m, b.s_bar_m, b.distance_to_target_m, diff);
+      a.s_bar_m, a.distance_to_target_m.value(), sc.control->indicator_width_m, b.s_bar_m,
+      b.distance_to_target_m.value(), diff);
   EXPECT_LT(diff, 5e-3);
 }
 
@@ -219,17 +218,17 @@ TEST(SolveEquilibrium, Prop1InReachDistanceDecreasesWithGain) {
     const EquilibriumSolution sol = SolveEquilibrium(sc, opt);
     const EquilibriumSolution smooth = SolveEquilibrium(sc);
     ASSERT_TRUE(sol.converged) << sol.message;
-    ASSERT_TRUE(sol.has_distance);
-    std::printf("%8.0f   %10.5f   %.3e   %.3e\n", mu, sol.s_bar_m, sol.distance_to_target_m,
-                smooth.distance_to_target_m);
-    EXPECT_LT(sol.distance_to_target_m, previous) << "mu " << mu;
-    previous = sol.distance_to_target_m;
+    ASSERT_TRUE(sol.distance_to_target_m.has_value());
+    const double distance = *sol.distance_to_target_m;
+    std::printf("%8.0f   %10.5f   %.3e   %.3e\n", mu, sol.s_bar_m, distance, smooth.distance_to_target_m.value());
+    EXPECT_LT(distance, previous) << "mu " << mu;
+    previous = distance;
     EXPECT_LT(sol.s_bar_m, 0.2);
     // Independent distance: the node nearest to s_bar bounds it from above.
     double node_min = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < sol.x_m.size(); ++i)
       node_min = std::min(node_min, (target - Eigen::Vector2d(sol.x_m[i], sol.y_m[i])).norm());
-    EXPECT_LE(sol.distance_to_target_m, node_min + 1e-12);
+    EXPECT_LE(distance, node_min + 1e-12);
     // kappa = mu sin(alpha) with alpha from positions (2nd-order differences:
     // error ~ h^2 kappa^2 / 6 relative, and larger where rho ~ h near the target).
     const double h = 0.2 / 400;
@@ -266,13 +265,13 @@ TEST(SolveEquilibrium, Prop1OutOfReachPointsAtTarget) {
     const size_t n = sol.x_m.size();
     const double c = std::cos(AlphaFromPositions(sol, n - 1, target));
     std::printf("%8.0f   %.6f\n", mu, c);
-    EXPECT_NEAR(sol.tip_alignment, c, 1e-4);
+    EXPECT_NEAR(sol.tip_alignment.value(), c, 1e-4);
     EXPECT_GT(c, previous);
     previous = c;
     if (mu >= 20.0) {
       EXPECT_GE(c, 0.99);
     }
-    EXPECT_NEAR(sol.distance_to_target_m, (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(), 1e-12);
+    EXPECT_NEAR(sol.distance_to_target_m.value(), (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(), 1e-12);
   }
 }
 
@@ -293,7 +292,7 @@ TEST(SolveEquilibrium, SBarIsSelfConsistent) {
         ASSERT_TRUE(sol.converged) << target.transpose() << " mu " << mu << " sharp " << sharp << ": " << sol.message;
         double kappa_max = 0.0;
         for (double k : sol.kappa_per_m) kappa_max = std::max(kappa_max, std::abs(k));
-        const double bound = sol.distance_to_target_m * 0.2 / 400 * kappa_max + 1e-7;
+        const double bound = sol.distance_to_target_m.value() * 0.2 / 400 * kappa_max + 1e-7;
         EXPECT_NEAR(PolylineClosest(sol, target), sol.s_bar_m, bound)
             << target.transpose() << " mu " << mu << " sharp " << sharp << ": " << sol.message;
       }
@@ -307,7 +306,7 @@ TEST(SolveEquilibrium, TargetOnAxisKeepsArmStraight) {
   const EquilibriumSolution sol = SolveEquilibrium(FiniteTarget(0.1, 0.0, 30.0));
   ASSERT_TRUE(sol.converged);
   EXPECT_NEAR(sol.s_bar_m, 0.1, 1e-9);
-  EXPECT_NEAR(sol.distance_to_target_m, 0.0, 1e-9);
+  EXPECT_NEAR(sol.distance_to_target_m.value(), 0.0, 1e-9);
   for (size_t i = 0; i < sol.s_m.size(); ++i) {
     EXPECT_NEAR(sol.y_m[i], 0.0, 1e-12);
     EXPECT_NEAR(sol.x_m[i], sol.s_m[i], 1e-12);
@@ -318,7 +317,7 @@ TEST(SolveEquilibrium, TargetOnAxisKeepsArmStraight) {
 // The output at N = 50 and N = 200 agrees at the common nodes (same fine
 // grid of >= 4000 RK4 steps), and refining the fine grid converges at RK4's
 // 4th order: the observed order is asserted >= 3.5.
-TEST(SolveEquilibrium, GridConvergence) {
+TEST(SolveEquilibrium, OutputResolutionsAgreeAndTheFineGridConvergesAtFourthOrder) {
   const Scenario sc = FiniteTarget(0.1, 0.1, 30.0);
   EquilibriumOptions o50, o200;
   o50.elements = 50;
@@ -350,7 +349,7 @@ TEST(SolveEquilibrium, GridConvergence) {
   EXPECT_GE(order, 3.5);
 }
 
-TEST(SolveEquilibrium, PassiveMovingObstacles) {
+TEST(SolveEquilibrium, PassiveArmIsStraightMovingTargetAndObstaclesAreReported) {
   Scenario passive = FiniteTarget(0.1, 0.1, 30.0);
   passive.control.reset();
   passive.initial.base_angle_rad = 0.2;
@@ -374,14 +373,74 @@ TEST(SolveEquilibrium, PassiveMovingObstacles) {
   EXPECT_DOUBLE_EQ(m.s_bar_m, still.s_bar_m);
 }
 
-TEST(EquilibriumOptions, Check) {
-  std::string err;
-  EXPECT_TRUE(EquilibriumOptions{}.Check(&err));
+// The root scan on residuals written out here: only downward sign changes
+// are roots, bisected to the tolerance; a jump is not a root; the base and
+// the tip are roots when they are the closest point.
+TEST(ScanSelfConsistentSBar, FindsDownwardCrossingsAndTheEnds) {
+  const double tol = 1e-10;
+  // One crossing at 0.1 m.
+  SBarScan scan = ScanSelfConsistentSBar([](double s) { return 0.1 - s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.grid_m.size(), 201u);
+  EXPECT_EQ(scan.grid_m.back(), 0.2);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.1, 1e-9);  // a grid point: bisected all the same
+  EXPECT_GT(scan.roots[0].iterations, 0);
+  // Crossing between grid points: bisected to the tolerance.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.1234567 - s; }, 0.2, 11, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.1234567, tol);
+  // Downward crossings at 0.025 and 0.125 m are roots, the upward ones at
+  // 0.075 and 0.175 m are not; g(L) > 0: the tip too.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1); }, 0.2, 201,
+                                tol);
+  ASSERT_EQ(scan.roots.size(), 3u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.025, 1e-9);
+  EXPECT_NEAR(scan.roots[1].s_bar_m, 0.125, 1e-9);
+  EXPECT_EQ(scan.roots[2].s_bar_m, 0.2);
+  EXPECT_EQ(scan.roots[2].iterations, 0);
+  // argmin beyond s_bar everywhere (out of reach): only the tip.
+  scan = ScanSelfConsistentSBar([](double s) { return 0.3 - s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_EQ(scan.roots[0].s_bar_m, 0.2);
+  // argmin at the base: only the base.
+  scan = ScanSelfConsistentSBar([](double s) { return -s; }, 0.2, 201, tol);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_EQ(scan.roots[0].s_bar_m, 0.0);
+  // The argmin jumps between two local minima across 0.1 m: a sign change
+  // that is not a root.
+  scan = ScanSelfConsistentSBar([](double s) { return s < 0.1 ? 0.05 : -0.05; }, 0.2, 201, tol);
+  EXPECT_TRUE(scan.roots.empty());
+  EXPECT_EQ(scan.residual_m.front(), 0.05);
+}
+
+TEST(ChooseReachedRoot, FirstRootTowardTheResidualsSignElseTheNearest) {
+  const std::vector<SBarRoot> roots = {{0.025, 30}, {0.125, 31}, {0.2, 0}};
+  // g0 > 0: s_bar grows from s0 to the next root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.05, 0.01).s_bar_m, 0.125);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.125, 0.01).s_bar_m, 0.125);
+  // g0 < 0: s_bar shrinks to the previous root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.05, -0.01).s_bar_m, 0.025);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.15, -0.01).iterations, 31);
+  // Nothing that way, or g0 = 0: the nearest root.
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.01, -0.01).s_bar_m, 0.025);
+  EXPECT_EQ(ChooseReachedRoot(roots, 0.09, 0.0).s_bar_m, 0.125);
+  EXPECT_EQ(ChooseReachedRoot({{0.025, 30}, {0.125, 31}}, 0.19, 0.01).s_bar_m, 0.125);
+}
+
+TEST(EquilibriumOptions, BadFieldThrowsInputErrorNamingIt) {
+  EXPECT_NO_THROW(EquilibriumOptions{}.Check());
   EquilibriumOptions bad;
   bad.scan_points = 1;
-  EXPECT_FALSE(bad.Check(&err));
-  EXPECT_FALSE(err.empty());
-  EXPECT_THROW(SolveEquilibrium(FiniteTarget(0.1, 0.1, 30), bad), std::runtime_error);
+  try {
+    bad.Check();
+    ADD_FAILURE() << "scan_points = 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "equilibrium options: scan_points = 1, must be >= 2");
+  }
+  EquilibriumOptions infinite;
+  infinite.tolerance_m = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(infinite.Check(), InputError);
+  EXPECT_THROW(SolveEquilibrium(FiniteTarget(0.1, 0.1, 30), bad), InputError);
 }
 
 }  // namespace

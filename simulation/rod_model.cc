@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/polyline.h"
 #include "core/units.h"
 #include "simulation/control.h"
 
@@ -40,6 +41,39 @@ double IntegratedCurvature(const InitialState& initial, double s_m) {
 }
 
 Eigen::Vector2d Perp(const Eigen::Vector2d& t) { return {-t.y(), t.x()}; }
+
+// The mean of two adjacent elements at their common node: for angles the
+// arithmetic mean, for unit vectors the bisector (the other element's
+// direction when the two are opposite).
+double NodeMean(double a, double b) { return 0.5 * (a + b); }
+Eigen::Vector2d NodeMean(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d sum = a + b;
+  const double norm = sum.norm();
+  return norm > 0.0 ? Eigen::Vector2d(sum / norm) : b;
+}
+double Turned(double angle_rad, double turn_rad) { return angle_rad + turn_rad; }
+Eigen::Vector2d Turned(const Eigen::Vector2d& direction, double turn_rad) {
+  const double c = std::cos(turn_rad), s = std::sin(turn_rad);
+  return {c * direction.x() - s * direction.y(), s * direction.x() + c * direction.y()};
+}
+
+// The element-to-node rule, for element angles (Value = double) and their
+// unit vectors (Value = Eigen::Vector2d, from the cos and sin the kinematics
+// has computed, so no further trigonometry): `base` at node 0, NodeMean of
+// elements i - 1 and i at node i = 1..n-1, and at node n the last element
+// per `tip`. set(i, value) stores node i.
+template <typename Value, typename ElementAt, typename SetNode>
+void ElementsToNodes(const RodModel& model, const Value& base, ElementAt element, NodeTip tip,
+                     double last_kappa_per_m, SetNode set) {
+  const int n = model.n;
+  set(0, base);
+  for (int i = 1; i < n; ++i) set(i, NodeMean(element(i - 1), element(i)));
+  if (tip == NodeTip::kLastElement) {
+    set(n, element(n - 1));
+  } else {
+    set(n, Turned(element(n - 1), model.h_m * last_kappa_per_m / 8.0));
+  }
+}
 
 }  // namespace
 
@@ -110,6 +144,15 @@ Eigen::VectorXd RodModel::InitialAngles(const InitialState& initial) const {
   return q;
 }
 
+std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip,
+                               double last_kappa_per_m) {
+  std::vector<double> theta(model.n + 1);
+  ElementsToNodes(
+      model, model.base_angle_rad, [&](int j) { return q[j]; }, tip, last_kappa_per_m,
+      [&](int i, double angle) { theta[i] = angle; });
+  return theta;
+}
+
 void RodEval::Resize(int n) {
   cos_theta.resize(n);
   sin_theta.resize(n);
@@ -148,16 +191,10 @@ void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Ei
     e->centripetal_m_per_s2(0, j + 1) = e->centripetal_m_per_s2(0, j) - h * c * w2;
     e->centripetal_m_per_s2(1, j + 1) = e->centripetal_m_per_s2(1, j) - h * s * w2;
   }
-  e->tangent(0, 0) = std::cos(model.base_angle_rad);
-  e->tangent(1, 0) = std::sin(model.base_angle_rad);
-  for (int i = 1; i < n; ++i) {
-    // The bisector of the two adjacent element tangents.
-    Eigen::Vector2d t(e->cos_theta[i - 1] + e->cos_theta[i], e->sin_theta[i - 1] + e->sin_theta[i]);
-    const double norm = t.norm();
-    e->tangent.col(i) = norm > 0.0 ? Eigen::Vector2d(t / norm) : Eigen::Vector2d(e->cos_theta[i], e->sin_theta[i]);
-  }
-  e->tangent(0, n) = e->cos_theta[n - 1];
-  e->tangent(1, n) = e->sin_theta[n - 1];
+  ElementsToNodes(
+      model, Eigen::Vector2d(std::cos(model.base_angle_rad), std::sin(model.base_angle_rad)),
+      [&](int j) { return Eigen::Vector2d(e->cos_theta[j], e->sin_theta[j]); }, NodeTip::kLastElement, 0.0,
+      [&](int i, const Eigen::Vector2d& t) { e->tangent.col(i) = t; });
 
   // Discrete curvature at the couple points; the tip (entry n) has none.
   for (int k = 0; k < n; ++k) {
@@ -169,8 +206,8 @@ void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Ei
 
 void ComputeControl(const RodModel& model, double t_s, RodEval* e) {
   const int n = model.n;
-  e->has_target = model.target.has_value() && !model.target->AtInfinity();
-  e->target_m = e->has_target ? model.target->PositionAt(t_s) : Eigen::Vector2d::Zero();
+  e->target_m.reset();
+  if (model.target.has_value() && !model.target->AtInfinity()) e->target_m = model.target->PositionAt(t_s);
   if (!model.target.has_value()) {
     e->s_bar_m = 0.0;
     e->sin_alpha.setZero();
@@ -188,9 +225,9 @@ void ComputeControl(const RodModel& model, double t_s, RodEval* e) {
       e->cos_alpha[i] = b.cos_alpha;
     }
   } else {
-    e->s_bar_m = ClosestArcLength(e->position_m, model.h_m, e->target_m);
+    e->s_bar_m = ClosestArcLength(e->position_m, model.h_m, *e->target_m);
     for (int i = 0; i <= n; ++i) {
-      const Bearing b = BearingTo(e->tangent.col(i), e->position_m.col(i), e->target_m);
+      const Bearing b = BearingTo(e->tangent.col(i), e->position_m.col(i), *e->target_m);
       e->sin_alpha[i] = b.sin_alpha;
       e->cos_alpha[i] = b.cos_alpha;
     }
@@ -224,13 +261,12 @@ void ComputeContacts(const RodModel& model, RodEval* e) {
   for (const Obstacle& disc : model.obstacles) {
     for (int j = 0; j < n; ++j) {
       const Eigen::Vector2d p = e->position_m.col(j);
-      const Eigen::Vector2d seg = e->position_m.col(j + 1) - p;
       const double r_max = std::max(model.node_radius_m[j], model.node_radius_m[j + 1]);
       // Cheap rejection: the disc is farther than the segment's reach.
       if ((disc.center_m - p).norm() > disc.radius_m + r_max + model.h_m) continue;
-      const double t = std::clamp((disc.center_m - p).dot(seg) / seg.squaredNorm(), 0.0, 1.0);
-      const Eigen::Vector2d closest = p + t * seg;
-      const Eigen::Vector2d away = closest - disc.center_m;
+      const SegmentProjection foot = ProjectOntoSegment(disc.center_m, p, e->position_m.col(j + 1));
+      const double t = foot.fraction;
+      const Eigen::Vector2d away = foot.nearest - disc.center_m;
       const double d = away.norm();
       const double r_local = (1.0 - t) * model.node_radius_m[j] + t * model.node_radius_m[j + 1];
       const double depth = disc.radius_m + r_local - d;

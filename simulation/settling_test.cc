@@ -1,4 +1,4 @@
-// Issue 3, item 7: the dynamic simulation settles onto the static closed
+// The dynamic simulation settles onto the static closed
 // loop computed directly by SolveEquilibrium (eqs. 10-11), with the same
 // indicator (control.h's SmoothIndicator) and width, and Prop. 1 holds
 // dynamically. Everything compared is recomputed here from the two solvers'
@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "core/polyline.h"
 #include "simulation/equilibrium.h"
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
@@ -25,15 +27,11 @@ namespace {
 
 Eigen::Vector2d Node(const ArmFrame& f, size_t i) { return {f.x_m[i], f.y_m[i]}; }
 
-// Distance from p to the frame's centerline polyline.
-double DistanceToArm(const ArmFrame& f, const Eigen::Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j + 1 < f.x_m.size(); ++j) {
-    const Eigen::Vector2d a = Node(f, j), e = Node(f, j + 1) - a;
-    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (p - a - t * e).norm());
-  }
-  return best;
+// Distance from p to the polyline through (x, y).
+double DistanceToPolyline(const std::vector<double>& x, const std::vector<double>& y, const Eigen::Vector2d& p) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < x.size(); ++i) points.emplace_back(x[i], y[i]);
+  return ProjectOntoPolyline(p, points).distance;
 }
 
 struct Comparison {
@@ -61,14 +59,8 @@ Comparison SettleAndCompare(const char* label, Scenario s, double duration_s, Eq
     c.max_speed_m_per_s = std::max(c.max_speed_m_per_s, std::hypot(last.vx_m_per_s[i], last.vy_m_per_s[i]));
   }
   const Eigen::Vector2d target = s.target->position_m;
-  c.distance_dynamic_m = DistanceToArm(last, target);
-  double d_static = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j + 1 < eq.x_m.size(); ++j) {
-    const Eigen::Vector2d a(eq.x_m[j], eq.y_m[j]), e = Eigen::Vector2d(eq.x_m[j + 1], eq.y_m[j + 1]) - a;
-    const double t = std::clamp((target - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    d_static = std::min(d_static, (target - a - t * e).norm());
-  }
-  c.distance_static_m = d_static;
+  c.distance_dynamic_m = DistanceToPolyline(last.x_m, last.y_m, target);
+  c.distance_static_m = DistanceToPolyline(eq.x_m, eq.y_m, target);
   std::printf(
       "%-40s t = %4.0f s: s_bar dyn %.4f / eq %.4f m, error active %.3f mm, whole %.3f mm, "
       "|rho| dyn %.3f / eq %.3f mm, max speed %.2e m/s, %ld steps, %.2f s wall\n",
@@ -79,24 +71,18 @@ Comparison SettleAndCompare(const char* label, Scenario s, double duration_s, Eq
   return c;
 }
 
-Scenario Formation(double mu_tilde) {
-  Scenario s = testing::BendFormation();
-  s.control->mu_tilde_per_m = mu_tilde;
-  return s;
-}
-
 // Target (0.1, 0.1) in reach, straight start. The active part settles within
 // seconds; the passive distal part (s > s_bar) relaxes more slowly (at
-// mu_tilde 30, 0.34 mm off at 10 s against 0.07 mm for the active part), so
+// mu_tilde 30, 0.36 mm off at 10 s against 0.05 mm for the active part), so
 // the arm is compared at two times. mu_tilde 30 keeps a 0.1 mm, 1 Hz residual
 // oscillation (marginal, docs/simulation.md) and is still within 0.5 mm.
 TEST(Settling, InReachSettlesOntoTheEquilibrium) {
   for (double mu : {20.0, 30.0}) {
     char label[64];
     std::snprintf(label, sizeof label, "in reach (0.1, 0.1), mu_tilde %.0f", mu);
-    const Comparison early = SettleAndCompare(label, Formation(mu), 10.0);
+    const Comparison early = SettleAndCompare(label, testing::BendFormationWithGain(mu), 10.0);
     EXPECT_LT(early.active_error_m, 5e-4) << "mu " << mu;
-    const Comparison late = SettleAndCompare(label, Formation(mu), 40.0);
+    const Comparison late = SettleAndCompare(label, testing::BendFormationWithGain(mu), 40.0);
     EXPECT_LT(late.active_error_m, 5e-4) << "mu " << mu;
     EXPECT_LT(late.whole_error_m, 5e-4) << "mu " << mu;
     EXPECT_NEAR(late.distance_dynamic_m, late.distance_static_m, 5e-4) << "mu " << mu;
@@ -128,7 +114,7 @@ TEST(Settling, Prop1DistanceDecreasesWithGain) {
   for (double mu : {5.0, 10.0, 15.0, 20.0, 25.0}) {
     char label[64];
     std::snprintf(label, sizeof label, "Prop. 1, mu_tilde %.0f", mu);
-    const Comparison c = SettleAndCompare(label, Formation(mu), 30.0);
+    const Comparison c = SettleAndCompare(label, testing::BendFormationWithGain(mu), 30.0);
     EXPECT_LT(c.max_speed_m_per_s, 1e-5) << "mu " << mu << " did not settle";
     EXPECT_NEAR(c.distance_dynamic_m, c.distance_static_m, 1e-4) << "mu " << mu;
     EXPECT_LT(c.distance_dynamic_m, previous) << "mu " << mu;

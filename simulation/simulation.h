@@ -12,15 +12,17 @@
 //   if (result.summary.diverged) { ... result.summary.divergence_reason ... }
 
 #include <functional>
+#include <optional>
 #include <string>
 
+#include "core/check.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
 namespace octoarm::simulation {
 
 struct SimulationOptions {
-  // Called with the simulated time and the steps taken so far, at most once
+  // Called with the simulated time and the steps accepted up to it, at most once
   // per progress_period_s of wall time (and once at the end). Unset: silent.
   std::function<void(double t_s, long steps)> progress;
   double progress_period_s = 0.25;  // wall-clock seconds between progress calls.
@@ -35,17 +37,17 @@ struct SimulationOptions {
   // blow-up: the run stops as diverged.
   double blowup_penetration_ratio = 1.0;
 
-  // Automatic step size: first trial step and bounds. max_step_s <= 0 means
-  // the output interval.
+  // Automatic step size: first trial step and bounds; max_step_s unset: the
+  // output interval.
   double initial_step_s = 1e-4;
   double min_step_s = 1e-10;
-  double max_step_s = 0.0;
+  std::optional<double> max_step_s;
   int max_newton_iterations = 12;  // per implicit stage.
   long max_steps = 100'000'000;     // a safety net: more steps is a divergence.
 
-  // True if every field is usable; otherwise writes "field = value, violated
-  // constraint" into *error (when given) and returns false.
-  bool Check(std::string* error = nullptr) const;
+  // Throws InputError "simulation options: field = value, must be ..." for
+  // the first unusable field.
+  void Check(const OptionsCheck& check = OptionsCheck("simulation options")) const;
 };
 
 struct SimulationSummary {
@@ -60,9 +62,13 @@ struct SimulationSummary {
   double wall_seconds = 0.0;
   double max_penetration_ratio = 0.0;  // deepest obstacle penetration / local radius, over all steps.
   int warnings = 0;                    // penetration above 5 % of the local radius, counted per step.
-  // At the final state (NaN without a point target).
-  double final_distance_to_target_m = 0.0;
+  // At the final state: the distance from a point target to the arm (unset
+  // without one) and the closest point s_bar.
+  std::optional<double> final_distance_to_target_m;
   double final_s_bar_m = 0.0;
+  // The arm reached the point target: TouchesTarget at the final state
+  // (false at infinity and without a target).
+  bool reached = false;
 
   // One line: steps, rejections, wall time, real-time factor, contact, outcome.
   std::string BriefReport() const;
@@ -75,9 +81,15 @@ struct SimulationResult {
   SimulationSummary summary;
 };
 
+// Whether the arm reaches a point target: the target touches the arm's
+// surface, i.e. the centerline distance at s_bar is within the local radius
+// gamma(s_bar) there.
+bool TouchesTarget(const RodParameters& rod, double distance_m, double s_bar_m);
+
 // Runs the scenario. Throws InputError (core/error.h) for a scenario or
 // options it cannot run (e.g. fewer than 2 elements); a run that diverges
-// does not throw but returns summary.diverged = true with the frames so far.
+// does not throw but returns summary.diverged = true with the frames up to the
+// divergence.
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 }  // namespace octoarm::simulation

@@ -1,0 +1,88 @@
+// The decisions of the time loop (step_control.h), each alone: output
+// times, landing on them, the step-size controller, and the verdicts that
+// end a run as diverged.
+#include "simulation/step_control.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace octoarm::simulation {
+namespace {
+
+TEST(LastOutputFrame, IncludesTheDurationWhenItIsAMultipleOfTheInterval) {
+  EXPECT_EQ(LastOutputFrame(3.0, 0.01), 300);  // 3 / 0.01 = 299.99999999999994
+  EXPECT_EQ(LastOutputFrame(1.0, 0.3), 3);     // 0.9 s is the last frame
+  EXPECT_EQ(LastOutputFrame(0.0, 0.01), 0);    // only t = 0
+  EXPECT_EQ(LastOutputFrame(0.5, 0.5), 1);
+}
+
+TEST(NextTrialStep, LandsOnTheOutputTimeWithoutASliverStep) {
+  struct Case {
+    double remaining_s, dt_s;
+    bool adaptive;
+    double trial_s;
+    bool clipped;
+  };
+  const Case cases[] = {
+      {1.0, 0.1, true, 0.1, false},    // far from the output time: the current step
+      {0.08, 0.1, true, 0.08, true},   // the rest fits in one step: all of it
+      {0.1, 0.1, false, 0.1, true},    // exactly one fixed step
+      {0.14, 0.1, true, 0.07, true},   // a rest below 1.5 dt: two halves ...
+      {0.14, 0.1, false, 0.1, false},  // ... with automatic steps only
+      {0.16, 0.1, true, 0.1, false},
+  };
+  for (const Case& c : cases) {
+    const TrialStep t = NextTrialStep(c.remaining_s, c.dt_s, c.adaptive);
+    EXPECT_DOUBLE_EQ(t.dt_s, c.trial_s) << "rest " << c.remaining_s << " adaptive " << c.adaptive;
+    EXPECT_EQ(t.clipped, c.clipped) << "rest " << c.remaining_s << " adaptive " << c.adaptive;
+  }
+}
+
+TEST(StepSizeAfterAcceptance, GrowsWithTheCubeRootOfTheErrorWithinBounds) {
+  // err = 0.9^3 / 8: factor 0.9 * (8 / 0.729)^(1/3) = 2.
+  EXPECT_NEAR(StepSizeAfterAcceptance(0.729 / 8.0, 0.01, 0.01, false, 1.0), 0.02, 1e-15);
+  // At tolerance the step shrinks slightly (0.9); a tiny error grows it at most 4 times.
+  EXPECT_NEAR(StepSizeAfterAcceptance(1.0, 0.01, 0.01, false, 1.0), 0.009, 1e-15);
+  EXPECT_NEAR(StepSizeAfterAcceptance(0.0, 0.01, 0.01, false, 1.0), 0.04, 1e-15);
+  // Never above the largest step.
+  EXPECT_EQ(StepSizeAfterAcceptance(0.0, 0.01, 0.01, false, 0.015), 0.015);
+  // A clipped (shortened) step does not shrink the step size ...
+  EXPECT_EQ(StepSizeAfterAcceptance(1.0, 0.001, 0.01, true, 1.0), 0.01);
+  // ... but may grow it.
+  EXPECT_NEAR(StepSizeAfterAcceptance(0.0, 0.005, 0.01, true, 1.0), 0.02, 1e-15);
+}
+
+TEST(StepSizeAfterRejection, ShrinksByTheControllerOrByAQuarterAfterANewtonFailure) {
+  // err = 0.9^3 * 8: factor 0.5.
+  EXPECT_NEAR(StepSizeAfterRejection(true, 0.729 * 8.0, 0.01), 0.005, 1e-15);
+  // Just above tolerance: at most 0.9; far above: at least 0.1.
+  EXPECT_NEAR(StepSizeAfterRejection(true, 1.0 + 1e-12, 0.01), 0.009, 1e-12);
+  EXPECT_NEAR(StepSizeAfterRejection(true, 1e6, 0.01), 0.001, 1e-15);
+  EXPECT_EQ(StepSizeAfterRejection(false, INFINITY, 0.01), 0.0025);
+}
+
+TEST(RejectionDivergence, FixedStepFailureAndStepUnderflowEndTheRun) {
+  EXPECT_FALSE(RejectionDivergence(true, true, 1e-3, 5e-4, 1e-10).has_value());
+  const auto fixed = RejectionDivergence(false, false, 0.5, 0.5, 1e-10);
+  ASSERT_TRUE(fixed.has_value());
+  EXPECT_EQ(*fixed, "Newton iteration failed at the fixed time step 0.5 s; leave time.dt unset for automatic steps");
+  const auto underflow = RejectionDivergence(true, false, 4e-10, 1e-10 / 2, 1e-10);
+  ASSERT_TRUE(underflow.has_value());
+  EXPECT_EQ(*underflow, "step size underflow (dt < 1e-10 s, Newton iteration failing)");
+  EXPECT_EQ(RejectionDivergence(true, true, 1e-10, 5e-11, 1e-10).value_or(""), "step size underflow (dt < 1e-10 s)");
+  // At the smallest step exactly the run goes on.
+  EXPECT_FALSE(RejectionDivergence(true, true, 4e-10, 1e-10, 1e-10).has_value());
+}
+
+TEST(ContactBlowUp, PenetrationDeeperThanTheLimitEndsTheRun) {
+  EXPECT_FALSE(ContactBlowUp(0.0, 1.0).has_value());
+  EXPECT_FALSE(ContactBlowUp(1.0, 1.0).has_value());
+  const auto reason = ContactBlowUp(1.25, 1.0);
+  ASSERT_TRUE(reason.has_value());
+  EXPECT_EQ(*reason, "contact blow-up: penetration 1.25 of the local radius");
+}
+
+}  // namespace
+}  // namespace octoarm::simulation
