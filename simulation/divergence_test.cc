@@ -67,20 +67,20 @@ TEST(SimulationOptions, CheckNamesTheFieldTheValueAndTheRule) {
   EXPECT_EQ(message(SimulationOptions{}), "no error");
   SimulationOptions negative;
   negative.min_step_s = -1.0;
-  EXPECT_EQ(message(negative), "simulation options: min_step_s = -1, must be > 0");
+  EXPECT_EQ(message(negative), "simulation options: min_step_s: must be > 0, got -1");
   SimulationOptions crossed;
   crossed.initial_step_s = 1.0;
   crossed.min_step_s = 2.0;
-  EXPECT_EQ(message(crossed), "simulation options: min_step_s = 2, must be <= initial_step_s = 1");
+  EXPECT_EQ(message(crossed), "simulation options: min_step_s: must be <= initial_step_s = 1, got 2");
   SimulationOptions no_newton;
   no_newton.max_newton_iterations = 0;
-  EXPECT_EQ(message(no_newton), "simulation options: max_newton_iterations = 0, must be >= 1");
+  EXPECT_EQ(message(no_newton), "simulation options: max_newton_iterations: must be >= 1, got 0");
   SimulationOptions no_max;
   no_max.max_step_s = 0.0;
-  EXPECT_EQ(message(no_max), "simulation options: max_step_s = 0, must be > 0");
+  EXPECT_EQ(message(no_max), "simulation options: max_step_s: must be > 0, got 0");
   SimulationOptions soft;
   soft.contact_stiffness_n_per_m = 0.0;
-  EXPECT_EQ(message(soft), "simulation options: contact_stiffness_n_per_m = 0, must be > 0");
+  EXPECT_EQ(message(soft), "simulation options: contact_stiffness_n_per_m: must be > 0, got 0");
 }
 
 }  // namespace

@@ -435,7 +435,7 @@ TEST(EquilibriumOptions, BadFieldThrowsInputErrorNamingIt) {
     bad.Check();
     ADD_FAILURE() << "scan_points = 1 accepted";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "equilibrium options: scan_points = 1, must be >= 2");
+    EXPECT_STREQ(e.what(), "equilibrium options: scan_points: must be >= 2, got 1");
   }
   EquilibriumOptions infinite;
   infinite.tolerance_m = std::numeric_limits<double>::infinity();
