@@ -7,6 +7,8 @@
 
 #include <ceres/ceres.h>
 
+#include "core/polyline.h"
+
 #include "reconstruction/cost_functions/centerline_distance_cost.h"
 #include "reconstruction/cost_functions/elastic_cost.h"
 #include "reconstruction/cost_functions/mark_position_cost.h"
@@ -150,20 +152,13 @@ double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Ei
 
 double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
                         double* distance_m) {
-  double best = std::numeric_limits<double>::infinity(), best_s = 0.0;
-  Eigen::Vector2d node = Eigen::Vector2d::Zero();
-  for (int k = 0; k < grid.elements; ++k) {
-    const Eigen::Vector2d t(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
-    const double u = std::clamp(t.dot(point_m - node), 0.0, grid.element_length_m);
-    const double d = (point_m - node - u * t).norm();
-    if (d < best) {
-      best = d;
-      best_s = k * grid.element_length_m + u;
-    }
-    node += grid.element_length_m * t;
-  }
-  if (distance_m != nullptr) *distance_m = best;
-  return best_s;
+  std::vector<double> x, y;
+  NodePositions(grid, state, x, y);
+  Eigen::Matrix2Xd nodes(2, x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) nodes.col(static_cast<Eigen::Index>(k)) << x[k], y[k];
+  const PolylineProjection nearest = ProjectOntoPolyline(point_m, nodes);
+  if (distance_m != nullptr) *distance_m = nearest.distance;
+  return nearest.segment * grid.element_length_m + nearest.fraction * grid.element_length_m;
 }
 
 FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vector2d>& polyline_m) {
