@@ -34,8 +34,7 @@ int RunReconstruct(int argc, char** argv) {
     if (app.count("--chi-c")) options.chi_c_n_per_m = chi_c;
     if (app.count("--chi-u")) options.chi_u_n_m4 = chi_u;
     if (app.count("--temporal-smoothing")) options.temporal_smoothing_s = temporal;
-    std::string error;
-    if (!options.Check(&error)) throw std::invalid_argument("reconstruction options: " + error);
+    options.Check();
 
     const SessionInputs inputs = LoadSessionInputs(folder);
     const fs::path out = common.out;

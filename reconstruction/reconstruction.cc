@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
 #include "core/logging.h"
 #include "core/statistics.h"
 #include "reconstruction/smoother.h"
@@ -19,12 +20,6 @@ namespace octoarm::reconstruction {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-template <typename T>
-bool CheckOption(bool ok, const char* field, T value, const char* constraint, std::string* error) {
-  if (!ok && error != nullptr) *error = fmt::format("{} = {}, violated constraint {}", field, value, constraint);
-  return ok;
-}
 
 bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
 
@@ -155,26 +150,22 @@ const char* SourceName(WeightSource source) { return source == WeightSource::kUs
 
 }  // namespace
 
-bool ReconstructionOptions::Check(std::string* error) const {
-  return CheckOption(elements >= 4, "elements", elements, ">= 4", error) &&
-         CheckOption(!chi_r_n_per_m || *chi_r_n_per_m >= 0, "chi_r", chi_r_n_per_m.value_or(0), ">= 0", error) &&
-         CheckOption(!chi_c_n_per_m || *chi_c_n_per_m > 0, "chi_c", chi_c_n_per_m.value_or(0), "> 0", error) &&
-         CheckOption(!chi_u_n_m4 || *chi_u_n_m4 >= 0, "chi_u", chi_u_n_m4.value_or(0), ">= 0", error) &&
-         CheckOption(smoothness_length_fraction >= 0, "smoothness_length_fraction", smoothness_length_fraction,
-                     ">= 0", error) &&
-         CheckOption(mark_loss_scale_sigma > 0, "mark_loss_scale_sigma", mark_loss_scale_sigma, "> 0", error) &&
-         CheckOption(centerline_loss_scale_sigma > 0, "centerline_loss_scale_sigma", centerline_loss_scale_sigma,
-                     "> 0", error) &&
-         CheckOption(max_centerline_points >= 3, "max_centerline_points", max_centerline_points, ">= 3", error) &&
-         CheckOption(min_centerline_noise_px >= 0, "min_centerline_noise_px", min_centerline_noise_px, ">= 0",
-                     error) &&
-         CheckOption(pilot_frames >= 1, "pilot_frames", pilot_frames, ">= 1", error) &&
-         CheckOption(arclength_frames >= 1, "arclength_frames", arclength_frames, ">= 1", error) &&
-         CheckOption(!temporal_smoothing_s || *temporal_smoothing_s >= 0, "temporal_smoothing_s",
-                     temporal_smoothing_s.value_or(0), ">= 0", error) &&
-         CheckOption(solver.max_iterations >= 1, "solver.max_iterations", solver.max_iterations, ">= 1", error) &&
-         CheckOption(solver.function_tolerance > 0, "solver.function_tolerance", solver.function_tolerance, "> 0",
-                     error);
+void ReconstructionOptions::Check(const OptionsCheck& check) const {
+  check.AtLeast("elements", elements, 4);
+  if (chi_r_n_per_m) check.NonNegative("chi_r_n_per_m", *chi_r_n_per_m);
+  if (chi_c_n_per_m) check.Positive("chi_c_n_per_m", *chi_c_n_per_m);
+  if (chi_u_n_m4) check.NonNegative("chi_u_n_m4", *chi_u_n_m4);
+  check.NonNegative("smoothness_length_fraction", smoothness_length_fraction)
+      .Positive("mark_loss_scale_sigma", mark_loss_scale_sigma)
+      .Positive("centerline_loss_scale_sigma", centerline_loss_scale_sigma)
+      .AtLeast("max_centerline_points", max_centerline_points, 3)
+      .NonNegative("min_centerline_noise_px", min_centerline_noise_px)
+      .AtLeast("pilot_frames", pilot_frames, 1)
+      .AtLeast("arclength_frames", arclength_frames, 1);
+  if (temporal_smoothing_s) check.NonNegative("temporal_smoothing_s", *temporal_smoothing_s);
+  check.Member("solver")
+      .AtLeast("max_iterations", solver.max_iterations, 1)
+      .Positive("function_tolerance", solver.function_tolerance);
 }
 
 std::string ReconstructionSummary::BriefReport() const {
@@ -192,9 +183,12 @@ std::string ReconstructionSummary::BriefReport() const {
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m,
                                  std::optional<double> base_angle_rad, const ReconstructionOptions& options) {
-  std::string error;
-  if (!options.Check(&error)) throw std::invalid_argument("reconstruction options: " + error);
-  if (!(rod.length_m > 0)) throw std::invalid_argument("reconstruction: rod length must be > 0");
+  options.Check();
+  const OptionsCheck inputs("reconstruction");
+  inputs.Positive("rod.length_m", rod.length_m);
+  for (std::size_t id = 0; id < marker_arclengths_m.size(); ++id) {
+    inputs.Within(fmt::format("marker_arclengths_m[{}]", id), marker_arclengths_m[id], 0.0, rod.length_m);
+  }
   const auto started = std::chrono::steady_clock::now();
   auto seconds_since = [](std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

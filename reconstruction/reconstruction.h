@@ -19,6 +19,7 @@
 
 #include "core/bend.h"
 #include "core/centerline.h"
+#include "core/check.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
@@ -97,9 +98,9 @@ struct ReconstructionOptions {
   SolverLimits solver;
   BendOptions bend;  // core/bend.h: peak, 1 Hz filter, onset/end.
 
-  // False, with "field = value, violated constraint ..." in *error, when an
-  // option is out of range.
-  bool Check(std::string* error) const;
+  // Throws InputError "reconstruction options: field = value, must be ..."
+  // for the first option out of range.
+  void Check(const OptionsCheck& check = OptionsCheck("reconstruction options")) const;
 };
 
 // How a weight was set.
@@ -150,7 +151,8 @@ struct ReconstructionResult {
 // Reconstructs the arm over `track`. rod.length_m is the arm length.
 // marker_arclengths_m: per marker id (empty: estimated, see the summary);
 // base_angle_rad: the base tangent in the lab frame (unset: fitted per frame).
-// Throws std::invalid_argument when the options fail Check().
+// Throws InputError when the options fail Check(), the rod length is not
+// positive or a given marker arc length lies outside [0, rod.length_m].
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m,
                                  std::optional<double> base_angle_rad, const ReconstructionOptions& options = {});

@@ -10,6 +10,7 @@
 
 #include "reconstruction/testing/accuracy.h"
 #include "reconstruction/testing/synthetic_track.h"
+#include "tests/testing/input_error.h"
 
 namespace octoarm::reconstruction {
 namespace {
@@ -19,6 +20,7 @@ using testing::CompareToTruth;
 using testing::MakeTravellingBendTrack;
 using testing::SyntheticTrack;
 using testing::TravellingBendOptions;
+using octoarm::testing::InputErrorOf;
 
 RodParameters Rod(double length_m = 0.2) {
   RodParameters rod;  // Table I: r 10 mm -> 1 mm, E = 10 kPa.
@@ -233,18 +235,26 @@ TEST(Reconstruct, UserWeightsOverrideTheDataChoice) {
   EXPECT_DOUBLE_EQ(smoothed.summary.temporal_smoothing_s, 0.04);
 }
 
-TEST(ReconstructionOptions, CheckNamesTheViolatedConstraint) {
+TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
   ReconstructionOptions options;
-  std::string error;
-  EXPECT_TRUE(options.Check(&error));
-  options.elements = 2;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "elements = 2, violated constraint >= 4");
-  EXPECT_THROW(Reconstruct({}, Rod(), {}, 0.0, options), std::invalid_argument);
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "");
+  options.elements = 3;
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements = 3, must be >= 4");
+  EXPECT_EQ(InputErrorOf([&] { Reconstruct({}, Rod(), {}, 0.0, options); }),
+            "reconstruction options: elements = 3, must be >= 4");
   options = {};
   options.temporal_smoothing_s = -1;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "temporal_smoothing_s = -1, violated constraint >= 0");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing_s = -1, must be >= 0");
+  options = {};
+  options.solver.max_iterations = 0;
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: solver.max_iterations = 0, must be >= 1");
+}
+
+TEST(Reconstruct, RejectsARodWithoutLengthAndArclengthsOffTheArm) {
+  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.0), {}, 0.0, {}); }),
+            "reconstruction: rod.length_m = 0, must be > 0");
+  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {}); }),
+            "reconstruction: marker_arclengths_m[1] = 0.3, must be in [0, 0.2]");
 }
 
 TEST(Reconstruct, NothingUsableIsReportedNotThrown) {

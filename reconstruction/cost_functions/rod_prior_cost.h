@@ -15,7 +15,6 @@
 
 #include <array>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -23,6 +22,7 @@
 #include <ceres/cost_function.h>
 #include <ceres/jet.h>
 
+#include "core/error.h"
 #include "reconstruction/cost_functions/elastic_cost.h"
 #include "reconstruction/cost_functions/smoothness_cost.h"
 
@@ -44,7 +44,7 @@ class RodPriorCost : public ceres::CostFunction {
     smoothness_.push_back({term, {angle_a, angle_b, angle_c}});
   }
 
-  // Builds U from the terms added so far; call before Evaluate.
+  // Builds U from the terms added; call after the last Add and before Evaluate.
   void Finalize() {
     using Jet3 = ceres::Jet<double, 3>;
     const int size = elements_ + 1;
@@ -74,7 +74,11 @@ class RodPriorCost : public ceres::CostFunction {
     const double ridge = 1e-12 * normal.diagonal().maxCoeff();
     normal.diagonal().array() += ridge > 0 ? ridge : 1e-300;
     const Eigen::LLT<Eigen::MatrixXd> llt(normal);
-    if (llt.info() != Eigen::Success) throw std::runtime_error("RodPriorCost: prior is not positive semidefinite");
+    // A sum of squares fails to factor only when a term is not finite: a
+    // negative or non-finite EI or chi_u under the square root.
+    if (llt.info() != Eigen::Success) {
+      throw InputError("reconstruction", "the rod prior does not factor (bending stiffness or chi_u negative or not finite)");
+    }
     factor_ = llt.matrixU();
   }
 

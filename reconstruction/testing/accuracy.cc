@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <stdexcept>
+
+#include "core/error.h"
 
 namespace octoarm::reconstruction::testing {
 
 Accuracy CompareToTruth(const ArmTrajectory& truth, const ArmTrajectory& reconstructed, double motion_begin_s,
                         double motion_end_s, const BendOptions& bend) {
   if (truth.frames.size() != reconstructed.frames.size() || truth.s_m.size() != reconstructed.s_m.size()) {
-    throw std::invalid_argument("CompareToTruth: trajectories differ in frames or grid");
+    throw InputError("CompareToTruth", "the trajectories differ in frames or s grid");
   }
   Accuracy a;
   double sum_kappa = 0.0, sum_pos = 0.0;
