@@ -20,12 +20,12 @@ namespace fs = std::filesystem;
 namespace octoarm::app {
 namespace {
 
-// NaN marks "not defined" inside the stage; files say it with null.
-nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+// An unset value is "not defined" inside the stage; files say it with null.
+nlohmann::json NumberOrNull(std::optional<double> value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); }
 
-nlohmann::json NumbersOrNull(const std::vector<double>& values) {
+nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values) {
   nlohmann::json out = nlohmann::json::array();
-  for (double v : values) out.push_back(NumberOrNull(v));
+  for (std::optional<double> v : values) out.push_back(NumberOrNull(v));
   return out;
 }
 
@@ -142,11 +142,11 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
                      {"frames_bridged", summary.frames_bridged},
                      {"frames_skipped", summary.frames_skipped},
                      {"frames_unconverged", summary.frames_unconverged},
-                     {"wall_seconds", summary.wall_time_s}};
+                     {"wall_seconds", summary.wall_seconds}};
   body["stage"] = io::StageToJson({"reconstruct",
                                    true,
                                    summary.BriefReport(),
-                                   summary.wall_time_s,
+                                   summary.wall_seconds,
                                    {{"frames fitted", summary.frames_fitted},
                                     {"frames bridged", summary.frames_bridged},
                                     {"chi_r [N/m]", summary.chi_r_n_per_m},

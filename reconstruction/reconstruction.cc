@@ -19,8 +19,6 @@
 namespace octoarm::reconstruction {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
 
 // Tracked points averaged in runs of consecutive points, at most `max_points` runs.
@@ -38,13 +36,13 @@ FrameData CenterlineData(const TrackedFrame& frame, int max_points) {
   return data;
 }
 
-void AddMarks(const TrackedFrame& frame, const std::vector<double>& arclengths_m, FrameData& data) {
+void AddMarks(const TrackedFrame& frame, const std::vector<std::optional<double>>& arclengths_m, FrameData& data) {
   data.marks.clear();
   for (const FrameMark& mark : frame.marks) {
     if (mark.marker < 0 || mark.marker >= static_cast<int>(arclengths_m.size())) continue;
-    const double s = arclengths_m[mark.marker];
-    if (!std::isfinite(s)) continue;
-    data.marks.push_back({mark.marker, mark.position_m, s});
+    const std::optional<double> s = arclengths_m[mark.marker];
+    if (!s) continue;
+    data.marks.push_back({mark.marker, mark.position_m, *s});
   }
 }
 
@@ -177,7 +175,7 @@ std::string ReconstructionSummary::BriefReport() const {
       frames_fitted, frames_bridged, frames_skipped, frames_unconverged, chi_c_n_per_m, SourceName(chi_c_source),
       chi_r_n_per_m, SourceName(chi_r_source), chi_u_n_m4, SourceName(chi_u_source), 1e3 * centerline_noise_m,
       1e3 * mark_noise_m, marker_arclengths_estimated ? "estimated" : "given", temporal_smoothing_s,
-      SourceName(temporal_smoothing_source), wall_time_s, pilot_time_s);
+      SourceName(temporal_smoothing_source), wall_seconds, pilot_seconds);
 }
 
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
@@ -197,8 +195,8 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
   ReconstructionResult result;
   ReconstructionSummary& summary = result.summary;
   const std::size_t frames = track.frames.size();
-  summary.fit_rms_m.assign(frames, kNaN);
-  summary.mark_rms_m.assign(frames, kNaN);
+  summary.fit_rms_m.assign(frames, std::nullopt);
+  summary.mark_rms_m.assign(frames, std::nullopt);
   summary.iterations.assign(frames, 0);
   summary.termination.assign(frames, "skipped");
 
@@ -211,7 +209,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
   if (usable.empty()) {
     summary.message = "no usable frame (ok with a tracked centerline)";
     summary.frames_skipped = static_cast<int>(frames);
-    summary.wall_time_s = seconds_since(started);
+    summary.wall_seconds = seconds_since(started);
     return result;
   }
 
@@ -296,7 +294,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
   // Given, or the median over the arclength_frames of each mark's nearest arc
   // length on the centerline-only fit: measured along the inextensible
   // model, not along the tracked polyline, whose length pixel noise inflates.
-  std::vector<double> arclengths = marker_arclengths_m;
+  std::vector<std::optional<double>> arclengths(marker_arclengths_m.begin(), marker_arclengths_m.end());
   int marker_count = static_cast<int>(arclengths.size());
   for (const TrackedFrame& frame : track.frames) {
     for (const FrameMark& mark : frame.marks) marker_count = std::max(marker_count, mark.marker + 1);
@@ -310,7 +308,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
         if (mark.marker >= 0) samples[mark.marker].push_back(NearestArclength(grid, pilot_states[i], mark.position_m));
       }
     }
-    arclengths.assign(marker_count, kNaN);
+    arclengths.assign(marker_count, std::nullopt);
     for (int id = 0; id < marker_count; ++id) {
       summary.marker_arclength_samples[id] = static_cast<int>(samples[id].size());
       if (!samples[id].empty()) arclengths[id] = Median(samples[id]);
@@ -343,7 +341,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
       "centerline residuals = sigma_c on {} pilot frames, ratio {:.3f}); chi_r = chi_c (sigma_c/sigma_m)^2 with "
       "sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
       weight_pilot.size(), summary.discrepancy_ratio, options.smoothness_length_fraction);
-  summary.pilot_time_s = seconds_since(started);
+  summary.pilot_seconds = seconds_since(started);
 
   // --- Per-frame smoothing (item 1) -------------------------------------
   const FrameWeights weights = weights_for(summary.chi_c_n_per_m, summary.chi_r_n_per_m);
@@ -494,7 +492,7 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
       summary.bend_message = e.what();  // e.g. a frame rate too low for the filter.
     }
   }
-  summary.wall_time_s = seconds_since(started);
+  summary.wall_seconds = seconds_since(started);
   log::Info("{}", summary.BriefReport());
   return result;
 }

@@ -118,20 +118,20 @@ struct ReconstructionSummary {
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 
-  std::vector<double> marker_arclengths_m;  // per marker id; NaN: never seen.
+  std::vector<std::optional<double>> marker_arclengths_m;  // per marker id; unset: never seen.
   bool marker_arclengths_estimated = false;
   std::vector<int> marker_arclength_samples;  // per id, frames in the median.
 
   // Per input frame.
-  std::vector<double> fit_rms_m;    // RMS distance of the tracked centerline points to the arm; NaN if not fitted.
-  std::vector<double> mark_rms_m;   // RMS mark residual; NaN without marks.
+  std::vector<std::optional<double>> fit_rms_m;   // RMS distance of the tracked centerline points to the arm; unset if not fitted.
+  std::vector<std::optional<double>> mark_rms_m;  // RMS mark residual; unset without marks.
   std::vector<int> iterations;      // Ceres iterations (0 if not fitted).
   std::vector<std::string> termination;  // Ceres termination type, "bridged" or "skipped".
   int frames_fitted = 0, frames_bridged = 0, frames_skipped = 0;
   int frames_unconverged = 0;  // solves that hit the iteration limit.
 
-  double wall_time_s = 0.0;
-  double pilot_time_s = 0.0;  // part of wall_time_s spent choosing weights.
+  double wall_seconds = 0.0;
+  double pilot_seconds = 0.0;  // part of wall_seconds spent choosing weights.
   std::string message;        // empty, or why nothing could be reconstructed.
   std::string bend_message;   // empty, or why the bend could not be tracked.
 
@@ -143,7 +143,7 @@ struct ReconstructionResult {
   ArmTrajectory arm;              // one frame per fitted or bridged input frame.
   std::vector<int> frame_index;   // TrackedFrame::index of each output frame.
   std::vector<bool> bridged;      // per output frame.
-  std::vector<double> fit_rms_m;  // per output frame (NaN for bridged frames).
+  std::vector<std::optional<double>> fit_rms_m;  // per output frame (unset for bridged frames).
   BendTrack bend;                 // TrackBend(arm, options.bend).
   ReconstructionSummary summary;
 };

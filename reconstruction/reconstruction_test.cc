@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
-#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -70,7 +71,10 @@ TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
   // Noise estimates against the generator's 1 px = 0.5 mm (centerline) and 2 px = 1 mm (marks).
   EXPECT_NEAR(result.summary.centerline_noise_m, 0.0005, 0.0001);
   EXPECT_NEAR(result.summary.mark_noise_m, 0.001, 0.0003);
-  for (double rms : result.fit_rms_m) EXPECT_LT(rms, 0.0007);
+  for (const std::optional<double>& rms : result.fit_rms_m) {
+    ASSERT_TRUE(rms.has_value());
+    EXPECT_LT(*rms, 0.0007);
+  }
 }
 
 TEST(Reconstruct, EstimatesMarkerArclengthsWithinAMillimetre) {
@@ -80,13 +84,14 @@ TEST(Reconstruct, EstimatesMarkerArclengthsWithinAMillimetre) {
   ASSERT_TRUE(result.summary.marker_arclengths_estimated);
   ASSERT_EQ(result.summary.marker_arclengths_m.size(), 10u);
   for (std::size_t id = 0; id < 10; ++id) {
-    EXPECT_NEAR(result.summary.marker_arclengths_m[id], o.marker_arclengths_m[id], 0.001) << id;
+    ASSERT_TRUE(result.summary.marker_arclengths_m[id].has_value()) << id;
+    EXPECT_NEAR(*result.summary.marker_arclengths_m[id], o.marker_arclengths_m[id], 0.001) << id;
     EXPECT_GE(result.summary.marker_arclength_samples[id], 20) << id;
   }
   // Given arc lengths are used as given.
   const ReconstructionResult given = Reconstruct(synth.track, Rod(), {0.05, 0.1}, o.base_angle_rad, {});
   EXPECT_FALSE(given.summary.marker_arclengths_estimated);
-  EXPECT_EQ(given.summary.marker_arclengths_m, (std::vector<double>{0.05, 0.1}));
+  EXPECT_EQ(given.summary.marker_arclengths_m, (std::vector<std::optional<double>>{0.05, 0.1}));
 }
 
 TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
@@ -128,6 +133,8 @@ TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
     EXPECT_TRUE(result.bridged[f]);
     EXPECT_EQ(result.summary.termination[f], "bridged");
     EXPECT_EQ(result.summary.iterations[f], 0);
+    EXPECT_FALSE(result.fit_rms_m[f].has_value());
+    EXPECT_FALSE(result.summary.fit_rms_m[f].has_value());
     const ArmFrame& truth = synth.truth.frames[f];
     const ArmFrame& arm = result.arm.frames[f];
     // Interpolated over 80 ms of a moving bend: a few mm, not 9 cm.
