@@ -2,8 +2,11 @@
 # out; Ceres stays private (not in reconstruction.h).
 octoarm_add_library(NAME reconstruction
   SRCS
+    bridging.cc
     reconstruction.cc
     smoother.cc
+    temporal.cc
+    weights.cc
     testing/accuracy.cc
     testing/synthetic_track.cc
   PUBLIC_LINK_LIBS octoarm::core

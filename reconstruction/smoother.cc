@@ -47,6 +47,31 @@ RodGrid RodGrid::Make(const RodParameters& rod, int elements) {
   return grid;
 }
 
+FrameData CenterlineData(const TrackedFrame& frame, int max_points) {
+  FrameData data;
+  const int m = static_cast<int>(frame.centerline_m.size());
+  const int run = std::max(1, (m + max_points - 1) / max_points);
+  for (int start = 0; start < m; start += run) {
+    const int end = std::min(m, start + run);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int j = start; j < end; ++j) sum += frame.centerline_m[j];
+    data.points_m.push_back(sum / (end - start));
+    data.point_counts.push_back(end - start);
+  }
+  return data;
+}
+
+std::vector<MarkObservation> MarkObservations(const TrackedFrame& frame,
+                                              const std::vector<std::optional<double>>& arclengths_m) {
+  std::vector<MarkObservation> marks;
+  for (const FrameMark& mark : frame.marks) {
+    if (mark.marker < 0 || mark.marker >= static_cast<int>(arclengths_m.size())) continue;
+    const std::optional<double> s = arclengths_m[mark.marker];
+    if (s) marks.push_back({mark.marker, mark.position_m, *s});
+  }
+  return marks;
+}
+
 FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                       const FrameState& initial, bool fit_base_angle, const SolverLimits& limits) {
   const int n = grid.elements;

@@ -3,11 +3,13 @@
 // planar rod, the data of one frame, and a Ceres solve of Kim et al.'s
 // planar cost over the element angles (see reconstruction.h).
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/centerline.h"
 #include "core/scenario.h"
 #include "reconstruction/reconstruction.h"
 
@@ -43,6 +45,13 @@ struct FrameData {
   std::vector<int> point_counts;          // tracked points in each average.
   std::vector<MarkObservation> marks;
 };
+
+// A tracked frame's centerline points averaged in runs of consecutive
+// points, at most `max_points` runs (no marks).
+FrameData CenterlineData(const TrackedFrame& frame, int max_points);
+// The frame's marks whose marker has an arc length in `arclengths_m` (per id).
+std::vector<MarkObservation> MarkObservations(const TrackedFrame& frame,
+                                              const std::vector<std::optional<double>>& arclengths_m);
 
 struct FrameWeights {
   double chi_c_n_per_m = 0.0;  // per tracked point.

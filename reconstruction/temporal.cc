@@ -1,0 +1,60 @@
+#include "reconstruction/temporal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace octoarm::reconstruction {
+
+std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w, double lambda) {
+  const std::size_t n = y.size();
+  if (n < 2 || lambda <= 0) return y;
+  std::vector<double> a(n, 0.0), b(n, 0.0), c(n, 0.0), r(n, 0.0);
+  for (std::size_t t = 0; t < n; ++t) {
+    b[t] = w[t] + lambda * ((t > 0) + (t + 1 < n));
+    if (t > 0) a[t] = -lambda;
+    if (t + 1 < n) c[t] = -lambda;
+    r[t] = w[t] * y[t];
+  }
+  for (std::size_t t = 1; t < n; ++t) {
+    const double m = a[t] / b[t - 1];
+    b[t] -= m * c[t - 1];
+    r[t] -= m * r[t - 1];
+  }
+  std::vector<double> z(n);
+  z[n - 1] = r[n - 1] / b[n - 1];
+  for (std::size_t t = n - 1; t-- > 0;) z[t] = (r[t] - c[t] * z[t + 1]) / b[t];
+  return z;
+}
+
+double WhittakerHatTrace(int n, double lambda) {
+  double trace = 0.0;
+  for (int j = 0; j < n; ++j) trace += 1.0 / (1.0 + lambda * (2.0 - 2.0 * std::cos(std::numbers::pi * j / n)));
+  return trace;
+}
+
+double ChooseSmoothingByGcv(const std::vector<std::vector<double>>& series, const std::vector<double>& w) {
+  const int n = static_cast<int>(std::count_if(w.begin(), w.end(), [](double weight) { return weight > 0; }));
+  constexpr int kSteps = 40;  // lambda from 10^-2 to 10^2: tau from dt/10 to 10 dt.
+  double best = std::numeric_limits<double>::infinity(), lambda = 0.0;
+  int best_step = -1;
+  for (int step = 0; step <= kSteps && n > 2; ++step) {
+    const double candidate = std::pow(10.0, -2.0 + 4.0 * step / kSteps);
+    const double trace = WhittakerHatTrace(n, candidate);
+    double rss = 0.0;
+    for (const std::vector<double>& y : series) {
+      const std::vector<double> z = WhittakerSmooth(y, w, candidate);
+      for (std::size_t i = 0; i < y.size(); ++i) rss += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
+    }
+    const double gcv = n * rss / std::pow(n - trace, 2);
+    if (gcv < best) {
+      best = gcv;
+      lambda = candidate;
+      best_step = step;
+    }
+  }
+  return best_step == 0 ? 0.0 : lambda;
+}
+
+}  // namespace octoarm::reconstruction
