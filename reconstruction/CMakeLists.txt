@@ -25,3 +25,9 @@ octoarm_add_test(NAME reconstruction/reconstruction_test SRCS reconstruction_tes
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
 octoarm_add_test(NAME reconstruction/rod_prior_cost_test SRCS cost_functions/rod_prior_cost_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/smoother_test SRCS smoother_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/weights_test SRCS weights_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/temporal_test SRCS temporal_test.cc LINK_LIBS octoarm::reconstruction)
+octoarm_add_test(NAME reconstruction/bridging_test SRCS bridging_test.cc LINK_LIBS octoarm::reconstruction)

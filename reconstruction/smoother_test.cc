@@ -1,0 +1,72 @@
+#include "reconstruction/smoother.h"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace octoarm::reconstruction {
+namespace {
+
+FrameMark Mark(int marker, const Eigen::Vector2d& position_m) {
+  FrameMark mark;
+  mark.marker = marker;
+  mark.position_m = position_m;
+  return mark;
+}
+
+// Four elements of 0.1 m: two along x, then two along y (an L with its
+// corner at (0.2, 0)).
+struct LShapedArm {
+  RodGrid grid;
+  FrameState state;
+  LShapedArm() {
+    RodParameters rod;
+    rod.length_m = 0.4;
+    grid = RodGrid::Make(rod, 4);
+    const double up = std::numbers::pi / 2;
+    state = {0.0, {0.0, 0.0, up, up}};
+  }
+};
+
+TEST(NearestArclength, ProjectsOntoTheNearestElement) {
+  const LShapedArm arm;
+  double distance = 0.0;
+  EXPECT_NEAR(NearestArclength(arm.grid, arm.state, {0.15, -0.05}, &distance), 0.15, 1e-12);
+  EXPECT_NEAR(distance, 0.05, 1e-12);
+  EXPECT_NEAR(NearestArclength(arm.grid, arm.state, {0.3, 0.15}, &distance), 0.35, 1e-12);
+  EXPECT_NEAR(distance, 0.1, 1e-12);
+  // Outside the corner: the corner itself.
+  EXPECT_NEAR(NearestArclength(arm.grid, arm.state, {0.25, -0.05}, &distance), 0.2, 1e-12);
+  EXPECT_NEAR(distance, std::hypot(0.05, 0.05), 1e-12);
+  // Beyond the tip and behind the base: the ends.
+  EXPECT_NEAR(NearestArclength(arm.grid, arm.state, {0.2, 0.5}, &distance), 0.4, 1e-12);
+  EXPECT_NEAR(distance, 0.3, 1e-12);
+  EXPECT_NEAR(NearestArclength(arm.grid, arm.state, {-0.1, 0.0}), 0.0, 1e-12);
+}
+
+TEST(CenterlineData, AveragesRunsOfConsecutivePoints) {
+  TrackedFrame frame;
+  for (int j = 0; j < 7; ++j) frame.centerline_m.emplace_back(j, 2.0 * j);
+  const FrameData data = CenterlineData(frame, 3);
+  EXPECT_EQ(data.point_counts, (std::vector<int>{3, 3, 1}));
+  ASSERT_EQ(data.points_m.size(), 3u);
+  EXPECT_EQ(data.points_m[0], Eigen::Vector2d(1, 2));
+  EXPECT_EQ(data.points_m[1], Eigen::Vector2d(4, 8));
+  EXPECT_EQ(data.points_m[2], Eigen::Vector2d(6, 12));
+  EXPECT_TRUE(data.marks.empty());
+}
+
+TEST(MarkObservations, KeepsTheMarksOfMarkersWithAnArclength) {
+  TrackedFrame frame;
+  frame.marks = {Mark(-1, {0, 0}), Mark(0, {1, 0}), Mark(1, {2, 0}), Mark(5, {3, 0})};
+  const std::vector<MarkObservation> marks = MarkObservations(frame, {0.05, std::nullopt});
+  ASSERT_EQ(marks.size(), 1u);
+  EXPECT_EQ(marks[0].marker, 0);
+  EXPECT_EQ(marks[0].arclength_m, 0.05);
+  EXPECT_EQ(marks[0].position_m, Eigen::Vector2d(1, 0));
+}
+
+}  // namespace
+}  // namespace octoarm::reconstruction

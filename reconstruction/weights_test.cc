@@ -1,0 +1,189 @@
+#include "reconstruction/weights.h"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/statistics.h"
+#include "reconstruction/testing/synthetic_track.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+FrameMark Mark(int marker, const Eigen::Vector2d& position_m) {
+  FrameMark mark;
+  mark.marker = marker;
+  mark.position_m = position_m;
+  return mark;
+}
+
+// A circular arc of radius 0.1 m from the origin along x, 300 points over
+// 0.2 m, each coordinate with white noise of `noise_m`; pixel copies at
+// 0.5 mm per pixel. Radius 0: a straight line (second differences exactly 0).
+CenterlineTrack NoisyArcs(double noise_m, int frames, bool with_pixels = true, double radius_m = 0.1) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  CenterlineTrack track;
+  for (int f = 0; f < frames; ++f) {
+    TrackedFrame frame;
+    frame.ok = true;
+    for (int j = 0; j < 300; ++j) {
+      const double s = 0.2 * j / 299;
+      const Eigen::Vector2d on_arc = radius_m > 0 ? Eigen::Vector2d(radius_m * std::sin(s / radius_m),
+                                                                    radius_m * (1 - std::cos(s / radius_m)))
+                                                  : Eigen::Vector2d(s, 0.0);
+      const Eigen::Vector2d p = on_arc + noise_m * Eigen::Vector2d(gauss(rng), gauss(rng));
+      frame.centerline_m.push_back(p);
+      if (with_pixels) frame.centerline_px.push_back(p / 0.0005);
+    }
+    track.frames.push_back(frame);
+  }
+  return track;
+}
+
+TEST(EstimateCenterlineNoise, RecoversAKnownWhiteNoise) {
+  const CenterlineTrack track = NoisyArcs(0.0005, 8);
+  const double sigma = EstimateCenterlineNoise(track, {0, 2, 4, 6}, 0.2, 0.2);
+  EXPECT_NEAR(sigma, 0.0005, 0.05 * 0.0005);
+}
+
+TEST(EstimateCenterlineNoise, NoiseFreeDataGetTheFloor) {
+  // 0.2 px at 0.5 mm per pixel.
+  EXPECT_NEAR(EstimateCenterlineNoise(NoisyArcs(0.0, 2, true, 0.0), {0, 1}, 0.2, 0.2), 0.0001, 1e-12);
+  // Without pixel copies the floor is unknown: 1e-4 of the arm.
+  EXPECT_DOUBLE_EQ(EstimateCenterlineNoise(NoisyArcs(0.0, 2, false, 0.0), {0, 1}, 0.2, 0.2), 2e-5);
+}
+
+RodParameters Rod() {
+  RodParameters rod;
+  rod.length_m = 0.2;
+  return rod;
+}
+
+TEST(DiscrepancyRatio, IsOneWhenTheResidualsAreExactlyTheNoise) {
+  // A straight arm along x; points off it by +-sigma / kMadToSigma, so the
+  // robust RMS of the residuals is sigma. A point that averages 4 tracked
+  // points has noise sigma / 2: the same ratio at half the offset.
+  const RodGrid grid = RodGrid::Make(Rod(), 20);
+  const FrameState straight{0.0, std::vector<double>(20, 0.0)};
+  const double sigma = 0.001;
+  FrameData single, averaged;
+  for (int j = 0; j < 40; ++j) {
+    const double side = j % 2 ? 1.0 : -1.0;
+    single.points_m.emplace_back(0.005 * (j + 0.5), side * sigma / kMadToSigma);
+    single.point_counts.push_back(1);
+    averaged.points_m.emplace_back(0.005 * (j + 0.5), side * 0.5 * sigma / kMadToSigma);
+    averaged.point_counts.push_back(4);
+  }
+  EXPECT_NEAR(DiscrepancyRatio(grid, {single}, {straight}, sigma), 1.0, 1e-9);
+  EXPECT_NEAR(DiscrepancyRatio(grid, {averaged}, {straight}, sigma), 1.0, 1e-9);
+  EXPECT_NEAR(DiscrepancyRatio(grid, {single}, {straight}, 2 * sigma), 0.5, 1e-9);
+}
+
+TEST(WeightByDiscrepancy, PicksTheWeightWhoseResidualMatchesTheNoise) {
+  // Shrinkage of data y toward 0 with data weight chi against a unit prior:
+  // x = chi / (1 + chi) y leaves the residual y / (1 + chi), whose RMS equals
+  // the noise sigma at chi = RMS(y) / sigma - 1.
+  const std::vector<double> y = {0.3, -1.2, 0.8, 2.0, -0.5, 1.1};
+  double rms = 0.0;
+  for (double v : y) rms += v * v / y.size();
+  rms = std::sqrt(rms);
+  const double sigma = 0.01;
+  auto ratio = [&](double chi) {
+    double sum = 0.0;
+    for (double v : y) sum += std::pow(v - chi / (1 + chi) * v, 2) / y.size();
+    return std::sqrt(sum) / sigma;
+  };
+  const double expected = rms / sigma - 1;
+  // 7 halvings of 14 decades: within half the last bracket, 14 / 2^8 decades.
+  EXPECT_NEAR(std::log10(WeightByDiscrepancy(ratio, -2, 12, 7)), std::log10(expected), 14.0 / 256);
+  EXPECT_NEAR(WeightByDiscrepancy(ratio, -2, 12, 40), expected, 1e-6 * expected);
+}
+
+TEST(ChooseCenterlineWeight, LeavesResidualsAtTheKnownNoise) {
+  // Arcs of curvature 10 1/m with 0.5 mm of white noise: too little weight
+  // keeps the arm straighter than the data (ratio above 1), too much fits
+  // the noise (below 1). At the chosen chi_c the fits leave that noise.
+  const CenterlineTrack track = NoisyArcs(0.0005, 4);
+  const RodGrid grid = RodGrid::Make(Rod(), 100);
+  const double sigma_c = 0.0005;
+  FrameWeights weights;
+  weights.chi_u_n_m4 = grid.mean_bending_stiffness_n_m2 * 0.02 * 0.02;
+  weights.free_tip = true;
+  weights.centerline_loss_m = 3 * sigma_c;
+  const CenterlineFit fit{grid, weights, false, SolverLimits{}, sigma_c};
+  std::vector<FrameData> data;
+  std::vector<FrameState> states;
+  for (const TrackedFrame& frame : track.frames) {
+    data.push_back(CenterlineData(frame, 50));
+    FrameState start = StateFromPolyline(grid, frame.centerline_m);
+    start.base_angle_rad = 0.0;
+    states.push_back(start);
+  }
+  const std::vector<FrameState> initial = states;
+  const double chi_c = ChooseCenterlineWeight(fit, data, states);
+  std::vector<FrameState> refit = initial, lower = initial, higher = initial;
+  EXPECT_NEAR(fit.Fit(data, refit, chi_c), 1.0, 0.05);
+  EXPECT_GT(fit.Fit(data, lower, chi_c / 10), 1.0);
+  EXPECT_LT(fit.Fit(data, higher, chi_c * 10), 1.0);
+}
+
+// A bent arm: element angles rising from 0.3 rad by 0.05 per element.
+FrameState BentArm(int elements) {
+  FrameState state{0.3, std::vector<double>(elements)};
+  for (int k = 0; k < elements; ++k) state.theta_rad[k] = 0.3 + 0.05 * k;
+  return state;
+}
+
+TEST(EstimateMarkerArclengths, TakesTheMedianNearestArclengthPerMarker) {
+  const RodGrid grid = RodGrid::Make(Rod(), 20);
+  const FrameState arm = BentArm(20);
+  CenterlineTrack track;
+  // Markers 0 and 1 at s = 0.043 and 0.151 in five frames; one of marker 1's
+  // marks lies elsewhere on the arm (s = 0.09) and is outvoted. Marker 2 is
+  // never seen.
+  for (int f = 0; f < 5; ++f) {
+    TrackedFrame frame;
+    frame.marks.push_back(Mark(0, PositionAt(grid, arm, 0.043)));
+    frame.marks.push_back(Mark(1, PositionAt(grid, arm, f == 2 ? 0.09 : 0.151)));
+    track.frames.push_back(frame);
+  }
+  const std::vector<int> frames = {0, 1, 2, 3, 4};
+  const MarkerArclengths estimate =
+      EstimateMarkerArclengths(grid, track, frames, std::vector<FrameState>(5, arm), 3);
+  ASSERT_EQ(estimate.arclengths_m.size(), 3u);
+  ASSERT_TRUE(estimate.arclengths_m[0] && estimate.arclengths_m[1]);
+  EXPECT_NEAR(*estimate.arclengths_m[0], 0.043, 1e-9);
+  EXPECT_NEAR(*estimate.arclengths_m[1], 0.151, 1e-9);
+  EXPECT_FALSE(estimate.arclengths_m[2].has_value());
+  EXPECT_EQ(estimate.samples, (std::vector<int>{5, 5, 0}));
+}
+
+TEST(MarkNoise, RecoversAKnownMarkNoiseAboveTheCenterlineNoise) {
+  const RodGrid grid = RodGrid::Make(Rod(), 20);
+  const FrameState arm = BentArm(20);
+  const std::vector<std::optional<double>> arclengths = {0.02, 0.07, 0.12, 0.17};
+  std::mt19937 rng(13);
+  std::normal_distribution<double> gauss(0.0, 0.001);
+  CenterlineTrack track;
+  std::vector<int> frames;
+  for (int f = 0; f < 200; ++f) {
+    TrackedFrame frame;
+    for (int id = 0; id < 4; ++id) {
+      frame.marks.push_back(Mark(id, PositionAt(grid, arm, *arclengths[id]) + Eigen::Vector2d(gauss(rng), gauss(rng))));
+    }
+    track.frames.push_back(frame);
+    frames.push_back(f);
+  }
+  const std::vector<FrameState> states(frames.size(), arm);
+  EXPECT_NEAR(MarkNoise(grid, track, frames, states, arclengths, 0.0002), 0.001, 0.05 * 0.001);
+  // Not below sigma_c, and sigma_c without marks.
+  EXPECT_EQ(MarkNoise(grid, track, frames, states, arclengths, 0.005), 0.005);
+  EXPECT_EQ(MarkNoise(grid, track, frames, states, {}, 0.0002), 0.0002);
+}
+
+}  // namespace
+}  // namespace octoarm::reconstruction
