@@ -103,11 +103,11 @@ struct ReconstructionOptions {
   void Check(const OptionsCheck& check = OptionsCheck("reconstruction options")) const;
 };
 
-// How a weight was set.
+// Where a weight comes from.
 enum class WeightSource { kUser, kData };
 
 struct ReconstructionSummary {
-  // Weights used and how they were set.
+  // Weights used and where they come from.
   double chi_r_n_per_m = 0.0, chi_c_n_per_m = 0.0, chi_u_n_m4 = 0.0;
   WeightSource chi_r_source = WeightSource::kData, chi_c_source = WeightSource::kData,
                chi_u_source = WeightSource::kData;

@@ -39,11 +39,11 @@ void Print(const char* name, const Accuracy& a, const ReconstructionSummary& s) 
       100 * a.peak_speed_relative_error, s.BriefReport().c_str());
 }
 
-// Issue 6 item 6 on synthetic truth: a Gaussian bend (peak 80 1/m) travels
+// On synthetic truth: a Gaussian bend (peak 80 1/m) travels
 // base to tip of a 0.2 m arm; centerline 1 px noise, marks 2 px noise, 20 %
 // missing, one mark 30 px off; marker arc lengths estimated; default
 // options (temporal smoothing chosen by GCV).
-TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
+TEST(Reconstruct, TravellingBendCurvatureBendPointAndSpeedWithinTolerance) {
   const TravellingBendOptions o;
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
   ReconstructionOptions options;
@@ -181,7 +181,7 @@ TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
   EXPECT_LE(a.centerline_rms_error_m, 0.0005);
 }
 
-TEST(Reconstruct, ShortTrackedCenterlineStillFits) {
+TEST(Reconstruct, ShortTrackedCenterlineFitsTheWholeArm) {
   TravellingBendOptions o;
   o.centerline_length_fraction = 0.9;  // the last 2 cm not segmented
   const SyntheticTrack synth = MakeTravellingBendTrack(o);

@@ -1,6 +1,7 @@
 #pragma once
-// Accuracy of a reconstructed arm against ground truth, as issue 6 item 6
-// states it; shared by this stage's tests and the cross-stage tests.
+// Accuracy of a reconstructed arm against ground truth: curvature, bend
+// point, centerline and bend speed errors; shared by this stage's tests and
+// the cross-stage tests.
 // Both trajectories must hold the same frames (same times) on the same s grid.
 
 #include "core/bend.h"

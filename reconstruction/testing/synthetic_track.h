@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic ground truth for the reconstruction stage (and for the lead's
+// Synthetic ground truth for the reconstruction stage (and for the
 // cross-stage tests): an arm whose curvature is a Gaussian bend travelling
 // from base to tip with a minimum-jerk (bell-shaped) speed profile, like the
 // paper's bend propagation; its exact centerline; and a CenterlineTrack of
