@@ -126,15 +126,15 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   }
   body["bend"] = io::BendToJson(result.bend);
   if (!summary.bend_message.empty()) body["bend"]["message"] = summary.bend_message;
-  body["summary"] = {{"chi_r", summary.chi_r_n_per_m},
-                     {"chi_c", summary.chi_c_n_per_m},
-                     {"chi_u", summary.chi_u_n_m4},
+  body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
+                     {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
+                     {"chi_u", NumberOrNull(summary.chi_u_n_m4)},
                      {"chi_r_source", SourceName(summary.chi_r_source)},
                      {"chi_c_source", SourceName(summary.chi_c_source)},
                      {"chi_u_source", SourceName(summary.chi_u_source)},
-                     {"centerline_noise", summary.centerline_noise_m},
-                     {"mark_noise", summary.mark_noise_m},
-                     {"discrepancy_ratio", summary.discrepancy_ratio},
+                     {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
+                     {"mark_noise", NumberOrNull(summary.mark_noise_m)},
+                     {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
                      {"weight_rule", summary.weight_rule},
                      {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
                      {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
@@ -149,9 +149,9 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
                                    summary.wall_seconds,
                                    {{"frames fitted", summary.frames_fitted},
                                     {"frames bridged", summary.frames_bridged},
-                                    {"chi_r [N/m]", summary.chi_r_n_per_m},
-                                    {"chi_c [N/m]", summary.chi_c_n_per_m},
-                                    {"chi_u [N m^4]", summary.chi_u_n_m4}}});
+                                    {"chi_r [N/m]", summary.chi_r_n_per_m.value()},
+                                    {"chi_c [N/m]", summary.chi_c_n_per_m.value()},
+                                    {"chi_u [N m^4]", summary.chi_u_n_m4.value()}}});
   std::vector<io::InputRecord> records = inputs.records;
   records.push_back(io::DescribeInput(tracking_file));
   io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", std::move(body), records);

@@ -73,18 +73,19 @@ std::vector<int> Spread(const std::vector<int>& usable, int count) {
 // one scalar.
 std::vector<int> WeightPilot(const Problem& p) { return Spread(p.usable, std::min(p.options.pilot_frames, 4)); }
 
-// The solver's weights from the summary's weights and noise estimates; the
-// marks' loss scale is never below the centerline's.
-FrameWeights MakeFrameWeights(const ReconstructionOptions& options, const ReconstructionSummary& summary) {
+// The solver's weights, with loss scales from the noise levels; the marks'
+// loss scale is never below the centerline's.
+FrameWeights MakeFrameWeights(const ReconstructionOptions& options, double chi_c, double chi_r, double chi_u,
+                              double sigma_c, double sigma_m) {
   FrameWeights w;
-  w.chi_c_n_per_m = summary.chi_c_n_per_m;
-  w.chi_r_n_per_m = summary.chi_r_n_per_m;
-  w.chi_u_n_m4 = summary.chi_u_n_m4;
+  w.chi_c_n_per_m = chi_c;
+  w.chi_r_n_per_m = chi_r;
+  w.chi_u_n_m4 = chi_u;
   w.free_tip = options.free_tip;
   w.centerline_loss = options.centerline_loss;
   w.mark_loss = options.mark_loss;
-  w.centerline_loss_m = options.centerline_loss_scale_sigma * summary.centerline_noise_m;
-  w.mark_loss_m = options.mark_loss_scale_sigma * std::max(summary.mark_noise_m, summary.centerline_noise_m);
+  w.centerline_loss_m = options.centerline_loss_scale_sigma * sigma_c;
+  w.mark_loss_m = options.mark_loss_scale_sigma * std::max(sigma_m, sigma_c);
   return w;
 }
 
@@ -94,8 +95,8 @@ FrameWeights MakeFrameWeights(const ReconstructionOptions& options, const Recons
 std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vector<int>& pilot,
                                                 ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
-  summary.centerline_noise_m =
-      EstimateCenterlineNoise(p.track, pilot, options.min_centerline_noise_px, p.grid.length_m);
+  const double sigma_c = EstimateCenterlineNoise(p.track, pilot, options.min_centerline_noise_px, p.grid.length_m);
+  summary.centerline_noise_m = sigma_c;
   if (options.chi_u_n_m4) {
     summary.chi_u_n_m4 = *options.chi_u_n_m4;
     summary.chi_u_source = WeightSource::kUser;
@@ -103,9 +104,9 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
     const double length = options.smoothness_length_fraction * p.grid.length_m;
     summary.chi_u_n_m4 = p.grid.mean_bending_stiffness_n_m2 * length * length;
   }
-  // chi_c and chi_r are not chosen yet: each Fit sets chi_c, marks stay out.
-  const CenterlineFit fit{p.grid, MakeFrameWeights(options, summary), !p.base_angle_rad, options.solver,
-                          summary.centerline_noise_m};
+  // Each Fit sets chi_c; the marks stay out (chi_r 0).
+  const CenterlineFit fit{p.grid, MakeFrameWeights(options, 0.0, 0.0, *summary.chi_u_n_m4, sigma_c, sigma_c),
+                          !p.base_angle_rad, options.solver, sigma_c};
   if (options.chi_c_n_per_m) {
     summary.chi_c_n_per_m = *options.chi_c_n_per_m;
     summary.chi_c_source = WeightSource::kUser;
@@ -115,7 +116,7 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
     summary.chi_c_n_per_m = ChooseCenterlineWeight(fit, p.DataOf(weight_pilot), states);
   }
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
-  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, summary.chi_c_n_per_m);
+  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, *summary.chi_c_n_per_m);
   return pilot_states;
 }
 
@@ -140,13 +141,14 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
   }
   summary.marker_arclengths_m = arclengths;
 
-  const double sigma_c = summary.centerline_noise_m;
-  summary.mark_noise_m = MarkNoise(p.grid, p.track, pilot, pilot_states, arclengths, sigma_c);
+  const double sigma_c = summary.centerline_noise_m.value();
+  const double sigma_m = MarkNoise(p.grid, p.track, pilot, pilot_states, arclengths, sigma_c);
+  summary.mark_noise_m = sigma_m;
   if (p.options.chi_r_n_per_m) {
     summary.chi_r_n_per_m = *p.options.chi_r_n_per_m;
     summary.chi_r_source = WeightSource::kUser;
   } else {
-    summary.chi_r_n_per_m = summary.chi_c_n_per_m * (sigma_c * sigma_c) / (summary.mark_noise_m * summary.mark_noise_m);
+    summary.chi_r_n_per_m = summary.chi_c_n_per_m.value() * (sigma_c * sigma_c) / (sigma_m * sigma_m);
   }
   return arclengths;
 }
@@ -167,7 +169,7 @@ std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::ve
       "sigma_c by second differences of the tracked centerlines; chi_c by the discrepancy principle (robust RMS of "
       "centerline residuals = sigma_c on {} pilot frames, ratio {:.3f}); chi_r = chi_c (sigma_c/sigma_m)^2 with "
       "sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
-      WeightPilot(p).size(), summary.discrepancy_ratio, options.smoothness_length_fraction);
+      WeightPilot(p).size(), summary.discrepancy_ratio.value(), options.smoothness_length_fraction);
   return arclengths;
 }
 
@@ -344,14 +346,19 @@ void ReconstructionOptions::Check(const OptionsCheck& check) const {
 
 std::string ReconstructionSummary::BriefReport() const {
   if (!message.empty()) return "reconstruction: " + message;
+  // Three significant digits, scaled; "none" for a value not chosen.
+  auto figure = [](std::optional<double> value, double scale = 1.0) {
+    return value ? fmt::format("{:.3g}", scale * *value) : std::string("none");
+  };
   return fmt::format(
-      "reconstruction: {} fitted, {} bridged, {} skipped, {} unconverged; chi_c {:.3g} N/m ({}), chi_r {:.3g} N/m "
-      "({}), chi_u {:.3g} N m^4 ({}); noise centerline {:.3g} mm, marks {:.3g} mm; marker arc lengths {}; "
-      "temporal smoothing {:.3g} s ({}); {:.3f} s ({:.3f} s choosing weights)",
-      frames_fitted, frames_bridged, frames_skipped, frames_unconverged, chi_c_n_per_m, SourceName(chi_c_source),
-      chi_r_n_per_m, SourceName(chi_r_source), chi_u_n_m4, SourceName(chi_u_source), 1e3 * centerline_noise_m,
-      1e3 * mark_noise_m, marker_arclengths_estimated ? "estimated" : "given", temporal_smoothing_s,
-      SourceName(temporal_smoothing_source), wall_seconds, pilot_seconds);
+      "reconstruction: {} fitted, {} bridged, {} skipped, {} unconverged; chi_c {} N/m ({}), chi_r {} N/m ({}), "
+      "chi_u {} N m^4 ({}); noise centerline {} mm, marks {} mm; marker arc lengths {}; temporal smoothing "
+      "{:.3g} s ({}); {:.3f} s ({:.3f} s choosing weights)",
+      frames_fitted, frames_bridged, frames_skipped, frames_unconverged, figure(chi_c_n_per_m),
+      SourceName(chi_c_source), figure(chi_r_n_per_m), SourceName(chi_r_source), figure(chi_u_n_m4),
+      SourceName(chi_u_source), figure(centerline_noise_m, 1e3), figure(mark_noise_m, 1e3),
+      marker_arclengths_estimated ? "estimated" : "given", temporal_smoothing_s, SourceName(temporal_smoothing_source),
+      wall_seconds, pilot_seconds);
 }
 
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
@@ -385,7 +392,10 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
 
   const std::vector<std::optional<double>> arclengths = ChooseWeights(problem, marker_arclengths_m, summary);
   summary.pilot_seconds = seconds_since_start();
-  FrameFits fits = FitFrames(problem, arclengths, MakeFrameWeights(options, summary), summary);
+  const FrameWeights weights =
+      MakeFrameWeights(options, summary.chi_c_n_per_m.value(), summary.chi_r_n_per_m.value(),
+                       summary.chi_u_n_m4.value(), summary.centerline_noise_m.value(), summary.mark_noise_m.value());
+  FrameFits fits = FitFrames(problem, arclengths, weights, summary);
 
   const OutputFrames output = BridgeFrames(problem, fits, summary);
 

@@ -107,14 +107,15 @@ struct ReconstructionOptions {
 enum class WeightSource { kUser, kData };
 
 struct ReconstructionSummary {
-  // Weights used and where they come from.
-  double chi_r_n_per_m = 0.0, chi_c_n_per_m = 0.0, chi_u_n_m4 = 0.0;
+  // Weights used and where they come from; the weights, noise levels and
+  // discrepancy ratio are unset when no frame could be fitted (`message`).
+  std::optional<double> chi_r_n_per_m, chi_c_n_per_m, chi_u_n_m4;
   WeightSource chi_r_source = WeightSource::kData, chi_c_source = WeightSource::kData,
                chi_u_source = WeightSource::kData;
-  double centerline_noise_m = 0.0;  // sigma_c, difference-based estimate (or floor).
-  double mark_noise_m = 0.0;        // sigma_m, from the pilot fits' mark residuals.
-  double discrepancy_ratio = 0.0;   // pilot residual RMS / expected noise after the choice (1 = discrepancy met).
-  std::string weight_rule;          // one sentence: how the weights were chosen.
+  std::optional<double> centerline_noise_m;  // sigma_c, difference-based estimate (or floor).
+  std::optional<double> mark_noise_m;        // sigma_m, from the pilot fits' mark residuals.
+  std::optional<double> discrepancy_ratio;   // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
+  std::string weight_rule;                   // how the weights were chosen.
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 

@@ -69,8 +69,8 @@ TEST(Reconstruct, TravellingBendCurvatureBendPointAndSpeedWithinTolerance) {
   EXPECT_EQ(result.summary.frames_fitted, 151);
   EXPECT_EQ(result.summary.frames_unconverged, 0);
   // Noise estimates against the generator's 1 px = 0.5 mm (centerline) and 2 px = 1 mm (marks).
-  EXPECT_NEAR(result.summary.centerline_noise_m, 0.0005, 0.0001);
-  EXPECT_NEAR(result.summary.mark_noise_m, 0.001, 0.0003);
+  EXPECT_NEAR(result.summary.centerline_noise_m.value(), 0.0005, 0.0001);
+  EXPECT_NEAR(result.summary.mark_noise_m.value(), 0.001, 0.0003);
   for (const std::optional<double>& rms : result.fit_rms_m) {
     ASSERT_TRUE(rms.has_value());
     EXPECT_LT(*rms, 0.0007);
@@ -272,6 +272,8 @@ TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
   EXPECT_TRUE(result.arm.frames.empty());
   EXPECT_EQ(result.summary.frames_skipped, 3);
   EXPECT_FALSE(result.summary.message.empty());
+  EXPECT_FALSE(result.summary.chi_c_n_per_m.has_value());
+  EXPECT_FALSE(result.summary.centerline_noise_m.has_value());
 }
 
 }  // namespace
