@@ -6,15 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "reconstruction/testing/synthetic_track.h"
+
 namespace octoarm::reconstruction {
 namespace {
 
-FrameMark Mark(int marker, const Eigen::Vector2d& position_m) {
-  FrameMark mark;
-  mark.marker = marker;
-  mark.position_m = position_m;
-  return mark;
-}
+using testing::MarkAt;
 
 // Four elements of 0.1 m: two along x, then two along y (an L with its
 // corner at (0.2, 0)).
@@ -60,7 +57,7 @@ TEST(CenterlineData, AveragesRunsOfConsecutivePoints) {
 
 TEST(MarkObservations, KeepsTheMarksOfMarkersWithAnArclength) {
   TrackedFrame frame;
-  frame.marks = {Mark(-1, {0, 0}), Mark(0, {1, 0}), Mark(1, {2, 0}), Mark(5, {3, 0})};
+  frame.marks = {MarkAt(-1, {0, 0}), MarkAt(0, {1, 0}), MarkAt(1, {2, 0}), MarkAt(5, {3, 0})};
   const std::vector<MarkObservation> marks = MarkObservations(frame, {0.05, std::nullopt});
   ASSERT_EQ(marks.size(), 1u);
   EXPECT_EQ(marks[0].marker, 0);

@@ -13,12 +13,7 @@
 namespace octoarm::reconstruction {
 namespace {
 
-FrameMark Mark(int marker, const Eigen::Vector2d& position_m) {
-  FrameMark mark;
-  mark.marker = marker;
-  mark.position_m = position_m;
-  return mark;
-}
+using testing::MarkAt;
 
 // A circular arc of radius 0.1 m from the origin along x, 300 points over
 // 0.2 m, each coordinate with white noise of `noise_m`; pixel copies at
@@ -147,8 +142,8 @@ TEST(EstimateMarkerArclengths, TakesTheMedianNearestArclengthPerMarker) {
   // never seen.
   for (int f = 0; f < 5; ++f) {
     TrackedFrame frame;
-    frame.marks.push_back(Mark(0, PositionAt(grid, arm, 0.043)));
-    frame.marks.push_back(Mark(1, PositionAt(grid, arm, f == 2 ? 0.09 : 0.151)));
+    frame.marks.push_back(MarkAt(0, PositionAt(grid, arm, 0.043)));
+    frame.marks.push_back(MarkAt(1, PositionAt(grid, arm, f == 2 ? 0.09 : 0.151)));
     track.frames.push_back(frame);
   }
   const std::vector<int> frames = {0, 1, 2, 3, 4};
@@ -173,7 +168,7 @@ TEST(MarkNoise, RecoversAKnownMarkNoiseAboveTheCenterlineNoise) {
   for (int f = 0; f < 200; ++f) {
     TrackedFrame frame;
     for (int id = 0; id < 4; ++id) {
-      frame.marks.push_back(Mark(id, PositionAt(grid, arm, *arclengths[id]) + Eigen::Vector2d(gauss(rng), gauss(rng))));
+      frame.marks.push_back(MarkAt(id, PositionAt(grid, arm, *arclengths[id]) + Eigen::Vector2d(gauss(rng), gauss(rng))));
     }
     track.frames.push_back(frame);
     frames.push_back(f);

@@ -121,4 +121,11 @@ SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& o) {
   return out;
 }
 
+FrameMark MarkAt(int marker, const Eigen::Vector2d& position_m) {
+  FrameMark mark;
+  mark.marker = marker;
+  mark.position_m = position_m;
+  return mark;
+}
+
 }  // namespace octoarm::reconstruction::testing

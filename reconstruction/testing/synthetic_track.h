@@ -60,4 +60,8 @@ double TravellingBendCenter(const TravellingBendOptions& options, double t_s);
 
 SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& options = {});
 
+// A mark of `marker` at `position_m` (pixel position zero), for tracks
+// built by hand.
+FrameMark MarkAt(int marker, const Eigen::Vector2d& position_m);
+
 }  // namespace octoarm::reconstruction::testing
