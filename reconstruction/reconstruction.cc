@@ -89,6 +89,13 @@ FrameWeights MakeFrameWeights(const ReconstructionOptions& options, double chi_c
   return w;
 }
 
+// The user's weight when given, else `from_data()`; `source` says which.
+template <typename FromData>
+double UserOrData(std::optional<double> user, WeightSource& source, FromData from_data) {
+  source = user ? WeightSource::kUser : WeightSource::kData;
+  return user ? *user : from_data();
+}
+
 // sigma_c, chi_u and chi_c (the discrepancy principle); the pilot frames
 // fitted at the chosen chi_c and their discrepancy ratio. chi_u is tied to
 // the elastic term by a length scale.
@@ -97,26 +104,22 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
   const ReconstructionOptions& options = p.options;
   const double sigma_c = EstimateCenterlineNoise(p.track, pilot, options.min_centerline_noise_px, p.grid.length_m);
   summary.centerline_noise_m = sigma_c;
-  if (options.chi_u_n_m4) {
-    summary.chi_u_n_m4 = *options.chi_u_n_m4;
-    summary.chi_u_source = WeightSource::kUser;
-  } else {
+  const double chi_u = UserOrData(options.chi_u_n_m4, summary.chi_u_source, [&] {
     const double length = options.smoothness_length_fraction * p.grid.length_m;
-    summary.chi_u_n_m4 = p.grid.mean_bending_stiffness_n_m2 * length * length;
-  }
+    return p.grid.mean_bending_stiffness_n_m2 * length * length;
+  });
+  summary.chi_u_n_m4 = chi_u;
   // Each Fit sets chi_c; the marks stay out (chi_r 0).
-  const CenterlineFit fit{p.grid, MakeFrameWeights(options, 0.0, 0.0, *summary.chi_u_n_m4, sigma_c, sigma_c),
-                          !p.base_angle_rad, options.solver, sigma_c};
-  if (options.chi_c_n_per_m) {
-    summary.chi_c_n_per_m = *options.chi_c_n_per_m;
-    summary.chi_c_source = WeightSource::kUser;
-  } else {
+  const CenterlineFit fit{p.grid, MakeFrameWeights(options, 0.0, 0.0, chi_u, sigma_c, sigma_c), !p.base_angle_rad,
+                          options.solver, sigma_c};
+  const double chi_c = UserOrData(options.chi_c_n_per_m, summary.chi_c_source, [&] {
     const std::vector<int> weight_pilot = WeightPilot(p);
     std::vector<FrameState> states = p.InitialStates(weight_pilot);
-    summary.chi_c_n_per_m = ChooseCenterlineWeight(fit, p.DataOf(weight_pilot), states);
-  }
+    return ChooseCenterlineWeight(fit, p.DataOf(weight_pilot), states);
+  });
+  summary.chi_c_n_per_m = chi_c;
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
-  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, *summary.chi_c_n_per_m);
+  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c);
   return pilot_states;
 }
 
@@ -144,12 +147,9 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
   const double sigma_c = summary.centerline_noise_m.value();
   const double sigma_m = MarkNoise(p.grid, p.track, pilot, pilot_states, arclengths, sigma_c);
   summary.mark_noise_m = sigma_m;
-  if (p.options.chi_r_n_per_m) {
-    summary.chi_r_n_per_m = *p.options.chi_r_n_per_m;
-    summary.chi_r_source = WeightSource::kUser;
-  } else {
-    summary.chi_r_n_per_m = summary.chi_c_n_per_m.value() * (sigma_c * sigma_c) / (sigma_m * sigma_m);
-  }
+  summary.chi_r_n_per_m = UserOrData(p.options.chi_r_n_per_m, summary.chi_r_source, [&] {
+    return summary.chi_c_n_per_m.value() * (sigma_c * sigma_c) / (sigma_m * sigma_m);
+  });
   return arclengths;
 }
 
