@@ -21,12 +21,12 @@ namespace fs = std::filesystem;
 namespace octoarm::app {
 namespace {
 
-// NaN marks "not defined" inside the stage; files say it with null.
-nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+// An unset value is "not defined" inside the stage; files say it with null.
+nlohmann::json NumberOrNull(std::optional<double> value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); }
 
-nlohmann::json NumbersOrNull(const std::vector<double>& values) {
+nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values) {
   nlohmann::json out = nlohmann::json::array();
-  for (double v : values) out.push_back(NumberOrNull(v));
+  for (std::optional<double> v : values) out.push_back(NumberOrNull(v));
   return out;
 }
 
@@ -127,15 +127,15 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   }
   body["bend"] = io::BendToJson(result.bend);
   if (!summary.bend_message.empty()) body["bend"]["message"] = summary.bend_message;
-  body["summary"] = {{"chi_r", summary.chi_r_n_per_m},
-                     {"chi_c", summary.chi_c_n_per_m},
-                     {"chi_u", summary.chi_u_n_m4},
+  body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
+                     {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
+                     {"chi_u", NumberOrNull(summary.chi_u_n_m4)},
                      {"chi_r_source", SourceName(summary.chi_r_source)},
                      {"chi_c_source", SourceName(summary.chi_c_source)},
                      {"chi_u_source", SourceName(summary.chi_u_source)},
-                     {"centerline_noise", summary.centerline_noise_m},
-                     {"mark_noise", summary.mark_noise_m},
-                     {"discrepancy_ratio", summary.discrepancy_ratio},
+                     {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
+                     {"mark_noise", NumberOrNull(summary.mark_noise_m)},
+                     {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
                      {"weight_rule", summary.weight_rule},
                      {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
                      {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
@@ -143,16 +143,16 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
                      {"frames_bridged", summary.frames_bridged},
                      {"frames_skipped", summary.frames_skipped},
                      {"frames_unconverged", summary.frames_unconverged},
-                     {"wall_seconds", summary.wall_time_s}};
+                     {"wall_seconds", summary.wall_seconds}};
   body["stage"] = io::StageToJson({"reconstruct",
                                    true,
                                    summary.BriefReport(),
-                                   summary.wall_time_s,
+                                   summary.wall_seconds,
                                    {{"frames fitted", summary.frames_fitted},
                                     {"frames bridged", summary.frames_bridged},
-                                    {"chi_r [N/m]", summary.chi_r_n_per_m},
-                                    {"chi_c [N/m]", summary.chi_c_n_per_m},
-                                    {"chi_u [N m^4]", summary.chi_u_n_m4}}});
+                                    {"chi_r [N/m]", summary.chi_r_n_per_m.value()},
+                                    {"chi_c [N/m]", summary.chi_c_n_per_m.value()},
+                                    {"chi_u [N m^4]", summary.chi_u_n_m4.value()}}});
   std::vector<io::InputRecord> records = inputs.records;
   records.push_back(io::DescribeInput(tracking_file));
   io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", std::move(body), records);

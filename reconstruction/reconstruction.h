@@ -19,6 +19,7 @@
 
 #include "core/analysis/bend.h"
 #include "core/centerline.h"
+#include "core/check.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
@@ -97,40 +98,41 @@ struct ReconstructionOptions {
   SolverLimits solver;
   BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
 
-  // False, with "field = value, violated constraint ..." in *error, when an
-  // option is out of range.
-  bool Check(std::string* error) const;
+  // Throws InputError "reconstruction options: field = value, must be ..."
+  // for the first option out of range.
+  void Check(const OptionsCheck& check = OptionsCheck("reconstruction options")) const;
 };
 
-// How a weight was set.
+// Where a weight comes from.
 enum class WeightSource { kUser, kData };
 
 struct ReconstructionSummary {
-  // Weights used and how they were set.
-  double chi_r_n_per_m = 0.0, chi_c_n_per_m = 0.0, chi_u_n_m4 = 0.0;
+  // Weights used and where they come from; the weights, noise levels and
+  // discrepancy ratio are unset when no frame could be fitted (`message`).
+  std::optional<double> chi_r_n_per_m, chi_c_n_per_m, chi_u_n_m4;
   WeightSource chi_r_source = WeightSource::kData, chi_c_source = WeightSource::kData,
                chi_u_source = WeightSource::kData;
-  double centerline_noise_m = 0.0;  // sigma_c, difference-based estimate (or floor).
-  double mark_noise_m = 0.0;        // sigma_m, from the pilot fits' mark residuals.
-  double discrepancy_ratio = 0.0;   // pilot residual RMS / expected noise after the choice (1 = discrepancy met).
-  std::string weight_rule;          // one sentence: how the weights were chosen.
+  std::optional<double> centerline_noise_m;  // sigma_c, difference-based estimate (or floor).
+  std::optional<double> mark_noise_m;        // sigma_m, from the pilot fits' mark residuals.
+  std::optional<double> discrepancy_ratio;   // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
+  std::string weight_rule;                   // how the weights were chosen.
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 
-  std::vector<double> marker_arclengths_m;  // per marker id; NaN: never seen.
+  std::vector<std::optional<double>> marker_arclengths_m;  // per marker id; unset: never seen.
   bool marker_arclengths_estimated = false;
   std::vector<int> marker_arclength_samples;  // per id, frames in the median.
 
   // Per input frame.
-  std::vector<double> fit_rms_m;    // RMS distance of the tracked centerline points to the arm; NaN if not fitted.
-  std::vector<double> mark_rms_m;   // RMS mark residual; NaN without marks.
+  std::vector<std::optional<double>> fit_rms_m;   // RMS distance of the tracked centerline points to the arm; unset if not fitted.
+  std::vector<std::optional<double>> mark_rms_m;  // RMS mark residual; unset without marks.
   std::vector<int> iterations;      // Ceres iterations (0 if not fitted).
   std::vector<std::string> termination;  // Ceres termination type, "bridged" or "skipped".
   int frames_fitted = 0, frames_bridged = 0, frames_skipped = 0;
   int frames_unconverged = 0;  // solves that hit the iteration limit.
 
-  double wall_time_s = 0.0;
-  double pilot_time_s = 0.0;  // part of wall_time_s spent choosing weights.
+  double wall_seconds = 0.0;
+  double pilot_seconds = 0.0;  // part of wall_seconds spent choosing weights.
   std::string message;        // empty, or why nothing could be reconstructed.
   std::string bend_message;   // empty, or why the bend could not be tracked.
 
@@ -142,7 +144,7 @@ struct ReconstructionResult {
   ArmTrajectory arm;              // one frame per fitted or bridged input frame.
   std::vector<int> frame_index;   // TrackedFrame::index of each output frame.
   std::vector<bool> bridged;      // per output frame.
-  std::vector<double> fit_rms_m;  // per output frame (NaN for bridged frames).
+  std::vector<std::optional<double>> fit_rms_m;  // per output frame (unset for bridged frames).
   BendTrack bend;                 // TrackBend(arm, options.bend).
   ReconstructionSummary summary;
 };
@@ -150,7 +152,8 @@ struct ReconstructionResult {
 // Reconstructs the arm over `track`. rod.length_m is the arm length.
 // marker_arclengths_m: per marker id (empty: estimated, see the summary);
 // base_angle_rad: the base tangent in the lab frame (unset: fitted per frame).
-// Throws std::invalid_argument when the options fail Check().
+// Throws InputError when the options fail Check(), the rod length is not
+// positive or a given marker arc length lies outside [0, rod.length_m].
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m,
                                  std::optional<double> base_angle_rad, const ReconstructionOptions& options = {});

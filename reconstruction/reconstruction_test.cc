@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
-#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "reconstruction/testing/accuracy.h"
 #include "reconstruction/testing/synthetic_track.h"
+#include "tests/testing/input_error.h"
 
 namespace octoarm::reconstruction {
 namespace {
@@ -19,6 +21,7 @@ using testing::CompareToTruth;
 using testing::MakeTravellingBendTrack;
 using testing::SyntheticTrack;
 using testing::TravellingBendOptions;
+using octoarm::testing::InputErrorOf;
 
 RodParameters Rod(double length_m = 0.2) {
   RodParameters rod;  // Table I: r 10 mm -> 1 mm, E = 10 kPa.
@@ -36,11 +39,11 @@ void Print(const char* name, const Accuracy& a, const ReconstructionSummary& s) 
       100 * a.peak_speed_relative_error, s.BriefReport().c_str());
 }
 
-// Issue 6 item 6 on synthetic truth: a Gaussian bend (peak 80 1/m) travels
+// On synthetic truth: a Gaussian bend (peak 80 1/m) travels
 // base to tip of a 0.2 m arm; centerline 1 px noise, marks 2 px noise, 20 %
 // missing, one mark 30 px off; marker arc lengths estimated; default
 // options (temporal smoothing chosen by GCV).
-TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
+TEST(Reconstruct, TravellingBendCurvatureBendPointAndSpeedWithinTolerance) {
   const TravellingBendOptions o;
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
   ReconstructionOptions options;
@@ -66,9 +69,12 @@ TEST(Reconstruct, TravellingBendMeetsTheIssueAccuracy) {
   EXPECT_EQ(result.summary.frames_fitted, 151);
   EXPECT_EQ(result.summary.frames_unconverged, 0);
   // Noise estimates against the generator's 1 px = 0.5 mm (centerline) and 2 px = 1 mm (marks).
-  EXPECT_NEAR(result.summary.centerline_noise_m, 0.0005, 0.0001);
-  EXPECT_NEAR(result.summary.mark_noise_m, 0.001, 0.0003);
-  for (double rms : result.fit_rms_m) EXPECT_LT(rms, 0.0007);
+  EXPECT_NEAR(result.summary.centerline_noise_m.value(), 0.0005, 0.0001);
+  EXPECT_NEAR(result.summary.mark_noise_m.value(), 0.001, 0.0003);
+  for (const std::optional<double>& rms : result.fit_rms_m) {
+    ASSERT_TRUE(rms.has_value());
+    EXPECT_LT(*rms, 0.0007);
+  }
 }
 
 TEST(Reconstruct, EstimatesMarkerArclengthsWithinAMillimetre) {
@@ -78,13 +84,14 @@ TEST(Reconstruct, EstimatesMarkerArclengthsWithinAMillimetre) {
   ASSERT_TRUE(result.summary.marker_arclengths_estimated);
   ASSERT_EQ(result.summary.marker_arclengths_m.size(), 10u);
   for (std::size_t id = 0; id < 10; ++id) {
-    EXPECT_NEAR(result.summary.marker_arclengths_m[id], o.marker_arclengths_m[id], 0.001) << id;
+    ASSERT_TRUE(result.summary.marker_arclengths_m[id].has_value()) << id;
+    EXPECT_NEAR(*result.summary.marker_arclengths_m[id], o.marker_arclengths_m[id], 0.001) << id;
     EXPECT_GE(result.summary.marker_arclength_samples[id], 20) << id;
   }
   // Given arc lengths are used as given.
   const ReconstructionResult given = Reconstruct(synth.track, Rod(), {0.05, 0.1}, o.base_angle_rad, {});
   EXPECT_FALSE(given.summary.marker_arclengths_estimated);
-  EXPECT_EQ(given.summary.marker_arclengths_m, (std::vector<double>{0.05, 0.1}));
+  EXPECT_EQ(given.summary.marker_arclengths_m, (std::vector<std::optional<double>>{0.05, 0.1}));
 }
 
 TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
@@ -126,6 +133,8 @@ TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
     EXPECT_TRUE(result.bridged[f]);
     EXPECT_EQ(result.summary.termination[f], "bridged");
     EXPECT_EQ(result.summary.iterations[f], 0);
+    EXPECT_FALSE(result.fit_rms_m[f].has_value());
+    EXPECT_FALSE(result.summary.fit_rms_m[f].has_value());
     const ArmFrame& truth = synth.truth.frames[f];
     const ArmFrame& arm = result.arm.frames[f];
     // Interpolated over 80 ms of a moving bend: a few mm, not 9 cm.
@@ -172,7 +181,7 @@ TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
   EXPECT_LE(a.centerline_rms_error_m, 0.0005);
 }
 
-TEST(Reconstruct, ShortTrackedCenterlineStillFits) {
+TEST(Reconstruct, ShortTrackedCenterlineFitsTheWholeArm) {
   TravellingBendOptions o;
   o.centerline_length_fraction = 0.9;  // the last 2 cm not segmented
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
@@ -233,18 +242,26 @@ TEST(Reconstruct, UserWeightsOverrideTheDataChoice) {
   EXPECT_DOUBLE_EQ(smoothed.summary.temporal_smoothing_s, 0.04);
 }
 
-TEST(ReconstructionOptions, CheckNamesTheViolatedConstraint) {
+TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
   ReconstructionOptions options;
-  std::string error;
-  EXPECT_TRUE(options.Check(&error));
-  options.elements = 2;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "elements = 2, violated constraint >= 4");
-  EXPECT_THROW(Reconstruct({}, Rod(), {}, 0.0, options), std::invalid_argument);
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "");
+  options.elements = 3;
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements = 3, must be >= 4");
+  EXPECT_EQ(InputErrorOf([&] { Reconstruct({}, Rod(), {}, 0.0, options); }),
+            "reconstruction options: elements = 3, must be >= 4");
   options = {};
   options.temporal_smoothing_s = -1;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "temporal_smoothing_s = -1, violated constraint >= 0");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing_s = -1, must be >= 0");
+  options = {};
+  options.solver.max_iterations = 0;
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: solver.max_iterations = 0, must be >= 1");
+}
+
+TEST(Reconstruct, RejectsARodWithoutLengthAndArclengthsOffTheArm) {
+  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.0), {}, 0.0, {}); }),
+            "reconstruction: rod.length_m = 0, must be > 0");
+  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {}); }),
+            "reconstruction: marker_arclengths_m[1] = 0.3, must be in [0, 0.2]");
 }
 
 TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
@@ -255,6 +272,8 @@ TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
   EXPECT_TRUE(result.arm.frames.empty());
   EXPECT_EQ(result.summary.frames_skipped, 3);
   EXPECT_FALSE(result.summary.message.empty());
+  EXPECT_FALSE(result.summary.chi_c_n_per_m.has_value());
+  EXPECT_FALSE(result.summary.centerline_noise_m.has_value());
 }
 
 }  // namespace

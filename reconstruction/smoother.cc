@@ -7,6 +7,8 @@
 
 #include <ceres/ceres.h>
 
+#include "core/polyline.h"
+
 #include "reconstruction/cost_functions/centerline_distance_cost.h"
 #include "reconstruction/cost_functions/elastic_cost.h"
 #include "reconstruction/cost_functions/mark_position_cost.h"
@@ -43,6 +45,31 @@ RodGrid RodGrid::Make(const RodParameters& rod, int elements) {
   for (int k = 0; k < elements; ++k) sum += rod.BendingStiffnessAt((k + 0.5) * grid.element_length_m);
   grid.mean_bending_stiffness_n_m2 = sum / elements;
   return grid;
+}
+
+FrameData CenterlineData(const TrackedFrame& frame, int max_points) {
+  FrameData data;
+  const int m = static_cast<int>(frame.centerline_m.size());
+  const int run = std::max(1, (m + max_points - 1) / max_points);
+  for (int start = 0; start < m; start += run) {
+    const int end = std::min(m, start + run);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int j = start; j < end; ++j) sum += frame.centerline_m[j];
+    data.points_m.push_back(sum / (end - start));
+    data.point_counts.push_back(end - start);
+  }
+  return data;
+}
+
+std::vector<MarkObservation> MarkObservations(const TrackedFrame& frame,
+                                              const std::vector<std::optional<double>>& arclengths_m) {
+  std::vector<MarkObservation> marks;
+  for (const FrameMark& mark : frame.marks) {
+    if (mark.marker < 0 || mark.marker >= static_cast<int>(arclengths_m.size())) continue;
+    const std::optional<double> s = arclengths_m[mark.marker];
+    if (s) marks.push_back({mark.marker, mark.position_m, *s});
+  }
+  return marks;
 }
 
 FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
@@ -150,20 +177,13 @@ double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Ei
 
 double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
                         double* distance_m) {
-  double best = std::numeric_limits<double>::infinity(), best_s = 0.0;
-  Eigen::Vector2d node = Eigen::Vector2d::Zero();
-  for (int k = 0; k < grid.elements; ++k) {
-    const Eigen::Vector2d t(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
-    const double u = std::clamp(t.dot(point_m - node), 0.0, grid.element_length_m);
-    const double d = (point_m - node - u * t).norm();
-    if (d < best) {
-      best = d;
-      best_s = k * grid.element_length_m + u;
-    }
-    node += grid.element_length_m * t;
-  }
-  if (distance_m != nullptr) *distance_m = best;
-  return best_s;
+  std::vector<double> x, y;
+  NodePositions(grid, state, x, y);
+  Eigen::Matrix2Xd nodes(2, x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) nodes.col(static_cast<Eigen::Index>(k)) << x[k], y[k];
+  const PolylineProjection nearest = ProjectOntoPolyline(point_m, nodes);
+  if (distance_m != nullptr) *distance_m = nearest.distance;
+  return nearest.segment * grid.element_length_m + nearest.fraction * grid.element_length_m;
 }
 
 FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vector2d>& polyline_m) {

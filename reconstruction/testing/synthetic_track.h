@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic ground truth for the reconstruction stage (and for the lead's
+// Synthetic ground truth for the reconstruction stage (and for the
 // cross-stage tests): an arm whose curvature is a Gaussian bend travelling
 // from base to tip with a minimum-jerk (bell-shaped) speed profile, like the
 // paper's bend propagation; its exact centerline; and a CenterlineTrack of
@@ -59,5 +59,9 @@ struct SyntheticTrack {
 double TravellingBendCenter(const TravellingBendOptions& options, double t_s);
 
 SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& options = {});
+
+// A mark of `marker` at `position_m` (pixel position zero), for tracks
+// built by hand.
+FrameMark MarkAt(int marker, const Eigen::Vector2d& position_m);
 
 }  // namespace octoarm::reconstruction::testing
