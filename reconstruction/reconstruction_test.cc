@@ -246,22 +246,22 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
   ReconstructionOptions options;
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "");
   options.elements = 3;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements = 3, must be >= 4");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements: must be >= 4, got 3");
   EXPECT_EQ(InputErrorOf([&] { Reconstruct({}, Rod(), {}, 0.0, options); }),
-            "reconstruction options: elements = 3, must be >= 4");
+            "reconstruction options: elements: must be >= 4, got 3");
   options = {};
   options.temporal_smoothing_s = -1;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing_s = -1, must be >= 0");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing_s: must be >= 0, got -1");
   options = {};
   options.solver.max_iterations = 0;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: solver.max_iterations = 0, must be >= 1");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: solver.max_iterations: must be >= 1, got 0");
 }
 
 TEST(Reconstruct, RejectsARodWithoutLengthAndArclengthsOffTheArm) {
   EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.0), {}, 0.0, {}); }),
-            "reconstruction: rod.length_m = 0, must be > 0");
+            "reconstruction: rod.length_m: must be > 0, got 0");
   EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {}); }),
-            "reconstruction: marker_arclengths_m[1] = 0.3, must be in [0, 0.2]");
+            "reconstruction: marker_arclengths_m[1]: must be in [0, 0.2], got 0.3");
 }
 
 TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
