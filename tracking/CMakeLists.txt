@@ -30,3 +30,4 @@ octoarm_add_test(NAME tracking/bad_input_test SRCS bad_input_test.cc LINK_LIBS o
 octoarm_add_test(NAME tracking/skeleton_test SRCS skeleton_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/tip_filter_test SRCS tip_filter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/segmenter_test SRCS segmenter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/ordered_parallel_map_test SRCS ordered_parallel_map_test.cc LINK_LIBS Threads::Threads)
