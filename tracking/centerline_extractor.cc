@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/polyline.h"
+
 namespace octoarm::tracking {
 namespace {
 
@@ -96,65 +98,6 @@ bool CenterlineOptions::Check(std::string* error) const {
   return true;
 }
 
-std::vector<Vec> ResampleUniform(const std::vector<Vec>& polyline, int count) {
-  std::vector<Vec> out;
-  if (polyline.empty() || count < 1) return out;
-  std::vector<double> s(polyline.size(), 0.0);
-  for (std::size_t i = 1; i < polyline.size(); ++i) s[i] = s[i - 1] + (polyline[i] - polyline[i - 1]).norm();
-  const double total = s.back();
-  if (count == 1 || total == 0) return std::vector<Vec>(count, polyline.front());
-  std::size_t segment = 0;
-  for (int k = 0; k < count; ++k) {
-    const double target = total * k / (count - 1);
-    while (segment + 2 < polyline.size() && s[segment + 1] < target) ++segment;
-    const double length = s[segment + 1] - s[segment];
-    const double f = length > 0 ? std::clamp((target - s[segment]) / length, 0.0, 1.0) : 0.0;
-    out.push_back(polyline[segment] + f * (polyline[segment + 1] - polyline[segment]));
-  }
-  out.back() = polyline.back();
-  return out;
-}
-
-double PolylineLength(const std::vector<Vec>& polyline) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < polyline.size(); ++i) length += (polyline[i] - polyline[i - 1]).norm();
-  return length;
-}
-
-std::vector<Vec> CutPolyline(const std::vector<Vec>& polyline, double length) {
-  if (polyline.size() < 2) return polyline;
-  length = std::max(0.0, length);
-  std::vector<Vec> cut = {polyline.front()};
-  double s = 0.0;
-  for (std::size_t i = 1; i < polyline.size(); ++i) {
-    const double segment = (polyline[i] - polyline[i - 1]).norm();
-    if (s + segment >= length) {
-      const double f = segment > 0 ? (length - s) / segment : 0.0;
-      cut.push_back(polyline[i - 1] + f * (polyline[i] - polyline[i - 1]));
-      break;
-    }
-    s += segment;
-    cut.push_back(polyline[i]);
-  }
-  return ResampleUniform(cut, static_cast<int>(polyline.size()));
-}
-
-double DistanceToPolyline(const Vec& point, const std::vector<Vec>& polyline, int* segment) {
-  double best = std::numeric_limits<double>::infinity();
-  if (polyline.size() == 1) best = (point - polyline[0]).norm();
-  for (std::size_t i = 0; i + 1 < polyline.size(); ++i) {
-    const Vec ab = polyline[i + 1] - polyline[i];
-    const double length2 = ab.squaredNorm();
-    const double f = length2 > 0 ? std::clamp((point - polyline[i]).dot(ab) / length2, 0.0, 1.0) : 0.0;
-    const double d = (point - (polyline[i] + f * ab)).norm();
-    if (d < best) {
-      best = d;
-      if (segment) *segment = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
 bool SelfIntersects(const std::vector<Vec>& p) {
   auto cross = [](const Vec& a, const Vec& b) { return a.x() * b.y() - a.y() * b.x(); };
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
@@ -219,7 +162,7 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
       std::vector<Vec> path;
       for (int v : SkeletonGraph::PathTo(end, previous)) path.emplace_back(graph.pixel(v).x, graph.pixel(v).y);
       double sum = 0;
-      for (const Vec& m : marks) sum += DistanceToPolyline(m, path);
+      for (const Vec& m : marks) sum += ProjectOntoPolyline(m, path).distance;
       score += sum / marks.size();
     } else {
       score = -geodesic[end];
@@ -420,8 +363,7 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   std::vector<Vec> line_frame = line;
   for (Vec& p : line_frame) p += offset;
   for (const Vec& p : result.centerline_px) {
-    int segment = 0;
-    DistanceToPolyline(p, line_frame, &segment);
+    const int segment = ProjectOntoPolyline(p, line_frame).segment;
     result.radius_px.push_back(std::max(0.5, widths[segment]));
   }
 
@@ -437,9 +379,9 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   }
   for (const Mark& mark : frame_marks) {
     if (mark.likelihood < options.min_mark_likelihood) continue;
-    int segment = 0;
-    const double d = DistanceToPolyline(mark.position_px, result.centerline_px, &segment);
-    const double limit = options.mark_tolerance_radii * result.radius_px[segment] + 1.0;
+    const PolylineProjection nearest = ProjectOntoPolyline(mark.position_px, result.centerline_px);
+    const double d = nearest.distance;
+    const double limit = options.mark_tolerance_radii * result.radius_px[nearest.segment] + 1.0;
     if (d > limit) {
       result.reason = fmt::format("disagrees with the marks: marker {} at {} px is {:.1f} px from the centerline (limit {:.1f} px)",
                                   mark.marker, FormatPoint(mark.position_px), d, limit);

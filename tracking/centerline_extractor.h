@@ -27,18 +27,6 @@ struct CenterlineResult {
 CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen::Vector2d& base_px,
                                    const std::vector<Mark>& marks, const CenterlineOptions& options);
 
-// Points at uniform arc length along a polyline, first and last kept.
-std::vector<Eigen::Vector2d> ResampleUniform(const std::vector<Eigen::Vector2d>& polyline, int count);
-
-// Arc length of a polyline.
-double PolylineLength(const std::vector<Eigen::Vector2d>& polyline);
-// The polyline cut at arc length `length` from its start, resampled to its
-// former number of points (uniform in arc length).
-std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length);
-// Distance from `point` to a polyline, and the index of the nearest segment's start.
-double DistanceToPolyline(const Eigen::Vector2d& point, const std::vector<Eigen::Vector2d>& polyline,
-                          int* segment = nullptr);
-
 // True when two non-adjacent segments of the polyline intersect.
 bool SelfIntersects(const std::vector<Eigen::Vector2d>& polyline);
 

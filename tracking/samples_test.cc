@@ -19,7 +19,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/io/session_io.h"
-#include "tracking/centerline_extractor.h"
+#include "core/polyline.h"
 #include "tracking/tracking.h"
 #include "tracking/video_source.h"
 
@@ -73,7 +73,7 @@ class SampleSessions : public ::testing::Test {
       std::vector<Eigen::Vector2d> true_px;
       for (const auto& p : true_frames.at(frame.index).at("centerline_px")) true_px.emplace_back(p[0], p[1]);
       double frame_sum = 0;
-      for (const Eigen::Vector2d& p : frame.centerline_px) frame_sum += DistanceToPolyline(p, true_px);
+      for (const Eigen::Vector2d& p : frame.centerline_px) frame_sum += ProjectOntoPolyline(p, true_px).distance;
       sum += frame_sum;
       count += static_cast<int>(frame.centerline_px.size());
       f.worst_frame_mean_px = std::max(f.worst_frame_mean_px, frame_sum / frame.centerline_px.size());

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "core/polyline.h"
 #include "core/statistics.h"
-#include "tracking/centerline_extractor.h"
 
 namespace octoarm::tracking {
 namespace {

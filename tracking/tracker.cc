@@ -20,6 +20,7 @@
 #include "core/camera.h"
 #include "core/error.h"
 #include "core/logging.h"
+#include "core/polyline.h"
 #include "core/progress.h"
 #include "tracking/centerline_extractor.h"
 #include "tracking/overlay.h"

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/session_io.h"
+#include "core/polyline.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
-#include "tracking/centerline_extractor.h"
 #include "tracking/render/renderer.h"
 #include "tracking/tracking.h"
 
@@ -62,12 +62,12 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
     std::vector<Eigen::Vector2d> true_px;
     for (const auto& p : true_frames.at(frame.index).at("centerline_px")) true_px.emplace_back(p[0], p[1]);
     double sum = 0;
-    for (const Eigen::Vector2d& p : frame.centerline_px) sum += DistanceToPolyline(p, true_px);
+    for (const Eigen::Vector2d& p : frame.centerline_px) sum += ProjectOntoPolyline(p, true_px).distance;
     const double frame_mean = sum / frame.centerline_px.size();
     mean_sum += sum;
     mean_count += static_cast<int>(frame.centerline_px.size());
     a.max_mean_px = std::max(a.max_mean_px, frame_mean);
-    for (const Eigen::Vector2d& p : true_px) a.max_coverage_px = std::max(a.max_coverage_px, DistanceToPolyline(p, frame.centerline_px));
+    for (const Eigen::Vector2d& p : true_px) a.max_coverage_px = std::max(a.max_coverage_px, ProjectOntoPolyline(p, frame.centerline_px).distance);
     const double tip = (frame.centerline_px.back() - true_px.back()).norm();
     const double base = (frame.centerline_px.front() - true_px.front()).norm();
     if (tip > 3.0 || base > 1.0 || frame_mean > 1.5) {
