@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 #include <unistd.h>
@@ -118,6 +119,50 @@ TEST_F(StatusTest, FrameThatDidNotDecodeIsFlagged) {
   const TrackedFrame out = tracker_.Track(frame, 0.5, {}, false).frame;
   EXPECT_FALSE(out.ok);
   EXPECT_EQ(out.reason, "frame failed to decode: frame 5: failed to decode");
+}
+
+// ------------------------------------------------------------------ options
+
+TEST(TrackingOptionsCheck, ErrorsNameTheFieldItsValueAndTheRule) {
+  struct Case {
+    std::function<void(TrackingOptions&)> change;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](TrackingOptions& o) { o.segmenter.background_samples = 2; },
+       "tracking options: segmenter.background_samples = 2, must be >= 3"},
+      {[](TrackingOptions& o) { o.segmenter.blur_px = 4; }, "tracking options: segmenter.blur_px = 4, must be odd and >= 1"},
+      {[](TrackingOptions& o) { o.segmenter.noise_sigmas = 0; }, "tracking options: segmenter.noise_sigmas = 0, must be > 0"},
+      {[](TrackingOptions& o) { o.segmenter.base_search_fraction = 1.5; },
+       "tracking options: segmenter.base_search_fraction = 1.5, must be in (0, 1]"},
+      {[](TrackingOptions& o) { o.centerline.spur_radii = -1; }, "tracking options: centerline.spur_radii = -1, must be >= 0"},
+      {[](TrackingOptions& o) { o.centerline.tip_inset_radii = 3; },
+       "tracking options: centerline.tip_inset_radii = 3, must be in [0, 2]"},
+      {[](TrackingOptions& o) { o.centerline.points = 1; }, "tracking options: centerline.points = 1, must be >= 2"},
+      {[](TrackingOptions& o) { o.centerline.mark_tolerance_radii = 0; },
+       "tracking options: centerline.mark_tolerance_radii = 0, must be > 0"},
+      {[](TrackingOptions& o) { o.centerline.min_mark_likelihood = 1.2; },
+       "tracking options: centerline.min_mark_likelihood = 1.2, must be in [0, 1]"},
+      {[](TrackingOptions& o) { o.tip_filter.sigmas = -2; }, "tracking options: tip_filter.sigmas = -2, must be > 0"},
+      {[](TrackingOptions& o) { o.threads = -1; }, "tracking options: threads = -1, must be >= 0"},
+      {[](TrackingOptions& o) { o.queue_frames = 0; }, "tracking options: queue_frames = 0, must be >= 1"},
+      {[](TrackingOptions& o) { o.overlay_codec = "h264x"; },
+       "tracking options: overlay_codec = 'h264x', must be a four-character code"},
+      {[](TrackingOptions& o) { o.base_direction_frames = 0; }, "tracking options: base_direction_frames = 0, must be >= 1"},
+      {[](TrackingOptions& o) { o.base_direction_arc_fraction = 0; },
+       "tracking options: base_direction_arc_fraction = 0, must be in (0, 1]"},
+  };
+  EXPECT_NO_THROW(TrackingOptions{}.Check());
+  for (const Case& c : cases) {
+    TrackingOptions options;
+    c.change(options);
+    try {
+      options.Check();
+      ADD_FAILURE() << "no error; expected: " << c.message;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), c.message);
+    }
+  }
 }
 
 // ------------------------------------------------------------------ files

@@ -79,23 +79,12 @@ std::string FormatPoint(const Vec& p) { return fmt::format("({:.1f}, {:.1f})", p
 
 }  // namespace
 
-bool CenterlineOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (!(spur_radii >= 0)) return fail(fmt::format("centerline.spur_radii = {}, must be >= 0", spur_radii));
-  if (!(tip_inset_radii >= 0 && tip_inset_radii <= 2)) {
-    return fail(fmt::format("centerline.tip_inset_radii = {}, must be in [0, 2]", tip_inset_radii));
-  }
-  if (points < 2) return fail(fmt::format("centerline.points = {}, must be >= 2", points));
-  if (!(mark_tolerance_radii > 0)) {
-    return fail(fmt::format("centerline.mark_tolerance_radii = {}, must be > 0", mark_tolerance_radii));
-  }
-  if (!(min_mark_likelihood >= 0 && min_mark_likelihood <= 1)) {
-    return fail(fmt::format("centerline.min_mark_likelihood = {}, must be in [0, 1]", min_mark_likelihood));
-  }
-  return true;
+void CenterlineOptions::Check(const OptionsCheck& check) const {
+  check.NonNegative("spur_radii", spur_radii)
+      .Within("tip_inset_radii", tip_inset_radii, 0, 2)
+      .AtLeast("points", points, 2)
+      .Positive("mark_tolerance_radii", mark_tolerance_radii)
+      .Within("min_mark_likelihood", min_mark_likelihood, 0, 1);
 }
 
 bool SelfIntersects(const std::vector<Vec>& p) {

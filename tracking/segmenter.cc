@@ -326,16 +326,12 @@ ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, c
 
 }  // namespace
 
-bool SegmenterOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (background_samples < 3) return fail("segmenter.background_samples = " + std::to_string(background_samples) + ", must be >= 3");
-  if (blur_px < 1 || blur_px % 2 == 0) return fail("segmenter.blur_px = " + std::to_string(blur_px) + ", must be odd and >= 1");
-  if (!(noise_sigmas > 0)) return fail("segmenter.noise_sigmas must be > 0");
-  if (!(base_search_fraction > 0 && base_search_fraction <= 1)) return fail("segmenter.base_search_fraction must be in (0, 1]");
-  return true;
+void SegmenterOptions::Check(const OptionsCheck& check) const {
+  check.AtLeast("background_samples", background_samples, 3)
+      .Require(blur_px >= 1 && blur_px % 2 == 1, "blur_px", blur_px, "odd and >= 1")
+      .Positive("noise_sigmas", noise_sigmas)
+      .Require(base_search_fraction > 0 && base_search_fraction <= 1, "base_search_fraction", base_search_fraction,
+               "in (0, 1]");
 }
 
 int OtsuThreshold(const std::vector<double>& histogram) {

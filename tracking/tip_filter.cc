@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <fmt/format.h>
-
 #include "core/statistics.h"
 
 namespace octoarm::tracking {
@@ -15,14 +13,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 
-bool TipFilterOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (!(sigmas > 0)) return fail(fmt::format("tip_filter.sigmas = {}, must be > 0", sigmas));
-  if (!(floor_px >= 0)) return fail(fmt::format("tip_filter.floor_px = {}, must be >= 0", floor_px));
-  return true;
+void TipFilterOptions::Check(const OptionsCheck& check) const {
+  check.Positive("sigmas", sigmas).NonNegative("floor_px", floor_px);
 }
 
 void TipFilter::Add(double length_px) {

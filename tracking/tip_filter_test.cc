@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "core/check.h"
+#include "core/error.h"
 #include "core/polyline.h"
 #include "core/statistics.h"
 
@@ -204,15 +207,21 @@ TEST(TipFilter, AShortVideoIsDecidedAtItsEnd) {
 }
 
 TEST(TipFilter, OptionErrorsNameTheField) {
-  std::string error;
+  auto error = [](const TipFilterOptions& options) -> std::string {
+    try {
+      options.Check(OptionsCheck("tracking options").Member("tip_filter"));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
   TipFilterOptions options;
+  EXPECT_EQ(error(options), "");
   options.sigmas = 0;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "tip_filter.sigmas = 0, must be > 0");
+  EXPECT_EQ(error(options), "tracking options: tip_filter.sigmas = 0, must be > 0");
   options = {};
   options.floor_px = -1;
-  EXPECT_FALSE(options.Check(&error));
-  EXPECT_EQ(error, "tip_filter.floor_px = -1, must be >= 0");
+  EXPECT_EQ(error(options), "tracking options: tip_filter.floor_px = -1, must be >= 0");
 }
 
 TEST(CutPolyline, CutsAtTheArcLengthAndKeepsThePointCount) {

@@ -162,20 +162,16 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
   return out;
 }
 
-bool TrackingOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (!segmenter.Check(error) || !centerline.Check(error) || !tip_filter.Check(error)) return false;
-  if (threads < 0) return fail(fmt::format("threads = {}, must be >= 0", threads));
-  if (queue_frames < 1) return fail(fmt::format("queue_frames = {}, must be >= 1", queue_frames));
-  if (overlay_codec.size() != 4) return fail("overlay_codec = '" + overlay_codec + "', must be a four-character code");
-  if (base_direction_frames < 1) return fail(fmt::format("base_direction_frames = {}, must be >= 1", base_direction_frames));
-  if (!(base_direction_arc_fraction > 0 && base_direction_arc_fraction <= 1)) {
-    return fail(fmt::format("base_direction_arc_fraction = {}, must be in (0, 1]", base_direction_arc_fraction));
-  }
-  return true;
+void TrackingOptions::Check(const OptionsCheck& check) const {
+  segmenter.Check(check.Member("segmenter"));
+  centerline.Check(check.Member("centerline"));
+  tip_filter.Check(check.Member("tip_filter"));
+  check.NonNegative("threads", threads)
+      .AtLeast("queue_frames", queue_frames, 1)
+      .Require(overlay_codec.size() == 4, "overlay_codec", "'" + overlay_codec + "'", "a four-character code")
+      .AtLeast("base_direction_frames", base_direction_frames, 1)
+      .Require(base_direction_arc_fraction > 0 && base_direction_arc_fraction <= 1, "base_direction_arc_fraction",
+               base_direction_arc_fraction, "in (0, 1]");
 }
 
 std::string TrackingSummary::BriefReport() const {
@@ -189,8 +185,7 @@ std::string TrackingSummary::BriefReport() const {
 TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
                         const std::string& overlay_path) {
   const auto start = std::chrono::steady_clock::now();
-  std::string error;
-  if (!options.Check(&error)) throw InputError("tracking options", error);
+  options.Check();
   const std::string session_file = session.folder.empty() ? "session.json" : session.folder + "/session.json";
   if (!(session.meters_per_pixel > 0)) throw InputError(session_file, "meters_per_pixel must be > 0");
 

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "core/centerline.h"
+#include "core/check.h"
 #include "core/session.h"
 
 namespace octoarm::tracking {
@@ -36,7 +37,7 @@ struct SegmenterOptions {
   // nearest to the base is taken as the arm.
   double base_search_fraction = 0.03;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 enum class ThinningMethod { kZhangSuen, kGuoHall };
@@ -62,7 +63,7 @@ struct CenterlineOptions {
   // Marks below this likelihood (DeepLabCut's pcutoff) are ignored.
   double min_mark_likelihood = 0.6;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 // The in-order check of the tips (tracking/tip_filter.h): a frame whose
@@ -76,7 +77,7 @@ struct TipFilterOptions {
   double sigmas = 5.0;
   double floor_px = 2.0;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 struct TrackingOptions {
@@ -97,7 +98,8 @@ struct TrackingOptions {
   // ...from the base to the centerline point at this fraction of its length.
   double base_direction_arc_fraction = 0.1;
 
-  bool Check(std::string* error) const;
+  // Throws InputError naming the first field out of its range.
+  void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
 };
 
 struct TrackingSummary {
