@@ -1,7 +1,11 @@
 #include "app/session_run.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+
+#include <fmt/format.h>
 
 #include "app/simulation_run.h"
 #include "compare/report.h"
@@ -12,6 +16,7 @@
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/logging.h"
+#include "core/progress.h"
 #include "reconstruction/reconstruction.h"
 #include "tracking/tracking.h"
 
@@ -54,11 +59,24 @@ SessionInputs LoadSessionInputs(const std::string& folder) {
 
 CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, bool overlay, bool quiet) {
   tracking::TrackingOptions options;
-  options.progress = !quiet;
+  ProgressLine progress(!quiet);
+  const auto start = std::chrono::steady_clock::now();
+  options.progress = [&](int done, int total) {
+    // Cleared at the last frame, before the stage logs its summary.
+    if (done == total) {
+      progress.Finish();
+      return;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = done / std::max(1e-9, seconds);
+    progress.Update(total > 0 ? fmt::format("tracking frame {} / {}, {:.0f} frames/s", done, total, rate)
+                              : fmt::format("tracking frame {}, {:.0f} frames/s", done, rate));
+  };
   const fs::path overlay_path = out / "overlay.mp4";
   if (overlay) fs::create_directories(out);
   const tracking::TrackingResult result = tracking::TrackArm(
       inputs.session, inputs.marks ? &*inputs.marks : nullptr, options, overlay ? overlay_path.string() : "");
+  progress.Finish();
   nlohmann::json body = io::TrackToJson(result.track);
   const tracking::TrackingSummary& summary = result.summary;
   nlohmann::json reasons = nlohmann::json::object();
@@ -72,7 +90,7 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
                      {"background", summary.background},
                      {"mean_threshold", summary.mean_threshold},
                      {"base_direction_px", {summary.base_direction_px.x(), summary.base_direction_px.y()}},
-                     {"base_direction_fitted", summary.base_direction_fitted},
+                     {"base_direction_fitted", summary.fitted_base_direction_px.has_value()},
                      {"wall_seconds", summary.wall_seconds},
                      {"frames_per_second", summary.frames_per_second}};
   body["stage"] = io::StageToJson({"track",

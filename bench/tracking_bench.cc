@@ -58,7 +58,6 @@ int main(int argc, char** argv) {
     for (int threads : counts) {
       for (int run = 0; run < 3; ++run) {
         tracking::TrackingOptions options;
-        options.progress = false;
         options.threads = threads;
         const tracking::TrackingResult result = tracking::TrackArm(session, session.markers ? &marks : nullptr, options, "");
         std::printf("%s, %d frames, background %s, %d worker thread(s) + decoder: %6.1f frames/s (%d ok)\n", argv[1],
@@ -86,7 +85,6 @@ int main(int argc, char** argv) {
     for (int threads : thread_counts) {
       for (bool overlay : {false, true}) {
         tracking::TrackingOptions options;
-        options.progress = false;
         options.threads = threads;
         const std::string overlay_path = overlay ? (folder / "overlay.mp4").string() : "";
         const tracking::TrackingResult result = tracking::TrackArm(s, &marks, options, overlay_path);

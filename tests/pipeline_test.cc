@@ -96,7 +96,6 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
   MarkerTable marks;
   if (session.markers) marks = io::LoadMarkers(*session.markers);
   tracking::TrackingOptions options;
-  options.progress = false;
   const tracking::TrackingResult result = tracking::TrackArm(session, session.markers ? &marks : nullptr, options, "");
   std::printf("[%s] %s\n", name.c_str(), result.summary.BriefReport().c_str());
   if (cache != nullptr) {

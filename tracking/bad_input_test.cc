@@ -185,15 +185,10 @@ class BadFileTest : public ::testing::Test {
     session.base_direction_px = Eigen::Vector2d(1, 0);
     return session;
   }
-  static TrackingOptions Quiet() {
-    TrackingOptions options;
-    options.progress = false;
-    return options;
-  }
   // The message of the InputError TrackArm throws; "" when it does not throw.
   std::string TrackError(const Session& session) const {
     try {
-      TrackArm(session, nullptr, Quiet(), "");
+      TrackArm(session, nullptr, TrackingOptions{}, "");
     } catch (const InputError& e) {
       return e.what();
     }
@@ -235,7 +230,7 @@ TEST_F(BadFileTest, FrameThatFailsToDecodeMidVideoIsFlagged) {
   const std::string background = Path("background.png");
   cv::imwrite(background, Scene());
   session.background = background;
-  const TrackingResult result = TrackArm(session, nullptr, Quiet(), "");
+  const TrackingResult result = TrackArm(session, nullptr, TrackingOptions{}, "");
   ASSERT_EQ(result.track.frames.size(), 10u);
   for (const TrackedFrame& frame : result.track.frames) {
     if (frame.index == 5) {

@@ -52,7 +52,6 @@ class SampleSessions : public ::testing::Test {
     MarkerTable marks;
     if (session.markers) marks = io::LoadMarkers(*session.markers);
     TrackingOptions options;
-    options.progress = false;
     const TrackingResult result =
         TrackArm(session, session.markers ? &marks : nullptr, options, (out_ / (name + "_overlay.mp4")).string());
     std::ifstream in(folder + "/truth.json");

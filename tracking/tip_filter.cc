@@ -2,22 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "core/statistics.h"
 
 namespace octoarm::tracking {
-namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-}  // namespace
 
 void TipFilterOptions::Check(const OptionsCheck& check) const {
   check.Positive("sigmas", sigmas).NonNegative("floor_px", floor_px);
 }
 
-void TipFilter::Add(double length_px) {
+void TipFilter::Add(std::optional<double> length_px) {
   lengths_.push_back(length_px);
   raw_.push_back(length_px);
   // The frame whose look-ahead is now complete: its deviation from the
@@ -25,19 +19,19 @@ void TipFilter::Add(double length_px) {
   // in one neighbour does not inflate the noise figure of the frames
   // beside it (the scale in Decide() undoes the bias of taking it).
   const long f = static_cast<long>(raw_.size()) - 1 - kLookahead;
-  if (f < 0 || !std::isfinite(raw_[f])) return;
-  double deviation = kNaN;
+  if (f < 0 || !raw_[f]) return;
+  std::optional<double> deviation;
   for (long k = 1; k <= kLookahead; ++k) {
-    if (f - k < 0 || !std::isfinite(raw_[f - k]) || !std::isfinite(raw_[f + k])) continue;
-    const double d = raw_[f] - 0.5 * (raw_[f - k] + raw_[f + k]);
-    if (!std::isfinite(deviation) || std::abs(d) < std::abs(deviation)) deviation = d;
+    if (f - k < 0 || !raw_[f - k] || !raw_[f + k]) continue;
+    const double d = *raw_[f] - 0.5 * (*raw_[f - k] + *raw_[f + k]);
+    if (!deviation || std::abs(d) < std::abs(*deviation)) deviation = d;
   }
-  if (!std::isfinite(deviation)) return;
-  deviations_.push_back(deviation);
+  if (!deviation) return;
+  deviations_.push_back(*deviation);
   if (deviations_.size() > kNoiseWindow) deviations_.pop_front();
 }
 
-std::optional<double> TipFilter::Decide(bool at_end) {
+std::optional<TipFilter::Decision> TipFilter::Decide(bool at_end) {
   if (next_ >= lengths_.size()) return std::nullopt;
   const std::size_t waiting = lengths_.size() - next_;
   if (!at_end && (next_ + kLookahead >= lengths_.size() ||
@@ -45,10 +39,12 @@ std::optional<double> TipFilter::Decide(bool at_end) {
     return std::nullopt;
   }
   const std::size_t f = next_++;
-  const double length = lengths_[f];
+  const std::optional<double> length = lengths_[f];
   // Too few frames to know the noise: nothing is cut.
-  if (!options_.enabled || !std::isfinite(length) || deviations_.size() < kMinDeviations) return length;
-  auto at = [&](long k) { return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : kNaN; };
+  if (!options_.enabled || !length || deviations_.size() < kMinDeviations) return Decision{length};
+  auto at = [&](long k) {
+    return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : std::nullopt;
+  };
   const long i = static_cast<long>(f);
   // Predictions that a steady lengthening or shortening does not bias: the
   // means of symmetric pairs. At least two, which share no frame: one
@@ -57,17 +53,17 @@ std::optional<double> TipFilter::Decide(bool at_end) {
   // and frames beside several without a centerline, are never cut).
   std::vector<double> predictions;
   for (long k = 1; k <= kLookahead; ++k) {
-    if (std::isfinite(at(i - k)) && std::isfinite(at(i + k))) predictions.push_back(0.5 * (at(i - k) + at(i + k)));
+    if (at(i - k) && at(i + k)) predictions.push_back(0.5 * (*at(i - k) + *at(i + k)));
   }
-  if (predictions.size() < 2) return length;
+  if (predictions.size() < 2) return Decision{length};
   // One length's noise from the deviations' robust spread (MAD about their median).
   const double sigma = MadSigma({deviations_.begin(), deviations_.end()}) / kNearestDeviationSpread;
   const double threshold = std::max(options_.floor_px, options_.sigmas * sigma * std::sqrt(1.5));
   const double cut_to = *std::max_element(predictions.begin(), predictions.end());
-  if (length - cut_to <= threshold) return length;
+  if (*length - cut_to <= threshold) return Decision{length};
   lengths_[f] = cut_to;
   ++trimmed_;
-  return cut_to;
+  return Decision{cut_to};
 }
 
 }  // namespace octoarm::tracking

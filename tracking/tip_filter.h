@@ -37,19 +37,24 @@ class TipFilter {
 
   explicit TipFilter(const TipFilterOptions& options) : options_(options) {}
 
-  // The next frame's centerline length [px]; NaN for a frame without one.
-  void Add(double length_px);
-  // The oldest undecided frame's final length (NaN stays NaN), once it has
-  // kLookahead successors and kMinDeviations frames measured the noise (or
-  // kMaxWaiting frames wait), or `at_end`; nullopt while it must wait.
-  std::optional<double> Decide(bool at_end);
+  // The next frame's centerline length [px]; nullopt for a frame without one.
+  void Add(std::optional<double> length_px);
+
+  // One frame's final length; nullopt for a frame without a centerline.
+  struct Decision {
+    std::optional<double> length_px;
+  };
+  // The oldest undecided frame's decision, once it has kLookahead
+  // successors and kMinDeviations frames measured the noise (or kMaxWaiting
+  // frames wait), or `at_end`; nullopt while it must wait.
+  std::optional<Decision> Decide(bool at_end);
 
   int trimmed() const { return trimmed_; }
 
  private:
   TipFilterOptions options_;
-  std::vector<double> lengths_;     // per frame: final once decided, raw after.
-  std::vector<double> raw_;         // per frame, as added.
+  std::vector<std::optional<double>> lengths_;  // per frame: final once decided, raw after.
+  std::vector<std::optional<double>> raw_;      // per frame, as added.
   std::deque<double> deviations_;   // from the nearest pair's mean [px], latest kNoiseWindow.
   std::size_t next_ = 0;           // the oldest undecided frame.
   int trimmed_ = 0;

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,43 +21,53 @@
 namespace octoarm::tracking {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Per frame a centerline length [px]; nullopt: a frame without a centerline.
+using Lengths = std::vector<std::optional<double>>;
 
 // Runs the filter over `lengths` and returns the final lengths, in order.
-std::vector<double> Filter(const std::vector<double>& lengths, TipFilter& filter) {
-  std::vector<double> out;
-  for (double length : lengths) {
+Lengths Filter(const Lengths& lengths, TipFilter& filter) {
+  Lengths out;
+  for (const std::optional<double>& length : lengths) {
     filter.Add(length);
-    while (const auto decided = filter.Decide(false)) out.push_back(*decided);
+    while (const auto decided = filter.Decide(false)) out.push_back(decided->length_px);
   }
-  while (const auto decided = filter.Decide(true)) out.push_back(*decided);
+  while (const auto decided = filter.Decide(true)) out.push_back(decided->length_px);
   return out;
+}
+
+// The length the filter decides now; -1 (and a test failure) when it must
+// wait or decides a frame without a centerline.
+double DecidedLength(TipFilter& filter, bool at_end) {
+  const std::optional<TipFilter::Decision> decision = filter.Decide(at_end);
+  EXPECT_TRUE(decision && decision->length_px);
+  return decision && decision->length_px ? *decision->length_px : -1.0;
 }
 
 // Lengths with Gaussian noise that every platform draws alike: OpenCV's
 // generator (std::normal_distribution differs between standard libraries).
-std::vector<double> NoisyLengths(int frames, double mean, double slope, double sigma, unsigned seed) {
+Lengths NoisyLengths(int frames, double mean, double slope, double sigma, unsigned seed) {
   cv::RNG rng(seed);
-  std::vector<double> lengths;
+  Lengths lengths;
   for (int f = 0; f < frames; ++f) lengths.push_back(mean + slope * f + rng.gaussian(sigma));
   return lengths;
 }
 
 // The largest mean of the symmetric pairs around frame f (what a cut frame gets).
-double LargestPairMean(const std::vector<double>& lengths, int f) {
+double LargestPairMean(const Lengths& lengths, int f) {
   double largest = -1e300;
-  for (int k = 1; k <= TipFilter::kLookahead; ++k) largest = std::max(largest, 0.5 * (lengths[f - k] + lengths[f + k]));
+  for (int k = 1; k <= TipFilter::kLookahead; ++k) largest = std::max(largest, 0.5 * (*lengths[f - k] + *lengths[f + k]));
   return largest;
 }
 
 TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
-  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 1);
-  lengths[7] += 10.0;
+  Lengths lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 1);
+  *lengths[7] += 10.0;
   TipFilter filter({});
-  const std::vector<double> out = Filter(lengths, filter);
+  const Lengths out = Filter(lengths, filter);
   ASSERT_EQ(out.size(), lengths.size());
   EXPECT_EQ(filter.trimmed(), 1);
-  EXPECT_DOUBLE_EQ(out[7], LargestPairMean(lengths, 7));
+  ASSERT_TRUE(out[7].has_value());
+  EXPECT_DOUBLE_EQ(*out[7], LargestPairMean(lengths, 7));
   for (std::size_t f = 0; f < lengths.size(); ++f) {
     if (f != 7) {
       EXPECT_EQ(out[f], lengths[f]) << "frame " << f;
@@ -68,9 +78,9 @@ TEST(TipFilter, CutsAOneFrameExcessBackToTheNeighbours) {
 TEST(TipFilter, ACorrectTipBesideALostOneIsNotCut) {
   // Frame 1 lost 20 px of its tip: the predictions built from it are short,
   // but a frame is cut only when it exceeds every pair's prediction.
-  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.5, 2);
-  lengths[1] -= 20.0;
-  lengths[15] -= 150.0;
+  Lengths lengths = NoisyLengths(30, 400.0, 0.0, 0.5, 2);
+  *lengths[1] -= 20.0;
+  *lengths[15] -= 150.0;
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
   EXPECT_EQ(filter.trimmed(), 0);
@@ -78,15 +88,15 @@ TEST(TipFilter, ACorrectTipBesideALostOneIsNotCut) {
 
 TEST(TipFilter, TheFirstAndLastTwoFramesAreNeverCut) {
   // Fewer than two symmetric pairs: no safe prediction.
-  std::vector<double> lengths = NoisyLengths(20, 300.0, 0.0, 0.5, 2);
-  for (int f : {0, 1, 18, 19}) lengths[f] += 10.0;
+  Lengths lengths = NoisyLengths(20, 300.0, 0.0, 0.5, 2);
+  for (int f : {0, 1, 18, 19}) *lengths[f] += 10.0;
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
 }
 
 TEST(TipFilter, NothingIsCutBeforeTheNoiseIsKnown) {
   // Six frames give only two noise samples (kMinDeviations is 5).
-  std::vector<double> lengths = {400.0, 400.5, 399.5, 420.0, 400.2, 399.8};
+  const Lengths lengths = {400.0, 400.5, 399.5, 420.0, 400.2, 399.8};
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
 }
@@ -94,7 +104,7 @@ TEST(TipFilter, NothingIsCutBeforeTheNoiseIsKnown) {
 TEST(TipFilter, LeavesSteadyLengtheningAndNoiseAlone) {
   // An arm that elongates by 6 px per frame (an extension of 45 % over the
   // second at 30 frames/s), with 1 px of length noise.
-  const std::vector<double> lengths = NoisyLengths(60, 400.0, 6.0, 1.0, 3);
+  const Lengths lengths = NoisyLengths(60, 400.0, 6.0, 1.0, 3);
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
   EXPECT_EQ(filter.trimmed(), 0);
@@ -105,12 +115,12 @@ TEST(TipFilter, TheNoiseScaleIsThatOfTheNearestPairDeviation) {
   // the nearest of its kLookahead pair means. The constant is Gaussian
   // noise's (0.523); this sample gives 0.528: within 0.01 (2 %, a 2 %
   // change of the threshold).
-  const std::vector<double> lengths = NoisyLengths(200000, 0.0, 0.0, 1.0, 11);
+  const Lengths lengths = NoisyLengths(200000, 0.0, 0.0, 1.0, 11);
   std::vector<double> deviations;
   for (std::size_t f = TipFilter::kLookahead; f + TipFilter::kLookahead < lengths.size(); ++f) {
     double nearest = 1e300;
     for (std::size_t k = 1; k <= TipFilter::kLookahead; ++k) {
-      const double d = lengths[f] - 0.5 * (lengths[f - k] + lengths[f + k]);
+      const double d = *lengths[f] - 0.5 * (*lengths[f - k] + *lengths[f + k]);
       if (std::abs(d) < std::abs(nearest)) nearest = d;
     }
     deviations.push_back(nearest);
@@ -122,7 +132,7 @@ TEST(TipFilter, WhiteLengthNoiseIsNeverCut) {
   // 20000 frames of 1 px length noise: the threshold (5 sigma of a pair
   // deviation, 6.1 px) must come from a well-scaled noise figure; at the
   // scale of the bare nearest-pair MAD (0.52 sigma) 9 of them are cut.
-  const std::vector<double> lengths = NoisyLengths(20000, 400.0, 0.0, 1.0, 9);
+  const Lengths lengths = NoisyLengths(20000, 400.0, 0.0, 1.0, 9);
   TipFilterOptions options;
   options.floor_px = 0.0;  // the noise figure alone decides.
   TipFilter filter(options);
@@ -131,34 +141,35 @@ TEST(TipFilter, WhiteLengthNoiseIsNeverCut) {
 }
 
 TEST(TipFilter, LeavesAShortTipAlone) {
-  std::vector<double> lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 4);
-  lengths[12] -= 20.0;  // the tip lost for a frame: nothing to restore it from.
+  Lengths lengths = NoisyLengths(30, 400.0, 0.0, 0.7, 4);
+  *lengths[12] -= 20.0;  // the tip lost for a frame: nothing to restore it from.
   TipFilter filter({});
   EXPECT_EQ(Filter(lengths, filter), lengths);
 }
 
 TEST(TipFilter, TheThresholdFollowsTheVideosOwnNoise) {
   // 4 px of length noise: a 10 px excess is within 5 sigma and stays.
-  std::vector<double> lengths = NoisyLengths(60, 400.0, 0.0, 4.0, 5);
-  lengths[30] = 0.5 * (lengths[29] + lengths[31]) + 10.0;
+  Lengths lengths = NoisyLengths(60, 400.0, 0.0, 4.0, 5);
+  lengths[30] = 0.5 * (*lengths[29] + *lengths[31]) + 10.0;
   TipFilter filter({});
-  const std::vector<double> out = Filter(lengths, filter);
+  const Lengths out = Filter(lengths, filter);
   EXPECT_EQ(out[30], lengths[30]);
 }
 
 TEST(TipFilter, FramesWithoutACenterlineNeitherPredictNorGetCut) {
-  std::vector<double> lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 6);
-  lengths[9] = kNaN;
-  lengths[10] += 10.0;  // predicted by the pairs (8, 12) and (7, 13).
+  Lengths lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 6);
+  lengths[9] = std::nullopt;
+  *lengths[10] += 10.0;  // predicted by the pairs (8, 12) and (7, 13).
   TipFilter filter({});
-  const std::vector<double> out = Filter(lengths, filter);
-  EXPECT_TRUE(std::isnan(out[9]));
-  EXPECT_DOUBLE_EQ(out[10], std::max(0.5 * (lengths[8] + lengths[12]), 0.5 * (lengths[7] + lengths[13])));
+  const Lengths out = Filter(lengths, filter);
+  EXPECT_FALSE(out[9].has_value());
+  ASSERT_TRUE(out[10].has_value());
+  EXPECT_DOUBLE_EQ(*out[10], std::max(0.5 * (*lengths[8] + *lengths[12]), 0.5 * (*lengths[7] + *lengths[13])));
 }
 
 TEST(TipFilter, DisabledKeepsEveryLength) {
-  std::vector<double> lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 7);
-  lengths[7] += 20.0;
+  Lengths lengths = NoisyLengths(20, 400.0, 0.0, 0.5, 7);
+  *lengths[7] += 20.0;
   TipFilterOptions options;
   options.enabled = false;
   TipFilter filter(options);
@@ -176,10 +187,10 @@ TEST(TipFilter, DecidesOnceItsLookAheadAndTheNoiseAreKnown) {
     EXPECT_FALSE(filter.Decide(false).has_value()) << "after frame " << f;
   }
   filter.Add(100.0);
-  EXPECT_EQ(filter.Decide(false), 100.0);
-  for (std::size_t f = 1; f + TipFilter::kLookahead < first; ++f) EXPECT_EQ(filter.Decide(false), 100.0);
+  EXPECT_EQ(DecidedLength(filter, false), 100.0);
+  for (std::size_t f = 1; f + TipFilter::kLookahead < first; ++f) EXPECT_EQ(DecidedLength(filter, false), 100.0);
   EXPECT_FALSE(filter.Decide(false).has_value());
-  for (int k = 0; k < TipFilter::kLookahead; ++k) EXPECT_EQ(filter.Decide(true), 100.0);
+  for (int k = 0; k < TipFilter::kLookahead; ++k) EXPECT_EQ(DecidedLength(filter, true), 100.0);
   EXPECT_FALSE(filter.Decide(true).has_value());
 }
 
@@ -189,9 +200,9 @@ TEST(TipFilter, FramesWithoutCenterlinesDoNotPileUp) {
   TipFilter filter({});
   std::size_t decided = 0;
   for (int f = 0; f < 100; ++f) {
-    filter.Add(kNaN);
-    while (const auto length = filter.Decide(false)) {
-      EXPECT_TRUE(std::isnan(*length));
+    filter.Add(std::nullopt);
+    while (const auto decision = filter.Decide(false)) {
+      EXPECT_FALSE(decision->length_px.has_value());
       ++decided;
     }
     EXPECT_LE(static_cast<std::size_t>(f + 1) - decided, TipFilter::kMaxWaiting + 1) << "after frame " << f;
@@ -202,7 +213,7 @@ TEST(TipFilter, AShortVideoIsDecidedAtItsEnd) {
   TipFilter filter({});
   for (int f = 0; f < 3; ++f) filter.Add(100.0);
   EXPECT_FALSE(filter.Decide(false).has_value());
-  for (int f = 0; f < 3; ++f) EXPECT_EQ(filter.Decide(true), 100.0);
+  for (int f = 0; f < 3; ++f) EXPECT_EQ(DecidedLength(filter, true), 100.0);
   EXPECT_FALSE(filter.Decide(true).has_value());
 }
 

@@ -1,15 +1,9 @@
 #include "tracking/tracker.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <deque>
-#include <exception>
-#include <limits>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -21,54 +15,14 @@
 #include "core/error.h"
 #include "core/logging.h"
 #include "core/polyline.h"
-#include "core/progress.h"
 #include "tracking/centerline_extractor.h"
+#include "tracking/ordered_parallel_map.h"
 #include "tracking/overlay.h"
 #include "tracking/tip_filter.h"
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
 namespace {
-
-struct Work {
-  long sequence = 0;
-  VideoFrame frame;
-};
-
-// A bounded FIFO between the decoding thread and the workers.
-class WorkQueue {
- public:
-  explicit WorkQueue(std::size_t capacity) : capacity_(capacity) {}
-  void Push(Work work) {
-    std::unique_lock lock(mutex_);
-    not_full_.wait(lock, [&] { return items_.size() < capacity_ || closed_; });
-    if (closed_) return;
-    items_.push_back(std::move(work));
-    not_empty_.notify_one();
-  }
-  bool Pop(Work& work) {
-    std::unique_lock lock(mutex_);
-    not_empty_.wait(lock, [&] { return !items_.empty() || closed_; });
-    if (items_.empty()) return false;
-    work = std::move(items_.front());
-    items_.pop_front();
-    not_full_.notify_one();
-    return true;
-  }
-  void Close() {
-    std::lock_guard lock(mutex_);
-    closed_ = true;
-    not_empty_.notify_all();
-    not_full_.notify_all();
-  }
-
- private:
-  std::size_t capacity_;
-  std::deque<Work> items_;
-  bool closed_ = false;
-  std::mutex mutex_;
-  std::condition_variable not_empty_, not_full_;
-};
 
 // The reason's category for the summary: the text before any ':' or '(' detail.
 std::string ReasonKey(const std::string& reason) {
@@ -88,6 +42,7 @@ class ScopedOpenCvThreads {
   int saved_;
 };
 
+// Up to `count` frame indices spread evenly over [first, last].
 std::vector<int> SampleIndices(int first, int last, int count) {
   std::vector<int> indices;
   const int span = last - first + 1;
@@ -116,6 +71,200 @@ std::optional<Eigen::Vector2d> FitBaseDirection(const CenterlineTrack& track, co
   }
   if (used == 0 || sum.norm() == 0) return std::nullopt;
   return sum.normalized();
+}
+
+std::string SessionFile(const Session& session) {
+  return session.folder.empty() ? "session.json" : session.folder + "/session.json";
+}
+
+// The session's video, opened and checked against the session.
+struct OpenedVideo {
+  std::unique_ptr<VideoSource> source;
+  VideoInfo info;
+  double fps = 0;
+};
+
+OpenedVideo OpenVideo(const Session& session) {
+  const std::string session_file = SessionFile(session);
+  if (!(session.meters_per_pixel > 0)) throw InputError(session_file, "meters_per_pixel must be > 0");
+  OpenedVideo video;
+  video.source = VideoSource::Open(session.video, session.frames);
+  video.info = video.source->info();
+  const Eigen::Vector2d& base_px = session.base_px;
+  if (!(base_px.x() >= 0 && base_px.y() >= 0 && base_px.x() <= video.info.size.width - 1 &&
+        base_px.y() <= video.info.size.height - 1)) {
+    throw InputError(session_file, fmt::format("base_px ({}, {}) lies outside the {}x{} video {}", base_px.x(),
+                                               base_px.y(), video.info.size.width, video.info.size.height,
+                                               session.video));
+  }
+  video.fps = session.fps ? *session.fps : video.info.fps;
+  if (!(video.fps > 0)) {
+    throw InputError(session_file, "fps is required: the video " + session.video + " does not give a frame rate");
+  }
+  return video;
+}
+
+// The session's image of the empty scene, or one estimated from frames
+// spread over the range; `description` says which.
+cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOptions& options,
+                   std::string& description) {
+  const VideoInfo& info = video.info;
+  if (session.background) {
+    description = "session image";
+    return LoadBackgroundImage(*session.background, info.size, info.channels);
+  }
+  // An unknown length: sample the first stretch of the video.
+  const int last = info.last >= 0 ? info.last : info.first + 10 * options.background_samples;
+  std::vector<VideoFrame> sample = video.source->ReadSample(SampleIndices(info.first, last, options.background_samples));
+  std::vector<cv::Mat> images;
+  for (VideoFrame& frame : sample) {
+    if (frame.image.channels() != info.channels) continue;
+    images.push_back(std::move(frame.image));
+  }
+  if (images.empty()) throw InputError(session.video, "no frame could be decoded to estimate the background");
+  description = fmt::format("estimated from {} frames", images.size());
+  return EstimateBackground(images, session.base_px, options);
+}
+
+// The marks of one frame (the table is sorted by frame); none without a table.
+std::vector<Mark> MarksOf(const MarkerTable* marks, int frame) {
+  std::vector<Mark> out;
+  if (!marks) return out;
+  auto it = std::lower_bound(marks->marks.begin(), marks->marks.end(), frame,
+                             [](const Mark& m, int f) { return m.frame < f; });
+  for (; it != marks->marks.end() && it->frame == frame; ++it) out.push_back(*it);
+  return out;
+}
+
+// The in-order end of the per-frame work: a frame waits for the tip
+// check's look-ahead, then is final (its tip possibly cut back) and goes to
+// the overlay and the track.
+class InOrderFrames {
+ public:
+  InOrderFrames(const TipFilterOptions& options, OverlayWriter* overlay, TrackingResult& result)
+      : tip_filter_(options), overlay_(overlay), result_(result) {}
+
+  void Add(FrameOutput output) {
+    std::optional<double> tracked_px;
+    if (output.frame.ok) tracked_px = PolylineLength(output.frame.centerline_px);
+    tip_filter_.Add(tracked_px);
+    pending_.emplace_back(std::move(output), tracked_px);
+    Decide(false);
+  }
+
+  // After the last frame: decides the frames still waiting for look-ahead.
+  void Finish() {
+    Decide(true);
+    result_.summary.tips_cut = tip_filter_.trimmed();
+    result_.summary.mean_threshold = threshold_count_ ? threshold_sum_ / threshold_count_ : 0.0;
+  }
+
+ private:
+  void Decide(bool at_end) {
+    while (const std::optional<TipFilter::Decision> decision = tip_filter_.Decide(at_end)) {
+      auto& [output, tracked_px] = pending_.front();
+      if (tracked_px && decision->length_px && *decision->length_px < *tracked_px) {
+        output.frame.centerline_px = CutPolyline(output.frame.centerline_px, *decision->length_px);
+        output.frame.tip_cut_px = *tracked_px - *decision->length_px;
+      }
+      Emit(output);
+      pending_.pop_front();
+    }
+  }
+
+  void Emit(FrameOutput& output) {
+    if (overlay_) overlay_->Write(output.image, output.frame, output.outline);
+    if (output.threshold) {
+      threshold_sum_ += *output.threshold;
+      ++threshold_count_;
+    }
+    if (!output.frame.ok && output.frame.reason.rfind("frame failed to decode", 0) == 0) {
+      ++result_.summary.decode_errors;
+    }
+    result_.track.frames.push_back(std::move(output.frame));
+  }
+
+  TipFilter tip_filter_;
+  std::deque<std::pair<FrameOutput, std::optional<double>>> pending_;  // with the tracked length of ok frames.
+  OverlayWriter* overlay_;
+  TrackingResult& result_;
+  double threshold_sum_ = 0;
+  int threshold_count_ = 0;
+};
+
+// Every frame of the range through `tracker` into `result`: one thread
+// decodes, `options.threads` track, this thread checks the tips in order
+// and writes the overlay.
+void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTable* marks,
+                 const TrackingOptions& options, const std::string& overlay_path, TrackingResult& result) {
+  std::unique_ptr<OverlayWriter> overlay;
+  if (!overlay_path.empty()) {
+    overlay = std::make_unique<OverlayWriter>(overlay_path, video.fps, video.info.size, options.overlay_codec);
+  }
+  const bool keep_images = overlay != nullptr;
+  const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int total = video.info.last >= 0 ? video.info.last - video.info.first + 1 : 0;
+  ScopedOpenCvThreads opencv_threads(1);
+  InOrderFrames in_order(options.tip_filter, overlay.get(), result);
+  int done = 0;
+  OrderedParallelMap(
+      workers, options.queue_frames,
+      [&]() -> std::optional<VideoFrame> {
+        VideoFrame frame;
+        if (!video.source->Next(frame)) return std::nullopt;
+        return frame;
+      },
+      [&](VideoFrame&& frame) {
+        return tracker.Track(frame, frame.index / video.fps, MarksOf(marks, frame.index), keep_images);
+      },
+      [&](FrameOutput&& output) {
+        in_order.Add(std::move(output));
+        ++done;
+        if (options.progress) options.progress(done, total);
+      });
+  in_order.Finish();
+  // The last call says the work is done, also when the length was unknown.
+  if (options.progress && done != total) options.progress(done, done);
+}
+
+// The lab x axis in the image: the session's base direction, else one
+// fitted from the first ok frames, else +x of the image.
+void ChooseBaseDirection(const Session& session, const TrackingOptions& options, TrackingResult& result) {
+  TrackingSummary& summary = result.summary;
+  if (session.base_direction_px) {
+    summary.base_direction_px = *session.base_direction_px;
+    return;
+  }
+  summary.fitted_base_direction_px = FitBaseDirection(result.track, session.base_px, options.base_direction_frames,
+                                                      options.base_direction_arc_fraction);
+  if (summary.fitted_base_direction_px) {
+    summary.base_direction_px = *summary.fitted_base_direction_px;
+    return;
+  }
+  log::Warning("{}: no frame was tracked to fit the base direction; using +x of the image", session.video);
+  summary.base_direction_px = Eigen::Vector2d(1, 0);
+}
+
+void ToLabMetres(const Camera& camera, CenterlineTrack& track) {
+  for (TrackedFrame& frame : track.frames) {
+    frame.centerline_m.clear();
+    for (const Eigen::Vector2d& p : frame.centerline_px) frame.centerline_m.push_back(camera.LabFromPixel(p));
+    for (FrameMark& mark : frame.marks) mark.position_m = camera.LabFromPixel(mark.position_px);
+  }
+}
+
+// The frame counts and rates of the summary.
+void Summarize(const CenterlineTrack& track, std::chrono::steady_clock::time_point start, TrackingSummary& summary) {
+  for (const TrackedFrame& frame : track.frames) {
+    if (frame.ok) {
+      ++summary.ok_frames;
+    } else {
+      ++summary.reasons[ReasonKey(frame.reason)];
+    }
+  }
+  summary.frames = static_cast<int>(track.frames.size());
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
 }
 
 }  // namespace
@@ -186,199 +335,19 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
                         const std::string& overlay_path) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
-  const std::string session_file = session.folder.empty() ? "session.json" : session.folder + "/session.json";
-  if (!(session.meters_per_pixel > 0)) throw InputError(session_file, "meters_per_pixel must be > 0");
-
-  std::unique_ptr<VideoSource> source = VideoSource::Open(session.video, session.frames);
-  const VideoInfo info = source->info();
-  const Eigen::Vector2d base_px = session.base_px;
-  if (!(base_px.x() >= 0 && base_px.y() >= 0 && base_px.x() <= info.size.width - 1 &&
-        base_px.y() <= info.size.height - 1)) {
-    throw InputError(session_file, fmt::format("base_px ({}, {}) lies outside the {}x{} video {}", base_px.x(),
-                                               base_px.y(), info.size.width, info.size.height, session.video));
-  }
-  const double fps = session.fps ? *session.fps : info.fps;
-  if (!(fps > 0)) {
-    throw InputError(session_file, "fps is required: the video " + session.video + " does not give a frame rate");
-  }
-
+  OpenedVideo video = OpenVideo(session);
   TrackingResult result;
-  TrackingSummary& summary = result.summary;
-  summary.video_kind = info.kind;
-  result.track.fps = fps;
-
-  // Background: the session's image, or estimated from frames spread over the range.
-  cv::Mat background;
-  if (session.background) {
-    background = LoadBackgroundImage(*session.background, info.size, info.channels);
-    summary.background = "session image";
-  } else {
-    // An unknown length: sample the first stretch of the video.
-    const int last = info.last >= 0 ? info.last : info.first + 10 * options.segmenter.background_samples;
-    std::vector<VideoFrame> sample = source->ReadSample(SampleIndices(info.first, last, options.segmenter.background_samples));
-    std::vector<cv::Mat> images;
-    for (VideoFrame& frame : sample) {
-      if (frame.image.channels() != info.channels) continue;
-      images.push_back(std::move(frame.image));
-    }
-    if (images.empty()) throw InputError(session.video, "no frame could be decoded to estimate the background");
-    background = EstimateBackground(images, base_px, options.segmenter);
-    summary.background = fmt::format("estimated from {} frames", images.size());
-  }
-  const Segmenter segmenter(background, base_px, options.segmenter);
-  const FrameTracker tracker(segmenter, base_px, options.centerline);
-
-  // Marks by frame (the table is sorted by frame).
-  auto marks_of = [&](int frame) {
-    std::vector<Mark> out;
-    if (!marks) return out;
-    auto it = std::lower_bound(marks->marks.begin(), marks->marks.end(), frame,
-                               [](const Mark& m, int f) { return m.frame < f; });
-    for (; it != marks->marks.end() && it->frame == frame; ++it) out.push_back(*it);
-    return out;
-  };
-
-  std::unique_ptr<OverlayWriter> overlay;
-  if (!overlay_path.empty()) overlay = std::make_unique<OverlayWriter>(overlay_path, fps, info.size, options.overlay_codec);
-  const bool keep_images = overlay != nullptr;
-
-  // Pipeline: one thread decodes into a bounded queue, `workers` track, this
-  // thread puts the results back in order and writes the overlay.
-  const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  ScopedOpenCvThreads opencv_threads(1);
-  WorkQueue queue(static_cast<std::size_t>(options.queue_frames));
-  std::mutex done_mutex;
-  std::condition_variable done_changed;
-  std::map<long, FrameOutput> done;
-  long next_emit = 0;
-  long produced = -1;  // total frames decoded, known when decoding ends.
-  std::exception_ptr failure;
-
-  std::thread decoder([&] {
-    long sequence = 0;
-    try {
-      VideoFrame frame;
-      while (source->Next(frame)) {
-        queue.Push(Work{sequence++, std::move(frame)});
-        frame = VideoFrame();
-      }
-    } catch (...) {
-      std::lock_guard lock(done_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-    queue.Close();
-    std::lock_guard lock(done_mutex);
-    produced = sequence;
-    done_changed.notify_all();
-  });
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&] {
-      Work work;
-      while (queue.Pop(work)) {
-        FrameOutput output;
-        try {
-          output = tracker.Track(work.frame, work.frame.index / fps, marks_of(work.frame.index), keep_images);
-        } catch (...) {
-          std::lock_guard lock(done_mutex);
-          if (!failure) failure = std::current_exception();
-          output.frame.index = work.frame.index;
-          output.frame.reason = "tracking failed";
-        }
-        std::unique_lock lock(done_mutex);
-        // Bounded reorder buffer: wait while far ahead of the writer.
-        done_changed.wait(lock, [&] { return work.sequence < next_emit + options.queue_frames; });
-        done.emplace(work.sequence, std::move(output));
-        done_changed.notify_all();
-      }
-    });
-  }
-
-  ProgressLine progress(options.progress);
-  const int expected = info.last >= 0 ? info.last - info.first + 1 : -1;
-  double threshold_sum = 0;
-  int threshold_count = 0;
-  // In order: a frame waits for the TipFilter's look-ahead, then is final
-  // (its tip possibly cut back) and goes to the overlay and the track.
-  TipFilter tip_filter(options.tip_filter);
-  std::deque<std::pair<FrameOutput, double>> pending;  // with its tracked length (NaN: not ok).
-  auto finish = [&](FrameOutput& output, double tracked_px, double length_px) {
-    if (output.frame.ok && length_px < tracked_px) {
-      output.frame.centerline_px = CutPolyline(output.frame.centerline_px, length_px);
-      output.frame.tip_cut_px = tracked_px - length_px;
-    }
-    if (overlay) overlay->Write(output.image, output.frame, output.outline);
-    if (output.threshold > 0) {
-      threshold_sum += output.threshold;
-      ++threshold_count;
-    }
-    if (!output.frame.ok && output.frame.reason.rfind("frame failed to decode", 0) == 0) ++summary.decode_errors;
-    result.track.frames.push_back(std::move(output.frame));
-  };
-  while (true) {
-    FrameOutput output;
-    {
-      std::unique_lock lock(done_mutex);
-      done_changed.wait(lock, [&] { return done.count(next_emit) || (produced >= 0 && next_emit >= produced); });
-      if (!done.count(next_emit)) break;
-      output = std::move(done[next_emit]);
-      done.erase(next_emit);
-      ++next_emit;
-      done_changed.notify_all();
-    }
-    const double tracked_px =
-        output.frame.ok ? PolylineLength(output.frame.centerline_px) : std::numeric_limits<double>::quiet_NaN();
-    tip_filter.Add(tracked_px);
-    pending.emplace_back(std::move(output), tracked_px);
-    while (const std::optional<double> length = tip_filter.Decide(false)) {
-      finish(pending.front().first, pending.front().second, *length);
-      pending.pop_front();
-    }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    progress.Update(expected > 0 ? fmt::format("tracking frame {} / {}, {:.0f} frames/s", next_emit, expected,
-                                               next_emit / std::max(1e-9, elapsed))
-                                 : fmt::format("tracking frame {}, {:.0f} frames/s", next_emit,
-                                               next_emit / std::max(1e-9, elapsed)));
-  }
-  while (const std::optional<double> length = tip_filter.Decide(true)) {
-    finish(pending.front().first, pending.front().second, *length);
-    pending.pop_front();
-  }
-  summary.tips_cut = tip_filter.trimmed();
-  decoder.join();
-  for (std::thread& thread : pool) thread.join();
-  progress.Finish();
-  if (failure) std::rethrow_exception(failure);
+  result.summary.video_kind = video.info.kind;
+  result.track.fps = video.fps;
+  const cv::Mat background = Background(session, video, options.segmenter, result.summary.background);
+  const Segmenter segmenter(background, session.base_px, options.segmenter);
+  const FrameTracker tracker(segmenter, session.base_px, options.centerline);
+  TrackFrames(video, tracker, marks, options, overlay_path, result);
   if (result.track.frames.empty()) throw InputError(session.video, "no frame in the range could be read");
-
-  // Lab metres: the session's base direction, or one fitted from the data.
-  Eigen::Vector2d direction(1, 0);
-  if (session.base_direction_px) {
-    direction = *session.base_direction_px;
-  } else if (auto fitted = FitBaseDirection(result.track, base_px, options.base_direction_frames,
-                                            options.base_direction_arc_fraction)) {
-    direction = *fitted;
-    summary.base_direction_fitted = true;
-  } else {
-    log::Warning("{}: no frame was tracked to fit the base direction; using +x of the image", session.video);
-  }
-  summary.base_direction_px = direction;
-  const Camera camera(session.meters_per_pixel, base_px, direction);
-  for (TrackedFrame& frame : result.track.frames) {
-    frame.centerline_m.clear();
-    for (const Eigen::Vector2d& p : frame.centerline_px) frame.centerline_m.push_back(camera.LabFromPixel(p));
-    for (FrameMark& mark : frame.marks) mark.position_m = camera.LabFromPixel(mark.position_px);
-    if (frame.ok) {
-      ++summary.ok_frames;
-    } else {
-      ++summary.reasons[ReasonKey(frame.reason)];
-    }
-  }
-  summary.frames = static_cast<int>(result.track.frames.size());
-  summary.mean_threshold = threshold_count ? threshold_sum / threshold_count : 0.0;
-  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
-  log::Info("{}", summary.BriefReport());
+  ChooseBaseDirection(session, options, result);
+  ToLabMetres(Camera(session.meters_per_pixel, session.base_px, result.summary.base_direction_px), result.track);
+  Summarize(result.track, start, result.summary);
+  log::Info("{}", result.summary.BriefReport());
   return result;
 }
 

@@ -2,6 +2,7 @@
 // Tracking-internal: one frame from pixels to a TrackedFrame (pixels only;
 // TrackArm converts to metres once the base direction is known).
 
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -18,7 +19,7 @@ struct FrameOutput {
   TrackedFrame frame;  // centerline_m and marks' position_m not yet set.
   cv::Mat image;       // the decoded frame, kept for the overlay (empty when not needed).
   std::vector<std::vector<cv::Point>> outline;  // mask outline, frame pixels.
-  double threshold = 0;  // the frame's difference threshold; 0 when not segmented.
+  std::optional<double> threshold;  // the frame's difference threshold, when it was segmented.
 };
 
 class FrameTracker {

@@ -10,7 +10,9 @@
 // from the base), spurs pruned, ends recovered, sub-pixel refinement across
 // the mask, uniform resampling, and pixels -> lab metres by core/camera.h.
 
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -89,8 +91,10 @@ struct TrackingOptions {
   // Frames in flight (decoded, in processing, waiting for the overlay):
   // bounds memory, with at most 17 more held by the tip check's look-ahead.
   int queue_frames = 8;
-  // Draw a progress line on a terminal (stderr).
-  bool progress = true;
+  // Called on the tracking thread as each frame is done, in order: `total` is
+  // the frames in the range (0 while unknown); the last call has done ==
+  // total. Empty: silent.
+  std::function<void(int done, int total)> progress;
   // FourCC of overlay.mp4: "mp4v" (MPEG-4 Part 2, fast) or "avc1" (H.264).
   std::string overlay_codec = "mp4v";
   // Without base_direction_px in the session: fitted over this many first ok frames...
@@ -112,8 +116,10 @@ struct TrackingSummary {
   std::string video_kind;  // "video", "folder", "pattern" or "tiff".
   std::string background;  // "session image" or "estimated from N frames".
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
+  // The lab x axis in the image: the session's, else the fitted one, else +x.
   Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);
-  bool base_direction_fitted = false;  // true: the session gave none; fitted from the data.
+  // Fitted from the first ok frames when the session gave none (and a frame allowed it).
+  std::optional<Eigen::Vector2d> fitted_base_direction_px;
   double wall_seconds = 0.0;
   double frames_per_second = 0.0;  // frames / wall_seconds, decode and overlay included.
 

@@ -41,7 +41,6 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
   MarkerTable marks;
   if (session.markers) marks = io::LoadMarkers(*session.markers);
   TrackingOptions options;
-  options.progress = false;
   if (const char* inset = std::getenv("OCTOARM_TIP_INSET")) options.centerline.tip_inset_radii = std::atof(inset);
   const TrackingResult result = TrackArm(session, session.markers ? &marks : nullptr, options,
                                          (fs::path(folder) / "overlay.mp4").string());
