@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
@@ -37,18 +39,19 @@ double DistanceAt(const cv::Mat& distance, const Vec& p) {
 // The edge of the arm along `direction` from `start`: first a walk on the
 // binary mask (immune to interior holes and texture), then the sub-pixel
 // crossing of `threshold` on the difference image within 2 px of it.
-// Returns the distance from `start`, or -1 when no edge is within `max_px`.
-double EdgeDistance(const cv::Mat& mask, const cv::Mat& difference, double threshold, const Vec& start,
+// Returns the distance from `start`; nullopt when no edge is within `max_px`.
+std::optional<double> EdgeDistance(const cv::Mat& mask, const cv::Mat& difference, double threshold, const Vec& start,
                     const Vec& direction, double max_px) {
   constexpr double kStep = 0.5;
-  double outside = -1;
+  std::optional<double> outside_at;
   for (double t = 0; t <= max_px; t += kStep) {
     if (Sample(mask, start + t * direction) < 127.5) {
-      outside = t;
+      outside_at = t;
       break;
     }
   }
-  if (outside < 0) return -1;
+  if (!outside_at) return std::nullopt;
+  const double outside = *outside_at;
   constexpr double kFine = 0.25;
   double previous_t = outside + 2.0;
   double previous_v = Sample(difference, start + previous_t * direction);
@@ -76,6 +79,358 @@ std::vector<Vec> MovingAverage(const std::vector<Vec>& points, int half_window, 
 }
 
 std::string FormatPoint(const Vec& p) { return fmt::format("({:.1f}, {:.1f})", p.x(), p.y()); }
+
+// The frame's arm mask in its region of interest, and what the steps read from it.
+struct ArmRegion {
+  const Segmentation& segmentation;
+  Vec offset;        // of the region in the frame [px].
+  Vec base;          // the arm's base in the region [px].
+  cv::Mat distance;  // distance transform of the mask.
+};
+
+// A centerline in the region, and the local half-width of the arm at each point.
+struct Line {
+  std::vector<Vec> points;
+  std::vector<double> half_widths;
+};
+
+std::vector<Vec> PathPixels(const SkeletonGraph& graph, const std::vector<int>& vertices) {
+  std::vector<Vec> path;
+  for (int v : vertices) path.emplace_back(graph.pixel(v).x, graph.pixel(v).y);
+  return path;
+}
+
+// Candidate tips: the skeleton's ends; without marks the farthest one
+// (the longest geodesic from the base), with marks the one whose path
+// passes closest to them (ties within a pixel: the longer).
+int ChooseTip(const SkeletonGraph& graph, int source, const std::vector<double>& geodesic,
+              const std::vector<int>& previous, const std::vector<Vec>& marks) {
+  std::vector<int> ends;
+  for (int v : graph.Endpoints()) {
+    if (v != source && std::isfinite(geodesic[v])) ends.push_back(v);
+  }
+  if (ends.empty()) {
+    int farthest = source;
+    for (int v = 0; v < graph.size(); ++v) {
+      if (!graph.removed(v) && std::isfinite(geodesic[v]) && geodesic[v] > geodesic[farthest]) farthest = v;
+    }
+    ends.push_back(farthest);
+  }
+  int tip = ends.front();
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int end : ends) {
+    double score = -geodesic[end] * 1e-3;  // tie-break: longer wins.
+    if (!marks.empty()) {
+      const std::vector<Vec> path = PathPixels(graph, SkeletonGraph::PathTo(end, previous));
+      double sum = 0;
+      for (const Vec& m : marks) sum += ProjectOntoPolyline(m, path).distance;
+      score += sum / marks.size();
+    } else {
+      score = -geodesic[end];
+    }
+    if (score < best_score) {
+      best_score = score;
+      tip = end;
+    }
+  }
+  return tip;
+}
+
+// The pruned skeleton and its path from the base to the chosen tip.
+struct SkeletonPath {
+  SkeletonGraph graph;
+  int source = -1, tip = -1;
+  std::vector<Vec> path;  // region pixels, base to tip.
+};
+
+// nullopt when the skeleton has no pixel to start from.
+std::optional<SkeletonPath> TraceSkeleton(const ArmRegion& arm, const std::vector<Vec>& marks,
+                                          const CenterlineOptions& options) {
+  SkeletonPath skeleton;
+  skeleton.graph = SkeletonGraph::FromMask(arm.segmentation.mask, options.thinning);
+  SkeletonGraph& graph = skeleton.graph;
+  graph.PruneSpurs([&](const cv::Point& junction) { return options.spur_radii * arm.distance.at<float>(junction); }, 3);
+  skeleton.source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
+  if (skeleton.source < 0) return std::nullopt;
+  std::vector<double> geodesic;
+  std::vector<int> previous;
+  graph.ShortestPaths(skeleton.source, geodesic, previous);
+  skeleton.tip = ChooseTip(graph, skeleton.source, geodesic, previous, marks);
+  skeleton.path = PathPixels(graph, SkeletonGraph::PathTo(skeleton.tip, previous));
+  return skeleton;
+}
+
+// Base radius: thinning forks within about one radius of the cut base.
+double BaseRadius(const ArmRegion& arm, const std::vector<Vec>& path) {
+  double base_radius = std::max(1.0, DistanceAt(arm.distance, path.front()));
+  for (const Vec& p : path) {
+    if ((p - arm.base).norm() > 2 * base_radius + 2) break;
+    base_radius = std::max(base_radius, DistanceAt(arm.distance, p));
+  }
+  return base_radius;
+}
+
+// Why the mask or the skeleton is not one arm lying free; nullopt when it is.
+std::optional<std::string> SkeletonProblem(const ArmRegion& arm, const SkeletonPath& skeleton, double base_radius) {
+  const std::optional<double>& border = arm.segmentation.border_distance_from_base_px;
+  if (border && *border > 2 * base_radius + 2) return "touches the image border";
+  // A remaining side branch that reaches beyond the arm's own width (more
+  // than two local radii from the path) is another part of the arm lying
+  // across it; shorter ones come from bumps of the outline.
+  for (int end : skeleton.graph.Endpoints()) {
+    const Vec p(skeleton.graph.pixel(end).x, skeleton.graph.pixel(end).y);
+    if (end == skeleton.tip || end == skeleton.source || (p - arm.base).norm() <= 2 * base_radius + 2) continue;
+    double nearest = std::numeric_limits<double>::infinity();
+    Vec foot = skeleton.path.front();
+    for (const Vec& q : skeleton.path) {
+      if ((q - p).norm() < nearest) {
+        nearest = (q - p).norm();
+        foot = q;
+      }
+    }
+    if (nearest <= 2 * DistanceAt(arm.distance, foot) + 2) continue;
+    return fmt::format("crosses itself (the skeleton branches at {})", FormatPoint(p + arm.offset));
+  }
+  return std::nullopt;
+}
+
+// The largest local radius over the path's last points.
+double EndRadius(const ArmRegion& arm, const std::vector<Vec>& path) {
+  double end_radius = 1.0;
+  for (std::size_t i = path.size() >= 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
+    end_radius = std::max(end_radius, static_cast<double>(DistanceAt(arm.distance, path[i])));
+  }
+  return end_radius;
+}
+
+// Ends: drop the base fork and join to the base; drop the tip's last
+// radii, where thinning bends towards the contour.
+std::vector<Vec> TrimEnds(const std::vector<Vec>& path, const Vec& base, double base_radius, double end_radius) {
+  std::vector<Vec> polyline = {base};
+  for (const Vec& p : path) {
+    if ((p - base).norm() > base_radius) polyline.push_back(p);
+  }
+  const std::size_t trim = static_cast<std::size_t>(std::ceil(2 * end_radius));
+  while (polyline.size() > 3 && trim > 0 && (polyline.back() - path.back()).norm() < trim) polyline.pop_back();
+  return polyline;
+}
+
+// Sub-pixel refinement: each point moves to the middle of the chord
+// across the mask along the local normal (edges at the difference
+// image's threshold crossing: an equal bias on both sides cancels).
+Line RefineAcrossTheMask(const ArmRegion& arm, const std::vector<Vec>& polyline, double base_radius) {
+  const Segmentation& segmentation = arm.segmentation;
+  const double length_px = PolylineLength(polyline);
+  Line line;
+  std::vector<Vec>& points = line.points;
+  points = ResampleUniform(polyline, std::max(3, static_cast<int>(std::ceil(length_px)) + 1));
+  const std::vector<Vec> smooth = MovingAverage(points, 3, 0);
+  std::vector<double>& half_width = line.half_widths;
+  half_width.assign(points.size(), 0.0);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const std::size_t a = i - 1, b = std::min(points.size() - 1, i + 1);
+    Vec tangent = smooth[b] - smooth[a];
+    if (tangent.norm() == 0) continue;
+    tangent.normalize();
+    const Vec normal(-tangent.y(), tangent.x());
+    const double guess = DistanceAt(arm.distance, points[i]);
+    const double reach = 2 * guess + 4;
+    const std::optional<double> plus =
+        EdgeDistance(segmentation.mask, segmentation.difference, segmentation.threshold, points[i], normal, reach);
+    const std::optional<double> minus =
+        EdgeDistance(segmentation.mask, segmentation.difference, segmentation.threshold, points[i], -normal, reach);
+    if (!plus || !minus) {
+      half_width[i] = guess;
+      continue;
+    }
+    const double shift = 0.5 * (*plus - *minus);
+    if (std::abs(shift) <= 0.5 * guess + 1.0) points[i] += shift * normal;
+    half_width[i] = 0.5 * (*plus + *minus);
+  }
+  half_width[0] = base_radius;
+  points = MovingAverage(points, 2, 1);
+  return line;
+}
+
+// Median of the difference image over points [begin, end) of a line.
+double MedianRidge(const cv::Mat& difference, const std::vector<Vec>& points, std::size_t begin, std::size_t end) {
+  std::vector<double> values;
+  for (std::size_t i = begin; i < end; ++i) values.push_back(Sample(difference, points[i]));
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+// The skeleton can run into a faint tail (specks, ringing that blur and
+// closing joined to the tip): first the last points are dropped while the
+// ridge there is below the binarization threshold, then the longest tail
+// whose ridge lies wholly below half its median over the few radii before
+// the tail (a sharp fall, not the arm's gradual taper; points are about
+// 1 px apart).
+void DropFaintTail(const Segmentation& segmentation, double end_radius, Line& line) {
+  const cv::Mat& difference = segmentation.difference;
+  std::vector<Vec>& points = line.points;
+  while (points.size() > 3 && Sample(difference, points.back()) < segmentation.threshold) {
+    points.pop_back();
+    line.half_widths.pop_back();
+  }
+  const std::size_t window = static_cast<std::size_t>(std::ceil(std::max(4.0, 4 * end_radius)));
+  // Up to the extension's reach.
+  const std::size_t max_tail = static_cast<std::size_t>(std::ceil(4 * end_radius + 6));
+  std::size_t keep = points.size();
+  double tail_max = 0;
+  for (std::size_t k = points.size() - 1; k >= window + 2 && k + max_tail >= points.size(); --k) {
+    tail_max = std::max(tail_max, Sample(difference, points[k]));  // over points [k, end).
+    if (tail_max < 0.5 * MedianRidge(difference, points, k - window, k)) keep = k;
+  }
+  points.resize(keep);
+  line.half_widths.resize(keep);
+}
+
+// The difference image against the level that ends the arm.
+class RidgeLevel {
+ public:
+  RidgeLevel(const cv::Mat& difference, double level) : difference_(difference), level_(level) {}
+
+  bool Above(const Vec& p) const { return Sample(difference_, p) >= level_; }
+
+  // Distance from `p` along `d` to where the difference falls below the
+  // level (0 when it is below at `p`); nullopt: not within `reach`.
+  std::optional<double> Edge(const Vec& p, const Vec& d, double reach) const {
+    constexpr double kFine = 0.25;
+    double previous_v = Sample(difference_, p);
+    if (previous_v < level_) return 0.0;
+    for (double t = kFine; t <= reach; t += kFine) {
+      const double v = Sample(difference_, p + t * d);
+      if (v < level_) return t - kFine + (previous_v - level_) / std::max(1e-9, previous_v - v) * kFine;
+      previous_v = v;
+    }
+    return std::nullopt;
+  }
+
+  // The chord across `d` through `p` between the level's crossings.
+  struct Chord {
+    double half = 0;   // half its length.
+    double shift = 0;  // of its middle from `p` along the normal (-d.y, d.x).
+  };
+  std::optional<Chord> Across(const Vec& p, const Vec& d, double reach) const {
+    const Vec normal(-d.y(), d.x());
+    const std::optional<double> plus = Edge(p, normal, reach), minus = Edge(p, -normal, reach);
+    if (!plus || !minus) return std::nullopt;
+    return Chord{0.5 * (*plus + *minus), 0.5 * (*plus - *minus)};
+  }
+
+ private:
+  const cv::Mat& difference_;
+  double level_;
+};
+
+// Tip: the arm is followed past the last refined point along its ridge
+// (it may bend there: a straight extension would leave it through the
+// side), re-centred step by step between the crossings of the level
+// (faint specks and compression ringing joined to the tip stay below it,
+// while the low binarization threshold takes them into the mask); the end
+// is where the ridge falls below the level. Returns the tip's radius: the
+// half chord at the level at the last refined point.
+double ExtendToTheEnd(const RidgeLevel& ridge, double end_radius, Line& line) {
+  const std::vector<Vec>& points = line.points;
+  const std::size_t back =
+      std::min(points.size() - 1, static_cast<std::size_t>(std::max(3.0, std::ceil(2 * end_radius))));
+  Vec direction = points.back() - points[points.size() - 1 - back];
+  if (direction.norm() == 0) direction = points.back() - points.front();
+  direction.normalize();
+  const double reach = 2 * end_radius + 4;
+  const std::optional<RidgeLevel::Chord> tip_chord = ridge.Across(points.back(), direction, reach);
+  double tip_radius = tip_chord ? tip_chord->half : -1.0;
+  if (!(tip_radius > 0)) tip_radius = line.half_widths.back() > 0 ? line.half_widths.back() : end_radius;
+  const double max_extension = 4 * end_radius + 6;
+  Vec walker = points.back();
+  double marched = 0;
+  while (marched < max_extension) {
+    Vec q = walker + direction;
+    if (!ridge.Above(q)) break;
+    const std::optional<RidgeLevel::Chord> chord = ridge.Across(q, direction, reach);
+    const bool centred = chord && chord->half > 0;
+    if (centred) q += std::clamp(chord->shift, -0.5, 0.5) * Vec(-direction.y(), direction.x());
+    const Vec step = q - walker;
+    if (step.norm() == 0 || !ridge.Above(q)) break;
+    direction = (direction + step.normalized()).normalized();
+    marched += step.norm();
+    walker = q;
+    line.points.push_back(walker);
+    line.half_widths.push_back(centred ? chord->half : tip_radius);
+  }
+  const std::optional<double> end_t = ridge.Edge(walker, direction, max_extension - marched + 2);
+  if (end_t && *end_t > 0) {
+    line.points.push_back(walker + *end_t * direction);
+    line.half_widths.push_back(tip_radius);
+  }
+  return tip_radius;
+}
+
+// Back from the end by `inset` [px], along the line.
+void InsetTip(double inset, Line& line) {
+  std::vector<Vec>& points = line.points;
+  double cut = inset;
+  while (points.size() > 2 && cut > 0) {
+    const double segment = (points.back() - points[points.size() - 2]).norm();
+    if (segment > cut) {
+      points.back() = points.back() + cut / segment * (points[points.size() - 2] - points.back());
+      break;
+    }
+    cut -= segment;
+    points.pop_back();
+    line.half_widths.pop_back();
+  }
+}
+
+// The tip from the refined line: faint tail dropped, extended to the arm's
+// end along its ridge, and set back by the tip inset.
+void FindTheTip(const Segmentation& segmentation, double end_radius, double tip_inset_radii, Line& line) {
+  DropFaintTail(segmentation, end_radius, line);
+  // The level that ends the arm: half the ridge contrast at the last points
+  // kept, the half-maximum of the fall at the arm's end.
+  const std::size_t ridge_points = std::min<std::size_t>(line.points.size(), 3);
+  const double level =
+      std::max(segmentation.threshold,
+               0.5 * MedianRidge(segmentation.difference, line.points, line.points.size() - ridge_points,
+                                 line.points.size()));
+  const double tip_radius = ExtendToTheEnd(RidgeLevel(segmentation.difference, level), end_radius, line);
+  InsetTip(tip_inset_radii * tip_radius, line);
+}
+
+// Uniform resampling into frame pixels, with the local radius at each point.
+void Resample(const Line& line, const Vec& offset, int count, CenterlineResult& result) {
+  result.centerline_px = ResampleUniform(line.points, count);
+  for (Vec& p : result.centerline_px) p += offset;
+  std::vector<Vec> line_frame = line.points;
+  for (Vec& p : line_frame) p += offset;
+  for (const Vec& p : result.centerline_px) {
+    const int segment = ProjectOntoPolyline(p, line_frame).segment;
+    result.radius_px.push_back(std::max(0.5, line.half_widths[segment]));
+  }
+}
+
+// Why the centerline is not the arm's; nullopt when it is.
+std::optional<std::string> CenterlineProblem(const Segmentation& segmentation, double base_radius,
+                                             const std::vector<Mark>& frame_marks, const CenterlineOptions& options,
+                                             const CenterlineResult& result) {
+  // A loop of the arm encloses background about as wide as the arm's base
+  // or more; smaller holes are texture that matched the background.
+  if (segmentation.largest_hole_px > 4 * base_radius * base_radius) {
+    return fmt::format("crosses itself (the mask encloses a hole of {:.0f} px)", segmentation.largest_hole_px);
+  }
+  if (SelfIntersects(result.centerline_px)) return "crosses itself (the centerline intersects itself)";
+  for (const Mark& mark : frame_marks) {
+    if (mark.likelihood < options.min_mark_likelihood) continue;
+    const PolylineProjection nearest = ProjectOntoPolyline(mark.position_px, result.centerline_px);
+    const double limit = options.mark_tolerance_radii * result.radius_px[nearest.segment] + 1.0;
+    if (nearest.distance > limit) {
+      return fmt::format("disagrees with the marks: marker {} at {} px is {:.1f} px from the centerline (limit {:.1f} px)",
+                         mark.marker, FormatPoint(mark.position_px), nearest.distance, limit);
+    }
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -108,274 +463,36 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     result.reason = "arm not found";
     return result;
   }
-  const cv::Mat& mask = segmentation.mask;
-  const Vec offset(segmentation.roi.x, segmentation.roi.y);
-  const Vec base = base_frame_px - offset;
+  ArmRegion arm{segmentation, Vec(segmentation.roi.x, segmentation.roi.y), Vec::Zero(), cv::Mat()};
+  arm.base = base_frame_px - arm.offset;
+  cv::distanceTransform(segmentation.mask, arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   std::vector<Vec> marks;
   for (const Mark& mark : frame_marks) {
-    if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - offset);
+    if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - arm.offset);
   }
 
-  cv::Mat distance;
-  cv::distanceTransform(mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  SkeletonGraph graph = SkeletonGraph::FromMask(mask, options.thinning);
-  graph.PruneSpurs([&](const cv::Point& junction) { return options.spur_radii * distance.at<float>(junction); }, 3);
-  const int source = graph.Nearest(cv::Point2d(base.x(), base.y()));
-  if (source < 0) {
+  const std::optional<SkeletonPath> skeleton = TraceSkeleton(arm, marks, options);
+  if (!skeleton) {
     result.reason = "arm not found";
     return result;
   }
-  std::vector<double> geodesic;
-  std::vector<int> previous;
-  graph.ShortestPaths(source, geodesic, previous);
-
-  // Candidate tips: the skeleton's ends; without marks the farthest one
-  // (the longest geodesic from the base), with marks the one whose path
-  // passes closest to them (ties within a pixel: the longer).
-  std::vector<int> ends;
-  for (int v : graph.Endpoints()) {
-    if (v != source && std::isfinite(geodesic[v])) ends.push_back(v);
-  }
-  if (ends.empty()) {
-    int farthest = source;
-    for (int v = 0; v < graph.size(); ++v) {
-      if (!graph.removed(v) && std::isfinite(geodesic[v]) && geodesic[v] > geodesic[farthest]) farthest = v;
-    }
-    ends.push_back(farthest);
-  }
-  int tip = ends.front();
-  double best_score = std::numeric_limits<double>::infinity();
-  for (int end : ends) {
-    double score = -geodesic[end] * 1e-3;  // tie-break: longer wins.
-    if (!marks.empty()) {
-      std::vector<Vec> path;
-      for (int v : SkeletonGraph::PathTo(end, previous)) path.emplace_back(graph.pixel(v).x, graph.pixel(v).y);
-      double sum = 0;
-      for (const Vec& m : marks) sum += ProjectOntoPolyline(m, path).distance;
-      score += sum / marks.size();
-    } else {
-      score = -geodesic[end];
-    }
-    if (score < best_score) {
-      best_score = score;
-      tip = end;
-    }
-  }
-  const std::vector<int> path_vertices = SkeletonGraph::PathTo(tip, previous);
-  std::vector<Vec> path;
-  for (int v : path_vertices) path.emplace_back(graph.pixel(v).x, graph.pixel(v).y);
-
-  // Base radius: thinning forks within about one radius of the cut base.
-  double base_radius = std::max(1.0, DistanceAt(distance, path.front()));
-  for (const Vec& p : path) {
-    if ((p - base).norm() > 2 * base_radius + 2) break;
-    base_radius = std::max(base_radius, DistanceAt(distance, p));
-  }
-
-  // Status checks on the mask and the skeleton.
-  if (segmentation.border_distance_from_base_px > 2 * base_radius + 2) {
-    result.reason = "touches the image border";
+  const double base_radius = BaseRadius(arm, skeleton->path);
+  if (std::optional<std::string> problem = SkeletonProblem(arm, *skeleton, base_radius)) {
+    result.reason = std::move(*problem);
     return result;
   }
-  // A remaining side branch that reaches beyond the arm's own width (more
-  // than two local radii from the path) is another part of the arm lying
-  // across it; shorter ones come from bumps of the outline.
-  for (int end : graph.Endpoints()) {
-    const Vec p(graph.pixel(end).x, graph.pixel(end).y);
-    if (end == tip || end == source || (p - base).norm() <= 2 * base_radius + 2) continue;
-    double nearest = std::numeric_limits<double>::infinity();
-    Vec foot = path.front();
-    for (const Vec& q : path) {
-      if ((q - p).norm() < nearest) {
-        nearest = (q - p).norm();
-        foot = q;
-      }
-    }
-    if (nearest <= 2 * DistanceAt(distance, foot) + 2) continue;
-    result.reason = fmt::format("crosses itself (the skeleton branches at {})", FormatPoint(p + offset));
-    return result;
-  }
-
-  // Ends: drop the base fork and join to the base; drop the tip's last
-  // radii, where thinning bends towards the contour.
-  std::vector<Vec> polyline = {base};
-  for (const Vec& p : path) {
-    if ((p - base).norm() > base_radius) polyline.push_back(p);
-  }
-  double end_radius = 1.0;
-  for (std::size_t i = path.size() >= 5 ? path.size() - 5 : 0; i < path.size(); ++i) {
-    end_radius = std::max(end_radius, static_cast<double>(DistanceAt(distance, path[i])));
-  }
-  const std::size_t trim = static_cast<std::size_t>(std::ceil(2 * end_radius));
-  while (polyline.size() > 3 && trim > 0 && (polyline.back() - path.back()).norm() < trim) polyline.pop_back();
+  const double end_radius = EndRadius(arm, skeleton->path);
+  const std::vector<Vec> polyline = TrimEnds(skeleton->path, arm.base, base_radius, end_radius);
   if (polyline.size() < 3) {
     result.reason = "arm not found (too short to trace)";
     return result;
   }
-
-  // Sub-pixel refinement: each point moves to the middle of the chord
-  // across the mask along the local normal (edges at the difference
-  // image's threshold crossing: an equal bias on both sides cancels).
-  const double length_px = PolylineLength(polyline);
-  std::vector<Vec> points = ResampleUniform(polyline, std::max(3, static_cast<int>(std::ceil(length_px)) + 1));
-  const std::vector<Vec> smooth = MovingAverage(points, 3, 0);
-  std::vector<double> half_width(points.size(), 0.0);
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    const std::size_t a = i - 1, b = std::min(points.size() - 1, i + 1);
-    Vec tangent = smooth[b] - smooth[a];
-    if (tangent.norm() == 0) continue;
-    tangent.normalize();
-    const Vec normal(-tangent.y(), tangent.x());
-    const double guess = DistanceAt(distance, points[i]);
-    const double reach = 2 * guess + 4;
-    const double plus = EdgeDistance(mask, segmentation.difference, segmentation.threshold, points[i], normal, reach);
-    const double minus = EdgeDistance(mask, segmentation.difference, segmentation.threshold, points[i], -normal, reach);
-    if (plus < 0 || minus < 0) {
-      half_width[i] = guess;
-      continue;
-    }
-    const double shift = 0.5 * (plus - minus);
-    if (std::abs(shift) <= 0.5 * guess + 1.0) points[i] += shift * normal;
-    half_width[i] = 0.5 * (plus + minus);
-  }
-  half_width[0] = base_radius;
-  points = MovingAverage(points, 2, 1);
-
-  // Tip: the arm is followed past the last refined point along its ridge
-  // (it may bend there: a straight extension would leave it through the
-  // side), re-centred step by step between the crossings of half the arm's
-  // contrast near its end (faint specks and compression ringing joined to
-  // the tip stay below that level, while the low binarization threshold
-  // takes them into the mask); the end is where the ridge falls below that
-  // level, and the tip lies the tip's radius (measured at that level) inside.
-  //
-  // The skeleton itself can run into a faint tail (specks, ringing that
-  // blur and closing joined to the tip): first the last points are dropped
-  // while the ridge there is below the binarization threshold, then the
-  // longest tail whose ridge lies wholly below half its median over the few
-  // radii before the tail (a sharp fall, not the arm's gradual taper;
-  // points are about 1 px apart). The level that ends the arm is half the
-  // ridge contrast at the last points kept: the half-maximum of the fall at
-  // the arm's end.
-  const cv::Mat& difference = segmentation.difference;
-  const std::size_t window = static_cast<std::size_t>(std::ceil(std::max(4.0, 4 * end_radius)));
-  auto median_ridge = [&](std::size_t begin, std::size_t end) {  // over points [begin, end).
-    std::vector<double> values;
-    for (std::size_t i = begin; i < end; ++i) values.push_back(Sample(difference, points[i]));
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    return values[values.size() / 2];
-  };
-  while (points.size() > 3 && Sample(difference, points.back()) < segmentation.threshold) {
-    points.pop_back();
-    half_width.pop_back();
-  }
-  // The longest tail (up to the extension's reach) whose every point lies
-  // below half the median over the window before it.
-  const std::size_t max_tail = static_cast<std::size_t>(std::ceil(4 * end_radius + 6));
-  std::size_t keep = points.size();
-  double tail_max = 0;
-  for (std::size_t k = points.size() - 1; k >= window + 2 && k + max_tail >= points.size(); --k) {
-    tail_max = std::max(tail_max, Sample(difference, points[k]));  // over points [k, end).
-    if (tail_max < 0.5 * median_ridge(k - window, k)) keep = k;
-  }
-  points.resize(keep);
-  half_width.resize(keep);
-  const std::size_t ridge_points = std::min<std::size_t>(points.size(), 3);
-  const double level =
-      std::max(segmentation.threshold, 0.5 * median_ridge(points.size() - ridge_points, points.size()));
-  const std::size_t back = std::min(points.size() - 1, static_cast<std::size_t>(std::max(3.0, std::ceil(2 * end_radius))));
-  Vec direction = points.back() - points[points.size() - 1 - back];
-  if (direction.norm() == 0) direction = points.back() - points.front();
-  direction.normalize();
-  // Distance from `p` along `d` to where the difference falls below `level`; -1: not within `reach`.
-  auto level_edge = [&](const Vec& p, const Vec& d, double reach) {
-    constexpr double kFine = 0.25;
-    double previous_v = Sample(difference, p);
-    if (previous_v < level) return 0.0;
-    for (double t = kFine; t <= reach; t += kFine) {
-      const double v = Sample(difference, p + t * d);
-      if (v < level) return t - kFine + (previous_v - level) / std::max(1e-9, previous_v - v) * kFine;
-      previous_v = v;
-    }
-    return -1.0;
-  };
-  auto half_chord = [&](const Vec& p, const Vec& d, double reach, double* shift) {
-    const Vec normal(-d.y(), d.x());
-    const double plus = level_edge(p, normal, reach), minus = level_edge(p, -normal, reach);
-    if (plus < 0 || minus < 0) return -1.0;
-    if (shift) *shift = 0.5 * (plus - minus);
-    return 0.5 * (plus + minus);
-  };
-  const double reach = 2 * end_radius + 4;
-  double tip_radius = half_chord(points.back(), direction, reach, nullptr);
-  if (!(tip_radius > 0)) tip_radius = half_width.back() > 0 ? half_width.back() : end_radius;
-  std::vector<Vec> line(points.begin(), points.end());
-  std::vector<double> widths(half_width.begin(), half_width.end());
-  const double max_extension = 4 * end_radius + 6;
-  Vec walker = points.back();
-  double marched = 0;
-  while (marched < max_extension) {
-    Vec q = walker + direction;
-    if (Sample(difference, q) < level) break;
-    double shift = 0;
-    const double r = half_chord(q, direction, reach, &shift);
-    if (r > 0) q += std::clamp(shift, -0.5, 0.5) * Vec(-direction.y(), direction.x());
-    const Vec step = q - walker;
-    if (step.norm() == 0 || Sample(difference, q) < level) break;
-    direction = (direction + step.normalized()).normalized();
-    marched += step.norm();
-    walker = q;
-    line.push_back(walker);
-    widths.push_back(r > 0 ? r : tip_radius);
-  }
-  const double end_t = level_edge(walker, direction, max_extension - marched + 2);
-  if (end_t > 0) {
-    line.push_back(walker + end_t * direction);
-    widths.push_back(tip_radius);
-  }
-  // Back from the end by the inset, along the line.
-  double cut = options.tip_inset_radii * tip_radius;
-  while (line.size() > 2 && cut > 0) {
-    const double segment = (line.back() - line[line.size() - 2]).norm();
-    if (segment > cut) {
-      line.back() = line.back() + cut / segment * (line[line.size() - 2] - line.back());
-      break;
-    }
-    cut -= segment;
-    line.pop_back();
-    widths.pop_back();
-  }
-
-  // Uniform resampling, back in frame pixels.
-  result.centerline_px = ResampleUniform(line, options.points);
-  for (Vec& p : result.centerline_px) p += offset;
-  std::vector<Vec> line_frame = line;
-  for (Vec& p : line_frame) p += offset;
-  for (const Vec& p : result.centerline_px) {
-    const int segment = ProjectOntoPolyline(p, line_frame).segment;
-    result.radius_px.push_back(std::max(0.5, widths[segment]));
-  }
-
-  // A loop of the arm encloses background about as wide as the arm's base
-  // or more; smaller holes are texture that matched the background.
-  if (segmentation.largest_hole_px > 4 * base_radius * base_radius) {
-    result.reason = fmt::format("crosses itself (the mask encloses a hole of {:.0f} px)", segmentation.largest_hole_px);
+  Line line = RefineAcrossTheMask(arm, polyline, base_radius);
+  FindTheTip(segmentation, end_radius, options.tip_inset_radii, line);
+  Resample(line, arm.offset, options.points, result);
+  if (std::optional<std::string> problem = CenterlineProblem(segmentation, base_radius, frame_marks, options, result)) {
+    result.reason = std::move(*problem);
     return result;
-  }
-  if (SelfIntersects(result.centerline_px)) {
-    result.reason = "crosses itself (the centerline intersects itself)";
-    return result;
-  }
-  for (const Mark& mark : frame_marks) {
-    if (mark.likelihood < options.min_mark_likelihood) continue;
-    const PolylineProjection nearest = ProjectOntoPolyline(mark.position_px, result.centerline_px);
-    const double d = nearest.distance;
-    const double limit = options.mark_tolerance_radii * result.radius_px[nearest.segment] + 1.0;
-    if (d > limit) {
-      result.reason = fmt::format("disagrees with the marks: marker {} at {} px is {:.1f} px from the centerline (limit {:.1f} px)",
-                                  mark.marker, FormatPoint(mark.position_px), d, limit);
-      return result;
-    }
   }
   result.ok = true;
   return result;

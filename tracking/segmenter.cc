@@ -324,6 +324,93 @@ ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, c
   return models;
 }
 
+// Grows the arm's masks over its soft edges.
+const cv::Mat& GrowKernel() {
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+  return kernel;
+}
+
+// 255 where the colour of `image` is more the arm's than the background's.
+cv::Mat ArmlikePixels(const ColourModels& models, const cv::Mat& image) {
+  const int channels = image.channels();
+  cv::Mat armlike(image.size(), CV_8U);
+  for (int y = 0; y < image.rows; ++y) {
+    const std::uint8_t* v = image.ptr<std::uint8_t>(y);
+    std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
+  }
+  return armlike;
+}
+
+// Every sample scaled to the median brightness of the samples (flicker).
+std::vector<cv::Mat> NormalizeBrightness(const std::vector<cv::Mat>& samples) {
+  std::vector<double> levels;
+  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
+  std::vector<double> sorted = levels;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double reference = sorted[sorted.size() / 2];
+  std::vector<cv::Mat> normalized(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  return normalized;
+}
+
+// Where the arm is seen in each sample against `first` (dilated for its
+// soft edges); the colours of its inside (eroded) go to `arm_colours`.
+std::vector<cv::Mat> ArmInSamples(const std::vector<cv::Mat>& normalized, const cv::Mat& first,
+                                  const SegmenterOptions& options, ColourHistogram& arm_colours) {
+  const int channels = first.channels();
+  std::vector<cv::Mat> arm(normalized.size());
+  for (std::size_t k = 0; k < normalized.size(); ++k) {
+    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
+    const double t = ChooseThreshold(difference, options.noise_sigmas);
+    const cv::Mat mask = CleanMask(difference, t);
+    cv::Mat core;
+    cv::erode(mask, core, GrowKernel());
+    for (int y = 0; y < core.rows; ++y) {
+      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
+      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
+      for (int x = 0; x < core.cols; ++x) {
+        if (!m[x]) continue;
+        arm_colours.Add(v + x * channels);
+      }
+    }
+    cv::dilate(mask, arm[k], GrowKernel());
+  }
+  return arm;
+}
+
+// Per sample, the pixels to leave out of the background: where the arm was
+// seen, and regions of the arm's colour; `exclude_any` is their union.
+std::vector<cv::Mat> SeenOrArmColoured(const std::vector<cv::Mat>& normalized, const std::vector<cv::Mat>& arm,
+                                       const ColourModels& models, cv::Mat& exclude_any) {
+  std::vector<cv::Mat> exclude(normalized.size());
+  exclude_any = cv::Mat::zeros(normalized.front().size(), CV_8U);
+  for (std::size_t k = 0; k < normalized.size(); ++k) {
+    cv::Mat armlike = ArmlikePixels(models, normalized[k]);
+    // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
+    cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, GrowKernel());
+    cv::dilate(armlike, armlike, GrowKernel());
+    exclude[k] = arm[k] | armlike;
+    exclude_any |= exclude[k];
+  }
+  return exclude;
+}
+
+// Adds to `unknown` the pixels of `background` that show the arm itself:
+// classified as arm rather than background by the two colour histograms
+// (the arm's from where it was seen, the background's from the rest), and
+// connected to the base.
+void AddArmAtTheBase(const cv::Mat& background, const ColourHistogram& arm_colours, const Eigen::Vector2d& base_px,
+                     double base_search_fraction, cv::Mat& unknown) {
+  cv::Mat armlike = ArmlikePixels(FitColourModels(arm_colours, background, unknown), background);
+  armlike |= unknown;
+  cv::Mat labels;
+  cv::connectedComponents(armlike, labels, 8, CV_32S);
+  const double radius = base_search_fraction * std::hypot(background.cols, background.rows);
+  const int label = LabelNearBase(labels, base_px, radius);
+  if (label > 0) unknown |= labels == label;
+}
+
 }  // namespace
 
 void SegmenterOptions::Check(const OptionsCheck& check) const {
@@ -374,38 +461,14 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
                            const SegmenterOptions& options) {
   CV_Assert(!samples.empty());
   // 1. Bring every sample to a common brightness (flicker), then a first median.
-  std::vector<double> levels;
-  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
-  std::vector<double> sorted = levels;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double reference = sorted[sorted.size() / 2];
-  std::vector<cv::Mat> normalized(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  const std::vector<cv::Mat> normalized = NormalizeBrightness(samples);
   // The window: 3 noise sigmas, at least a grey level per channel.
   const double window = std::max<double>(samples.front().channels(), 3.0 * TemporalNoise(normalized));
-  cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
+  const cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
 
-  // 2. Where the arm is seen in each sample (dilated for its soft edges), and its colour there.
-  std::vector<cv::Mat> arm(samples.size());
-  const int channels = first.channels();
-  ColourHistogram arm_colours(channels);
-  const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
-    const double t = ChooseThreshold(difference, options.noise_sigmas);
-    const cv::Mat mask = CleanMask(difference, t);
-    cv::Mat core;
-    cv::erode(mask, core, grow);
-    for (int y = 0; y < core.rows; ++y) {
-      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
-      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
-      for (int x = 0; x < core.cols; ++x) {
-        if (!m[x]) continue;
-        arm_colours.Add(v + x * channels);
-      }
-    }
-    cv::dilate(mask, arm[k], grow);
-  }
+  // 2. Where the arm is seen in each sample, and its colour there.
+  ColourHistogram arm_colours(first.channels());
+  const std::vector<cv::Mat> arm = ArmInSamples(normalized, first, options, arm_colours);
 
   // 3. The median again, without the arm. Where the arm covers a pixel in
   // most samples, the first median there is the arm's colour: the samples
@@ -421,48 +484,18 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
   if (!arm_colours.empty()) {
-    const ColourModels models = FitColourModels(arm_colours, first, seen);
-    std::vector<cv::Mat> exclude(samples.size());
-    cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
-    cv::Mat armlike(first.size(), CV_8U);
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      for (int y = 0; y < first.rows; ++y) {
-        const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
-        std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-        for (int x = 0; x < first.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
-      }
-      // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
-      cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, grow);
-      cv::dilate(armlike, armlike, grow);
-      exclude[k] = arm[k] | armlike;
-      exclude_any |= exclude[k];
-    }
+    cv::Mat exclude_any;
+    const std::vector<cv::Mat> exclude =
+        SeenOrArmColoured(normalized, arm, FitColourModels(arm_colours, first, seen), exclude_any);
     cv::Mat known_by_colour;
     const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour, &first, &exclude_any);
     by_colour.copyTo(background, known_by_colour > 0);
     unknown &= known_by_colour == 0;
   }
 
-  // 4. Pixels covered in every sample show the arm itself: classified as
-  // arm rather than background by the two colour histograms (the arm's
-  // from where it was seen, the background's from the rest), and connected
-  // to the base.
-  if (!arm_colours.empty()) {
-    const ColourModels models = FitColourModels(arm_colours, background, unknown);
-    cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
-    for (int y = 0; y < background.rows; ++y) {
-      const std::uint8_t* v = background.ptr<std::uint8_t>(y);
-      std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-      for (int x = 0; x < background.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
-    }
-    armlike |= unknown;
-    cv::Mat labels;
-    cv::connectedComponents(armlike, labels, 8, CV_32S);
-    const double radius = options.base_search_fraction * std::hypot(background.cols, background.rows);
-    const int label = LabelNearBase(labels, base_px, radius);
-    if (label > 0) unknown |= labels == label;
-  }
-  cv::dilate(unknown, unknown, grow);
+  // 4. Pixels covered in every sample show the arm itself.
+  if (!arm_colours.empty()) AddArmAtTheBase(background, arm_colours, base_px, options.base_search_fraction, unknown);
+  cv::dilate(unknown, unknown, GrowKernel());
   FillUnknown(background, unknown);
   return background;
 }
@@ -517,8 +550,8 @@ Segmentation Segmenter::Segment(const cv::Mat& input) const {
   if (box.x == 0 || box.y == 0 || box.x + box.width == frame.cols || box.y + box.height == frame.rows) {
     auto visit = [&](int x, int y) {
       if (labels.at<int>(y, x) != label) return;
-      out.border_distance_from_base_px =
-          std::max(out.border_distance_from_base_px, std::hypot(x - base_px_.x(), y - base_px_.y()));
+      const double distance = std::hypot(x - base_px_.x(), y - base_px_.y());
+      out.border_distance_from_base_px = std::max(out.border_distance_from_base_px.value_or(distance), distance);
     };
     for (int x = 0; x < frame.cols; ++x) {
       visit(x, 0);

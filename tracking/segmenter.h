@@ -6,6 +6,7 @@
 // morphology, and reduced to the connected component at the arm's base
 // with its holes filled.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,8 @@ struct Segmentation {
   double threshold = 0;  // on `difference`: foreground above.
   double gain = 1;       // brightness scale applied to the background.
   double largest_hole_px = 0;  // area of the largest hole that was filled.
-  // Largest distance from the base of a component pixel on the image border; -1: none.
-  double border_distance_from_base_px = -1;
+  // Largest distance from the base of a component pixel on the image border, when one is.
+  std::optional<double> border_distance_from_base_px;
   std::vector<std::vector<cv::Point>> outline;  // outer contour(s), frame pixels.
 };
 
