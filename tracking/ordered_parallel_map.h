@@ -23,6 +23,108 @@
 
 namespace octoarm::tracking {
 
+namespace ordered_parallel_map_detail {
+
+// The state the threads share; every member is guarded by `mutex_`.
+template <typename Item, typename Result>
+class Pipeline {
+ public:
+  explicit Pipeline(int capacity) : capacity_(capacity) {}
+
+  template <typename Produce>
+  void RunProducer(Produce& produce) {
+    while (true) {
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return stop_ || produced_ - consumed_ < capacity_; });
+        if (stop_) return;
+      }
+      std::optional<Item> item;
+      try {
+        item = produce();
+      } catch (...) {
+        Fail(std::current_exception());
+        return;
+      }
+      std::lock_guard lock(mutex_);
+      if (!item) {
+        producer_ended_ = true;
+        changed_.notify_all();
+        return;
+      }
+      waiting_.emplace(produced_++, std::move(*item));
+      changed_.notify_all();
+    }
+  }
+
+  template <typename Work>
+  void RunWorker(Work& work) {
+    while (true) {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || !waiting_.empty() || producer_ended_; });
+      if (stop_ || waiting_.empty()) return;
+      auto node = waiting_.extract(waiting_.begin());
+      lock.unlock();
+      try {
+        Result result = work(std::move(node.mapped()));
+        lock.lock();
+        done_.emplace(node.key(), std::move(result));
+        changed_.notify_all();
+      } catch (...) {
+        if (lock.owns_lock()) lock.unlock();
+        Fail(std::current_exception());
+        return;
+      }
+    }
+  }
+
+  // Until every item is consumed or the pipeline stops; then stops it.
+  template <typename Consume>
+  void RunConsumer(Consume& consume) {
+    while (true) {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || done_.count(consumed_) || (producer_ended_ && consumed_ == produced_); });
+      if (stop_ || !done_.count(consumed_)) break;
+      auto node = done_.extract(consumed_);
+      lock.unlock();
+      try {
+        consume(std::move(node.mapped()));
+      } catch (...) {
+        Fail(std::current_exception());
+        break;
+      }
+      lock.lock();
+      ++consumed_;
+      changed_.notify_all();
+    }
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    changed_.notify_all();
+  }
+
+  // The first failure, once every thread has ended.
+  std::exception_ptr failure() const { return failure_; }
+
+ private:
+  void Fail(std::exception_ptr error) {
+    std::lock_guard lock(mutex_);
+    if (!failure_) failure_ = std::move(error);
+    stop_ = true;
+    changed_.notify_all();
+  }
+
+  const long capacity_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<long, Item> waiting_;  // produced, not yet taken by a worker; by sequence.
+  std::map<long, Result> done_;   // mapped, not yet consumed.
+  long produced_ = 0, consumed_ = 0;
+  bool producer_ended_ = false, stop_ = false;
+  std::exception_ptr failure_;
+};
+
+}  // namespace ordered_parallel_map_detail
+
 // Runs `produce` (returns std::optional<Item>; nullopt: no more items) on one
 // thread, `work` (Item&& -> Result) on `threads` threads (>= 1) and `consume`
 // (Result&&) on the calling thread, in the order `produce` returned the
@@ -35,95 +137,14 @@ template <typename Produce, typename Work, typename Consume>
 void OrderedParallelMap(int threads, int capacity, Produce&& produce, Work&& work, Consume&& consume) {
   using Item = typename std::invoke_result_t<Produce&>::value_type;
   using Result = std::invoke_result_t<Work&, Item&&>;
-  threads = std::max(1, threads);
-  capacity = std::max(1, capacity);
-
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::map<long, Item> waiting;   // produced, not yet taken by a worker; by sequence.
-  std::map<long, Result> done;    // mapped, not yet consumed.
-  long produced = 0, consumed = 0;
-  bool producer_ended = false, stop = false;
-  std::exception_ptr failure;
-  auto fail = [&](std::exception_ptr error) {
-    std::lock_guard lock(mutex);
-    if (!failure) failure = std::move(error);
-    stop = true;
-    changed.notify_all();
-  };
-
-  std::thread producer([&] {
-    while (true) {
-      {
-        std::unique_lock lock(mutex);
-        changed.wait(lock, [&] { return stop || produced - consumed < capacity; });
-        if (stop) return;
-      }
-      std::optional<Item> item;
-      try {
-        item = produce();
-      } catch (...) {
-        fail(std::current_exception());
-        return;
-      }
-      std::lock_guard lock(mutex);
-      if (!item) {
-        producer_ended = true;
-        changed.notify_all();
-        return;
-      }
-      waiting.emplace(produced++, std::move(*item));
-      changed.notify_all();
-    }
-  });
-
+  ordered_parallel_map_detail::Pipeline<Item, Result> pipeline(std::max(1, capacity));
+  std::thread producer([&] { pipeline.RunProducer(produce); });
   std::vector<std::thread> workers;
-  for (int w = 0; w < threads; ++w) {
-    workers.emplace_back([&] {
-      while (true) {
-        std::unique_lock lock(mutex);
-        changed.wait(lock, [&] { return stop || !waiting.empty() || producer_ended; });
-        if (stop || waiting.empty()) return;
-        auto node = waiting.extract(waiting.begin());
-        lock.unlock();
-        try {
-          Result result = work(std::move(node.mapped()));
-          lock.lock();
-          done.emplace(node.key(), std::move(result));
-          changed.notify_all();
-        } catch (...) {
-          if (lock.owns_lock()) lock.unlock();
-          fail(std::current_exception());
-          return;
-        }
-      }
-    });
-  }
-
-  while (true) {
-    std::unique_lock lock(mutex);
-    changed.wait(lock, [&] { return stop || done.count(consumed) || (producer_ended && consumed == produced); });
-    if (stop || !done.count(consumed)) break;
-    auto node = done.extract(consumed);
-    lock.unlock();
-    try {
-      consume(std::move(node.mapped()));
-    } catch (...) {
-      fail(std::current_exception());
-      break;
-    }
-    lock.lock();
-    ++consumed;
-    changed.notify_all();
-  }
-  {
-    std::lock_guard lock(mutex);
-    stop = true;
-    changed.notify_all();
-  }
+  for (int w = 0; w < std::max(1, threads); ++w) workers.emplace_back([&] { pipeline.RunWorker(work); });
+  pipeline.RunConsumer(consume);
   producer.join();
   for (std::thread& worker : workers) worker.join();
-  if (failure) std::rethrow_exception(failure);
+  if (pipeline.failure()) std::rethrow_exception(pipeline.failure());
 }
 
 }  // namespace octoarm::tracking
