@@ -97,7 +97,7 @@ OpenedVideo OpenVideo(const Session& session) {
                                                base_px.y(), video.info.size.width, video.info.size.height,
                                                session.video));
   }
-  video.fps = session.fps ? *session.fps : video.info.fps;
+  video.fps = session.fps.value_or(video.info.fps.value_or(0.0));
   if (!(video.fps > 0)) {
     throw InputError(session_file, "fps is required: the video " + session.video + " does not give a frame rate");
   }
@@ -114,7 +114,7 @@ cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOp
     return LoadBackgroundImage(*session.background, info.size, info.channels);
   }
   // An unknown length: sample the first stretch of the video.
-  const int last = info.last >= 0 ? info.last : info.first + 10 * options.background_samples;
+  const int last = info.last.value_or(info.first + 10 * options.background_samples);
   std::vector<VideoFrame> sample = video.source->ReadSample(SampleIndices(info.first, last, options.background_samples));
   std::vector<cv::Mat> images;
   for (VideoFrame& frame : sample) {
@@ -203,7 +203,7 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
   }
   const bool keep_images = overlay != nullptr;
   const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  const int total = video.info.last >= 0 ? video.info.last - video.info.first + 1 : 0;
+  const int total = video.info.last ? *video.info.last - video.info.first + 1 : 0;
   ScopedOpenCvThreads opencv_threads(1);
   InOrderFrames in_order(options.tip_filter, overlay.get(), result);
   int done = 0;

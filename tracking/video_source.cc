@@ -46,17 +46,17 @@ void CheckFrameSize(const std::string& path, cv::Size size) {
   }
 }
 
-void CheckRange(const std::string& path, const FrameRange& range, int frame_count) {
-  if (frame_count >= 0 && range.first >= frame_count) {
+void CheckRange(const std::string& path, const FrameRange& range, std::optional<int> frame_count) {
+  if (frame_count && range.first >= *frame_count) {
     throw InputError(path, "frames.first = " + std::to_string(range.first) + " is past the end of the video (" +
-                               std::to_string(frame_count) + " frames)");
+                               std::to_string(*frame_count) + " frames)");
   }
 }
 
-// Resolves the last frame of the range against a known frame count.
-int ResolveLast(const FrameRange& range, int frame_count) {
-  if (frame_count < 0) return range.last;
-  if (range.last < 0 || range.last >= frame_count) return frame_count - 1;
+// The last frame of the range, resolved against the frame count when it is known.
+std::optional<int> ResolveLast(const FrameRange& range, std::optional<int> frame_count) {
+  if (!frame_count) return range.last >= 0 ? std::optional<int>(range.last) : std::nullopt;
+  if (range.last < 0 || range.last >= *frame_count) return *frame_count - 1;
   return range.last;
 }
 
@@ -84,7 +84,7 @@ class ImageListSource : public VideoSource {
   }
 
   bool Next(VideoFrame& frame) override {
-    if (next_ > info_.last) return false;
+    if (next_ > *info_.last) return false;
     frame = Read(next_++);
     return true;
   }
@@ -180,8 +180,9 @@ class TiffSource : public VideoSource {
   TiffSource(const std::string& path, const FrameRange& range) {
     info_.path = path;
     info_.kind = "tiff";
-    info_.frame_count = static_cast<int>(cv::imcount(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR));
-    if (info_.frame_count <= 0) throw InputError(path, "cannot read the TIFF (no decodable page)");
+    const int pages = static_cast<int>(cv::imcount(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR));
+    if (pages <= 0) throw InputError(path, "cannot read the TIFF (no decodable page)");
+    info_.frame_count = pages;
     CheckRange(path, range, info_.frame_count);
     info_.first = range.first;
     info_.last = ResolveLast(range, info_.frame_count);
@@ -196,9 +197,9 @@ class TiffSource : public VideoSource {
   }
 
   bool Next(VideoFrame& frame) override {
-    if (next_ > info_.last) return false;
+    if (next_ > *info_.last) return false;
     if (chunk_position_ >= chunk_.size()) {
-      chunk_ = ReadPages(next_, std::min(kTiffChunkPages, info_.last - next_ + 1));
+      chunk_ = ReadPages(next_, std::min(kTiffChunkPages, *info_.last - next_ + 1));
       chunk_position_ = 0;
     }
     frame = std::move(chunk_[chunk_position_++]);
@@ -268,10 +269,10 @@ class CaptureSource : public VideoSource {
   CaptureSource(const std::string& path, const FrameRange& range) : capture_(OpenCapture(path)) {
     info_.path = path;
     info_.kind = "video";
-    info_.fps = capture_.get(cv::CAP_PROP_FPS);
-    if (!(info_.fps > 0) || info_.fps > 1e4) info_.fps = 0;
+    const double fps = capture_.get(cv::CAP_PROP_FPS);
+    if (fps > 0 && fps <= 1e4) info_.fps = fps;
     const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
-    info_.frame_count = count > 0 ? static_cast<int>(count) : -1;
+    if (count > 0) info_.frame_count = static_cast<int>(count);
     CheckRange(path, range, info_.frame_count);
     info_.first = range.first;
     info_.last = ResolveLast(range, info_.frame_count);
@@ -298,23 +299,23 @@ class CaptureSource : public VideoSource {
       has_pending_ = false;
       return true;
     }
-    if (finished_ || (info_.last >= 0 && position_ > info_.last)) return false;
+    if (finished_ || (info_.last && position_ > *info_.last)) return false;
     const int expected = position_;
     if (ReadOne(frame)) return true;
     // A failed read before the container's last frame: a frame that did not
     // decode. Flag it and try the next; several in a row mean the data ends.
     ++consecutive_failures_;
-    if (info_.frame_count > 0 && expected < info_.frame_count &&
-        consecutive_failures_ < kMaxConsecutiveDecodeFailures) {
+    const bool before_the_end = info_.frame_count && expected < *info_.frame_count;
+    if (before_the_end && consecutive_failures_ < kMaxConsecutiveDecodeFailures) {
       frame = VideoFrame();
       frame.index = expected;
       frame.error = "frame " + std::to_string(expected) + ": failed to decode";
       ++position_;
       return true;
     }
-    if (info_.frame_count > 0 && expected < info_.frame_count) {
+    if (before_the_end) {
       log::Warning("{}: the video stops decoding at frame {} of {} (truncated?)", info_.path, expected,
-                   info_.frame_count);
+                   *info_.frame_count);
     }
     finished_ = true;
     return false;

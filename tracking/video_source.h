@@ -5,6 +5,7 @@
 // multi-page TIFF. Frames are never all held in memory.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,10 @@ struct VideoInfo {
   std::string kind;          // "video", "folder", "pattern" or "tiff".
   cv::Size size;             // of the first frame of the range.
   int channels = 0;          // of the first frame: 1 or 3.
-  double fps = 0.0;          // the container's frame rate; 0: unknown (image sequences).
-  int frame_count = -1;      // frames in the whole video; -1: unknown.
-  int first = 0;             // first frame of the range.
-  int last = -1;             // last frame of the range; -1: until the video ends.
+  std::optional<double> fps;  // the container's frame rate, when it gives one (image sequences do not).
+  std::optional<int> frame_count;  // frames in the whole video, when known.
+  int first = 0;              // first frame of the range.
+  std::optional<int> last;    // last frame of the range; nullopt: until the video ends.
 };
 
 class VideoSource {
