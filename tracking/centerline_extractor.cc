@@ -82,7 +82,8 @@ std::string FormatPoint(const Vec& p) { return fmt::format("({:.1f}, {:.1f})", p
 
 // The frame's arm mask in its region of interest, and what the steps read from it.
 struct ArmRegion {
-  const Segmentation& segmentation;
+  const ArmComponent& component;
+  double threshold;  // of the difference image.
   Vec offset;        // of the region in the frame [px].
   Vec base;          // the arm's base in the region [px].
   cv::Mat distance;  // distance transform of the mask.
@@ -147,7 +148,7 @@ struct SkeletonPath {
 std::optional<SkeletonPath> TraceSkeleton(const ArmRegion& arm, const std::vector<Vec>& marks,
                                           const CenterlineOptions& options) {
   SkeletonPath skeleton;
-  skeleton.graph = SkeletonGraph::FromMask(arm.segmentation.mask, options.thinning);
+  skeleton.graph = SkeletonGraph::FromMask(arm.component.mask, options.thinning);
   SkeletonGraph& graph = skeleton.graph;
   graph.PruneSpurs([&](const cv::Point& junction) { return options.spur_radii * arm.distance.at<float>(junction); }, 3);
   skeleton.source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
@@ -172,7 +173,7 @@ double BaseRadius(const ArmRegion& arm, const std::vector<Vec>& path) {
 
 // Why the mask or the skeleton is not one arm lying free; nullopt when it is.
 std::optional<std::string> SkeletonProblem(const ArmRegion& arm, const SkeletonPath& skeleton, double base_radius) {
-  const std::optional<double>& border = arm.segmentation.border_distance_from_base_px;
+  const std::optional<double>& border = arm.component.border_distance_from_base_px;
   if (border && *border > 2 * base_radius + 2) return "touches the image border";
   // A remaining side branch that reaches beyond the arm's own width (more
   // than two local radii from the path) is another part of the arm lying
@@ -219,7 +220,7 @@ std::vector<Vec> TrimEnds(const std::vector<Vec>& path, const Vec& base, double 
 // across the mask along the local normal (edges at the difference
 // image's threshold crossing: an equal bias on both sides cancels).
 Line RefineAcrossTheMask(const ArmRegion& arm, const std::vector<Vec>& polyline, double base_radius) {
-  const Segmentation& segmentation = arm.segmentation;
+  const ArmComponent& component = arm.component;
   const double length_px = PolylineLength(polyline);
   Line line;
   std::vector<Vec>& points = line.points;
@@ -236,9 +237,9 @@ Line RefineAcrossTheMask(const ArmRegion& arm, const std::vector<Vec>& polyline,
     const double guess = DistanceAt(arm.distance, points[i]);
     const double reach = 2 * guess + 4;
     const std::optional<double> plus =
-        EdgeDistance(segmentation.mask, segmentation.difference, segmentation.threshold, points[i], normal, reach);
+        EdgeDistance(component.mask, component.difference, arm.threshold, points[i], normal, reach);
     const std::optional<double> minus =
-        EdgeDistance(segmentation.mask, segmentation.difference, segmentation.threshold, points[i], -normal, reach);
+        EdgeDistance(component.mask, component.difference, arm.threshold, points[i], -normal, reach);
     if (!plus || !minus) {
       half_width[i] = guess;
       continue;
@@ -266,10 +267,10 @@ double MedianRidge(const cv::Mat& difference, const std::vector<Vec>& points, st
 // whose ridge lies wholly below half its median over the few radii before
 // the tail (a sharp fall, not the arm's gradual taper; points are about
 // 1 px apart).
-void DropFaintTail(const Segmentation& segmentation, double end_radius, Line& line) {
-  const cv::Mat& difference = segmentation.difference;
+void DropFaintTail(const ArmRegion& arm, double end_radius, Line& line) {
+  const cv::Mat& difference = arm.component.difference;
   std::vector<Vec>& points = line.points;
-  while (points.size() > 3 && Sample(difference, points.back()) < segmentation.threshold) {
+  while (points.size() > 3 && Sample(difference, points.back()) < arm.threshold) {
     points.pop_back();
     line.half_widths.pop_back();
   }
@@ -385,16 +386,16 @@ void InsetTip(double inset, Line& line) {
 
 // The tip from the refined line: faint tail dropped, extended to the arm's
 // end along its ridge, and set back by the tip inset.
-void FindTheTip(const Segmentation& segmentation, double end_radius, double tip_inset_radii, Line& line) {
-  DropFaintTail(segmentation, end_radius, line);
+void FindTheTip(const ArmRegion& arm, double end_radius, double tip_inset_radii, Line& line) {
+  DropFaintTail(arm, end_radius, line);
+  const cv::Mat& difference = arm.component.difference;
   // The level that ends the arm: half the ridge contrast at the last points
   // kept, the half-maximum of the fall at the arm's end.
   const std::size_t ridge_points = std::min<std::size_t>(line.points.size(), 3);
   const double level =
-      std::max(segmentation.threshold,
-               0.5 * MedianRidge(segmentation.difference, line.points, line.points.size() - ridge_points,
-                                 line.points.size()));
-  const double tip_radius = ExtendToTheEnd(RidgeLevel(segmentation.difference, level), end_radius, line);
+      std::max(arm.threshold,
+               0.5 * MedianRidge(difference, line.points, line.points.size() - ridge_points, line.points.size()));
+  const double tip_radius = ExtendToTheEnd(RidgeLevel(difference, level), end_radius, line);
   InsetTip(tip_inset_radii * tip_radius, line);
 }
 
@@ -411,13 +412,13 @@ void Resample(const Line& line, const Vec& offset, int count, CenterlineResult& 
 }
 
 // Why the centerline is not the arm's; nullopt when it is.
-std::optional<std::string> CenterlineProblem(const Segmentation& segmentation, double base_radius,
+std::optional<std::string> CenterlineProblem(const ArmComponent& component, double base_radius,
                                              const std::vector<Mark>& frame_marks, const CenterlineOptions& options,
                                              const CenterlineResult& result) {
   // A loop of the arm encloses background about as wide as the arm's base
   // or more; smaller holes are texture that matched the background.
-  if (segmentation.largest_hole_px > 4 * base_radius * base_radius) {
-    return fmt::format("crosses itself (the mask encloses a hole of {:.0f} px)", segmentation.largest_hole_px);
+  if (component.largest_hole_px > 4 * base_radius * base_radius) {
+    return fmt::format("crosses itself (the mask encloses a hole of {:.0f} px)", component.largest_hole_px);
   }
   if (SelfIntersects(result.centerline_px)) return "crosses itself (the centerline intersects itself)";
   for (const Mark& mark : frame_marks) {
@@ -459,13 +460,14 @@ bool SelfIntersects(const std::vector<Vec>& p) {
 CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen::Vector2d& base_frame_px,
                                    const std::vector<Mark>& frame_marks, const CenterlineOptions& options) {
   CenterlineResult result;
-  if (!segmentation.found) {
+  if (!segmentation.arm) {
     result.reason = "arm not found";
     return result;
   }
-  ArmRegion arm{segmentation, Vec(segmentation.roi.x, segmentation.roi.y), Vec::Zero(), cv::Mat()};
+  const ArmComponent& component = *segmentation.arm;
+  ArmRegion arm{component, segmentation.threshold, Vec(component.roi.x, component.roi.y), Vec::Zero(), cv::Mat()};
   arm.base = base_frame_px - arm.offset;
-  cv::distanceTransform(segmentation.mask, arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::distanceTransform(component.mask, arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   std::vector<Vec> marks;
   for (const Mark& mark : frame_marks) {
     if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - arm.offset);
@@ -488,9 +490,9 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     return result;
   }
   Line line = RefineAcrossTheMask(arm, polyline, base_radius);
-  FindTheTip(segmentation, end_radius, options.tip_inset_radii, line);
+  FindTheTip(arm, end_radius, options.tip_inset_radii, line);
   Resample(line, arm.offset, options.points, result);
-  if (std::optional<std::string> problem = CenterlineProblem(segmentation, base_radius, frame_marks, options, result)) {
+  if (std::optional<std::string> problem = CenterlineProblem(component, base_radius, frame_marks, options, result)) {
     result.reason = std::move(*problem);
     return result;
   }

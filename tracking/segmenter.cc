@@ -520,50 +520,55 @@ Segmentation Segmenter::Segment(const cv::Mat& input) const {
   cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
   const int label = LabelNearBase(labels, base_px_, search_radius_px_);
   if (label == 0 || stats.at<int>(label, cv::CC_STAT_AREA) < kMinArmAreaPx) return out;
-
   const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                      stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-  out.roi = cv::Rect(box.x - kRoiMarginPx, box.y - kRoiMarginPx, box.width + 2 * kRoiMarginPx,
+  out.arm = Component(labels, label, box, difference);
+  return out;
+}
+
+ArmComponent Segmenter::Component(const cv::Mat& labels, int label, const cv::Rect& box,
+                                  const cv::Mat& difference) const {
+  ArmComponent arm;
+  arm.roi = cv::Rect(box.x - kRoiMarginPx, box.y - kRoiMarginPx, box.width + 2 * kRoiMarginPx,
                      box.height + 2 * kRoiMarginPx) &
-            cv::Rect(0, 0, frame.cols, frame.rows);
-  cv::Mat component = labels(out.roi) == label;
+            cv::Rect(0, 0, labels.cols, labels.rows);
+  cv::Mat component = labels(arm.roi) == label;
 
   // Holes (pale suckers, texture) are filled; the largest is kept for the
   // self-crossing test (a loop of the arm encloses background).
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(component.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-  out.mask = cv::Mat::zeros(out.roi.size(), CV_8U);
+  arm.mask = cv::Mat::zeros(arm.roi.size(), CV_8U);
   for (std::size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] >= 0) {
-      out.largest_hole_px = std::max(out.largest_hole_px, cv::contourArea(contours[i]));
+      arm.largest_hole_px = std::max(arm.largest_hole_px, cv::contourArea(contours[i]));
       continue;
     }
-    cv::drawContours(out.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+    cv::drawContours(arm.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
     std::vector<cv::Point> outline = contours[i];
-    for (cv::Point& p : outline) p += out.roi.tl();
-    out.outline.push_back(std::move(outline));
+    for (cv::Point& p : outline) p += arm.roi.tl();
+    arm.outline.push_back(std::move(outline));
   }
-  out.difference = difference(out.roi).clone();
+  arm.difference = difference(arm.roi).clone();
 
   // Border contact: the farthest component pixel from the base on the image edge.
-  if (box.x == 0 || box.y == 0 || box.x + box.width == frame.cols || box.y + box.height == frame.rows) {
+  if (box.x == 0 || box.y == 0 || box.x + box.width == labels.cols || box.y + box.height == labels.rows) {
     auto visit = [&](int x, int y) {
       if (labels.at<int>(y, x) != label) return;
       const double distance = std::hypot(x - base_px_.x(), y - base_px_.y());
-      out.border_distance_from_base_px = std::max(out.border_distance_from_base_px.value_or(distance), distance);
+      arm.border_distance_from_base_px = std::max(arm.border_distance_from_base_px.value_or(distance), distance);
     };
-    for (int x = 0; x < frame.cols; ++x) {
+    for (int x = 0; x < labels.cols; ++x) {
       visit(x, 0);
-      visit(x, frame.rows - 1);
+      visit(x, labels.rows - 1);
     }
-    for (int y = 0; y < frame.rows; ++y) {
+    for (int y = 0; y < labels.rows; ++y) {
       visit(0, y);
-      visit(frame.cols - 1, y);
+      visit(labels.cols - 1, y);
     }
   }
-  out.found = true;
-  return out;
+  return arm;
 }
 
 }  // namespace octoarm::tracking

@@ -30,17 +30,21 @@ cv::Mat LoadBackgroundImage(const std::string& path, cv::Size frame_size, int ch
 cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
                            const SegmenterOptions& options);
 
-struct Segmentation {
-  bool found = false;    // a component was found near the base.
-  cv::Rect roi;          // the component's bounding box plus a margin, frame pixels.
-  cv::Mat mask;          // CV_8U 0/255 over `roi`: the component, holes filled.
-  cv::Mat difference;    // CV_8U over `roi`: the smoothed difference image.
-  double threshold = 0;  // on `difference`: foreground above.
-  double gain = 1;       // brightness scale applied to the background.
+// The connected component at the base: the arm, holes filled.
+struct ArmComponent {
+  cv::Rect roi;        // the component's bounding box plus a margin, frame pixels.
+  cv::Mat mask;        // CV_8U 0/255 over `roi`: the component, holes filled.
+  cv::Mat difference;  // CV_8U over `roi`: the smoothed difference image.
   double largest_hole_px = 0;  // area of the largest hole that was filled.
   // Largest distance from the base of a component pixel on the image border, when one is.
   std::optional<double> border_distance_from_base_px;
   std::vector<std::vector<cv::Point>> outline;  // outer contour(s), frame pixels.
+};
+
+struct Segmentation {
+  double threshold = 0;  // on the difference image: foreground above.
+  double gain = 1;       // brightness scale applied to the background.
+  std::optional<ArmComponent> arm;  // nullopt: no component large enough near the base.
 };
 
 class Segmenter {
@@ -53,6 +57,9 @@ class Segmenter {
   const cv::Mat& background() const { return background_; }
 
  private:
+  // The component `label` of `labels` (frame size), whose bounding box is `box`.
+  ArmComponent Component(const cv::Mat& labels, int label, const cv::Rect& box, const cv::Mat& difference) const;
+
   cv::Mat background_;
   Eigen::Vector2d base_px_;
   SegmenterOptions options_;

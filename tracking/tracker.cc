@@ -297,7 +297,7 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
   }
   try {
     const Segmentation segmentation = segmenter_.Segment(frame.image);
-    out.outline = segmentation.outline;
+    if (segmentation.arm) out.outline = segmentation.arm->outline;
     out.threshold = segmentation.threshold;
     CenterlineResult centerline = ExtractCenterline(segmentation, base_px_, marks, options_);
     out.frame.ok = centerline.ok;
