@@ -1,6 +1,6 @@
-// Issue 5, items 6 and 10: bad input gives a clear error naming the file
-// (and frame) or a flagged frame, never a crash; and the per-frame status
-// reasons on purpose-made frames, with their exact texts.
+// Bad input gives a clear error naming the file (and frame) or a flagged
+// frame, never a crash; the per-frame status reasons on purpose-made
+// frames and the options' errors, with their exact texts.
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,6 +1,6 @@
 #pragma once
 // Tracking-internal: from a frame's arm mask to its ordered, sub-pixel,
-// uniformly resampled centerline (issue 5, items 4-6).
+// uniformly resampled centerline.
 
 #include <string>
 #include <vector>
@@ -14,7 +14,6 @@
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
-
 
 struct CenterlineResult {
   bool ok = false;

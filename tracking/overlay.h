@@ -1,5 +1,5 @@
 #pragma once
-// Tracking-internal: overlay.mp4 (issue 5, item 7), each frame with the
+// Tracking-internal: overlay.mp4, each frame with the
 // mask outline, the centerline, the marks and the frame number, for a
 // person to check the tracking at a glance.
 

@@ -1,5 +1,5 @@
-// Issue 5, items 7 and 8 on the committed sample sessions (data/sessions/,
-// made by scripts/make-samples): every frame ok, the distance to the true
+// The committed sample sessions (data/sessions/, made by
+// scripts/make-samples): every frame ok, the distance to the true
 // centerline, the tip and the base against truth.json; and the overlay
 // video checked frame by frame. Runs with the repository root as working
 // directory (octoarm_add_test); the overlay goes to a temp folder so the
@@ -103,14 +103,13 @@ class SampleSessions : public ::testing::Test {
   fs::path out_;
 };
 
-// The tip: within 3 px of the true tip in every frame (the issue's bound).
-// On the noisy sample one frame's tip (7: moving ~17 px/frame, it leaves a
-// compression trail of ~60 % of the arm's contrast) reads 10 px long from
-// its own pixels; the in-order TipFilter cuts it back to its neighbours'
-// length, and the summary counts that one cut.
+// The tip: within 3 px of the true tip in every frame. A fast tip can leave
+// a compression trail that its own pixels read as arm; the in-order
+// TipFilter cuts such a tip back to its neighbours' length, and the summary
+// counts the cuts.
 constexpr double kMaxTipPx = 3.0;
 
-TEST_F(SampleSessions, Clean) {
+TEST_F(SampleSessions, TheCleanSessionIsTrackedInEveryFrameWithinThePixelBounds) {
   const Figures f = Measure("clean");
   EXPECT_EQ(f.frames, 61);
   EXPECT_EQ(f.ok_frames, f.frames);
@@ -121,7 +120,7 @@ TEST_F(SampleSessions, Clean) {
   EXPECT_EQ(f.tips_cut, 0);  // the tip check leaves good tracking alone.
 }
 
-TEST_F(SampleSessions, NoisyFlickerNoBackground) {
+TEST_F(SampleSessions, TheNoisyFlickeringSessionWithoutBackgroundIsTrackedWithinThePixelBounds) {
   const Figures f = Measure("noisy");
   EXPECT_EQ(f.frames, 61);
   EXPECT_EQ(f.ok_frames, f.frames);
@@ -129,14 +128,14 @@ TEST_F(SampleSessions, NoisyFlickerNoBackground) {
   EXPECT_LE(f.max_base_px, 1.0);
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_EQ(f.tip_over_3px, 0);
-  EXPECT_LE(f.tips_cut, 1);  // frame 7 only.
+  EXPECT_LE(f.tips_cut, 1);
 }
 
 // Half resolution (320x240 at 0.001 m/px): the arm is half as many pixels
 // across, so in pixels the errors scale down, not up; the bounds are the
 // clean sample's in pixels (1.0 px mean = 1 mm here, 3 px tip, 1 px base),
 // and there every frame's tip is within 3 px.
-TEST_F(SampleSessions, DeepLabCutImageSequence) {
+TEST_F(SampleSessions, TheHalfResolutionImageSequenceIsTrackedWithinThePixelBounds) {
   const Figures f = Measure("dlc_sequence");
   EXPECT_EQ(f.frames, 21);
   EXPECT_EQ(f.ok_frames, f.frames);
@@ -146,7 +145,7 @@ TEST_F(SampleSessions, DeepLabCutImageSequence) {
   EXPECT_EQ(f.tips_cut, 0);
 }
 
-// Item 7: one overlay frame per input frame, and the centerline drawn in its
+// One overlay frame per input frame, and the centerline drawn in its
 // colour (BGR 0, 230, 255: yellow) where the tracker put it.
 TEST_F(SampleSessions, OverlayHasEveryFrameAndTheCenterline) {
   TrackingResult result;

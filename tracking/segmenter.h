@@ -1,6 +1,5 @@
 #pragma once
-// Tracking-internal: background subtraction and binarization (issue 5,
-// items 2-3). The background is the session's image of the empty scene or
+// Tracking-internal: background subtraction and binarization. The background is the session's image of the empty scene or
 // an estimate from the video; each frame is scaled to the background's
 // brightness (flicker), differenced, thresholded by Otsu, cleaned by
 // morphology, and reduced to the connected component at the arm's base

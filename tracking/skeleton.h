@@ -1,6 +1,6 @@
 #pragma once
-// Tracking-internal: the skeleton of a binary mask as a pixel graph
-// (issue 5, item 4): thinning (ximgproc's rules), then every skeleton pixel a vertex
+// Tracking-internal: the skeleton of a binary mask as a pixel graph:
+// thinning (ximgproc's rules), then every skeleton pixel a vertex
 // linked to its 8-neighbours. A diagonal link is dropped where the two
 // pixels are also joined through a shared 4-neighbour, so thinning's
 // staircase corners do not form three-pixel loops.

@@ -1,5 +1,5 @@
 #pragma once
-// The tracking stage (issue 5): a session's video -> the arm's ordered
+// The tracking stage: a session's video -> the arm's ordered
 // centerline in every frame (core/centerline.h). One entry point, TrackArm;
 // OpenCV stays behind this header.
 //

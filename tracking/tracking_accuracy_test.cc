@@ -1,4 +1,4 @@
-// Issue 5, item 8: accuracy against ground truth. The measurement runs on
+// Accuracy against ground truth. The measurement runs on
 // any session folder with a truth.json (octoarm.truth/1); the tests point it
 // at sessions the renderer (tracking/render/) films into a temp folder.
 // Set OCTOARM_TRACKING_SESSION=DIR to also measure an existing session.
@@ -32,8 +32,8 @@ struct Accuracy {
   double max_mean_px = 0;   // worst frame's mean.
   double mean_tip_px = 0, max_tip_px = 0;
   double mean_base_px = 0, max_base_px = 0;
-  double max_coverage_px = 0;
-  double tip_along_px = 0;  // mean signed tip error along the true tangent (+: beyond the true tip).  // worst distance from a true point to the tracked centerline (catches short tracks).
+  double max_coverage_px = 0;  // worst distance from a true point to the tracked centerline (catches short tracks).
+  double tip_along_px = 0;     // mean signed tip error along the true tangent (+: beyond the true tip).
 };
 
 Accuracy MeasureSession(const std::string& folder, const std::string& label) {
@@ -138,7 +138,7 @@ class TrackingAccuracy : public ::testing::Test {
   fs::path folder_;
 };
 
-TEST_F(TrackingAccuracy, CleanRenderedSession) {
+TEST_F(TrackingAccuracy, ACleanRenderedSessionIsTrackedWithinThePixelBounds) {
   RodParameters rod;
   RenderParameters render;  // the renderer's defaults: 640x480 mp4, textured, noise sigma 2, background.png.
   render.seed = 7;
@@ -152,7 +152,7 @@ TEST_F(TrackingAccuracy, CleanRenderedSession) {
   EXPECT_LE(a.max_base_px, 1.0);
 }
 
-TEST_F(TrackingAccuracy, NoisyFlickerNoBackgroundRenderedSession) {
+TEST_F(TrackingAccuracy, ANoisyFlickeringRenderedSessionWithoutBackgroundIsTrackedWithinThePixelBounds) {
   RodParameters rod;
   RenderParameters render;
   render.seed = 11;

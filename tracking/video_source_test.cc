@@ -1,4 +1,4 @@
-// Issue 5, items 1 and 10: inputs of every kind, and bad input as clear errors or flagged frames.
+// Inputs of every kind, and bad input as clear errors or flagged frames.
 
 #include "tracking/video_source.h"
 
