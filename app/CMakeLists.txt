@@ -4,6 +4,7 @@ add_executable(octoarm
   cli.cc
   compare_command.cc
   equilibrium_command.cc
+  progress.cc
   reconstruct_command.cc
   run_command.cc
   scenario_file.cc

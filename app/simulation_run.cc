@@ -11,7 +11,7 @@
 #include "core/io/stage_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
-#include "core/progress.h"
+#include "app/progress.h"
 
 namespace octoarm::app {
 namespace {

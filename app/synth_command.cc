@@ -1,6 +1,6 @@
 // `octoarm synth SCENARIO.json --out SESSION`: simulates the scenario and
 // films the arm into a complete session folder with ground truth
-// (tracking/render), the video side's only source of truth.
+// (synth/), the video side's only source of truth.
 
 #include <cstdio>
 #include <filesystem>
@@ -14,7 +14,7 @@
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 #include "core/log/logging.h"
-#include "core/progress.h"
+#include "app/progress.h"
 #include "synth/renderer.h"
 
 namespace octoarm::app {

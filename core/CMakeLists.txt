@@ -7,7 +7,6 @@ octoarm_add_library(NAME core
     camera.cc
     check.cc
     polyline.cc
-    progress.cc
     scenario.cc
     statistics.cc
     trajectory.cc

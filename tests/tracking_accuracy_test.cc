@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/session_io.h"
+#include "core/polyline.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
-#include "tracking/centerline_extractor.h"
 #include "synth/renderer.h"
 #include "tracking/tracking.h"
 
@@ -32,8 +32,8 @@ struct Accuracy {
   double max_mean_px = 0;   // worst frame's mean.
   double mean_tip_px = 0, max_tip_px = 0;
   double mean_base_px = 0, max_base_px = 0;
-  double max_coverage_px = 0;
-  double tip_along_px = 0;  // mean signed tip error along the true tangent (+: beyond the true tip).  // worst distance from a true point to the tracked centerline (catches short tracks).
+  double max_coverage_px = 0;  // worst distance from a true point to the tracked centerline (catches short tracks).
+  double tip_along_px = 0;     // mean signed tip error along the true tangent (+: beyond the true tip).
 };
 
 Accuracy MeasureSession(const std::string& folder, const std::string& label) {
@@ -41,7 +41,6 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
   MarkerTable marks;
   if (session.markers) marks = io::LoadMarkers(*session.markers);
   TrackingOptions options;
-  options.progress = false;
   if (const char* inset = std::getenv("OCTOARM_TIP_INSET")) options.centerline.tip_inset_radii = std::atof(inset);
   const TrackingResult result = TrackArm(session, session.markers ? &marks : nullptr, options,
                                          (fs::path(folder) / "overlay.mp4").string());
@@ -62,12 +61,12 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
     std::vector<Eigen::Vector2d> true_px;
     for (const auto& p : true_frames.at(frame.index).at("centerline_px")) true_px.emplace_back(p[0], p[1]);
     double sum = 0;
-    for (const Eigen::Vector2d& p : frame.centerline_px) sum += DistanceToPolyline(p, true_px);
+    for (const Eigen::Vector2d& p : frame.centerline_px) sum += ProjectOntoPolyline(p, true_px).distance;
     const double frame_mean = sum / frame.centerline_px.size();
     mean_sum += sum;
     mean_count += static_cast<int>(frame.centerline_px.size());
     a.max_mean_px = std::max(a.max_mean_px, frame_mean);
-    for (const Eigen::Vector2d& p : true_px) a.max_coverage_px = std::max(a.max_coverage_px, DistanceToPolyline(p, frame.centerline_px));
+    for (const Eigen::Vector2d& p : true_px) a.max_coverage_px = std::max(a.max_coverage_px, ProjectOntoPolyline(p, frame.centerline_px).distance);
     const double tip = (frame.centerline_px.back() - true_px.back()).norm();
     const double base = (frame.centerline_px.front() - true_px.front()).norm();
     if (tip > 3.0 || base > 1.0 || frame_mean > 1.5) {
@@ -139,7 +138,7 @@ class TrackingAccuracy : public ::testing::Test {
   fs::path folder_;
 };
 
-TEST_F(TrackingAccuracy, CleanRenderedSession) {
+TEST_F(TrackingAccuracy, ACleanRenderedSessionIsTrackedWithinThePixelBounds) {
   RodParameters rod;
   synth::RenderParameters render;  // the renderer's defaults: 640x480 mp4, textured, noise sigma 2, background.png.
   render.seed = 7;
@@ -153,7 +152,7 @@ TEST_F(TrackingAccuracy, CleanRenderedSession) {
   EXPECT_LE(a.max_base_px, 1.0);
 }
 
-TEST_F(TrackingAccuracy, NoisyFlickerNoBackgroundRenderedSession) {
+TEST_F(TrackingAccuracy, ANoisyFlickeringRenderedSessionWithoutBackgroundIsTrackedWithinThePixelBounds) {
   RodParameters rod;
   synth::RenderParameters render;
   render.seed = 11;

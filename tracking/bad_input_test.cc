@@ -1,11 +1,12 @@
-// Issue 5, items 6 and 10: bad input gives a clear error naming the file
-// (and frame) or a flagged frame, never a crash; and the per-frame status
-// reasons on purpose-made frames, with their exact texts.
+// Bad input gives a clear error naming the file (and frame) or a flagged
+// frame, never a crash; the per-frame status reasons on purpose-made
+// frames and the options' errors, with their exact texts.
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 #include <unistd.h>
@@ -120,6 +121,50 @@ TEST_F(StatusTest, FrameThatDidNotDecodeIsFlagged) {
   EXPECT_EQ(out.reason, "frame failed to decode: frame 5: failed to decode");
 }
 
+// ------------------------------------------------------------------ options
+
+TEST(TrackingOptionsCheck, ErrorsNameTheFieldItsValueAndTheRule) {
+  struct Case {
+    std::function<void(TrackingOptions&)> change;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](TrackingOptions& o) { o.segmenter.background_samples = 2; },
+       "tracking options: segmenter.background_samples: must be >= 3, got 2"},
+      {[](TrackingOptions& o) { o.segmenter.blur_px = 4; }, "tracking options: segmenter.blur_px: must be odd and >= 1, got 4"},
+      {[](TrackingOptions& o) { o.segmenter.noise_sigmas = 0; }, "tracking options: segmenter.noise_sigmas: must be > 0, got 0"},
+      {[](TrackingOptions& o) { o.segmenter.base_search_fraction = 1.5; },
+       "tracking options: segmenter.base_search_fraction: must be in (0, 1], got 1.5"},
+      {[](TrackingOptions& o) { o.centerline.spur_radii = -1; }, "tracking options: centerline.spur_radii: must be >= 0, got -1"},
+      {[](TrackingOptions& o) { o.centerline.tip_inset_radii = 3; },
+       "tracking options: centerline.tip_inset_radii: must be in [0, 2], got 3"},
+      {[](TrackingOptions& o) { o.centerline.points = 1; }, "tracking options: centerline.points: must be >= 2, got 1"},
+      {[](TrackingOptions& o) { o.centerline.mark_tolerance_radii = 0; },
+       "tracking options: centerline.mark_tolerance_radii: must be > 0, got 0"},
+      {[](TrackingOptions& o) { o.centerline.min_mark_likelihood = 1.2; },
+       "tracking options: centerline.min_mark_likelihood: must be in [0, 1], got 1.2"},
+      {[](TrackingOptions& o) { o.tip_filter.sigmas = -2; }, "tracking options: tip_filter.sigmas: must be > 0, got -2"},
+      {[](TrackingOptions& o) { o.threads = -1; }, "tracking options: threads: must be >= 0, got -1"},
+      {[](TrackingOptions& o) { o.queue_frames = 0; }, "tracking options: queue_frames: must be >= 1, got 0"},
+      {[](TrackingOptions& o) { o.overlay_codec = "h264x"; },
+       "tracking options: overlay_codec: must be a four-character code, got 'h264x'"},
+      {[](TrackingOptions& o) { o.base_direction_frames = 0; }, "tracking options: base_direction_frames: must be >= 1, got 0"},
+      {[](TrackingOptions& o) { o.base_direction_arc_fraction = 0; },
+       "tracking options: base_direction_arc_fraction: must be in (0, 1], got 0"},
+  };
+  EXPECT_NO_THROW(TrackingOptions{}.Check());
+  for (const Case& c : cases) {
+    TrackingOptions options;
+    c.change(options);
+    try {
+      options.Check();
+      ADD_FAILURE() << "no error; expected: " << c.message;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), c.message);
+    }
+  }
+}
+
 // ------------------------------------------------------------------ files
 
 class BadFileTest : public ::testing::Test {
@@ -140,15 +185,10 @@ class BadFileTest : public ::testing::Test {
     session.base_direction_px = Eigen::Vector2d(1, 0);
     return session;
   }
-  static TrackingOptions Quiet() {
-    TrackingOptions options;
-    options.progress = false;
-    return options;
-  }
   // The message of the InputError TrackArm throws; "" when it does not throw.
   std::string TrackError(const Session& session) const {
     try {
-      TrackArm(session, nullptr, Quiet(), "");
+      TrackArm(session, nullptr, TrackingOptions{}, "");
     } catch (const InputError& e) {
       return e.what();
     }
@@ -190,7 +230,7 @@ TEST_F(BadFileTest, FrameThatFailsToDecodeMidVideoIsFlagged) {
   const std::string background = Path("background.png");
   cv::imwrite(background, Scene());
   session.background = background;
-  const TrackingResult result = TrackArm(session, nullptr, Quiet(), "");
+  const TrackingResult result = TrackArm(session, nullptr, TrackingOptions{}, "");
   ASSERT_EQ(result.track.frames.size(), 10u);
   for (const TrackedFrame& frame : result.track.frames) {
     if (frame.index == 5) {

@@ -1,6 +1,6 @@
 #pragma once
 // Tracking-internal: from a frame's arm mask to its ordered, sub-pixel,
-// uniformly resampled centerline (issue 5, items 4-6).
+// uniformly resampled centerline.
 
 #include <string>
 #include <vector>
@@ -15,7 +15,6 @@
 
 namespace octoarm::tracking {
 
-
 struct CenterlineResult {
   bool ok = false;
   std::string reason;  // when not ok.
@@ -26,18 +25,6 @@ struct CenterlineResult {
 // `marks` are the frame's marks (any likelihood; filtered here).
 CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen::Vector2d& base_px,
                                    const std::vector<Mark>& marks, const CenterlineOptions& options);
-
-// Points at uniform arc length along a polyline, first and last kept.
-std::vector<Eigen::Vector2d> ResampleUniform(const std::vector<Eigen::Vector2d>& polyline, int count);
-
-// Arc length of a polyline.
-double PolylineLength(const std::vector<Eigen::Vector2d>& polyline);
-// The polyline cut at arc length `length` from its start, resampled to its
-// former number of points (uniform in arc length).
-std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length);
-// Distance from `point` to a polyline, and the index of the nearest segment's start.
-double DistanceToPolyline(const Eigen::Vector2d& point, const std::vector<Eigen::Vector2d>& polyline,
-                          int* segment = nullptr);
 
 // True when two non-adjacent segments of the polyline intersect.
 bool SelfIntersects(const std::vector<Eigen::Vector2d>& polyline);

@@ -324,18 +324,101 @@ ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, c
   return models;
 }
 
+// Grows the arm's masks over its soft edges.
+const cv::Mat& GrowKernel() {
+  static const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+  return kernel;
+}
+
+// 255 where the colour of `image` is more the arm's than the background's.
+cv::Mat ArmlikePixels(const ColourModels& models, const cv::Mat& image) {
+  const int channels = image.channels();
+  cv::Mat armlike(image.size(), CV_8U);
+  for (int y = 0; y < image.rows; ++y) {
+    const std::uint8_t* v = image.ptr<std::uint8_t>(y);
+    std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
+  }
+  return armlike;
+}
+
+// Every sample scaled to the median brightness of the samples (flicker).
+std::vector<cv::Mat> NormalizeBrightness(const std::vector<cv::Mat>& samples) {
+  std::vector<double> levels;
+  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
+  std::vector<double> sorted = levels;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double reference = sorted[sorted.size() / 2];
+  std::vector<cv::Mat> normalized(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  return normalized;
+}
+
+// Where the arm is seen in each sample against `first` (dilated for its
+// soft edges); the colours of its inside (eroded) go to `arm_colours`.
+std::vector<cv::Mat> ArmInSamples(const std::vector<cv::Mat>& normalized, const cv::Mat& first,
+                                  const SegmenterOptions& options, ColourHistogram& arm_colours) {
+  const int channels = first.channels();
+  std::vector<cv::Mat> arm(normalized.size());
+  for (std::size_t k = 0; k < normalized.size(); ++k) {
+    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
+    const double t = ChooseThreshold(difference, options.noise_sigmas);
+    const cv::Mat mask = CleanMask(difference, t);
+    cv::Mat core;
+    cv::erode(mask, core, GrowKernel());
+    for (int y = 0; y < core.rows; ++y) {
+      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
+      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
+      for (int x = 0; x < core.cols; ++x) {
+        if (!m[x]) continue;
+        arm_colours.Add(v + x * channels);
+      }
+    }
+    cv::dilate(mask, arm[k], GrowKernel());
+  }
+  return arm;
+}
+
+// Per sample, the pixels to leave out of the background: where the arm was
+// seen, and regions of the arm's colour; `exclude_any` is their union.
+std::vector<cv::Mat> SeenOrArmColoured(const std::vector<cv::Mat>& normalized, const std::vector<cv::Mat>& arm,
+                                       const ColourModels& models, cv::Mat& exclude_any) {
+  std::vector<cv::Mat> exclude(normalized.size());
+  exclude_any = cv::Mat::zeros(normalized.front().size(), CV_8U);
+  for (std::size_t k = 0; k < normalized.size(); ++k) {
+    cv::Mat armlike = ArmlikePixels(models, normalized[k]);
+    // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
+    cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, GrowKernel());
+    cv::dilate(armlike, armlike, GrowKernel());
+    exclude[k] = arm[k] | armlike;
+    exclude_any |= exclude[k];
+  }
+  return exclude;
+}
+
+// Adds to `unknown` the pixels of `background` that show the arm itself:
+// classified as arm rather than background by the two colour histograms
+// (the arm's from where it was seen, the background's from the rest), and
+// connected to the base.
+void AddArmAtTheBase(const cv::Mat& background, const ColourHistogram& arm_colours, const Eigen::Vector2d& base_px,
+                     double base_search_fraction, cv::Mat& unknown) {
+  cv::Mat armlike = ArmlikePixels(FitColourModels(arm_colours, background, unknown), background);
+  armlike |= unknown;
+  cv::Mat labels;
+  cv::connectedComponents(armlike, labels, 8, CV_32S);
+  const double radius = base_search_fraction * std::hypot(background.cols, background.rows);
+  const int label = LabelNearBase(labels, base_px, radius);
+  if (label > 0) unknown |= labels == label;
+}
+
 }  // namespace
 
-bool SegmenterOptions::Check(std::string* error) const {
-  auto fail = [&](const std::string& message) {
-    if (error) *error = message;
-    return false;
-  };
-  if (background_samples < 3) return fail("segmenter.background_samples = " + std::to_string(background_samples) + ", must be >= 3");
-  if (blur_px < 1 || blur_px % 2 == 0) return fail("segmenter.blur_px = " + std::to_string(blur_px) + ", must be odd and >= 1");
-  if (!(noise_sigmas > 0)) return fail("segmenter.noise_sigmas must be > 0");
-  if (!(base_search_fraction > 0 && base_search_fraction <= 1)) return fail("segmenter.base_search_fraction must be in (0, 1]");
-  return true;
+void SegmenterOptions::Check(const OptionsCheck& check) const {
+  check.AtLeast("background_samples", background_samples, 3)
+      .Require(blur_px >= 1 && blur_px % 2 == 1, "blur_px", blur_px, "odd and >= 1")
+      .Positive("noise_sigmas", noise_sigmas)
+      .Require(base_search_fraction > 0 && base_search_fraction <= 1, "base_search_fraction", base_search_fraction,
+               "in (0, 1]");
 }
 
 int OtsuThreshold(const std::vector<double>& histogram) {
@@ -378,38 +461,14 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
                            const SegmenterOptions& options) {
   CV_Assert(!samples.empty());
   // 1. Bring every sample to a common brightness (flicker), then a first median.
-  std::vector<double> levels;
-  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
-  std::vector<double> sorted = levels;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double reference = sorted[sorted.size() / 2];
-  std::vector<cv::Mat> normalized(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  const std::vector<cv::Mat> normalized = NormalizeBrightness(samples);
   // The window: 3 noise sigmas, at least a grey level per channel.
   const double window = std::max<double>(samples.front().channels(), 3.0 * TemporalNoise(normalized));
-  cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
+  const cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
 
-  // 2. Where the arm is seen in each sample (dilated for its soft edges), and its colour there.
-  std::vector<cv::Mat> arm(samples.size());
-  const int channels = first.channels();
-  ColourHistogram arm_colours(channels);
-  const cv::Mat grow = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
-    const double t = ChooseThreshold(difference, options.noise_sigmas);
-    const cv::Mat mask = CleanMask(difference, t);
-    cv::Mat core;
-    cv::erode(mask, core, grow);
-    for (int y = 0; y < core.rows; ++y) {
-      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
-      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
-      for (int x = 0; x < core.cols; ++x) {
-        if (!m[x]) continue;
-        arm_colours.Add(v + x * channels);
-      }
-    }
-    cv::dilate(mask, arm[k], grow);
-  }
+  // 2. Where the arm is seen in each sample, and its colour there.
+  ColourHistogram arm_colours(first.channels());
+  const std::vector<cv::Mat> arm = ArmInSamples(normalized, first, options, arm_colours);
 
   // 3. The median again, without the arm. Where the arm covers a pixel in
   // most samples, the first median there is the arm's colour: the samples
@@ -425,48 +484,18 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
   if (!arm_colours.empty()) {
-    const ColourModels models = FitColourModels(arm_colours, first, seen);
-    std::vector<cv::Mat> exclude(samples.size());
-    cv::Mat exclude_any = cv::Mat::zeros(first.size(), CV_8U);
-    cv::Mat armlike(first.size(), CV_8U);
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      for (int y = 0; y < first.rows; ++y) {
-        const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
-        std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-        for (int x = 0; x < first.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
-      }
-      // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
-      cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, grow);
-      cv::dilate(armlike, armlike, grow);
-      exclude[k] = arm[k] | armlike;
-      exclude_any |= exclude[k];
-    }
+    cv::Mat exclude_any;
+    const std::vector<cv::Mat> exclude =
+        SeenOrArmColoured(normalized, arm, FitColourModels(arm_colours, first, seen), exclude_any);
     cv::Mat known_by_colour;
     const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour, &first, &exclude_any);
     by_colour.copyTo(background, known_by_colour > 0);
     unknown &= known_by_colour == 0;
   }
 
-  // 4. Pixels covered in every sample show the arm itself: classified as
-  // arm rather than background by the two colour histograms (the arm's
-  // from where it was seen, the background's from the rest), and connected
-  // to the base.
-  if (!arm_colours.empty()) {
-    const ColourModels models = FitColourModels(arm_colours, background, unknown);
-    cv::Mat armlike(background.size(), CV_8U, cv::Scalar(0));
-    for (int y = 0; y < background.rows; ++y) {
-      const std::uint8_t* v = background.ptr<std::uint8_t>(y);
-      std::uint8_t* a = armlike.ptr<std::uint8_t>(y);
-      for (int x = 0; x < background.cols; ++x) a[x] = models.Armlike(v + x * channels) ? 255 : 0;
-    }
-    armlike |= unknown;
-    cv::Mat labels;
-    cv::connectedComponents(armlike, labels, 8, CV_32S);
-    const double radius = options.base_search_fraction * std::hypot(background.cols, background.rows);
-    const int label = LabelNearBase(labels, base_px, radius);
-    if (label > 0) unknown |= labels == label;
-  }
-  cv::dilate(unknown, unknown, grow);
+  // 4. Pixels covered in every sample show the arm itself.
+  if (!arm_colours.empty()) AddArmAtTheBase(background, arm_colours, base_px, options.base_search_fraction, unknown);
+  cv::dilate(unknown, unknown, GrowKernel());
   FillUnknown(background, unknown);
   return background;
 }
@@ -491,50 +520,55 @@ Segmentation Segmenter::Segment(const cv::Mat& input) const {
   cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
   const int label = LabelNearBase(labels, base_px_, search_radius_px_);
   if (label == 0 || stats.at<int>(label, cv::CC_STAT_AREA) < kMinArmAreaPx) return out;
-
   const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                      stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-  out.roi = cv::Rect(box.x - kRoiMarginPx, box.y - kRoiMarginPx, box.width + 2 * kRoiMarginPx,
+  out.arm = Component(labels, label, box, difference);
+  return out;
+}
+
+ArmComponent Segmenter::Component(const cv::Mat& labels, int label, const cv::Rect& box,
+                                  const cv::Mat& difference) const {
+  ArmComponent arm;
+  arm.roi = cv::Rect(box.x - kRoiMarginPx, box.y - kRoiMarginPx, box.width + 2 * kRoiMarginPx,
                      box.height + 2 * kRoiMarginPx) &
-            cv::Rect(0, 0, frame.cols, frame.rows);
-  cv::Mat component = labels(out.roi) == label;
+            cv::Rect(0, 0, labels.cols, labels.rows);
+  cv::Mat component = labels(arm.roi) == label;
 
   // Holes (pale suckers, texture) are filled; the largest is kept for the
   // self-crossing test (a loop of the arm encloses background).
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(component.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
-  out.mask = cv::Mat::zeros(out.roi.size(), CV_8U);
+  arm.mask = cv::Mat::zeros(arm.roi.size(), CV_8U);
   for (std::size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] >= 0) {
-      out.largest_hole_px = std::max(out.largest_hole_px, cv::contourArea(contours[i]));
+      arm.largest_hole_px = std::max(arm.largest_hole_px, cv::contourArea(contours[i]));
       continue;
     }
-    cv::drawContours(out.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
+    cv::drawContours(arm.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED);
     std::vector<cv::Point> outline = contours[i];
-    for (cv::Point& p : outline) p += out.roi.tl();
-    out.outline.push_back(std::move(outline));
+    for (cv::Point& p : outline) p += arm.roi.tl();
+    arm.outline.push_back(std::move(outline));
   }
-  out.difference = difference(out.roi).clone();
+  arm.difference = difference(arm.roi).clone();
 
   // Border contact: the farthest component pixel from the base on the image edge.
-  if (box.x == 0 || box.y == 0 || box.x + box.width == frame.cols || box.y + box.height == frame.rows) {
+  if (box.x == 0 || box.y == 0 || box.x + box.width == labels.cols || box.y + box.height == labels.rows) {
     auto visit = [&](int x, int y) {
       if (labels.at<int>(y, x) != label) return;
-      out.border_distance_from_base_px =
-          std::max(out.border_distance_from_base_px, std::hypot(x - base_px_.x(), y - base_px_.y()));
+      const double distance = std::hypot(x - base_px_.x(), y - base_px_.y());
+      arm.border_distance_from_base_px = std::max(arm.border_distance_from_base_px.value_or(distance), distance);
     };
-    for (int x = 0; x < frame.cols; ++x) {
+    for (int x = 0; x < labels.cols; ++x) {
       visit(x, 0);
-      visit(x, frame.rows - 1);
+      visit(x, labels.rows - 1);
     }
-    for (int y = 0; y < frame.rows; ++y) {
+    for (int y = 0; y < labels.rows; ++y) {
       visit(0, y);
-      visit(frame.cols - 1, y);
+      visit(labels.cols - 1, y);
     }
   }
-  out.found = true;
-  return out;
+  return arm;
 }
 
 }  // namespace octoarm::tracking

@@ -1,5 +1,5 @@
 #pragma once
-// The tracking stage (issue 5): a session's video -> the arm's ordered
+// The tracking stage: a session's video -> the arm's ordered
 // centerline in every frame (core/centerline.h). One entry point, TrackArm;
 // OpenCV stays behind this header.
 //
@@ -10,12 +10,15 @@
 // from the base), spurs pruned, ends recovered, sub-pixel refinement across
 // the mask, uniform resampling, and pixels -> lab metres by core/camera.h.
 
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "core/centerline.h"
+#include "core/check.h"
 #include "core/session.h"
 
 namespace octoarm::tracking {
@@ -36,7 +39,7 @@ struct SegmenterOptions {
   // nearest to the base is taken as the arm.
   double base_search_fraction = 0.03;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 enum class ThinningMethod { kZhangSuen, kGuoHall };
@@ -62,7 +65,7 @@ struct CenterlineOptions {
   // Marks below this likelihood (DeepLabCut's pcutoff) are ignored.
   double min_mark_likelihood = 0.6;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 // The in-order check of the tips (tracking/tip_filter.h): a frame whose
@@ -76,7 +79,7 @@ struct TipFilterOptions {
   double sigmas = 5.0;
   double floor_px = 2.0;
 
-  bool Check(std::string* error) const;
+  void Check(const OptionsCheck& check) const;
 };
 
 struct TrackingOptions {
@@ -88,8 +91,10 @@ struct TrackingOptions {
   // Frames in flight (decoded, in processing, waiting for the overlay):
   // bounds memory, with at most 17 more held by the tip check's look-ahead.
   int queue_frames = 8;
-  // Draw a progress line on a terminal (stderr).
-  bool progress = true;
+  // Called on the tracking thread as each frame is done, in order: `total` is
+  // the frames in the range (0 while unknown); the last call has done ==
+  // total. Empty: silent.
+  std::function<void(int done, int total)> progress;
   // FourCC of overlay.mp4: "mp4v" (MPEG-4 Part 2, fast) or "avc1" (H.264).
   std::string overlay_codec = "mp4v";
   // Without base_direction_px in the session: fitted over this many first ok frames...
@@ -97,7 +102,8 @@ struct TrackingOptions {
   // ...from the base to the centerline point at this fraction of its length.
   double base_direction_arc_fraction = 0.1;
 
-  bool Check(std::string* error) const;
+  // Throws InputError naming the first field out of its range.
+  void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
 };
 
 struct TrackingSummary {
@@ -110,8 +116,10 @@ struct TrackingSummary {
   std::string video_kind;  // "video", "folder", "pattern" or "tiff".
   std::string background;  // "session image" or "estimated from N frames".
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
+  // The lab x axis in the image: the session's, else the fitted one, else +x.
   Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);
-  bool base_direction_fitted = false;  // true: the session gave none; fitted from the data.
+  // Fitted from the first ok frames when the session gave none (and a frame allowed it).
+  std::optional<Eigen::Vector2d> fitted_base_direction_px;
   double wall_seconds = 0.0;
   double frames_per_second = 0.0;  // frames / wall_seconds, decode and overlay included.
 

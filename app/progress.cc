@@ -1,4 +1,4 @@
-#include "core/progress.h"
+#include "app/progress.h"
 
 #include <unistd.h>
 
