@@ -144,7 +144,6 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
     frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
   }
   body["bend"] = io::BendToJson(result.bend);
-  if (!summary.bend_message.empty()) body["bend"]["message"] = summary.bend_message;
   body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
                      {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
                      {"chi_u", NumberOrNull(summary.chi_u_n_m4)},

@@ -314,12 +314,11 @@ void WriteOutput(const Problem& p, const OutputFrames& output, const std::vector
     result.bridged.push_back(output.bridged[i]);
     result.fit_rms_m.push_back(result.summary.fit_rms_m[f]);
   }
-  if (result.arm.frames.size() < 2) return;
-  try {
-    result.bend = TrackBend(result.arm, p.options.bend);
-  } catch (const std::invalid_argument& e) {
-    result.summary.bend_message = e.what();
+  if (result.arm.frames.size() < 2) {
+    result.bend.reason = "fewer than two frames were reconstructed";
+    return;
   }
+  result.bend = TrackBend(result.arm, p.options.bend);
 }
 
 const char* SourceName(WeightSource source) { return source == WeightSource::kUser ? "user" : "data"; }

@@ -134,7 +134,6 @@ struct ReconstructionSummary {
   double wall_seconds = 0.0;
   double pilot_seconds = 0.0;  // part of wall_seconds spent choosing weights.
   std::string message;        // empty, or why nothing could be reconstructed.
-  std::string bend_message;   // empty, or why the bend could not be tracked.
 
   // One line: frames, weights, noise, time.
   std::string BriefReport() const;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <optional>
+#include <string>
 
+#include "core/check.h"
 #include "core/statistics.h"
 
 namespace octoarm {
@@ -106,14 +108,16 @@ double MedianStep(const std::vector<double>& t) {
   return Median(std::move(steps));
 }
 
-std::vector<double> FilterSeries(const std::vector<double>& t, const std::vector<double>& v,
-                                 const LowPassOptions& filter) {
+// The zero-phase low-pass of a series sampled at the frames' median step;
+// nullopt (with the reason) when the frame rate is too low for the cutoff.
+std::optional<std::vector<double>> FilterSeries(const std::vector<double>& t, const std::vector<double>& v,
+                                                const LowPassOptions& filter, std::string* reason) {
   if (v.size() < 2) return v;
   const double rate = 1.0 / MedianStep(t);
   if (!(filter.cutoff_hz < rate / 2)) {
-    throw std::invalid_argument("bend: a " + std::to_string(filter.cutoff_hz) + " Hz low-pass needs more than " +
-                                std::to_string(2 * filter.cutoff_hz) + " frames per second, got " +
-                                std::to_string(rate));
+    *reason = "a " + FormatNumber(filter.cutoff_hz) + " Hz low-pass needs more than " +
+              FormatNumber(2 * filter.cutoff_hz) + " frames per second, got " + FormatNumber(rate);
+    return std::nullopt;
   }
   return LowPassZeroPhase(v, rate, filter);
 }
@@ -159,116 +163,161 @@ bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<dou
   return true;
 }
 
-BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
-  if (!(options.line_fit_half_window_periods >= 0)) {
-    throw std::invalid_argument("bend: line_fit_half_window_periods = " +
-                                std::to_string(options.line_fit_half_window_periods) + ", must be >= 0");
+void BendOptions::Check(const OptionsCheck& check) const {
+  check.NonNegative("line_fit_half_window_periods", line_fit_half_window_periods)
+      .Within("min_peak_fraction", min_peak_fraction, 0, 1)
+      .Between("onset_fraction", onset_fraction, 0, 1);
+}
+
+namespace {
+
+// Each frame's interior curvature peak, and the largest of the series: the
+// scale for "is there a bend".
+struct FramePeaks {
+  std::vector<char> has_peak;
+  std::vector<double> s, kappa;
+  double largest = 0.0;
+};
+FramePeaks FindFramePeaks(const ArmTrajectory& trajectory) {
+  const std::size_t frames = trajectory.frames.size();
+  FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
+  for (std::size_t k = 0; k < frames; ++k) {
+    peaks.has_peak[k] = InteriorCurvaturePeak(trajectory.s_m, trajectory.frames[k].kappa_per_m, peaks.s[k], peaks.kappa[k]);
+    if (peaks.has_peak[k]) peaks.largest = std::max(peaks.largest, std::abs(peaks.kappa[k]));
   }
-  BendTrack track;
+  return peaks;
+}
+
+// The segment of every frame (-1: no bend): frame k+1 continues frame k when
+// each peak is the other frame's local maximum nearest to it (mutual nearest
+// neighbours). Returns the number of segments.
+int AssignSegments(const ArmTrajectory& trajectory, const FramePeaks& peaks, const BendOptions& options,
+                   std::vector<int>& segment_of) {
   const std::vector<double>& grid = trajectory.s_m;
   const std::size_t frames = trajectory.frames.size();
-
-  // Largest interior peak of the whole series: the scale for "is there a bend".
-  double largest = 0.0;
-  std::vector<char> has_peak(frames, 0);
-  std::vector<double> peak_s(frames, 0.0), peak_kappa(frames, 0.0);
-  for (std::size_t k = 0; k < frames; ++k) {
-    has_peak[k] = InteriorCurvaturePeak(grid, trajectory.frames[k].kappa_per_m, peak_s[k], peak_kappa[k]);
-    if (has_peak[k]) largest = std::max(largest, std::abs(peak_kappa[k]));
-  }
-  if (largest == 0.0) return track;
-  const double floor = options.min_peak_fraction * largest;
-
-  // Split into segments: frame k+1 continues frame k when each peak is the
-  // other frame's local maximum nearest to it (mutual nearest neighbours).
+  const double floor = options.min_peak_fraction * peaks.largest;
   std::vector<std::vector<double>> bends(frames);  // each frame's bends (LocalPeaks).
   for (std::size_t k = 0; k < frames; ++k) {
     bends[k] = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor, options.min_peak_fraction);
   }
-  std::vector<int> segment_of(frames, -1);
+  segment_of.assign(frames, -1);
   int segments = 0;
+  const double tolerance = 1.0001 * (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
   for (std::size_t k = 0; k < frames; ++k) {
-    if (!has_peak[k] || std::abs(peak_kappa[k]) < floor) continue;
+    if (!peaks.has_peak[k] || std::abs(peaks.kappa[k]) < floor) continue;
     bool continues = false;
-    if (k > 0 && segment_of[k - 1] >= 0) {
-      const std::vector<double>& here = bends[k];
-      const std::vector<double>& before = bends[k - 1];
-      if (!here.empty() && !before.empty()) {
-        const double forward = Nearest(here, peak_s[k - 1]);
-        const double backward = Nearest(before, peak_s[k]);
-        const double tolerance = 1.0001 * (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
-        continues = std::abs(forward - peak_s[k]) <= tolerance && std::abs(backward - peak_s[k - 1]) <= tolerance;
-      }
+    if (k > 0 && segment_of[k - 1] >= 0 && !bends[k].empty() && !bends[k - 1].empty()) {
+      const double forward = Nearest(bends[k], peaks.s[k - 1]);
+      const double backward = Nearest(bends[k - 1], peaks.s[k]);
+      continues = std::abs(forward - peaks.s[k]) <= tolerance && std::abs(backward - peaks.s[k - 1]) <= tolerance;
     }
     segment_of[k] = continues ? segment_of[k - 1] : segments++;
   }
+  return segments;
+}
 
-  // Speeds within each segment of at least two frames.
-  std::vector<std::size_t> lengths(segments, 0);
-  for (int id : segment_of) {
-    if (id >= 0) ++lengths[id];
+// One segment's bend point (line fit of the peaks), speeds and low-passes.
+struct SegmentTrack {
+  std::vector<double> t, s_peak, kappa, speed, material;
+  LineFit s, x, y;
+  std::vector<double> filtered, material_filtered;
+};
+std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const FramePeaks& peaks,
+                                         const std::vector<std::size_t>& members, const BendOptions& options,
+                                         std::string* reason) {
+  const std::vector<double>& grid = trajectory.s_m;
+  SegmentTrack track;
+  std::vector<double> x_peak, y_peak;
+  for (std::size_t k : members) {
+    const ArmFrame& frame = trajectory.frames[k];
+    track.t.push_back(frame.t_s);
+    track.s_peak.push_back(peaks.s[k]);
+    x_peak.push_back(Interpolate(grid, frame.x_m, peaks.s[k]));
+    y_peak.push_back(Interpolate(grid, frame.y_m, peaks.s[k]));
+    track.kappa.push_back(peaks.kappa[k]);
   }
+  // The window in frames: the nearest whole number to the half-width over
+  // the frame step (3 at 30 frames/s and at 29.97).
+  const std::size_t window = static_cast<std::size_t>(
+      std::lround(options.line_fit_half_window_periods / options.filter.cutoff_hz / MedianStep(track.t)));
+  track.s = LocalLineFit(track.t, track.s_peak, window);
+  track.x = LocalLineFit(track.t, x_peak, window);
+  track.y = LocalLineFit(track.t, y_peak, window);
+  for (std::size_t j = 0; j < track.t.size(); ++j) {
+    track.speed.push_back(std::hypot(track.x.slope[j], track.y.slope[j]));
+    track.material.push_back(MaterialVelocity(trajectory, members[j], track.s.value[j]).norm());
+  }
+  std::optional<std::vector<double>> filtered = FilterSeries(track.t, track.speed, options.filter, reason);
+  std::optional<std::vector<double>> material_filtered = FilterSeries(track.t, track.material, options.filter, reason);
+  if (!filtered || !material_filtered) return std::nullopt;
+  track.filtered = std::move(*filtered);
+  track.material_filtered = std::move(*material_filtered);
+  return track;
+}
+
+// The main segment's peak of the filtered speed, and the movement's onset
+// and end around it.
+void SetMainSegment(const SegmentTrack& segment, int id, double onset_fraction, BendTrack& track) {
+  const std::vector<double>& filtered = segment.filtered;
+  const std::size_t peak = static_cast<std::size_t>(std::max_element(filtered.begin(), filtered.end()) - filtered.begin());
+  track.main_segment = id;
+  track.peak_speed_m_per_s = filtered[peak];
+  track.peak_time_s = segment.t[peak];
+  const double threshold = onset_fraction * filtered[peak];
+  std::size_t onset = peak, end = peak;
+  while (onset > 0 && filtered[onset - 1] >= threshold) --onset;
+  while (end + 1 < filtered.size() && filtered[end + 1] >= threshold) ++end;
+  track.onset_time_s = segment.t[onset];
+  track.end_time_s = segment.t[end];
+}
+
+void AppendSegment(const SegmentTrack& segment, int id, BendTrack& track) {
+  for (std::size_t j = 0; j < segment.t.size(); ++j) {
+    track.t_s.push_back(segment.t[j]);
+    track.s_m.push_back(segment.s.value[j]);
+    track.s_peak_m.push_back(segment.s_peak[j]);
+    track.x_m.push_back(segment.x.value[j]);
+    track.y_m.push_back(segment.y.value[j]);
+    track.kappa_per_m.push_back(segment.kappa[j]);
+    track.segment.push_back(id);
+    track.speed_m_per_s.push_back(segment.speed[j]);
+    track.speed_filtered_m_per_s.push_back(segment.filtered[j]);
+    track.arclength_speed_m_per_s.push_back(segment.s.slope[j]);
+    track.material_speed_m_per_s.push_back(segment.material[j]);
+    track.material_speed_filtered_m_per_s.push_back(segment.material_filtered[j]);
+  }
+}
+
+}  // namespace
+
+BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
+  options.Check();
+  BendTrack track;
+  const FramePeaks peaks = FindFramePeaks(trajectory);
+  if (peaks.largest == 0.0) {
+    track.reason = "no frame has an interior curvature peak";
+    return track;
+  }
+  std::vector<int> segment_of;
+  const int segments = AssignSegments(trajectory, peaks, options, segment_of);
+  // Speeds within each segment of at least two frames; the main segment has the most.
   int next_id = 0;
   std::size_t main_length = 0;
   for (int id = 0; id < segments; ++id) {
-    if (lengths[id] < 2) continue;
     std::vector<std::size_t> members;
-    std::vector<double> t, s_peak, x_peak, y_peak, kappa;
-    for (std::size_t k = 0; k < frames; ++k) {
-      if (segment_of[k] != id) continue;
-      const ArmFrame& frame = trajectory.frames[k];
-      members.push_back(k);
-      t.push_back(frame.t_s);
-      s_peak.push_back(peak_s[k]);
-      x_peak.push_back(Interpolate(grid, frame.x_m, peak_s[k]));
-      y_peak.push_back(Interpolate(grid, frame.y_m, peak_s[k]));
-      kappa.push_back(peak_kappa[k]);
+    for (std::size_t k = 0; k < segment_of.size(); ++k) {
+      if (segment_of[k] == id) members.push_back(k);
     }
-    // The window in frames: the nearest whole number to the half-width
-    // over the frame step (3 at 30 frames/s and at 29.97).
-    const std::size_t window = t.size() < 2 ? 0
-        : static_cast<std::size_t>(std::lround(options.line_fit_half_window_periods / options.filter.cutoff_hz /
-                                               MedianStep(t)));
-    const LineFit fs = LocalLineFit(t, s_peak, window), fx = LocalLineFit(t, x_peak, window),
-                  fy = LocalLineFit(t, y_peak, window);
-    const std::vector<double>& s = fs.value;
-    std::vector<double> speed(t.size()), material(t.size());
-    for (std::size_t j = 0; j < t.size(); ++j) {
-      speed[j] = std::hypot(fx.slope[j], fy.slope[j]);
-      material[j] = MaterialVelocity(trajectory, members[j], s[j]).norm();
+    if (members.size() < 2) continue;
+    const std::optional<SegmentTrack> segment = TrackSegment(trajectory, peaks, members, options, &track.reason);
+    if (!segment) return BendTrack{.reason = track.reason};
+    if (members.size() > main_length) {
+      main_length = members.size();
+      SetMainSegment(*segment, next_id, options.onset_fraction, track);
     }
-    const std::vector<double> filtered = FilterSeries(t, speed, options.filter);
-    const std::vector<double> material_filtered = FilterSeries(t, material, options.filter);
-
-    if (t.size() > main_length) {
-      main_length = t.size();
-      track.main_segment = next_id;
-      const auto peak = std::max_element(filtered.begin(), filtered.end()) - filtered.begin();
-      track.peak_speed_m_per_s = filtered[peak];
-      track.peak_time_s = t[peak];
-      const double threshold = options.onset_fraction * filtered[peak];
-      std::size_t onset = static_cast<std::size_t>(peak), end = static_cast<std::size_t>(peak);
-      while (onset > 0 && filtered[onset - 1] >= threshold) --onset;
-      while (end + 1 < t.size() && filtered[end + 1] >= threshold) ++end;
-      track.onset_time_s = t[onset];
-      track.end_time_s = t[end];
-    }
-    for (std::size_t j = 0; j < t.size(); ++j) {
-      track.t_s.push_back(t[j]);
-      track.s_m.push_back(s[j]);
-      track.s_peak_m.push_back(s_peak[j]);
-      track.x_m.push_back(fx.value[j]);
-      track.y_m.push_back(fy.value[j]);
-      track.kappa_per_m.push_back(kappa[j]);
-      track.segment.push_back(next_id);
-      track.speed_m_per_s.push_back(speed[j]);
-      track.speed_filtered_m_per_s.push_back(filtered[j]);
-      track.arclength_speed_m_per_s.push_back(fs.slope[j]);
-      track.material_speed_m_per_s.push_back(material[j]);
-      track.material_speed_filtered_m_per_s.push_back(material_filtered[j]);
-    }
-    ++next_id;
+    AppendSegment(*segment, next_id++, track);
   }
+  if (track.main_segment < 0) track.reason = "no bend lasts two frames";
   return track;
 }
 
@@ -280,7 +329,8 @@ PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vec
     series.s_m.push_back(s_m[k]);
     series.speed_m_per_s.push_back(MaterialVelocity(trajectory, k, s_m[k]).norm());
   }
-  series.speed_filtered_m_per_s = FilterSeries(series.t_s, series.speed_m_per_s, filter);
+  std::optional<std::vector<double>> filtered = FilterSeries(series.t_s, series.speed_m_per_s, filter, &series.reason);
+  if (filtered) series.speed_filtered_m_per_s = std::move(*filtered);
   return series;
 }
 

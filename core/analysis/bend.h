@@ -10,9 +10,11 @@
 // bend takes over. A jump is never differentiated into a speed: the track
 // splits into segments there, and speeds are computed within segments only.
 
+#include <string>
 #include <vector>
 
 #include "core/analysis/signal.h"
+#include "core/check.h"
 #include "core/trajectory.h"
 
 namespace octoarm {
@@ -39,6 +41,9 @@ struct BendOptions {
   // Below half a frame: the frames' own peaks and differences to the
   // neighbours.
   double line_fit_half_window_periods = 0.1;
+
+  // Throws InputError naming the field.
+  void Check(const OptionsCheck& check = OptionsCheck("bend options")) const;
 };
 
 // One value per frame that has a bend and belongs to a segment of two or
@@ -58,24 +63,28 @@ struct BendTrack {
   std::vector<double> material_speed_m_per_s;   // |r_t| of the material point at s_m.
   std::vector<double> material_speed_filtered_m_per_s;
 
-  // The main segment (most frames) and its filtered profile.
-  int main_segment = -1;  // -1: no bend was found.
+  // The main segment (most frames) and its filtered profile; files write
+  // these as null when there is none.
+  int main_segment = -1;  // -1: no bend was found; `reason` says why.
   double peak_speed_m_per_s = 0.0;
   double peak_time_s = 0.0;
   double onset_time_s = 0.0;
   double end_time_s = 0.0;
+  std::string reason;  // why there is no main segment; empty when there is one.
 };
 
 // Tracks the bend over `trajectory`. Material velocities come from the
-// frames' vx/vy when present, else from central differences in time.
-// Throws std::invalid_argument when the frame rate is too low for the filter
-// or line_fit_half_window_periods is negative.
+// frames' vx/vy when present, else from central differences in time. No
+// bend, or a frame rate too low for the filter, is an outcome: an empty
+// track with its `reason`. Throws InputError for bad options only.
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
 
 // The speed of the material point at arc length `s_m[k]` in frame k (for
 // the simulation: s_bar, the authors' "bend velocity"), and its low-pass.
 struct PointSpeedSeries {
-  std::vector<double> t_s, s_m, speed_m_per_s, speed_filtered_m_per_s;
+  std::vector<double> t_s, s_m, speed_m_per_s;
+  std::vector<double> speed_filtered_m_per_s;  // empty when the frame rate is too low for the filter...
+  std::string reason;                          // ...and why.
 };
 PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
                                  const LowPassOptions& filter = {});

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+#include "tests/testing/input_error.h"
+
 namespace octoarm {
 namespace {
 
@@ -102,7 +105,8 @@ TEST(TrackBend, ANoisyLastFrameMovesTheEndOfTheProfileLittle) {
   EXPECT_LT(std::abs(fitted.s_m.back() - (0.05 + c)), 0.0012);
   BendOptions negative;
   negative.line_fit_half_window_periods = -0.1;
-  EXPECT_THROW(TrackBend(trajectory, negative), std::invalid_argument);
+  EXPECT_EQ(testing::InputErrorOf([&] { TrackBend(trajectory, negative); }),
+            "bend options: line_fit_half_window_periods: must be >= 0, got -0.1");
   // Away from the end both follow the bump.
   EXPECT_NEAR(fitted.speed_filtered_m_per_s[10], c, 0.05 * c);
   EXPECT_NEAR(fitted.arclength_speed_m_per_s[10], c, 0.02 * c);
@@ -273,6 +277,23 @@ TEST(TrackBend, StraightArmHasNoBend) {
   const BendTrack track = TrackBend(trajectory);
   EXPECT_TRUE(track.t_s.empty());
   EXPECT_EQ(track.main_segment, -1);
+  EXPECT_EQ(track.reason, "no frame has an interior curvature peak");
+}
+
+TEST(TrackBend, AFrameRateTooLowForTheFilterIsAnOutcomeNotAFailure) {
+  // One frame per second cannot carry a 1 Hz low-pass: the bend moves, but
+  // its speeds are not defined, and the track says why instead of throwing.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k < 10; ++k) trajectory.frames.push_back(MakeFrame(k, s, {{5.0, 0.05 + 0.01 * k, 0.012}}));
+  const BendTrack track = TrackBend(trajectory);
+  EXPECT_EQ(track.main_segment, -1);
+  EXPECT_TRUE(track.t_s.empty());
+  EXPECT_EQ(track.reason, "a 1 Hz low-pass needs more than 2 frames per second, got 1");
+  const PointSpeedSeries at_fixed_s = MaterialSpeedAt(trajectory, std::vector<double>(10, 0.1));
+  EXPECT_EQ(at_fixed_s.speed_m_per_s.size(), 10u);
+  EXPECT_TRUE(at_fixed_s.speed_filtered_m_per_s.empty());
+  EXPECT_EQ(at_fixed_s.reason, track.reason);
 }
 
 }  // namespace

@@ -29,7 +29,9 @@ nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory) {
 }
 
 nlohmann::json BendToJson(const BendTrack& bend) {
-  return {{"t", bend.t_s},
+  const bool found = bend.main_segment >= 0;
+  auto if_found = [&](auto value) { return found ? nlohmann::json(value) : nlohmann::json(nullptr); };
+  nlohmann::json out = {{"t", bend.t_s},
           {"s", bend.s_m},
           {"s_peak", bend.s_peak_m},
           {"x", bend.x_m},
@@ -41,11 +43,13 @@ nlohmann::json BendToJson(const BendTrack& bend) {
           {"arclength_speed", bend.arclength_speed_m_per_s},
           {"material_speed", bend.material_speed_m_per_s},
           {"material_speed_filtered", bend.material_speed_filtered_m_per_s},
-          {"main_segment", bend.main_segment},
-          {"peak_speed", bend.peak_speed_m_per_s},
-          {"peak_time", bend.peak_time_s},
-          {"onset_time", bend.onset_time_s},
-          {"end_time", bend.end_time_s}};
+          {"main_segment", if_found(bend.main_segment)},
+          {"peak_speed", if_found(bend.peak_speed_m_per_s)},
+          {"peak_time", if_found(bend.peak_time_s)},
+          {"onset_time", if_found(bend.onset_time_s)},
+          {"end_time", if_found(bend.end_time_s)}};
+  if (!found) out["reason"] = bend.reason;
+  return out;
 }
 
 BendTrack LoadBend(const std::string& path) {
@@ -68,7 +72,7 @@ BendTrack LoadBend(const std::string& path) {
   BendTrack track;
   track.t_s = numbers("t");
   track.s_m = numbers("s");
-  // Files written before the line fit have only the peaks, in "s".
+  // s_peak is optional: without it the frames' peaks are taken as the bend point.
   track.s_peak_m = bend.raw().contains("s_peak") ? numbers("s_peak") : track.s_m;
   track.x_m = numbers("x");
   track.y_m = numbers("y");
@@ -84,6 +88,11 @@ BendTrack LoadBend(const std::string& path) {
     if (series->size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
   }
   if (track.segment.size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
+  if (field("main_segment").IsNull()) {
+    const auto reason = bend.raw().find("reason");
+    track.reason = reason != bend.raw().end() && reason->is_string() ? reason->get<std::string>() : "no bend";
+    return track;
+  }
   track.main_segment = field("main_segment").Integer();
   track.peak_speed_m_per_s = field("peak_speed").Number();
   track.peak_time_s = field("peak_time").Number();
