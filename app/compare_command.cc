@@ -10,7 +10,7 @@
 
 namespace octoarm::app {
 
-int RunCompare(int argc, char** argv) {
+int CompareMain(int argc, char** argv) {
   CLI::App app("Compare a session's reconstructed bend movement with a simulation; writes comparison.json and "
                "report.html into --out (reconstructing and simulating first when needed).",
                "octoarm compare");

@@ -6,6 +6,7 @@
 
 #include "app/cli.h"
 #include "app/scenario_file.h"
+#include "app/stage_files.h"
 #include "app/commands.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
@@ -14,7 +15,7 @@
 
 namespace octoarm::app {
 
-int RunEquilibrium(int argc, char** argv) {
+int EquilibriumMain(int argc, char** argv) {
   CLI::App app("Solve the static equilibrium of the closed loop (eqs. 10-11); writes equilibrium.json into --out.",
                "octoarm equilibrium");
   CommonOptions common;
@@ -37,29 +38,8 @@ int RunEquilibrium(int argc, char** argv) {
     }
     log::Info("equilibrium {}: s_bar = {:.4f} m, {} root(s)", scenario.name, solution.s_bar_m,
               solution.s_bar_roots_m.size());
-    nlohmann::json body = {
-        {"s", solution.s_m},
-        {"x", solution.x_m},
-        {"y", solution.y_m},
-        {"theta", solution.theta_rad},
-        {"kappa", solution.kappa_per_m},
-        {"s_bar", solution.s_bar_m},
-        {"distance_to_target",
-         solution.distance_to_target_m ? nlohmann::json(*solution.distance_to_target_m) : nlohmann::json(nullptr)},
-        {"tip_alignment", solution.tip_alignment.value_or(0.0)},
-        {"s_bar_roots", solution.s_bar_roots_m},
-        {"indicator", solution.sharp_indicator ? "sharp" : "smooth"},
-        {"integration_steps", solution.integration_steps},
-        {"obstacles_ignored", solution.obstacles_ignored},
-        {"target_moving", solution.target_moving},
-        {"message", solution.message},
-        {"scenario", io::ScenarioToJson(scenario)}};
-    if (solution.closed_form) {
-      body["theta_closed_form"] = solution.closed_form->theta_rad;
-      body["closed_form_max_error"] = solution.closed_form->max_error_rad;
-    }
     const auto out = std::filesystem::path(common.out) / "equilibrium.json";
-    io::WriteJsonOutput(out, "equilibrium", std::move(body), {io::DescribeInput(scenario_path)});
+    io::WriteJsonOutput(out, "equilibrium", EquilibriumBody(scenario, solution), {io::DescribeInput(scenario_path)});
     std::printf("%s\n", out.string().c_str());
     return kExitSuccess;
   });

@@ -18,18 +18,18 @@ struct Command {
 
 // Commands appear here as their stages land.
 constexpr Command kCommands[] = {
-    {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::RunSimulate},
-    {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::RunEquilibrium},
-    {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::RunSynth},
+    {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::SimulateMain},
+    {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::EquilibriumMain},
+    {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::SynthMain},
     {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
-     octoarm::app::RunTrack},
+     octoarm::app::TrackMain},
     {"reconstruct", "smooth arm, curvature, bend point and speed of a session (reconstruction.json)",
-     octoarm::app::RunReconstruct},
+     octoarm::app::ReconstructMain},
     {"compare", "video against simulation: bend-speed profiles, metrics (comparison.json, report.html)",
-     octoarm::app::RunCompare},
-    {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunRun},
+     octoarm::app::CompareMain},
+    {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunMain},
     {"validate", "check a scenario file or a session folder and print the resolved values",
-     octoarm::app::RunValidate},
+     octoarm::app::ValidateMain},
 };
 
 void PrintUsage(std::FILE* stream) {

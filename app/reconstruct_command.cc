@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace octoarm::app {
 
-int RunReconstruct(int argc, char** argv) {
+int ReconstructMain(int argc, char** argv) {
   CLI::App app("Reconstruct the smooth arm (curvature, bend point, bend speed) of a session; writes "
                "reconstruction.json into --out, tracking first when --out has no tracking.json.",
                "octoarm reconstruct");

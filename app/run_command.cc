@@ -45,7 +45,7 @@ std::vector<fs::path> ExpandSessions(const std::vector<std::string>& arguments) 
 
 }  // namespace
 
-int RunRun(int argc, char** argv) {
+int RunMain(int argc, char** argv) {
   CLI::App app("Run every stage on one or more sessions (or folders of sessions): one sub-folder of --out per "
                "session with tracking.json, overlay.mp4, reconstruction.json, simulation.json, comparison.json and "
                "report.html, plus index.html over all sessions.",

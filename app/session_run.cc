@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "app/scenario_file.h"
+#include "app/stage_files.h"
 #include "app/simulation_run.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -24,23 +25,6 @@
 namespace fs = std::filesystem;
 
 namespace octoarm::app {
-namespace {
-
-// An unset value is "not defined" inside the stage; files say it with null.
-nlohmann::json NumberOrNull(std::optional<double> value) { return value ? nlohmann::json(*value) : nlohmann::json(nullptr); }
-
-nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values) {
-  nlohmann::json out = nlohmann::json::array();
-  for (std::optional<double> v : values) out.push_back(NumberOrNull(v));
-  return out;
-}
-
-const char* SourceName(reconstruction::WeightSource source) {
-  return source == reconstruction::WeightSource::kUser ? "user" : "data";
-}
-
-
-}  // namespace
 
 SessionInputs LoadSessionInputs(const std::string& folder) {
   SessionInputs inputs;
@@ -78,30 +62,8 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
   const tracking::TrackingResult result = tracking::TrackArm(
       inputs.session, inputs.marks ? &*inputs.marks : nullptr, options, overlay ? overlay_path.string() : "");
   progress.Finish();
-  nlohmann::json body = io::TrackToJson(result.track);
   const tracking::TrackingSummary& summary = result.summary;
-  nlohmann::json reasons = nlohmann::json::object();
-  for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
-  body["summary"] = {{"frames", summary.frames},
-                     {"ok_frames", summary.ok_frames},
-                     {"reasons", reasons},
-                     {"decode_errors", summary.decode_errors},
-                     {"tips_cut", summary.tips_cut},
-                     {"video_kind", summary.video_kind},
-                     {"background", summary.background},
-                     {"mean_threshold", summary.mean_threshold},
-                     {"base_direction_px", {summary.base_direction_px.x(), summary.base_direction_px.y()}},
-                     {"base_direction_fitted", summary.fitted_base_direction_px.has_value()},
-                     {"wall_seconds", summary.wall_seconds},
-                     {"frames_per_second", summary.frames_per_second}};
-  body["stage"] = io::StageToJson({"track",
-                                   summary.ok_frames > 0,
-                                   summary.BriefReport(),
-                                   summary.wall_seconds,
-                                   {{"frames", summary.frames},
-                                    {"frames ok", summary.ok_frames},
-                                    {"frames per second", summary.frames_per_second}}});
-  io::WriteJsonOutput(out / "tracking.json", "tracking", std::move(body), inputs.records);
+  io::WriteJsonOutput(out / "tracking.json", "tracking", TrackingBody(result), inputs.records);
   if (summary.ok_frames == 0) log::Warning("no frame of {} could be tracked", inputs.session.folder);
   return result.track;
 }
@@ -136,64 +98,12 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
     throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");
   }
 
-  nlohmann::json body = io::TrajectoryToJson(result.arm);
-  for (std::size_t k = 0; k < result.arm.frames.size(); ++k) {
-    nlohmann::json& frame = body["frames"][k];
-    frame["index"] = result.frame_index[k];
-    frame["bridged"] = static_cast<bool>(result.bridged[k]);
-    frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
-  }
-  body["bend"] = io::BendToJson(result.bend);
-  body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
-                     {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
-                     {"chi_u", NumberOrNull(summary.chi_u_n_m4)},
-                     {"chi_r_source", SourceName(summary.chi_r_source)},
-                     {"chi_c_source", SourceName(summary.chi_c_source)},
-                     {"chi_u_source", SourceName(summary.chi_u_source)},
-                     {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
-                     {"mark_noise", NumberOrNull(summary.mark_noise_m)},
-                     {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
-                     {"weight_rule", summary.weight_rule},
-                     {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
-                     {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
-                     {"frames_fitted", summary.frames_fitted},
-                     {"frames_bridged", summary.frames_bridged},
-                     {"frames_skipped", summary.frames_skipped},
-                     {"frames_unconverged", summary.frames_unconverged},
-                     {"wall_seconds", summary.wall_seconds}};
-  body["stage"] = io::StageToJson({"reconstruct",
-                                   true,
-                                   summary.BriefReport(),
-                                   summary.wall_seconds,
-                                   {{"frames fitted", summary.frames_fitted},
-                                    {"frames bridged", summary.frames_bridged},
-                                    {"chi_r [N/m]", summary.chi_r_n_per_m.value()},
-                                    {"chi_c [N/m]", summary.chi_c_n_per_m.value()},
-                                    {"chi_u [N m^4]", summary.chi_u_n_m4.value()}}});
   std::vector<io::InputRecord> records = inputs.records;
   records.push_back(io::DescribeInput(tracking_file));
-  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", std::move(body), records);
+  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", ReconstructionBody(result), records);
 }
-
 
 namespace {
-
-nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
-  return {{"t", p.t_s},
-          {"speed_filtered", p.speed_filtered_m_per_s},
-          {"t_norm", p.t_norm},
-          {"speed_norm", p.speed_norm},
-          {"peak_speed", p.peak_speed_m_per_s},
-          {"peak_time", p.peak_time_s},
-          {"onset", p.onset_s},
-          {"duration", p.duration_s},
-          {"bell_fit",
-           {{"peak", p.bell_fit.peak_m_per_s},
-            {"center", p.bell_fit.center_s},
-            {"width", p.bell_fit.width_s},
-            {"r2", p.bell_fit.r2},
-            {"bell", p.bell_fit.bell}}}};
-}
 
 // The simulation.json to compare with, simulating the session's scenario when needed.
 fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const std::optional<std::string>& sim_dir,
@@ -220,7 +130,7 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     throw std::runtime_error(*session.simulation + ": the simulation diverged");
   }
   const fs::path file = out / "simulation.json";
-  io::WriteJsonOutput(file, "simulation", SimulationToJson(scenario, run), {io::DescribeInput(*session.simulation)});
+  io::WriteJsonOutput(file, "simulation", SimulationBody(scenario, run.options, run.result), {io::DescribeInput(*session.simulation)});
   return file;
 }
 
@@ -242,17 +152,7 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   const compare::ComparisonResult& result = *comparison.result;
   const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),
                                                 io::DescribeInput(simulation_file)};
-  nlohmann::json body = {{"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend"
-                                                                                    : "bend_point_speed"},
-                         {"experiment", ProfileToJson(result.experiment)},
-                         {"simulation", ProfileToJson(result.simulation)},
-                         {"metrics",
-                          {{"correlation", result.metrics.correlation},
-                           {"nrmse", result.metrics.nrmse},
-                           {"peak_time_shift", result.metrics.peak_time_shift},
-                           {"peak_time_shift_s", result.metrics.peak_time_shift_s},
-                           {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
-  io::WriteJsonOutput(out / "comparison.json", "comparison", std::move(body), records);
+  io::WriteJsonOutput(out / "comparison.json", "comparison", ComparisonBody(result), records);
 
   const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
   const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());

@@ -2,7 +2,7 @@
 // The video side of a session for the commands: reading its inputs once,
 // provenance records, and tracking with tracking.json and overlay.mp4
 // written into the output folder. Shared by `track`, `reconstruct` (which
-// tracks first when tracking.json is missing) and later `run`.
+// tracks first when tracking.json is missing), `compare` and `run`.
 
 #include <filesystem>
 #include <optional>

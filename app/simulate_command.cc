@@ -6,6 +6,7 @@
 
 #include "app/cli.h"
 #include "app/scenario_file.h"
+#include "app/stage_files.h"
 #include "app/commands.h"
 #include "app/simulation_run.h"
 #include "core/io/output_writer.h"
@@ -13,7 +14,7 @@
 
 namespace octoarm::app {
 
-int RunSimulate(int argc, char** argv) {
+int SimulateMain(int argc, char** argv) {
   CLI::App app("Simulate the arm under the sensory feedback law; writes simulation.json into --out.",
                "octoarm simulate");
   CommonOptions common;
@@ -28,7 +29,7 @@ int RunSimulate(int argc, char** argv) {
     const SimulationRun run = RunSimulation(scenario, common.quiet);
     if (run.result.summary.diverged) return ReportDivergence(run.result.summary, "no simulation.json was written");
     const auto out = std::filesystem::path(common.out) / "simulation.json";
-    io::WriteJsonOutput(out, "simulation", SimulationToJson(scenario, run), {io::DescribeInput(scenario_path)});
+    io::WriteJsonOutput(out, "simulation", SimulationBody(scenario, run.options, run.result), {io::DescribeInput(scenario_path)});
     std::printf("%s\n", out.string().c_str());
     return kExitSuccess;
   });

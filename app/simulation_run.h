@@ -1,7 +1,7 @@
 #pragma once
 // Running a scenario's simulation for a command: progress on the terminal,
 // the one-line report, and the divergence message of SPEC.md. Shared by
-// `simulate`, `synth` and (later) `compare`/`run`.
+// `simulate`, `synth`, `compare` and `run`.
 
 #include <string>
 
@@ -24,9 +24,5 @@ SimulationRun RunSimulation(const Scenario& scenario, bool quiet);
 // Prints "error: simulation diverged at t = ... s (...)" with a hint and
 // what was not written; returns the failure exit code.
 int ReportDivergence(const simulation::SimulationSummary& summary, const std::string& not_written);
-
-// simulation.json's body: s, frames, bend (with s_bar_speed), summary, the
-// resolved scenario and solver settings.
-nlohmann::json SimulationToJson(const Scenario& scenario, const SimulationRun& run);
 
 }  // namespace octoarm::app

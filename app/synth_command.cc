@@ -19,7 +19,7 @@
 
 namespace octoarm::app {
 
-int RunSynth(int argc, char** argv) {
+int SynthMain(int argc, char** argv) {
   CLI::App app("Simulate a scenario and render it into a session folder (video, markers.csv, session.json, "
                "truth.json) in --out.",
                "octoarm synth");

@@ -9,7 +9,7 @@
 
 namespace octoarm::app {
 
-int RunTrack(int argc, char** argv) {
+int TrackMain(int argc, char** argv) {
   CLI::App app("Track the arm's centerline in every frame of a session; writes tracking.json and overlay.mp4 "
                "into --out.",
                "octoarm track");

@@ -15,7 +15,7 @@
 
 namespace octoarm::app {
 
-int RunValidate(int argc, char** argv) {
+int ValidateMain(int argc, char** argv) {
   CLI::App app("Check a scenario file or a session folder; print the resolved values as JSON.", "octoarm validate");
   CommonOptions common;
   std::string path;

@@ -1,0 +1,207 @@
+#include "app/stage_files.h"
+
+#include "core/io/scenario_io.h"
+#include "core/io/stage_io.h"
+#include "core/io/tracking_io.h"
+#include "core/io/trajectory_io.h"
+
+namespace octoarm::app {
+namespace {
+
+// An unset value is "not defined" inside the stage; files say it with null.
+nlohmann::json NumberOrNull(std::optional<double> value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::optional<double> v : values) out.push_back(NumberOrNull(v));
+  return out;
+}
+
+const char* SourceName(reconstruction::WeightSource source) {
+  return source == reconstruction::WeightSource::kUser ? "user" : "data";
+}
+
+nlohmann::json SummaryToJson(const Scenario& scenario, const simulation::SimulationResult& result) {
+  const simulation::SimulationSummary& summary = result.summary;
+  const ArmFrame& last = result.trajectory.frames.back();
+  return {{"final_distance_to_target", NumberOrNull(summary.final_distance_to_target_m)},
+          {"final_s_bar", scenario.target ? NumberOrNull(summary.final_s_bar_m) : nlohmann::json(nullptr)},
+          {"tip", {last.x_m.back(), last.y_m.back()}},
+          {"reached", summary.reached},
+          {"steps", summary.steps},
+          {"rejected_steps", summary.rejected_steps},
+          {"newton_iterations", summary.newton_iterations},
+          {"min_step", summary.min_step_s},
+          {"max_step", summary.max_step_s},
+          {"wall_seconds", summary.wall_seconds},
+          {"real_time_factor", summary.wall_seconds > 0 ? NumberOrNull(summary.simulated_s / summary.wall_seconds)
+                                                        : nlohmann::json(nullptr)},
+          {"max_penetration_ratio", summary.max_penetration_ratio},
+          {"warnings", summary.warnings}};
+}
+
+// The solver settings actually used, for provenance next to the scenario.
+nlohmann::json SolverToJson(const simulation::SimulationOptions& options) {
+  return {{"contact_stiffness", options.contact_stiffness_n_per_m},
+          {"contact_damping_ratio", options.contact_damping_ratio},
+          {"blowup_penetration_ratio", options.blowup_penetration_ratio},
+          {"initial_step", options.initial_step_s},
+          {"min_step", options.min_step_s},
+          {"max_step", NumberOrNull(options.max_step_s)},  // null: the output interval.
+          {"max_newton_iterations", options.max_newton_iterations}};
+}
+
+nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
+  return {{"t", p.t_s},
+          {"speed_filtered", p.speed_filtered_m_per_s},
+          {"t_norm", p.t_norm},
+          {"speed_norm", p.speed_norm},
+          {"peak_speed", p.peak_speed_m_per_s},
+          {"peak_time", p.peak_time_s},
+          {"onset", p.onset_s},
+          {"duration", p.duration_s},
+          {"bell_fit",
+           {{"peak", p.bell_fit.peak_m_per_s},
+            {"center", p.bell_fit.center_s},
+            {"width", p.bell_fit.width_s},
+            {"r2", p.bell_fit.r2},
+            {"bell", p.bell_fit.bell}}}};
+}
+
+}  // namespace
+
+nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
+  const tracking::TrackingSummary& summary = result.summary;
+  nlohmann::json body = io::TrackToJson(result.track);
+  nlohmann::json reasons = nlohmann::json::object();
+  for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
+  body["summary"] = {{"frames", summary.frames},
+                     {"ok_frames", summary.ok_frames},
+                     {"reasons", reasons},
+                     {"decode_errors", summary.decode_errors},
+                     {"tips_cut", summary.tips_cut},
+                     {"video_kind", summary.video_kind},
+                     {"background", summary.background},
+                     {"mean_threshold", summary.mean_threshold},
+                     {"base_direction_px", {summary.base_direction_px.x(), summary.base_direction_px.y()}},
+                     {"base_direction_fitted", summary.fitted_base_direction_px.has_value()},
+                     {"wall_seconds", summary.wall_seconds},
+                     {"frames_per_second", summary.frames_per_second}};
+  body["stage"] = io::StageToJson({"track",
+                                   summary.ok_frames > 0,
+                                   summary.BriefReport(),
+                                   summary.wall_seconds,
+                                   {{"frames", summary.frames},
+                                    {"frames ok", summary.ok_frames},
+                                    {"frames per second", summary.frames_per_second}}});
+  return body;
+}
+
+nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& result) {
+  const reconstruction::ReconstructionSummary& summary = result.summary;
+  nlohmann::json body = io::TrajectoryToJson(result.arm);
+  for (std::size_t k = 0; k < result.arm.frames.size(); ++k) {
+    nlohmann::json& frame = body["frames"][k];
+    frame["index"] = result.frame_index[k];
+    frame["bridged"] = static_cast<bool>(result.bridged[k]);
+    frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
+  }
+  body["bend"] = io::BendToJson(result.bend);
+  body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
+                     {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
+                     {"chi_u", NumberOrNull(summary.chi_u_n_m4)},
+                     {"chi_r_source", SourceName(summary.chi_r_source)},
+                     {"chi_c_source", SourceName(summary.chi_c_source)},
+                     {"chi_u_source", SourceName(summary.chi_u_source)},
+                     {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
+                     {"mark_noise", NumberOrNull(summary.mark_noise_m)},
+                     {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
+                     {"weight_rule", summary.weight_rule},
+                     {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
+                     {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
+                     {"frames_fitted", summary.frames_fitted},
+                     {"frames_bridged", summary.frames_bridged},
+                     {"frames_skipped", summary.frames_skipped},
+                     {"frames_unconverged", summary.frames_unconverged},
+                     {"wall_seconds", summary.wall_seconds}};
+  body["stage"] = io::StageToJson({"reconstruct",
+                                   true,
+                                   summary.BriefReport(),
+                                   summary.wall_seconds,
+                                   {{"frames fitted", summary.frames_fitted},
+                                    {"frames bridged", summary.frames_bridged},
+                                    {"chi_r [N/m]", summary.chi_r_n_per_m.value()},
+                                    {"chi_c [N/m]", summary.chi_c_n_per_m.value()},
+                                    {"chi_u [N m^4]", summary.chi_u_n_m4.value()}}});
+  return body;
+}
+
+nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
+  return {{"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend"
+                                                                                    : "bend_point_speed"},
+                         {"experiment", ProfileToJson(result.experiment)},
+                         {"simulation", ProfileToJson(result.simulation)},
+                         {"metrics",
+                          {{"correlation", result.metrics.correlation},
+                           {"nrmse", result.metrics.nrmse},
+                           {"peak_time_shift", result.metrics.peak_time_shift},
+                           {"peak_time_shift_s", result.metrics.peak_time_shift_s},
+                           {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+}
+
+nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
+                              const simulation::SimulationResult& result) {
+  nlohmann::json body = io::TrajectoryToJson(result.trajectory);
+  body["bend"] = io::BendToJson(TrackBend(result.trajectory));
+  if (scenario.target && !scenario.target->AtInfinity()) {
+    // The authors' "bend velocity": the material speed of the point at s_bar.
+    std::vector<double> s_bar;
+    for (const ArmFrame& frame : result.trajectory.frames) s_bar.push_back(frame.s_bar_m);
+    const PointSpeedSeries at_s_bar = MaterialSpeedAt(result.trajectory, s_bar);
+    body["bend"]["s_bar_speed"] = {{"t", at_s_bar.t_s},
+                                   {"s", at_s_bar.s_m},
+                                   {"speed", at_s_bar.speed_m_per_s},
+                                   {"speed_filtered", at_s_bar.speed_filtered_m_per_s}};
+  }
+  body["summary"] = SummaryToJson(scenario, result);
+  body["scenario"] = io::ScenarioToJson(scenario);
+  body["solver"] = SolverToJson(options);
+  const simulation::SimulationSummary& summary = result.summary;
+  body["stage"] = io::StageToJson({"simulate",
+                                   !summary.diverged,
+                                   summary.BriefReport(),
+                                   summary.wall_seconds,
+                                   {{"steps", static_cast<double>(summary.steps)},
+                                    {"simulated seconds", summary.simulated_s},
+                                    {"final s_bar [m]", summary.final_s_bar_m}}});
+  return body;
+}
+
+nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution) {
+  nlohmann::json body = {
+      {"s", solution.s_m},
+      {"x", solution.x_m},
+      {"y", solution.y_m},
+      {"theta", solution.theta_rad},
+      {"kappa", solution.kappa_per_m},
+      {"s_bar", solution.s_bar_m},
+      {"distance_to_target",
+       solution.distance_to_target_m ? nlohmann::json(*solution.distance_to_target_m) : nlohmann::json(nullptr)},
+      {"tip_alignment", NumberOrNull(solution.tip_alignment)},
+      {"s_bar_roots", solution.s_bar_roots_m},
+      {"indicator", solution.sharp_indicator ? "sharp" : "smooth"},
+      {"integration_steps", solution.integration_steps},
+      {"obstacles_ignored", solution.obstacles_ignored},
+      {"target_moving", solution.target_moving},
+      {"message", solution.message},
+      {"scenario", io::ScenarioToJson(scenario)}};
+  if (solution.closed_form) {
+    body["theta_closed_form"] = solution.closed_form->theta_rad;
+    body["closed_form_max_error"] = solution.closed_form->max_error_rad;
+  }
+  return body;
+}
+
+}  // namespace octoarm::app

@@ -1,0 +1,30 @@
+#pragma once
+// Each stage's result as the body of its output file (SPEC.md "Outputs",
+// docs/formats.md): the one place where the stages' results become file
+// fields. An undefined value is written as null.
+
+#include <nlohmann/json.hpp>
+
+#include "compare/compare.h"
+#include "core/scenario.h"
+#include "reconstruction/reconstruction.h"
+#include "simulation/equilibrium.h"
+#include "simulation/simulation.h"
+#include "tracking/tracking.h"
+
+namespace octoarm::app {
+
+// tracking.json: frames, summary, stage.
+nlohmann::json TrackingBody(const tracking::TrackingResult& result);
+// reconstruction.json: s, frames (with index, bridged, fit_rms), bend, summary, stage.
+nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& result);
+// comparison.json: quantity, both profiles, metrics.
+nlohmann::json ComparisonBody(const compare::ComparisonResult& result);
+// simulation.json: s, frames, bend (with s_bar_speed), summary, the resolved
+// scenario and solver settings, stage.
+nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
+                              const simulation::SimulationResult& result);
+// equilibrium.json.
+nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);
+
+}  // namespace octoarm::app
