@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/statistics.h"
+
 namespace octoarm::compare {
 namespace {
 
@@ -16,14 +18,6 @@ double Interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y[i - 1] + f * (y[i] - y[i - 1]);
 }
 
-double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const Eigen::Map<const Eigen::VectorXd> x(a.data(), static_cast<Eigen::Index>(a.size()));
-  const Eigen::Map<const Eigen::VectorXd> y(b.data(), static_cast<Eigen::Index>(b.size()));
-  const Eigen::VectorXd dx = x.array() - x.mean();
-  const Eigen::VectorXd dy = y.array() - y.mean();
-  const double denominator = dx.norm() * dy.norm();
-  return denominator > 0 ? dx.dot(dy) / denominator : 0.0;
-}
 
 }  // namespace
 
@@ -124,7 +118,7 @@ Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulat
     squared += std::pow(ve.back() - vs.back(), 2);
   }
   ComparisonMetrics& m = result.metrics;
-  m.correlation = Pearson(ve, vs);
+  m.correlation = PearsonCorrelation(ve, vs);
   m.nrmse = std::sqrt(squared / options.grid_points);
   auto peak_norm = [](const SpeedProfile& p) { return p.duration_s > 0 ? (p.peak_time_s - p.onset_s) / p.duration_s : 0.0; };
   m.peak_time_shift = peak_norm(s) - peak_norm(e);

@@ -22,4 +22,20 @@ double MadSigma(const std::vector<double>& values) {
   return kMadToSigma * Median(std::move(deviations));
 }
 
+double PearsonCorrelation(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = std::min(x.size(), y.size());
+  if (n < 3) return 0.0;
+  double mx = 0, my = 0;
+  for (std::size_t j = 0; j < n; ++j) mx += x[j], my += y[j];
+  mx /= n;
+  my /= n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    sxy += (x[j] - mx) * (y[j] - my);
+    sxx += (x[j] - mx) * (x[j] - mx);
+    syy += (y[j] - my) * (y[j] - my);
+  }
+  return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+}
+
 }  // namespace octoarm

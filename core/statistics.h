@@ -18,4 +18,8 @@ double Median(std::vector<double> values);
 // deviation that a minority of outliers does not move. NaN when empty.
 double MadSigma(const std::vector<double>& values);
 
+// Pearson's correlation coefficient of paired samples; 0 when either has no
+// spread or there are fewer than 3 pairs (undefined, and no evidence either way).
+double PearsonCorrelation(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace octoarm

@@ -22,5 +22,14 @@ TEST(MadSigma, IsTheStandardDeviationOfGaussianQuantilesAndIgnoresAnOutlier) {
   EXPECT_TRUE(std::isnan(MadSigma({})));
 }
 
+TEST(PearsonCorrelation, LinearTiesAreOneAndMinusOneAndUndefinedIsZero) {
+  EXPECT_NEAR(PearsonCorrelation({1, 2, 3, 4}, {3, 5, 7, 9}), 1.0, 1e-15);
+  EXPECT_NEAR(PearsonCorrelation({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0, 1e-15);
+  // Deviations (-1, 0, 1) against (1, -2, 1): orthogonal.
+  EXPECT_NEAR(PearsonCorrelation({1, 2, 3}, {1, -2, 1}), 0.0, 1e-15);
+  EXPECT_EQ(PearsonCorrelation({1, 2, 3}, {5, 5, 5}), 0.0);  // no spread
+  EXPECT_EQ(PearsonCorrelation({1, 2}, {1, 2}), 0.0);        // too few pairs
+}
+
 }  // namespace
 }  // namespace octoarm

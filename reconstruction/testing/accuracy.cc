@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/statistics.h"
 
 namespace octoarm::reconstruction::testing {
 
@@ -61,19 +62,7 @@ Accuracy CompareToTruth(const ArmTrajectory& truth, const ArmTrajectory& reconst
     x.push_back(it->second);
     y.push_back(br.speed_filtered_m_per_s[j]);
   }
-  if (x.size() >= 3) {
-    double mx = 0, my = 0;
-    for (std::size_t j = 0; j < x.size(); ++j) mx += x[j], my += y[j];
-    mx /= x.size();
-    my /= y.size();
-    double sxy = 0, sxx = 0, syy = 0;
-    for (std::size_t j = 0; j < x.size(); ++j) {
-      sxy += (x[j] - mx) * (y[j] - my);
-      sxx += (x[j] - mx) * (x[j] - mx);
-      syy += (y[j] - my) * (y[j] - my);
-    }
-    a.speed_correlation = sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
-  }
+  a.speed_correlation = PearsonCorrelation(x, y);
   return a;
 }
 
