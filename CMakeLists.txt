@@ -35,6 +35,9 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc)
+# What the libraries use; ximgproc (contrib) is only the reference thinning
+# that a tracking test compares against.
+set(OCTOARM_OPENCV_LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 find_package(Ceres 2.1 REQUIRED)
 if(OCTOARM_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED)

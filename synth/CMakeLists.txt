@@ -10,7 +10,7 @@ octoarm_add_library(NAME synth
     renderer.cc
     texture.cc
   PUBLIC_LINK_LIBS octoarm::core octoarm::io
-  PRIVATE_LINK_LIBS octoarm::analysis ${OpenCV_LIBS})
+  PRIVATE_LINK_LIBS octoarm::analysis ${OCTOARM_OPENCV_LIBS})
 
 octoarm_add_test(NAME synth/renderer_test SRCS renderer_test.cc LINK_LIBS octoarm::synth ${OpenCV_LIBS})
 octoarm_add_test(NAME synth/render_io_test SRCS render_io_test.cc LINK_LIBS octoarm::synth)

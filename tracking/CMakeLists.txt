@@ -13,7 +13,7 @@ octoarm_add_library(NAME tracking
     tip_filter.cc
     overlay.cc
   PUBLIC_LINK_LIBS octoarm::core
-  PRIVATE_LINK_LIBS octoarm::log ${OpenCV_LIBS} Threads::Threads)
+  PRIVATE_LINK_LIBS octoarm::log ${OCTOARM_OPENCV_LIBS} Threads::Threads)
 
 octoarm_add_test(NAME tracking/video_source_test SRCS video_source_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/samples_test SRCS samples_test.cc LINK_LIBS octoarm::tracking octoarm::io ${OpenCV_LIBS})
