@@ -164,6 +164,9 @@ void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat&
   best.setTo(std::numeric_limits<float>::infinity());
   const std::vector<Eigen::Vector2d>& c = outline.center_px;
   // Each pixel takes the nearest point of the centerline polyline (a z-buffer on the distance).
+  // ProjectOntoSegment (core/polyline.h) written out: per pixel, the call
+  // makes this loop 1.5 times slower, and its nearest point rounds
+  // differently, which would change the rendered bytes.
   for (std::size_t i = 0; i + 1 < c.size(); ++i) {
     const Eigen::Vector2d a = c[i];
     const Eigen::Vector2d d = c[i + 1] - a;

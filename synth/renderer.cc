@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/io/session_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/polyline.h"
 #include "synth/render_io.h"
 #include "synth/frame_renderer.h"
 
@@ -69,20 +70,14 @@ struct DistractorPath {
   }
 };
 
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double length2 = d.squaredNorm();
-  const double u = length2 > 0 ? std::clamp((p - a).dot(d) / length2, 0.0, 1.0) : 0.0;
-  return (p - a - u * d).norm();
-}
-
 // The least gap [px] between a disc and the arm's body (the body taken as a
 // chain of capsules of the larger end radius: never closer than the truth).
 double GapToArm(const Eigen::Vector2d& center_px, double radius_px, const ArmOutline& outline) {
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < outline.center_px.size(); ++i) {
     const double r = std::max(outline.radius_px[i], outline.radius_px[i + 1]);
-    gap = std::min(gap, DistanceToSegment(center_px, outline.center_px[i], outline.center_px[i + 1]) - r - radius_px);
+    const SegmentProjection nearest = ProjectOntoSegment(center_px, outline.center_px[i], outline.center_px[i + 1]);
+    gap = std::min(gap, std::sqrt(nearest.squared_distance) - r - radius_px);
   }
   return gap;
 }

@@ -15,6 +15,7 @@
 
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/polyline.h"
 #include "core/io/session_io.h"
 #include "tests/testing/temp_dir.h"
 #include "synth/frame_renderer.h"
@@ -113,12 +114,6 @@ std::string ReadBytes(const fs::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
-}
-
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double u = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-  return (p - a - u * d).norm();
 }
 
 // The body's projected area in pixels: the normal sweep of the centerline,
@@ -395,7 +390,7 @@ TEST(Renderer, DistractorKeepsClearOfTheArm) {
     for (std::size_t i = 0; i + 1 < c.size(); ++i) {
       const Eigen::Vector2d a(c[i][0], c[i][1]), b(c[i + 1][0], c[i + 1][1]);
       const double body_px = rod.RadiusAt(arm.s_m[i]) / render.meters_per_pixel;  // the wider end.
-      least_gap = std::min(least_gap, DistanceToSegment(d, a, b) - body_px - render.distractor_radius_px);
+      least_gap = std::min(least_gap, std::sqrt(ProjectOntoSegment(d, a, b).squared_distance) - body_px - render.distractor_radius_px);
     }
   }
   std::cout << "least gap between distractor and arm " << least_gap << " px, travelled " << travelled << " px\n";
