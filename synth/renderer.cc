@@ -14,6 +14,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/analysis/bend.h"
+#include "core/check.h"
 #include "core/error.h"
 #include "core/io/session_io.h"
 #include "core/io/trajectory_io.h"
@@ -42,12 +43,14 @@ void CheckInputs(const ArmTrajectory& trajectory, const RodParameters& rod, cons
       throw InputError("trajectory", "frame " + std::to_string(k) + ": times must increase");
     }
   }
-  if (!(rod.length_m > 0)) throw InputError("rod", "length must be > 0");
-  if (render.width_px <= 0 || render.height_px <= 0) throw InputError("render", "image size must be > 0");
-  if (!(render.fps > 0)) throw InputError("render.fps", "must be > 0");
-  if (render.format != "mp4" && render.format != "png") throw InputError("render.format", "expected mp4 or png");
-  if (render.supersample < 1) throw InputError("render.supersample", "must be >= 1");
-  if (render.motion_blur_samples < 1) throw InputError("render.motion_blur_samples", "must be >= 1");
+  OptionsCheck("rod").Positive("length", rod.length_m);
+  OptionsCheck("render")
+      .Positive("width", render.width_px)
+      .Positive("height", render.height_px)
+      .Positive("fps", render.fps)
+      .Require(render.format == "mp4" || render.format == "png", "format", render.format, "mp4 or png")
+      .AtLeast("supersample", render.supersample, 1)
+      .AtLeast("motion_blur_samples", render.motion_blur_samples, 1);
 }
 
 // Where the distractor is: a straight drift at constant speed, reflected at

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/polyline.h"
 #include "core/io/session_io.h"
+#include "tests/testing/input_error.h"
 #include "tests/testing/temp_dir.h"
 #include "synth/frame_renderer.h"
 #include "synth/raster.h"
@@ -446,6 +447,26 @@ TEST(Renderer, RejectsUnusableInput) {
   ragged.frames[1].x_m.pop_back();
   EXPECT_THROW(RenderSession(ragged, rod, SmallRender(), temp.path().string()), InputError);
   EXPECT_FALSE(fs::exists(temp.path() / "session.json"));
+}
+
+TEST(Renderer, NamesTheParameterOutOfRange) {
+  const TempDir temp;
+  RodParameters rod;
+  const ArmTrajectory arm = CircularArm(rod.length_m, 10, 0, 0, 0.1, 2);
+  auto error_of = [&](const RodParameters& r, const RenderParameters& render) {
+    return octoarm::testing::InputErrorOf([&] { RenderSession(arm, r, render, temp.path().string()); });
+  };
+  RenderParameters render = SmallRender();
+  render.fps = 0;
+  EXPECT_EQ(error_of(rod, render), "render: fps: must be > 0, got 0");
+  render = SmallRender();
+  render.format = "gif";
+  EXPECT_EQ(error_of(rod, render), "render: format: must be mp4 or png, got gif");
+  render = SmallRender();
+  render.motion_blur_samples = 0;
+  EXPECT_EQ(error_of(rod, render), "render: motion_blur_samples: must be >= 1, got 0");
+  rod.length_m = -0.2;
+  EXPECT_EQ(error_of(rod, SmallRender()), "rod: length: must be > 0, got -0.2");
 }
 
 }  // namespace
