@@ -327,6 +327,65 @@ Session SessionFile(const std::string& video, const RodParameters& rod, const Re
   return session;
 }
 
+// The arm at every motion-blur sample time (`samples` per video frame).
+struct Exposures {
+  std::vector<double> times_s;
+  std::vector<ArmPose> poses;
+  std::vector<ArmOutline> outlines;  // the poses in pixels.
+};
+Exposures SampleExposures(const ArmTrajectory& trajectory, const std::vector<double>& times, const RodParameters& rod,
+                          const RenderParameters& render, const Camera& camera) {
+  Exposures exposures;
+  exposures.times_s = ExposureTimes(times, render);
+  for (double t : exposures.times_s) {
+    exposures.poses.push_back(InterpolatePose(trajectory, t));
+    exposures.outlines.push_back(ProjectArm(exposures.poses.back(), rod, camera));
+  }
+  return exposures;
+}
+
+// Renders and writes every video frame, drawing one noise seed per frame from `rng`.
+struct FilmedVideo {
+  std::string video;  // the path session.json names.
+  std::string codec;
+};
+FilmedVideo FilmFrames(const FrameRenderer& renderer, const Exposures& exposures, const std::vector<double>& times,
+                       const std::optional<DistractorPath>& distractor, const RenderParameters& render,
+                       const fs::path& folder, const SynthOptions& options, std::mt19937_64& rng) {
+  const int frame_count = static_cast<int>(times.size());
+  const int samples = render.motion_blur_samples;
+  FrameSink sink(folder, render);
+  cv::Mat image;
+  for (int k = 0; k < frame_count; ++k) {
+    const std::vector<ArmPose> exposure(exposures.poses.begin() + k * samples,
+                                        exposures.poses.begin() + (k + 1) * samples);
+    std::vector<Eigen::Vector2d> distractor_px;
+    for (int j = 0; distractor && j < samples; ++j) {
+      distractor_px.push_back(distractor->At(exposures.times_s[k * samples + j]));
+    }
+    const std::uint64_t noise_seed = rng();
+    renderer.Render(exposure, distractor_px, renderer.GainAt(times[k]), noise_seed, image);
+    sink.Write(image);
+    if (options.progress) options.progress(k + 1, frame_count);
+  }
+  const std::string video = sink.Commit();
+  return {video, sink.codec()};
+}
+
+// markers.csv and, when asked for, background.png; their paths go in `files`.
+void WriteMarksAndBackground(const DrawnMarks& marks, const FrameRenderer& renderer, const RenderParameters& render,
+                             const fs::path& folder, SynthSession& files) {
+  files.markers = (folder / "markers.csv").string();
+  io::WriteFileAtomic(files.markers,
+                      io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
+                                                                                        : io::MarkerLayout::kSimple));
+  if (!render.write_background) return;
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
+  files.background = (folder / "background.png").string();
+  io::WriteFileAtomic(files.background, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
 }  // namespace
 
 SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& render,
@@ -346,56 +405,27 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   const Camera& camera = renderer.camera();
 
   const std::vector<double> times = VideoFrameTimes(trajectory, render.fps);
-  const int frame_count = static_cast<int>(times.size());
-  const int samples = render.motion_blur_samples;
-  const std::vector<double> sample_times = ExposureTimes(times, render);
-  std::vector<ArmPose> sample_poses;
-  std::vector<ArmOutline> sample_outlines;
-  for (double t : sample_times) {
-    sample_poses.push_back(InterpolatePose(trajectory, t));
-    sample_outlines.push_back(ProjectArm(sample_poses.back(), rod, camera));
-  }
+  const Exposures exposures = SampleExposures(trajectory, times, rod, render, camera);
   std::vector<ArmPose> poses;
   for (double t : times) poses.push_back(InterpolatePose(trajectory, t));
   std::optional<DistractorPath> distractor;
-  if (render.distractor) distractor = PlanDistractor(sample_times, sample_outlines, render, rng);
+  if (render.distractor) distractor = PlanDistractor(exposures.times_s, exposures.outlines, render, rng);
   SynthSummary summary;
   const DrawnMarks marks = DrawMarks(poses, marker_s, camera, render, rng, summary);
-
-  FrameSink sink(folder, render);
-  cv::Mat image;
-  for (int k = 0; k < frame_count; ++k) {
-    const std::vector<ArmPose> exposure(sample_poses.begin() + k * samples, sample_poses.begin() + (k + 1) * samples);
-    std::vector<Eigen::Vector2d> distractor_px;
-    for (int j = 0; distractor && j < samples; ++j) distractor_px.push_back(distractor->At(sample_times[k * samples + j]));
-    const std::uint64_t noise_seed = rng();
-    renderer.Render(exposure, distractor_px, renderer.GainAt(times[k]), noise_seed, image);
-    sink.Write(image);
-    if (options.progress) options.progress(k + 1, frame_count);
-  }
-  const std::string video = sink.Commit();
+  const FilmedVideo filmed = FilmFrames(renderer, exposures, times, distractor, render, folder, options, rng);
 
   summary.files.folder = folder.string();
   summary.files.video = (folder / (render.format == "png" ? kFramesFolder : kVideoFile)).string();
-  summary.files.markers = (folder / "markers.csv").string();
-  io::WriteFileAtomic(summary.files.markers,
-                      io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
-                                                                                        : io::MarkerLayout::kSimple));
-  if (render.write_background) {
-    std::vector<unsigned char> png;
-    if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
-    summary.files.background = (folder / "background.png").string();
-    io::WriteFileAtomic(summary.files.background, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-  }
+  WriteMarksAndBackground(marks, renderer, render, folder, summary.files);
   summary.files.truth = (folder / "truth.json").string();
   io::WriteJsonOutput(summary.files.truth, "truth",
                       TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor), options.inputs);
   // session.json last: its presence means the folder is complete.
-  io::WriteSessionFile(folder, SessionFile(video, rod, render, marker_s, options));
+  io::WriteSessionFile(folder, SessionFile(filmed.video, rod, render, marker_s, options));
   summary.files.session_json = (folder / "session.json").string();
 
-  summary.frames = frame_count;
-  summary.codec = sink.codec();
+  summary.frames = static_cast<int>(times.size());
+  summary.codec = filmed.codec;
   summary.distractor = distractor.has_value();
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
