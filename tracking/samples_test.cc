@@ -5,10 +5,9 @@
 // directory (octoarm_add_test); the overlay goes to a temp folder so the
 // committed sessions are never written.
 
-#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -19,7 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/io/session_io.h"
-#include "core/polyline.h"
+#include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 #include "tracking/video_source.h"
 
@@ -28,13 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Figures {
-  int frames = 0, ok_frames = 0;
-  double mean_px = 0, worst_frame_mean_px = 0;
-  double mean_tip_px = 0, max_tip_px = 0;
+struct Figures : testing::TrackError {
   int tip_over_3px = 0;  // frames whose tip is more than 3 px from the true tip.
-  double max_base_px = 0;
-  int tips_cut = 0;  // by the in-order tip check.
+  int tips_cut = 0;      // by the in-order tip check.
 };
 
 class SampleSessions : public ::testing::Test {
@@ -54,44 +49,21 @@ class SampleSessions : public ::testing::Test {
     TrackingOptions options;
     const TrackingResult result =
         TrackArm(session, session.markers ? &marks : nullptr, options, (out_ / (name + "_overlay.mp4")).string());
-    std::ifstream in(folder + "/truth.json");
-    const nlohmann::json truth = nlohmann::json::parse(in);
-    EXPECT_EQ(truth.at("schema"), "octoarm.truth/1");
-    const nlohmann::json& true_frames = truth.at("frames");
-    EXPECT_EQ(result.track.frames.size(), true_frames.size());
-    Figures f;
-    double sum = 0;
-    int count = 0;
-    for (const TrackedFrame& frame : result.track.frames) {
-      ++f.frames;
-      if (!frame.ok) {
-        std::printf("[%s] frame %d not ok: %s\n", name.c_str(), frame.index, frame.reason.c_str());
-        continue;
-      }
-      ++f.ok_frames;
-      std::vector<Eigen::Vector2d> true_px;
-      for (const auto& p : true_frames.at(frame.index).at("centerline_px")) true_px.emplace_back(p[0], p[1]);
-      double frame_sum = 0;
-      for (const Eigen::Vector2d& p : frame.centerline_px) frame_sum += ProjectOntoPolyline(p, true_px).distance;
-      sum += frame_sum;
-      count += static_cast<int>(frame.centerline_px.size());
-      f.worst_frame_mean_px = std::max(f.worst_frame_mean_px, frame_sum / frame.centerline_px.size());
-      const double tip = (frame.centerline_px.back() - true_px.back()).norm();
-      f.mean_tip_px += tip;
-      f.max_tip_px = std::max(f.max_tip_px, tip);
-      if (tip > 3.0) {
-        ++f.tip_over_3px;
-        // Along and across the true tip's direction: short/long or sideways.
-        const Eigen::Vector2d axis = (true_px.back() - true_px[true_px.size() - 4]).normalized();
-        const Eigen::Vector2d error = frame.centerline_px.back() - true_px.back();
-        std::printf("[%s] frame %d: tip %.2f px off (%.2f along the arm, %.2f across)\n", name.c_str(), frame.index,
-                    tip, error.dot(axis), axis.x() * error.y() - axis.y() * error.x());
-      }
-      f.max_base_px = std::max(f.max_base_px, (frame.centerline_px.front() - true_px.front()).norm());
-    }
-    f.tips_cut = result.summary.tips_cut;
-    if (f.ok_frames > 0) f.mean_tip_px /= f.ok_frames;
-    if (count > 0) f.mean_px = sum / count;
+    const nlohmann::json truth = testing::LoadTruth(folder);
+    EXPECT_EQ(result.track.frames.size(), truth.at("frames").size());
+    int tip_over_3px = 0;
+    auto report_tip = [&](const TrackedFrame& frame, const std::vector<Eigen::Vector2d>& true_px,
+                          const testing::CenterlineError& e) {
+      if (e.tip_px <= 3.0) return;
+      ++tip_over_3px;
+      // Along and across the true tip's direction: short/long or sideways.
+      const Eigen::Vector2d axis = (true_px.back() - true_px[true_px.size() - 4]).normalized();
+      const Eigen::Vector2d error = frame.centerline_px.back() - true_px.back();
+      std::printf("[%s] frame %d: tip %.2f px off (%.2f along the arm, %.2f across)\n", name.c_str(), frame.index,
+                  e.tip_px, error.dot(axis), axis.x() * error.y() - axis.y() * error.x());
+    };
+    const Figures f{testing::CompareTrack(result.track, truth, name, report_tip), tip_over_3px,
+                    result.summary.tips_cut};
     std::printf("[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px, "
                 "%d frames over 3 px | base max %.2f px | %d tips cut | %.0f frames/s\n",
                 name.c_str(), f.ok_frames, f.frames, f.mean_px, f.worst_frame_mean_px, f.mean_tip_px, f.max_tip_px,
