@@ -44,6 +44,7 @@
 #include "core/scenario.h"
 #include "core/session.h"
 #include "reconstruction/reconstruction.h"
+#include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 
 namespace octoarm {
@@ -63,16 +64,6 @@ struct Figures {
   double peak_speed = 0, true_peak_speed = 0, peak_speed_error = 0;
   double tracked_mean_px = 0;  // tracked centerline points to the true polyline (tracking's share).
 };
-
-double DistanceToPolyline(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& line) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const Eigen::Vector2d d = line[i] - line[i - 1];
-    const double u = std::clamp(d.dot(p - line[i - 1]) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
-    best = std::min(best, (line[i - 1] + u * d - p).norm());
-  }
-  return best;
-}
 
 double Correlation(const std::vector<double>& xs, const std::vector<double>& ys) {
   if (xs.size() < 3) return 0.0;
@@ -110,9 +101,7 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
 // marks, each coordinate with white Gaussian noise of `noise_m` (OpenCV's
 // generator, the same on every platform), so a figure measured on it is the
 // reconstruction's own limit with data that good.
-CenterlineTrack TrueTrack(const std::string& folder, const Session& session, double noise_m) {
-  std::ifstream in(fs::path(folder) / "truth.json");
-  const nlohmann::json truth = nlohmann::json::parse(in);
+CenterlineTrack TrueTrack(const nlohmann::json& truth, const Session& session, double noise_m) {
   cv::RNG rng(1);
   auto noise = [&] { return rng.gaussian(noise_m); };
   const Camera camera(session.meters_per_pixel, session.base_px, session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
@@ -142,41 +131,67 @@ CenterlineTrack TrueTrack(const std::string& folder, const Session& session, dou
   return track;
 }
 
-// The session `name` in `folder` (with a truth.json, as synth writes it).
-// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
-// the tracked video.
-Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1) {
-  const Session session = io::LoadSession(folder);
-  const CenterlineTrack track =
-      true_centerline_noise_m >= 0 ? TrueTrack(folder, session, true_centerline_noise_m) : Track(name, session);
+// The frame a time falls on: t * fps rounded (no time shift, no resampling).
+long FrameOf(double t_s, double fps) { return static_cast<long>(std::lround(t_s * fps)); }
 
+// truth.json's bend track (the true one).
+struct TrueBend {
+  std::vector<double> t_s, s_m, speed_filtered;
+  std::vector<int> segment;
+  int main_segment = 0;
+  double onset_s = 0, end_s = 0, peak_speed = 0;
+};
+TrueBend LoadTrueBend(const nlohmann::json& truth) {
+  const nlohmann::json& bend = truth.at("bend");
+  TrueBend b;
+  b.t_s = bend.at("t").get<std::vector<double>>();
+  b.s_m = bend.at("s").get<std::vector<double>>();
+  b.speed_filtered = bend.at("speed_filtered").get<std::vector<double>>();
+  b.segment = bend.at("segment").get<std::vector<int>>();
+  b.main_segment = bend.at("main_segment").get<int>();
+  b.onset_s = bend.at("onset_time").get<double>();
+  b.end_s = bend.at("end_time").get<double>();
+  b.peak_speed = bend.at("peak_speed").get<double>();
+  return b;
+}
+
+// truth.json's frames by their index.
+std::map<long, const nlohmann::json*> TruthByIndex(const nlohmann::json& truth) {
+  std::map<long, const nlohmann::json*> by_index;
+  for (const auto& f : truth.at("frames")) by_index[f.at("index").get<long>()] = &f;
+  return by_index;
+}
+
+// A bend track's entries by frame.
+std::map<long, std::size_t> ByFrame(const BendTrack& track, double fps) {
+  std::map<long, std::size_t> at;
+  for (std::size_t j = 0; j < track.t_s.size(); ++j) at[FrameOf(track.t_s[j], fps)] = j;
+  return at;
+}
+
+bool Verbose() { return std::getenv("OCTOARM_PIPELINE_VERBOSE") != nullptr; }
+
+reconstruction::ReconstructionResult ReconstructTrack(const std::string& name, const Session& session,
+                                                      const CenterlineTrack& track) {
   RodParameters rod;  // Table I, the sample scenario's rod.
   rod.length_m = session.arm_length_m;
   // The camera's lab x axis is the base direction (core/camera.h): base
   // angle 0 when the session gives one; fitted otherwise.
   const std::optional<double> base_angle =
       session.base_direction_px ? std::optional<double>(0.0) : std::optional<double>();
-  const reconstruction::ReconstructionResult result =
+  reconstruction::ReconstructionResult result =
       reconstruction::Reconstruct(track, rod, session.marker_arclengths_m, base_angle, {});
   std::printf("[%s] %s\n", name.c_str(), result.summary.BriefReport().c_str());
+  return result;
+}
 
-  std::ifstream in(fs::path(folder) / "truth.json");
-  const nlohmann::json truth = nlohmann::json::parse(in);
-  const nlohmann::json& true_frames = truth.at("frames");
-  const nlohmann::json& true_bend = truth.at("bend");
-  const double fps = truth.at("fps").get<double>();
-  auto frame_of = [fps](double t) { return static_cast<long>(std::lround(t * fps)); };
-  std::map<long, const nlohmann::json*> truth_by_index;
-  for (const auto& f : true_frames) truth_by_index[f.at("index").get<long>()] = &f;
-
-  Figures a;
-  a.frames = static_cast<int>(track.frames.size());
-  for (const TrackedFrame& f : track.frames) a.ok_frames += f.ok;
-  const double onset = true_bend.at("onset_time").get<double>(), end = true_bend.at("end_time").get<double>();
-  EXPECT_EQ(truth.at("s").size(), result.arm.s_m.size());
-
-  double sum_k = 0, sum_p = 0, sum_track = 0;
-  long n_k = 0, n_p = 0, n_track = 0;
+// Node by node against the truth frame of the same index: the centerline
+// over every frame, the curvature over the frames during the motion.
+void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json& truth, const TrueBend& true_bend,
+                                   const reconstruction::ReconstructionResult& result, Figures& a) {
+  const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
+  double sum_k = 0, sum_p = 0;
+  long n_k = 0, n_p = 0;
   for (std::size_t i = 0; i < result.arm.frames.size(); ++i) {
     const ArmFrame& r = result.arm.frames[i];
     const auto it = truth_by_index.find(result.frame_index[i]);
@@ -186,7 +201,8 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
     }
     const nlohmann::json& t = *it->second;
     const std::vector<double> tx = t.at("x"), ty = t.at("y"), tk = t.at("kappa");
-    const bool moving = t.at("t").get<double>() >= onset - 1e-9 && t.at("t").get<double>() <= end + 1e-9;
+    const double t_s = t.at("t").get<double>();
+    const bool moving = t_s >= true_bend.onset_s - 1e-9 && t_s <= true_bend.end_s + 1e-9;
     for (std::size_t k = 0; k < tx.size() && k < r.x_m.size(); ++k) {
       const double d = std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]);
       if (d > a.centerline_max_m) {
@@ -202,64 +218,54 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
         ++n_k;
       }
     }
-    // Tracking's share: tracked points to the true centerline (pixels).
-    const TrackedFrame* tracked = nullptr;
-    for (const TrackedFrame& f : track.frames) {
-      if (f.index == result.frame_index[i] && f.ok) tracked = &f;
-    }
-    if (tracked != nullptr) {
-      std::vector<Eigen::Vector2d> true_px;
-      for (const auto& p : t.at("centerline_px")) true_px.emplace_back(p[0], p[1]);
-      for (const Eigen::Vector2d& p : tracked->centerline_px) sum_track += DistanceToPolyline(p, true_px), ++n_track;
-    }
-  }
-  if (std::getenv("OCTOARM_PIPELINE_VERBOSE") != nullptr) {
-    for (std::size_t i = 0; i < result.arm.frames.size(); ++i) {
-      const ArmFrame& r = result.arm.frames[i];
-      const nlohmann::json& t = *truth_by_index.at(result.frame_index[i]);
-      const std::vector<double> tx = t.at("x"), ty = t.at("y");
-      std::printf("  frame %d tip err (mm):", result.frame_index[i]);
-      for (std::size_t k = 80; k <= 100; k += 2) std::printf(" %.2f", 1e3 * std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]));
-      const TrackedFrame& f = track.frames[i];
-      const Eigen::Vector2d e = f.centerline_m.back() - Eigen::Vector2d(tx.back(), ty.back());
-      const Eigen::Vector2d tan = Eigen::Vector2d(tx[100] - tx[99], ty[100] - ty[99]).normalized();
-      const Eigen::Vector2d re = Eigen::Vector2d(r.x_m[100] - tx[100], r.y_m[100] - ty[100]);
-      std::printf(" | tracked end along %.2f across %.2f | rec tip along %.2f across %.2f\n", 1e3 * e.dot(tan),
-                  1e3 * (e.y() * tan.x() - e.x() * tan.y()), 1e3 * re.dot(tan), 1e3 * (re.y() * tan.x() - re.x() * tan.y()));
-    }
   }
   a.kappa_rmse = n_k ? std::sqrt(sum_k / n_k) : NAN;
   a.centerline_rms_m = n_p ? std::sqrt(sum_p / n_p) : NAN;
-  a.tracked_mean_px = n_track ? sum_track / n_track : NAN;
+}
 
-  // Bend point and speed against the true bend track's main segment.
-  const BendTrack& rb = result.bend;
-  std::map<long, std::size_t> rec_at;
-  for (std::size_t j = 0; j < rb.t_s.size(); ++j) rec_at[frame_of(rb.t_s[j])] = j;
-  const std::vector<double> bt = true_bend.at("t"), bs = true_bend.at("s"), bv = true_bend.at("speed_filtered");
-  const std::vector<int> bseg = true_bend.at("segment");
-  const int main_segment = true_bend.at("main_segment").get<int>();
-  const bool verbose = std::getenv("OCTOARM_PIPELINE_VERBOSE") != nullptr;
+// OCTOARM_PIPELINE_VERBOSE: per frame, the reconstruction's error near the
+// tip, and the tracked and reconstructed tips along and across the true tangent.
+void PrintTipErrors(const nlohmann::json& truth, const CenterlineTrack& track,
+                    const reconstruction::ReconstructionResult& result) {
+  const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
+  for (std::size_t i = 0; i < result.arm.frames.size(); ++i) {
+    const ArmFrame& r = result.arm.frames[i];
+    const nlohmann::json& t = *truth_by_index.at(result.frame_index[i]);
+    const std::vector<double> tx = t.at("x"), ty = t.at("y");
+    std::printf("  frame %d tip err (mm):", result.frame_index[i]);
+    for (std::size_t k = 80; k <= 100; k += 2) std::printf(" %.2f", 1e3 * std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]));
+    const TrackedFrame& f = track.frames[i];
+    const Eigen::Vector2d e = f.centerline_m.back() - Eigen::Vector2d(tx.back(), ty.back());
+    const Eigen::Vector2d tan = Eigen::Vector2d(tx[100] - tx[99], ty[100] - ty[99]).normalized();
+    const Eigen::Vector2d re = Eigen::Vector2d(r.x_m[100] - tx[100], r.y_m[100] - ty[100]);
+    std::printf(" | tracked end along %.2f across %.2f | rec tip along %.2f across %.2f\n", 1e3 * e.dot(tan),
+                1e3 * (e.y() * tan.x() - e.x() * tan.y()), 1e3 * re.dot(tan), 1e3 * (re.y() * tan.x() - re.x() * tan.y()));
+  }
+}
+
+// The reconstructed bend track's s at every frame of the true main segment.
+void MeasureBendPoint(const TrueBend& true_bend, const BendTrack& rb, double fps, Figures& a) {
+  const std::map<long, std::size_t> rec_at = ByFrame(rb, fps);
+  const bool verbose = Verbose();
   if (verbose) {
     for (std::size_t j = 0; j < rb.t_s.size(); ++j) {
       std::printf("  rec t %.3f s %.4f kappa %.2f seg %d v %.4f vf %.4f\n", rb.t_s[j], rb.s_m[j], rb.kappa_per_m[j],
                   rb.segment[j], rb.speed_m_per_s[j], rb.speed_filtered_m_per_s[j]);
     }
   }
-  std::vector<double> first_last;
-  for (std::size_t j = 0; j < bt.size(); ++j) {
-    if (bseg[j] == main_segment) first_last.push_back(bt[j]);
-  }
-  for (std::size_t j = 0; j < bt.size(); ++j) {
-    if (verbose) std::printf("  true t %.3f s %.4f seg %d vf %.4f\n", bt[j], bs[j], bseg[j], bv[j]);
-    if (bseg[j] != main_segment) continue;
-    const auto it = rec_at.find(frame_of(bt[j]));
+  for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
+    if (verbose) {
+      std::printf("  true t %.3f s %.4f seg %d vf %.4f\n", true_bend.t_s[j], true_bend.s_m[j], true_bend.segment[j],
+                  true_bend.speed_filtered[j]);
+    }
+    if (true_bend.segment[j] != true_bend.main_segment) continue;
+    const auto it = rec_at.find(FrameOf(true_bend.t_s[j], fps));
     if (it == rec_at.end()) {
       ++a.bend_point_missing;
       continue;
     }
     ++a.bend_point_frames;
-    const double error = rb.s_m[it->second] - bs[j];
+    const double error = rb.s_m[it->second] - true_bend.s_m[j];
     a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(error));
     a.bend_point_rms_error_m += error * error;
     a.bend_point_mean_error_m += error;
@@ -268,14 +274,21 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
     a.bend_point_rms_error_m = std::sqrt(a.bend_point_rms_error_m / a.bend_point_frames);
     a.bend_point_mean_error_m /= a.bend_point_frames;
   }
-  // Speed: the reconstructed arm over the true main segment's frames,
-  // through the same core TrackBend, so that both filtered profiles cover
-  // the same window (the zero-phase filter's edges then match).
+}
+
+// Speed: the reconstructed arm over the true main segment's frames, through
+// the same core TrackBend, so that both filtered profiles cover the same
+// window (the zero-phase filter's edges then match).
+void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fps, Figures& a) {
+  std::vector<double> main_t;
+  for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
+    if (true_bend.segment[j] == true_bend.main_segment) main_t.push_back(true_bend.t_s[j]);
+  }
   ArmTrajectory window;
-  window.s_m = result.arm.s_m;
-  if (!first_last.empty()) {
-    for (const ArmFrame& f : result.arm.frames) {
-      if (frame_of(f.t_s) >= frame_of(first_last.front()) && frame_of(f.t_s) <= frame_of(first_last.back())) {
+  window.s_m = arm.s_m;
+  if (!main_t.empty()) {
+    for (const ArmFrame& f : arm.frames) {
+      if (FrameOf(f.t_s, fps) >= FrameOf(main_t.front(), fps) && FrameOf(f.t_s, fps) <= FrameOf(main_t.back(), fps)) {
         window.frames.push_back(f);
       }
     }
@@ -284,35 +297,43 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
   if (window.frames.size() >= 2) wb = TrackBend(window);
   std::map<long, std::size_t> window_at;
   for (std::size_t j = 0; j < wb.t_s.size(); ++j) {
-    if (wb.segment[j] == wb.main_segment) window_at[frame_of(wb.t_s[j])] = j;
+    if (wb.segment[j] == wb.main_segment) window_at[FrameOf(wb.t_s[j], fps)] = j;
   }
   std::vector<double> xs, ys;
-  for (std::size_t j = 0; j < bt.size(); ++j) {
-    if (bseg[j] != main_segment) continue;
-    const auto it = window_at.find(frame_of(bt[j]));
+  for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
+    if (true_bend.segment[j] != true_bend.main_segment) continue;
+    const auto it = window_at.find(FrameOf(true_bend.t_s[j], fps));
     if (it == window_at.end()) continue;
-    xs.push_back(bv[j]);
+    xs.push_back(true_bend.speed_filtered[j]);
     ys.push_back(wb.speed_filtered_m_per_s[it->second]);
   }
   a.speed_pairs = static_cast<int>(xs.size());
   a.speed_r = Correlation(xs, ys);
-  a.true_peak_speed = true_bend.at("peak_speed").get<double>();
+  a.true_peak_speed = true_bend.peak_speed;
   a.peak_speed = wb.peak_speed_m_per_s;
   a.peak_speed_error = a.true_peak_speed > 0 ? std::abs(a.peak_speed / a.true_peak_speed - 1) : NAN;
-  // For the record: the reconstruction's own bend track over the whole video.
-  {
-    std::vector<double> fx, fy;
-    for (std::size_t j = 0; j < bt.size(); ++j) {
-      const auto it = rec_at.find(frame_of(bt[j]));
-      if (bseg[j] != main_segment || it == rec_at.end() || rb.segment[it->second] != rb.main_segment) continue;
-      fx.push_back(bv[j]);
-      fy.push_back(rb.speed_filtered_m_per_s[it->second]);
+}
+
+// For the record: the reconstruction's own bend track over the whole video.
+void PrintWholeVideoBendTrack(const std::string& name, const TrueBend& true_bend, const BendTrack& rb, double fps) {
+  const std::map<long, std::size_t> rec_at = ByFrame(rb, fps);
+  std::vector<double> fx, fy;
+  for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
+    const auto it = rec_at.find(FrameOf(true_bend.t_s[j], fps));
+    if (true_bend.segment[j] != true_bend.main_segment || it == rec_at.end() ||
+        rb.segment[it->second] != rb.main_segment) {
+      continue;
     }
-    std::printf("[%s] whole-video bend track: main segment %.3f..%.3f s, peak %.4f m/s at %.3f s, r %.4f over %zu "
-                "frames of the true main segment\n",
-                name.c_str(), rb.t_s.empty() ? 0.0 : rb.t_s.front(), rb.t_s.empty() ? 0.0 : rb.t_s.back(),
-                rb.peak_speed_m_per_s, rb.peak_time_s, Correlation(fx, fy), fx.size());
+    fx.push_back(true_bend.speed_filtered[j]);
+    fy.push_back(rb.speed_filtered_m_per_s[it->second]);
   }
+  std::printf("[%s] whole-video bend track: main segment %.3f..%.3f s, peak %.4f m/s at %.3f s, r %.4f over %zu "
+              "frames of the true main segment\n",
+              name.c_str(), rb.t_s.empty() ? 0.0 : rb.t_s.front(), rb.t_s.empty() ? 0.0 : rb.t_s.back(),
+              rb.peak_speed_m_per_s, rb.peak_time_s, Correlation(fx, fy), fx.size());
+}
+
+void PrintFigures(const std::string& name, const Figures& a) {
   std::printf(
       "[%s] frames ok %d/%d, tracked points %.3f px from the truth | kappa RMSE %.3f 1/m = %.2f %% of %.1f 1/m | "
       "bend point max err %.2f mm, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm (node %d, frame %d) rms %.3f mm "
@@ -323,6 +344,33 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
       1e3 * a.centerline_max_m, a.centerline_worst_node, a.centerline_worst_frame, 1e3 * a.centerline_rms_m, a.speed_r,
       a.speed_pairs, a.peak_speed, a.true_peak_speed, 100 * a.peak_speed_error);
   std::fflush(stdout);
+}
+
+// The session `name` in `folder` (with a truth.json, as synth writes it).
+// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
+// the tracked video.
+Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1) {
+  const Session session = io::LoadSession(folder);
+  const nlohmann::json truth = testing::LoadTruth(folder);
+  const CenterlineTrack track =
+      true_centerline_noise_m >= 0 ? TrueTrack(truth, session, true_centerline_noise_m) : Track(name, session);
+  const reconstruction::ReconstructionResult result = ReconstructTrack(name, session, track);
+  EXPECT_EQ(truth.at("s").size(), result.arm.s_m.size());
+  const TrueBend true_bend = LoadTrueBend(truth);
+  const double fps = truth.at("fps").get<double>();
+
+  Figures a;
+  // Tracking's share: tracked points to the true centerline (pixels).
+  const testing::TrackError tracked = testing::CompareTrack(track, truth, name);
+  a.frames = tracked.frames;
+  a.ok_frames = tracked.ok_frames;
+  a.tracked_mean_px = tracked.ok_frames > 0 ? tracked.mean_px : NAN;
+  MeasureCenterlineAndCurvature(name, truth, true_bend, result, a);
+  if (Verbose()) PrintTipErrors(truth, track, result);
+  MeasureBendPoint(true_bend, result.bend, fps, a);
+  MeasureSpeed(true_bend, result.arm, fps, a);
+  PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
+  PrintFigures(name, a);
   return a;
 }
 
