@@ -39,7 +39,7 @@ FrameRenderer::FrameRenderer(const RodParameters& rod, const RenderParameters& r
   flicker_phase_rad_ = std::uniform_real_distribution<double>(0.0, 2 * std::numbers::pi)(rng);
   // Sensor noise: a pool of standard normal values drawn once, read by each
   // frame stripe at a random offset. Drawing ~1M fresh normals per frame
-  // took half the frame time; offsets into a pool of at least 2M values
+  // costs half the frame time; offsets into a pool of at least 2M values
   // give noise no tracker can tell from fresh.
   const std::size_t stripe_values =
       static_cast<std::size_t>((render.height_px + kNoiseStripes - 1) / kNoiseStripes + 1) * render.width_px * 3;
