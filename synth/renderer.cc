@@ -14,9 +14,11 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/analysis/bend.h"
+#include "core/check.h"
 #include "core/error.h"
 #include "core/io/session_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/polyline.h"
 #include "synth/render_io.h"
 #include "synth/frame_renderer.h"
 
@@ -41,12 +43,14 @@ void CheckInputs(const ArmTrajectory& trajectory, const RodParameters& rod, cons
       throw InputError("trajectory", "frame " + std::to_string(k) + ": times must increase");
     }
   }
-  if (!(rod.length_m > 0)) throw InputError("rod", "length must be > 0");
-  if (render.width_px <= 0 || render.height_px <= 0) throw InputError("render", "image size must be > 0");
-  if (!(render.fps > 0)) throw InputError("render.fps", "must be > 0");
-  if (render.format != "mp4" && render.format != "png") throw InputError("render.format", "expected mp4 or png");
-  if (render.supersample < 1) throw InputError("render.supersample", "must be >= 1");
-  if (render.motion_blur_samples < 1) throw InputError("render.motion_blur_samples", "must be >= 1");
+  OptionsCheck("rod").Positive("length", rod.length_m);
+  OptionsCheck("render")
+      .Positive("width", render.width_px)
+      .Positive("height", render.height_px)
+      .Positive("fps", render.fps)
+      .Require(render.format == "mp4" || render.format == "png", "format", render.format, "mp4 or png")
+      .AtLeast("supersample", render.supersample, 1)
+      .AtLeast("motion_blur_samples", render.motion_blur_samples, 1);
 }
 
 // Where the distractor is: a straight drift at constant speed, reflected at
@@ -69,20 +73,14 @@ struct DistractorPath {
   }
 };
 
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double length2 = d.squaredNorm();
-  const double u = length2 > 0 ? std::clamp((p - a).dot(d) / length2, 0.0, 1.0) : 0.0;
-  return (p - a - u * d).norm();
-}
-
 // The least gap [px] between a disc and the arm's body (the body taken as a
 // chain of capsules of the larger end radius: never closer than the truth).
 double GapToArm(const Eigen::Vector2d& center_px, double radius_px, const ArmOutline& outline) {
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < outline.center_px.size(); ++i) {
     const double r = std::max(outline.radius_px[i], outline.radius_px[i + 1]);
-    gap = std::min(gap, DistanceToSegment(center_px, outline.center_px[i], outline.center_px[i + 1]) - r - radius_px);
+    const SegmentProjection nearest = ProjectOntoSegment(center_px, outline.center_px[i], outline.center_px[i + 1]);
+    gap = std::min(gap, std::sqrt(nearest.squared_distance) - r - radius_px);
   }
   return gap;
 }
@@ -329,6 +327,65 @@ Session SessionFile(const std::string& video, const RodParameters& rod, const Re
   return session;
 }
 
+// The arm at every motion-blur sample time (`samples` per video frame).
+struct Exposures {
+  std::vector<double> times_s;
+  std::vector<ArmPose> poses;
+  std::vector<ArmOutline> outlines;  // the poses in pixels.
+};
+Exposures SampleExposures(const ArmTrajectory& trajectory, const std::vector<double>& times, const RodParameters& rod,
+                          const RenderParameters& render, const Camera& camera) {
+  Exposures exposures;
+  exposures.times_s = ExposureTimes(times, render);
+  for (double t : exposures.times_s) {
+    exposures.poses.push_back(InterpolatePose(trajectory, t));
+    exposures.outlines.push_back(ProjectArm(exposures.poses.back(), rod, camera));
+  }
+  return exposures;
+}
+
+// Renders and writes every video frame, drawing one noise seed per frame from `rng`.
+struct FilmedVideo {
+  std::string video;  // the path session.json names.
+  std::string codec;
+};
+FilmedVideo FilmFrames(const FrameRenderer& renderer, const Exposures& exposures, const std::vector<double>& times,
+                       const std::optional<DistractorPath>& distractor, const RenderParameters& render,
+                       const fs::path& folder, const SynthOptions& options, std::mt19937_64& rng) {
+  const int frame_count = static_cast<int>(times.size());
+  const int samples = render.motion_blur_samples;
+  FrameSink sink(folder, render);
+  cv::Mat image;
+  for (int k = 0; k < frame_count; ++k) {
+    const std::vector<ArmPose> exposure(exposures.poses.begin() + k * samples,
+                                        exposures.poses.begin() + (k + 1) * samples);
+    std::vector<Eigen::Vector2d> distractor_px;
+    for (int j = 0; distractor && j < samples; ++j) {
+      distractor_px.push_back(distractor->At(exposures.times_s[k * samples + j]));
+    }
+    const std::uint64_t noise_seed = rng();
+    renderer.Render(exposure, distractor_px, renderer.GainAt(times[k]), noise_seed, image);
+    sink.Write(image);
+    if (options.progress) options.progress(k + 1, frame_count);
+  }
+  const std::string video = sink.Commit();
+  return {video, sink.codec()};
+}
+
+// markers.csv and, when asked for, background.png; their paths go in `files`.
+void WriteMarksAndBackground(const DrawnMarks& marks, const FrameRenderer& renderer, const RenderParameters& render,
+                             const fs::path& folder, SynthSession& files) {
+  files.markers = (folder / "markers.csv").string();
+  io::WriteFileAtomic(files.markers,
+                      io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
+                                                                                        : io::MarkerLayout::kSimple));
+  if (!render.write_background) return;
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
+  files.background = (folder / "background.png").string();
+  io::WriteFileAtomic(files.background, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
 }  // namespace
 
 SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& render,
@@ -348,56 +405,27 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   const Camera& camera = renderer.camera();
 
   const std::vector<double> times = VideoFrameTimes(trajectory, render.fps);
-  const int frame_count = static_cast<int>(times.size());
-  const int samples = render.motion_blur_samples;
-  const std::vector<double> sample_times = ExposureTimes(times, render);
-  std::vector<ArmPose> sample_poses;
-  std::vector<ArmOutline> sample_outlines;
-  for (double t : sample_times) {
-    sample_poses.push_back(InterpolatePose(trajectory, t));
-    sample_outlines.push_back(ProjectArm(sample_poses.back(), rod, camera));
-  }
+  const Exposures exposures = SampleExposures(trajectory, times, rod, render, camera);
   std::vector<ArmPose> poses;
   for (double t : times) poses.push_back(InterpolatePose(trajectory, t));
   std::optional<DistractorPath> distractor;
-  if (render.distractor) distractor = PlanDistractor(sample_times, sample_outlines, render, rng);
+  if (render.distractor) distractor = PlanDistractor(exposures.times_s, exposures.outlines, render, rng);
   SynthSummary summary;
   const DrawnMarks marks = DrawMarks(poses, marker_s, camera, render, rng, summary);
-
-  FrameSink sink(folder, render);
-  cv::Mat image;
-  for (int k = 0; k < frame_count; ++k) {
-    const std::vector<ArmPose> exposure(sample_poses.begin() + k * samples, sample_poses.begin() + (k + 1) * samples);
-    std::vector<Eigen::Vector2d> distractor_px;
-    for (int j = 0; distractor && j < samples; ++j) distractor_px.push_back(distractor->At(sample_times[k * samples + j]));
-    const std::uint64_t noise_seed = rng();
-    renderer.Render(exposure, distractor_px, renderer.GainAt(times[k]), noise_seed, image);
-    sink.Write(image);
-    if (options.progress) options.progress(k + 1, frame_count);
-  }
-  const std::string video = sink.Commit();
+  const FilmedVideo filmed = FilmFrames(renderer, exposures, times, distractor, render, folder, options, rng);
 
   summary.files.folder = folder.string();
   summary.files.video = (folder / (render.format == "png" ? kFramesFolder : kVideoFile)).string();
-  summary.files.markers = (folder / "markers.csv").string();
-  io::WriteFileAtomic(summary.files.markers,
-                      io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
-                                                                                        : io::MarkerLayout::kSimple));
-  if (render.write_background) {
-    std::vector<unsigned char> png;
-    if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
-    summary.files.background = (folder / "background.png").string();
-    io::WriteFileAtomic(summary.files.background, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-  }
+  WriteMarksAndBackground(marks, renderer, render, folder, summary.files);
   summary.files.truth = (folder / "truth.json").string();
   io::WriteJsonOutput(summary.files.truth, "truth",
                       TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor), options.inputs);
   // session.json last: its presence means the folder is complete.
-  io::WriteSessionFile(folder, SessionFile(video, rod, render, marker_s, options));
+  io::WriteSessionFile(folder, SessionFile(filmed.video, rod, render, marker_s, options));
   summary.files.session_json = (folder / "session.json").string();
 
-  summary.frames = frame_count;
-  summary.codec = sink.codec();
+  summary.frames = static_cast<int>(times.size());
+  summary.codec = filmed.codec;
   summary.distractor = distractor.has_value();
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -15,7 +15,9 @@
 
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/polyline.h"
 #include "core/io/session_io.h"
+#include "tests/testing/input_error.h"
 #include "tests/testing/temp_dir.h"
 #include "synth/frame_renderer.h"
 #include "synth/raster.h"
@@ -113,12 +115,6 @@ std::string ReadBytes(const fs::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
-}
-
-double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d d = b - a;
-  const double u = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-  return (p - a - u * d).norm();
 }
 
 // The body's projected area in pixels: the normal sweep of the centerline,
@@ -395,7 +391,7 @@ TEST(Renderer, DistractorKeepsClearOfTheArm) {
     for (std::size_t i = 0; i + 1 < c.size(); ++i) {
       const Eigen::Vector2d a(c[i][0], c[i][1]), b(c[i + 1][0], c[i + 1][1]);
       const double body_px = rod.RadiusAt(arm.s_m[i]) / render.meters_per_pixel;  // the wider end.
-      least_gap = std::min(least_gap, DistanceToSegment(d, a, b) - body_px - render.distractor_radius_px);
+      least_gap = std::min(least_gap, std::sqrt(ProjectOntoSegment(d, a, b).squared_distance) - body_px - render.distractor_radius_px);
     }
   }
   std::cout << "least gap between distractor and arm " << least_gap << " px, travelled " << travelled << " px\n";
@@ -451,6 +447,26 @@ TEST(Renderer, RejectsUnusableInput) {
   ragged.frames[1].x_m.pop_back();
   EXPECT_THROW(RenderSession(ragged, rod, SmallRender(), temp.path().string()), InputError);
   EXPECT_FALSE(fs::exists(temp.path() / "session.json"));
+}
+
+TEST(Renderer, NamesTheParameterOutOfRange) {
+  const TempDir temp;
+  RodParameters rod;
+  const ArmTrajectory arm = CircularArm(rod.length_m, 10, 0, 0, 0.1, 2);
+  auto error_of = [&](const RodParameters& r, const RenderParameters& render) {
+    return octoarm::testing::InputErrorOf([&] { RenderSession(arm, r, render, temp.path().string()); });
+  };
+  RenderParameters render = SmallRender();
+  render.fps = 0;
+  EXPECT_EQ(error_of(rod, render), "render: fps: must be > 0, got 0");
+  render = SmallRender();
+  render.format = "gif";
+  EXPECT_EQ(error_of(rod, render), "render: format: must be mp4 or png, got gif");
+  render = SmallRender();
+  render.motion_blur_samples = 0;
+  EXPECT_EQ(error_of(rod, render), "render: motion_blur_samples: must be >= 1, got 0");
+  rod.length_m = -0.2;
+  EXPECT_EQ(error_of(rod, SmallRender()), "rod: length: must be > 0, got -0.2");
 }
 
 }  // namespace
