@@ -284,13 +284,9 @@ nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<doub
     arm.kappa_per_m = poses[k].kappa_per_m;
     filmed.frames.push_back(std::move(arm));
   }
-  nlohmann::json bend = nullptr;
-  std::string bend_note;
-  try {
-    bend = io::BendToJson(TrackBend(filmed));
-  } catch (const std::invalid_argument& e) {
-    bend_note = e.what();  // e.g. too few frames for the low-pass filter.
-  }
+  // Without a bend (or with too few frames for the low-pass) the track is
+  // empty and bend_note says why.
+  const BendTrack bend = TrackBend(filmed);
   std::vector<double> radius_m;
   for (double s : trajectory.s_m) radius_m.push_back(rod.RadiusAt(s));
   return {{"fps", render.fps},
@@ -305,8 +301,8 @@ nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<doub
           {"marker_arclengths", marker_s},
           {"distractor_radius_px", distractor ? nlohmann::json(render.distractor_radius_px) : nlohmann::json(nullptr)},
           {"frames", std::move(frames)},
-          {"bend", std::move(bend)},
-          {"bend_note", bend_note},
+          {"bend", io::BendToJson(bend)},
+          {"bend_note", bend.reason},
           {"render", RenderToJson(render)}};
 }
 

@@ -40,6 +40,7 @@
 #include "core/analysis/bend.h"
 #include "core/camera.h"
 #include "core/io/session_io.h"
+#include "core/statistics.h"
 #include "core/io/tracking_io.h"
 #include "core/scenario.h"
 #include "core/session.h"
@@ -65,20 +66,6 @@ struct Figures {
   double tracked_mean_px = 0;  // tracked centerline points to the true polyline (tracking's share).
 };
 
-double Correlation(const std::vector<double>& xs, const std::vector<double>& ys) {
-  if (xs.size() < 3) return 0.0;
-  double mx = 0, my = 0;
-  for (std::size_t j = 0; j < xs.size(); ++j) mx += xs[j], my += ys[j];
-  mx /= xs.size();
-  my /= ys.size();
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t j = 0; j < xs.size(); ++j) {
-    sxy += (xs[j] - mx) * (ys[j] - my);
-    sxx += (xs[j] - mx) * (xs[j] - mx);
-    syy += (ys[j] - my) * (ys[j] - my);
-  }
-  return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
-}
 
 CenterlineTrack Track(const std::string& name, const Session& session) {
   const char* cache = std::getenv("OCTOARM_PIPELINE_TRACK_CACHE");
@@ -308,7 +295,7 @@ void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fp
     ys.push_back(wb.speed_filtered_m_per_s[it->second]);
   }
   a.speed_pairs = static_cast<int>(xs.size());
-  a.speed_r = Correlation(xs, ys);
+  a.speed_r = PearsonCorrelation(xs, ys);
   a.true_peak_speed = true_bend.peak_speed;
   a.peak_speed = wb.peak_speed_m_per_s;
   a.peak_speed_error = a.true_peak_speed > 0 ? std::abs(a.peak_speed / a.true_peak_speed - 1) : NAN;
@@ -330,7 +317,7 @@ void PrintWholeVideoBendTrack(const std::string& name, const TrueBend& true_bend
   std::printf("[%s] whole-video bend track: main segment %.3f..%.3f s, peak %.4f m/s at %.3f s, r %.4f over %zu "
               "frames of the true main segment\n",
               name.c_str(), rb.t_s.empty() ? 0.0 : rb.t_s.front(), rb.t_s.empty() ? 0.0 : rb.t_s.back(),
-              rb.peak_speed_m_per_s, rb.peak_time_s, Correlation(fx, fy), fx.size());
+              rb.peak_speed_m_per_s, rb.peak_time_s, PearsonCorrelation(fx, fy), fx.size());
 }
 
 void PrintFigures(const std::string& name, const Figures& a) {
