@@ -8,6 +8,7 @@
 #include "app/cli.h"
 #include "app/scenario_file.h"
 #include "app/commands.h"
+#include "core/error.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
@@ -29,7 +30,7 @@ int ValidateMain(int argc, char** argv) {
     nlohmann::json resolved;
     std::string file_name;
     if (std::filesystem::is_directory(path)) {
-      if (!overrides.empty()) throw std::runtime_error("--set applies to scenarios, not to session folders");
+      if (!overrides.empty()) throw InputError("--set", "applies to scenarios, not to session folders");
       const Session session = io::LoadSession(path);
       if (session.markers) {
         const MarkerTable markers = io::LoadMarkers(*session.markers);

@@ -18,7 +18,8 @@ namespace octoarm::compare {
 enum class BendSpeed {
   // |r_t| of the material point at the bend point: rises and falls once
   // in a bend propagation (the authors' code measures the material point at
-  // s_bar, which follows the bend within millimetres: docs/simulation.md).
+  // s_bar, which follows the bend within 9 mm in bend propagation:
+  // docs/simulation.md).
   kMaterial,
   // |d/dt| of the bend point's position: a geometric speed, dominated by
   // the start-up transient of an arm set in motion at once.

@@ -1,13 +1,14 @@
 #include "core/camera.h"
 
-#include <stdexcept>
+#include "core/check.h"
+
 
 namespace octoarm {
 
 Camera::Camera(double meters_per_pixel, const Eigen::Vector2d& base_px, const Eigen::Vector2d& base_direction_px)
     : meters_per_pixel_(meters_per_pixel), base_px_(base_px) {
-  if (!(meters_per_pixel > 0)) throw std::invalid_argument("Camera: meters_per_pixel must be > 0");
-  if (base_direction_px.norm() == 0) throw std::invalid_argument("Camera: base direction must not be zero");
+  const OptionsCheck check("camera");
+  check.Positive("meters_per_pixel", meters_per_pixel).Positive("base_direction_px length", base_direction_px.norm());
   x_axis_px_ = base_direction_px.normalized();
   y_axis_px_ = Eigen::Vector2d(x_axis_px_.y(), -x_axis_px_.x());
 }

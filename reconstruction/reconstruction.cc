@@ -167,9 +167,9 @@ std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::ve
   std::vector<std::optional<double>> arclengths = ChooseMarkWeight(p, given_arclengths_m, pilot, pilot_states, summary);
   summary.weight_rule = fmt::format(
       "sigma_c by second differences of the tracked centerlines; chi_c by the discrepancy principle (robust RMS of "
-      "centerline residuals = sigma_c on {} pilot frames, ratio {:.3f}); chi_r = chi_c (sigma_c/sigma_m)^2 with "
-      "sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
-      WeightPilot(p).size(), summary.discrepancy_ratio.value(), options.smoothness_length_fraction);
+      "centerline residuals = sigma_c on {} pilot frames; ratio {:.3f} on {} frames); chi_r = chi_c "
+      "(sigma_c/sigma_m)^2 with sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
+      WeightPilot(p).size(), summary.discrepancy_ratio.value(), pilot.size(), options.smoothness_length_fraction);
   return arclengths;
 }
 

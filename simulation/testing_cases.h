@@ -117,7 +117,7 @@ inline Scenario HoleCase() {
 // authors' (docs/simulation.md): at mu_tilde 100 the target outruns it (the
 // distance grows from 80 to 93 mm); at 200 the distance falls to 29 mm by
 // 1 s, the closest point moves 0.19 m left with the target, and the bend
-// (a kink of about -170 1/m just beyond s_bar, where the passive part trails
+// (a kink of -130 to -150 1/m just beyond s_bar, where the passive part trails
 // in the water) moves from s = 0.13 to 0.16 m. The gain only has to hold for
 // this 1-s transient; the static limit cycle above ~35 does not apply.
 inline Scenario MovingTarget() {

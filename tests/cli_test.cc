@@ -84,6 +84,20 @@ TEST(Cli, SetOverridesAreAppliedAndValidated) {
   const auto bad = RunShell(kOctoarm + " validate " + file + " --set obstacles=5");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.output, "error: --set obstacles: expected an array, got a number\n");
+  const auto on_a_session = RunShell(kOctoarm + " validate data/sessions/clean --set control.mu_tilde=40");
+  EXPECT_EQ(on_a_session.exit_code, 1);
+  EXPECT_EQ(on_a_session.output, "error: --set: applies to scenarios, not to session folders\n");
+}
+
+TEST(Cli, EveryCommandValidatesTheRenderSection) {
+  testing::TempDir dir;
+  const std::string file = dir.Write(
+      "case.json", R"({"schema": "octoarm.scenario/1", "target": {"position": [0.1, 0.1]}, "render": {"fsp": 30}})");
+  for (const char* command : {"validate", "simulate", "equilibrium"}) {
+    const auto result = RunShell(kOctoarm + " " + command + " " + file + " --out " + dir.path().string() + "/out");
+    EXPECT_EQ(result.exit_code, 1) << command;
+    EXPECT_NE(result.output.find("render.fsp: unknown key"), std::string::npos) << command << ": " << result.output;
+  }
 }
 
 }  // namespace

@@ -3,18 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <stdexcept>
 
+#include "core/check.h"
 #include "core/units.h"
 
 namespace octoarm {
 
 ButterworthLowPass::ButterworthLowPass(const LowPassOptions& options, double sample_rate_hz)
     : sample_rate_hz_(sample_rate_hz), order_(options.order) {
-  if (!(sample_rate_hz > 0) || !(options.cutoff_hz > 0) || !(options.cutoff_hz < sample_rate_hz / 2)) {
-    throw std::invalid_argument("low-pass: the cutoff must lie in (0, sample rate / 2)");
-  }
-  if (options.order < 1) throw std::invalid_argument("low-pass: the order must be >= 1");
+  const OptionsCheck check("low-pass");
+  check.Positive("sample_rate_hz", sample_rate_hz)
+      .Between("cutoff_hz", options.cutoff_hz, 0, sample_rate_hz / 2)
+      .AtLeast("order", options.order, 1);
   // Pre-warped analogue cutoff: the digital filter is -3 dB exactly at cutoff_hz.
   const double k = std::tan(kPi * options.cutoff_hz / sample_rate_hz);
   for (int pair = 0; pair < options.order / 2; ++pair) {

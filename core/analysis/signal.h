@@ -18,7 +18,7 @@ struct LowPassOptions {
 // cascade of second-order sections.
 class ButterworthLowPass {
  public:
-  // Throws std::invalid_argument unless 0 < cutoff < sample_rate / 2 and order >= 1.
+  // Throws InputError unless 0 < cutoff < sample_rate / 2 and order >= 1.
   ButterworthLowPass(const LowPassOptions& options, double sample_rate_hz);
 
   // One causal pass, starting from the steady state of the first sample.

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/input_error.h"
+
 #include "core/units.h"
 
 namespace octoarm {
@@ -75,8 +77,9 @@ TEST(Butterworth, BellStaysBellAndPeakStaysPut) {
 }
 
 TEST(Butterworth, RejectsCutoffAboveNyquist) {
-  EXPECT_THROW(ButterworthLowPass({30.0, 2}, 50.0), std::invalid_argument);
-  EXPECT_THROW(ButterworthLowPass({1.0, 0}, 50.0), std::invalid_argument);
+  EXPECT_EQ(testing::InputErrorOf([] { ButterworthLowPass({30.0, 2}, 50.0); }),
+            "low-pass: cutoff_hz: must be in (0, 25), got 30");
+  EXPECT_EQ(testing::InputErrorOf([] { ButterworthLowPass({1.0, 0}, 50.0); }), "low-pass: order: must be >= 1, got 0");
 }
 
 }  // namespace
