@@ -3,11 +3,10 @@
 // (--out, --quiet, --log-level), the exit codes, and the one place that
 // turns errors into them.
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/io/overrides.h"
 

@@ -11,9 +11,10 @@
 namespace octoarm::app {
 
 int CompareMain(int argc, char** argv) {
-  CLI::App app("Compare a session's reconstructed bend movement with a simulation; writes comparison.json and "
-               "report.html into --out (reconstructing and simulating first when needed).",
-               "octoarm compare");
+  CLI::App app(
+      "Compare a session's reconstructed bend movement with a simulation; writes comparison.json and "
+      "report.html into --out (reconstructing and simulating first when needed).",
+      "octoarm compare");
   CommonOptions common;
   std::string folder, sim_dir;
   app.add_option("session", folder, "session folder")->required();

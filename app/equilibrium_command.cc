@@ -5,9 +5,9 @@
 #include <filesystem>
 
 #include "app/cli.h"
+#include "app/commands.h"
 #include "app/scenario_file.h"
 #include "app/stage_files.h"
-#include "app/commands.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 #include "core/log/logging.h"

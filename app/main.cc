@@ -28,8 +28,7 @@ constexpr Command kCommands[] = {
     {"compare", "video against simulation: bend-speed profiles, metrics (comparison.json, report.html)",
      octoarm::app::CompareMain},
     {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunMain},
-    {"validate", "check a scenario file or a session folder and print the resolved values",
-     octoarm::app::ValidateMain},
+    {"validate", "check a scenario file or a session folder and print the resolved values", octoarm::app::ValidateMain},
 };
 
 void PrintUsage(std::FILE* stream) {

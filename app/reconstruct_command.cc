@@ -15,9 +15,10 @@ namespace fs = std::filesystem;
 namespace octoarm::app {
 
 int ReconstructMain(int argc, char** argv) {
-  CLI::App app("Reconstruct the smooth arm (curvature, bend point, bend speed) of a session; writes "
-               "reconstruction.json into --out, tracking first when --out has no tracking.json.",
-               "octoarm reconstruct");
+  CLI::App app(
+      "Reconstruct the smooth arm (curvature, bend point, bend speed) of a session; writes "
+      "reconstruction.json into --out, tracking first when --out has no tracking.json.",
+      "octoarm reconstruct");
   CommonOptions common;
   std::string folder;
   reconstruction::ReconstructionOptions options;

@@ -36,7 +36,8 @@ std::vector<fs::path> ExpandSessions(const std::vector<std::string>& arguments) 
     for (const auto& entry : fs::directory_iterator(path)) {
       if (entry.is_directory() && fs::exists(entry.path() / "session.json")) found.push_back(entry.path());
     }
-    if (found.empty()) throw InputError(argument, "neither a session folder nor a folder of sessions (no session.json)");
+    if (found.empty())
+      throw InputError(argument, "neither a session folder nor a folder of sessions (no session.json)");
     std::sort(found.begin(), found.end());
     sessions.insert(sessions.end(), found.begin(), found.end());
   }
@@ -46,10 +47,11 @@ std::vector<fs::path> ExpandSessions(const std::vector<std::string>& arguments) 
 }  // namespace
 
 int RunMain(int argc, char** argv) {
-  CLI::App app("Run every stage on one or more sessions (or folders of sessions): one sub-folder of --out per "
-               "session with tracking.json, overlay.mp4, reconstruction.json, simulation.json, comparison.json and "
-               "report.html, plus index.html over all sessions.",
-               "octoarm run");
+  CLI::App app(
+      "Run every stage on one or more sessions (or folders of sessions): one sub-folder of --out per "
+      "session with tracking.json, overlay.mp4, reconstruction.json, simulation.json, comparison.json and "
+      "report.html, plus index.html over all sessions.",
+      "octoarm run");
   CommonOptions common;
   std::vector<std::string> arguments;
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
@@ -84,8 +86,8 @@ int RunMain(int argc, char** argv) {
       }
       rows.push_back(row);
     }
-    io::WriteFileAtomic(out / "index.html", compare::RenderIndexHtml("octoarm: " + std::to_string(sessions.size()) +
-                                                                          " sessions", rows));
+    io::WriteFileAtomic(out / "index.html",
+                        compare::RenderIndexHtml("octoarm: " + std::to_string(sessions.size()) + " sessions", rows));
     std::printf("%s\n", (out / "index.html").string().c_str());
     if (failures > 0) {
       std::fprintf(stderr, "error: %d of %zu sessions failed (see above and index.html)\n", failures, sessions.size());

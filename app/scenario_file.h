@@ -3,11 +3,10 @@
 // and synth's `render` section, both validated, so a typo in either fails
 // whichever command reads the file.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/io/overrides.h"
 #include "core/scenario.h"

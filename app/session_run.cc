@@ -1,24 +1,24 @@
 #include "app/session_run.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 
-#include <fmt/format.h>
-
+#include "app/progress.h"
 #include "app/scenario_file.h"
-#include "app/stage_files.h"
 #include "app/simulation_run.h"
+#include "app/stage_files.h"
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/io/scenario_io.h"
-#include "core/io/stage_io.h"
 #include "core/io/session_io.h"
+#include "core/io/stage_io.h"
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
-#include "app/progress.h"
 #include "reconstruction/reconstruction.h"
 #include "tracking/tracking.h"
 
@@ -59,8 +59,8 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
   };
   const fs::path overlay_path = out / "overlay.mp4";
   if (overlay) fs::create_directories(out);
-  const tracking::TrackingResult result = tracking::TrackArm(
-      inputs.session, inputs.marks ? &*inputs.marks : nullptr, options, overlay ? overlay_path.string() : "");
+  const tracking::TrackingResult result = tracking::TrackArm(inputs.session, inputs.marks ? &*inputs.marks : nullptr,
+                                                             options, overlay ? overlay_path.string() : "");
   progress.Finish();
   const tracking::TrackingSummary& summary = result.summary;
   io::WriteJsonOutput(out / "tracking.json", "tracking", TrackingBody(result), inputs.records);
@@ -78,7 +78,7 @@ RodParameters SessionRod(const Session& session) {
 }
 
 void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
-                      const reconstruction::ReconstructionOptions& options, bool quiet) {
+                        const reconstruction::ReconstructionOptions& options, bool quiet) {
   const fs::path tracking_file = out / "tracking.json";
   CenterlineTrack track;
   if (fs::exists(tracking_file)) {
@@ -89,8 +89,7 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   }
   const Session& session = inputs.session;
   // With a given base direction the lab x axis is that direction: base angle 0.
-  const std::optional<double> base_angle =
-      session.base_direction_px ? std::optional<double>(0.0) : std::nullopt;
+  const std::optional<double> base_angle = session.base_direction_px ? std::optional<double>(0.0) : std::nullopt;
   const reconstruction::ReconstructionResult result =
       reconstruction::Reconstruct(track, SessionRod(session), session.marker_arclengths_m, base_angle, options);
   const reconstruction::ReconstructionSummary& summary = result.summary;
@@ -130,7 +129,8 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     throw std::runtime_error(*session.simulation + ": the simulation diverged");
   }
   const fs::path file = out / "simulation.json";
-  io::WriteJsonOutput(file, "simulation", SimulationBody(scenario, run.options, run.result), {io::DescribeInput(*session.simulation)});
+  io::WriteJsonOutput(file, "simulation", SimulationBody(scenario, run.options, run.result),
+                      {io::DescribeInput(*session.simulation)});
   return file;
 }
 
@@ -145,9 +145,9 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   const BendTrack simulated = io::LoadBend(simulation_file.string());
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);
   if (!comparison.result) {
-    throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason + " (video: " +
-                                                reconstruction_file.string() + ", simulation: " +
-                                                simulation_file.string() + ")");
+    throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason +
+                                                " (video: " + reconstruction_file.string() +
+                                                ", simulation: " + simulation_file.string() + ")");
   }
   const compare::ComparisonResult& result = *comparison.result;
   const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),

@@ -8,10 +8,10 @@
 #include <optional>
 #include <vector>
 
+#include "compare/compare.h"
 #include "core/centerline.h"
 #include "core/io/output_writer.h"
 #include "core/scenario.h"
-#include "compare/compare.h"
 #include "core/session.h"
 #include "reconstruction/reconstruction.h"
 

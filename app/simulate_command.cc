@@ -5,10 +5,10 @@
 #include <filesystem>
 
 #include "app/cli.h"
-#include "app/scenario_file.h"
-#include "app/stage_files.h"
 #include "app/commands.h"
+#include "app/scenario_file.h"
 #include "app/simulation_run.h"
+#include "app/stage_files.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 
@@ -29,7 +29,8 @@ int SimulateMain(int argc, char** argv) {
     const SimulationRun run = RunSimulation(scenario, common.quiet);
     if (run.result.summary.diverged) return ReportDivergence(run.result.summary, "no simulation.json was written");
     const auto out = std::filesystem::path(common.out) / "simulation.json";
-    io::WriteJsonOutput(out, "simulation", SimulationBody(scenario, run.options, run.result), {io::DescribeInput(scenario_path)});
+    io::WriteJsonOutput(out, "simulation", SimulationBody(scenario, run.options, run.result),
+                        {io::DescribeInput(scenario_path)});
     std::printf("%s\n", out.string().c_str());
     return kExitSuccess;
   });

@@ -1,17 +1,17 @@
 #include "app/simulation_run.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 
-#include <fmt/format.h>
-
 #include "app/cli.h"
+#include "app/progress.h"
 #include "core/analysis/bend.h"
 #include "core/io/scenario_io.h"
 #include "core/io/stage_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
-#include "app/progress.h"
 
 namespace octoarm::app {
 

@@ -3,9 +3,8 @@
 // the one-line report, and the divergence message of SPEC.md. Shared by
 // `simulate`, `synth`, `compare` and `run`.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/scenario.h"
 #include "simulation/simulation.h"

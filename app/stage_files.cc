@@ -139,16 +139,16 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
 }
 
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
-  return {{"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend"
-                                                                                    : "bend_point_speed"},
-                         {"experiment", ProfileToJson(result.experiment)},
-                         {"simulation", ProfileToJson(result.simulation)},
-                         {"metrics",
-                          {{"correlation", result.metrics.correlation},
-                           {"nrmse", result.metrics.nrmse},
-                           {"peak_time_shift", result.metrics.peak_time_shift},
-                           {"peak_time_shift_s", result.metrics.peak_time_shift_s},
-                           {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+  return {
+      {"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend" : "bend_point_speed"},
+      {"experiment", ProfileToJson(result.experiment)},
+      {"simulation", ProfileToJson(result.simulation)},
+      {"metrics",
+       {{"correlation", result.metrics.correlation},
+        {"nrmse", result.metrics.nrmse},
+        {"peak_time_shift", result.metrics.peak_time_shift},
+        {"peak_time_shift_s", result.metrics.peak_time_shift_s},
+        {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
 }
 
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,

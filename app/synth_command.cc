@@ -2,27 +2,28 @@
 // films the arm into a complete session folder with ground truth
 // (synth/), the video side's only source of truth.
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 
-#include <fmt/format.h>
-
 #include "app/cli.h"
-#include "app/scenario_file.h"
 #include "app/commands.h"
+#include "app/progress.h"
+#include "app/scenario_file.h"
 #include "app/simulation_run.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"
 #include "core/log/logging.h"
-#include "app/progress.h"
 #include "synth/renderer.h"
 
 namespace octoarm::app {
 
 int SynthMain(int argc, char** argv) {
-  CLI::App app("Simulate a scenario and render it into a session folder (video, markers.csv, session.json, "
-               "truth.json) in --out.",
-               "octoarm synth");
+  CLI::App app(
+      "Simulate a scenario and render it into a session folder (video, markers.csv, session.json, "
+      "truth.json) in --out.",
+      "octoarm synth");
   CommonOptions common;
   std::string scenario_path;
   std::vector<std::string> overrides;
@@ -47,9 +48,8 @@ int SynthMain(int argc, char** argv) {
     options.progress = [&](int done, int total) {
       progress.Update(fmt::format("synth {}: frame {} / {}", scenario.name, done, total));
     };
-    const synth::SynthSummary summary =
-        synth::RenderSession(run.result.trajectory, scenario.rod, file.render.value_or(synth::RenderParameters{}),
-                                folder.string(), options);
+    const synth::SynthSummary summary = synth::RenderSession(
+        run.result.trajectory, scenario.rod, file.render.value_or(synth::RenderParameters{}), folder.string(), options);
     progress.Finish();
     log::Info("synth {}: {} frames ({}), {} marks written, {} dropped, {:.2f} s", scenario.name, summary.frames,
               summary.codec, summary.marks_written, summary.marks_dropped, summary.wall_seconds);

@@ -10,9 +10,10 @@
 namespace octoarm::app {
 
 int TrackMain(int argc, char** argv) {
-  CLI::App app("Track the arm's centerline in every frame of a session; writes tracking.json and overlay.mp4 "
-               "into --out.",
-               "octoarm track");
+  CLI::App app(
+      "Track the arm's centerline in every frame of a session; writes tracking.json and overlay.mp4 "
+      "into --out.",
+      "octoarm track");
   CommonOptions common;
   std::string folder;
   bool no_overlay = false;

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "app/cli.h"
-#include "app/scenario_file.h"
 #include "app/commands.h"
+#include "app/scenario_file.h"
 #include "core/error.h"
 #include "core/io/output_writer.h"
 #include "core/io/scenario_io.h"

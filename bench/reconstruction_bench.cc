@@ -23,7 +23,8 @@ void Run(benchmark::State& state, bool choose_weights) {
   ReconstructionOptions options;
   options.elements = static_cast<int>(state.range(0));
   if (!choose_weights) {
-    const ReconstructionResult first = Reconstruct(synth.track, rod, synth.marker_arclengths_m, bend.base_angle_rad, options);
+    const ReconstructionResult first =
+        Reconstruct(synth.track, rod, synth.marker_arclengths_m, bend.base_angle_rad, options);
     options.chi_c_n_per_m = first.summary.chi_c_n_per_m;
     options.chi_r_n_per_m = first.summary.chi_r_n_per_m;
     options.chi_u_n_m4 = first.summary.chi_u_n_m4;

@@ -3,11 +3,11 @@
 // (textured background, mottled skin, suckers, 4x4 supersampling, sensor
 // noise) plus flicker; items_per_second is frames per second.
 
-#include <cmath>
-#include <random>
-
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 #include <opencv2/core/utility.hpp>
+#include <random>
 
 #include "synth/frame_renderer.h"
 

@@ -4,12 +4,13 @@
 //        tracking_bench SESSION_DIR [threads...]: an existing session
 //        (e.g. data/sessions/clean), 3 runs per thread count, no overlay.
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "core/io/session_io.h"
 #include "core/scenario.h"
@@ -59,10 +60,11 @@ int main(int argc, char** argv) {
       for (int run = 0; run < 3; ++run) {
         tracking::TrackingOptions options;
         options.threads = threads;
-        const tracking::TrackingResult result = tracking::TrackArm(session, session.markers ? &marks : nullptr, options, "");
+        const tracking::TrackingResult result =
+            tracking::TrackArm(session, session.markers ? &marks : nullptr, options, "");
         std::printf("%s, %d frames, background %s, %d worker thread(s) + decoder: %6.1f frames/s (%d ok)\n", argv[1],
-                    result.summary.frames, result.summary.background.c_str(), threads,
-                    result.summary.frames_per_second, result.summary.ok_frames);
+                    result.summary.frames, result.summary.background.c_str(), threads, result.summary.frames_per_second,
+                    result.summary.ok_frames);
       }
     }
     return 0;
@@ -88,9 +90,11 @@ int main(int argc, char** argv) {
         options.threads = threads;
         const std::string overlay_path = overlay ? (folder / "overlay.mp4").string() : "";
         const tracking::TrackingResult result = tracking::TrackArm(s, &marks, options, overlay_path);
-        std::printf("640x480 mp4, %d frames, background %-22s, %d worker thread(s) + decoder, overlay %-3s: %6.1f frames/s (%d ok)\n",
-                    result.summary.frames, result.summary.background.c_str(), threads, overlay ? "yes" : "no",
-                    result.summary.frames_per_second, result.summary.ok_frames);
+        std::printf(
+            "640x480 mp4, %d frames, background %-22s, %d worker thread(s) + decoder, overlay %-3s: %6.1f frames/s (%d "
+            "ok)\n",
+            result.summary.frames, result.summary.background.c_str(), threads, overlay ? "yes" : "no",
+            result.summary.frames_per_second, result.summary.ok_frames);
       }
     }
   }

@@ -1,9 +1,8 @@
 #include "compare/compare.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "core/statistics.h"
 
@@ -17,7 +16,6 @@ double Interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   const double f = (at - x[i - 1]) / (x[i] - x[i - 1]);
   return y[i - 1] + f * (y[i] - y[i - 1]);
 }
-
 
 }  // namespace
 
@@ -120,7 +118,9 @@ Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulat
   ComparisonMetrics& m = result.metrics;
   m.correlation = PearsonCorrelation(ve, vs);
   m.nrmse = std::sqrt(squared / options.grid_points);
-  auto peak_norm = [](const SpeedProfile& p) { return p.duration_s > 0 ? (p.peak_time_s - p.onset_s) / p.duration_s : 0.0; };
+  auto peak_norm = [](const SpeedProfile& p) {
+    return p.duration_s > 0 ? (p.peak_time_s - p.onset_s) / p.duration_s : 0.0;
+  };
   m.peak_time_shift = peak_norm(s) - peak_norm(e);
   m.peak_time_shift_s = (s.peak_time_s - s.onset_s) - (e.peak_time_s - e.onset_s);
   m.peak_speed_ratio = s.peak_speed_m_per_s / e.peak_speed_m_per_s;

@@ -63,11 +63,11 @@ struct SpeedProfile {
 };
 
 struct ComparisonMetrics {
-  double correlation = 0.0;            // Pearson r of the normalised profiles on the common grid.
-  double nrmse = 0.0;                  // RMS difference of the normalised profiles (speeds are in [0, 1]).
-  double peak_time_shift = 0.0;        // simulation minus experiment, in normalised time.
-  double peak_time_shift_s = 0.0;      // the same from each onset, in seconds.
-  double peak_speed_ratio = 0.0;       // simulation peak / experiment peak.
+  double correlation = 0.0;        // Pearson r of the normalised profiles on the common grid.
+  double nrmse = 0.0;              // RMS difference of the normalised profiles (speeds are in [0, 1]).
+  double peak_time_shift = 0.0;    // simulation minus experiment, in normalised time.
+  double peak_time_shift_s = 0.0;  // the same from each onset, in seconds.
+  double peak_speed_ratio = 0.0;   // simulation peak / experiment peak.
 };
 
 struct ComparisonResult {

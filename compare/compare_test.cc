@@ -1,8 +1,8 @@
 #include "compare/compare.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tests/testing/input_error.h"
 
@@ -48,7 +48,8 @@ TEST(FitBell, AMonotoneRampIsNoBell) {
 }
 
 TEST(CompareProfiles, NormalisationMakesScaledBellsIdentical) {
-  const ComparisonResult result = CompareProfiles(Track(60, 1.0, Gaussian), Track(100, 2.5, SlowGaussian)).result.value();
+  const ComparisonResult result =
+      CompareProfiles(Track(60, 1.0, Gaussian), Track(100, 2.5, SlowGaussian)).result.value();
   EXPECT_NEAR(result.metrics.correlation, 1.0, 1e-3);
   // Onsets fall on 60 Hz and 100 Hz samples: up to one sample of misalignment.
   EXPECT_LT(result.metrics.nrmse, 0.02);

@@ -1,10 +1,10 @@
 #include "compare/report.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "core/version.h"
 
@@ -15,11 +15,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -44,8 +53,8 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
   y1 += 0.05 * (y1 - y0);
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (width - left - right); };
   auto py = [&](double y) { return height - bottom - (y - y0) / (y1 - y0) * (height - top - bottom); };
-  std::string svg = fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height,
-                                width, height);
+  std::string svg =
+      fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
   svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{}</text>)svg", left, Escape(title));
   svg += fmt::format(R"svg(<rect x="{}" y="{}" width="{}" height="{}" class="frame"/>)svg", left, top,
                      width - left - right, height - top - bottom);
@@ -58,18 +67,20 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
   }
   svg += fmt::format(R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">{}</text>)svg",
                      (left + width - right) / 2, height - 8, Escape(x_label));
-  svg += fmt::format(R"svg(<text x="14" y="{:.1f}" class="label" transform="rotate(-90 14 {:.1f})" text-anchor="middle">{}</text>)svg",
-                     (top + height - bottom) / 2, (top + height - bottom) / 2, Escape(y_label));
+  svg += fmt::format(
+      R"svg(<text x="14" y="{:.1f}" class="label" transform="rotate(-90 14 {:.1f})" text-anchor="middle">{}</text>)svg",
+      (top + height - bottom) / 2, (top + height - bottom) / 2, Escape(y_label));
   double legend_y = top + 14;
   for (const Series& s : series) {
     std::string points;
-    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+      points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
     svg += fmt::format(R"svg(<polyline fill="none" stroke="{}" stroke-width="2" {} points="{}"/>)svg", s.color,
                        s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", points);
-    svg += fmt::format(R"svg(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2" {}/><text x="{}" y="{}" class="tick">{}</text>)svg",
-                       width - right - 170, legend_y - 4, width - right - 145, legend_y - 4, s.color,
-                       s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", width - right - 140, legend_y,
-                       Escape(s.label));
+    svg += fmt::format(
+        R"svg(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2" {}/><text x="{}" y="{}" class="tick">{}</text>)svg",
+        width - right - 170, legend_y - 4, width - right - 145, legend_y - 4, s.color,
+        s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", width - right - 140, legend_y, Escape(s.label));
     legend_y += 16;
   }
   return svg + "</svg>";
@@ -86,10 +97,10 @@ std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
   if (scale == 0) scale = 1;
   const std::size_t n_t = arm.frames.size(), n_s = arm.s_m.size();
   const double cell_w = (width - left - right) / n_t, cell_h = (height - top - bottom) / n_s;
-  std::string svg = fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height,
-                                width, height);
-  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{} (|kappa| up to {:.0f} 1/m)</text>)svg", left, Escape(title),
-                     scale);
+  std::string svg =
+      fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
+  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{} (|kappa| up to {:.0f} 1/m)</text>)svg", left,
+                     Escape(title), scale);
   // At most ~150 x 100 cells keeps the page light.
   const std::size_t step_t = std::max<std::size_t>(1, n_t / 150), step_s = std::max<std::size_t>(1, n_s / 100);
   for (std::size_t k = 0; k < n_t; k += step_t) {
@@ -103,19 +114,23 @@ std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
                          cell_h * step_s + 0.5, r, g, b);
     }
   }
-  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick">t = {:.2f} s</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} s</text>)svg",
-                     left, height - bottom + 16, arm.frames.front().t_s, width - right, height - bottom + 16,
-                     arm.frames.back().t_s);
-  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick" text-anchor="end">s = 0</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} m</text>)svg",
-                     left - 6, height - bottom, left - 6, top + 10, arm.s_m.back());
-  svg += fmt::format(R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">time (s); arc length s up the axis</text>)svg",
-                     (left + width - right) / 2, height - 8);
+  svg += fmt::format(
+      R"svg(<text x="{}" y="{}" class="tick">t = {:.2f} s</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} s</text>)svg",
+      left, height - bottom + 16, arm.frames.front().t_s, width - right, height - bottom + 16, arm.frames.back().t_s);
+  svg += fmt::format(
+      R"svg(<text x="{}" y="{}" class="tick" text-anchor="end">s = 0</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} m</text>)svg",
+      left - 6, height - bottom, left - 6, top + 10, arm.s_m.back());
+  svg += fmt::format(
+      R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">time (s); arc length s up the axis</text>)svg",
+      (left + width - right) / 2, height - 8);
   return svg + "</svg>";
 }
 
 std::vector<double> BellCurve(const BellFit& fit, const std::vector<double>& t) {
   std::vector<double> v;
-  for (double x : t) v.push_back(fit.width_s > 0 ? fit.peak_m_per_s * std::exp(-0.5 * std::pow((x - fit.center_s) / fit.width_s, 2)) : 0.0);
+  for (double x : t)
+    v.push_back(fit.width_s > 0 ? fit.peak_m_per_s * std::exp(-0.5 * std::pow((x - fit.center_s) / fit.width_s, 2))
+                                : 0.0);
   return v;
 }
 
@@ -133,12 +148,24 @@ std::string MetricsRows(const ComparisonResult& c) {
     return "<tr><td>" + what + "</td><td>" + value + "</td><td>" + why + "</td></tr>";
   };
   std::string rows;
-  rows += row("correlation of the normalised profiles", fmt::format("{:.3f}", m.correlation), "Pearson r on a common normalised-time grid");
-  rows += row("NRMSE of the normalised profiles", fmt::format("{:.3f}", m.nrmse), "RMS difference, speeds scaled to their peaks");
-  rows += row("peak time shift", fmt::format("{:+.3f} (normalised), {:+.3f} s", m.peak_time_shift, m.peak_time_shift_s), "simulation minus video, from each onset");
-  rows += row("peak speed, video / simulation", fmt::format("{:.4f} / {:.4f} m/s (ratio {:.2f})", c.experiment.peak_speed_m_per_s, c.simulation.peak_speed_m_per_s, m.peak_speed_ratio), "the compared speed, 1 Hz zero-phase low-pass");
-  rows += row("movement duration, video / simulation", fmt::format("{:.2f} / {:.2f} s", c.experiment.duration_s, c.simulation.duration_s), "filtered speed above 10 % of its peak");
-  rows += row("bell fit R², video / simulation", fmt::format("{:.3f}{} / {:.3f}{}", c.experiment.bell_fit.r2, c.experiment.bell_fit.bell ? "" : " (no bell)", c.simulation.bell_fit.r2, c.simulation.bell_fit.bell ? "" : " (no bell)"), "Gaussian fit over the movement");
+  rows += row("correlation of the normalised profiles", fmt::format("{:.3f}", m.correlation),
+              "Pearson r on a common normalised-time grid");
+  rows += row("NRMSE of the normalised profiles", fmt::format("{:.3f}", m.nrmse),
+              "RMS difference, speeds scaled to their peaks");
+  rows += row("peak time shift", fmt::format("{:+.3f} (normalised), {:+.3f} s", m.peak_time_shift, m.peak_time_shift_s),
+              "simulation minus video, from each onset");
+  rows += row("peak speed, video / simulation",
+              fmt::format("{:.4f} / {:.4f} m/s (ratio {:.2f})", c.experiment.peak_speed_m_per_s,
+                          c.simulation.peak_speed_m_per_s, m.peak_speed_ratio),
+              "the compared speed, 1 Hz zero-phase low-pass");
+  rows += row("movement duration, video / simulation",
+              fmt::format("{:.2f} / {:.2f} s", c.experiment.duration_s, c.simulation.duration_s),
+              "filtered speed above 10 % of its peak");
+  rows +=
+      row("bell fit R², video / simulation",
+          fmt::format("{:.3f}{} / {:.3f}{}", c.experiment.bell_fit.r2, c.experiment.bell_fit.bell ? "" : " (no bell)",
+                      c.simulation.bell_fit.r2, c.simulation.bell_fit.bell ? "" : " (no bell)"),
+          "Gaussian fit over the movement");
   return rows;
 }
 
@@ -146,10 +173,13 @@ std::string MetricsRows(const ComparisonResult& c) {
 
 std::string RenderReportHtml(const ReportInputs& inputs) {
   const ComparisonResult& c = *inputs.comparison;
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " +
-                     Escape(inputs.title) + "</title>" + kStyle + "</head><body>";
+  std::string html =
+      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " + Escape(inputs.title) +
+      "</title>" + kStyle + "</head><body>";
   html += "<h1>" + Escape(inputs.title) + ": bend movement, video against simulation</h1>";
-  html += std::string("<p>The bend point is the curvature peak of each arm, followed in time by a line fit over 0.2 s. Compared here: ") +
+  html += std::string(
+              "<p>The bend point is the curvature peak of each arm, followed in time by a line fit over 0.2 s. "
+              "Compared here: ") +
           (c.quantity == BendSpeed::kMaterial ? "the speed of the arm's material at the bend point"
                                               : "the speed of the bend point itself (a geometric point)") +
           ", low-passed at 1 Hz (2nd-order Butterworth, zero phase) as in Wang et al. 2022, Sec. VI-B. Profiles are "
@@ -190,23 +220,28 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     html += "</table>";
   }
   html += "<h2>How this was made</h2><table>";
-  for (const auto& [what, value] : inputs.provenance) html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
+  for (const auto& [what, value] : inputs.provenance)
+    html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
   html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", Version());
   return html;
 }
 
 std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows) {
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(title) +
-                     "</title>" + kStyle + "</head><body><h1>" + Escape(title) + "</h1><table><tr><th>session</th>"
-                     "<th>correlation</th><th>NRMSE</th><th>peak time shift</th><th>peak speed video / simulation (m/s)</th></tr>";
+  std::string html =
+      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(title) + "</title>" + kStyle +
+      "</head><body><h1>" + Escape(title) +
+      "</h1><table><tr><th>session</th>"
+      "<th>correlation</th><th>NRMSE</th><th>peak time shift</th><th>peak speed video / simulation (m/s)</th></tr>";
   for (const IndexRow& row : rows) {
     if (!row.error.empty()) {
-      html += "<tr><td>" + Escape(row.session) + "</td><td colspan=\"4\" class=\"bad\">failed: " + Escape(row.error) + "</td></tr>";
+      html += "<tr><td>" + Escape(row.session) + "</td><td colspan=\"4\" class=\"bad\">failed: " + Escape(row.error) +
+              "</td></tr>";
       continue;
     }
-    html += fmt::format("<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f} / {:.4f}</td></tr>",
-                        Escape(row.report_link), Escape(row.session), row.metrics.correlation, row.metrics.nrmse,
-                        row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s);
+    html += fmt::format(
+        "<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f} / {:.4f}</td></tr>",
+        Escape(row.report_link), Escape(row.session), row.metrics.correlation, row.metrics.nrmse,
+        row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s);
   }
   return html + "</table></body></html>\n";
 }

@@ -15,7 +15,7 @@
 namespace octoarm::compare {
 
 struct ReportInputs {
-  std::string title;                   // e.g. the session's name.
+  std::string title;  // e.g. the session's name.
   const ComparisonResult* comparison = nullptr;
   const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
   const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).

@@ -2,7 +2,6 @@
 
 #include "core/check.h"
 
-
 namespace octoarm {
 
 Camera::Camera(double meters_per_pixel, const Eigen::Vector2d& base_px, const Eigen::Vector2d& base_direction_px)

@@ -1,8 +1,8 @@
 #include "core/camera.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace octoarm {
 namespace {

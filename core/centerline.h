@@ -2,10 +2,9 @@
 // What tracking hands to reconstruction: per video frame the arm's ordered
 // centerline (base to tip) and the marks seen in it (SPEC.md tracking.json).
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace octoarm {
 
@@ -18,9 +17,9 @@ struct FrameMark {
 };
 
 struct TrackedFrame {
-  int index = 0;     // frame number in the video.
-  double t_s = 0.0;  // index / fps.
-  bool ok = false;   // false: later stages skip this frame.
+  int index = 0;       // frame number in the video.
+  double t_s = 0.0;    // index / fps.
+  bool ok = false;     // false: later stages skip this frame.
   std::string reason;  // why not ok ("arm not found", "touches the image border", ...).
   // Ordered base to tip, uniformly resampled in arc length.
   std::vector<Eigen::Vector2d> centerline_px;

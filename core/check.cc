@@ -16,8 +16,8 @@ OptionsCheck OptionsCheck::Member(std::string_view name) const {
 const OptionsCheck& OptionsCheck::Require(bool holds, std::string_view field, std::string_view value,
                                           std::string_view rule) const {
   if (!holds) {
-    throw InputError(what_, prefix_ + std::string(field) + ": must be " + std::string(rule) + ", got " +
-                                std::string(value));
+    throw InputError(what_,
+                     prefix_ + std::string(field) + ": must be " + std::string(rule) + ", got " + std::string(value));
   }
   return *this;
 }

@@ -25,11 +25,10 @@ class OptionsCheck {
   // Throws unless `holds`; `rule` is the requirement as read ("> 0", "in [0, 1]").
   const OptionsCheck& Require(bool holds, std::string_view field, double value, std::string_view rule) const;
   // The same for a requirement between fields: "min_step_s: must be <= initial_step_s (1), got 2".
-  const OptionsCheck& Require(bool holds, std::string_view field, std::string_view value,
-                              std::string_view rule) const;
+  const OptionsCheck& Require(bool holds, std::string_view field, std::string_view value, std::string_view rule) const;
 
-  const OptionsCheck& Positive(std::string_view field, double value) const;          // > 0
-  const OptionsCheck& NonNegative(std::string_view field, double value) const;       // >= 0
+  const OptionsCheck& Positive(std::string_view field, double value) const;               // > 0
+  const OptionsCheck& NonNegative(std::string_view field, double value) const;            // >= 0
   const OptionsCheck& AtLeast(std::string_view field, double value, double bound) const;  // >= bound
   const OptionsCheck& AtMost(std::string_view field, double value, double bound) const;   // <= bound
   // In the closed interval [low, high].

@@ -1,9 +1,9 @@
 #include "core/check.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "tests/testing/input_error.h"
 

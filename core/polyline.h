@@ -4,9 +4,8 @@
 // for the renderer, the tracker, the controller's closest point s_bar, the
 // contact model and the reconstruction.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace octoarm {
 

@@ -1,9 +1,9 @@
 #include "core/polyline.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace octoarm {
 namespace {

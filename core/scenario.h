@@ -3,11 +3,10 @@
 // (SPEC.md, "A scenario"). Plain structs with the paper's Table I as inline
 // defaults; files are read and validated by core/io/scenario_io.h.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace octoarm {
 
@@ -32,7 +31,7 @@ struct RodParameters {
   double youngs_modulus_pa = 1e4;   // E.
   double damping = 0.01;            // zeta [kg/s] (per unit length).
   DampingModel damping_model = DampingModel::kInertiaScaled;
-  int elements = 100;               // number of rod elements N.
+  int elements = 100;  // number of rod elements N.
 
   // Local radius gamma(s), linear taper (Sec. V).
   double RadiusAt(double s_m) const {
@@ -56,7 +55,7 @@ struct FluidParameters {
 
 // The sensory feedback law, eqs. (6)-(7).
 struct ControlParameters {
-  double mu_tilde_per_m = 30;      // gain mu_tilde of eq. (7) [1/m].
+  double mu_tilde_per_m = 30;       // gain mu_tilde of eq. (7) [1/m].
   double indicator_width_m = 0.02;  // length over which the smooth 1{s <= s_bar} falls from 1 to 0.
 };
 
@@ -89,7 +88,7 @@ struct Obstacle {
 };
 
 struct TimeParameters {
-  double duration_s = 2.0;         // simulated time.
+  double duration_s = 2.0;          // simulated time.
   double output_interval_s = 0.01;  // one output frame per interval.
   // Fixed time step; unset = automatic step size under error control.
   std::optional<double> dt_s;

@@ -3,11 +3,10 @@
 // (SPEC.md, "A session folder"). Paths here are resolved (absolute or
 // relative to the working directory), not as written in session.json.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace octoarm {
 
@@ -17,8 +16,8 @@ struct FrameRange {
 };
 
 struct Session {
-  std::string folder;      // the session folder.
-  std::string video;       // a video file, an image folder, a printf pattern or a multi-page TIFF.
+  std::string folder;         // the session folder.
+  std::string video;          // a video file, an image folder, a printf pattern or a multi-page TIFF.
   std::optional<double> fps;  // unset: the video's own frame rate.
   double meters_per_pixel = 0.0;
   Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
@@ -26,10 +25,10 @@ struct Session {
   std::optional<Eigen::Vector2d> base_direction_px;
   double arm_length_m = 0.0;
   FrameRange frames;
-  std::optional<std::string> markers;     // markers.csv (simple or DeepLabCut layout).
+  std::optional<std::string> markers;       // markers.csv (simple or DeepLabCut layout).
   std::vector<double> marker_arclengths_m;  // per marker id, base to tip; empty: estimate.
-  std::optional<std::string> background;  // image of the empty scene.
-  std::optional<std::string> simulation;  // a scenario file or a simulation folder.
+  std::optional<std::string> background;    // image of the empty scene.
+  std::optional<std::string> simulation;    // a scenario file or a simulation folder.
 };
 
 // One mark: where a person (or DeepLabCut) put sucker `marker` in `frame`.
@@ -41,8 +40,8 @@ struct Mark {
 };
 
 struct MarkerTable {
-  std::vector<Mark> marks;  // sorted by frame, then marker.
-  int marker_count = 0;     // number of distinct ids (max id + 1).
+  std::vector<Mark> marks;         // sorted by frame, then marker.
+  int marker_count = 0;            // number of distinct ids (max id + 1).
   std::vector<std::string> names;  // DeepLabCut body-part names by id; empty for the simple layout.
 };
 

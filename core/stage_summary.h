@@ -10,9 +10,9 @@
 namespace octoarm {
 
 struct StageSummary {
-  std::string stage;        // "track", "reconstruct", "simulate", ...
-  bool usable = true;       // false: later stages cannot use the result.
-  std::string brief;        // the stage's one-line report.
+  std::string stage;   // "track", "reconstruct", "simulate", ...
+  bool usable = true;  // false: later stages cannot use the result.
+  std::string brief;   // the stage's one-line report.
   double wall_seconds = 0.0;
   std::vector<std::pair<std::string, double>> figures;  // (name with unit, value)
 };

@@ -3,10 +3,9 @@
 // the arc lengths `s` (base to tip). This is what simulation/ produces and
 // compare/ and the synthetic renderer consume.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace octoarm {
 
@@ -14,12 +13,12 @@ namespace octoarm {
 // trajectory's `s` grid.
 struct ArmFrame {
   double t_s = 0.0;
-  std::vector<double> x_m, y_m;              // centerline, lab frame.
-  std::vector<double> theta_rad;             // tangent angle.
-  std::vector<double> kappa_per_m;           // curvature theta_s.
-  std::vector<double> u;                     // control couple u(s) [N m]; empty when passive.
+  std::vector<double> x_m, y_m;                // centerline, lab frame.
+  std::vector<double> theta_rad;               // tangent angle.
+  std::vector<double> kappa_per_m;             // curvature theta_s.
+  std::vector<double> u;                       // control couple u(s) [N m]; empty when passive.
   std::vector<double> vx_m_per_s, vy_m_per_s;  // material velocity r_t; empty when unknown.
-  double s_bar_m = 0.0;                      // arc length closest to the target.
+  double s_bar_m = 0.0;                        // arc length closest to the target.
   Eigen::Vector2d target_m = Eigen::Vector2d::Zero();
   bool has_target = false;
 };

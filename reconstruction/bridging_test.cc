@@ -1,8 +1,8 @@
 #include "reconstruction/bridging.h"
 
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <vector>
 
 namespace octoarm::reconstruction {
 namespace {

@@ -1,11 +1,11 @@
 #include "reconstruction/reconstruction.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "core/error.h"
 #include "core/log/logging.h"
@@ -361,8 +361,8 @@ std::string ReconstructionSummary::BriefReport() const {
 }
 
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
-                                 const std::vector<double>& marker_arclengths_m,
-                                 std::optional<double> base_angle_rad, const ReconstructionOptions& options) {
+                                 const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
+                                 const ReconstructionOptions& options) {
   options.Check();
   const OptionsCheck inputs("reconstruction");
   inputs.Positive("rod.length_m", rod.length_m);

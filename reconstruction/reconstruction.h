@@ -114,8 +114,9 @@ struct ReconstructionSummary {
                chi_u_source = WeightSource::kData;
   std::optional<double> centerline_noise_m;  // sigma_c, difference-based estimate (or floor).
   std::optional<double> mark_noise_m;        // sigma_m, from the pilot fits' mark residuals.
-  std::optional<double> discrepancy_ratio;   // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
-  std::string weight_rule;                   // how the weights were chosen.
+  std::optional<double>
+      discrepancy_ratio;              // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
+  std::string weight_rule;            // how the weights were chosen.
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 
@@ -124,27 +125,28 @@ struct ReconstructionSummary {
   std::vector<int> marker_arclength_samples;  // per id, frames in the median.
 
   // Per input frame.
-  std::vector<std::optional<double>> fit_rms_m;   // RMS distance of the tracked centerline points to the arm; unset if not fitted.
+  std::vector<std::optional<double>>
+      fit_rms_m;  // RMS distance of the tracked centerline points to the arm; unset if not fitted.
   std::vector<std::optional<double>> mark_rms_m;  // RMS mark residual; unset without marks.
-  std::vector<int> iterations;      // Ceres iterations (0 if not fitted).
-  std::vector<std::string> termination;  // Ceres termination type, "bridged" or "skipped".
+  std::vector<int> iterations;                    // Ceres iterations (0 if not fitted).
+  std::vector<std::string> termination;           // Ceres termination type, "bridged" or "skipped".
   int frames_fitted = 0, frames_bridged = 0, frames_skipped = 0;
   int frames_unconverged = 0;  // solves that hit the iteration limit.
 
   double wall_seconds = 0.0;
   double pilot_seconds = 0.0;  // part of wall_seconds spent choosing weights.
-  std::string message;        // empty, or why nothing could be reconstructed.
+  std::string message;         // empty, or why nothing could be reconstructed.
 
   // One line: frames, weights, noise, time.
   std::string BriefReport() const;
 };
 
 struct ReconstructionResult {
-  ArmTrajectory arm;              // one frame per fitted or bridged input frame.
-  std::vector<int> frame_index;   // TrackedFrame::index of each output frame.
-  std::vector<bool> bridged;      // per output frame.
+  ArmTrajectory arm;                             // one frame per fitted or bridged input frame.
+  std::vector<int> frame_index;                  // TrackedFrame::index of each output frame.
+  std::vector<bool> bridged;                     // per output frame.
   std::vector<std::optional<double>> fit_rms_m;  // per output frame (unset for bridged frames).
-  BendTrack bend;                 // TrackBend(arm, options.bend).
+  BendTrack bend;                                // TrackBend(arm, options.bend).
   ReconstructionSummary summary;
 };
 
@@ -154,7 +156,7 @@ struct ReconstructionResult {
 // Throws InputError when the options fail Check(), the rod length is not
 // positive or a given marker arc length lies outside [0, rod.length_m].
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
-                                 const std::vector<double>& marker_arclengths_m,
-                                 std::optional<double> base_angle_rad, const ReconstructionOptions& options = {});
+                                 const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
+                                 const ReconstructionOptions& options = {});
 
 }  // namespace octoarm::reconstruction

@@ -1,13 +1,13 @@
 #include "reconstruction/reconstruction.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "reconstruction/testing/accuracy.h"
 #include "reconstruction/testing/synthetic_track.h"
@@ -16,12 +16,12 @@
 namespace octoarm::reconstruction {
 namespace {
 
+using octoarm::testing::InputErrorOf;
 using testing::Accuracy;
 using testing::CompareToTruth;
 using testing::MakeTravellingBendTrack;
 using testing::SyntheticTrack;
 using testing::TravellingBendOptions;
-using octoarm::testing::InputErrorOf;
 
 RodParameters Rod(double length_m = 0.2) {
   RodParameters rod;  // Table I: r 10 mm -> 1 mm, E = 10 kPa.
@@ -251,16 +251,20 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
             "reconstruction options: elements: must be >= 4, got 3");
   options = {};
   options.temporal_smoothing_s = -1;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing_s: must be >= 0, got -1");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }),
+            "reconstruction options: temporal_smoothing_s: must be >= 0, got -1");
   options = {};
   options.solver.max_iterations = 0;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: solver.max_iterations: must be >= 1, got 0");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }),
+            "reconstruction options: solver.max_iterations: must be >= 1, got 0");
 }
 
 TEST(Reconstruct, RejectsARodWithoutLengthAndArclengthsOffTheArm) {
   EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.0), {}, 0.0, {}); }),
             "reconstruction: rod.length_m: must be > 0, got 0");
-  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {}); }),
+  EXPECT_EQ(InputErrorOf([] {
+              Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {});
+            }),
             "reconstruction: marker_arclengths_m[1]: must be in [0, 0.2], got 0.3");
 }
 
@@ -278,4 +282,3 @@ TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
 
 }  // namespace
 }  // namespace octoarm::reconstruction
-

@@ -1,14 +1,13 @@
 #include "reconstruction/smoother.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 
-#include <ceres/ceres.h>
-
 #include "core/polyline.h"
-
 #include "reconstruction/cost_functions/centerline_distance_cost.h"
 #include "reconstruction/cost_functions/elastic_cost.h"
 #include "reconstruction/cost_functions/mark_position_cost.h"
@@ -147,8 +146,7 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
   return solve;
 }
 
-void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m,
-                   std::vector<double>& y_m) {
+void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m, std::vector<double>& y_m) {
   const int n = grid.elements;
   x_m.assign(n + 1, 0.0);
   y_m.assign(n + 1, 0.0);
@@ -162,7 +160,8 @@ Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double 
   s_m = std::clamp(s_m, 0.0, grid.length_m);
   const int k = ElementAt(s_m, grid.element_length_m, grid.elements);
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
-  for (int j = 0; j < k; ++j) p += grid.element_length_m * Eigen::Vector2d(std::cos(state.theta_rad[j]), std::sin(state.theta_rad[j]));
+  for (int j = 0; j < k; ++j)
+    p += grid.element_length_m * Eigen::Vector2d(std::cos(state.theta_rad[j]), std::sin(state.theta_rad[j]));
   const double rest = s_m - k * grid.element_length_m;
   return p + rest * Eigen::Vector2d(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
 }
@@ -196,9 +195,8 @@ FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vecto
   const double total = arclength.back();
   auto at = [&](double s) -> Eigen::Vector2d {
     s = std::clamp(s, 0.0, total);
-    const std::size_t i =
-        std::min<std::size_t>(m - 1, std::max<std::size_t>(1, std::upper_bound(arclength.begin(), arclength.end(), s) -
-                                                                  arclength.begin()));
+    const std::size_t i = std::min<std::size_t>(
+        m - 1, std::max<std::size_t>(1, std::upper_bound(arclength.begin(), arclength.end(), s) - arclength.begin()));
     const double span = arclength[i] - arclength[i - 1];
     const double f = span > 0 ? (s - arclength[i - 1]) / span : 0.0;
     return polyline_m[i - 1] + f * (polyline_m[i] - polyline_m[i - 1]);

@@ -3,11 +3,10 @@
 // planar rod, the data of one frame, and a Ceres solve of Kim et al.'s
 // planar cost over the element angles (see reconstruction.h).
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/centerline.h"
 #include "core/scenario.h"
@@ -22,7 +21,7 @@ struct RodGrid {
   double length_m = 0.0;
   double element_length_m = 0.0;
   std::vector<double> bending_stiffness_n_m2;  // EI at the N curvature points.
-  double mean_bending_stiffness_n_m2 = 0.0;     // over the arm.
+  double mean_bending_stiffness_n_m2 = 0.0;    // over the arm.
 
   static RodGrid Make(const RodParameters& rod, int elements);
 };
@@ -78,8 +77,7 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
                       const FrameState& initial, bool fit_base_angle, const SolverLimits& limits);
 
 // Node positions (N + 1, base at the origin).
-void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m,
-                   std::vector<double>& y_m);
+void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m, std::vector<double>& y_m);
 // Position at arc length s (clamped to the arm).
 Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double s_m);
 // Signed distance of `point_m` to the arm as the centerline residual sees it.

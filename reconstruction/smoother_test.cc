@@ -1,10 +1,10 @@
 #include "reconstruction/smoother.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "reconstruction/testing/synthetic_track.h"
 

@@ -1,13 +1,13 @@
 #include "reconstruction/temporal.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
 
 namespace octoarm::reconstruction {
 namespace {

@@ -1,11 +1,11 @@
 #include "reconstruction/weights.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/statistics.h"
 #include "reconstruction/testing/synthetic_track.h"
@@ -27,9 +27,9 @@ CenterlineTrack NoisyArcs(double noise_m, int frames, bool with_pixels = true, d
     frame.ok = true;
     for (int j = 0; j < 300; ++j) {
       const double s = 0.2 * j / 299;
-      const Eigen::Vector2d on_arc = radius_m > 0 ? Eigen::Vector2d(radius_m * std::sin(s / radius_m),
-                                                                    radius_m * (1 - std::cos(s / radius_m)))
-                                                  : Eigen::Vector2d(s, 0.0);
+      const Eigen::Vector2d on_arc =
+          radius_m > 0 ? Eigen::Vector2d(radius_m * std::sin(s / radius_m), radius_m * (1 - std::cos(s / radius_m)))
+                       : Eigen::Vector2d(s, 0.0);
       const Eigen::Vector2d p = on_arc + noise_m * Eigen::Vector2d(gauss(rng), gauss(rng));
       frame.centerline_m.push_back(p);
       if (with_pixels) frame.centerline_px.push_back(p / 0.0005);
@@ -147,8 +147,7 @@ TEST(EstimateMarkerArclengths, TakesTheMedianNearestArclengthPerMarker) {
     track.frames.push_back(frame);
   }
   const std::vector<int> frames = {0, 1, 2, 3, 4};
-  const MarkerArclengths estimate =
-      EstimateMarkerArclengths(grid, track, frames, std::vector<FrameState>(5, arm), 3);
+  const MarkerArclengths estimate = EstimateMarkerArclengths(grid, track, frames, std::vector<FrameState>(5, arm), 3);
   ASSERT_EQ(estimate.arclengths_m.size(), 3u);
   ASSERT_TRUE(estimate.arclengths_m[0] && estimate.arclengths_m[1]);
   EXPECT_NEAR(*estimate.arclengths_m[0], 0.043, 1e-9);
@@ -168,7 +167,8 @@ TEST(MarkNoise, RecoversAKnownMarkNoiseAboveTheCenterlineNoise) {
   for (int f = 0; f < 200; ++f) {
     TrackedFrame frame;
     for (int id = 0; id < 4; ++id) {
-      frame.marks.push_back(MarkAt(id, PositionAt(grid, arm, *arclengths[id]) + Eigen::Vector2d(gauss(rng), gauss(rng))));
+      frame.marks.push_back(
+          MarkAt(id, PositionAt(grid, arm, *arclengths[id]) + Eigen::Vector2d(gauss(rng), gauss(rng))));
     }
     track.frames.push_back(frame);
     frames.push_back(f);

@@ -2,6 +2,8 @@
 # Usage: octoarm_build BUILD_DIR [cmake options...]
 
 octoarm_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# ccache hashes paths relative to the checkout, so clones share the cache.
+export CCACHE_BASEDIR="$octoarm_root"
 
 octoarm_build() {
   local dir="$1"

@@ -4,12 +4,12 @@
 // (lab speed, 1 Hz zero-phase low-pass) and the material speed at s_bar (the
 // authors' "bend velocity"). "Bell" here: one maximum with a prominence above
 // 10 % of the peak, and both ends of the series below half the peak.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/analysis/bend.h"
 #include "simulation/simulation.h"

@@ -3,11 +3,11 @@
 // without dissipation, and energy decay with damping and drag. Energies are
 // computed here from the output frames with this file's own mass and
 // stiffness formulas, not with the simulator's.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "simulation/simulation.h"
 
@@ -35,8 +35,7 @@ Scenario UniformCantilever(int elements, double amplitude) {
   for (int k = 0; k <= 200; ++k) {
     const double x = s.rod.length_m * k / 200.0;
     const double b = beta * x;
-    const double kappa =
-        amplitude * beta * beta * (std::cosh(b) + std::cos(b) - sigma * (std::sinh(b) + std::sin(b)));
+    const double kappa = amplitude * beta * beta * (std::cosh(b) + std::cos(b) - sigma * (std::sinh(b) + std::sin(b)));
     s.initial.curvature.emplace_back(x, kappa);
   }
   return s;

@@ -2,15 +2,15 @@
 // what the paper says it shows. Distances and bearings are measured here
 // from the output frames (closest point on the output polyline), not taken
 // from the simulator's summary.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "core/polyline.h"
 #include "simulation/simulation.h"
@@ -209,10 +209,10 @@ TEST(Cases, HolePassesBetweenTheDiscs) {
   double s_bar = 0.0;
   const double d = DistanceToArm(last, s.rod.length_m, s.target->position_m, &s_bar);
   const double s_cross = LineCrossings(last, s.rod.length_m, a, b).front().s_m;
-  std::printf("hole: gap u in (%.3f, %.3f), crossings at u in [%.3f, %.3f] (s = %.4f m at the end), "
-              "max penetration %.3f %% of the local radius (summary %.3f %%), |rho(s_bar)| = %.3f mm at s_bar = %.4f m\n",
-              u_lo, u_hi, u_min, u_max, s_cross, 100.0 * max_pen, 100.0 * r.summary.max_penetration_ratio, 1e3 * d,
-              s_bar);
+  std::printf(
+      "hole: gap u in (%.3f, %.3f), crossings at u in [%.3f, %.3f] (s = %.4f m at the end), "
+      "max penetration %.3f %% of the local radius (summary %.3f %%), |rho(s_bar)| = %.3f mm at s_bar = %.4f m\n",
+      u_lo, u_hi, u_min, u_max, s_cross, 100.0 * max_pen, 100.0 * r.summary.max_penetration_ratio, 1e3 * d, s_bar);
   EXPECT_GT(max_pen, 0.0) << "the arm never touched a disc";
   EXPECT_LT(max_pen, 0.05);
   EXPECT_LT(r.summary.max_penetration_ratio, 0.05);

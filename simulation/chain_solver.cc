@@ -21,8 +21,7 @@ void ApplyJacobian(const ChainGeometry& chain, const Eigen::VectorXd& w, Eigen::
   }
 }
 
-void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& lambda,
-                            Eigen::VectorXd* out) {
+void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& lambda, Eigen::VectorXd* out) {
   const int n = chain.n();
   const double h = chain.h_m;
   const Eigen::VectorXd& c = *chain.cos_theta;
@@ -39,8 +38,7 @@ void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& 
 
 bool ChainSolver::Solve(const ChainGeometry& chain, const std::vector<Eigen::Matrix2d>& node_weight,
                         const Eigen::VectorXd& t_diagonal, const Eigen::VectorXd& t_off_diagonal,
-                        const Eigen::Matrix2Xd& node_rhs, const Eigen::VectorXd& element_rhs,
-                        Eigen::VectorXd* x) {
+                        const Eigen::Matrix2Xd& node_rhs, const Eigen::VectorXd& element_rhs, Eigen::VectorXd* x) {
   const int n = chain.n();
   const double h = chain.h_m;
   const Eigen::VectorXd& cs = *chain.cos_theta;

@@ -14,9 +14,8 @@
 // recursion carrying f_j = P_j y_{j+1} + q_j x_j + c_j) and a forward sweep
 // from the clamp solve exactly in O(n).
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace octoarm::simulation {
 
@@ -32,8 +31,7 @@ struct ChainGeometry {
 // y = J w: node values (2 x (n+1), node 0 zero) from element rates (n).
 void ApplyJacobian(const ChainGeometry& chain, const Eigen::VectorXd& w, Eigen::Matrix2Xd* y);
 // out = J^T lambda: element values (n) from node values (2 x (n+1); node 0 ignored).
-void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& lambda,
-                            Eigen::VectorXd* out);
+void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& lambda, Eigen::VectorXd* out);
 
 // Solves (J^T W J + T) x = J^T F + G in O(n). `node_weight` has n + 1
 // entries (entry 0 unused); T is given by its diagonal (n) and symmetric
@@ -43,8 +41,8 @@ void ApplyJacobianTranspose(const ChainGeometry& chain, const Eigen::Matrix2Xd& 
 class ChainSolver {
  public:
   bool Solve(const ChainGeometry& chain, const std::vector<Eigen::Matrix2d>& node_weight,
-             const Eigen::VectorXd& t_diagonal, const Eigen::VectorXd& t_off_diagonal,
-             const Eigen::Matrix2Xd& node_rhs, const Eigen::VectorXd& element_rhs, Eigen::VectorXd* x);
+             const Eigen::VectorXd& t_diagonal, const Eigen::VectorXd& t_off_diagonal, const Eigen::Matrix2Xd& node_rhs,
+             const Eigen::VectorXd& element_rhs, Eigen::VectorXd* x);
 
  private:
   Eigen::Matrix2Xd alpha_;

@@ -2,11 +2,11 @@
 // the chain Jacobian against finite differences of the node positions.
 #include "simulation/chain_solver.h"
 
-#include <cmath>
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <random>
 
 namespace octoarm::simulation {
 namespace {

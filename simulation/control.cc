@@ -39,16 +39,15 @@ double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m) {
   return IndicatorAntiderivative(s_m, s_bar_m, width_m) - IndicatorAntiderivative(0.0, s_bar_m, width_m);
 }
 
-double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,
-                        const Eigen::Vector2d& target_m, double* distance_m) {
+double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m, const Eigen::Vector2d& target_m,
+                        double* distance_m) {
   // Every segment is projected on; on a tie the proximal point wins.
   const PolylineProjection nearest = ProjectOntoPolyline(target_m, position_m);
   if (distance_m != nullptr) *distance_m = nearest.distance;
   return (nearest.segment + nearest.fraction) * h_m;
 }
 
-Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m,
-                  const Eigen::Vector2d& target_m) {
+Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m, const Eigen::Vector2d& target_m) {
   const Eigen::Vector2d rho = target_m - point_m;  // eq. (4)
   const double d = rho.norm();
   if (!(d > 0.0)) return {};

@@ -24,8 +24,8 @@ double SmoothIndicatorIntegral(double s_m, double s_bar_m, double width_m);
 // (core/polyline.h; on a tie the proximal point wins), so s_bar is
 // continuous along segments, not snapped to nodes (Sec. III-A).
 // Returns s_bar; writes the distance rho(s_bar) when `distance_m` is set.
-double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m,
-                        const Eigen::Vector2d& target_m, double* distance_m = nullptr);
+double ClosestArcLength(const Eigen::Matrix2Xd& position_m, double h_m, const Eigen::Vector2d& target_m,
+                        double* distance_m = nullptr);
 
 // Signed bearing of eq. (5): R(alpha) t = rho_vec / rho, so
 // sin(alpha) = t x rho_hat and cos(alpha) = t . rho_hat. A target exactly on
@@ -34,8 +34,7 @@ struct Bearing {
   double sin_alpha = 0.0;
   double cos_alpha = 1.0;
 };
-Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m,
-                  const Eigen::Vector2d& target_m);
+Bearing BearingTo(const Eigen::Vector2d& tangent, const Eigen::Vector2d& point_m, const Eigen::Vector2d& target_m);
 // Bearing of a target at infinity along slope m (Sec. IV-C, eq. 13): every
 // point sees the same direction (1, m) / sqrt(1 + m^2).
 Bearing BearingToInfinity(const Eigen::Vector2d& tangent, double slope);

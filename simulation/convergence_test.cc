@@ -2,12 +2,12 @@
 // (N = 25, 50, 100, 200) and in time (fixed dt halved three times), from
 // successive differences p = log2(|x_N - x_2N| / |x_2N - x_4N|), printed and
 // asserted >= 1.5 (the discretisation and TR-BDF2 are second order).
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
@@ -104,9 +104,10 @@ TEST(Convergence, BendFormationIsSecondOrderInTime) {
     tip.push_back(PointAt(r.trajectory, r.trajectory.frames.size() - 1, 0.2));
   }
   const std::vector<double> p = ObservedOrders(tip);
-  std::printf("bend formation, fixed dt 4, 2, 1, 0.5 ms, tip at t = 1 s: differences %.3e %.3e %.3e, "
-              "observed orders %.2f %.2f\n",
-              (tip[0] - tip[1]).norm(), (tip[1] - tip[2]).norm(), (tip[2] - tip[3]).norm(), p[0], p[1]);
+  std::printf(
+      "bend formation, fixed dt 4, 2, 1, 0.5 ms, tip at t = 1 s: differences %.3e %.3e %.3e, "
+      "observed orders %.2f %.2f\n",
+      (tip[0] - tip[1]).norm(), (tip[1] - tip[2]).norm(), (tip[2] - tip[3]).norm(), p[0], p[1]);
   for (double order : p) EXPECT_GE(order, 1.5);
 }
 

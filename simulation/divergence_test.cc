@@ -1,10 +1,10 @@
 // A diverging run returns summary.diverged with a time and a cause; it never
 // throws. Bad scenarios and options throw InputError.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "simulation/simulation.h"

@@ -322,9 +322,9 @@ EquilibriumSolution::ClosedForm ClosedFormAtInfinity(const Problem& p, double s_
   EquilibriumSolution::ClosedForm closed;
   closed.theta_rad.reserve(s_m.size());
   for (size_t i = 0; i < s_m.size(); ++i) {
-    const double th = p.active ? TargetAtInfinityTheta(s_m[i], *p.slope, p.mu_tilde_per_m, s_bar_m, p.base_angle_rad,
-                                                       p.width_m)
-                               : p.base_angle_rad;
+    const double th =
+        p.active ? TargetAtInfinityTheta(s_m[i], *p.slope, p.mu_tilde_per_m, s_bar_m, p.base_angle_rad, p.width_m)
+                 : p.base_angle_rad;
     closed.theta_rad.push_back(th);
     closed.max_error_rad = std::max(closed.max_error_rad, std::abs(th - theta_rad[i]));
   }
@@ -350,7 +350,7 @@ void EquilibriumOptions::Check(const OptionsCheck& check) const {
 }
 
 SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
-                                 double tolerance_m) {
+                                double tolerance_m) {
   SBarScan scan;
   const int m = scan_points;
   scan.grid_m.resize(m);
@@ -408,8 +408,8 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
   EquilibriumSolution sol;
   sol.sharp_indicator = !p.active || p.width_m <= 0.0;
   sol.obstacles_ignored = !scenario.obstacles.empty();
-  sol.target_moving = scenario.target && !scenario.target->AtInfinity() &&
-                      scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
+  sol.target_moving =
+      scenario.target && !scenario.target->AtInfinity() && scenario.target->velocity_m_per_s.squaredNorm() > 0.0;
   sol.integration_steps = steps;
   const SBarSolution s_bar = SolveSBar(p, scenario.initial, steps, options);
   sol.s_bar_m = s_bar.s_bar_m;
@@ -423,7 +423,8 @@ EquilibriumSolution SolveEquilibrium(const Scenario& scenario, const Equilibrium
   const Shot shot = Shoot(p, steps, sol.s_bar_m);
   SampleAtNodes(shot, k, n_elements, &sol);
   if (p.target_m || p.slope) sol.tip_alignment = p.CosAlpha(shot.q.back());
-  if (p.target_m) sol.distance_to_target_m = (*p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
+  if (p.target_m)
+    sol.distance_to_target_m = (*p.target_m - Eigen::Vector2d(shot.at_s_bar.x_m, shot.at_s_bar.y_m)).norm();
   if (p.slope) sol.closed_form = ClosedFormAtInfinity(p, sol.s_bar_m, sol.s_m, sol.theta_rad);
   return sol;
 }

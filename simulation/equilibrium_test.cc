@@ -5,10 +5,6 @@
 
 #include "simulation/equilibrium.h"
 
-#include "core/error.h"
-#include "core/polyline.h"
-#include "simulation/control.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +12,10 @@
 #include <limits>
 #include <numbers>
 #include <vector>
+
+#include "core/error.h"
+#include "core/polyline.h"
+#include "simulation/control.h"
 
 namespace octoarm::simulation {
 namespace {
@@ -271,7 +271,8 @@ TEST(SolveEquilibrium, Prop1OutOfReachPointsAtTarget) {
     if (mu >= 20.0) {
       EXPECT_GE(c, 0.99);
     }
-    EXPECT_NEAR(sol.distance_to_target_m.value(), (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(), 1e-12);
+    EXPECT_NEAR(sol.distance_to_target_m.value(), (target - Eigen::Vector2d(sol.x_m.back(), sol.y_m.back())).norm(),
+                1e-12);
   }
 }
 
@@ -391,8 +392,8 @@ TEST(ScanSelfConsistentSBar, FindsDownwardCrossingsAndTheEnds) {
   EXPECT_NEAR(scan.roots[0].s_bar_m, 0.1234567, tol);
   // Downward crossings at 0.025 and 0.125 m are roots, the upward ones at
   // 0.075 and 0.175 m are not; g(L) > 0: the tip too.
-  scan = ScanSelfConsistentSBar([](double s) { return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1); }, 0.2, 201,
-                                tol);
+  scan =
+      ScanSelfConsistentSBar([](double s) { return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1); }, 0.2, 201, tol);
   ASSERT_EQ(scan.roots.size(), 3u);
   EXPECT_NEAR(scan.roots[0].s_bar_m, 0.025, 1e-9);
   EXPECT_NEAR(scan.roots[1].s_bar_m, 0.125, 1e-9);

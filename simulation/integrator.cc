@@ -70,8 +70,8 @@ void TrBdf2Integrator::AssembleMatrix(double hd) {
   }
 }
 
-bool TrBdf2Integrator::SolveStage(double t_stage, double hd, const Eigen::VectorXd& zq,
-                                  const Eigen::VectorXd& zv, Eigen::VectorXd* v, Eigen::VectorXd* q) {
+bool TrBdf2Integrator::SolveStage(double t_stage, double hd, const Eigen::VectorXd& zq, const Eigen::VectorXd& zv,
+                                  Eigen::VectorXd* v, Eigen::VectorXd* q) {
   const int n = model_.n;
   const double newton_tol = settings_.newton_tolerance_ratio * settings_.tolerance_m;
   double previous_change = 0.0;

@@ -23,8 +23,8 @@
 namespace octoarm::simulation {
 
 struct IntegratorSettings {
-  double tolerance_m = 1e-6;          // local position error per step [m].
-  int max_newton_iterations = 12;     // per stage.
+  double tolerance_m = 1e-6;             // local position error per step [m].
+  int max_newton_iterations = 12;        // per stage.
   double newton_tolerance_ratio = 0.02;  // Newton stops when the update moves nodes < ratio * tolerance.
 };
 
@@ -54,8 +54,8 @@ class TrBdf2Integrator {
 
  private:
   // Solves one implicit stage; v holds the predictor on entry.
-  bool SolveStage(double t_stage, double hd, const Eigen::VectorXd& zq, const Eigen::VectorXd& zv,
-                  Eigen::VectorXd* v, Eigen::VectorXd* q);
+  bool SolveStage(double t_stage, double hd, const Eigen::VectorXd& zq, const Eigen::VectorXd& zv, Eigen::VectorXd* v,
+                  Eigen::VectorXd* q);
   // The Newton matrix at the current evaluation, for the stage weight hd.
   void AssembleMatrix(double hd);
   double EstimateError(double dt_s);

@@ -63,8 +63,8 @@ Eigen::Vector2d Turned(const Eigen::Vector2d& direction, double turn_rad) {
 // elements i - 1 and i at node i = 1..n-1, and at node n the last element
 // per `tip`. set(i, value) stores node i.
 template <typename Value, typename ElementAt, typename SetNode>
-void ElementsToNodes(const RodModel& model, const Value& base, ElementAt element, NodeTip tip,
-                     double last_kappa_per_m, SetNode set) {
+void ElementsToNodes(const RodModel& model, const Value& base, ElementAt element, NodeTip tip, double last_kappa_per_m,
+                     SetNode set) {
   const int n = model.n;
   set(0, base);
   for (int i = 1; i < n; ++i) set(i, NodeMean(element(i - 1), element(i)));
@@ -144,8 +144,7 @@ Eigen::VectorXd RodModel::InitialAngles(const InitialState& initial) const {
   return q;
 }
 
-std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip,
-                               double last_kappa_per_m) {
+std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip, double last_kappa_per_m) {
   std::vector<double> theta(model.n + 1);
   ElementsToNodes(
       model, model.base_angle_rad, [&](int j) { return q[j]; }, tip, last_kappa_per_m,
@@ -171,8 +170,7 @@ void RodEval::Resize(int n) {
   node_stiffness_jacobian.assign(n + 1, Eigen::Matrix2d::Zero());
 }
 
-void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                       RodEval* e) {
+void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, RodEval* e) {
   const int n = model.n;
   const double h = model.h_m;
   e->position_m.col(0).setZero();
@@ -240,8 +238,7 @@ void ComputeControl(const RodModel& model, double t_s, RodEval* e) {
   const double width = model.control->indicator_width_m;
   for (int i = 0; i <= n; ++i) {
     // eq. (7): mu = mu_tilde EI(s) 1{s <= s_bar}, smoothed; eq. (6): u = -mu sin(alpha).
-    const double mu = mu_tilde * model.node_stiffness_n_m2[i] *
-                      SmoothIndicator(model.node_s_m[i], e->s_bar_m, width);
+    const double mu = mu_tilde * model.node_stiffness_n_m2[i] * SmoothIndicator(model.node_s_m[i], e->s_bar_m, width);
     e->u_n_m[i] = -mu * e->sin_alpha[i];
   }
 }
@@ -275,8 +272,7 @@ void ComputeContacts(const RodModel& model, RodEval* e) {
       e->max_penetration_ratio = std::max(e->max_penetration_ratio, depth / r_local);
       ++e->active_contacts;
       const double w[2] = {1.0 - t, t};
-      const Eigen::Vector2d v_contact =
-          w[0] * e->velocity_m_per_s.col(j) + w[1] * e->velocity_m_per_s.col(j + 1);
+      const Eigen::Vector2d v_contact = w[0] * e->velocity_m_per_s.col(j) + w[1] * e->velocity_m_per_s.col(j + 1);
       const double mass = w[0] * model.node_mass_kg[std::max(j, 1)] + w[1] * model.node_mass_kg[j + 1];
       const double c = 2.0 * model.contact_damping_ratio * std::sqrt(k * mass);
       const double force = std::max(0.0, k * depth - c * v_contact.dot(normal));
@@ -298,8 +294,7 @@ void ComputeContacts(const RodModel& model, RodEval* e) {
 void ComputeForces(const RodModel& model, const Eigen::VectorXd& v, RodEval* e) {
   const int n = model.n;
   // Internal couple EI kappa + u at every couple point; zero at the free tip (eq. 3).
-  for (int k = 0; k < n; ++k)
-    e->couple_n_m[k] = model.couple_stiffness_n_m2[k] * e->kappa_per_m[k] + e->u_n_m[k];
+  for (int k = 0; k < n; ++k) e->couple_n_m[k] = model.couple_stiffness_n_m2[k] * e->kappa_per_m[k] + e->u_n_m[k];
   e->couple_n_m[n] = 0.0;
   // eq. (2): the element torque is the difference of the couples at its ends,
   // (EI kappa)_s + u_s, minus rotational damping.
@@ -323,15 +318,14 @@ void ComputeForces(const RodModel& model, const Eigen::VectorXd& v, RodEval* e) 
       const double coef_tan = 0.5 * fluid.density_kg_per_m3 * 2.0 * kPi * r * fluid.c_tan * model.node_cell_m[i];
       const double coef_per = 0.5 * fluid.density_kg_per_m3 * 2.0 * r * fluid.c_per * model.node_cell_m[i];
       e->node_force_n.col(i) -= coef_tan * v1 * std::abs(v1) * t + coef_per * v2 * std::abs(v2) * b;
-      e->node_damping_jacobian[i] += 2.0 * coef_tan * std::abs(v1) * t * t.transpose() +
-                                     2.0 * coef_per * std::abs(v2) * b * b.transpose();
+      e->node_damping_jacobian[i] +=
+          2.0 * coef_tan * std::abs(v1) * t * t.transpose() + 2.0 * coef_per * std::abs(v2) * b * b.transpose();
     }
   }
   ComputeContacts(model, e);
 }
 
-void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s,
-              RodEval* eval) {
+void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s, RodEval* eval) {
   ComputeKinematics(model, q, v, eval);
   ComputeControl(model, t_s, eval);
   ComputeForces(model, v, eval);

@@ -15,10 +15,9 @@
 // Positions follow by cumulative sums, r_{i+1} = r_i + h (cos theta_i,
 // sin theta_i), so inextensibility and unshearability hold by construction.
 
+#include <Eigen/Core>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/scenario.h"
 
@@ -27,27 +26,27 @@ namespace octoarm::simulation {
 // Everything about the discretised arm and its surroundings that does not
 // change during a run.
 struct RodModel {
-  int n = 0;                   // number of elements.
-  double length_m = 0.0;       // L0.
-  double h_m = 0.0;            // element length L0 / n.
+  int n = 0;                    // number of elements.
+  double length_m = 0.0;        // L0.
+  double h_m = 0.0;             // element length L0 / n.
   double base_angle_rad = 0.0;  // clamp angle theta(0).
 
   // Per node (n + 1 entries; entry 0 belongs to the clamped base and is unused
   // by the dynamics).
-  std::vector<double> node_s_m;             // s_i = i h.
-  std::vector<double> node_radius_m;        // gamma(s_i).
-  std::vector<double> node_mass_kg;         // rho * integral of A over the node's cell.
-  std::vector<double> node_cell_m;          // cell length: h inside, h/2 at the tip.
+  std::vector<double> node_s_m;               // s_i = i h.
+  std::vector<double> node_radius_m;          // gamma(s_i).
+  std::vector<double> node_mass_kg;           // rho * integral of A over the node's cell.
+  std::vector<double> node_cell_m;            // cell length: h inside, h/2 at the tip.
   std::vector<double> node_damping_kg_per_s;  // translational damping times cell length.
 
   // Per element (n entries).
-  std::vector<double> element_inertia_kg_m2;    // rho * integral of I over the element.
-  std::vector<double> element_damping_n_m_s;    // rotational damping times element length.
+  std::vector<double> element_inertia_kg_m2;  // rho * integral of I over the element.
+  std::vector<double> element_damping_n_m_s;  // rotational damping times element length.
 
   // Per couple point (n entries).
-  std::vector<double> couple_s_m;                // 0, h, 2h, ..., (n-1) h.
-  std::vector<double> couple_length_m;           // Voronoi length: h/2, h, ..., h.
-  std::vector<double> couple_stiffness_n_m2;     // EI(s_k).
+  std::vector<double> couple_s_m;             // 0, h, 2h, ..., (n-1) h.
+  std::vector<double> couple_length_m;        // Voronoi length: h/2, h, ..., h.
+  std::vector<double> couple_stiffness_n_m2;  // EI(s_k).
 
   // EI at every node, for the control gain mu = mu_tilde EI (eq. 7).
   std::vector<double> node_stiffness_n_m2;
@@ -83,16 +82,16 @@ struct RodEval {
   // Sensing and control (eqs. 4-7) at every node.
   double s_bar_m = 0.0;
   std::optional<Eigen::Vector2d> target_m;  // a point target's position; unset at infinity or without one.
-  Eigen::VectorXd sin_alpha, cos_alpha;  // signed bearing, eq. (5).
-  Eigen::VectorXd u_n_m;                 // u = -mu sin(alpha), eq. (6); zero when passive.
+  Eigen::VectorXd sin_alpha, cos_alpha;     // signed bearing, eq. (5).
+  Eigen::VectorXd u_n_m;                    // u = -mu sin(alpha), eq. (6); zero when passive.
 
   // Per couple point k = 0..n-1, plus entry n = 0 (free tip).
   Eigen::VectorXd kappa_per_m;  // discrete curvature (theta_k - theta_{k-1}) / l_k.
   Eigen::VectorXd couple_n_m;   // total internal couple EI kappa + u.
 
   // Generalised forces: per element torque, per node force.
-  Eigen::VectorXd torque_n_m;        // couple differences and rotational damping.
-  Eigen::Matrix2Xd node_force_n;     // damping, drag (App. A), contact.
+  Eigen::VectorXd torque_n_m;     // couple differences and rotational damping.
+  Eigen::Matrix2Xd node_force_n;  // damping, drag (App. A), contact.
   // Jacobians of the node forces (negated): -dF/dv and -dF/dr, per node.
   std::vector<Eigen::Matrix2d> node_damping_jacobian, node_stiffness_jacobian;
 
@@ -125,13 +124,11 @@ std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, 
 
 // Stages of one evaluation, in the order of MuJoCo's step: kinematics, then
 // the controller (which sees same-stage positions), then the forces.
-void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                       RodEval* eval);
+void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, RodEval* eval);
 void ComputeControl(const RodModel& model, double t_s, RodEval* eval);
 void ComputeForces(const RodModel& model, const Eigen::VectorXd& v, RodEval* eval);
 // All three stages.
-void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s,
-              RodEval* eval);
+void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s, RodEval* eval);
 
 // Mechanical energy of the discrete rod: kinetic (nodes and element rotation)
 // and elastic (sum of EI kappa^2 l / 2). Needs ComputeKinematics first.
@@ -140,7 +137,6 @@ struct RodEnergy {
   double elastic_j = 0.0;
   double Total() const { return kinetic_j + elastic_j; }
 };
-RodEnergy ComputeEnergy(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                        const RodEval& eval);
+RodEnergy ComputeEnergy(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const RodEval& eval);
 
 }  // namespace octoarm::simulation

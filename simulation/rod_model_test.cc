@@ -3,10 +3,10 @@
 // but for the tip.
 #include "simulation/rod_model.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "simulation/testing_cases.h"
 

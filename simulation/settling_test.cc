@@ -8,14 +8,14 @@
 // Gains: with the default inertia_scaled damping the loop settles for
 // mu_tilde <= 20-30 and ends in a ~1 Hz limit cycle from about 35 on
 // (docs/simulation.md, stability); the in-reach runs use gains that settle.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
 
 #include "core/polyline.h"
 #include "simulation/equilibrium.h"

@@ -43,7 +43,7 @@ struct SimulationOptions {
   double min_step_s = 1e-10;
   std::optional<double> max_step_s;
   int max_newton_iterations = 12;  // per implicit stage.
-  long max_steps = 100'000'000;     // a safety net: more steps is a divergence.
+  long max_steps = 100'000'000;    // a safety net: more steps is a divergence.
 
   // Throws InputError "simulation options: field = value, must be ..." for
   // the first unusable field.
@@ -52,12 +52,12 @@ struct SimulationOptions {
 
 struct SimulationSummary {
   bool diverged = false;
-  std::string divergence_reason;  // e.g. "non-finite state", "contact blow-up ...".
-  double diverged_at_s = 0.0;     // simulated time of the last good state.
-  double simulated_s = 0.0;       // time reached.
-  long steps = 0;                 // accepted steps.
-  long rejected_steps = 0;        // steps repeated with a smaller dt.
-  long newton_iterations = 0;     // over all stages of all attempts.
+  std::string divergence_reason;              // e.g. "non-finite state", "contact blow-up ...".
+  double diverged_at_s = 0.0;                 // simulated time of the last good state.
+  double simulated_s = 0.0;                   // time reached.
+  long steps = 0;                             // accepted steps.
+  long rejected_steps = 0;                    // steps repeated with a smaller dt.
+  long newton_iterations = 0;                 // over all stages of all attempts.
   double min_step_s = 0.0, max_step_s = 0.0;  // over accepted steps (clipped ones excluded).
   double wall_seconds = 0.0;
   double max_penetration_ratio = 0.0;  // deepest obstacle penetration / local radius, over all steps.

@@ -4,11 +4,11 @@
 // cycle at mu_tilde = 40 is a property of the closed loop: its amplitude and
 // frequency do not change with the time step, the resolution or the
 // indicator width.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "simulation/simulation.h"
 #include "simulation/testing_cases.h"
@@ -34,7 +34,8 @@ LateMetrics RunLate(const char* label, Scenario s) {
   int count = 0;
   for (const ArmFrame& f : frames) {
     if (f.t_s < 15.0) continue;
-    for (int i = 0; i <= n; ++i) m.max_speed_m_per_s = std::max(m.max_speed_m_per_s, std::hypot(f.vx_m_per_s[i], f.vy_m_per_s[i]));
+    for (int i = 0; i <= n; ++i)
+      m.max_speed_m_per_s = std::max(m.max_speed_m_per_s, std::hypot(f.vx_m_per_s[i], f.vy_m_per_s[i]));
     y_min = std::min(y_min, f.y_m[n]);
     y_max = std::max(y_max, f.y_m[n]);
     mean += f.y_m[n];

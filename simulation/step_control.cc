@@ -27,8 +27,8 @@ double StepSizeAfterRejection(bool newton_converged, double error_ratio, double 
   return newton_converged ? trial_s * std::clamp(0.9 * std::pow(error_ratio, -1.0 / 3.0), 0.1, 0.9) : 0.25 * trial_s;
 }
 
-std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s,
-                                               double next_dt_s, double min_step_s) {
+std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s, double next_dt_s,
+                                               double min_step_s) {
   std::ostringstream os;
   if (!adaptive) {
     os << "Newton iteration failed at the fixed time step " << trial_s << " s; leave time.dt unset for automatic steps";

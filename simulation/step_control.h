@@ -38,8 +38,8 @@ double StepSizeAfterRejection(bool newton_converged, double error_ratio, double 
 // Why a rejected step ends the run; unset when a smaller step is tried.
 // With a fixed time.dt there is no smaller step; with automatic steps the
 // run ends when the next step would be below min_step_s.
-std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s,
-                                               double next_dt_s, double min_step_s);
+std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s, double next_dt_s,
+                                               double min_step_s);
 
 // Why an obstacle contact ends the run: a penetration deeper than
 // `blowup_ratio` of the local radius. Unset otherwise.

@@ -3,10 +3,10 @@
 // end a run as diverged.
 #include "simulation/step_control.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace octoarm::simulation {
 namespace {

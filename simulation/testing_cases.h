@@ -2,11 +2,10 @@
 // The six cases of the paper's Sec. V as Scenario structs, for tests and the
 // benchmark. Kept identical to data/scenarios/*.json; change both together.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/scenario.h"
 
@@ -33,7 +32,7 @@ inline Scenario PaperArm(const char* name) {
 // s = 0.06 m, about 188 degrees of total turn, base tangent -0.7 degrees.
 inline InitialState HairpinBend() {
   InitialState initial;
-  const double kappa[] = {16.0, 10.5, 13.8, 34.0, 64.8, 80.9, 65.1, 34.4, 12.8, 4.4,
+  const double kappa[] = {16.0, 10.5, 13.8, 34.0, 64.8, 80.9, 65.1,  34.4,  12.8, 4.4,
                           2.8,  4.5,  9.0,  11.7, 7.4,  -9.6, -28.1, -12.7, -0.9};
   for (int i = 0; i < 19; ++i) initial.curvature.emplace_back(0.01 * (i + 1), kappa[i]);
   initial.base_angle_rad = -0.7 * M_PI / 180.0;

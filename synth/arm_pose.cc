@@ -1,9 +1,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synth/renderer.h"
-
 #include "core/analysis/bend.h"
+#include "synth/renderer.h"
 
 namespace octoarm::synth {
 namespace {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -49,8 +48,8 @@ FrameRenderer::FrameRenderer(const RodParameters& rod, const RenderParameters& r
 }
 
 double FrameRenderer::GainAt(double t_s) const {
-  return 1.0 + render_.flicker_amplitude * std::sin(2 * std::numbers::pi * render_.flicker_frequency_hz * t_s +
-                                                    flicker_phase_rad_);
+  return 1.0 + render_.flicker_amplitude *
+                   std::sin(2 * std::numbers::pi * render_.flicker_frequency_hz * t_s + flicker_phase_rad_);
 }
 
 cv::Rect FrameRenderer::ArmBounds(const ArmPose& pose) const {
@@ -142,15 +141,15 @@ void FrameRenderer::Render(const std::vector<ArmPose>& exposure, const std::vect
   const float g = static_cast<float>(gain);
   const int rows = out.rows;
   const int row_values = out.cols * 3;  // floats per image row.
-  const cv::Mat& composite = canvas;  // a thread_local name would mean each worker's own buffer.
+  const cv::Mat& composite = canvas;    // a thread_local name would mean each worker's own buffer.
   const std::size_t pool_size = noise_pool_.total();
   cv::parallel_for_(cv::Range(0, kNoiseStripes), [&](const cv::Range& range) {
     for (int stripe = range.start; stripe < range.end; ++stripe) {
       const int row_begin = rows * stripe / kNoiseStripes, row_end = rows * (stripe + 1) / kNoiseStripes;
       if (row_end == row_begin) continue;
       const std::size_t stripe_values = static_cast<std::size_t>(row_end - row_begin) * row_values;
-      const std::size_t offset = SplitMix64(noise_seed ^ (static_cast<std::uint64_t>(stripe) << 56)) %
-                                 (pool_size - stripe_values + 1);
+      const std::size_t offset =
+          SplitMix64(noise_seed ^ (static_cast<std::uint64_t>(stripe) << 56)) % (pool_size - stripe_values + 1);
       // A view of the pool shaped like the stripe (the pool is one continuous row).
       const cv::Mat noise(row_end - row_begin, out.cols, CV_32FC3,
                           const_cast<float*>(noise_pool_.ptr<float>()) + offset);

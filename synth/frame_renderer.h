@@ -2,17 +2,16 @@
 // Tracking-internal: renders single frames of a synthetic session in memory
 // (used by RenderSession, the benchmark and tests that need images).
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <random>
 #include <vector>
 
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include "core/camera.h"
-#include "synth/render.h"
 #include "core/scenario.h"
 #include "synth/raster.h"
+#include "synth/render.h"
 #include "synth/renderer.h"
 #include "synth/texture.h"
 
@@ -21,8 +20,8 @@ namespace octoarm::synth {
 class FrameRenderer {
  public:
   // Draws the static scene, the skin and the flicker phase from `rng`, in that order.
-  FrameRenderer(const RodParameters& rod, const RenderParameters& render, const std::vector<double>& marker_arclengths_m,
-                std::mt19937_64& rng);
+  FrameRenderer(const RodParameters& rod, const RenderParameters& render,
+                const std::vector<double>& marker_arclengths_m, std::mt19937_64& rng);
 
   const Camera& camera() const { return camera_; }
   const cv::Mat& background() const { return background_; }  // CV_8UC3, no noise, no flicker.

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-
 #include <opencv2/imgproc.hpp>
 
 namespace octoarm::synth {
@@ -152,8 +151,7 @@ cv::Mat RasterizeDiscCoverage(const Eigen::Vector2d& center_px, double radius_px
   return Downsample(mask, roi.size(), supersample);
 }
 
-void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat& coverage, cv::Mat& s_m,
-                         cv::Mat& w) {
+void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat& coverage, cv::Mat& s_m, cv::Mat& w) {
   // create() keeps a caller's buffer of the right size (see ScratchMask).
   s_m.create(roi.size(), CV_32F);
   s_m.setTo(0);

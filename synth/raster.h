@@ -4,10 +4,9 @@
 // base and closed by a half disc at the tip, so its area is
 // integral 2 r(s) ds + pi r(L)^2 / 2 exactly (for r kappa < 1).
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "core/camera.h"
 #include "core/scenario.h"
@@ -40,7 +39,6 @@ cv::Mat RasterizeDiscCoverage(const Eigen::Vector2d& center_px, double radius_px
 // length s [m] of the nearest centerline point and w = v / r(s), the signed
 // offset across the body (+1 the lab-left edge, -1 the lab-right edge; may
 // exceed 1 on partly covered edge pixels). CV_32F each; 0 elsewhere.
-void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat& coverage, cv::Mat& s_m,
-                         cv::Mat& w);
+void MaterialCoordinates(const ArmOutline& outline, cv::Rect roi, const cv::Mat& coverage, cv::Mat& s_m, cv::Mat& w);
 
 }  // namespace octoarm::synth

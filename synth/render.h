@@ -3,12 +3,11 @@
 // arm (camera, appearance, marks). Every field has a documented default;
 // files are read by synth/render_io.h, the renderer is synth/.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace octoarm::synth {
 
@@ -38,28 +37,28 @@ struct MarkingParameters {
 };
 
 struct RenderParameters {
-  int width_px = 640;                 // image width.
-  int height_px = 480;                // image height.
-  double fps = 30;                    // video frame rate [1/s]; simulation frames are interpolated in time.
-  double meters_per_pixel = 0.0005;   // image scale [m/px].
-  Eigen::Vector2d base_px = {80, 300};          // the arm's base in the image [px].
-  Eigen::Vector2d base_direction_px = {1, 0};   // lab x (the arm's rest direction) in the image; any length.
-  std::uint64_t seed = 1;             // seeds every random choice (texture, noise, marks, distractor).
-  std::string format = "mp4";         // "mp4" (OpenCV FFmpeg backend) or "png" (an image sequence).
-  int supersample = 4;                // anti-aliasing: coverage sampled on a grid this many times finer per axis.
-  bool textured_background = true;    // low-frequency blotches and stones; false: a flat grey tank.
-  int stones = 5;                     // static stones / clutter on the background.
-  bool skin_texture = true;           // mottled skin; false: a flat arm colour.
-  int suckers = 30;                   // pale suckers along one side, at fixed material points (plus one per marker).
-  double sensor_noise_sigma = 2.0;    // sigma of the Gaussian sensor noise [grey levels of 255].
-  double flicker_amplitude = 0.0;     // relative illumination change, gain 1 + a sin(2 pi f t + phase).
-  double flicker_frequency_hz = 1.0;  // flicker frequency f [Hz].
-  int motion_blur_samples = 1;        // > 1: average that many sub-frame renders over the exposure.
-  double motion_blur_exposure = 0.5;  // shutter-open time as a fraction of the frame interval.
-  bool distractor = false;            // a moving object that never touches the arm.
-  double distractor_radius_px = 10;   // the distractor's radius [px].
+  int width_px = 640;                          // image width.
+  int height_px = 480;                         // image height.
+  double fps = 30;                             // video frame rate [1/s]; simulation frames are interpolated in time.
+  double meters_per_pixel = 0.0005;            // image scale [m/px].
+  Eigen::Vector2d base_px = {80, 300};         // the arm's base in the image [px].
+  Eigen::Vector2d base_direction_px = {1, 0};  // lab x (the arm's rest direction) in the image; any length.
+  std::uint64_t seed = 1;                      // seeds every random choice (texture, noise, marks, distractor).
+  std::string format = "mp4";                  // "mp4" (OpenCV FFmpeg backend) or "png" (an image sequence).
+  int supersample = 4;                  // anti-aliasing: coverage sampled on a grid this many times finer per axis.
+  bool textured_background = true;      // low-frequency blotches and stones; false: a flat grey tank.
+  int stones = 5;                       // static stones / clutter on the background.
+  bool skin_texture = true;             // mottled skin; false: a flat arm colour.
+  int suckers = 30;                     // pale suckers along one side, at fixed material points (plus one per marker).
+  double sensor_noise_sigma = 2.0;      // sigma of the Gaussian sensor noise [grey levels of 255].
+  double flicker_amplitude = 0.0;       // relative illumination change, gain 1 + a sin(2 pi f t + phase).
+  double flicker_frequency_hz = 1.0;    // flicker frequency f [Hz].
+  int motion_blur_samples = 1;          // > 1: average that many sub-frame renders over the exposure.
+  double motion_blur_exposure = 0.5;    // shutter-open time as a fraction of the frame interval.
+  bool distractor = false;              // a moving object that never touches the arm.
+  double distractor_radius_px = 10;     // the distractor's radius [px].
   double distractor_clearance_px = 10;  // least gap [px] between the distractor and the arm in every frame.
-  bool write_background = true;       // background.png (the empty scene) in the session.
+  bool write_background = true;         // background.png (the empty scene) in the session.
   MarkingParameters marks;
 };
 

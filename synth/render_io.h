@@ -1,9 +1,8 @@
 #pragma once
 // Reading and writing the scenario's `render` section (synth/render.h).
 
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/io/json_reader.h"
 #include "core/io/scenario_io.h"

@@ -101,9 +101,11 @@ TEST(RenderIo, ErrorsNameTheField) {
   EXPECT_NE(ErrorOf(R"({"colour": 3})").find("render.colour: unknown key"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"marks": {"drop_probability": 1}})").find("render.marks.drop_probability: must lie in [0, 1)"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.1, 0.05]}})").find("render.marks.arclengths[1]: arc lengths must increase"),
+  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.1, 0.05]}})")
+                .find("render.marks.arclengths[1]: arc lengths must increase"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.3]}})").find("render.marks.arclengths[0]: must lie in [0, rod.length = 0.2]"),
+  EXPECT_NE(ErrorOf(R"({"marks": {"arclengths": [0.3]}})")
+                .find("render.marks.arclengths[0]: must lie in [0, rod.length = 0.2]"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"marks": {"layout": "sleap"}})").find("render.marks.layout"), std::string::npos);
 }

@@ -7,11 +7,10 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
-#include <optional>
-#include <random>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
+#include <random>
 
 #include "core/analysis/bend.h"
 #include "core/check.h"
@@ -19,8 +18,8 @@
 #include "core/io/session_io.h"
 #include "core/io/trajectory_io.h"
 #include "core/polyline.h"
-#include "synth/render_io.h"
 #include "synth/frame_renderer.h"
+#include "synth/render_io.h"
 
 namespace fs = std::filesystem;
 
@@ -240,10 +239,12 @@ DrawnMarks DrawMarks(const std::vector<ArmPose>& poses, const std::vector<double
 }
 
 // truth.json's frame k: the rendered arm, its true marks and bend point.
-nlohmann::json TruthFrame(int k, double t_s, const ArmPose& pose, const Camera& camera, const std::vector<Eigen::Vector2d>& marks_px,
+nlohmann::json TruthFrame(int k, double t_s, const ArmPose& pose, const Camera& camera,
+                          const std::vector<Eigen::Vector2d>& marks_px,
                           const std::optional<DistractorPath>& distractor) {
   std::vector<Eigen::Vector2d> centerline_px;
-  for (std::size_t i = 0; i < pose.s_m.size(); ++i) centerline_px.push_back(camera.PixelFromLab({pose.x_m[i], pose.y_m[i]}));
+  for (std::size_t i = 0; i < pose.s_m.size(); ++i)
+    centerline_px.push_back(camera.PixelFromLab({pose.x_m[i], pose.y_m[i]}));
   nlohmann::json frame = {{"index", k},
                           {"t", pose.t_s},
                           {"x", pose.x_m},
@@ -269,9 +270,9 @@ nlohmann::json TruthFrame(int k, double t_s, const ArmPose& pose, const Camera& 
 // profile, measured by core/analysis/bend exactly as the pipeline measures
 // the reconstruction (so at the video's frame rate).
 nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<double>& times,
-                         const std::vector<ArmPose>& poses, const RodParameters& rod,
-                         const RenderParameters& render, const Camera& camera, const std::vector<double>& marker_s,
-                         const DrawnMarks& marks, const std::optional<DistractorPath>& distractor) {
+                         const std::vector<ArmPose>& poses, const RodParameters& rod, const RenderParameters& render,
+                         const Camera& camera, const std::vector<double>& marker_s, const DrawnMarks& marks,
+                         const std::optional<DistractorPath>& distractor) {
   nlohmann::json frames = nlohmann::json::array();
   ArmTrajectory filmed;
   filmed.s_m = trajectory.s_m;
@@ -374,7 +375,7 @@ void WriteMarksAndBackground(const DrawnMarks& marks, const FrameRenderer& rende
   files.markers = (folder / "markers.csv").string();
   io::WriteFileAtomic(files.markers,
                       io::MarkersCsv(marks.marked, render.marks.layout == "deeplabcut" ? io::MarkerLayout::kDeepLabCut
-                                                                                        : io::MarkerLayout::kSimple));
+                                                                                       : io::MarkerLayout::kSimple));
   if (!render.write_background) return;
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", renderer.background(), png)) throw std::runtime_error("cannot encode background.png");
@@ -415,7 +416,8 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   WriteMarksAndBackground(marks, renderer, render, folder, summary.files);
   summary.files.truth = (folder / "truth.json").string();
   io::WriteJsonOutput(summary.files.truth, "truth",
-                      TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor), options.inputs);
+                      TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor),
+                      options.inputs);
   // session.json last: its presence means the folder is complete.
   io::WriteSessionFile(folder, SessionFile(filmed.video, rod, render, marker_s, options));
   summary.files.session_json = (folder / "session.json").string();

@@ -4,17 +4,16 @@
 // core/camera.h, the same model the tracker inverts. OpenCV stays behind this
 // header; the frame-level renderer is synth/frame_renderer.h.
 
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "core/io/output_writer.h"
-#include "synth/render.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
+#include "synth/render.h"
 
 namespace octoarm::synth {
 
@@ -70,7 +69,7 @@ struct SynthOptions {
 struct SynthSummary {
   SynthSession files;
   int frames = 0;
-  std::string codec;        // "avc1" or "mp4v" (MP4), or "png".
+  std::string codec;  // "avc1" or "mp4v" (MP4), or "png".
   int marks_written = 0;
   int marks_dropped = 0;    // by drop_probability or because the mark left the image.
   bool distractor = false;  // a distractor was requested and a clear path was found.

@@ -1,26 +1,26 @@
 #include "synth/renderer.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <numbers>
-#include <sstream>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <sstream>
 
 #include "core/camera.h"
 #include "core/error.h"
-#include "core/polyline.h"
 #include "core/io/session_io.h"
-#include "tests/testing/input_error.h"
-#include "tests/testing/temp_dir.h"
+#include "core/polyline.h"
 #include "synth/frame_renderer.h"
 #include "synth/raster.h"
+#include "tests/testing/input_error.h"
+#include "tests/testing/temp_dir.h"
 
 namespace octoarm::synth {
 namespace {
@@ -133,17 +133,17 @@ TEST(Renderer, CoverageAreaMatchesProjectedBodyArea) {
     double angle;
     Eigen::Vector2d direction;
   };
-  for (const Case& c : {Case{0.0, 0.0, {1, 0}}, Case{8.0, 0.0, {1, 0}}, Case{25.0, 0.3, {1, 1}},
-                        Case{-15.0, 0.0, {0.3, -1}}}) {
+  for (const Case& c :
+       {Case{0.0, 0.0, {1, 0}}, Case{8.0, 0.0, {1, 0}}, Case{25.0, 0.3, {1, 1}}, Case{-15.0, 0.0, {0.3, -1}}}) {
     const ArmTrajectory arm = CircularArm(rod.length_m, 100, c.kappa, 0.0, 0.1, 1, c.angle);
     const Camera camera(mpp, {500, 500}, c.direction);
     const ArmOutline outline = ProjectArm(InterpolatePose(arm, 0.0), rod, camera);
     for (int supersample : {1, 4}) {
       // 1000 x 1000 px: the 400 px arm is in view whichever way it points.
       const cv::Mat mask = RenderCoverageMask(outline, cv::Size(1000, 1000), supersample);
-      ASSERT_EQ(cv::sum(mask.row(0))[0] + cv::sum(mask.row(999))[0] + cv::sum(mask.col(0))[0] +
-                    cv::sum(mask.col(999))[0],
-                0.0);
+      ASSERT_EQ(
+          cv::sum(mask.row(0))[0] + cv::sum(mask.row(999))[0] + cv::sum(mask.col(0))[0] + cv::sum(mask.col(999))[0],
+          0.0);
       const double area = cv::sum(mask)[0];
       const double expected = ProjectedAreaPx(rod, mpp);
       const double error = area / expected - 1;
@@ -294,8 +294,8 @@ TEST(Renderer, TruthCenterlinePixelsMapBackToLab) {
       EXPECT_NEAR(frames[k]["kappa"][i].get<double>(), k0 + k1 * t, 1e-9);
     }
   }
-  std::cout << "worst camera round trip " << worst_round_trip << " m, worst interpolation error "
-            << worst_interpolation << " m\n";
+  std::cout << "worst camera round trip " << worst_round_trip << " m, worst interpolation error " << worst_interpolation
+            << " m\n";
   EXPECT_LT(worst_round_trip, 1e-9);
   EXPECT_LT(worst_interpolation, 1e-12);
   // Frame 3 (t = 0.1 s) is a simulation frame: exactly the analytic arc, rotated by 0.2 rad.
@@ -391,7 +391,8 @@ TEST(Renderer, DistractorKeepsClearOfTheArm) {
     for (std::size_t i = 0; i + 1 < c.size(); ++i) {
       const Eigen::Vector2d a(c[i][0], c[i][1]), b(c[i + 1][0], c[i + 1][1]);
       const double body_px = rod.RadiusAt(arm.s_m[i]) / render.meters_per_pixel;  // the wider end.
-      least_gap = std::min(least_gap, std::sqrt(ProjectOntoSegment(d, a, b).squared_distance) - body_px - render.distractor_radius_px);
+      least_gap = std::min(
+          least_gap, std::sqrt(ProjectOntoSegment(d, a, b).squared_distance) - body_px - render.distractor_radius_px);
     }
   }
   std::cout << "least gap between distractor and arm " << least_gap << " px, travelled " << travelled << " px\n";
@@ -422,8 +423,10 @@ TEST(Renderer, SkinTextureMovesWithTheMaterial) {
       const Eigen::Vector2d lab = ArcPoint(s, k) + r * normal;
       const Eigen::Vector2d pa = camera.PixelFromLab(lab);
       const Eigen::Vector2d pb = camera.PixelFromLab(Eigen::Rotation2Dd(angle) * lab);
-      const cv::Vec3b ca = a.at<cv::Vec3b>(static_cast<int>(std::lround(pa.y())), static_cast<int>(std::lround(pa.x())));
-      const cv::Vec3b cb = b.at<cv::Vec3b>(static_cast<int>(std::lround(pb.y())), static_cast<int>(std::lround(pb.x())));
+      const cv::Vec3b ca =
+          a.at<cv::Vec3b>(static_cast<int>(std::lround(pa.y())), static_cast<int>(std::lround(pa.x())));
+      const cv::Vec3b cb =
+          b.at<cv::Vec3b>(static_cast<int>(std::lround(pb.y())), static_cast<int>(std::lround(pb.x())));
       const cv::Vec3b cfixed =
           b.at<cv::Vec3b>(static_cast<int>(std::lround(pa.y())), static_cast<int>(std::lround(pa.x())));
       same += cv::norm(cv::Vec3d(ca) - cv::Vec3d(cb));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 namespace octoarm::synth {
@@ -93,7 +92,7 @@ SkinTexture::SkinTexture(const RodParameters& rod, const RenderParameters& rende
   const int cols = 65;
   rows_scale_ = static_cast<float>(1.0 / ds_m_);
   cols_scale_ = 0.5f * (cols - 1);
-  const cv::Vec3f skin(78, 98, 158);    // BGR, a brownish-pink octopus skin.
+  const cv::Vec3f skin(78, 98, 158);      // BGR, a brownish-pink octopus skin.
   const cv::Vec3f sucker(196, 208, 226);  // pale sucker rims.
   cv::Mat mottle = cv::Mat::zeros(rows, cols, CV_32F), spots = mottle.clone();
   if (render.skin_texture) {
@@ -134,7 +133,8 @@ SkinTexture::SkinTexture(const RodParameters& rod, const RenderParameters& rende
 
 cv::Vec3f SkinTexture::Sample(float s_m, float w) const {
   const float fr = std::clamp(s_m * rows_scale_, 0.0f, static_cast<float>(bgr_.rows - 1));
-  const float fc = std::clamp((std::clamp(w, -1.0f, 1.0f) + 1.0f) * cols_scale_, 0.0f, static_cast<float>(bgr_.cols - 1));
+  const float fc =
+      std::clamp((std::clamp(w, -1.0f, 1.0f) + 1.0f) * cols_scale_, 0.0f, static_cast<float>(bgr_.cols - 1));
   const int r0 = std::min(static_cast<int>(fr), bgr_.rows - 2);
   const int c0 = std::min(static_cast<int>(fc), bgr_.cols - 2);
   const float a = fr - r0, b = fc - c0;

@@ -3,13 +3,12 @@
 // image-fixed; the skin is parametrised by material coordinates (s, w) so it
 // moves with the arm, not with the image.
 
+#include <opencv2/core.hpp>
 #include <random>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
-#include "synth/render.h"
 #include "core/scenario.h"
+#include "synth/render.h"
 
 namespace octoarm::synth {
 

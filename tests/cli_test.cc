@@ -1,12 +1,12 @@
 // The command line as a user meets it: help, version, exit codes, and
 // one-line errors that name the file and the field.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
@@ -36,7 +36,7 @@ TEST(Cli, EverySubcommandHelpHasAnExampleAndTheGlobalOptions) {
     const std::string name = line.substr(2, line.find(' ', 2) - 2);
     const auto help = RunShell(kOctoarm + " " + name + " --help");
     EXPECT_EQ(help.exit_code, 0) << name;
-    for (const char* expected : {"--out", "--quiet", "--log-level", "Example:\n  octoarm " }) {
+    for (const char* expected : {"--out", "--quiet", "--log-level", "Example:\n  octoarm "}) {
       EXPECT_NE(help.output.find(expected), std::string::npos) << name << " --help lacks " << expected;
     }
     ++commands;
@@ -74,8 +74,10 @@ TEST(Cli, BadInputExitsWithOneAndOneLineNamingFileAndField) {
 
 TEST(Cli, SetOverridesAreAppliedAndValidated) {
   testing::TempDir dir;
-  const std::string file = dir.Write("case.json", R"({"schema": "octoarm.scenario/1", "target": {"position": [0.1, 0.1]}})");
-  const auto ok = RunShell(kOctoarm + " validate --quiet " + file + " --set control.mu_tilde=40 --set 'target.position=[0.1,0.08]' --write --out " +
+  const std::string file =
+      dir.Write("case.json", R"({"schema": "octoarm.scenario/1", "target": {"position": [0.1, 0.1]}})");
+  const auto ok = RunShell(kOctoarm + " validate --quiet " + file +
+                           " --set control.mu_tilde=40 --set 'target.position=[0.1,0.08]' --write --out " +
                            dir.path().string() + "/out");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   const auto resolved = nlohmann::json::parse(std::ifstream(dir.path() / "out" / "scenario.json"));
@@ -151,11 +153,12 @@ TEST(CliPipeline, RunWritesEveryStageAndTheIndex) {
   const std::string out = (dir.path() / "runs").string();
   const auto run = RunShell(kOctoarm + " run --quiet " + (dir.path() / "sessions").string() + " --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  for (const char* file : {"tracking.json", "overlay.mp4", "reconstruction.json", "simulation.json", "comparison.json",
-                           "report.html"}) {
+  for (const char* file :
+       {"tracking.json", "overlay.mp4", "reconstruction.json", "simulation.json", "comparison.json", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "short" / file)) << file;
   }
-  const auto comparison = nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "short" / "comparison.json"));
+  const auto comparison =
+      nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "short" / "comparison.json"));
   EXPECT_EQ(comparison["schema"], "octoarm.comparison/1");
   // The video is the simulation filmed: its profile must follow the simulation's.
   EXPECT_GT(comparison["metrics"]["correlation"].get<double>(), 0.8);

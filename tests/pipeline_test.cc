@@ -23,6 +23,8 @@
 // DIR/<session>.tracking.json between runs (reconstruction work only), and
 // OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors and both bend tracks.
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,20 +32,18 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <string>
-#include <vector>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "core/analysis/bend.h"
 #include "core/camera.h"
 #include "core/io/session_io.h"
-#include "core/statistics.h"
 #include "core/io/tracking_io.h"
 #include "core/scenario.h"
 #include "core/session.h"
+#include "core/statistics.h"
 #include "reconstruction/reconstruction.h"
 #include "tests/testing/truth.h"
 #include "tracking/tracking.h"
@@ -65,7 +65,6 @@ struct Figures {
   double peak_speed = 0, true_peak_speed = 0, peak_speed_error = 0;
   double tracked_mean_px = 0;  // tracked centerline points to the true polyline (tracking's share).
 };
-
 
 CenterlineTrack Track(const std::string& name, const Session& session) {
   const char* cache = std::getenv("OCTOARM_PIPELINE_TRACK_CACHE");
@@ -91,7 +90,8 @@ CenterlineTrack Track(const std::string& name, const Session& session) {
 CenterlineTrack TrueTrack(const nlohmann::json& truth, const Session& session, double noise_m) {
   cv::RNG rng(1);
   auto noise = [&] { return rng.gaussian(noise_m); };
-  const Camera camera(session.meters_per_pixel, session.base_px, session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
+  const Camera camera(session.meters_per_pixel, session.base_px,
+                      session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
   const std::vector<double> s = truth.at("s"), arclengths = truth.at("marker_arclengths");
   CenterlineTrack track;
   track.fps = truth.at("fps").get<double>();
@@ -220,13 +220,15 @@ void PrintTipErrors(const nlohmann::json& truth, const CenterlineTrack& track,
     const nlohmann::json& t = *truth_by_index.at(result.frame_index[i]);
     const std::vector<double> tx = t.at("x"), ty = t.at("y");
     std::printf("  frame %d tip err (mm):", result.frame_index[i]);
-    for (std::size_t k = 80; k <= 100; k += 2) std::printf(" %.2f", 1e3 * std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]));
+    for (std::size_t k = 80; k <= 100; k += 2)
+      std::printf(" %.2f", 1e3 * std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]));
     const TrackedFrame& f = track.frames[i];
     const Eigen::Vector2d e = f.centerline_m.back() - Eigen::Vector2d(tx.back(), ty.back());
     const Eigen::Vector2d tan = Eigen::Vector2d(tx[100] - tx[99], ty[100] - ty[99]).normalized();
     const Eigen::Vector2d re = Eigen::Vector2d(r.x_m[100] - tx[100], r.y_m[100] - ty[100]);
     std::printf(" | tracked end along %.2f across %.2f | rec tip along %.2f across %.2f\n", 1e3 * e.dot(tan),
-                1e3 * (e.y() * tan.x() - e.x() * tan.y()), 1e3 * re.dot(tan), 1e3 * (re.y() * tan.x() - re.x() * tan.y()));
+                1e3 * (e.y() * tan.x() - e.x() * tan.y()), 1e3 * re.dot(tan),
+                1e3 * (re.y() * tan.x() - re.x() * tan.y()));
   }
 }
 
@@ -314,22 +316,24 @@ void PrintWholeVideoBendTrack(const std::string& name, const TrueBend& true_bend
     fx.push_back(true_bend.speed_filtered[j]);
     fy.push_back(rb.speed_filtered_m_per_s[it->second]);
   }
-  std::printf("[%s] whole-video bend track: main segment %.3f..%.3f s, peak %.4f m/s at %.3f s, r %.4f over %zu "
-              "frames of the true main segment\n",
-              name.c_str(), rb.t_s.empty() ? 0.0 : rb.t_s.front(), rb.t_s.empty() ? 0.0 : rb.t_s.back(),
-              rb.peak_speed_m_per_s, rb.peak_time_s, PearsonCorrelation(fx, fy), fx.size());
+  std::printf(
+      "[%s] whole-video bend track: main segment %.3f..%.3f s, peak %.4f m/s at %.3f s, r %.4f over %zu "
+      "frames of the true main segment\n",
+      name.c_str(), rb.t_s.empty() ? 0.0 : rb.t_s.front(), rb.t_s.empty() ? 0.0 : rb.t_s.back(), rb.peak_speed_m_per_s,
+      rb.peak_time_s, PearsonCorrelation(fx, fy), fx.size());
 }
 
 void PrintFigures(const std::string& name, const Figures& a) {
   std::printf(
       "[%s] frames ok %d/%d, tracked points %.3f px from the truth | kappa RMSE %.3f 1/m = %.2f %% of %.1f 1/m | "
-      "bend point max err %.2f mm, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm (node %d, frame %d) rms %.3f mm "
+      "bend point max err %.2f mm, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm (node %d, "
+      "frame %d) rms %.3f mm "
       "| speed r %.4f (%d pairs), peak %.4f vs %.4f m/s (%.2f %%)\n",
       name.c_str(), a.ok_frames, a.frames, a.tracked_mean_px, a.kappa_rmse, 100 * a.kappa_rmse / a.peak_abs_kappa,
-      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_rms_error_m,
-      1e3 * a.bend_point_mean_error_m, a.bend_point_frames, a.bend_point_missing,
-      1e3 * a.centerline_max_m, a.centerline_worst_node, a.centerline_worst_frame, 1e3 * a.centerline_rms_m, a.speed_r,
-      a.speed_pairs, a.peak_speed, a.true_peak_speed, 100 * a.peak_speed_error);
+      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_rms_error_m, 1e3 * a.bend_point_mean_error_m,
+      a.bend_point_frames, a.bend_point_missing, 1e3 * a.centerline_max_m, a.centerline_worst_node,
+      a.centerline_worst_frame, 1e3 * a.centerline_rms_m, a.speed_r, a.speed_pairs, a.peak_speed, a.true_peak_speed,
+      100 * a.peak_speed_error);
   std::fflush(stdout);
 }
 

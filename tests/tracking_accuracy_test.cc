@@ -3,13 +3,13 @@
 // at sessions the renderer (synth/) films into a temp folder.
 // Set OCTOARM_TRACKING_SESSION=DIR to also measure an existing session.
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include "core/io/session_io.h"
 #include "core/scenario.h"
@@ -31,21 +31,23 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
   if (session.markers) marks = io::LoadMarkers(*session.markers);
   TrackingOptions options;
   if (const char* inset = std::getenv("OCTOARM_TIP_INSET")) options.centerline.tip_inset_radii = std::atof(inset);
-  const TrackingResult result = TrackArm(session, session.markers ? &marks : nullptr, options,
-                                         (fs::path(folder) / "overlay.mp4").string());
+  const TrackingResult result =
+      TrackArm(session, session.markers ? &marks : nullptr, options, (fs::path(folder) / "overlay.mp4").string());
   auto report_outlier = [&](const TrackedFrame& frame, const std::vector<Eigen::Vector2d>& true_px,
                             const testing::CenterlineError& e) {
     if (!(e.tip_px > 3.0 || e.base_px > 1.0 || e.MeanPx() > 1.5)) return;
-    std::printf("[%s] frame %d: mean %.2f px, tip error %.2f px (tracked (%.1f, %.1f), true (%.1f, %.1f)), base %.2f px\n",
-                label.c_str(), frame.index, e.MeanPx(), e.tip_px, frame.centerline_px.back().x(),
-                frame.centerline_px.back().y(), true_px.back().x(), true_px.back().y(), e.base_px);
+    std::printf(
+        "[%s] frame %d: mean %.2f px, tip error %.2f px (tracked (%.1f, %.1f), true (%.1f, %.1f)), base %.2f px\n",
+        label.c_str(), frame.index, e.MeanPx(), e.tip_px, frame.centerline_px.back().x(),
+        frame.centerline_px.back().y(), true_px.back().x(), true_px.back().y(), e.base_px);
   };
   const Accuracy a = testing::CompareTrack(result.track, testing::LoadTruth(folder), label, report_outlier);
   std::printf("[%s] %s\n", label.c_str(), result.summary.BriefReport().c_str());
-  std::printf("[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px | "
-              "base mean %.2f max %.2f px | worst uncovered truth point %.2f px | tip along-track bias %+.2f px\n",
-              label.c_str(), a.ok_frames, a.frames, a.mean_px, a.worst_frame_mean_px, a.mean_tip_px, a.max_tip_px,
-              a.mean_base_px, a.max_base_px, a.max_coverage_px, a.tip_along_px);
+  std::printf(
+      "[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px | "
+      "base mean %.2f max %.2f px | worst uncovered truth point %.2f px | tip along-track bias %+.2f px\n",
+      label.c_str(), a.ok_frames, a.frames, a.mean_px, a.worst_frame_mean_px, a.mean_tip_px, a.max_tip_px,
+      a.mean_base_px, a.max_base_px, a.max_coverage_px, a.tip_along_px);
   return a;
 }
 

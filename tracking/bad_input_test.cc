@@ -2,20 +2,20 @@
 // frame, never a crash; the per-frame status reasons on purpose-made
 // frames and the options' errors, with their exact texts.
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
-#include <string>
-#include <unistd.h>
-#include <vector>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "tracking/segmenter.h"
@@ -131,11 +131,14 @@ TEST(TrackingOptionsCheck, ErrorsNameTheFieldItsValueAndTheRule) {
   const std::vector<Case> cases = {
       {[](TrackingOptions& o) { o.segmenter.background_samples = 2; },
        "tracking options: segmenter.background_samples: must be >= 3, got 2"},
-      {[](TrackingOptions& o) { o.segmenter.blur_px = 4; }, "tracking options: segmenter.blur_px: must be odd and >= 1, got 4"},
-      {[](TrackingOptions& o) { o.segmenter.noise_sigmas = 0; }, "tracking options: segmenter.noise_sigmas: must be > 0, got 0"},
+      {[](TrackingOptions& o) { o.segmenter.blur_px = 4; },
+       "tracking options: segmenter.blur_px: must be odd and >= 1, got 4"},
+      {[](TrackingOptions& o) { o.segmenter.noise_sigmas = 0; },
+       "tracking options: segmenter.noise_sigmas: must be > 0, got 0"},
       {[](TrackingOptions& o) { o.segmenter.base_search_fraction = 1.5; },
        "tracking options: segmenter.base_search_fraction: must be in (0, 1], got 1.5"},
-      {[](TrackingOptions& o) { o.centerline.spur_radii = -1; }, "tracking options: centerline.spur_radii: must be >= 0, got -1"},
+      {[](TrackingOptions& o) { o.centerline.spur_radii = -1; },
+       "tracking options: centerline.spur_radii: must be >= 0, got -1"},
       {[](TrackingOptions& o) { o.centerline.tip_inset_radii = 3; },
        "tracking options: centerline.tip_inset_radii: must be in [0, 2], got 3"},
       {[](TrackingOptions& o) { o.centerline.points = 1; }, "tracking options: centerline.points: must be >= 2, got 1"},
@@ -143,12 +146,14 @@ TEST(TrackingOptionsCheck, ErrorsNameTheFieldItsValueAndTheRule) {
        "tracking options: centerline.mark_tolerance_radii: must be > 0, got 0"},
       {[](TrackingOptions& o) { o.centerline.min_mark_likelihood = 1.2; },
        "tracking options: centerline.min_mark_likelihood: must be in [0, 1], got 1.2"},
-      {[](TrackingOptions& o) { o.tip_filter.sigmas = -2; }, "tracking options: tip_filter.sigmas: must be > 0, got -2"},
+      {[](TrackingOptions& o) { o.tip_filter.sigmas = -2; },
+       "tracking options: tip_filter.sigmas: must be > 0, got -2"},
       {[](TrackingOptions& o) { o.threads = -1; }, "tracking options: threads: must be >= 0, got -1"},
       {[](TrackingOptions& o) { o.queue_frames = 0; }, "tracking options: queue_frames: must be >= 1, got 0"},
       {[](TrackingOptions& o) { o.overlay_codec = "h264x"; },
        "tracking options: overlay_codec: must be a four-character code, got 'h264x'"},
-      {[](TrackingOptions& o) { o.base_direction_frames = 0; }, "tracking options: base_direction_frames: must be >= 1, got 0"},
+      {[](TrackingOptions& o) { o.base_direction_frames = 0; },
+       "tracking options: base_direction_frames: must be >= 1, got 0"},
       {[](TrackingOptions& o) { o.base_direction_arc_fraction = 0; },
        "tracking options: base_direction_arc_fraction: must be in (0, 1], got 0"},
   };
@@ -257,8 +262,9 @@ TEST_F(BadFileTest, TruncatedMp4IsAnErrorNamingTheFile) {
   const std::string path = Path("truncated.mp4");
   std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   const std::string error = TrackError(SessionFor(path));
-  EXPECT_EQ(error, path + ": cannot open the video with OpenCV's FFmpeg backend (not a video, an unsupported codec, "
-                          "or a truncated file)");
+  EXPECT_EQ(error, path +
+                       ": cannot open the video with OpenCV's FFmpeg backend (not a video, an unsupported codec, "
+                       "or a truncated file)");
 }
 
 TEST_F(BadFileTest, ZeroByteVideoIsAnErrorNamingTheFile) {
@@ -278,13 +284,17 @@ TEST_F(BadFileTest, MissingVideoIsAnErrorNamingTheFile) {
 TEST_F(BadFileTest, OnePixelVideoIsAnErrorNamingTheFile) {
   std::vector<std::string> videos;
   fs::create_directories(dir_ / "tiny");
-  for (int k = 0; k < 3; ++k) cv::imwrite(Path("tiny/f" + std::to_string(k) + ".png"), cv::Mat(1, 1, CV_8UC3, cv::Scalar(1, 2, 3)));
+  for (int k = 0; k < 3; ++k)
+    cv::imwrite(Path("tiny/f" + std::to_string(k) + ".png"), cv::Mat(1, 1, CV_8UC3, cv::Scalar(1, 2, 3)));
   videos.push_back(Path("tiny"));
   // FFV1 in Matroska; lavfi's colour source cannot start at 1x1, hence the scale.
   const std::string avi = Path("tiny.mkv");
-  const std::string command = "ffmpeg -loglevel quiet -y -f lavfi -i color=c=red:s=2x2:r=10:d=0.3 -vf scale=1:1 -c:v ffv1 '" + avi + "' >/dev/null 2>&1";
+  const std::string command =
+      "ffmpeg -loglevel quiet -y -f lavfi -i color=c=red:s=2x2:r=10:d=0.3 -vf scale=1:1 -c:v ffv1 '" + avi +
+      "' >/dev/null 2>&1";
   if (std::system(command.c_str()) == 0 && fs::exists(avi)) videos.push_back(avi);
-  std::printf("1x1 inputs: %zu (%s)\n", videos.size(), videos.size() > 1 ? "image sequence and FFV1 video" : "image sequence; ffmpeg could not make the video");
+  std::printf("1x1 inputs: %zu (%s)\n", videos.size(),
+              videos.size() > 1 ? "image sequence and FFV1 video" : "image sequence; ffmpeg could not make the video");
   for (const std::string& video : videos) {
     Session session = SessionFor(video);
     session.base_px = Eigen::Vector2d(0, 0);

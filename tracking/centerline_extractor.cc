@@ -1,14 +1,14 @@
 #include "tracking/centerline_extractor.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
-
-#include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include "core/polyline.h"
 
@@ -41,7 +41,7 @@ double DistanceAt(const cv::Mat& distance, const Vec& p) {
 // crossing of `threshold` on the difference image within 2 px of it.
 // Returns the distance from `start`; nullopt when no edge is within `max_px`.
 std::optional<double> EdgeDistance(const cv::Mat& mask, const cv::Mat& difference, double threshold, const Vec& start,
-                    const Vec& direction, double max_px) {
+                                   const Vec& direction, double max_px) {
   constexpr double kStep = 0.5;
   std::optional<double> outside_at;
   for (double t = 0; t <= max_px; t += kStep) {
@@ -392,9 +392,8 @@ void FindTheTip(const ArmRegion& arm, double end_radius, double tip_inset_radii,
   // The level that ends the arm: half the ridge contrast at the last points
   // kept, the half-maximum of the fall at the arm's end.
   const std::size_t ridge_points = std::min<std::size_t>(line.points.size(), 3);
-  const double level =
-      std::max(arm.threshold,
-               0.5 * MedianRidge(difference, line.points, line.points.size() - ridge_points, line.points.size()));
+  const double level = std::max(
+      arm.threshold, 0.5 * MedianRidge(difference, line.points, line.points.size() - ridge_points, line.points.size()));
   const double tip_radius = ExtendToTheEnd(RidgeLevel(difference, level), end_radius, line);
   InsetTip(tip_inset_radii * tip_radius, line);
 }
@@ -426,8 +425,9 @@ std::optional<std::string> CenterlineProblem(const ArmComponent& component, doub
     const PolylineProjection nearest = ProjectOntoPolyline(mark.position_px, result.centerline_px);
     const double limit = options.mark_tolerance_radii * result.radius_px[nearest.segment] + 1.0;
     if (nearest.distance > limit) {
-      return fmt::format("disagrees with the marks: marker {} at {} px is {:.1f} px from the centerline (limit {:.1f} px)",
-                         mark.marker, FormatPoint(mark.position_px), nearest.distance, limit);
+      return fmt::format(
+          "disagrees with the marks: marker {} at {} px is {:.1f} px from the centerline (limit {:.1f} px)",
+          mark.marker, FormatPoint(mark.position_px), nearest.distance, limit);
     }
   }
   return std::nullopt;

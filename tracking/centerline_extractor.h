@@ -2,11 +2,10 @@
 // Tracking-internal: from a frame's arm mask to its ordered, sub-pixel,
 // uniformly resampled centerline.
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "core/session.h"
 #include "tracking/segmenter.h"
@@ -17,7 +16,7 @@ namespace octoarm::tracking {
 
 struct CenterlineResult {
   bool ok = false;
-  std::string reason;  // when not ok.
+  std::string reason;                          // when not ok.
   std::vector<Eigen::Vector2d> centerline_px;  // base to tip, options.points points (empty if not found).
   std::vector<double> radius_px;               // local half-width of the mask at each point.
 };

@@ -83,7 +83,8 @@ class Pipeline {
   void RunConsumer(Consume& consume) {
     while (true) {
       std::unique_lock lock(mutex_);
-      changed_.wait(lock, [&] { return stop_ || done_.count(consumed_) || (producer_ended_ && consumed_ == produced_); });
+      changed_.wait(lock,
+                    [&] { return stop_ || done_.count(consumed_) || (producer_ended_ && consumed_ == produced_); });
       if (stop_ || !done_.count(consumed_)) break;
       auto node = done_.extract(consumed_);
       lock.unlock();

@@ -4,6 +4,8 @@
 
 #include "tracking/ordered_parallel_map.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -12,8 +14,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace octoarm::tracking {
 namespace {
@@ -36,12 +36,13 @@ TEST(OrderedParallelMap, ResultsReachTheConsumerInInputOrderForAnyThreadCount) {
   for (int threads = 1; threads <= 4; ++threads) {
     std::atomic<int> produced = 0;
     std::vector<std::string> results;
-    OrderedParallelMap(threads, 4, Counter(100, produced),
-                       [](int item) {
-                         Scramble(item);
-                         return std::to_string(item);
-                       },
-                       [&](std::string&& result) { results.push_back(std::move(result)); });
+    OrderedParallelMap(
+        threads, 4, Counter(100, produced),
+        [](int item) {
+          Scramble(item);
+          return std::to_string(item);
+        },
+        [&](std::string&& result) { results.push_back(std::move(result)); });
     ASSERT_EQ(results.size(), 100u) << threads << " threads";
     for (int i = 0; i < 100; ++i) EXPECT_EQ(results[i], std::to_string(i)) << threads << " threads";
   }
@@ -62,17 +63,18 @@ TEST(OrderedParallelMap, AtMostCapacityItemsAreInFlight) {
       return item;
     };
     int consumed = 0;
-    OrderedParallelMap(threads, kCapacity, produce,
-                       [](int item) {
-                         Scramble(item);
-                         return item;
-                       },
-                       [&](int&&) {
-                         // A slow consumer: the producer runs ahead up to the bound.
-                         std::this_thread::sleep_for(std::chrono::milliseconds(1));
-                         --in_flight;
-                         ++consumed;
-                       });
+    OrderedParallelMap(
+        threads, kCapacity, produce,
+        [](int item) {
+          Scramble(item);
+          return item;
+        },
+        [&](int&&) {
+          // A slow consumer: the producer runs ahead up to the bound.
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          --in_flight;
+          ++consumed;
+        });
     EXPECT_EQ(consumed, 40);
     EXPECT_EQ(in_flight.load(), 0);
     EXPECT_EQ(most.load(), kCapacity) << threads << " threads";
@@ -86,12 +88,13 @@ TEST(OrderedParallelMap, AWorkerExceptionIsRethrownAndStopsThePipeline) {
     std::vector<int> consumed;
     auto run = [&] {
       // An endless producer: only the failure can end the run.
-      OrderedParallelMap(threads, kCapacity, Counter(-1, produced),
-                         [](int item) {
-                           if (item == 5) throw std::runtime_error("work failed");
-                           return item;
-                         },
-                         [&](int&& item) { consumed.push_back(item); });
+      OrderedParallelMap(
+          threads, kCapacity, Counter(-1, produced),
+          [](int item) {
+            if (item == 5) throw std::runtime_error("work failed");
+            return item;
+          },
+          [&](int&& item) { consumed.push_back(item); });
     };
     EXPECT_THROW(
         {
@@ -118,8 +121,8 @@ TEST(OrderedParallelMap, AProducerExceptionIsRethrownAndStopsThePipeline) {
       if (next == 10) throw std::invalid_argument("cannot produce");
       return next++;
     };
-    EXPECT_THROW(OrderedParallelMap(threads, 4, produce, [](int item) { return item; },
-                                    [&](int&& item) { consumed.push_back(item); }),
+    EXPECT_THROW(OrderedParallelMap(
+                     threads, 4, produce, [](int item) { return item; }, [&](int&& item) { consumed.push_back(item); }),
                  std::invalid_argument);
     EXPECT_EQ(next, 10);
     ASSERT_LE(consumed.size(), 10u);
@@ -130,11 +133,12 @@ TEST(OrderedParallelMap, AProducerExceptionIsRethrownAndStopsThePipeline) {
 TEST(OrderedParallelMap, AConsumerExceptionIsRethrownAndStopsThePipeline) {
   std::atomic<int> produced = 0;
   int consumed = 0;
-  EXPECT_THROW(OrderedParallelMap(2, 4, Counter(-1, produced), [](int item) { return item; },
-                                  [&](int&& item) {
-                                    if (item == 3) throw std::runtime_error("cannot consume");
-                                    ++consumed;
-                                  }),
+  EXPECT_THROW(OrderedParallelMap(
+                   2, 4, Counter(-1, produced), [](int item) { return item; },
+                   [&](int&& item) {
+                     if (item == 3) throw std::runtime_error("cannot consume");
+                     ++consumed;
+                   }),
                std::runtime_error);
   EXPECT_EQ(consumed, 3);
   EXPECT_LE(produced.load(), 3 + 4);
@@ -144,12 +148,13 @@ TEST(OrderedParallelMap, ZeroItemsCallNeitherWorkNorConsume) {
   for (int threads = 1; threads <= 4; ++threads) {
     std::atomic<int> produced = 0, worked = 0;
     int consumed = 0;
-    OrderedParallelMap(threads, 2, Counter(0, produced),
-                       [&](int item) {
-                         ++worked;
-                         return item;
-                       },
-                       [&](int&&) { ++consumed; });
+    OrderedParallelMap(
+        threads, 2, Counter(0, produced),
+        [&](int item) {
+          ++worked;
+          return item;
+        },
+        [&](int&&) { ++consumed; });
     EXPECT_EQ(worked.load(), 0);
     EXPECT_EQ(consumed, 0);
   }

@@ -1,8 +1,8 @@
 #include "tracking/overlay.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -34,8 +34,8 @@ cv::Mat DrawOverlay(const cv::Mat& image, cv::Size size, const TrackedFrame& fra
     std::vector<cv::Point> line;
     for (const Eigen::Vector2d& p : frame.centerline_px) line.push_back(Fixed(p));
     cv::polylines(canvas, line, false, cv::Scalar(0, 230, 255), 1, cv::LINE_AA, kShift);
-    cv::circle(canvas, Fixed(frame.centerline_px.front()), 3 << kShift, cv::Scalar(255, 255, 0), cv::FILLED, cv::LINE_AA,
-               kShift);
+    cv::circle(canvas, Fixed(frame.centerline_px.front()), 3 << kShift, cv::Scalar(255, 255, 0), cv::FILLED,
+               cv::LINE_AA, kShift);
   }
   for (const FrameMark& mark : frame.marks) {
     cv::circle(canvas, Fixed(mark.position_px), 3 << kShift, cv::Scalar(255, 0, 255), 1, cv::LINE_AA, kShift);

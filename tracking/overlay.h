@@ -3,11 +3,10 @@
 // mask outline, the centerline, the marks and the frame number, for a
 // person to check the tracking at a glance.
 
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
 
 #include "core/centerline.h"
 

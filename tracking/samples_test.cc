@@ -5,17 +5,17 @@
 // directory (octoarm_add_test); the overlay goes to a temp folder so the
 // committed sessions are never written.
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <string>
-#include <unistd.h>
-#include <vector>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
+#include <vector>
 
 #include "core/io/session_io.h"
 #include "tests/testing/truth.h"
@@ -64,10 +64,11 @@ class SampleSessions : public ::testing::Test {
     };
     const Figures f{testing::CompareTrack(result.track, truth, name, report_tip), tip_over_3px,
                     result.summary.tips_cut};
-    std::printf("[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px, "
-                "%d frames over 3 px | base max %.2f px | %d tips cut | %.0f frames/s\n",
-                name.c_str(), f.ok_frames, f.frames, f.mean_px, f.worst_frame_mean_px, f.mean_tip_px, f.max_tip_px,
-                f.tip_over_3px, f.max_base_px, f.tips_cut, result.summary.frames_per_second);
+    std::printf(
+        "[%s] frames ok %d/%d | mean distance %.3f px (worst frame %.3f) | tip mean %.2f max %.2f px, "
+        "%d frames over 3 px | base max %.2f px | %d tips cut | %.0f frames/s\n",
+        name.c_str(), f.ok_frames, f.frames, f.mean_px, f.worst_frame_mean_px, f.mean_tip_px, f.max_tip_px,
+        f.tip_over_3px, f.max_base_px, f.tips_cut, result.summary.frames_per_second);
     if (result_out) *result_out = result;
     return f;
   }
@@ -161,8 +162,10 @@ TEST_F(SampleSessions, OverlayHasEveryFrameAndTheCenterline) {
   ASSERT_GT(checked, 0);
   input_gain /= checked;
   overlay_gain /= checked;
-  std::printf("[overlay] %d frames; along the centerline: %d/%d points yellow, (G+R)/2-B %.0f in the overlay, "
-              "%.0f in the input\n", frames, yellow, checked, overlay_gain, input_gain);
+  std::printf(
+      "[overlay] %d frames; along the centerline: %d/%d points yellow, (G+R)/2-B %.0f in the overlay, "
+      "%.0f in the input\n",
+      frames, yellow, checked, overlay_gain, input_gain);
   EXPECT_GE(yellow, 0.8 * checked);
   EXPECT_GT(overlay_gain, input_gain + 60);
 }

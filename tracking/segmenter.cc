@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -281,7 +280,9 @@ int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double rad
 class ColourHistogram {
  public:
   explicit ColourHistogram(int channels)
-      : channels_(std::min(channels, 3)), bits_(channels == 1 ? 6 : 4), counts_(std::size_t{1} << (bits_ * channels_), 0.0) {}
+      : channels_(std::min(channels, 3)),
+        bits_(channels == 1 ? 6 : 4),
+        counts_(std::size_t{1} << (bits_ * channels_), 0.0) {}
   std::size_t Bin(const std::uint8_t* pixel) const {
     std::size_t bin = 0;
     for (int c = 0; c < channels_; ++c) bin |= static_cast<std::size_t>(pixel[c] >> (8 - bits_)) << (bits_ * c);
@@ -320,7 +321,8 @@ ColourModels FitColourModels(const ColourHistogram& arm, const cv::Mat& image, c
     }
   }
   ColourModels models{arm, std::vector<char>(arm.bins())};
-  for (std::size_t bin = 0; bin < arm.bins(); ++bin) models.armlike[bin] = arm.Frequency(bin) > background.Frequency(bin);
+  for (std::size_t bin = 0; bin < arm.bins(); ++bin)
+    models.armlike[bin] = arm.Frequency(bin) > background.Frequency(bin);
   return models;
 }
 
@@ -350,7 +352,8 @@ std::vector<cv::Mat> NormalizeBrightness(const std::vector<cv::Mat>& samples) {
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double reference = sorted[sorted.size() / 2];
   std::vector<cv::Mat> normalized(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
   return normalized;
 }
 

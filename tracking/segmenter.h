@@ -1,21 +1,18 @@
 #pragma once
-// Tracking-internal: background subtraction and binarization. The background is the session's image of the empty scene or
-// an estimate from the video; each frame is scaled to the background's
-// brightness (flicker), differenced, thresholded by Otsu, cleaned by
-// morphology, and reduced to the connected component at the arm's base
-// with its holes filled.
+// Tracking-internal: background subtraction and binarization. The background is the session's image of the empty scene
+// or an estimate from the video; each frame is scaled to the background's brightness (flicker), differenced,
+// thresholded by Otsu, cleaned by morphology, and reduced to the connected component at the arm's base with its holes
+// filled.
 
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
-
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
-
 
 // Loads the background image; throws InputError naming the file when it
 // cannot be read or its size differs from the video's.
@@ -31,9 +28,9 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
 
 // The connected component at the base: the arm, holes filled.
 struct ArmComponent {
-  cv::Rect roi;        // the component's bounding box plus a margin, frame pixels.
-  cv::Mat mask;        // CV_8U 0/255 over `roi`: the component, holes filled.
-  cv::Mat difference;  // CV_8U over `roi`: the smoothed difference image.
+  cv::Rect roi;                // the component's bounding box plus a margin, frame pixels.
+  cv::Mat mask;                // CV_8U 0/255 over `roi`: the component, holes filled.
+  cv::Mat difference;          // CV_8U over `roi`: the smoothed difference image.
   double largest_hole_px = 0;  // area of the largest hole that was filled.
   // Largest distance from the base of a component pixel on the image border, when one is.
   std::optional<double> border_distance_from_base_px;
@@ -41,8 +38,8 @@ struct ArmComponent {
 };
 
 struct Segmentation {
-  double threshold = 0;  // on the difference image: foreground above.
-  double gain = 1;       // brightness scale applied to the background.
+  double threshold = 0;             // on the difference image: foreground above.
+  double gain = 1;                  // brightness scale applied to the background.
   std::optional<ArmComponent> arm;  // nullopt: no component large enough near the base.
 };
 

@@ -5,22 +5,22 @@
 // while the part of the scene the arm covers in every sample is filled from
 // its surroundings.
 
-#include <cmath>
-#include <functional>
-#include <random>
-#include <vector>
+#include "tracking/segmenter.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgproc.hpp>
 
-#include "tracking/segmenter.h"
+#include <cmath>
+#include <functional>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
 
 namespace octoarm::tracking {
 namespace {
 
-const cv::Scalar kScene(110, 140, 120);  // BGR: greenish grey.
-const cv::Scalar kStone(175, 165, 150);  // bluish grey, far from the scene and the arm.
-const cv::Scalar kArm(60, 85, 175);      // reddish skin...
+const cv::Scalar kScene(110, 140, 120);   // BGR: greenish grey.
+const cv::Scalar kStone(175, 165, 150);   // bluish grey, far from the scene and the arm.
+const cv::Scalar kArm(60, 85, 175);       // reddish skin...
 const cv::Scalar kSucker(235, 235, 230);  // ...with pale suckers: a wide per-channel spread.
 const cv::Point kStoneCenter(60, 50);
 constexpr int kStoneRadius = 9;
@@ -38,7 +38,8 @@ std::vector<cv::Mat> Samples(int count) {
     cv::rectangle(image, cv::Point(0, 60), cv::Point(75, 80), kArm, cv::FILLED);
     const double angle = -0.5 + 1.0 * k / (count - 1);
     const cv::Point2f joint(75, 70);
-    const cv::Point2f tip = joint + 100.0f * cv::Point2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+    const cv::Point2f tip =
+        joint + 100.0f * cv::Point2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
     cv::line(image, joint, tip, kArm, 16, cv::LINE_8);
     for (int x = 8; x < 75; x += 10) cv::circle(image, cv::Point(x, 70), 4, kSucker, cv::FILLED, cv::LINE_8);
     for (int d = 10; d < 100; d += 10) {

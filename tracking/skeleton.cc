@@ -10,9 +10,7 @@
 namespace octoarm::tracking {
 namespace {
 
-double StepLength(const cv::Point& a, const cv::Point& b) {
-  return (a.x != b.x && a.y != b.y) ? std::sqrt(2.0) : 1.0;
-}
+double StepLength(const cv::Point& a, const cv::Point& b) { return (a.x != b.x && a.y != b.y) ? std::sqrt(2.0) : 1.0; }
 
 // Whether thinning deletes a pixel in sub-iteration `iter` (0 or 1) given
 // its 8 neighbours p2..p9 (clockwise from north) as bits 0..7 of `code`:

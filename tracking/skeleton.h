@@ -6,9 +6,8 @@
 // staircase corners do not form three-pixel loops.
 
 #include <functional>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "tracking/tracking.h"
 

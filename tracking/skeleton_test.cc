@@ -3,6 +3,7 @@
 #include "tracking/skeleton.h"
 
 #include <gtest/gtest.h>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc.hpp>
 
@@ -12,9 +13,9 @@ namespace {
 cv::Mat Reference(const cv::Mat& mask, ThinningMethod method) {
   cv::Mat padded, thin;
   cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::ximgproc::thinning(padded, thin,
-                         method == ThinningMethod::kGuoHall ? cv::ximgproc::THINNING_GUOHALL
-                                                            : cv::ximgproc::THINNING_ZHANGSUEN);
+  cv::ximgproc::thinning(
+      padded, thin,
+      method == ThinningMethod::kGuoHall ? cv::ximgproc::THINNING_GUOHALL : cv::ximgproc::THINNING_ZHANGSUEN);
   return thin(cv::Rect(1, 1, mask.cols, mask.rows)).clone();
 }
 

@@ -34,17 +34,15 @@ void TipFilter::Add(std::optional<double> length_px) {
 std::optional<TipFilter::Decision> TipFilter::Decide(bool at_end) {
   if (next_ >= lengths_.size()) return std::nullopt;
   const std::size_t waiting = lengths_.size() - next_;
-  if (!at_end && (next_ + kLookahead >= lengths_.size() ||
-                  (deviations_.size() < kMinDeviations && waiting <= kMaxWaiting))) {
+  if (!at_end &&
+      (next_ + kLookahead >= lengths_.size() || (deviations_.size() < kMinDeviations && waiting <= kMaxWaiting))) {
     return std::nullopt;
   }
   const std::size_t f = next_++;
   const std::optional<double> length = lengths_[f];
   // Too few frames to know the noise: nothing is cut.
   if (!options_.enabled || !length || deviations_.size() < kMinDeviations) return Decision{length};
-  auto at = [&](long k) {
-    return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : std::nullopt;
-  };
+  auto at = [&](long k) { return k >= 0 && k < static_cast<long>(lengths_.size()) ? lengths_[k] : std::nullopt; };
   const long i = static_cast<long>(f);
   // Predictions that a steady lengthening or shortening does not bias: the
   // means of symmetric pairs. At least two, which share no frame: one

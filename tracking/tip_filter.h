@@ -55,8 +55,8 @@ class TipFilter {
   TipFilterOptions options_;
   std::vector<std::optional<double>> lengths_;  // per frame: final once decided, raw after.
   std::vector<std::optional<double>> raw_;      // per frame, as added.
-  std::deque<double> deviations_;   // from the nearest pair's mean [px], latest kNoiseWindow.
-  std::size_t next_ = 0;           // the oldest undecided frame.
+  std::deque<double> deviations_;               // from the nearest pair's mean [px], latest kNoiseWindow.
+  std::size_t next_ = 0;                        // the oldest undecided frame.
   int trimmed_ = 0;
 };
 

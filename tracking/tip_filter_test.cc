@@ -4,14 +4,14 @@
 
 #include "tracking/tip_filter.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <opencv2/core.hpp>
 
 #include "core/check.h"
 #include "core/error.h"
@@ -55,7 +55,8 @@ Lengths NoisyLengths(int frames, double mean, double slope, double sigma, unsign
 // The largest mean of the symmetric pairs around frame f (what a cut frame gets).
 double LargestPairMean(const Lengths& lengths, int f) {
   double largest = -1e300;
-  for (int k = 1; k <= TipFilter::kLookahead; ++k) largest = std::max(largest, 0.5 * (*lengths[f - k] + *lengths[f + k]));
+  for (int k = 1; k <= TipFilter::kLookahead; ++k)
+    largest = std::max(largest, 0.5 * (*lengths[f - k] + *lengths[f + k]));
   return largest;
 }
 
@@ -247,7 +248,8 @@ TEST(CutPolyline, CutsAtTheArcLengthAndKeepsThePointCount) {
   const std::vector<Eigen::Vector2d> cut = CutPolyline(arc, 100.0);
   ASSERT_EQ(cut.size(), arc.size());
   EXPECT_EQ(cut.front(), arc.front());
-  EXPECT_LT((cut.back() - Eigen::Vector2d(kRadius * std::sin(1.0), kRadius * (1 - std::cos(1.0)))).norm(), 1e-3);  // chords vs arc
+  EXPECT_LT((cut.back() - Eigen::Vector2d(kRadius * std::sin(1.0), kRadius * (1 - std::cos(1.0)))).norm(),
+            1e-3);  // chords vs arc
   EXPECT_NEAR(PolylineLength(cut), 100.0, 1e-3);
   const double spacing = 100.0 / (cut.size() - 1);
   for (std::size_t i = 1; i < cut.size(); ++i) EXPECT_NEAR((cut[i] - cut[i - 1]).norm(), spacing, 1e-4);

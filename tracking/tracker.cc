@@ -1,15 +1,15 @@
 #include "tracking/tracker.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <thread>
 #include <utility>
-
-#include <fmt/format.h>
-#include <opencv2/core/utility.hpp>
 
 #include "core/camera.h"
 #include "core/error.h"
@@ -48,7 +48,8 @@ std::vector<int> SampleIndices(int first, int last, int count) {
   const int span = last - first + 1;
   const int n = std::min(count, span);
   for (int k = 0; k < n; ++k) {
-    const int index = first + static_cast<int>(std::lround(n == 1 ? 0.0 : static_cast<double>(k) * (span - 1) / (n - 1)));
+    const int index =
+        first + static_cast<int>(std::lround(n == 1 ? 0.0 : static_cast<double>(k) * (span - 1) / (n - 1)));
     if (indices.empty() || index != indices.back()) indices.push_back(index);
   }
   return indices;
@@ -93,9 +94,9 @@ OpenedVideo OpenVideo(const Session& session) {
   const Eigen::Vector2d& base_px = session.base_px;
   if (!(base_px.x() >= 0 && base_px.y() >= 0 && base_px.x() <= video.info.size.width - 1 &&
         base_px.y() <= video.info.size.height - 1)) {
-    throw InputError(session_file, fmt::format("base_px ({}, {}) lies outside the {}x{} video {}", base_px.x(),
-                                               base_px.y(), video.info.size.width, video.info.size.height,
-                                               session.video));
+    throw InputError(session_file,
+                     fmt::format("base_px ({}, {}) lies outside the {}x{} video {}", base_px.x(), base_px.y(),
+                                 video.info.size.width, video.info.size.height, session.video));
   }
   video.fps = session.fps.value_or(video.info.fps.value_or(0.0));
   if (!(video.fps > 0)) {
@@ -115,7 +116,8 @@ cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOp
   }
   // An unknown length: sample the first stretch of the video.
   const int last = info.last.value_or(info.first + 10 * options.background_samples);
-  std::vector<VideoFrame> sample = video.source->ReadSample(SampleIndices(info.first, last, options.background_samples));
+  std::vector<VideoFrame> sample =
+      video.source->ReadSample(SampleIndices(info.first, last, options.background_samples));
   std::vector<cv::Mat> images;
   for (VideoFrame& frame : sample) {
     if (frame.image.channels() != info.channels) continue;
@@ -324,8 +326,9 @@ void TrackingOptions::Check(const OptionsCheck& check) const {
 }
 
 std::string TrackingSummary::BriefReport() const {
-  std::string text = fmt::format("tracked {}/{} frames ok in {:.2f} s ({:.0f} frames/s); {} input, background {}, mean threshold {:.1f}",
-                                 ok_frames, frames, wall_seconds, frames_per_second, video_kind, background, mean_threshold);
+  std::string text = fmt::format(
+      "tracked {}/{} frames ok in {:.2f} s ({:.0f} frames/s); {} input, background {}, mean threshold {:.1f}",
+      ok_frames, frames, wall_seconds, frames_per_second, video_kind, background, mean_threshold);
   if (tips_cut > 0) text += fmt::format("; {} tips cut back to their neighbours' length", tips_cut);
   for (const auto& [reason, count] : reasons) text += fmt::format("; {} x {}", count, reason);
   return text;

@@ -2,10 +2,9 @@
 // Tracking-internal: one frame from pixels to a TrackedFrame (pixels only;
 // TrackArm converts to metres once the base direction is known).
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "core/centerline.h"
 #include "core/session.h"
@@ -16,10 +15,10 @@
 namespace octoarm::tracking {
 
 struct FrameOutput {
-  TrackedFrame frame;  // centerline_m and marks' position_m not yet set.
-  cv::Mat image;       // the decoded frame, kept for the overlay (empty when not needed).
+  TrackedFrame frame;                           // centerline_m and marks' position_m not yet set.
+  cv::Mat image;                                // the decoded frame, kept for the overlay (empty when not needed).
   std::vector<std::vector<cv::Point>> outline;  // mask outline, frame pixels.
-  std::optional<double> threshold;  // the frame's difference threshold, when it was segmented.
+  std::optional<double> threshold;              // the frame's difference threshold, when it was segmented.
 };
 
 class FrameTracker {

@@ -10,12 +10,11 @@
 // from the base), spurs pruned, ends recovered, sub-pixel refinement across
 // the mask, uniform resampling, and pixels -> lab metres by core/camera.h.
 
+#include <Eigen/Core>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "core/centerline.h"
 #include "core/check.h"
@@ -111,10 +110,10 @@ struct TrackingSummary {
   int ok_frames = 0;  // frames with ok = true.
   // Frames not ok, by reason (the text before any ':' detail).
   std::map<std::string, int> reasons;
-  int decode_errors = 0;  // frames that failed to decode (also in `reasons`).
-  int tips_cut = 0;       // ok frames whose tip TipFilterOptions cut back.
-  std::string video_kind;  // "video", "folder", "pattern" or "tiff".
-  std::string background;  // "session image" or "estimated from N frames".
+  int decode_errors = 0;        // frames that failed to decode (also in `reasons`).
+  int tips_cut = 0;             // ok frames whose tip TipFilterOptions cut back.
+  std::string video_kind;       // "video", "folder", "pattern" or "tiff".
+  std::string background;       // "session image" or "estimated from N frames".
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
   // The lab x axis in the image: the session's, else the fitted one, else +x.
   Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);

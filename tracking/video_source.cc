@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <regex>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
 
 #include "core/error.h"
 #include "core/log/logging.h"
@@ -150,7 +149,8 @@ std::vector<std::string> ListPattern(const std::string& pattern) {
   };
   const std::string prefix = match.prefix().str(), suffix = match.suffix().str();
   if (suffix.find('%') != std::string::npos) throw InputError(pattern, "an image pattern may hold one conversion only");
-  const std::string digits = match[2].length() > 0 && match[1].length() > 0 ? "[0-9]{" + match[2].str() + "}" : "[0-9]+";
+  const std::string digits =
+      match[2].length() > 0 && match[1].length() > 0 ? "[0-9]{" + match[2].str() + "}" : "[0-9]+";
   const std::regex file_regex(escape(prefix) + "(" + digits + ")" + escape(suffix));
   std::vector<std::pair<long long, std::string>> numbered;
   const fs::path folder = as_path.parent_path().empty() ? fs::path(".") : as_path.parent_path();
@@ -258,8 +258,9 @@ cv::VideoCapture OpenCapture(const std::string& path) {
     throw InputError(path, std::string("cannot open the video: ") + e.what());
   }
   if (!capture.isOpened()) {
-    throw InputError(path, "cannot open the video with OpenCV's FFmpeg backend (not a video, an unsupported "
-                           "codec, or a truncated file)");
+    throw InputError(path,
+                     "cannot open the video with OpenCV's FFmpeg backend (not a video, an unsupported "
+                     "codec, or a truncated file)");
   }
   return capture;
 }
@@ -279,13 +280,13 @@ class CaptureSource : public VideoSource {
     // Decode up to the first frame of the range (grab only: no colour conversion).
     for (position_ = 0; position_ < info_.first; ++position_) {
       if (!capture_.grab()) {
-        throw InputError(path, "the video ends at frame " + std::to_string(position_) + ", before frames.first = " +
-                                   std::to_string(info_.first));
+        throw InputError(path, "the video ends at frame " + std::to_string(position_) +
+                                   ", before frames.first = " + std::to_string(info_.first));
       }
     }
     if (!ReadOne(pending_)) {
-      throw InputError(path, "no frame could be decoded at frame " + std::to_string(info_.first) +
-                                 " (empty or truncated video)");
+      throw InputError(
+          path, "no frame could be decoded at frame " + std::to_string(info_.first) + " (empty or truncated video)");
     }
     CheckFrameSize(path, pending_.image.size());
     info_.size = pending_.image.size();
@@ -427,7 +428,8 @@ std::unique_ptr<VideoSource> VideoSource::Open(const std::string& path, const Fr
   if (fs::is_directory(path, ec)) return std::make_unique<ImageListSource>(path, "folder", ListFolder(path), range);
   if (fs::file_size(path, ec) == 0) throw InputError(path, "the video file is empty (0 bytes)");
   if (IsTiff(path)) return std::make_unique<TiffSource>(path, range);
-  if (IsImageFile(path)) return std::make_unique<ImageListSource>(path, "folder", std::vector<std::string>{path}, range);
+  if (IsImageFile(path))
+    return std::make_unique<ImageListSource>(path, "folder", std::vector<std::string>{path}, range);
   return std::make_unique<CaptureSource>(path, range);
 }
 

@@ -5,11 +5,10 @@
 // multi-page TIFF. Frames are never all held in memory.
 
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "core/session.h"
 
@@ -25,13 +24,13 @@ struct VideoFrame {
 
 struct VideoInfo {
   std::string path;
-  std::string kind;          // "video", "folder", "pattern" or "tiff".
-  cv::Size size;             // of the first frame of the range.
-  int channels = 0;          // of the first frame: 1 or 3.
-  std::optional<double> fps;  // the container's frame rate, when it gives one (image sequences do not).
+  std::string kind;                // "video", "folder", "pattern" or "tiff".
+  cv::Size size;                   // of the first frame of the range.
+  int channels = 0;                // of the first frame: 1 or 3.
+  std::optional<double> fps;       // the container's frame rate, when it gives one (image sequences do not).
   std::optional<int> frame_count;  // frames in the whole video, when known.
-  int first = 0;              // first frame of the range.
-  std::optional<int> last;    // last frame of the range; nullopt: until the video ends.
+  int first = 0;                   // first frame of the range.
+  std::optional<int> last;         // last frame of the range; nullopt: until the video ends.
 };
 
 class VideoSource {

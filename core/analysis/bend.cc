@@ -182,7 +182,8 @@ FramePeaks FindFramePeaks(const ArmTrajectory& trajectory) {
   const std::size_t frames = trajectory.frames.size();
   FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
   for (std::size_t k = 0; k < frames; ++k) {
-    peaks.has_peak[k] = InteriorCurvaturePeak(trajectory.s_m, trajectory.frames[k].kappa_per_m, peaks.s[k], peaks.kappa[k]);
+    peaks.has_peak[k] =
+        InteriorCurvaturePeak(trajectory.s_m, trajectory.frames[k].kappa_per_m, peaks.s[k], peaks.kappa[k]);
     if (peaks.has_peak[k]) peaks.largest = std::max(peaks.largest, std::abs(peaks.kappa[k]));
   }
   return peaks;
@@ -259,7 +260,8 @@ std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const 
 // and end around it.
 void SetMainSegment(const SegmentTrack& segment, int id, double onset_fraction, BendTrack& track) {
   const std::vector<double>& filtered = segment.filtered;
-  const std::size_t peak = static_cast<std::size_t>(std::max_element(filtered.begin(), filtered.end()) - filtered.begin());
+  const std::size_t peak =
+      static_cast<std::size_t>(std::max_element(filtered.begin(), filtered.end()) - filtered.begin());
   track.main_segment = id;
   track.peak_speed_m_per_s = filtered[peak];
   track.peak_time_s = segment.t[peak];
@@ -310,7 +312,11 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
     }
     if (members.size() < 2) continue;
     const std::optional<SegmentTrack> segment = TrackSegment(trajectory, peaks, members, options, &track.reason);
-    if (!segment) return BendTrack{.reason = track.reason};
+    if (!segment) {
+      BendTrack unfiltered;
+      unfiltered.reason = track.reason;
+      return unfiltered;
+    }
     if (members.size() > main_length) {
       main_length = members.size();
       SetMainSegment(*segment, next_id, options.onset_fraction, track);

@@ -50,13 +50,13 @@ struct BendOptions {
 // more frames, in time order.
 struct BendTrack {
   std::vector<double> t_s;
-  std::vector<double> s_m;          // arc length of the bend point (line fit, see BendOptions).
-  std::vector<double> s_peak_m;     // the frame's own curvature peak (sub-grid).
+  std::vector<double> s_m;       // arc length of the bend point (line fit, see BendOptions).
+  std::vector<double> s_peak_m;  // the frame's own curvature peak (sub-grid).
   // The bend point's lab position: the line fit of the peaks' lab positions,
   // so it may lie off the frame's centerline by the fit's residual.
   std::vector<double> x_m, y_m;
-  std::vector<double> kappa_per_m;  // the curvature at the frame's own peak (signed).
-  std::vector<int> segment;         // 0, 1, ...: a new id wherever the peak jumps.
+  std::vector<double> kappa_per_m;              // the curvature at the frame's own peak (signed).
+  std::vector<int> segment;                     // 0, 1, ...: a new id wherever the peak jumps.
   std::vector<double> speed_m_per_s;            // |d(x, y)/dt| of the bend point.
   std::vector<double> speed_filtered_m_per_s;   // zero-phase low-pass, per segment.
   std::vector<double> arclength_speed_m_per_s;  // ds/dt of the bend point.

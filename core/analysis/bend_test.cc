@@ -1,8 +1,8 @@
 #include "core/analysis/bend.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
@@ -64,7 +64,8 @@ TEST(TrackBend, ConstantSpeedBendIsMeasuredAtThatSpeed) {
   const std::vector<double> s = Grid(101);
   ArmTrajectory trajectory{s, {}};
   const double c = 0.15;
-  for (int k = 0; k <= 60; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{5.0, 0.05 + c * k * 0.01, 0.012}}));
+  for (int k = 0; k <= 60; ++k)
+    trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{5.0, 0.05 + c * k * 0.01, 0.012}}));
   const BendTrack track = TrackBend(trajectory);
   ASSERT_EQ(track.t_s.size(), 61u);
   EXPECT_EQ(track.main_segment, 0);
@@ -222,7 +223,8 @@ TEST(TrackBend, AWeakBendTakingOverEarlySplitsTheTrack) {
 TEST(TrackBend, BendLeavingTheTipEndsTheTrackWithoutASpike) {
   const std::vector<double> s = Grid(101);
   ArmTrajectory trajectory{s, {}};
-  for (int k = 0; k <= 100; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{8.0, 0.1 + 0.2 * k * 0.01, 0.01}}));
+  for (int k = 0; k <= 100; ++k)
+    trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{8.0, 0.1 + 0.2 * k * 0.01, 0.01}}));
   const BendTrack track = TrackBend(trajectory);
   ASSERT_FALSE(track.t_s.empty());
   // Once the peak is the tip node the frames carry no bend.
@@ -239,8 +241,8 @@ TEST(TrackBend, ASecondBendTakingOverSplitsTheTrack) {
   for (int k = 0; k <= 40; ++k) {
     const double t = k * 0.01;
     const double fade = 1.0 - k / 40.0;
-    trajectory.frames.push_back(MakeFrame(t, s, {{10.0 * fade + 1.0, 0.05 + 0.05 * t, 0.01},
-                                                 {10.0 * (1 - fade) + 1.0, 0.15 + 0.05 * t, 0.01}}));
+    trajectory.frames.push_back(MakeFrame(
+        t, s, {{10.0 * fade + 1.0, 0.05 + 0.05 * t, 0.01}, {10.0 * (1 - fade) + 1.0, 0.15 + 0.05 * t, 0.01}}));
   }
   const BendTrack track = TrackBend(trajectory);
   ASSERT_FALSE(track.segment.empty());

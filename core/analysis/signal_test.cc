@@ -1,12 +1,11 @@
 #include "core/analysis/signal.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
 
-#include "tests/testing/input_error.h"
+#include <cmath>
 
 #include "core/units.h"
+#include "tests/testing/input_error.h"
 
 namespace octoarm {
 namespace {
@@ -77,7 +76,9 @@ TEST(Butterworth, BellStaysBellAndPeakStaysPut) {
 }
 
 TEST(Butterworth, RejectsCutoffAboveNyquist) {
-  EXPECT_EQ(testing::InputErrorOf([] { ButterworthLowPass({30.0, 2}, 50.0); }),
+  EXPECT_EQ(testing::InputErrorOf([] {
+              ButterworthLowPass({30.0, 2}, 50.0);
+            }),
             "low-pass: cutoff_hz: must be in (0, 25), got 30");
   EXPECT_EQ(testing::InputErrorOf([] { ButterworthLowPass({1.0, 0}, 50.0); }), "low-pass: order: must be >= 1, got 0");
 }

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <sstream>
 
-
 #include "core/error.h"
 
 namespace octoarm::io {

@@ -4,14 +4,13 @@
 // ("scenario.json: rod.length: must be > 0, got -0.2"), and every object
 // rejects keys nobody asked for (a typo must not pass silently).
 
+#include <Eigen/Core>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "core/check.h"
 

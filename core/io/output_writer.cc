@@ -1,6 +1,7 @@
 #include "core/io/output_writer.h"
 
 #include <fcntl.h>
+#include <openssl/evp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,11 +16,9 @@
 #include <random>
 #include <stdexcept>
 
-#include <openssl/evp.h>
-
 #include "core/error.h"
-#include "core/version.h"
 #include "core/io/json_reader.h"
+#include "core/version.h"
 
 namespace fs = std::filesystem;
 

@@ -5,11 +5,10 @@
 // never destroys the previous one.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace octoarm::io {
 

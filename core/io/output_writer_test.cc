@@ -1,12 +1,11 @@
 #include "core/io/output_writer.h"
 
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "core/version.h"
 #include "tests/testing/temp_dir.h"

@@ -4,17 +4,16 @@
 // `--set rod.damping_model=paper` works) and put into the document before it
 // is validated like the file.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/io/json_reader.h"
 
 namespace octoarm::io {
 
 struct Override {
-  std::string path;   // normalised JSON path: "obstacles[0].radius"
+  std::string path;  // normalised JSON path: "obstacles[0].radius"
   nlohmann::json value;
 };
 

@@ -3,10 +3,9 @@
 // omitted fields, strict validation, `--set` overrides, and the resolved
 // scenario written back as JSON for provenance.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/io/overrides.h"
 #include "core/scenario.h"

@@ -23,9 +23,7 @@ constexpr char kSpecExample[] = R"({
   "time": {"duration": 3.0, "output_interval": 0.01}
 })";
 
-Scenario Parse(const std::string& text) {
-  return ParseScenario(nlohmann::json::parse(text), JsonSource{"s.json", {}});
-}
+Scenario Parse(const std::string& text) { return ParseScenario(nlohmann::json::parse(text), JsonSource{"s.json", {}}); }
 
 // The error text of parsing `text`, or "" when it parses.
 std::string ErrorOf(const std::string& text) {
@@ -150,8 +148,9 @@ INSTANTIATE_TEST_SUITE_P(
                       "s.json: rod.elements: expected an integer, got 10.5"},
         MalformedCase{"too_few_elements", WithField("rod", R"({"elements": 1})"),
                       "s.json: rod.elements: must be between 2 and 10000, got 1"},
-        MalformedCase{"unknown_damping_model", WithField("rod", R"({"damping_model": "viscous"})"),
-                      R"(s.json: rod.damping_model: unknown damping model "viscous" (expected "paper" or "inertia_scaled"))"},
+        MalformedCase{
+            "unknown_damping_model", WithField("rod", R"({"damping_model": "viscous"})"),
+            R"(s.json: rod.damping_model: unknown damping model "viscous" (expected "paper" or "inertia_scaled"))"},
         MalformedCase{"negative_damping", WithField("rod", R"({"damping": -1})"),
                       "s.json: rod.damping: must be >= 0, got -1"},
         MalformedCase{"fat_rod", WithField("rod", R"({"base_radius": 0.15})"),
@@ -166,7 +165,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "s.json: target: required field is missing (the control law needs a target)"},
         MalformedCase{"target_three_numbers", WithField("target", R"({"position": [0.1, 0.05, 0]})"),
                       "s.json: target.position: expected an array of two numbers [x, y], got an array of 3"},
-        MalformedCase{"target_both_kinds", WithField("target", R"({"position": [0.1, 0], "at_infinity": {"slope": 1}})"),
+        MalformedCase{"target_both_kinds",
+                      WithField("target", R"({"position": [0.1, 0], "at_infinity": {"slope": 1}})"),
                       "s.json: target: give either position or at_infinity, not both"},
         MalformedCase{"target_neither", WithField("target", "{}"), "s.json: target: needs position or at_infinity"},
         MalformedCase{"infinity_without_slope", WithField("target", R"({"at_infinity": {}})"),
@@ -179,7 +179,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "s.json: initial.curvature[1][0]: arc lengths must increase, got 0.05 after 0.1"},
         MalformedCase{"obstacle_without_radius", WithField("obstacles", R"([{"center": [0.1, 0.1]}])"),
                       "s.json: obstacles[0].radius: required field is missing"},
-        MalformedCase{"obstacle_negative_radius", WithField("obstacles", R"([{"center": [0.1, 0.1], "radius": -0.01}])"),
+        MalformedCase{"obstacle_negative_radius",
+                      WithField("obstacles", R"([{"center": [0.1, 0.1], "radius": -0.01}])"),
                       "s.json: obstacles[0].radius: must be > 0, got -0.01"},
         MalformedCase{"obstacle_on_base", WithField("obstacles", R"([{"center": [0.005, 0], "radius": 0.01}])"),
                       "s.json: obstacles[0]: the obstacle covers the arm's base at the origin"},
@@ -219,25 +220,26 @@ TEST(ScenarioIo, FileErrorsNameTheFile) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              broken + ": not valid JSON: parse error at line 2, column 10: syntax error while parsing object key - "
-                       "unexpected ']'; expected string literal");
+              broken +
+                  ": not valid JSON: parse error at line 2, column 10: syntax error while parsing object key - "
+                  "unexpected ']'; expected string literal");
   }
 }
 
 TEST(ScenarioIo, OverridesReplaceFieldsAndAreValidated) {
   octoarm::testing::TempDir dir;
   const std::string file = dir.Write("case.json", kSpecExample);
-  const Scenario s = LoadScenario(file, {ParseOverride("control.mu_tilde=40"), ParseOverride("target.position=[0.1,0.08]"),
-                                         ParseOverride("obstacles=[]"), ParseOverride("rod.damping_model=paper"),
-                                         ParseOverride("name=\"renamed\"")});
+  const Scenario s = LoadScenario(file, {ParseOverride("control.mu_tilde=40"),
+                                         ParseOverride("target.position=[0.1,0.08]"), ParseOverride("obstacles=[]"),
+                                         ParseOverride("rod.damping_model=paper"), ParseOverride("name=\"renamed\"")});
   EXPECT_DOUBLE_EQ(s.control->mu_tilde_per_m, 40);
   EXPECT_EQ(s.target->position_m, Eigen::Vector2d(0.1, 0.08));
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.rod.damping_model, DampingModel::kPaper);
   EXPECT_EQ(s.name, "renamed");
 
-  const Scenario indexed = LoadScenario(file, {ParseOverride("obstacles[0].radius=0.02"),
-                                               ParseOverride("initial.curvature.1.1=5")});
+  const Scenario indexed =
+      LoadScenario(file, {ParseOverride("obstacles[0].radius=0.02"), ParseOverride("initial.curvature.1.1=5")});
   EXPECT_DOUBLE_EQ(indexed.obstacles[0].radius_m, 0.02);
   EXPECT_DOUBLE_EQ(indexed.initial.curvature[1].y(), 5);
 

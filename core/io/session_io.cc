@@ -1,10 +1,9 @@
 #include "core/io/session_io.h"
 
-#include <cstdio>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -93,9 +92,8 @@ std::vector<std::string> ReadLines(const std::string& path) {
 }
 
 void Finalise(MarkerTable& table, const std::string& path) {
-  std::sort(table.marks.begin(), table.marks.end(), [](const Mark& a, const Mark& b) {
-    return a.frame != b.frame ? a.frame < b.frame : a.marker < b.marker;
-  });
+  std::sort(table.marks.begin(), table.marks.end(),
+            [](const Mark& a, const Mark& b) { return a.frame != b.frame ? a.frame < b.frame : a.marker < b.marker; });
   for (std::size_t i = 1; i < table.marks.size(); ++i) {
     if (table.marks[i].frame == table.marks[i - 1].frame && table.marks[i].marker == table.marks[i - 1].marker) {
       throw InputError(path, "marker " + std::to_string(table.marks[i].marker) + " is marked twice in frame " +
@@ -181,8 +179,8 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
     if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> fields = SplitCsv(lines[i]);
     if (fields.size() != coords.size()) {
-      throw InputError(where, "expected " + std::to_string(coords.size()) + " fields, got " +
-                                  std::to_string(fields.size()));
+      throw InputError(where,
+                       "expected " + std::to_string(coords.size()) + " fields, got " + std::to_string(fields.size()));
     }
     int frame = 0;
     if (!ParseInt(fields[0], frame)) {
@@ -196,8 +194,8 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
       if (IsMissing(fields[c])) continue;
       double value = 0;
       if (!ParseDouble(fields[c], value) || !std::isfinite(value)) {
-        throw InputError(where, table.names[column.marker] + " " + coords[c] + ": expected a number, got '" +
-                                    fields[c] + "'");
+        throw InputError(where,
+                         table.names[column.marker] + " " + coords[c] + ": expected a number, got '" + fields[c] + "'");
       }
       Mark& mark = row[column.marker];
       if (column.axis < 2) {
@@ -261,8 +259,8 @@ Session LoadSession(const std::string& folder) {
     if (const auto last = range.Optional("last")) {
       session.frames.last = last->Integer();
       if (session.frames.last != -1 && session.frames.last < session.frames.first) {
-        last->Fail("must be -1 (the last frame) or >= frames.first " + std::to_string(session.frames.first) +
-                   ", got " + std::to_string(session.frames.last));
+        last->Fail("must be -1 (the last frame) or >= frames.first " + std::to_string(session.frames.first) + ", got " +
+                   std::to_string(session.frames.last));
       }
     }
     range.Finish();

@@ -3,13 +3,12 @@
 // session.json, and markers.csv in the simple layout (`frame,marker,x_px,y_px`)
 // or the DeepLabCut layout (scorer/bodyparts/coords header rows).
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "core/session.h"
 

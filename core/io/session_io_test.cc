@@ -73,8 +73,12 @@ TEST_F(SessionFolder, ParsesEverySpecField) {
 }
 
 TEST_F(SessionFolder, OptionalFieldsDefault) {
-  WriteSession({{"schema", "octoarm.session/1"}, {"video", "video.mp4"}, {"meters_per_pixel", 0.001},
-                {"base_px", {1, 2}}, {"arm_length", 0.15}, {"base_direction_px", {0, -3}}});
+  WriteSession({{"schema", "octoarm.session/1"},
+                {"video", "video.mp4"},
+                {"meters_per_pixel", 0.001},
+                {"base_px", {1, 2}},
+                {"arm_length", 0.15},
+                {"base_direction_px", {0, -3}}});
   const Session s = LoadSession(Folder());
   EXPECT_FALSE(s.fps);
   EXPECT_EQ(s.frames.first, 0);
@@ -95,8 +99,7 @@ TEST_F(SessionFolder, MalformedFieldsNameFileAndPath) {
             f + ": video: file not found: " + (dir_.path() / "missing.mp4").string());
   EXPECT_EQ(ErrorWith("fps", "0"), f + ": fps: must be > 0, got 0");
   EXPECT_EQ(ErrorWith("meters_per_pixel", R"("0.5 mm")"), f + ": meters_per_pixel: expected a number, got a string");
-  EXPECT_EQ(ErrorWith("base_px", "[40]"),
-            f + ": base_px: expected an array of two numbers [x, y], got an array of 1");
+  EXPECT_EQ(ErrorWith("base_px", "[40]"), f + ": base_px: expected an array of two numbers [x, y], got an array of 1");
   EXPECT_EQ(ErrorWith("base_direction_px", "[0, 0]"), f + ": base_direction_px: must not be the zero vector");
   EXPECT_EQ(ErrorWith("arm_length", "-0.2"), f + ": arm_length: must be > 0, got -0.2");
   EXPECT_EQ(ErrorWith("frames", R"({"first": 10, "last": 5})"),
@@ -134,7 +137,8 @@ TEST(Session, MissingFolderOrFile) {
 
 TEST(Markers, SimpleLayoutSortedWithMissingMarks) {
   TempDir dir;
-  const std::string file = dir.Write("m.csv", "frame,marker,x_px,y_px\r\n1,0,10.5,20\r\n0,1,30,40\r\n0,0,11,21\r\n2,1,,\r\n");
+  const std::string file =
+      dir.Write("m.csv", "frame,marker,x_px,y_px\r\n1,0,10.5,20\r\n0,1,30,40\r\n0,0,11,21\r\n2,1,,\r\n");
   const MarkerTable table = LoadMarkers(file);
   ASSERT_EQ(table.marks.size(), 3u);
   EXPECT_EQ(table.marker_count, 2);
@@ -147,12 +151,13 @@ TEST(Markers, SimpleLayoutSortedWithMissingMarks) {
 
 TEST(Markers, DeepLabCutLayout) {
   TempDir dir;
-  const std::string file = dir.Write("dlc.csv",
-                                     "scorer,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50\n"
-                                     "bodyparts,sucker0,sucker0,sucker0,sucker1,sucker1,sucker1\n"
-                                     "coords,x,y,likelihood,x,y,likelihood\n"
-                                     "0,10,20,0.99,30,40,0.5\n"
-                                     "labeled-data/arm/img0007.png,11,21,0.98,,,\n");
+  const std::string file =
+      dir.Write("dlc.csv",
+                "scorer,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50,DLC_resnet50\n"
+                "bodyparts,sucker0,sucker0,sucker0,sucker1,sucker1,sucker1\n"
+                "coords,x,y,likelihood,x,y,likelihood\n"
+                "0,10,20,0.99,30,40,0.5\n"
+                "labeled-data/arm/img0007.png,11,21,0.98,,,\n");
   const MarkerTable table = LoadMarkers(file);
   EXPECT_EQ(table.names, (std::vector<std::string>{"sucker0", "sucker1"}));
   ASSERT_EQ(table.marks.size(), 3u);
@@ -181,7 +186,8 @@ TEST(Markers, MalformedFilesNameFileAndLine) {
   EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1px,2\n"), ":2: x_px: expected a number, got '1px'");
   EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1,2\n0,0,3,4\n"), ": marker 0 is marked twice in frame 0");
   EXPECT_EQ(error_of("scorer,a,a\nbodyparts,s0,s0\ncoords,x,y\n0,1\n"), ":4: expected 3 fields, got 2");
-  EXPECT_EQ(error_of("scorer,a,a\nbodyparts,s0,s0\ncoords,x,z\n"), ":3: unknown coordinate 'z' (expected x, y, likelihood)");
+  EXPECT_EQ(error_of("scorer,a,a\nbodyparts,s0,s0\ncoords,x,z\n"),
+            ":3: unknown coordinate 'z' (expected x, y, likelihood)");
 }
 
 }  // namespace

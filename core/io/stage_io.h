@@ -2,10 +2,9 @@
 // The `stage` object of output files: a StageSummary as JSON, so a report
 // made later (another process) is built from the stages' own summaries.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "core/stage_summary.h"
 

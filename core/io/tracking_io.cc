@@ -24,9 +24,13 @@ nlohmann::json TrackToJson(const CenterlineTrack& track) {
   for (const TrackedFrame& frame : track.frames) {
     nlohmann::json marks_px = nlohmann::json::array(), marks_m = nlohmann::json::array();
     for (const FrameMark& mark : frame.marks) {
-      marks_px.push_back({{"marker", mark.marker}, {"x", mark.position_px.x()}, {"y", mark.position_px.y()},
+      marks_px.push_back({{"marker", mark.marker},
+                          {"x", mark.position_px.x()},
+                          {"y", mark.position_px.y()},
                           {"likelihood", mark.likelihood}});
-      marks_m.push_back({{"marker", mark.marker}, {"x", mark.position_m.x()}, {"y", mark.position_m.y()},
+      marks_m.push_back({{"marker", mark.marker},
+                         {"x", mark.position_m.x()},
+                         {"y", mark.position_m.y()},
                          {"likelihood", mark.likelihood}});
     }
     nlohmann::json f = {{"index", frame.index}, {"t", frame.t_s}, {"ok", frame.ok}};

@@ -2,9 +2,8 @@
 // tracking.json (SPEC.md): the tracked centerlines written by `octoarm
 // track` and read back by `octoarm reconstruct`.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/centerline.h"
 

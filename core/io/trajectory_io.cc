@@ -8,11 +8,8 @@ namespace octoarm::io {
 nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory) {
   nlohmann::json frames = nlohmann::json::array();
   for (const ArmFrame& frame : trajectory.frames) {
-    nlohmann::json f = {{"t", frame.t_s},
-                        {"x", frame.x_m},
-                        {"y", frame.y_m},
-                        {"theta", frame.theta_rad},
-                        {"kappa", frame.kappa_per_m}};
+    nlohmann::json f = {
+        {"t", frame.t_s}, {"x", frame.x_m}, {"y", frame.y_m}, {"theta", frame.theta_rad}, {"kappa", frame.kappa_per_m}};
     if (!frame.u.empty()) {
       const MuscleSplit split = SplitLongitudinalMuscles(frame.u);
       f["u"] = frame.u;
@@ -32,22 +29,22 @@ nlohmann::json BendToJson(const BendTrack& bend) {
   const bool found = bend.main_segment >= 0;
   auto if_found = [&](auto value) { return found ? nlohmann::json(value) : nlohmann::json(nullptr); };
   nlohmann::json out = {{"t", bend.t_s},
-          {"s", bend.s_m},
-          {"s_peak", bend.s_peak_m},
-          {"x", bend.x_m},
-          {"y", bend.y_m},
-          {"kappa", bend.kappa_per_m},
-          {"segment", bend.segment},
-          {"speed", bend.speed_m_per_s},
-          {"speed_filtered", bend.speed_filtered_m_per_s},
-          {"arclength_speed", bend.arclength_speed_m_per_s},
-          {"material_speed", bend.material_speed_m_per_s},
-          {"material_speed_filtered", bend.material_speed_filtered_m_per_s},
-          {"main_segment", if_found(bend.main_segment)},
-          {"peak_speed", if_found(bend.peak_speed_m_per_s)},
-          {"peak_time", if_found(bend.peak_time_s)},
-          {"onset_time", if_found(bend.onset_time_s)},
-          {"end_time", if_found(bend.end_time_s)}};
+                        {"s", bend.s_m},
+                        {"s_peak", bend.s_peak_m},
+                        {"x", bend.x_m},
+                        {"y", bend.y_m},
+                        {"kappa", bend.kappa_per_m},
+                        {"segment", bend.segment},
+                        {"speed", bend.speed_m_per_s},
+                        {"speed_filtered", bend.speed_filtered_m_per_s},
+                        {"arclength_speed", bend.arclength_speed_m_per_s},
+                        {"material_speed", bend.material_speed_m_per_s},
+                        {"material_speed_filtered", bend.material_speed_filtered_m_per_s},
+                        {"main_segment", if_found(bend.main_segment)},
+                        {"peak_speed", if_found(bend.peak_speed_m_per_s)},
+                        {"peak_time", if_found(bend.peak_time_s)},
+                        {"onset_time", if_found(bend.onset_time_s)},
+                        {"end_time", if_found(bend.end_time_s)}};
   if (!found) out["reason"] = bend.reason;
   return out;
 }
@@ -61,7 +58,8 @@ BendTrack LoadBend(const std::string& path) {
   if (!bend.raw().is_object()) bend.Fail("expected an object");
   auto field = [&](const char* key) {
     const auto it = bend.raw().find(key);
-    if (it == bend.raw().end()) JsonValue(nlohmann::json(), source, ChildPath("bend", key)).Fail("required field is missing");
+    if (it == bend.raw().end())
+      JsonValue(nlohmann::json(), source, ChildPath("bend", key)).Fail("required field is missing");
     return JsonValue(*it, source, ChildPath("bend", key));
   };
   auto numbers = [&](const char* key) {
@@ -83,8 +81,8 @@ BendTrack LoadBend(const std::string& path) {
   track.arclength_speed_m_per_s = numbers("arclength_speed");
   track.material_speed_m_per_s = numbers("material_speed");
   track.material_speed_filtered_m_per_s = numbers("material_speed_filtered");
-  for (const auto* series : {&track.s_m, &track.s_peak_m, &track.x_m, &track.y_m, &track.kappa_per_m, &track.speed_m_per_s,
-                             &track.speed_filtered_m_per_s}) {
+  for (const auto* series : {&track.s_m, &track.s_peak_m, &track.x_m, &track.y_m, &track.kappa_per_m,
+                             &track.speed_m_per_s, &track.speed_filtered_m_per_s}) {
     if (series->size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
   }
   if (track.segment.size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
@@ -113,7 +111,8 @@ ArmTrajectory LoadTrajectory(const std::string& path) {
   };
   auto field = [&](const JsonValue& object, const char* key) {
     const auto it = object.raw().find(key);
-    if (it == object.raw().end()) JsonValue(nlohmann::json(), source, ChildPath(object.path(), key)).Fail("required field is missing");
+    if (it == object.raw().end())
+      JsonValue(nlohmann::json(), source, ChildPath(object.path(), key)).Fail("required field is missing");
     return JsonValue(*it, source, ChildPath(object.path(), key));
   };
   ArmTrajectory trajectory;

@@ -2,9 +2,8 @@
 // JSON layout of arm trajectories and bend tracks, shared by
 // simulation.json and reconstruction.json (SPEC.md, "Outputs").
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "core/analysis/bend.h"
 #include "core/trajectory.h"

@@ -1,9 +1,9 @@
 #include "core/log/logging.h"
 
-#include <memory>
-
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include <memory>
 
 namespace octoarm::log {
 namespace {
@@ -23,12 +23,18 @@ spdlog::logger& Logger() {
 }  // namespace
 
 bool ParseLevel(std::string_view text, Level& level) {
-  if (text == "debug") level = Level::kDebug;
-  else if (text == "info") level = Level::kInfo;
-  else if (text == "warning" || text == "warn") level = Level::kWarning;
-  else if (text == "error") level = Level::kError;
-  else if (text == "off") level = Level::kOff;
-  else return false;
+  if (text == "debug")
+    level = Level::kDebug;
+  else if (text == "info")
+    level = Level::kInfo;
+  else if (text == "warning" || text == "warn")
+    level = Level::kWarning;
+  else if (text == "error")
+    level = Level::kError;
+  else if (text == "off")
+    level = Level::kOff;
+  else
+    return false;
   return true;
 }
 

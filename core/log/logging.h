@@ -3,10 +3,10 @@
 // sees the backend (spdlog), so the backend can change in one place.
 // Messages go to stderr; stdout stays free for a command's own output.
 
+#include <fmt/format.h>
+
 #include <string>
 #include <string_view>
-
-#include <fmt/format.h>
 
 namespace octoarm::log {
 

@@ -18,12 +18,12 @@
 //   d r / d theta_k = -sqrt(w) t_k . (p - x_k),           0 (j > k).
 // It depends on every element angle (one parameter block of size N).
 
+#include <ceres/cost_function.h>
+
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/cost_function.h>
 
 #include "reconstruction/cost_functions/planar_rod.h"
 

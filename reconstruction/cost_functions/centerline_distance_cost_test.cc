@@ -1,12 +1,12 @@
 #include "reconstruction/cost_functions/centerline_distance_cost.h"
 
+#include <ceres/dynamic_autodiff_cost_function.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <vector>
-
-#include <ceres/dynamic_autodiff_cost_function.h>
-#include <gtest/gtest.h>
 
 #include "reconstruction/cost_functions/gradient_check.h"
 

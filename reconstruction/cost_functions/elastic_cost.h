@@ -6,9 +6,9 @@
 //   r = sqrt(EI * voronoi_length) * (theta_b - theta_a) / spacing.
 // At the base the "left angle" is the base tangent and the spacing h/2.
 
-#include <cmath>
-
 #include <ceres/autodiff_cost_function.h>
+
+#include <cmath>
 
 namespace octoarm::reconstruction {
 

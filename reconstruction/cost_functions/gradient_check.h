@@ -1,13 +1,13 @@
 #pragma once
 // Test helper: ceres::GradientChecker on a cost function at given parameters.
 
-#include <memory>
-#include <string>
-#include <vector>
-
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace octoarm::reconstruction {
 

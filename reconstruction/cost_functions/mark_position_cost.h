@@ -12,11 +12,11 @@
 // same residual for ceres::DynamicAutoDiffCostFunction (used by the tests to
 // cross-check the Jacobian).
 
-#include <cmath>
-#include <vector>
+#include <ceres/cost_function.h>
 
 #include <Eigen/Core>
-#include <ceres/cost_function.h>
+#include <cmath>
+#include <vector>
 
 #include "reconstruction/cost_functions/planar_rod.h"
 
@@ -70,7 +70,7 @@ class MarkPositionCost : public ceres::CostFunction {
       x += length_m * c;
       y += length_m * s;
       if (jacobian != nullptr) {
-        jacobian[j] = -sqrt_chi_r_ * length_m * s;            // d r_x / d theta_j
+        jacobian[j] = -sqrt_chi_r_ * length_m * s;             // d r_x / d theta_j
         jacobian[elements_ + j] = sqrt_chi_r_ * length_m * c;  // d r_y / d theta_j
       }
     }

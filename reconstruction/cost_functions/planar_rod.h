@@ -7,10 +7,10 @@
 // angles before it only, with d x_m / d theta_j = h n_j (n_j the element
 // normal), so analytic Jacobians cost O(N) per residual.
 
+#include <ceres/jet.h>
+
 #include <cmath>
 #include <type_traits>
-
-#include <ceres/jet.h>
 
 namespace octoarm::reconstruction {
 

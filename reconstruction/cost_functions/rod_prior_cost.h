@@ -13,14 +13,14 @@
 // all angles; a relative 1e-12 on the diagonal makes it factorable without
 // measurably penalising the absolute angle.
 
-#include <array>
-#include <cmath>
-#include <vector>
+#include <ceres/cost_function.h>
+#include <ceres/jet.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <ceres/cost_function.h>
-#include <ceres/jet.h>
+#include <array>
+#include <cmath>
+#include <vector>
 
 #include "core/error.h"
 #include "reconstruction/cost_functions/elastic_cost.h"
@@ -37,9 +37,7 @@ class RodPriorCost : public ceres::CostFunction {
   }
 
   // Angle index -1 is the base angle, 0..N-1 the element angles.
-  void AddElastic(const ElasticCost& term, int angle_a, int angle_b) {
-    elastic_.push_back({term, {angle_a, angle_b}});
-  }
+  void AddElastic(const ElasticCost& term, int angle_a, int angle_b) { elastic_.push_back({term, {angle_a, angle_b}}); }
   void AddSmoothness(const SmoothnessCost& term, int angle_a, int angle_b, int angle_c) {
     smoothness_.push_back({term, {angle_a, angle_b, angle_c}});
   }
@@ -77,7 +75,8 @@ class RodPriorCost : public ceres::CostFunction {
     // A sum of squares fails to factor only when a term is not finite: a
     // negative or non-finite EI or chi_u under the square root.
     if (llt.info() != Eigen::Success) {
-      throw InputError("reconstruction", "the rod prior does not factor (bending stiffness or chi_u negative or not finite)");
+      throw InputError("reconstruction",
+                       "the rod prior does not factor (bending stiffness or chi_u negative or not finite)");
     }
     factor_ = llt.matrixU();
   }

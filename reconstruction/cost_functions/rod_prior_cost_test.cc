@@ -1,10 +1,10 @@
 #include "reconstruction/cost_functions/rod_prior_cost.h"
 
-#include <cmath>
-#include <vector>
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <vector>
 
 #include "reconstruction/cost_functions/gradient_check.h"
 

@@ -8,9 +8,9 @@
 //   r = sqrt(chi_u * ds) * (kappa_right - kappa_left) / ds,
 // ds the distance between the two curvature points.
 
-#include <cmath>
-
 #include <ceres/autodiff_cost_function.h>
+
+#include <cmath>
 
 namespace octoarm::reconstruction {
 
@@ -33,8 +33,7 @@ class SmoothnessCost {
     return true;
   }
 
-  static ceres::CostFunction* Create(double chi_u_n_m4, double spacing_left_m, double spacing_right_m,
-                                     double ds_m) {
+  static ceres::CostFunction* Create(double chi_u_n_m4, double spacing_left_m, double spacing_right_m, double ds_m) {
     return new ceres::AutoDiffCostFunction<SmoothnessCost, 1, 1, 1, 1>(
         new SmoothnessCost(chi_u_n_m4, spacing_left_m, spacing_right_m, ds_m));
   }

@@ -1,8 +1,8 @@
 #include "reconstruction/cost_functions/smoothness_cost.h"
 
-#include <memory>
-
 #include <gtest/gtest.h>
+
+#include <memory>
 
 #include "reconstruction/cost_functions/gradient_check.h"
 

@@ -10,8 +10,8 @@
 namespace octoarm::reconstruction::testing {
 
 struct Accuracy {
-  double peak_abs_kappa_per_m = 0.0;   // max |kappa| of the truth during the motion.
-  double curvature_rmse_per_m = 0.0;   // over nodes and frames during the motion.
+  double peak_abs_kappa_per_m = 0.0;    // max |kappa| of the truth during the motion.
+  double curvature_rmse_per_m = 0.0;    // over nodes and frames during the motion.
   double bend_point_max_error_m = 0.0;  // |s_peak - s_peak_true|, frames where both have a bend.
   int bend_point_frames = 0;
   double centerline_max_error_m = 0.0;  // node distance, every frame.

@@ -105,8 +105,8 @@ SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& o) {
       if (!outlier && uniform(rng) < o.mark_missing_fraction) continue;
       FrameMark mark;
       mark.marker = static_cast<int>(id);
-      mark.position_m = arm.Position(o.marker_arclengths_m[id]) +
-                        o.mark_noise_px * mpp * Eigen::Vector2d(gauss(rng), gauss(rng));
+      mark.position_m =
+          arm.Position(o.marker_arclengths_m[id]) + o.mark_noise_px * mpp * Eigen::Vector2d(gauss(rng), gauss(rng));
       if (outlier) mark.position_m.x() += o.outlier_offset_px * mpp;
       if (invalid) mark.position_m += Eigen::Vector2d(0.05, -0.08);
       mark.position_px = mark.position_m / mpp;

@@ -1,8 +1,8 @@
 // Test entry point shared by every suite: a fixed seed makes any randomised
 // test reproducible run after run.
-#include <cstdlib>
-
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);

@@ -1,12 +1,12 @@
 #pragma once
 // A fresh folder under the system temp dir for one test, removed afterwards.
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace octoarm::testing {
 

@@ -3,17 +3,17 @@
 // centerline track measured against it, in pixels: the one measurement of
 // the tests that hold tracking to the truth.
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "core/centerline.h"
 #include "core/polyline.h"
@@ -51,7 +51,8 @@ inline CenterlineError CompareCenterline(const std::vector<Eigen::Vector2d>& tra
   CenterlineError e;
   for (const Eigen::Vector2d& p : tracked_px) e.distance_sum_px += ProjectOntoPolyline(p, true_px).distance;
   e.points = static_cast<int>(tracked_px.size());
-  for (const Eigen::Vector2d& p : true_px) e.coverage_px = std::max(e.coverage_px, ProjectOntoPolyline(p, tracked_px).distance);
+  for (const Eigen::Vector2d& p : true_px)
+    e.coverage_px = std::max(e.coverage_px, ProjectOntoPolyline(p, tracked_px).distance);
   e.tip_px = (tracked_px.back() - true_px.back()).norm();
   e.base_px = (tracked_px.front() - true_px.front()).norm();
   const Eigen::Vector2d tangent = (true_px.back() - true_px[true_px.size() - 2]).normalized();
