@@ -22,7 +22,7 @@ int CompareMain(int argc, char** argv) {
   SetUpCommand(app, common, "octoarm compare data/sessions/clean --out runs/clean");
   return RunCommand(app, common, argc, argv, [&] {
     const SessionInputs inputs = LoadSessionInputs(folder);
-    CompareSession(inputs, common.out, sim_dir.empty() ? std::nullopt : std::optional(sim_dir), common.quiet);
+    CompareSession(inputs, common.out, {sim_dir.empty() ? std::nullopt : std::optional(sim_dir), {}}, common.quiet);
     std::printf("%s\n", (std::filesystem::path(common.out) / "report.html").string().c_str());
     return kExitSuccess;
   });

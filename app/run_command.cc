@@ -54,10 +54,13 @@ int RunMain(int argc, char** argv) {
       "octoarm run");
   CommonOptions common;
   std::vector<std::string> arguments;
+  std::vector<std::string> overrides;
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
-  SetUpCommand(app, common, "octoarm run data/sessions --out runs/all");
+  AddOverrideOption(app, overrides);
+  SetUpCommand(app, common, "octoarm run data/sessions --set control.mu_tilde=40 --out runs/all");
   return RunCommand(app, common, argc, argv, [&] {
     const std::vector<fs::path> sessions = ExpandSessions(arguments);
+    const SimulationSource source{std::nullopt, ParseOverrides(overrides)};
     const fs::path out = common.out;
     std::vector<compare::IndexRow> rows;
     std::map<std::string, int> used_names;
@@ -74,7 +77,7 @@ int RunMain(int argc, char** argv) {
         const fs::path folder = out / name;
         TrackSession(inputs, folder, /*overlay=*/true, common.quiet);
         ReconstructSession(inputs, folder, {}, common.quiet);
-        const compare::ComparisonResult result = CompareSession(inputs, folder, std::nullopt, common.quiet);
+        const compare::ComparisonResult result = CompareSession(inputs, folder, source, common.quiet);
         row.report_link = name + "/report.html";
         row.metrics = result.metrics;
         row.experiment_peak_speed_m_per_s = result.experiment.peak_speed_m_per_s;

@@ -105,11 +105,10 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
 namespace {
 
 // The simulation.json to compare with, simulating the session's scenario when needed.
-fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const std::optional<std::string>& sim_dir,
-                        bool quiet) {
-  if (sim_dir) {
-    const fs::path file = fs::path(*sim_dir) / "simulation.json";
-    if (!fs::exists(file)) throw InputError("--sim " + *sim_dir, "no simulation.json in this folder");
+fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source, bool quiet) {
+  if (source.sim_dir) {
+    const fs::path file = fs::path(*source.sim_dir) / "simulation.json";
+    if (!fs::exists(file)) throw InputError("--sim " + *source.sim_dir, "no simulation.json in this folder");
     return file;
   }
   const Session& session = inputs.session;
@@ -118,11 +117,14 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     throw InputError(where, "no simulation to compare with: set this field or give --sim SIM_DIR");
   }
   if (fs::is_directory(*session.simulation)) {
+    if (!source.overrides.empty()) {
+      throw InputError(where, "--set applies to a scenario, and this names a simulation folder");
+    }
     const fs::path file = fs::path(*session.simulation) / "simulation.json";
     if (!fs::exists(file)) throw InputError(where, "no simulation.json in " + *session.simulation);
     return file;
   }
-  const Scenario scenario = LoadScenarioFile(*session.simulation).scenario;
+  const Scenario scenario = LoadScenarioFile(*session.simulation, source.overrides).scenario;
   const SimulationRun run = RunSimulation(scenario, quiet);
   if (run.result.summary.diverged) {
     ReportDivergence(run.result.summary, "nothing was compared");
@@ -137,10 +139,10 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
 }  // namespace
 
 compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::path& out,
-                                         const std::optional<std::string>& sim_dir, bool quiet) {
+                                         const SimulationSource& source, bool quiet) {
   const fs::path reconstruction_file = out / "reconstruction.json";
   if (!fs::exists(reconstruction_file)) ReconstructSession(inputs, out, {}, quiet);
-  const fs::path simulation_file = SimulationFile(inputs, out, sim_dir, quiet);
+  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   const BendTrack simulated = io::LoadBend(simulation_file.string());
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);

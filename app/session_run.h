@@ -11,6 +11,7 @@
 #include "compare/compare.h"
 #include "core/centerline.h"
 #include "core/io/output_writer.h"
+#include "core/io/overrides.h"
 #include "core/scenario.h"
 #include "core/session.h"
 #include "reconstruction/reconstruction.h"
@@ -36,13 +37,21 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const std::filesystem:
 void ReconstructSession(const SessionInputs& inputs, const std::filesystem::path& out,
                         const reconstruction::ReconstructionOptions& options, bool quiet);
 
+// What the video is compared with: an existing simulation folder (--sim),
+// else the session's `simulation` field, with `overrides` (--set) applied
+// when that field names a scenario.
+struct SimulationSource {
+  std::optional<std::string> sim_dir;
+  std::vector<io::Override> overrides;
+};
+
 // Compares the session's reconstruction (made first when `out` has none)
 // with a simulation: `sim_dir`/simulation.json when given, else the
 // session's `simulation` field (a simulation folder, or a scenario that is
 // simulated into `out/simulation.json`). Writes `out/comparison.json` and
 // `out/report.html`. Throws InputError when there is nothing to compare.
 compare::ComparisonResult CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
-                                         const std::optional<std::string>& sim_dir, bool quiet);
+                                         const SimulationSource& source, bool quiet);
 
 // The arm model for reconstruction: the rod of the session's scenario when
 // `simulation` names a scenario file, else Table I; its length is the

@@ -165,6 +165,17 @@ TEST(CliPipeline, RunWritesEveryStageAndTheIndex) {
   std::ifstream index(std::filesystem::path(out) / "index.html");
   const std::string html((std::istreambuf_iterator<char>(index)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("href=\"short/report.html\""), std::string::npos);
+
+  // --set changes the scenario the video is compared with, nothing else.
+  const std::string rerun = (dir.path() / "rerun").string();
+  const auto with_set = RunShell(kOctoarm + " run --quiet " + session + " --set control.mu_tilde=12 --out " + rerun);
+  ASSERT_EQ(with_set.exit_code, 0) << with_set.output;
+  const auto simulation =
+      nlohmann::json::parse(std::ifstream(std::filesystem::path(rerun) / "short" / "simulation.json"));
+  EXPECT_EQ(simulation["scenario"]["control"]["mu_tilde"], 12);
+  const auto bad = RunShell(kOctoarm + " run --quiet " + session + " --set control.mu_tilde=-1 --out " + rerun);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("error: --set control.mu_tilde: must be >= 0, got -1"), std::string::npos) << bad.output;
 }
 
 TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
