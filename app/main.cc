@@ -16,7 +16,7 @@ struct Command {
   int (*run)(int argc, char** argv);
 };
 
-// Commands appear here as their stages land.
+// The command table: name, one line for --help, entry point.
 constexpr Command kCommands[] = {
     {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::SimulateMain},
     {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::EquilibriumMain},

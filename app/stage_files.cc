@@ -126,15 +126,18 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
                      {"frames_skipped", summary.frames_skipped},
                      {"frames_unconverged", summary.frames_unconverged},
                      {"wall_seconds", summary.wall_seconds}};
-  body["stage"] = io::StageToJson({"reconstruct",
-                                   true,
-                                   summary.BriefReport(),
-                                   summary.wall_seconds,
-                                   {{"frames fitted", summary.frames_fitted},
-                                    {"frames bridged", summary.frames_bridged},
-                                    {"chi_r [N/m]", summary.chi_r_n_per_m.value()},
-                                    {"chi_c [N/m]", summary.chi_c_n_per_m.value()},
-                                    {"chi_u [N m^4]", summary.chi_u_n_m4.value()}}});
+  StageSummary stage{"reconstruct",
+                     true,
+                     summary.BriefReport(),
+                     summary.wall_seconds,
+                     {{"frames fitted", summary.frames_fitted}, {"frames bridged", summary.frames_bridged}}};
+  // The weights are unset when no frame could be fitted: left out of the table then.
+  for (const auto& [name, value] :
+       {std::pair{"chi_r [N/m]", summary.chi_r_n_per_m}, std::pair{"chi_c [N/m]", summary.chi_c_n_per_m},
+        std::pair{"chi_u [N m^4]", summary.chi_u_n_m4}}) {
+    if (value) stage.figures.emplace_back(name, *value);
+  }
+  body["stage"] = io::StageToJson(stage);
   return body;
 }
 
@@ -160,10 +163,14 @@ nlohmann::json SimulationBody(const Scenario& scenario, const simulation::Simula
     std::vector<double> s_bar;
     for (const ArmFrame& frame : result.trajectory.frames) s_bar.push_back(frame.s_bar_m);
     const PointSpeedSeries at_s_bar = MaterialSpeedAt(result.trajectory, s_bar);
-    body["bend"]["s_bar_speed"] = {{"t", at_s_bar.t_s},
-                                   {"s", at_s_bar.s_m},
-                                   {"speed", at_s_bar.speed_m_per_s},
-                                   {"speed_filtered", at_s_bar.speed_filtered_m_per_s}};
+    nlohmann::json& series = body["bend"]["s_bar_speed"];
+    series = {{"t", at_s_bar.t_s}, {"s", at_s_bar.s_m}, {"speed", at_s_bar.speed_m_per_s}};
+    if (at_s_bar.reason.empty()) {
+      series["speed_filtered"] = at_s_bar.speed_filtered_m_per_s;
+    } else {
+      series["speed_filtered"] = nullptr;  // the frame rate is too low for the filter
+      series["reason"] = at_s_bar.reason;
+    }
   }
   body["summary"] = SummaryToJson(scenario, result);
   body["scenario"] = io::ScenarioToJson(scenario);

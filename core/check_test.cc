@@ -28,7 +28,13 @@ TEST(OptionsCheck, NamesTheOptionsTheFieldTheValueAndTheRule) {
 
 TEST(OptionsCheck, ANanFailsEveryRuleAndPassingRulesChain) {
   const OptionsCheck check("options");
-  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", std::nan("")); }), "options: x: must be >= 0, got nan");
+  const double nan = std::nan("");
+  EXPECT_EQ(InputErrorOf([&] { check.NonNegative("x", nan); }), "options: x: must be >= 0, got nan");
+  EXPECT_EQ(InputErrorOf([&] { check.Positive("x", nan); }), "options: x: must be > 0, got nan");
+  EXPECT_EQ(InputErrorOf([&] { check.AtLeast("x", nan, 1); }), "options: x: must be >= 1, got nan");
+  EXPECT_EQ(InputErrorOf([&] { check.AtMost("x", nan, 1); }), "options: x: must be <= 1, got nan");
+  EXPECT_EQ(InputErrorOf([&] { check.Within("x", nan, 0, 1); }), "options: x: must be in [0, 1], got nan");
+  EXPECT_EQ(InputErrorOf([&] { check.Between("x", nan, 0, 1); }), "options: x: must be in (0, 1), got nan");
   EXPECT_EQ(InputErrorOf([&] { check.Positive("a", 1).AtLeast("b", 2, 2).Within("c", 0, 0, 1); }), "");
 }
 

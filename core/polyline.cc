@@ -24,7 +24,8 @@ template <typename PointAt>
 PolylineProjection ProjectOnto(const Vec& point, int count, PointAt at) {
   PolylineProjection best;
   best.distance = std::numeric_limits<double>::infinity();
-  if (count == 1) best = {0, 0.0, at(0), (point - at(0)).norm()};
+  // The first point until a segment is nearer (also when every distance is NaN).
+  if (count >= 1) best = {0, 0.0, at(0), count == 1 ? (point - at(0)).norm() : best.distance};
   double best_d2 = std::numeric_limits<double>::infinity();
   for (int i = 0; i + 1 < count; ++i) {
     const SegmentProjection p = ProjectOntoSegment(point, at(i), at(i + 1));

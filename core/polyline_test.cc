@@ -29,10 +29,13 @@ TEST(ProjectOntoPolyline, TheNearestSegmentAndTheProximalOneOnATie) {
   EXPECT_EQ(p.segment, 1);
   EXPECT_DOUBLE_EQ(p.fraction, 0.75);
   EXPECT_DOUBLE_EQ(p.distance, 1.0);
-  // (3, -1) is 1 from the corner's first segment end and sqrt(2) from the second: the first wins;
-  // the corner itself is on both and is given to the first.
+  // The corner (2, 0) lies on both segments, at distance 0: the first one wins the tie.
   EXPECT_EQ(ProjectOntoPolyline(Vec(2, 0), l_shape).segment, 0);
   EXPECT_DOUBLE_EQ(ProjectOntoPolyline(Vec(2, 0), l_shape).fraction, 1.0);
+  // A NaN point is nearer to no segment: the start is returned, never a segment before it.
+  const PolylineProjection undefined = ProjectOntoPolyline(Vec(std::nan(""), 0), l_shape);
+  EXPECT_EQ(undefined.segment, 0);
+  EXPECT_EQ(undefined.fraction, 0.0);
 
   Eigen::Matrix2Xd columns(2, 3);
   columns << 0, 2, 2, 0, 0, 2;

@@ -327,9 +327,10 @@ const char* SourceName(WeightSource source) { return source == WeightSource::kUs
 
 void ReconstructionOptions::Check(const OptionsCheck& check) const {
   check.AtLeast("elements", elements, 4);
-  if (chi_r_n_per_m) check.NonNegative("chi_r_n_per_m", *chi_r_n_per_m);
-  if (chi_c_n_per_m) check.Positive("chi_c_n_per_m", *chi_c_n_per_m);
-  if (chi_u_n_m4) check.NonNegative("chi_u_n_m4", *chi_u_n_m4);
+  // Named as the command line and reconstruction.json name them.
+  if (chi_r_n_per_m) check.NonNegative("chi_r", *chi_r_n_per_m);
+  if (chi_c_n_per_m) check.Positive("chi_c", *chi_c_n_per_m);
+  if (chi_u_n_m4) check.NonNegative("chi_u", *chi_u_n_m4);
   check.NonNegative("smoothness_length_fraction", smoothness_length_fraction)
       .Positive("mark_loss_scale_sigma", mark_loss_scale_sigma)
       .Positive("centerline_loss_scale_sigma", centerline_loss_scale_sigma)
@@ -337,7 +338,7 @@ void ReconstructionOptions::Check(const OptionsCheck& check) const {
       .NonNegative("min_centerline_noise_px", min_centerline_noise_px)
       .AtLeast("pilot_frames", pilot_frames, 1)
       .AtLeast("arclength_frames", arclength_frames, 1);
-  if (temporal_smoothing_s) check.NonNegative("temporal_smoothing_s", *temporal_smoothing_s);
+  if (temporal_smoothing_s) check.NonNegative("temporal_smoothing", *temporal_smoothing_s);
   check.Member("solver")
       .AtLeast("max_iterations", solver.max_iterations, 1)
       .Positive("function_tolerance", solver.function_tolerance);

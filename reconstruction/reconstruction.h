@@ -98,7 +98,7 @@ struct ReconstructionOptions {
   SolverLimits solver;
   BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
 
-  // Throws InputError "reconstruction options: field = value, must be ..."
+  // Throws InputError "reconstruction options: field: must be ..., got value"
   // for the first option out of range.
   void Check(const OptionsCheck& check = OptionsCheck("reconstruction options")) const;
 };

@@ -251,8 +251,7 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
             "reconstruction options: elements: must be >= 4, got 3");
   options = {};
   options.temporal_smoothing_s = -1;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }),
-            "reconstruction options: temporal_smoothing_s: must be >= 0, got -1");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing: must be >= 0, got -1");
   options = {};
   options.solver.max_iterations = 0;
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }),

@@ -73,8 +73,8 @@ struct EquilibriumOptions {
   // control.indicator_width_m (the closed form of Sec. IV-C assumes it).
   bool sharp_indicator = false;
 
-  // Throws InputError "equilibrium options: field = value, must be ..." for
-  // the first unusable field.
+  // Throws InputError "equilibrium options: field: must be ..., got value"
+  // for the first unusable field.
   void Check(const OptionsCheck& check = OptionsCheck("equilibrium options")) const;
 };
 

@@ -45,8 +45,8 @@ struct SimulationOptions {
   int max_newton_iterations = 12;  // per implicit stage.
   long max_steps = 100'000'000;    // a safety net: more steps is a divergence.
 
-  // Throws InputError "simulation options: field = value, must be ..." for
-  // the first unusable field.
+  // Throws InputError "simulation options: field: must be ..., got value"
+  // for the first unusable field.
   void Check(const OptionsCheck& check = OptionsCheck("simulation options")) const;
 };
 

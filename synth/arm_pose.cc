@@ -64,7 +64,7 @@ Eigen::Vector2d PointAt(const ArmPose& pose, double s_m) {
 
 BendPoint FindBendPoint(const ArmPose& pose) {
   BendPoint bend;
-  // core/bend's peak finder, so truth and the pipeline locate a bend alike.
+  // core/analysis/bend's peak finder, so truth and the pipeline locate a bend alike.
   if (!InteriorCurvaturePeak(pose.s_m, pose.kappa_per_m, bend.s_m, bend.kappa_per_m)) {
     // The largest |kappa| sits at an end node: report that node.
     std::size_t best = 0;

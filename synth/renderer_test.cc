@@ -321,7 +321,8 @@ TEST(Renderer, TruthBendPointFollowsTheCurvaturePeak) {
   }
   std::cout << "worst bend arc-length error " << worst << " m (grid 0.002 m)\n";
   EXPECT_LT(worst, 2e-4);  // a tenth of the grid spacing.
-  ASSERT_TRUE(truth["bend"].is_object()) << truth["bend_note"];
+  ASSERT_TRUE(truth["bend"]["main_segment"].is_number()) << truth["bend_note"];
+  EXPECT_EQ(truth["bend_note"], "");
   EXPECT_EQ(truth["bend"]["t"].size(), truth["frames"].size());
   EXPECT_TRUE(truth["bend"].contains("speed_filtered"));
 }

@@ -9,7 +9,10 @@ foreach(case
     "stage_including_another|tracking/tracker.cc includes simulation/"
     "renderer_including_a_stage|synth/renderer.cc includes tracking/"
     "vocabulary_including_a_file_format|core/trajectory.h includes core/io/"
-    "stage_writing_files|compare/compare.cc includes core/io/")
+    "stage_writing_files|compare/compare.cc includes core/io/"
+    "stage_test_using_another_stage|simulation/cases_test.cc includes tracking/"
+    "stage_linking_another_stage|reconstruction/CMakeLists.txt links tracking"
+    "stage_library_linking_the_file_formats|the reconstruction library links the file formats")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 expected)

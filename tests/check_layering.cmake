@@ -72,7 +72,8 @@ foreach(root_folder core synth ${stages})
   endforeach()
 endforeach()
 
-# Link lines: no stage or synth links another stage or synth.
+# Link lines: no library links a stage or synth other than itself, and a
+# stage's library does not link the file formats (its tests may).
 foreach(folder core core/log core/analysis core/io synth ${stages})
   if(NOT EXISTS "${ROOT}/${folder}/CMakeLists.txt")
     continue()
@@ -83,6 +84,12 @@ foreach(folder core core/log core/analysis core/io synth ${stages})
       list(APPEND violations "${folder}/CMakeLists.txt links ${other}")
     endif()
   endforeach()
+  if(folder IN_LIST stages)
+    string(REGEX MATCHALL "octoarm_add_library\\([^)]*\\)" library_calls "${listing}")
+    if(library_calls MATCHES "octoarm(::|_)io[^_a-z]")
+      list(APPEND violations "${folder}/CMakeLists.txt: the ${folder} library links the file formats (octoarm::io)")
+    endif()
+  endif()
 endforeach()
 
 if(violations)

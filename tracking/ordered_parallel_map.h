@@ -98,6 +98,11 @@ class Pipeline {
       ++consumed_;
       changed_.notify_all();
     }
+    Stop();
+  }
+
+  // No further item is produced, mapped or consumed; idempotent.
+  void Stop() {
     std::lock_guard lock(mutex_);
     stop_ = true;
     changed_.notify_all();
@@ -139,12 +144,28 @@ void OrderedParallelMap(int threads, int capacity, Produce&& produce, Work&& wor
   using Item = typename std::invoke_result_t<Produce&>::value_type;
   using Result = std::invoke_result_t<Work&, Item&&>;
   ordered_parallel_map_detail::Pipeline<Item, Result> pipeline(std::max(1, capacity));
-  std::thread producer([&] { pipeline.RunProducer(produce); });
-  std::vector<std::thread> workers;
-  for (int w = 0; w < std::max(1, threads); ++w) workers.emplace_back([&] { pipeline.RunWorker(work); });
-  pipeline.RunConsumer(consume);
-  producer.join();
-  for (std::thread& worker : workers) worker.join();
+  {
+    std::thread producer;
+    std::vector<std::thread> workers;
+    // However this scope is left (a thread that cannot start, an allocation
+    // failure outside `consume`), every started thread is stopped and joined
+    // before the pipeline they use is destroyed.
+    struct JoinAll {
+      ordered_parallel_map_detail::Pipeline<Item, Result>& pipeline;
+      std::thread& producer;
+      std::vector<std::thread>& workers;
+      ~JoinAll() {
+        pipeline.Stop();
+        if (producer.joinable()) producer.join();
+        for (std::thread& worker : workers) {
+          if (worker.joinable()) worker.join();
+        }
+      }
+    } join_all{pipeline, producer, workers};
+    producer = std::thread([&] { pipeline.RunProducer(produce); });
+    for (int w = 0; w < std::max(1, threads); ++w) workers.emplace_back([&] { pipeline.RunWorker(work); });
+    pipeline.RunConsumer(consume);
+  }
   if (pipeline.failure()) std::rethrow_exception(pipeline.failure());
 }
 
