@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/scenario_file.h"
 #include "app/session_run.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -74,6 +75,10 @@ int RunMain(int argc, char** argv) {
       row.session = name;
       try {
         const SessionInputs inputs = LoadSessionInputs(sessions[i].string());
+        // A bad --set fails the session before its video is tracked.
+        if (!source.overrides.empty() && inputs.session.simulation && fs::is_regular_file(*inputs.session.simulation)) {
+          LoadScenarioFile(*inputs.session.simulation, source.overrides);
+        }
         const fs::path folder = out / name;
         TrackSession(inputs, folder, /*overlay=*/true, common.quiet);
         ReconstructSession(inputs, folder, {}, common.quiet);
