@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/check.h"
+#include "core/io/scenario_io.h"
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
 
@@ -86,6 +89,16 @@ TEST(Cli, SetOverridesAreAppliedAndValidated) {
   const auto bad = RunShell(kOctoarm + " validate " + file + " --set obstacles=5");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.output, "error: --set obstacles: expected an array, got a number\n");
+  // A run too large for the machine is refused before anything is allocated, naming the option.
+  const auto huge = RunShell(kOctoarm + " simulate data/scenarios/bend_formation.json --set time.duration=1e9 --out " +
+                             dir.path().string() + "/huge");
+  EXPECT_EQ(huge.exit_code, 1);
+  EXPECT_EQ(huge.output,
+            "error: --set time.duration: 100000000001 output frames of 101 nodes need about 3010035 GiB, more than "
+            "the " +
+                FormatNumber(std::round(io::OutputMemoryLimitBytes() / (1 << 30))) +
+                " GiB allowed: raise time.output_interval or shorten time.duration\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "huge" / "simulation.json"));
   const auto on_a_session = RunShell(kOctoarm + " validate data/sessions/clean --set control.mu_tilde=40");
   EXPECT_EQ(on_a_session.exit_code, 1);
   EXPECT_EQ(on_a_session.output, "error: --set: applies to scenarios, not to session folders\n");

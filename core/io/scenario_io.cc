@@ -1,5 +1,9 @@
 #include "core/io/scenario_io.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
@@ -164,7 +168,41 @@ TimeParameters ParseTime(JsonObject time) {
   return p;
 }
 
+// The trajectory a run keeps and writes grows with frames x nodes; a
+// request beyond what the machine can hold is refused before anything is
+// allocated, naming the field to change.
+void CheckOutputSize(const Scenario& scenario, JsonObject& root) {
+  const double frames = std::floor(scenario.time.duration_s / scenario.time.output_interval_s) + 1;
+  const double bytes = frames * (scenario.rod.elements + 1) * kOutputBytesPerNodeAndFrame;
+  const double limit = OutputMemoryLimitBytes();
+  if (bytes <= limit) return;
+  // Named where the user set it: a --set of either field, else the output
+  // interval as written, else the duration.
+  const std::optional<JsonValue> time = root.Optional("time");
+  std::optional<JsonValue> where;
+  for (const bool only_overridden : {true, false}) {
+    for (const char* key : {"output_interval", "duration"}) {
+      const std::string path = ChildPath("time", key);
+      if (where || !time || !time->raw().contains(key)) continue;
+      if (only_overridden && !time->source().overridden_paths.count(path)) continue;
+      where = JsonValue(time->raw().at(key), time->source(), path);
+    }
+  }
+  (where ? *where : root.value())
+      .Fail(FormatNumber(frames) + " output frames of " + std::to_string(scenario.rod.elements + 1) +
+            " nodes need about " + FormatNumber(std::round(bytes / (1 << 30))) + " GiB, more than the " +
+            FormatNumber(std::round(limit / (1 << 30))) +
+            " GiB allowed: raise time.output_interval or shorten time.duration");
+}
+
 }  // namespace
+
+double OutputMemoryLimitBytes() {
+  const double eight_gib = 8.0 * (1 << 30);
+  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return eight_gib;
+  return std::min(eight_gib, 0.5 * static_cast<double>(pages) * static_cast<double>(page_size));
+}
 
 const char* DampingModelName(DampingModel model) {
   switch (model) {
@@ -210,6 +248,7 @@ Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source)
   root.Finish();
 
   // Cross-field checks.
+  CheckOutputSize(scenario, root);
   for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
     const Obstacle& obstacle = scenario.obstacles[i];
     if (obstacle.center_m.norm() <= obstacle.radius_m + scenario.rod.base_radius_m) {

@@ -1,5 +1,7 @@
 #include "core/io/scenario_io.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -26,6 +28,9 @@ constexpr char kSpecExample[] = R"({
 Scenario Parse(const std::string& text) { return ParseScenario(nlohmann::json::parse(text), JsonSource{"s.json", {}}); }
 
 // The error text of parsing `text`, or "" when it parses.
+// The machine's limit as the message states it: 8 GiB, or half its memory when that is less.
+std::string AllowedGib() { return FormatNumber(std::round(OutputMemoryLimitBytes() / (1 << 30))); }
+
 std::string ErrorOf(const std::string& text) {
   return octoarm::testing::InputErrorOf([&] { Parse(text); });
 }
@@ -191,6 +196,16 @@ INSTANTIATE_TEST_SUITE_P(
         MalformedCase{"output_interval_too_long", WithField("time", R"({"duration": 1, "output_interval": 2})"),
                       "s.json: time.output_interval: must not exceed time.duration 1, got 2"},
         MalformedCase{"negative_dt", WithField("time", R"({"dt": -1e-3})"), "s.json: time.dt: must be > 0, got -0.001"},
+        // 1e9 s at 0.01 s: 1e11 frames of 101 nodes, about 3e6 GiB (a bad_alloc if it were tried).
+        MalformedCase{"output_beyond_memory", WithField("time", R"({"duration": 1e9})"),
+                      "s.json: time.duration: 100000000001 output frames of 101 nodes need about 3010035 GiB, more "
+                      "than the " +
+                          AllowedGib() + " GiB allowed: raise time.output_interval or shorten time.duration"},
+        MalformedCase{"output_beyond_memory_at_the_interval",
+                      WithField("time", R"({"duration": 3600, "output_interval": 1e-6})"),
+                      "s.json: time.output_interval: 3600000001 output frames of 101 nodes need about 108361 GiB, "
+                      "more than the " +
+                          AllowedGib() + " GiB allowed: raise time.output_interval or shorten time.duration"},
         MalformedCase{"root_not_object", "[1, 2]", "s.json: expected an object, got an array"}),
     [](const ::testing::TestParamInfo<MalformedCase>& info) { return std::string(info.param.label); });
 
