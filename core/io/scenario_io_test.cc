@@ -1,8 +1,8 @@
 #include "core/io/scenario_io.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
