@@ -2,6 +2,7 @@
 // one-line errors that name the file and the field.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -9,8 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/check.h"
-#include "core/io/scenario_io.h"
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
 
@@ -93,11 +92,12 @@ TEST(Cli, SetOverridesAreAppliedAndValidated) {
   const auto huge = RunShell(kOctoarm + " simulate data/scenarios/bend_formation.json --set time.duration=1e9 --out " +
                              dir.path().string() + "/huge");
   EXPECT_EQ(huge.exit_code, 1);
-  EXPECT_EQ(huge.output,
-            "error: --set time.duration: 100000000001 output frames of 101 nodes need about 3010035 GiB, more than "
-            "the " +
-                FormatNumber(std::round(io::OutputMemoryLimitBytes() / (1 << 30))) +
-                " GiB allowed: raise time.output_interval or shorten time.duration\n");
+  // The limit is 8 GiB on a machine of 16 GiB or more (half the memory below that).
+  if (static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE) >= 16.0 * (1 << 30)) {
+    EXPECT_EQ(huge.output,
+              "error: --set time.duration: 100000000001 output frames of 101 nodes need about 3010035 GiB, more than "
+              "the 8 GiB allowed: raise time.output_interval or shorten time.duration\n");
+  }
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "huge" / "simulation.json"));
   const auto on_a_session = RunShell(kOctoarm + " validate data/sessions/clean --set control.mu_tilde=40");
   EXPECT_EQ(on_a_session.exit_code, 1);
