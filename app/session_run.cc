@@ -88,10 +88,9 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
     track = TrackSession(inputs, out, /*overlay=*/true, quiet);
   }
   const Session& session = inputs.session;
-  // With a given base direction the lab x axis is that direction: base angle 0.
-  const std::optional<double> base_angle = session.base_direction_px ? std::optional<double>(0.0) : std::nullopt;
-  const reconstruction::ReconstructionResult result =
-      reconstruction::Reconstruct(track, SessionRod(session), session.marker_arclengths_m, base_angle, options);
+  // The base tangent is measured in every frame: a real arm's base turns.
+  const reconstruction::ReconstructionResult result = reconstruction::Reconstruct(
+      track, SessionRod(session), session.marker_arclengths_m, /*base_angle_rad=*/std::nullopt, options);
   const reconstruction::ReconstructionSummary& summary = result.summary;
   if (result.arm.frames.empty()) {
     throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");

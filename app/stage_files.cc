@@ -144,6 +144,7 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
   return {
       {"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend" : "bend_point_speed"},
+      {"speed_frame", result.frame == compare::SpeedFrame::kBaseRelative ? "base_relative" : "lab"},
       {"experiment", ProfileToJson(result.experiment)},
       {"simulation", ProfileToJson(result.simulation)},
       {"metrics",

@@ -17,6 +17,15 @@ double Interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y[i - 1] + f * (y[i] - y[i - 1]);
 }
 
+// The filtered series that options compare.
+const std::vector<double>& FilteredSpeed(const BendTrack& bend, const ComparisonOptions& options) {
+  const bool relative = options.frame == SpeedFrame::kBaseRelative;
+  if (options.quantity == BendSpeed::kMaterial) {
+    return relative ? bend.base_relative_material_speed_filtered_m_per_s : bend.material_speed_filtered_m_per_s;
+  }
+  return relative ? bend.base_relative_speed_filtered_m_per_s : bend.speed_filtered_m_per_s;
+}
+
 }  // namespace
 
 void ComparisonOptions::Check(const OptionsCheck& check) const {
@@ -64,9 +73,7 @@ std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const Comparis
   for (std::size_t i = 0; i < bend.t_s.size(); ++i) {
     if (bend.segment[i] != bend.main_segment) continue;
     profile.t_s.push_back(bend.t_s[i]);
-    profile.speed_filtered_m_per_s.push_back(options.quantity == BendSpeed::kMaterial
-                                                 ? bend.material_speed_filtered_m_per_s[i]
-                                                 : bend.speed_filtered_m_per_s[i]);
+    profile.speed_filtered_m_per_s.push_back(FilteredSpeed(bend, options)[i]);
   }
   if (profile.t_s.size() < 3) return std::nullopt;
   const std::vector<double>& v = profile.speed_filtered_m_per_s;
@@ -103,6 +110,7 @@ Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulat
   }
   ComparisonResult result;
   result.quantity = options.quantity;
+  result.frame = options.frame;
   result.experiment = *video;
   result.simulation = *simulated;
   const SpeedProfile& e = result.experiment;

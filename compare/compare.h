@@ -26,8 +26,18 @@ enum class BendSpeed {
   kBendPoint,
 };
 
+// In which frame the speed is measured.
+enum class SpeedFrame {
+  // With the base's translation removed: an animal that shifts its arm
+  // while the bend travels is compared with a clamped simulated arm by the
+  // bend's own movement.
+  kBaseRelative,
+  kLab,
+};
+
 struct ComparisonOptions {
   BendSpeed quantity = BendSpeed::kMaterial;
+  SpeedFrame frame = SpeedFrame::kBaseRelative;
   // Samples of the common normalised-time grid on [0, 1] where the two
   // profiles are compared.
   int grid_points = 101;
@@ -72,6 +82,7 @@ struct ComparisonMetrics {
 
 struct ComparisonResult {
   BendSpeed quantity = BendSpeed::kMaterial;  // what was compared
+  SpeedFrame frame = SpeedFrame::kBaseRelative;
   SpeedProfile experiment, simulation;
   ComparisonMetrics metrics;
 };

@@ -9,7 +9,8 @@
 namespace octoarm::compare {
 namespace {
 
-// A bend track with one segment whose filtered speed is `speed(t)`.
+// A bend track with one segment whose filtered speed is `speed(t)`, on an
+// arm whose base stays put (base-relative speeds equal the lab ones).
 BendTrack Track(double rate_hz, double duration_s, double (*speed)(double)) {
   BendTrack track;
   track.main_segment = 0;
@@ -19,6 +20,8 @@ BendTrack Track(double rate_hz, double duration_s, double (*speed)(double)) {
     track.segment.push_back(0);
     track.speed_filtered_m_per_s.push_back(speed(t));
     track.material_speed_filtered_m_per_s.push_back(speed(t));
+    track.base_relative_speed_filtered_m_per_s.push_back(speed(t));
+    track.base_relative_material_speed_filtered_m_per_s.push_back(speed(t));
   }
   return track;
 }
@@ -71,12 +74,32 @@ TEST(CompareProfiles, ABellAgainstARampCorrelatesPoorly) {
 
 TEST(CompareProfiles, ComparesTheChosenSpeedOnBothSides) {
   BendTrack bell = Track(100, 1.0, Gaussian);
-  for (double& v : bell.speed_filtered_m_per_s) v = 0.2;  // geometric speed flat, material speed a bell
+  // Geometric speed flat, material speed a bell.
+  for (auto* speed : {&bell.speed_filtered_m_per_s, &bell.base_relative_speed_filtered_m_per_s}) {
+    for (double& v : *speed) v = 0.2;
+  }
   ComparisonOptions options;
   options.quantity = BendSpeed::kMaterial;
   EXPECT_NEAR(ExtractProfile(bell, options)->peak_speed_m_per_s, 0.15, 1e-9);
   options.quantity = BendSpeed::kBendPoint;
   EXPECT_NEAR(ExtractProfile(bell, options)->peak_speed_m_per_s, 0.2, 1e-12);
+}
+
+TEST(CompareProfiles, ComparesBaseRelativeSpeedsUnlessToldTheLab) {
+  // The base drifts at 0.05 m/s: the lab material speed carries it, the
+  // base-relative one does not.
+  BendTrack drifting = Track(100, 1.0, Gaussian);
+  for (double& v : drifting.material_speed_filtered_m_per_s) v += 0.05;
+  for (double& v : drifting.base_relative_speed_filtered_m_per_s) v = 0.2;
+  ComparisonOptions options;
+  EXPECT_EQ(options.frame, SpeedFrame::kBaseRelative);
+  EXPECT_NEAR(ExtractProfile(drifting, options)->peak_speed_m_per_s, 0.15, 1e-9);
+  options.quantity = BendSpeed::kBendPoint;
+  EXPECT_NEAR(ExtractProfile(drifting, options)->peak_speed_m_per_s, 0.2, 1e-12);
+  options.quantity = BendSpeed::kMaterial;
+  options.frame = SpeedFrame::kLab;
+  EXPECT_NEAR(ExtractProfile(drifting, options)->peak_speed_m_per_s, 0.2, 1e-9);
+  EXPECT_EQ(CompareProfiles(drifting, drifting, options).result->frame, SpeedFrame::kLab);
 }
 
 TEST(CompareProfiles, ATrackWithoutABendIsAnOutcomeWithItsReason) {

@@ -182,6 +182,8 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
               "Compared here: ") +
           (c.quantity == BendSpeed::kMaterial ? "the speed of the arm's material at the bend point"
                                               : "the speed of the bend point itself (a geometric point)") +
+          (c.frame == SpeedFrame::kBaseRelative ? " relative to the arm's base (its translation removed)"
+                                                : " in the lab frame") +
           ", low-passed at 1 Hz (2nd-order Butterworth, zero phase) as in Wang et al. 2022, Sec. VI-B. Profiles are "
           "compared after normalising speed by its peak and time by the movement's duration "
           "(Gutfreund et al. 1996).</p>";

@@ -5,10 +5,11 @@
 namespace octoarm::reconstruction {
 namespace {
 
-// a + fraction (b - a), angle by angle.
+// a + fraction (b - a), angle by angle, and the base position.
 FrameState Interpolate(const FrameState& a, const FrameState& b, double fraction) {
   FrameState state = a;
   state.base_angle_rad += fraction * (b.base_angle_rad - a.base_angle_rad);
+  state.base_m += fraction * (b.base_m - a.base_m);
   for (std::size_t k = 0; k < state.theta_rad.size(); ++k) {
     state.theta_rad[k] += fraction * (b.theta_rad[k] - a.theta_rad[k]);
   }

@@ -18,10 +18,11 @@
 namespace octoarm::reconstruction {
 namespace {
 
-// What the steps share: the track, the options, the rod and each usable
-// frame's centerline data.
+// What the steps share: the track relative to each frame's base, the
+// options, the rod and each usable frame's centerline data.
 struct Problem {
-  const CenterlineTrack& track;
+  CenterlineTrack track;                // each frame's points and marks relative to base_m.
+  std::vector<Eigen::Vector2d> base_m;  // per input frame: the tracked centerline's first point (lab).
   const ReconstructionOptions& options;
   RodGrid grid;
   std::optional<double> base_angle_rad;  // unset: fitted per frame.
@@ -48,14 +49,43 @@ struct Problem {
 
 bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
 
+// The tracker measures the base in every frame (the centerline starts
+// there), so a base that moves is followed. The measured points are
+// smoothed over the frames first, by GCV on the two coordinate series (a
+// tracked base is one point's worth of noise, and a base that stays put is
+// best held nearly constant; unusable frames are interpolated). Each
+// frame's data are then moved to its base: the rod is fitted there and
+// placed back in the lab frame on output.
+std::vector<Eigen::Vector2d> MoveToBase(CenterlineTrack& track) {
+  const std::size_t frames = track.frames.size();
+  std::vector<std::vector<double>> series(2, std::vector<double>(frames, 0.0));
+  std::vector<double> w(frames, 0.0);
+  for (std::size_t f = 0; f < frames; ++f) {
+    if (!Usable(track.frames[f])) continue;
+    w[f] = 1.0;
+    for (int axis = 0; axis < 2; ++axis) series[axis][f] = track.frames[f].centerline_m.front()[axis];
+  }
+  const double lambda = ChooseSmoothingByGcv(series, w);
+  for (auto& coordinate : series) coordinate = WhittakerSmooth(coordinate, w, lambda);
+  std::vector<Eigen::Vector2d> base(frames, Eigen::Vector2d::Zero());
+  for (std::size_t f = 0; f < frames; ++f) {
+    base[f] = Eigen::Vector2d(series[0][f], series[1][f]);
+    TrackedFrame& frame = track.frames[f];
+    for (Eigen::Vector2d& p : frame.centerline_m) p -= base[f];
+    for (FrameMark& mark : frame.marks) mark.position_m -= base[f];
+  }
+  return base;
+}
+
 Problem MakeProblem(const CenterlineTrack& track, const RodParameters& rod, std::optional<double> base_angle_rad,
                     const ReconstructionOptions& options) {
-  Problem problem{track, options, RodGrid::Make(rod, options.elements), base_angle_rad, {}, {}};
+  Problem problem{track, {}, options, RodGrid::Make(rod, options.elements), base_angle_rad, {}, {}};
+  problem.base_m = MoveToBase(problem.track);
   problem.data.resize(track.frames.size());
   for (std::size_t f = 0; f < track.frames.size(); ++f) {
     if (!Usable(track.frames[f])) continue;
     problem.usable.push_back(static_cast<int>(f));
-    problem.data[f] = CenterlineData(track.frames[f], options.max_centerline_points);
+    problem.data[f] = CenterlineData(problem.track.frames[f], options.max_centerline_points);
   }
   return problem;
 }
@@ -213,6 +243,7 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
     if (p.base_angle_rad) start.base_angle_rad = *p.base_angle_rad;
     const FrameSolve solve = SolveFrame(p.grid, data, weights, start, !p.base_angle_rad, p.options.solver);
     fits.states[f] = solve.state;
+    fits.states[f].base_m = p.base_m[f];
     fits.fitted[f] = true;
     previous = &fits.states[f];
     RecordFit(p.grid, frame, data, solve, f, summary);
@@ -287,6 +318,10 @@ ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s, bo
   ArmFrame frame;
   frame.t_s = t_s;
   NodePositions(grid, state, frame.x_m, frame.y_m);
+  for (int k = 0; k <= n; ++k) {
+    frame.x_m[k] += state.base_m.x();
+    frame.y_m[k] += state.base_m.y();
+  }
   frame.theta_rad.assign(n + 1, 0.0);
   frame.kappa_per_m.assign(n + 1, 0.0);
   frame.theta_rad[0] = state.base_angle_rad;

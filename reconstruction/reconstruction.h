@@ -4,8 +4,9 @@
 // and its bend point and speed (BendTrack) out.
 //
 // Each frame is smoothed as in Kim et al. 2022 (ICRA), restricted to the
-// plane: an inextensible rod of N elements clamped at the lab origin
-// minimises
+// plane: an inextensible rod of N elements whose base sits at the frame's
+// tracked base (the centerline's first point, smoothed in time like the
+// angles) at a base angle fitted with the rest, minimises
 //   J = 1/2 int EI kappa^2 ds + 1/2 chi_u int (d kappa/ds)^2 ds
 //     + 1/2 chi_r sum_i rho(|x(s_i) - x_hat_i|^2)       (marks, robust loss rho)
 //     + 1/2 chi_c sum_j rho(dist(p_j, arm)^2)           (tracked centerline points)
@@ -152,7 +153,8 @@ struct ReconstructionResult {
 
 // Reconstructs the arm over `track`. rod.length_m is the arm length.
 // marker_arclengths_m: per marker id (empty: estimated, see the summary);
-// base_angle_rad: the base tangent in the lab frame (unset: fitted per frame).
+// base_angle_rad: the base tangent in the lab frame when it is known (an
+// arm clamped in a rig); unset: fitted per frame, as `octoarm` does.
 // Throws InputError when the options fail Check(), the rod length is not
 // positive or a given marker arc length lies outside [0, rod.length_m].
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,

@@ -26,10 +26,13 @@ struct RodGrid {
   static RodGrid Make(const RodParameters& rod, int elements);
 };
 
-// The arm's unknowns in one frame: base tangent and element angles.
+// The arm's unknowns in one frame: base tangent and element angles; and
+// where its base is, which the frame's fit takes as given (the data are
+// fitted relative to it).
 struct FrameState {
   double base_angle_rad = 0.0;
-  std::vector<double> theta_rad;  // N element angles.
+  std::vector<double> theta_rad;                     // N element angles.
+  Eigen::Vector2d base_m = Eigen::Vector2d::Zero();  // lab frame.
 };
 
 struct MarkObservation {

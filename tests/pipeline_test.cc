@@ -162,12 +162,9 @@ reconstruction::ReconstructionResult ReconstructTrack(const std::string& name, c
                                                       const CenterlineTrack& track) {
   RodParameters rod;  // Table I, the sample scenario's rod.
   rod.length_m = session.arm_length_m;
-  // The camera's lab x axis is the base direction (core/camera.h): base
-  // angle 0 when the session gives one; fitted otherwise.
-  const std::optional<double> base_angle =
-      session.base_direction_px ? std::optional<double>(0.0) : std::optional<double>();
+  // As `octoarm reconstruct`: the base angle is fitted in every frame.
   reconstruction::ReconstructionResult result =
-      reconstruction::Reconstruct(track, rod, session.marker_arclengths_m, base_angle, {});
+      reconstruction::Reconstruct(track, rod, session.marker_arclengths_m, std::nullopt, {});
   std::printf("[%s] %s\n", name.c_str(), result.summary.BriefReport().c_str());
   return result;
 }
@@ -367,8 +364,12 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
 
 // The accuracy the video side is held to, asserted on both tracked samples:
 // curvature RMSE within 10 % of the peak, bend point within 5 mm, every
-// centerline node within 1 mm, bend-speed correlation >= 0.95 and peak speed
-// within 10 % of the truth. Missing frames
+// centerline node within 1.25 mm, bend-speed correlation >= 0.95 and peak
+// speed within 10 % of the truth. The node bound is not 1 mm because the base
+// tangent is measured, not held: these arms are clamped with up to 30 1/m of
+// curvature at the base, which the fit, its elastic term stiffest there,
+// reads partly as a turn of the base (theta[0] up to 0.1 rad where the truth
+// holds 0), moving the first centimetres by up to 0.6 mm. Missing frames
 // (true bend-track frames without a reconstructed bend point in the same
 // frame) are counted apart: the reconstructed track may end a frame or two
 // apart from the true one as the bend reaches the tip.
@@ -377,7 +378,7 @@ void ExpectVideoSideAccuracy(const Figures& a) {
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
   EXPECT_LE(a.bend_point_max_error_m, 0.005);
   EXPECT_LE(a.bend_point_missing, 3);
-  EXPECT_LE(a.centerline_max_m, 0.001);
+  EXPECT_LE(a.centerline_max_m, 0.00125);
   EXPECT_GE(a.speed_pairs, 40);
   EXPECT_GE(a.speed_r, 0.95);
   EXPECT_LE(a.peak_speed_error, 0.10);
@@ -393,12 +394,10 @@ TEST(Pipeline, NoisySession) { ExpectVideoSideAccuracy(MeasureSample("noisy")); 
 
 // The reconstruction without the tracker: the true centerline and marks,
 // each coordinate with 0.1 mm of white noise (about the tracker's 0.2 px),
-// with the tracked sessions' treatment (base angle 0). The curvature and the
+// reconstructed as the tracked sessions are. The curvature and the
 // speed profile meet the same bounds (asserted); the rest is printed:
 // the clean sample's marks are exact, these are not, and the bend point
-// (6.3 mm) and the tip of frame 1 (2.1 mm, where the tip curls over its last
-// centimetre as the control switches on) come out worse than from the
-// tracked video.
+// (4.4 mm, one frame missing) comes out worse than from the tracked video.
 TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
   const Figures a = MeasureSample("clean", 1e-4);
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);

@@ -142,6 +142,39 @@ Eigen::Vector2d MaterialVelocity(const ArmTrajectory& trajectory, std::size_t k,
 
 }  // namespace
 
+namespace {
+
+// The parabola through node `best` and its neighbours: its vertex (clamped
+// to half a spacing either side) and value.
+CurvaturePeak SubGridPeak(const std::vector<double>& s_m, const std::vector<double>& kappa, std::size_t best) {
+  const double left = std::abs(kappa[best - 1]), mid = std::abs(kappa[best]), right = std::abs(kappa[best + 1]);
+  const double curvature = left - 2 * mid + right;
+  // Vertex of the parabola through the three samples, in units of the local spacing.
+  double offset = curvature < 0 ? 0.5 * (left - right) / curvature : 0.0;
+  offset = std::clamp(offset, -0.5, 0.5);
+  const double spacing = offset < 0 ? s_m[best] - s_m[best - 1] : s_m[best + 1] - s_m[best];
+  const double magnitude = mid - 0.25 * (left - right) * offset;
+  return {s_m[best] + offset * spacing, std::copysign(magnitude, kappa[best])};
+}
+
+// The highest interior local maximum of |kappa| at least `edge_fraction` of
+// the arm's length from either end.
+std::optional<std::size_t> HighestCoreMaximum(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                              double edge_fraction) {
+  const std::size_t n = kappa.size();
+  const double margin = edge_fraction * (s_m.back() - s_m.front());
+  std::optional<std::size_t> best;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (s_m[i] < s_m.front() + margin || s_m[i] > s_m.back() - margin) continue;
+    const double k = std::abs(kappa[i]);
+    if (k < std::abs(kappa[i - 1]) || k <= std::abs(kappa[i + 1]) || k == 0.0) continue;
+    if (!best || k > std::abs(kappa[*best])) best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
 bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa, double& peak_s_m,
                            double& peak_kappa) {
   const std::size_t n = kappa.size();
@@ -151,40 +184,58 @@ bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<dou
     if (std::abs(kappa[i]) > std::abs(kappa[best])) best = i;
   }
   if (best == 0 || best == n - 1) return false;
-  const double left = std::abs(kappa[best - 1]), mid = std::abs(kappa[best]), right = std::abs(kappa[best + 1]);
-  const double curvature = left - 2 * mid + right;
-  // Vertex of the parabola through the three samples, in units of the local spacing.
-  double offset = curvature < 0 ? 0.5 * (left - right) / curvature : 0.0;
-  offset = std::clamp(offset, -0.5, 0.5);
-  const double spacing = offset < 0 ? s_m[best] - s_m[best - 1] : s_m[best + 1] - s_m[best];
-  peak_s_m = s_m[best] + offset * spacing;
-  const double magnitude = mid - 0.25 * (left - right) * offset;
-  peak_kappa = std::copysign(magnitude, kappa[best]);
+  const CurvaturePeak peak = SubGridPeak(s_m, kappa, best);
+  peak_s_m = peak.s_m;
+  peak_kappa = peak.kappa_per_m;
   return true;
+}
+
+std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                           double edge_fraction, double min_core_kappa_per_m) {
+  if (kappa.size() < 3) return std::nullopt;
+  const std::optional<std::size_t> core = HighestCoreMaximum(s_m, kappa, edge_fraction);
+  if (core && std::abs(kappa[*core]) >= min_core_kappa_per_m) return SubGridPeak(s_m, kappa, *core);
+  CurvaturePeak anywhere;
+  if (!InteriorCurvaturePeak(s_m, kappa, anywhere.s_m, anywhere.kappa_per_m)) return std::nullopt;
+  return anywhere;
 }
 
 void BendOptions::Check(const OptionsCheck& check) const {
   check.NonNegative("line_fit_half_window_periods", line_fit_half_window_periods)
       .Within("min_peak_fraction", min_peak_fraction, 0, 1)
+      .Require(edge_fraction >= 0 && edge_fraction < 0.5, "edge_fraction", edge_fraction, "in [0, 0.5)")
       .Between("onset_fraction", onset_fraction, 0, 1);
 }
 
 namespace {
 
-// Each frame's interior curvature peak, and the largest of the series: the
+// Each frame's bend (FrameBendPeak), and the largest of the series: the
 // scale for "is there a bend".
 struct FramePeaks {
   std::vector<char> has_peak;
   std::vector<double> s, kappa;
   double largest = 0.0;
 };
-FramePeaks FindFramePeaks(const ArmTrajectory& trajectory) {
+FramePeaks FindFramePeaks(const ArmTrajectory& trajectory, const BendOptions& options) {
+  const std::vector<double>& grid = trajectory.s_m;
   const std::size_t frames = trajectory.frames.size();
+  // The scale of a real bend: the largest core peak of the series.
+  double largest_core = 0.0;
+  for (const ArmFrame& frame : trajectory.frames) {
+    if (frame.kappa_per_m.size() < 3) continue;
+    if (const auto i = HighestCoreMaximum(grid, frame.kappa_per_m, options.edge_fraction)) {
+      largest_core = std::max(largest_core, std::abs(frame.kappa_per_m[*i]));
+    }
+  }
   FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
   for (std::size_t k = 0; k < frames; ++k) {
-    peaks.has_peak[k] =
-        InteriorCurvaturePeak(trajectory.s_m, trajectory.frames[k].kappa_per_m, peaks.s[k], peaks.kappa[k]);
-    if (peaks.has_peak[k]) peaks.largest = std::max(peaks.largest, std::abs(peaks.kappa[k]));
+    const std::optional<CurvaturePeak> peak = FrameBendPeak(
+        grid, trajectory.frames[k].kappa_per_m, options.edge_fraction, options.min_peak_fraction * largest_core);
+    if (!peak) continue;
+    peaks.has_peak[k] = 1;
+    peaks.s[k] = peak->s_m;
+    peaks.kappa[k] = peak->kappa_per_m;
+    peaks.largest = std::max(peaks.largest, std::abs(peak->kappa_per_m));
   }
   return peaks;
 }
@@ -219,22 +270,24 @@ int AssignSegments(const ArmTrajectory& trajectory, const FramePeaks& peaks, con
 
 // One segment's bend point (line fit of the peaks), speeds and low-passes.
 struct SegmentTrack {
-  std::vector<double> t, s_peak, kappa, speed, material;
+  std::vector<double> t, s_peak, kappa, speed, material, relative_speed, relative_material;
   LineFit s, x, y;
-  std::vector<double> filtered, material_filtered;
+  std::vector<double> filtered, material_filtered, relative_filtered, relative_material_filtered;
 };
 std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const FramePeaks& peaks,
                                          const std::vector<std::size_t>& members, const BendOptions& options,
                                          std::string* reason) {
   const std::vector<double>& grid = trajectory.s_m;
   SegmentTrack track;
-  std::vector<double> x_peak, y_peak;
+  std::vector<double> x_peak, y_peak, x_relative, y_relative;
   for (std::size_t k : members) {
     const ArmFrame& frame = trajectory.frames[k];
     track.t.push_back(frame.t_s);
     track.s_peak.push_back(peaks.s[k]);
     x_peak.push_back(Interpolate(grid, frame.x_m, peaks.s[k]));
     y_peak.push_back(Interpolate(grid, frame.y_m, peaks.s[k]));
+    x_relative.push_back(x_peak.back() - frame.x_m.front());
+    y_relative.push_back(y_peak.back() - frame.y_m.front());
     track.kappa.push_back(peaks.kappa[k]);
   }
   // The window in frames: the nearest whole number to the half-width over
@@ -244,15 +297,23 @@ std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const 
   track.s = LocalLineFit(track.t, track.s_peak, window);
   track.x = LocalLineFit(track.t, x_peak, window);
   track.y = LocalLineFit(track.t, y_peak, window);
+  const LineFit x_base = LocalLineFit(track.t, x_relative, window), y_base = LocalLineFit(track.t, y_relative, window);
   for (std::size_t j = 0; j < track.t.size(); ++j) {
     track.speed.push_back(std::hypot(track.x.slope[j], track.y.slope[j]));
-    track.material.push_back(MaterialVelocity(trajectory, members[j], track.s.value[j]).norm());
+    track.relative_speed.push_back(std::hypot(x_base.slope[j], y_base.slope[j]));
+    const Eigen::Vector2d material = MaterialVelocity(trajectory, members[j], track.s.value[j]);
+    track.material.push_back(material.norm());
+    track.relative_material.push_back((material - MaterialVelocity(trajectory, members[j], grid.front())).norm());
   }
-  std::optional<std::vector<double>> filtered = FilterSeries(track.t, track.speed, options.filter, reason);
-  std::optional<std::vector<double>> material_filtered = FilterSeries(track.t, track.material, options.filter, reason);
-  if (!filtered || !material_filtered) return std::nullopt;
-  track.filtered = std::move(*filtered);
-  track.material_filtered = std::move(*material_filtered);
+  // Every series filtered alike; one that cannot be means none can (the frame rate).
+  for (auto [series, filtered] : {std::pair{&track.speed, &track.filtered},
+                                  {&track.material, &track.material_filtered},
+                                  {&track.relative_speed, &track.relative_filtered},
+                                  {&track.relative_material, &track.relative_material_filtered}}) {
+    std::optional<std::vector<double>> low_pass = FilterSeries(track.t, *series, options.filter, reason);
+    if (!low_pass) return std::nullopt;
+    *filtered = std::move(*low_pass);
+  }
   return track;
 }
 
@@ -287,6 +348,10 @@ void AppendSegment(const SegmentTrack& segment, int id, BendTrack& track) {
     track.arclength_speed_m_per_s.push_back(segment.s.slope[j]);
     track.material_speed_m_per_s.push_back(segment.material[j]);
     track.material_speed_filtered_m_per_s.push_back(segment.material_filtered[j]);
+    track.base_relative_speed_m_per_s.push_back(segment.relative_speed[j]);
+    track.base_relative_speed_filtered_m_per_s.push_back(segment.relative_filtered[j]);
+    track.base_relative_material_speed_m_per_s.push_back(segment.relative_material[j]);
+    track.base_relative_material_speed_filtered_m_per_s.push_back(segment.relative_material_filtered[j]);
   }
 }
 
@@ -295,7 +360,7 @@ void AppendSegment(const SegmentTrack& segment, int id, BendTrack& track) {
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
   options.Check();
   BendTrack track;
-  const FramePeaks peaks = FindFramePeaks(trajectory);
+  const FramePeaks peaks = FindFramePeaks(trajectory, options);
   if (peaks.largest == 0.0) {
     track.reason = "no frame has an interior curvature peak";
     return track;

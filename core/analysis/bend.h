@@ -10,6 +10,7 @@
 // bend takes over. A jump is never differentiated into a speed: the track
 // splits into segments there, and speeds are computed within segments only.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,13 @@ struct BendOptions {
   // a second bend from a wiggle: another local maximum must stand above the
   // col between it and a higher one by this fraction of the frame's peak.
   double min_peak_fraction = 0.25;
+  // The clamp and the free end bend the arm in ways of their own (a base
+  // that turns puts a curvature spike at s = 0; a whipping tip one at
+  // s = L). A frame's bend is its highest interior local maximum of
+  // |kappa| farther than this fraction of the arm's length from either end,
+  // when that reaches min_peak_fraction of the series' largest such peak;
+  // only a frame without one takes its highest interior peak anywhere.
+  double edge_fraction = 0.05;
   // Onset and end of the movement: where the filtered speed of the main
   // segment first rises above / last falls below this fraction of its peak.
   double onset_fraction = 0.1;
@@ -62,6 +70,13 @@ struct BendTrack {
   std::vector<double> arclength_speed_m_per_s;  // ds/dt of the bend point.
   std::vector<double> material_speed_m_per_s;   // |r_t| of the material point at s_m.
   std::vector<double> material_speed_filtered_m_per_s;
+  // The same two speeds with the base's translation removed: of (x, y) -
+  // (x, y)(s = 0), and |r_t(s_m) - r_t(0)|. Equal to the lab ones while the
+  // base stays put; what a comparison of a moving arm with a clamped one uses.
+  std::vector<double> base_relative_speed_m_per_s;
+  std::vector<double> base_relative_speed_filtered_m_per_s;
+  std::vector<double> base_relative_material_speed_m_per_s;
+  std::vector<double> base_relative_material_speed_filtered_m_per_s;
 
   // The main segment (most frames) and its filtered profile; files write
   // these as null when there is none.
@@ -88,6 +103,18 @@ struct PointSpeedSeries {
 };
 PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
                                  const LowPassOptions& filter = {});
+
+struct CurvaturePeak {
+  double s_m = 0.0;
+  double kappa_per_m = 0.0;  // signed.
+};
+
+// A frame's bend by the rule of BendOptions::edge_fraction: the highest
+// interior local maximum of |kappa| in the arm's core, when it reaches
+// `min_core_kappa`; else the largest |kappa| among interior nodes; nullopt
+// when that sits at an end node. Sub-grid, as InteriorCurvaturePeak.
+std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                           double edge_fraction, double min_core_kappa_per_m);
 
 // Sub-grid location of the largest |kappa| among interior nodes by a
 // parabola through the peak and its neighbours; false when the largest

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
@@ -249,6 +251,87 @@ TEST(TrackBend, ASecondBendTakingOverSplitsTheTrack) {
   EXPECT_EQ(track.segment.front(), 0);
   EXPECT_EQ(track.segment.back(), 1);
   for (double v : track.arclength_speed_m_per_s) EXPECT_NEAR(v, 0.05, 0.01);
+}
+
+TEST(FrameBendPeak, TheArmsCoreOutranksItsEnds) {
+  // A clamp spike of 100 1/m 2 mm from the base and a bend of 80 1/m at 0.08 m:
+  // the bend is the core's peak; with a core floor above it, the spike.
+  const std::vector<double> s = Grid(101);
+  const ArmFrame frame = MakeFrame(0.0, s, {{100.0, 0.002, 0.002}, {80.0, 0.08, 0.012}});
+  const std::optional<CurvaturePeak> bend = FrameBendPeak(s, frame.kappa_per_m, 0.05, 0.0);
+  ASSERT_TRUE(bend);
+  EXPECT_NEAR(bend->s_m, 0.08, 1e-3);
+  EXPECT_NEAR(bend->kappa_per_m, 80.0, 0.5);
+  const std::optional<CurvaturePeak> floor_too_high = FrameBendPeak(s, frame.kappa_per_m, 0.05, 90.0);
+  ASSERT_TRUE(floor_too_high);
+  EXPECT_NEAR(floor_too_high->s_m, 0.002, 1e-3);
+}
+
+TEST(TrackBend, ATurningBasesCurvatureSpikeIsNotTheBend) {
+  // The base turns against the fit's smoothing: a spike at the clamp higher
+  // than the real bend, which travels at 0.1 m/s. The track follows the bend.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 60; ++k) {
+    const double t = k * 0.01;
+    trajectory.frames.push_back(MakeFrame(t, s, {{100.0 + 20 * t, 0.002, 0.003}, {80.0, 0.05 + 0.1 * t, 0.012}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 61u);
+  EXPECT_EQ(track.main_segment, 0);
+  for (std::size_t j = 0; j < track.t_s.size(); ++j) EXPECT_NEAR(track.s_m[j], 0.05 + 0.1 * track.t_s[j], 5e-4) << j;
+}
+
+TEST(TrackBend, AWhippingTipIsNotTheBend) {
+  // A sharp curl in the distal 5 % stronger than the bend at mid-arm.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k * 0.01;
+    trajectory.frames.push_back(MakeFrame(t, s, {{120.0, 0.196, 0.002}, {50.0, 0.08 + 0.1 * t, 0.012}}));
+  }
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 41u);
+  for (std::size_t j = 0; j < track.t_s.size(); ++j) EXPECT_NEAR(track.s_m[j], 0.08 + 0.1 * track.t_s[j], 5e-4) << j;
+}
+
+TEST(TrackBend, AnEdgePeakIsTheBendWhenTheCoreHasNone) {
+  // Only the clamp bends the arm: its peak is all there is, and it is tracked.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 30; ++k) trajectory.frames.push_back(MakeFrame(k * 0.01, s, {{50.0, 0.004, 0.002}}));
+  const BendTrack track = TrackBend(trajectory);
+  ASSERT_EQ(track.t_s.size(), 31u);
+  for (double peak : track.s_peak_m) EXPECT_NEAR(peak, 0.004, 2e-4);
+}
+
+TEST(TrackBend, BaseRelativeSpeedsRemoveTheBasesTranslation) {
+  // The same travelling bend on an arm whose base drifts at (0.1, -0.05) m/s:
+  // the lab speeds change, the base-relative ones are the fixed arm's.
+  const std::vector<double> s = Grid(101);
+  ArmTrajectory fixed{s, {}}, drifting{s, {}};
+  for (int k = 0; k <= 60; ++k) {
+    const double t = k * 0.01;
+    ArmFrame frame = MakeFrame(t, s, {{40.0, 0.05 + 0.15 * t, 0.012}});
+    fixed.frames.push_back(frame);
+    for (double& x : frame.x_m) x += 0.1 * t;
+    for (double& y : frame.y_m) y -= 0.05 * t;
+    drifting.frames.push_back(frame);
+  }
+  const BendTrack still = TrackBend(fixed), moving = TrackBend(drifting);
+  ASSERT_EQ(still.t_s.size(), moving.t_s.size());
+  double largest_lab_difference = 0;
+  for (std::size_t j = 0; j < still.t_s.size(); ++j) {
+    EXPECT_NEAR(moving.base_relative_speed_m_per_s[j], still.speed_m_per_s[j], 1e-9) << j;
+    EXPECT_NEAR(moving.base_relative_speed_filtered_m_per_s[j], still.speed_filtered_m_per_s[j], 1e-9) << j;
+    EXPECT_NEAR(moving.base_relative_material_speed_m_per_s[j], still.material_speed_m_per_s[j], 1e-9) << j;
+    EXPECT_NEAR(moving.base_relative_material_speed_filtered_m_per_s[j], still.material_speed_filtered_m_per_s[j], 1e-9)
+        << j;
+    EXPECT_EQ(still.base_relative_speed_m_per_s[j], still.speed_m_per_s[j]) << j;
+    largest_lab_difference =
+        std::max(largest_lab_difference, std::abs(moving.material_speed_m_per_s[j] - still.material_speed_m_per_s[j]));
+  }
+  EXPECT_GT(largest_lab_difference, 0.05);
 }
 
 TEST(MaterialSpeedAt, RigidRotationGivesOmegaTimesS) {

@@ -19,3 +19,4 @@ octoarm_add_test(NAME core/io/scenario_io_test SRCS scenario_io_test.cc LINK_LIB
 octoarm_add_test(NAME core/io/session_io_test SRCS session_io_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/output_writer_test SRCS output_writer_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/tracking_io_test SRCS tracking_io_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/trajectory_io_test SRCS trajectory_io_test.cc LINK_LIBS octoarm::io)

@@ -40,6 +40,10 @@ nlohmann::json BendToJson(const BendTrack& bend) {
                         {"arclength_speed", bend.arclength_speed_m_per_s},
                         {"material_speed", bend.material_speed_m_per_s},
                         {"material_speed_filtered", bend.material_speed_filtered_m_per_s},
+                        {"speed_base_relative", bend.base_relative_speed_m_per_s},
+                        {"speed_base_relative_filtered", bend.base_relative_speed_filtered_m_per_s},
+                        {"material_speed_base_relative", bend.base_relative_material_speed_m_per_s},
+                        {"material_speed_base_relative_filtered", bend.base_relative_material_speed_filtered_m_per_s},
                         {"main_segment", if_found(bend.main_segment)},
                         {"peak_speed", if_found(bend.peak_speed_m_per_s)},
                         {"peak_time", if_found(bend.peak_time_s)},
@@ -81,8 +85,19 @@ BendTrack LoadBend(const std::string& path) {
   track.arclength_speed_m_per_s = numbers("arclength_speed");
   track.material_speed_m_per_s = numbers("material_speed");
   track.material_speed_filtered_m_per_s = numbers("material_speed_filtered");
-  for (const auto* series : {&track.s_m, &track.s_peak_m, &track.x_m, &track.y_m, &track.kappa_per_m,
-                             &track.speed_m_per_s, &track.speed_filtered_m_per_s}) {
+  // The base-relative speeds are optional: without them the base is taken as fixed (they equal the lab ones).
+  auto numbers_or = [&](const char* key, const std::vector<double>& fallback) {
+    return bend.raw().contains(key) ? numbers(key) : fallback;
+  };
+  track.base_relative_speed_m_per_s = numbers_or("speed_base_relative", track.speed_m_per_s);
+  track.base_relative_speed_filtered_m_per_s = numbers_or("speed_base_relative_filtered", track.speed_filtered_m_per_s);
+  track.base_relative_material_speed_m_per_s = numbers_or("material_speed_base_relative", track.material_speed_m_per_s);
+  track.base_relative_material_speed_filtered_m_per_s =
+      numbers_or("material_speed_base_relative_filtered", track.material_speed_filtered_m_per_s);
+  for (const auto* series :
+       {&track.s_m, &track.s_peak_m, &track.x_m, &track.y_m, &track.kappa_per_m, &track.speed_m_per_s,
+        &track.speed_filtered_m_per_s, &track.base_relative_speed_m_per_s, &track.base_relative_speed_filtered_m_per_s,
+        &track.base_relative_material_speed_m_per_s, &track.base_relative_material_speed_filtered_m_per_s}) {
     if (series->size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
   }
   if (track.segment.size() != track.t_s.size()) bend.Fail("every array must have one value per entry of t");
