@@ -57,8 +57,9 @@ struct Figures {
   int frames = 0, ok_frames = 0;
   double peak_abs_kappa = 0, kappa_rmse = 0;
   double bend_point_max_error_m = 0, bend_point_rms_error_m = 0, bend_point_mean_error_m = 0;
+  double bend_point_median_error_m = 0;  // of |s - s_true|.
   int bend_point_frames = 0, bend_point_missing = 0;
-  double centerline_max_m = 0, centerline_rms_m = 0;
+  double centerline_max_m = 0, centerline_rms_m = 0, centerline_mean_m = 0;
   int centerline_worst_node = 0, centerline_worst_frame = 0;
   double speed_r = 0;
   int speed_pairs = 0;
@@ -128,17 +129,32 @@ struct TrueBend {
   int main_segment = 0;
   double onset_s = 0, end_s = 0, peak_speed = 0;
 };
-TrueBend LoadTrueBend(const nlohmann::json& truth) {
+// Which filtered speed the figures pair: the bend point's in the lab (the
+// clamped samples), or the material speed relative to the base, the one
+// `compare` uses (the samples whose base turns and moves).
+enum class MeasuredSpeed { kBendPointLab, kMaterialBaseRelative };
+const char* TruthKey(MeasuredSpeed speed) {
+  return speed == MeasuredSpeed::kBendPointLab ? "speed_filtered" : "material_speed_base_relative_filtered";
+}
+const std::vector<double>& Filtered(const BendTrack& track, MeasuredSpeed speed) {
+  return speed == MeasuredSpeed::kBendPointLab ? track.speed_filtered_m_per_s
+                                               : track.base_relative_material_speed_filtered_m_per_s;
+}
+
+TrueBend LoadTrueBend(const nlohmann::json& truth, MeasuredSpeed speed) {
   const nlohmann::json& bend = truth.at("bend");
   TrueBend b;
   b.t_s = bend.at("t").get<std::vector<double>>();
   b.s_m = bend.at("s").get<std::vector<double>>();
-  b.speed_filtered = bend.at("speed_filtered").get<std::vector<double>>();
+  b.speed_filtered = bend.at(TruthKey(speed)).get<std::vector<double>>();
   b.segment = bend.at("segment").get<std::vector<int>>();
   b.main_segment = bend.at("main_segment").get<int>();
   b.onset_s = bend.at("onset_time").get<double>();
   b.end_s = bend.at("end_time").get<double>();
-  b.peak_speed = bend.at("peak_speed").get<double>();
+  b.peak_speed = 0;
+  for (std::size_t j = 0; j < b.t_s.size(); ++j) {
+    if (b.segment[j] == b.main_segment) b.peak_speed = std::max(b.peak_speed, b.speed_filtered[j]);
+  }
   return b;
 }
 
@@ -195,6 +211,7 @@ void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json
         a.centerline_worst_frame = result.frame_index[i];
       }
       sum_p += d * d;
+      a.centerline_mean_m += d;
       ++n_p;
       if (moving) {
         a.peak_abs_kappa = std::max(a.peak_abs_kappa, std::abs(tk[k]));
@@ -205,6 +222,7 @@ void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json
   }
   a.kappa_rmse = n_k ? std::sqrt(sum_k / n_k) : NAN;
   a.centerline_rms_m = n_p ? std::sqrt(sum_p / n_p) : NAN;
+  a.centerline_mean_m = n_p ? a.centerline_mean_m / n_p : NAN;
 }
 
 // OCTOARM_PIPELINE_VERBOSE: per frame, the reconstruction's error near the
@@ -239,6 +257,7 @@ void MeasureBendPoint(const TrueBend& true_bend, const BendTrack& rb, double fps
                   rb.segment[j], rb.speed_m_per_s[j], rb.speed_filtered_m_per_s[j]);
     }
   }
+  std::vector<double> errors;
   for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
     if (verbose) {
       std::printf("  true t %.3f s %.4f seg %d vf %.4f\n", true_bend.t_s[j], true_bend.s_m[j], true_bend.segment[j],
@@ -252,6 +271,7 @@ void MeasureBendPoint(const TrueBend& true_bend, const BendTrack& rb, double fps
     }
     ++a.bend_point_frames;
     const double error = rb.s_m[it->second] - true_bend.s_m[j];
+    errors.push_back(std::abs(error));
     a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(error));
     a.bend_point_rms_error_m += error * error;
     a.bend_point_mean_error_m += error;
@@ -259,13 +279,15 @@ void MeasureBendPoint(const TrueBend& true_bend, const BendTrack& rb, double fps
   if (a.bend_point_frames > 0) {
     a.bend_point_rms_error_m = std::sqrt(a.bend_point_rms_error_m / a.bend_point_frames);
     a.bend_point_mean_error_m /= a.bend_point_frames;
+    a.bend_point_median_error_m = Median(errors);
   }
 }
 
 // Speed: the reconstructed arm over the true main segment's frames, through
 // the same core TrackBend, so that both filtered profiles cover the same
 // window (the zero-phase filter's edges then match).
-void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fps, Figures& a) {
+void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fps, MeasuredSpeed speed,
+                  Figures& a) {
   std::vector<double> main_t;
   for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
     if (true_bend.segment[j] == true_bend.main_segment) main_t.push_back(true_bend.t_s[j]);
@@ -291,12 +313,15 @@ void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fp
     const auto it = window_at.find(FrameOf(true_bend.t_s[j], fps));
     if (it == window_at.end()) continue;
     xs.push_back(true_bend.speed_filtered[j]);
-    ys.push_back(wb.speed_filtered_m_per_s[it->second]);
+    ys.push_back(Filtered(wb, speed)[it->second]);
   }
   a.speed_pairs = static_cast<int>(xs.size());
   a.speed_r = PearsonCorrelation(xs, ys);
   a.true_peak_speed = true_bend.peak_speed;
-  a.peak_speed = wb.peak_speed_m_per_s;
+  a.peak_speed = 0;
+  for (std::size_t j = 0; j < wb.t_s.size(); ++j) {
+    if (wb.segment[j] == wb.main_segment) a.peak_speed = std::max(a.peak_speed, Filtered(wb, speed)[j]);
+  }
   a.peak_speed_error = a.true_peak_speed > 0 ? std::abs(a.peak_speed / a.true_peak_speed - 1) : NAN;
 }
 
@@ -323,13 +348,14 @@ void PrintWholeVideoBendTrack(const std::string& name, const TrueBend& true_bend
 void PrintFigures(const std::string& name, const Figures& a) {
   std::printf(
       "[%s] frames ok %d/%d, tracked points %.3f px from the truth | kappa RMSE %.3f 1/m = %.2f %% of %.1f 1/m | "
-      "bend point max err %.2f mm, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm (node %d, "
-      "frame %d) rms %.3f mm "
+      "bend point max err %.2f mm, median %.2f, rms %.2f, mean %+.2f (%d frames, %d missing) | centerline max %.3f mm "
+      "(node %d, frame %d) rms %.3f mm mean %.3f mm "
       "| speed r %.4f (%d pairs), peak %.4f vs %.4f m/s (%.2f %%)\n",
       name.c_str(), a.ok_frames, a.frames, a.tracked_mean_px, a.kappa_rmse, 100 * a.kappa_rmse / a.peak_abs_kappa,
-      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_rms_error_m, 1e3 * a.bend_point_mean_error_m,
-      a.bend_point_frames, a.bend_point_missing, 1e3 * a.centerline_max_m, a.centerline_worst_node,
-      a.centerline_worst_frame, 1e3 * a.centerline_rms_m, a.speed_r, a.speed_pairs, a.peak_speed, a.true_peak_speed,
+      a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_median_error_m,
+      1e3 * a.bend_point_rms_error_m, 1e3 * a.bend_point_mean_error_m, a.bend_point_frames, a.bend_point_missing,
+      1e3 * a.centerline_max_m, a.centerline_worst_node, a.centerline_worst_frame, 1e3 * a.centerline_rms_m,
+      1e3 * a.centerline_mean_m, a.speed_r, a.speed_pairs, a.peak_speed, a.true_peak_speed,
       100 * a.peak_speed_error);
   std::fflush(stdout);
 }
@@ -337,14 +363,15 @@ void PrintFigures(const std::string& name, const Figures& a) {
 // The session `name` in `folder` (with a truth.json, as synth writes it).
 // `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
 // the tracked video.
-Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1) {
+Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1,
+                MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
   const Session session = io::LoadSession(folder);
   const nlohmann::json truth = testing::LoadTruth(folder);
   const CenterlineTrack track =
       true_centerline_noise_m >= 0 ? TrueTrack(truth, session, true_centerline_noise_m) : Track(name, session);
   const reconstruction::ReconstructionResult result = ReconstructTrack(name, session, track);
   EXPECT_EQ(truth.at("s").size(), result.arm.s_m.size());
-  const TrueBend true_bend = LoadTrueBend(truth);
+  const TrueBend true_bend = LoadTrueBend(truth, speed);
   const double fps = truth.at("fps").get<double>();
 
   Figures a;
@@ -356,7 +383,7 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
   MeasureCenterlineAndCurvature(name, truth, true_bend, result, a);
   if (Verbose()) PrintTipErrors(truth, track, result);
   MeasureBendPoint(true_bend, result.bend, fps, a);
-  MeasureSpeed(true_bend, result.arm, fps, a);
+  MeasureSpeed(true_bend, result.arm, fps, speed, a);
   PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
   PrintFigures(name, a);
   return a;
