@@ -4,6 +4,7 @@
 octoarm_add_library(NAME synth
   SRCS
     arm_pose.cc
+    framing.cc
     frame_renderer.cc
     raster.cc
     render_io.cc

@@ -22,19 +22,41 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// `render` with an unset camera filled in with the defaults.
+RenderParameters WithCamera(RenderParameters render) {
+  if (!render.meters_per_pixel) render.meters_per_pixel = kDefaultMetersPerPixel;
+  if (!render.base_px) render.base_px = DefaultBasePx();
+  return render;
+}
+
 // The image rectangle `canvas` covers when its pixel (0, 0) is image pixel `origin`.
 cv::Rect CanvasRect(const cv::Mat& canvas, cv::Point origin) { return {origin, canvas.size()}; }
 
 }  // namespace
 
 FrameRenderer::FrameRenderer(const RodParameters& rod, const RenderParameters& render,
-                             const std::vector<double>& marker_arclengths_m, std::mt19937_64& rng)
+                             const std::vector<double>& marker_arclengths_m, std::mt19937_64& rng,
+                             const std::vector<Obstacle>& obstacles)
     : rod_(rod),
-      render_(render),
-      camera_(render.meters_per_pixel, render.base_px, render.base_direction_px),
-      background_(MakeBackground(render, rng)),
-      skin_(rod, render, SuckerArcLengths(rod.length_m, render.suckers, marker_arclengths_m), rng) {
+      render_(WithCamera(render)),
+      camera_(*render_.meters_per_pixel, *render_.base_px, render_.base_direction_px),
+      background_(MakeBackground(render_, rng)),
+      skin_(rod, render_, SuckerArcLengths(rod.length_m, render_.suckers, marker_arclengths_m), rng) {
   background_.convertTo(background_f32_, CV_32FC3);
+  std::mt19937_64 obstacle_rng(SplitMix64(render_.seed ^ 0x6f62737461636c65ull));  // "obstacle"
+  for (const Obstacle& obstacle : obstacles) {
+    ObstacleImage image =
+        MakeObstacleImage(camera_.PixelFromLab(obstacle.center_m), obstacle.radius_m / camera_.meters_per_pixel(),
+                          background_.size(), render_.supersample, obstacle_rng);
+    if (!image.roi.empty()) obstacles_.push_back(std::move(image));
+  }
+  if (!obstacles_.empty()) {
+    // The background is the empty scene: the obstacles belong to it.
+    if (render_.obstacles_above_arm) scene_f32_ = background_f32_.clone();
+    DrawObstacles(background_f32_);
+    background_f32_.convertTo(background_, CV_8UC3);
+    background_.convertTo(background_f32_, CV_32FC3);
+  }
   flicker_phase_rad_ = std::uniform_real_distribution<double>(0.0, 2 * std::numbers::pi)(rng);
   // Sensor noise: a pool of standard normal values drawn once, read by each
   // frame stripe at a random offset. Drawing ~1M fresh normals per frame
@@ -103,6 +125,10 @@ void FrameRenderer::DrawDistractor(const Eigen::Vector2d& center_px, cv::Mat& ca
   }
 }
 
+void FrameRenderer::DrawObstacles(cv::Mat& canvas, cv::Point origin) const {
+  for (const ObstacleImage& obstacle : obstacles_) DrawObstacleImage(obstacle, canvas, origin);
+}
+
 cv::Mat FrameRenderer::Render(const std::vector<ArmPose>& exposure, const std::vector<Eigen::Vector2d>& distractor_px,
                               double gain, std::uint64_t noise_seed) const {
   cv::Mat out;
@@ -119,19 +145,22 @@ void FrameRenderer::Render(const std::vector<ArmPose>& exposure, const std::vect
   for (const ArmPose& pose : exposure) dirty |= ArmBounds(pose);
   for (const Eigen::Vector2d& center : distractor_px) dirty |= DistractorBounds(center);
   thread_local cv::Mat canvas, sample;
+  // Obstacles over the arm: the arm is drawn on the scene without them, then they over it.
+  const bool obstacles_over = !scene_f32_.empty();
+  const cv::Mat& under = obstacles_over ? scene_f32_ : background_f32_;
+  auto draw_sample = [&](std::size_t k, cv::Mat& target) {
+    under(dirty).copyTo(target);
+    DrawArm(exposure[k], target, dirty.tl());
+    if (k < distractor_px.size()) DrawDistractor(distractor_px[k], target, dirty.tl());
+    if (obstacles_over) DrawObstacles(target, dirty.tl());
+  };
   if (!dirty.empty()) {
-    background_f32_(dirty).copyTo(canvas);
-    if (exposure.size() == 1) {
-      DrawArm(exposure.front(), canvas, dirty.tl());
-      if (!distractor_px.empty()) DrawDistractor(distractor_px.front(), canvas, dirty.tl());
-    } else {
+    draw_sample(0, canvas);
+    if (exposure.size() > 1) {
       // Motion blur: the mean of the sub-frame renders over the exposure.
-      for (std::size_t k = 0; k < exposure.size(); ++k) {
-        if (k > 0) background_f32_(dirty).copyTo(sample);
-        cv::Mat& target = k == 0 ? canvas : sample;
-        DrawArm(exposure[k], target, dirty.tl());
-        if (k < distractor_px.size()) DrawDistractor(distractor_px[k], target, dirty.tl());
-        if (k > 0) cv::add(canvas, sample, canvas);
+      for (std::size_t k = 1; k < exposure.size(); ++k) {
+        draw_sample(k, sample);
+        cv::add(canvas, sample, canvas);
       }
       canvas *= 1.0 / static_cast<double>(exposure.size());
     }

@@ -19,12 +19,17 @@ namespace octoarm::synth {
 
 class FrameRenderer {
  public:
-  // Draws the static scene, the skin and the flicker phase from `rng`, in that order.
+  // Draws the static scene, the skin and the flicker phase from `rng`, in
+  // that order. `obstacles` (lab discs) are filmed as grey stones through the
+  // arm's camera, their look drawn from a generator of their own seeded by
+  // render.seed, so they leave every other random choice unchanged.
   FrameRenderer(const RodParameters& rod, const RenderParameters& render,
-                const std::vector<double>& marker_arclengths_m, std::mt19937_64& rng);
+                const std::vector<double>& marker_arclengths_m, std::mt19937_64& rng,
+                const std::vector<Obstacle>& obstacles = {});
 
   const Camera& camera() const { return camera_; }
-  const cv::Mat& background() const { return background_; }  // CV_8UC3, no noise, no flicker.
+  // The empty scene, obstacles included: CV_8UC3, no noise, no flicker.
+  const cv::Mat& background() const { return background_; }
 
   // Illumination gain at video time t: 1 + a sin(2 pi f t + phase).
   double GainAt(double t_s) const;
@@ -45,6 +50,7 @@ class FrameRenderer {
   // CV_32FC3 canvas whose pixel (0, 0) is image pixel `origin`.
   void DrawArm(const ArmPose& pose, cv::Mat& canvas, cv::Point origin = {0, 0}) const;
   void DrawDistractor(const Eigen::Vector2d& center_px, cv::Mat& canvas, cv::Point origin = {0, 0}) const;
+  void DrawObstacles(cv::Mat& canvas, cv::Point origin = {0, 0}) const;
   // Image pixels each can touch (clipped to the image).
   cv::Rect ArmBounds(const ArmPose& pose) const;
   cv::Rect DistractorBounds(const Eigen::Vector2d& center_px) const;
@@ -55,6 +61,8 @@ class FrameRenderer {
   Camera camera_;
   cv::Mat background_;
   cv::Mat background_f32_;
+  std::vector<ObstacleImage> obstacles_;  // those in view.
+  cv::Mat scene_f32_;                     // the scene without obstacles, when they are drawn over the arm.
   SkinTexture skin_;
   double flicker_phase_rad_ = 0.0;
   cv::Mat noise_pool_;  // 1 x n CV_32F standard normal values.

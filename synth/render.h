@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,20 @@ struct MarkingParameters {
   }
 };
 
+// The camera a FrameRenderer uses for an unset meters_per_pixel or base_px.
+inline constexpr double kDefaultMetersPerPixel = 0.0005;
+inline Eigen::Vector2d DefaultBasePx() { return {80, 300}; }
+
 struct RenderParameters {
-  int width_px = 640;                          // image width.
-  int height_px = 480;                         // image height.
-  double fps = 30;                             // video frame rate [1/s]; simulation frames are interpolated in time.
-  double meters_per_pixel = 0.0005;            // image scale [m/px].
-  Eigen::Vector2d base_px = {80, 300};         // the arm's base in the image [px].
+  int width_px = 640;   // image width.
+  int height_px = 480;  // image height.
+  double fps = 30;      // video frame rate [1/s]; simulation frames are interpolated in time.
+  // The camera's scale [m/px] and the image of the lab origin (the arm's base
+  // at t = 0) [px]. Unset: RenderSession chooses them from the motion so the
+  // whole movement is in the picture (FrameMotion, synth/renderer.h); a
+  // FrameRenderer built with them unset films with kDefaultMetersPerPixel and DefaultBasePx().
+  std::optional<double> meters_per_pixel;
+  std::optional<Eigen::Vector2d> base_px;
   Eigen::Vector2d base_direction_px = {1, 0};  // lab x (the arm's rest direction) in the image; any length.
   std::uint64_t seed = 1;                      // seeds every random choice (texture, noise, marks, distractor).
   std::string format = "mp4";                  // "mp4" (OpenCV FFmpeg backend) or "png" (an image sequence).
@@ -59,6 +68,7 @@ struct RenderParameters {
   double distractor_radius_px = 10;     // the distractor's radius [px].
   double distractor_clearance_px = 10;  // least gap [px] between the distractor and the arm in every frame.
   bool write_background = true;         // background.png (the empty scene) in the session.
+  bool obstacles_above_arm = false;     // the scene's obstacle discs drawn over the arm; false: under it.
   MarkingParameters marks;
 };
 

@@ -83,8 +83,9 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
     CheckPositive(*fps, p.fps);
   }
   if (const auto scale = render.Optional("meters_per_pixel")) {
-    p.meters_per_pixel = scale->Number();
-    CheckPositive(*scale, p.meters_per_pixel);
+    const double value = scale->Number();
+    CheckPositive(*scale, value);
+    p.meters_per_pixel = value;
   }
   if (const auto base = render.Optional("base_px")) p.base_px = base->Vector2();
   if (const auto direction = render.Optional("base_direction_px")) {
@@ -132,6 +133,7 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
   }
   p.distractor_clearance_px = NonNegative(render, "distractor_clearance_px", p.distractor_clearance_px);
   p.write_background = Flag(render, "write_background", p.write_background);
+  p.obstacles_above_arm = Flag(render, "obstacles_above_arm", p.obstacles_above_arm);
   if (const auto marks = render.Optional("marks")) p.marks = ParseMarks(JsonObject(*marks), arm_length_m);
   render.Finish();
   return p;
@@ -139,35 +141,38 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
 
 nlohmann::json RenderToJson(const RenderParameters& p) {
   const MarkingParameters& m = p.marks;
-  return {{"width", p.width_px},
-          {"height", p.height_px},
-          {"fps", p.fps},
-          {"meters_per_pixel", p.meters_per_pixel},
-          {"base_px", {p.base_px.x(), p.base_px.y()}},
-          {"base_direction_px", {p.base_direction_px.x(), p.base_direction_px.y()}},
-          {"seed", p.seed},
-          {"format", p.format},
-          {"supersample", p.supersample},
-          {"textured_background", p.textured_background},
-          {"stones", p.stones},
-          {"skin_texture", p.skin_texture},
-          {"suckers", p.suckers},
-          {"sensor_noise", p.sensor_noise_sigma},
-          {"flicker_amplitude", p.flicker_amplitude},
-          {"flicker_frequency", p.flicker_frequency_hz},
-          {"motion_blur_samples", p.motion_blur_samples},
-          {"motion_blur_exposure", p.motion_blur_exposure},
-          {"distractor", p.distractor},
-          {"distractor_radius_px", p.distractor_radius_px},
-          {"distractor_clearance_px", p.distractor_clearance_px},
-          {"write_background", p.write_background},
-          {"marks",
-           {{"arclengths", m.arclengths_m},
-            {"first", m.first_marker_m},
-            {"spacing", m.marker_spacing_m},
-            {"noise_px", m.noise_px},
-            {"drop_probability", m.drop_probability},
-            {"layout", m.layout}}}};
+  nlohmann::json out = {{"width", p.width_px},
+                        {"height", p.height_px},
+                        {"fps", p.fps},
+                        {"base_direction_px", {p.base_direction_px.x(), p.base_direction_px.y()}},
+                        {"seed", p.seed},
+                        {"format", p.format},
+                        {"supersample", p.supersample},
+                        {"textured_background", p.textured_background},
+                        {"stones", p.stones},
+                        {"skin_texture", p.skin_texture},
+                        {"suckers", p.suckers},
+                        {"sensor_noise", p.sensor_noise_sigma},
+                        {"flicker_amplitude", p.flicker_amplitude},
+                        {"flicker_frequency", p.flicker_frequency_hz},
+                        {"motion_blur_samples", p.motion_blur_samples},
+                        {"motion_blur_exposure", p.motion_blur_exposure},
+                        {"distractor", p.distractor},
+                        {"distractor_radius_px", p.distractor_radius_px},
+                        {"distractor_clearance_px", p.distractor_clearance_px},
+                        {"write_background", p.write_background},
+                        {"marks",
+                         {{"arclengths", m.arclengths_m},
+                          {"first", m.first_marker_m},
+                          {"spacing", m.marker_spacing_m},
+                          {"noise_px", m.noise_px},
+                          {"drop_probability", m.drop_probability},
+                          {"layout", m.layout}}}};
+  // Unset, the camera is chosen from the motion: leaving them out keeps it so when read back.
+  if (p.meters_per_pixel) out["meters_per_pixel"] = *p.meters_per_pixel;
+  if (p.base_px) out["base_px"] = {p.base_px->x(), p.base_px->y()};
+  if (p.obstacles_above_arm) out["obstacles_above_arm"] = true;
+  return out;
 }
 
 std::optional<RenderParameters> ParseRenderSection(const io::ScenarioDocument& scenario, double arm_length_m) {

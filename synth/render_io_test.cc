@@ -25,8 +25,9 @@ TEST(RenderIo, EmptySectionGivesTheDefaults) {
   EXPECT_EQ(p.width_px, 640);
   EXPECT_EQ(p.height_px, 480);
   EXPECT_EQ(p.fps, 30);
-  EXPECT_EQ(p.meters_per_pixel, 0.0005);
-  EXPECT_EQ(p.base_px, defaults.base_px);
+  EXPECT_FALSE(p.meters_per_pixel);  // chosen from the motion.
+  EXPECT_FALSE(p.base_px);
+  EXPECT_FALSE(p.obstacles_above_arm);
   EXPECT_EQ(p.format, "mp4");
   EXPECT_EQ(p.supersample, 4);
   EXPECT_EQ(p.motion_blur_samples, 1);
@@ -42,7 +43,7 @@ TEST(RenderIo, ParsesEveryField) {
     "supersample": 3, "textured_background": false, "stones": 2, "skin_texture": false,
     "suckers": 12, "sensor_noise": 1.5, "flicker_amplitude": 0.05, "flicker_frequency": 0.5,
     "motion_blur_samples": 4, "motion_blur_exposure": 0.8, "distractor": true,
-    "distractor_radius_px": 7, "distractor_clearance_px": 12, "write_background": false,
+    "distractor_radius_px": 7, "distractor_clearance_px": 12, "write_background": false, "obstacles_above_arm": true,
     "marks": {"arclengths": [0.01, 0.05, 0.2], "noise_px": 2, "drop_probability": 0.2,
               "layout": "deeplabcut"}})");
   EXPECT_EQ(p.width_px, 320);
@@ -50,6 +51,7 @@ TEST(RenderIo, ParsesEveryField) {
   EXPECT_EQ(p.fps, 25);
   EXPECT_EQ(p.meters_per_pixel, 0.001);
   EXPECT_EQ(p.base_px, Eigen::Vector2d(10, 200));
+  EXPECT_TRUE(p.obstacles_above_arm);
   EXPECT_EQ(p.base_direction_px, Eigen::Vector2d(0, -2));
   EXPECT_EQ(p.seed, 7u);
   EXPECT_EQ(p.format, "png");
@@ -87,7 +89,24 @@ TEST(RenderIo, RoundTripsThroughJson) {
   EXPECT_EQ(RenderToJson(q), RenderToJson(p));
 }
 
+TEST(RenderIo, TheEchoKeepsAnUnsetCameraUnset) {
+  const nlohmann::json chosen = RenderToJson(Parse("{}"));
+  EXPECT_FALSE(chosen.contains("meters_per_pixel"));
+  EXPECT_FALSE(chosen.contains("base_px"));
+  EXPECT_FALSE(chosen.contains("obstacles_above_arm"));  // false, the default.
+  EXPECT_EQ(RenderToJson(Parse(chosen.dump())), chosen);
+  const std::string given = R"({"meters_per_pixel": 0.0005, "base_px": [80, 300], "obstacles_above_arm": true})";
+  const nlohmann::json echo = RenderToJson(Parse(given));
+  EXPECT_EQ(echo["meters_per_pixel"], 0.0005);
+  EXPECT_EQ(echo["base_px"], nlohmann::json::parse("[80.0, 300.0]"));
+  EXPECT_EQ(echo["obstacles_above_arm"], true);
+  EXPECT_EQ(RenderToJson(Parse(echo.dump())), echo);
+}
+
 TEST(RenderIo, ErrorsNameTheField) {
+  EXPECT_EQ(ErrorOf(R"({"obstacles_above_arm": 1})"),
+            "s.json: render.obstacles_above_arm: expected true or false, got a number");
+  EXPECT_NE(ErrorOf(R"({"meters_per_pixel": 0})").find("render.meters_per_pixel: must be > 0"), std::string::npos);
   EXPECT_EQ(ErrorOf(R"({"fps": -1})"), "s.json: render.fps: must be > 0, got -1");
   EXPECT_EQ(ErrorOf(R"({"width": 0})"), "s.json: render.width: must be > 0, got 0");
   EXPECT_NE(ErrorOf(R"({"format": "avi"})").find("render.format: expected \"mp4\" or \"png\""), std::string::npos);

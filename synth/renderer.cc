@@ -50,6 +50,7 @@ void CheckInputs(const ArmTrajectory& trajectory, const RodParameters& rod, cons
       .Require(render.format == "mp4" || render.format == "png", "format", render.format, "mp4 or png")
       .AtLeast("supersample", render.supersample, 1)
       .AtLeast("motion_blur_samples", render.motion_blur_samples, 1);
+  if (render.meters_per_pixel) OptionsCheck("render").Positive("meters_per_pixel", *render.meters_per_pixel);
 }
 
 // Where the distractor is: a straight drift at constant speed, reflected at
@@ -272,7 +273,7 @@ nlohmann::json TruthFrame(int k, double t_s, const ArmPose& pose, const Camera& 
 nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<double>& times,
                          const std::vector<ArmPose>& poses, const RodParameters& rod, const RenderParameters& render,
                          const Camera& camera, const std::vector<double>& marker_s, const DrawnMarks& marks,
-                         const std::optional<DistractorPath>& distractor) {
+                         const std::optional<DistractorPath>& distractor, const std::vector<Obstacle>& obstacles) {
   nlohmann::json frames = nlohmann::json::array();
   ArmTrajectory filmed;
   filmed.s_m = trajectory.s_m;
@@ -290,31 +291,43 @@ nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<doub
   const BendTrack bend = TrackBend(filmed);
   std::vector<double> radius_m;
   for (double s : trajectory.s_m) radius_m.push_back(rod.RadiusAt(s));
-  return {{"fps", render.fps},
-          {"width", render.width_px},
-          {"height", render.height_px},
-          {"meters_per_pixel", render.meters_per_pixel},
-          {"base_px", {render.base_px.x(), render.base_px.y()}},
-          {"base_direction_px", {render.base_direction_px.x(), render.base_direction_px.y()}},
-          {"arm_length", rod.length_m},
-          {"s", trajectory.s_m},
-          {"radius", radius_m},
-          {"marker_arclengths", marker_s},
-          {"distractor_radius_px", distractor ? nlohmann::json(render.distractor_radius_px) : nlohmann::json(nullptr)},
-          {"frames", std::move(frames)},
-          {"bend", io::BendToJson(bend)},
-          {"bend_note", bend.reason},
-          {"render", RenderToJson(render)}};
+  nlohmann::json truth = {
+      {"fps", render.fps},
+      {"width", render.width_px},
+      {"height", render.height_px},
+      {"meters_per_pixel", camera.meters_per_pixel()},
+      {"base_px", {camera.base_px().x(), camera.base_px().y()}},
+      {"base_direction_px", {render.base_direction_px.x(), render.base_direction_px.y()}},
+      {"arm_length", rod.length_m},
+      {"s", trajectory.s_m},
+      {"radius", radius_m},
+      {"marker_arclengths", marker_s},
+      {"distractor_radius_px", distractor ? nlohmann::json(render.distractor_radius_px) : nlohmann::json(nullptr)},
+      {"frames", std::move(frames)},
+      {"bend", io::BendToJson(bend)},
+      {"bend_note", bend.reason},
+      {"render", RenderToJson(render)}};
+  if (!obstacles.empty()) {
+    // Where the scene's obstacle discs are in the image.
+    nlohmann::json discs = nlohmann::json::array();
+    for (const Obstacle& obstacle : obstacles) {
+      const Eigen::Vector2d center_px = camera.PixelFromLab(obstacle.center_m);
+      discs.push_back({{"center_px", {center_px.x(), center_px.y()}},
+                       {"radius_px", obstacle.radius_m / camera.meters_per_pixel()}});
+    }
+    truth["obstacles_px"] = std::move(discs);
+  }
+  return truth;
 }
 
 // session.json as a person writes it, naming the files written beside it.
 Session SessionFile(const std::string& video, const RodParameters& rod, const RenderParameters& render,
-                    const std::vector<double>& marker_s, const SynthOptions& options) {
+                    const Camera& camera, const std::vector<double>& marker_s, const SynthOptions& options) {
   Session session;
   session.video = video;
   session.fps = render.fps;
-  session.meters_per_pixel = render.meters_per_pixel;
-  session.base_px = render.base_px;
+  session.meters_per_pixel = camera.meters_per_pixel();
+  session.base_px = camera.base_px();
   session.base_direction_px = render.base_direction_px;
   session.arm_length_m = rod.length_m;
   session.markers = "markers.csv";
@@ -385,10 +398,11 @@ void WriteMarksAndBackground(const DrawnMarks& marks, const FrameRenderer& rende
 
 }  // namespace
 
-SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& render,
+SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters& rod, const RenderParameters& requested,
                            const std::string& session_folder, const SynthOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CheckInputs(trajectory, rod, render);
+  CheckInputs(trajectory, rod, requested);
+  const RenderParameters render = FrameMotion(requested, trajectory, rod, options.obstacles);
   const fs::path folder(session_folder);
   fs::create_directories(folder);
   // A folder being re-rendered must not look complete until it is again.
@@ -398,7 +412,7 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   // flicker phase, distractor path, marks, then one noise seed per frame.
   std::mt19937_64 rng(render.seed);
   const std::vector<double> marker_s = render.marks.ArcLengths(rod.length_m);
-  const FrameRenderer renderer(rod, render, marker_s, rng);
+  const FrameRenderer renderer(rod, render, marker_s, rng, options.obstacles);
   const Camera& camera = renderer.camera();
 
   const std::vector<double> times = VideoFrameTimes(trajectory, render.fps);
@@ -415,11 +429,12 @@ SynthSummary RenderSession(const ArmTrajectory& trajectory, const RodParameters&
   summary.files.video = (folder / (render.format == "png" ? kFramesFolder : kVideoFile)).string();
   WriteMarksAndBackground(marks, renderer, render, folder, summary.files);
   summary.files.truth = (folder / "truth.json").string();
-  io::WriteJsonOutput(summary.files.truth, "truth",
-                      TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor),
-                      options.inputs);
+  io::WriteJsonOutput(
+      summary.files.truth, "truth",
+      TruthJson(trajectory, times, poses, rod, render, camera, marker_s, marks, distractor, options.obstacles),
+      options.inputs);
   // session.json last: its presence means the folder is complete.
-  io::WriteSessionFile(folder, SessionFile(filmed.video, rod, render, marker_s, options));
+  io::WriteSessionFile(folder, SessionFile(filmed.video, rod, render, camera, marker_s, options));
   summary.files.session_json = (folder / "session.json").string();
 
   summary.frames = static_cast<int>(times.size());

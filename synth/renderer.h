@@ -64,6 +64,9 @@ struct SynthOptions {
   std::vector<io::InputRecord> inputs;
   // Called after every rendered frame with (frames done, frames total).
   std::function<void(int, int)> progress;
+  // The scene's rigid discs (the scenario's `obstacles`), filmed as stones
+  // under the arm (over it with render.obstacles_above_arm) and shown in background.png.
+  std::vector<Obstacle> obstacles;
 };
 
 struct SynthSummary {
@@ -76,10 +79,23 @@ struct SynthSummary {
   double wall_seconds = 0.0;
 };
 
+// The camera that keeps the whole movement in the picture: `render` with an
+// unset meters_per_pixel and base_px chosen, set ones kept exactly. The box
+// to show is the bounding box, along the image axes, of every frame's
+// centerline and every obstacle disc, widened on each side by 8 % of its
+// larger side and at least by the arm's base radius. Neither set: the scale
+// that fits the box in width_px x height_px, the box centred. Only
+// meters_per_pixel set: the box centred at that scale. Only base_px set: the
+// largest scale (fewest metres per pixel) that fits the box with the lab
+// origin at base_px, as far as a base_px on or beyond the border allows.
+// base_direction_px and the image size are kept.
+RenderParameters FrameMotion(const RenderParameters& render, const ArmTrajectory& trajectory, const RodParameters& rod,
+                             const std::vector<Obstacle>& obstacles = {});
+
 // Renders `trajectory` (from simulation::Simulate, or built by hand) into
 // `session_folder` (created if missing): session.json, video.mp4 or
 // frames/frame_%05d.png, markers.csv, background.png (optional) and
-// truth.json. Every random choice comes from one std::mt19937_64 seeded with
+// truth.json, the camera chosen by FrameMotion. Every random choice comes from one std::mt19937_64 seeded with
 // render.seed, so a seed gives byte-identical PNG frames. The video is
 // written under a temporary name and renamed at the end; session.json is
 // written last. Throws InputError for unusable parameters (e.g. an empty

@@ -211,7 +211,7 @@ TEST(Renderer, MarkErrorMatchesRequestedNoise) {
   const MarkerTable table = io::LoadMarkers(summary.files.markers);
   const std::vector<double> s = render.marks.ArcLengths(rod.length_m);
   ASSERT_EQ(s.size(), 9u);  // 0.02, 0.04, ..., 0.18 m.
-  const Camera camera(render.meters_per_pixel, render.base_px, render.base_direction_px);
+  const Camera camera(*render.meters_per_pixel, *render.base_px, render.base_direction_px);
   double sum_abs = 0, sum_dx = 0, sum_dy = 0;
   for (const Mark& mark : table.marks) {
     const double t = mark.frame / 30.0;
@@ -274,7 +274,7 @@ TEST(Renderer, TruthCenterlinePixelsMapBackToLab) {
   const SynthSummary summary = RenderSession(arm, rod, render, temp.path().string());
   const nlohmann::json truth = ReadJson(summary.files.truth);
   EXPECT_EQ(truth["schema"], "octoarm.truth/1");
-  const Camera camera(render.meters_per_pixel, render.base_px, render.base_direction_px);
+  const Camera camera(*render.meters_per_pixel, *render.base_px, render.base_direction_px);
   const nlohmann::json& frames = truth["frames"];
   ASSERT_EQ(frames.size(), 16u);  // 0 .. 0.5 s at 30 fps.
   double worst_round_trip = 0, worst_interpolation = 0;
@@ -345,8 +345,8 @@ TEST(Renderer, SessionFolderLoadsAndVideoReadsBack) {
     EXPECT_EQ(summary.frames, 16);  // 0.5 s at 30 fps.
     const Session session = io::LoadSession(folder.string());
     EXPECT_EQ(session.fps, 30.0);
-    EXPECT_EQ(session.meters_per_pixel, render.meters_per_pixel);
-    EXPECT_EQ(session.base_px, render.base_px);
+    EXPECT_EQ(session.meters_per_pixel, *render.meters_per_pixel);
+    EXPECT_EQ(session.base_px, *render.base_px);
     EXPECT_DOUBLE_EQ(session.arm_length_m, rod.length_m);
     EXPECT_EQ(session.marker_arclengths_m, render.marks.ArcLengths(rod.length_m));
     ASSERT_TRUE(session.background);
@@ -391,7 +391,7 @@ TEST(Renderer, DistractorKeepsClearOfTheArm) {
     const nlohmann::json& c = frame["centerline_px"];
     for (std::size_t i = 0; i + 1 < c.size(); ++i) {
       const Eigen::Vector2d a(c[i][0], c[i][1]), b(c[i + 1][0], c[i + 1][1]);
-      const double body_px = rod.RadiusAt(arm.s_m[i]) / render.meters_per_pixel;  // the wider end.
+      const double body_px = rod.RadiusAt(arm.s_m[i]) / *render.meters_per_pixel;  // the wider end.
       least_gap = std::min(
           least_gap, std::sqrt(ProjectOntoSegment(d, a, b).squared_distance) - body_px - render.distractor_radius_px);
     }

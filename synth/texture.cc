@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "synth/raster.h"
+
 namespace octoarm::synth {
 namespace {
 
@@ -26,6 +28,7 @@ cv::Mat SmoothNoise(cv::Size size, double cell_px, std::mt19937_64& rng) {
 
 cv::Mat MakeBackground(const RenderParameters& render, std::mt19937_64& rng) {
   const cv::Size size(render.width_px, render.height_px);
+  const double meters_per_pixel = render.meters_per_pixel.value_or(kDefaultMetersPerPixel);
   const cv::Vec3f tank(92, 108, 100);  // BGR, a greenish-grey tank floor.
   cv::Mat bgr(size, CV_32FC3, cv::Scalar(tank[0], tank[1], tank[2]));
   if (!render.textured_background) {
@@ -35,7 +38,7 @@ cv::Mat MakeBackground(const RenderParameters& render, std::mt19937_64& rng) {
   }
   // Blotches at two scales: broad (a fifth of the image) and finer (about 1 cm).
   const cv::Mat broad = SmoothNoise(size, std::max(size.width, size.height) / 5.0, rng);
-  const cv::Mat fine = SmoothNoise(size, std::max(4.0, 0.01 / render.meters_per_pixel), rng);
+  const cv::Mat fine = SmoothNoise(size, std::max(4.0, 0.01 / meters_per_pixel), rng);
   const cv::Mat tint = SmoothNoise(size, std::max(size.width, size.height) / 3.0, rng);
   for (int y = 0; y < size.height; ++y) {
     cv::Vec3f* row = bgr.ptr<cv::Vec3f>(y);
@@ -51,7 +54,7 @@ cv::Mat MakeBackground(const RenderParameters& render, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int k = 0; k < render.stones; ++k) {
     const cv::Point2d center(unit(rng) * size.width, unit(rng) * size.height);
-    const double major_px = (0.004 + 0.011 * unit(rng)) / render.meters_per_pixel;
+    const double major_px = (0.004 + 0.011 * unit(rng)) / meters_per_pixel;
     const double minor_px = major_px * (0.5 + 0.4 * unit(rng));
     const double angle_deg = 180 * unit(rng);
     const double grey = 55 + 100 * unit(rng);
@@ -67,6 +70,58 @@ cv::Mat MakeBackground(const RenderParameters& render, std::mt19937_64& rng) {
                 cv::LINE_AA, kShift);
   }
   return out;
+}
+
+ObstacleImage MakeObstacleImage(const Eigen::Vector2d& center_px, double radius_px, cv::Size image, int supersample,
+                                std::mt19937_64& rng) {
+  ObstacleImage obstacle;
+  const cv::Point corner(static_cast<int>(std::floor(center_px.x() - radius_px)) - 1,
+                         static_cast<int>(std::floor(center_px.y() - radius_px)) - 1);
+  const cv::Point far(static_cast<int>(std::ceil(center_px.x() + radius_px)) + 2,
+                      static_cast<int>(std::ceil(center_px.y() + radius_px)) + 2);
+  obstacle.roi = cv::Rect(corner, far) & cv::Rect(cv::Point(0, 0), image);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double grey = 132 + 28 * unit(rng);
+  const cv::Vec3f colour(static_cast<float>(grey - 5), static_cast<float>(grey), static_cast<float>(grey + 4));
+  // The mottle is drawn over the whole disc, so a disc cut by the border keeps its look.
+  const cv::Size disc(far.x - corner.x, far.y - corner.y);
+  const cv::Mat coarse = SmoothNoise(disc, std::max(3.0, radius_px / 4), rng);
+  const cv::Mat fine = SmoothNoise(disc, std::max(2.0, radius_px / 12), rng);
+  if (obstacle.roi.empty()) return obstacle;
+  const cv::Mat coverage = RasterizeDiscCoverage(center_px, radius_px, obstacle.roi, supersample);
+  coverage.convertTo(obstacle.alpha, CV_32F, 1.0 / 255.0);
+  obstacle.bgr.create(obstacle.roi.size(), CV_32FC3);
+  // Light from the upper left and above the tank (image y points down).
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.45, -0.55, 1.0).normalized();
+  constexpr double kFlatten = 0.7;  // the dome's slope at its rim, relative to a hemisphere.
+  for (int y = 0; y < obstacle.roi.height; ++y) {
+    cv::Vec3f* row = obstacle.bgr.ptr<cv::Vec3f>(y);
+    const int disc_y = obstacle.roi.y + y - corner.y;
+    for (int x = 0; x < obstacle.roi.width; ++x) {
+      const int disc_x = obstacle.roi.x + x - corner.x;
+      Eigen::Vector2d d = (Eigen::Vector2d(obstacle.roi.x + x, obstacle.roi.y + y) - center_px) / radius_px;
+      if (d.norm() > 1) d.normalize();
+      const Eigen::Vector3d normal(kFlatten * d.x(), kFlatten * d.y(),
+                                   std::sqrt(1 - kFlatten * kFlatten * d.squaredNorm()));
+      const double shade = 0.6 + 0.45 * std::max(0.0, normal.dot(light));
+      const double texture = 1.0 + 0.12 * coarse.at<float>(disc_y, disc_x) + 0.06 * fine.at<float>(disc_y, disc_x);
+      row[x] = colour * static_cast<float>(shade * texture);
+    }
+  }
+  return obstacle;
+}
+
+void DrawObstacleImage(const ObstacleImage& obstacle, cv::Mat& canvas, cv::Point origin) {
+  const cv::Rect roi = obstacle.roi & cv::Rect(origin, canvas.size());
+  for (int y = 0; y < roi.height; ++y) {
+    const float* alpha = obstacle.alpha.ptr<float>(roi.y - obstacle.roi.y + y) + (roi.x - obstacle.roi.x);
+    const cv::Vec3f* colour = obstacle.bgr.ptr<cv::Vec3f>(roi.y - obstacle.roi.y + y) + (roi.x - obstacle.roi.x);
+    cv::Vec3f* out = canvas.ptr<cv::Vec3f>(roi.y - origin.y + y) + (roi.x - origin.x);
+    for (int x = 0; x < roi.width; ++x) {
+      if (alpha[x] == 0) continue;
+      out[x] = (1.0f - alpha[x]) * out[x] + alpha[x] * colour[x];
+    }
+  }
 }
 
 std::vector<double> SuckerArcLengths(double arm_length_m, int count, const std::vector<double>& marker_arclengths_m) {

@@ -3,6 +3,7 @@
 // image-fixed; the skin is parametrised by material coordinates (s, w) so it
 // moves with the arm, not with the image.
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <random>
 #include <vector>
@@ -15,6 +16,23 @@ namespace octoarm::synth {
 // The empty tank, BGR CV_8UC3: flat grey, or low-frequency blotches plus
 // `render.stones` stones when render.textured_background.
 cv::Mat MakeBackground(const RenderParameters& render, std::mt19937_64& rng);
+
+// One of the scene's rigid obstacle discs as filmed: its colour and
+// anti-aliased coverage over the image rectangle it touches.
+struct ObstacleImage {
+  cv::Rect roi;   // image pixels, clipped to the image; empty when the disc is out of view.
+  cv::Mat bgr;    // CV_32FC3 colour over roi.
+  cv::Mat alpha;  // CV_32F coverage in [0, 1] over roi (supersample x supersample sub-pixels).
+};
+
+// An opaque grey stone of `radius_px` at `center_px`: mottled at two scales
+// (a quarter and a twelfth of its radius), lit from the image's upper left
+// like a flattened dome, its edge anti-aliased. Its grey and mottle come from `rng`.
+ObstacleImage MakeObstacleImage(const Eigen::Vector2d& center_px, double radius_px, cv::Size image, int supersample,
+                                std::mt19937_64& rng);
+
+// Composites `obstacle` over a CV_32FC3 canvas whose pixel (0, 0) is image pixel `origin`.
+void DrawObstacleImage(const ObstacleImage& obstacle, cv::Mat& canvas, cv::Point origin = {0, 0});
 
 // Arc lengths [m] of the suckers: one at every marker, plus a regular row of
 // `count` (skipping those that would crowd a marker's sucker).
