@@ -15,3 +15,4 @@ octoarm_add_library(NAME synth
 
 octoarm_add_test(NAME synth/renderer_test SRCS renderer_test.cc LINK_LIBS octoarm::synth ${OpenCV_LIBS})
 octoarm_add_test(NAME synth/render_io_test SRCS render_io_test.cc LINK_LIBS octoarm::synth)
+octoarm_add_test(NAME synth/scene_test SRCS scene_test.cc LINK_LIBS octoarm::synth ${OpenCV_LIBS})
