@@ -45,6 +45,7 @@ int SynthMain(int argc, char** argv) {
     synth::SynthOptions options;
     options.simulation = "scenario.json";
     options.inputs = {io::DescribeInput(scenario_path)};
+    options.obstacles = scenario.obstacles;  // part of the scene: filmed, and inside the picture.
     options.progress = [&](int done, int total) {
       progress.Update(fmt::format("synth {}: frame {} / {}", scenario.name, done, total));
     };
