@@ -87,6 +87,28 @@ struct Obstacle {
   double radius_m = 0.0;
 };
 
+// A prescribed motion of the clamped base (a driven clamp), lab frame: the
+// clamp angle and the base position, each a table piecewise linear in time,
+// held at its first value before the first entry and at its last after the
+// last. An empty table prescribes nothing: AngleAt is 0 and PositionAt the
+// origin (the simulator then holds the clamp at initial.base_angle).
+struct BaseMotion {
+  std::vector<Eigen::Vector2d> angle;     // (t [s], angle [rad]), t strictly increasing.
+  std::vector<Eigen::Vector3d> position;  // (t [s], x [m], y [m]), t strictly increasing.
+
+  // Which side of a breakpoint a velocity is taken on: the table segment
+  // that begins at t (kAfter) or the one that ends there (kBefore).
+  enum class Side { kAfter, kBefore };
+
+  double AngleAt(double t_s) const;
+  Eigen::Vector2d PositionAt(double t_s) const;
+  // Slopes of the tables, 0 before the first entry and after the last.
+  double AngularVelocityAt(double t_s, Side side = Side::kAfter) const;
+  Eigen::Vector2d VelocityAt(double t_s, Side side = Side::kAfter) const;
+  // The times of both tables' entries, increasing, each once.
+  std::vector<double> Breakpoints() const;
+};
+
 struct TimeParameters {
   double duration_s = 2.0;          // simulated time.
   double output_interval_s = 0.01;  // one output frame per interval.
@@ -106,6 +128,8 @@ struct Scenario {
   // Required when control is set.
   std::optional<TargetParameters> target;
   InitialState initial;
+  // Unset: the base stays at the origin at initial.base_angle.
+  std::optional<BaseMotion> base_motion;
   std::vector<Obstacle> obstacles;
   TimeParameters time;
   // A scenario file's `render` section (how `octoarm synth` films the arm)

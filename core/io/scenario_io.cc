@@ -133,6 +133,55 @@ InitialState ParseInitial(JsonObject initial, double length_m) {
   return p;
 }
 
+// One table of base_motion: entries [t, values...] of `Rows` numbers, t >= 0
+// and strictly increasing. `layout` names an entry in messages ("[t, angle]").
+template <int Rows>
+std::vector<Eigen::Matrix<double, Rows, 1>> ParseMotionTable(const JsonValue& table, const std::string& layout) {
+  std::vector<Eigen::Matrix<double, Rows, 1>> rows;
+  const std::vector<JsonValue> entries = table.Array();
+  if (entries.empty()) table.Fail("expected at least one entry " + layout + ", got an empty array");
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const JsonValue& entry = entries[k];
+    const std::vector<JsonValue> items = entry.Array();
+    if (items.size() != Rows) entry.Fail("expected " + layout + ", got an array of " + std::to_string(items.size()));
+    Eigen::Matrix<double, Rows, 1> row;
+    for (int i = 0; i < Rows; ++i) row[i] = items[i].Number();
+    if (row[0] < 0) entry.Fail("time must be >= 0, got " + FormatNumber(row[0]));
+    if (!rows.empty() && !(row[0] > rows.back()[0])) {
+      entry.Fail("time must be > " + FormatNumber(rows.back()[0]) + ", the time of entry " + std::to_string(k - 1) +
+                 ", got " + FormatNumber(row[0]));
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// base_motion; the start is checked against `initial` (the lab origin is the
+// base at t = 0, SPEC.md "Lab frame").
+BaseMotion ParseBaseMotion(JsonObject motion, const InitialState& initial) {
+  BaseMotion p;
+  const std::optional<JsonValue> angle = motion.Optional("angle");
+  const std::optional<JsonValue> position = motion.Optional("position");
+  motion.Finish();
+  if (angle) {
+    p.angle = ParseMotionTable<2>(*angle, "[t, angle]");
+    const double start = p.AngleAt(0.0);
+    if (start != initial.base_angle_rad) {
+      angle->Fail("must start at initial.base_angle (" + FormatNumber(initial.base_angle_rad) + "), got " +
+                  FormatNumber(start) + " at t = 0");
+    }
+  }
+  if (position) {
+    p.position = ParseMotionTable<3>(*position, "[t, x, y]");
+    const Eigen::Vector2d start = p.PositionAt(0.0);
+    if (start.x() != 0.0 || start.y() != 0.0) {
+      position->Fail("must start at [0, 0], the lab origin being the base at t = 0, got [" + FormatNumber(start.x()) +
+                     ", " + FormatNumber(start.y()) + "] at t = 0");
+    }
+  }
+  return p;
+}
+
 Obstacle ParseObstacle(JsonObject obstacle) {
   Obstacle p;
   p.center_m = obstacle.Required("center").Vector2();
@@ -238,6 +287,9 @@ Scenario ParseScenario(const nlohmann::json& document, const JsonSource& source)
   if (const auto initial = root.Optional("initial")) {
     scenario.initial = ParseInitial(JsonObject(*initial), scenario.rod.length_m);
   }
+  if (const auto motion = root.Optional("base_motion"); motion && !motion->IsNull()) {
+    scenario.base_motion = ParseBaseMotion(JsonObject(*motion), scenario.initial);
+  }
   std::vector<JsonValue> obstacle_values;
   if (const auto obstacles = root.Optional("obstacles")) {
     obstacle_values = obstacles->Array();
@@ -310,6 +362,19 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
   json curvature = json::array();
   for (const Eigen::Vector2d& pair : scenario.initial.curvature) curvature.push_back(vec(pair));
   out["initial"] = {{"curvature", curvature}, {"base_angle", scenario.initial.base_angle_rad}};
+  if (scenario.base_motion) {
+    json motion = json::object();
+    if (!scenario.base_motion->angle.empty()) {
+      json& angle = motion["angle"] = json::array();
+      for (const Eigen::Vector2d& row : scenario.base_motion->angle) angle.push_back(json::array({row[0], row[1]}));
+    }
+    if (!scenario.base_motion->position.empty()) {
+      json& position = motion["position"] = json::array();
+      for (const Eigen::Vector3d& row : scenario.base_motion->position)
+        position.push_back(json::array({row[0], row[1], row[2]}));
+    }
+    out["base_motion"] = motion;
+  }
   json obstacles = json::array();
   for (const Obstacle& obstacle : scenario.obstacles) {
     obstacles.push_back({{"center", vec(obstacle.center_m)}, {"radius", obstacle.radius_m}});

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
@@ -150,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(
                       R"(s.json: schema: expected "octoarm.scenario/1", got "octoarm.session/1")"},
         MalformedCase{"unknown_top_key", WithField("obstacle", "[]"),
                       "s.json: obstacle: unknown key (known here: schema, name, comment, rod, fluid, control, "
-                      "target, initial, obstacles, time, render)"},
+                      "target, initial, base_motion, obstacles, time, render)"},
         MalformedCase{"unknown_rod_key", WithField("rod", R"({"lenght": 0.2})"),
                       "s.json: rod.lenght: unknown key (known here: length, base_radius, tip_radius, density, "
                       "youngs_modulus, damping, damping_model, elements)"},
@@ -213,8 +214,119 @@ INSTANTIATE_TEST_SUITE_P(
                       WithField("time", R"({"duration": 3600, "output_interval": 1e-6})"),
                       "s.json: time.output_interval: 3600000001 output frames of 101 nodes need about 108361 GiB, "
                       "more than the 8 GiB allowed: raise time.output_interval or shorten time.duration"},
+        MalformedCase{"base_motion_not_object", WithField("base_motion", "[]"),
+                      "s.json: base_motion: expected an object, got an array"},
+        MalformedCase{"base_motion_unknown_key", WithField("base_motion", R"({"angles": [[0, 0]]})"),
+                      "s.json: base_motion.angles: unknown key (known here: angle, position)"},
+        MalformedCase{"base_angle_not_array", WithField("base_motion", R"({"angle": 0.1})"),
+                      "s.json: base_motion.angle: expected an array, got a number"},
+        MalformedCase{"base_angle_empty", WithField("base_motion", R"({"angle": []})"),
+                      "s.json: base_motion.angle: expected at least one entry [t, angle], got an empty array"},
+        MalformedCase{"base_angle_entry_not_array", WithField("base_motion", R"({"angle": [[0, 0], 1]})"),
+                      "s.json: base_motion.angle[1]: expected an array, got a number"},
+        MalformedCase{"base_angle_arity", WithField("base_motion", R"({"angle": [[0, 0], [1, 0.1, 0]]})"),
+                      "s.json: base_motion.angle[1]: expected [t, angle], got an array of 3"},
+        MalformedCase{"base_position_arity", WithField("base_motion", R"({"position": [[0, 0, 0], [1, 0.1]]})"),
+                      "s.json: base_motion.position[1]: expected [t, x, y], got an array of 2"},
+        MalformedCase{"base_angle_negative_time", WithField("base_motion", R"({"angle": [[-0.5, 0], [1, 0.1]]})"),
+                      "s.json: base_motion.angle[0]: time must be >= 0, got -0.5"},
+        MalformedCase{"base_position_negative_time",
+                      WithField("base_motion", R"({"position": [[-1, 0, 0], [1, 0.1, 0]]})"),
+                      "s.json: base_motion.position[0]: time must be >= 0, got -1"},
+        MalformedCase{"base_angle_time_repeated",
+                      WithField("base_motion", R"({"angle": [[0, 0], [0.5, 0.1], [0.5, 0.2]]})"),
+                      "s.json: base_motion.angle[2]: time must be > 0.5, the time of entry 1, got 0.5"},
+        MalformedCase{"base_position_time_decreasing",
+                      WithField("base_motion", R"({"position": [[0, 0, 0], [1, 0.1, 0], [0.8, 0, 0]]})"),
+                      "s.json: base_motion.position[2]: time must be > 1, the time of entry 1, got 0.8"},
+        MalformedCase{"base_position_not_a_number",
+                      WithField("base_motion", R"({"position": [[0, 0, 0], [1, "x", 0]]})"),
+                      "s.json: base_motion.position[1][1]: expected a number, got a string"},
+        MalformedCase{"base_angle_off_initial", WithField("base_motion", R"({"angle": [[0, 0.1], [1, 0.3]]})"),
+                      "s.json: base_motion.angle: must start at initial.base_angle (0), got 0.1 at t = 0"},
+        MalformedCase{"base_angle_held_off_initial", WithField("base_motion", R"({"angle": [[0.5, 0.2], [1, 0.3]]})"),
+                      "s.json: base_motion.angle: must start at initial.base_angle (0), got 0.2 at t = 0"},
+        MalformedCase{"base_position_off_origin",
+                      WithField("base_motion", R"({"position": [[0, 0.01, 0], [1, 0.02, 0]]})"),
+                      "s.json: base_motion.position: must start at [0, 0], the lab origin being the base at t = 0, "
+                      "got [0.01, 0] at t = 0"},
         MalformedCase{"root_not_object", "[1, 2]", "s.json: expected an object, got an array"}),
     [](const ::testing::TestParamInfo<MalformedCase>& info) { return std::string(info.param.label); });
+
+TEST(ScenarioIo, BaseMotionIsOptionalAndReadAsGiven) {
+  EXPECT_FALSE(Parse(kSpecExample).base_motion);
+  EXPECT_FALSE(Parse(WithField("base_motion", "null")).base_motion);
+  const Scenario empty = Parse(WithField("base_motion", "{}"));
+  ASSERT_TRUE(empty.base_motion);
+  EXPECT_TRUE(empty.base_motion->angle.empty());
+  EXPECT_TRUE(empty.base_motion->position.empty());
+
+  nlohmann::json document = nlohmann::json::parse(kSpecExample);
+  document["initial"]["base_angle"] = 0.3;
+  document["base_motion"] = nlohmann::json::parse(R"({"angle": [[0, 0.3], [1, 0.5], [2.5, 0.5]],
+                                                       "position": [[0.5, 0, 0], [1.5, 0.02, -0.01]]})");
+  const Scenario s = ParseScenario(document, JsonSource{"s.json", {}});
+  ASSERT_TRUE(s.base_motion);
+  ASSERT_EQ(s.base_motion->angle.size(), 3u);
+  EXPECT_EQ(s.base_motion->angle[1], Eigen::Vector2d(1, 0.5));
+  ASSERT_EQ(s.base_motion->position.size(), 2u);
+  EXPECT_EQ(s.base_motion->position[1], Eigen::Vector3d(1.5, 0.02, -0.01));
+  // Written back in the file layout, and read back to the same scenario.
+  const nlohmann::json resolved = ScenarioToJson(s);
+  EXPECT_EQ(resolved["base_motion"], document["base_motion"]);
+  EXPECT_EQ(ScenarioToJson(ParseScenario(resolved, JsonSource{"resolved.json", {}})), resolved);
+  // Without base_motion the resolved scenario has no such field.
+  EXPECT_FALSE(ScenarioToJson(Parse(kSpecExample)).contains("base_motion"));
+}
+
+// JSON text has no NaN or infinity (nlohmann refuses 1e999); an in-memory
+// document can hold them.
+TEST(ScenarioIo, BaseMotionNumbersMustBeFinite) {
+  nlohmann::json document = nlohmann::json::parse(kSpecExample);
+  document["base_motion"]["angle"] = {{0.0, 0.0}, {1.0, std::numeric_limits<double>::infinity()}};
+  EXPECT_EQ(octoarm::testing::InputErrorOf([&] {
+              ParseScenario(document, JsonSource{"s.json", {}});
+            }),
+            "s.json: base_motion.angle[1][1]: expected a finite number");
+  document["base_motion"].erase("angle");
+  document["base_motion"]["position"] = {{0.0, 0.0, 0.0}, {std::nan(""), 0.1, 0.0}};
+  EXPECT_EQ(octoarm::testing::InputErrorOf([&] {
+              ParseScenario(document, JsonSource{"s.json", {}});
+            }),
+            "s.json: base_motion.position[1][0]: expected a finite number");
+}
+
+TEST(BaseMotion, TablesArePiecewiseLinearAndHeldBeyondEnds) {
+  BaseMotion motion;
+  motion.angle = {{0.0, 0.0}, {1.0, 0.4}, {3.0, 0.0}};
+  motion.position = {{0.5, 0.0, 0.0}, {1.5, 0.1, -0.2}};
+  EXPECT_DOUBLE_EQ(motion.AngleAt(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(motion.AngleAt(0.25), 0.1);
+  EXPECT_EQ(motion.AngleAt(1.0), 0.4);  // an entry's value exactly at its time.
+  EXPECT_DOUBLE_EQ(motion.AngleAt(2.0), 0.2);
+  EXPECT_DOUBLE_EQ(motion.AngleAt(9.0), 0.0);
+  EXPECT_EQ(motion.PositionAt(0.0), Eigen::Vector2d(0, 0));
+  EXPECT_TRUE(motion.PositionAt(1.0).isApprox(Eigen::Vector2d(0.05, -0.1)));
+  EXPECT_EQ(motion.PositionAt(1.5), Eigen::Vector2d(0.1, -0.2));
+  EXPECT_EQ(motion.PositionAt(7.0), Eigen::Vector2d(0.1, -0.2));
+  // Slopes: the segment beginning at t, or with kBefore the one ending there; 0 outside the table.
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(0.0), 0.4);
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(1.0), -0.2);
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(1.0, BaseMotion::Side::kBefore), 0.4);
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(0.0, BaseMotion::Side::kBefore), 0.0);
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(3.0), 0.0);
+  EXPECT_DOUBLE_EQ(motion.AngularVelocityAt(3.0, BaseMotion::Side::kBefore), -0.2);
+  EXPECT_EQ(motion.VelocityAt(0.2), Eigen::Vector2d(0, 0));
+  EXPECT_TRUE(motion.VelocityAt(0.5).isApprox(Eigen::Vector2d(0.1, -0.2)));
+  EXPECT_EQ(motion.VelocityAt(1.5), Eigen::Vector2d(0, 0));
+  EXPECT_EQ(motion.Breakpoints(), (std::vector<double>{0.0, 0.5, 1.0, 1.5, 3.0}));
+  // Empty tables prescribe nothing.
+  const BaseMotion none;
+  EXPECT_EQ(none.AngleAt(1.0), 0.0);
+  EXPECT_EQ(none.PositionAt(1.0), Eigen::Vector2d(0, 0));
+  EXPECT_EQ(none.VelocityAt(1.0), Eigen::Vector2d(0, 0));
+  EXPECT_TRUE(none.Breakpoints().empty());
+}
 
 TEST(ScenarioIo, FileErrorsNameTheFile) {
   octoarm::testing::TempDir dir;
@@ -267,6 +379,17 @@ TEST(ScenarioIo, OverridesReplaceFieldsAndAreValidated) {
 
   const Scenario passive = LoadScenario(file, {ParseOverride("control=null")});
   EXPECT_FALSE(passive.control);
+
+  const Scenario driven = LoadScenario(file, {ParseOverride("base_motion.angle=[[0,0],[1,0.4]]")});
+  ASSERT_TRUE(driven.base_motion);
+  ASSERT_EQ(driven.base_motion->angle.size(), 2u);
+  EXPECT_EQ(driven.base_motion->angle[1], Eigen::Vector2d(1, 0.4));
+  EXPECT_TRUE(driven.base_motion->position.empty());
+  const Scenario moved =
+      LoadScenario(file, {ParseOverride("base_motion.position=[[0,0,0],[2,0.1,0.1]]"),
+                          ParseOverride("base_motion.angle=[[0,0.2]]"), ParseOverride("initial.base_angle=0.2")});
+  EXPECT_EQ(moved.base_motion->position[1], Eigen::Vector3d(2, 0.1, 0.1));
+  EXPECT_EQ(moved.base_motion->angle[0], Eigen::Vector2d(0, 0.2));
 }
 
 TEST(ScenarioIo, OverrideErrorsNameTheOption) {
@@ -288,6 +411,10 @@ TEST(ScenarioIo, OverrideErrorsNameTheOption) {
   EXPECT_EQ(error_of("obstacles[3].radius=1"), "--set obstacles[3].radius: obstacles has no element 3");
   EXPECT_EQ(error_of("rod.length"), "--set rod.length: expected key.path=value");
   EXPECT_EQ(error_of("name.first=1"), "--set name.first: name is not an object");
+  EXPECT_EQ(error_of("base_motion.angle=[[0,0],[0,1]]"),
+            "--set base_motion.angle[1]: time must be > 0, the time of entry 0, got 0");
+  EXPECT_EQ(error_of("base_motion.angle=[[0,0.1]]"),
+            "--set base_motion.angle: must start at initial.base_angle (0), got 0.1 at t = 0");
 }
 
 TEST(InitialState, CurvatureIsPiecewiseLinearAndHeldBeyondEnds) {
