@@ -11,7 +11,7 @@ octoarm_add_library(NAME simulation
   PUBLIC_LINK_LIBS octoarm::core)
 
 # One test executable per file: simulation/<name>.
-foreach(test_name bend_shape_test cantilever_test cases_test chain_solver_test convergence_test divergence_test
+foreach(test_name base_motion_test bend_shape_test cantilever_test cases_test chain_solver_test convergence_test divergence_test
                   equilibrium_test rod_model_test settling_test step_control_test)
   octoarm_add_test(NAME simulation/${test_name} SRCS ${test_name}.cc LINK_LIBS octoarm::simulation octoarm::analysis)
 endforeach()

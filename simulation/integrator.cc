@@ -37,7 +37,18 @@ bool TrBdf2Integrator::Initialize(double t_s, const Eigen::VectorXd& q, const Ei
   t_s_ = t_s;
   q_ = q;
   v_ = v;
-  Evaluate(model_, q_, v_, t_s_, &eval_);
+  base_velocity_ = model_.BaseAt(t_s).velocity_m_per_s;
+  return ComputeAcceleration();
+}
+
+BaseState TrBdf2Integrator::BaseAt(double t_s) const {
+  BaseState base = model_.BaseAt(t_s);
+  base.velocity_m_per_s = base_velocity_;
+  return base;
+}
+
+bool TrBdf2Integrator::ComputeAcceleration() {
+  Evaluate(model_, BaseAt(t_s_), q_, v_, t_s_, &eval_);
   // a = M^{-1} Phi with Phi = J^T (F - m r_tt^centripetal) + G.
   const int n = model_.n;
   for (int i = 0; i <= n; ++i) {
@@ -48,6 +59,26 @@ bool TrBdf2Integrator::Initialize(double t_s, const Eigen::VectorXd& q, const Ei
   t_off_.setZero();
   if (!solver_.Solve(chain_, weight_, t_diagonal_, t_off_, node_rhs_, eval_.torque_n_m, &a_)) return false;
   return AllFinite(a_);
+}
+
+bool TrBdf2Integrator::ChangeBaseVelocity(const Eigen::Vector2d& velocity) {
+  // M dv = -J^T m du: the node momenta m (u + J v) change only by what the
+  // constraint forces transmit from the clamp.
+  const Eigen::Vector2d du = velocity - base_velocity_;
+  ComputeKinematics(model_, BaseAt(t_s_), q_, v_, &eval_);
+  const int n = model_.n;
+  for (int i = 0; i <= n; ++i) {
+    weight_[i] = model_.node_mass_kg[i] * Eigen::Matrix2d::Identity();
+    node_rhs_.col(i) = -model_.node_mass_kg[i] * du;
+  }
+  for (int j = 0; j < n; ++j) t_diagonal_[j] = model_.element_inertia_kg_m2[j];
+  t_off_.setZero();
+  element_rhs_.setZero();
+  if (!solver_.Solve(chain_, weight_, t_diagonal_, t_off_, node_rhs_, element_rhs_, &delta_)) return false;
+  if (!AllFinite(delta_)) return false;
+  v_ += delta_;
+  base_velocity_ = velocity;
+  return ComputeAcceleration();
 }
 
 void TrBdf2Integrator::AssembleMatrix(double hd) {
@@ -78,7 +109,7 @@ bool TrBdf2Integrator::SolveStage(double t_stage, double hd, const Eigen::Vector
   for (int iter = 0; iter < settings_.max_newton_iterations; ++iter) {
     ++newton_iterations_;
     *q = zq + hd * *v;
-    Evaluate(model_, *q, *v, t_stage, &eval_);
+    Evaluate(model_, BaseAt(t_stage), *q, *v, t_stage, &eval_);
     // Residual R = M(q) (v - z_v) - hd Phi(q, v), split into node and element parts.
     dv_ = *v - zv;
     ApplyJacobian(chain_, dv_, &y_);
@@ -139,6 +170,10 @@ double TrBdf2Integrator::EstimateError(double dt_s) {
 
 StepStatus TrBdf2Integrator::Attempt(double dt_s, bool estimate_error) {
   newton_iterations_ = 0;
+  if (!model_.base_motion.position.empty()) {
+    const Eigen::Vector2d velocity = model_.base_motion.VelocityAt(t_s_ + 0.5 * dt_s);
+    if (velocity != base_velocity_ && !ChangeBaseVelocity(velocity)) return StepStatus::kNonFinite;
+  }
   trial_dt_s_ = dt_s;
   const double hd = kD * dt_s;
   // Stage 1, trapezoidal rule to t + gamma dt.

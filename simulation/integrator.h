@@ -14,6 +14,14 @@
 // structure J^T W J + T, so every iteration costs O(n) (chain_solver.h).
 // The local error estimate is the classical third-difference estimate,
 // filtered by the same matrix so stiff components do not shrink the step.
+//
+// A prescribed base (RodModel::base_motion) moves with the velocity of the
+// table segment a step lies in; the caller ends steps at the tables'
+// breakpoints. Where the base velocity changes (a kink of the position
+// table) the clamp's impulse changes theta_t so that the generalised
+// momentum J^T m (u + J theta_t) + I theta_t stays what it was (u the base
+// velocity): the limit of a base that changes its velocity quickly but
+// smoothly, during which only the clamp's force is large.
 
 #include <Eigen/Core>
 
@@ -34,13 +42,17 @@ class TrBdf2Integrator {
  public:
   TrBdf2Integrator(const RodModel& model, const IntegratorSettings& settings);
 
-  // Sets the state at time t and evaluates the acceleration there.
+  // Sets the state at time t, the base moving with the velocity of the
+  // segment beginning at t, and evaluates the acceleration there.
   // Returns false if the initial acceleration cannot be computed (non-finite).
   bool Initialize(double t_s, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   // Attempts one step of size dt. On kAccepted the state advances when
   // `commit` (fixed steps) or when the caller calls Commit() after looking at
-  // error_ratio() (adaptive steps). Nothing changes otherwise.
+  // error_ratio() (adaptive steps). Nothing changes otherwise, except that a
+  // step whose base velocity (at its midpoint) differs from the state's
+  // first applies the clamp's impulse at t: that change of the state at t
+  // stays whether or not the step is accepted.
   StepStatus Attempt(double dt_s, bool estimate_error);
   void Commit();
 
@@ -51,8 +63,17 @@ class TrBdf2Integrator {
   double t_s() const { return t_s_; }
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& v() const { return v_; }
+  // The base at the current time, moving with the velocity the state has
+  // been integrated with.
+  BaseState base() const { return BaseAt(t_s_); }
 
  private:
+  // The base at t with the current base velocity.
+  BaseState BaseAt(double t_s) const;
+  // a = M^{-1} Phi at the current state; false when not finite.
+  bool ComputeAcceleration();
+  // The clamp's impulse for a change of the base velocity to `velocity`.
+  bool ChangeBaseVelocity(const Eigen::Vector2d& velocity);
   // Solves one implicit stage; v holds the predictor on entry.
   bool SolveStage(double t_stage, double hd, const Eigen::VectorXd& zq, const Eigen::VectorXd& zv, Eigen::VectorXd* v,
                   Eigen::VectorXd* q);
@@ -68,6 +89,7 @@ class TrBdf2Integrator {
 
   double t_s_ = 0.0;
   Eigen::VectorXd q_, v_, a_;  // committed state and its acceleration.
+  Eigen::Vector2d base_velocity_ = Eigen::Vector2d::Zero();
   // Trial step.
   double trial_dt_s_ = 0.0;
   Eigen::VectorXd q_g_, v_g_, a_g_, q_new_, v_new_, a_new_;

@@ -84,6 +84,10 @@ RodModel RodModel::FromScenario(const Scenario& scenario) {
   m.length_m = rod.length_m;
   m.h_m = rod.length_m / m.n;
   m.base_angle_rad = scenario.initial.base_angle_rad;
+  if (scenario.base_motion) {
+    m.base_motion = *scenario.base_motion;
+    m.base_breakpoints_s = m.base_motion.Breakpoints();
+  }
   m.fluid = scenario.fluid;
   m.control = scenario.control;
   m.target = scenario.target;
@@ -144,10 +148,11 @@ Eigen::VectorXd RodModel::InitialAngles(const InitialState& initial) const {
   return q;
 }
 
-std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip, double last_kappa_per_m) {
+std::vector<double> NodeAngles(const RodModel& model, double base_angle_rad, const Eigen::VectorXd& q, NodeTip tip,
+                               double last_kappa_per_m) {
   std::vector<double> theta(model.n + 1);
   ElementsToNodes(
-      model, model.base_angle_rad, [&](int j) { return q[j]; }, tip, last_kappa_per_m,
+      model, base_angle_rad, [&](int j) { return q[j]; }, tip, last_kappa_per_m,
       [&](int i, double angle) { theta[i] = angle; });
   return theta;
 }
@@ -170,11 +175,14 @@ void RodEval::Resize(int n) {
   node_stiffness_jacobian.assign(n + 1, Eigen::Matrix2d::Zero());
 }
 
-void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, RodEval* e) {
+void ComputeKinematics(const RodModel& model, const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       RodEval* e) {
   const int n = model.n;
   const double h = model.h_m;
-  e->position_m.col(0).setZero();
-  e->velocity_m_per_s.col(0).setZero();
+  // The base moves with piecewise-constant velocity (the tables are linear
+  // between breakpoints, where steps end): no acceleration term of its own.
+  e->position_m.col(0) = base.position_m;
+  e->velocity_m_per_s.col(0) = base.velocity_m_per_s;
   e->centripetal_m_per_s2.col(0).setZero();
   for (int j = 0; j < n; ++j) {
     const double c = std::cos(q[j]), s = std::sin(q[j]);
@@ -190,13 +198,13 @@ void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Ei
     e->centripetal_m_per_s2(1, j + 1) = e->centripetal_m_per_s2(1, j) - h * s * w2;
   }
   ElementsToNodes(
-      model, Eigen::Vector2d(std::cos(model.base_angle_rad), std::sin(model.base_angle_rad)),
+      model, Eigen::Vector2d(std::cos(base.angle_rad), std::sin(base.angle_rad)),
       [&](int j) { return Eigen::Vector2d(e->cos_theta[j], e->sin_theta[j]); }, NodeTip::kLastElement, 0.0,
       [&](int i, const Eigen::Vector2d& t) { e->tangent.col(i) = t; });
 
   // Discrete curvature at the couple points; the tip (entry n) has none.
   for (int k = 0; k < n; ++k) {
-    const double prev = k == 0 ? model.base_angle_rad : q[k - 1];
+    const double prev = k == 0 ? base.angle_rad : q[k - 1];
     e->kappa_per_m[k] = (q[k] - prev) / model.couple_length_m[k];
   }
   e->kappa_per_m[n] = 0.0;
@@ -325,8 +333,9 @@ void ComputeForces(const RodModel& model, const Eigen::VectorXd& v, RodEval* e) 
   ComputeContacts(model, e);
 }
 
-void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s, RodEval* eval) {
-  ComputeKinematics(model, q, v, eval);
+void Evaluate(const RodModel& model, const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+              double t_s, RodEval* eval) {
+  ComputeKinematics(model, base, q, v, eval);
   ComputeControl(model, t_s, eval);
   ComputeForces(model, v, eval);
 }

@@ -14,6 +14,8 @@
 //                              couple (m(L) = 0, eq. 3).
 // Positions follow by cumulative sums, r_{i+1} = r_i + h (cos theta_i,
 // sin theta_i), so inextensibility and unshearability hold by construction.
+// The sums start at the base, r_0, which is the origin at rest unless the
+// scenario prescribes a base motion (BaseState).
 
 #include <Eigen/Core>
 #include <optional>
@@ -23,13 +25,26 @@
 
 namespace octoarm::simulation {
 
+// The clamp at one instant: node 0 and the angle the first element is bent
+// against (the couple point k = 0). Node velocities are node 0's velocity
+// plus the rotation of the elements; node 0 has no mass.
+struct BaseState {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_m_per_s = Eigen::Vector2d::Zero();
+  double angle_rad = 0.0;
+};
+
 // Everything about the discretised arm and its surroundings that does not
 // change during a run.
 struct RodModel {
   int n = 0;                    // number of elements.
   double length_m = 0.0;        // L0.
   double h_m = 0.0;             // element length L0 / n.
-  double base_angle_rad = 0.0;  // clamp angle theta(0).
+  double base_angle_rad = 0.0;  // clamp angle theta(0) at t = 0 (initial.base_angle).
+  // The prescribed base (Scenario::base_motion); empty tables: the base
+  // stays at the origin and the clamp at base_angle_rad.
+  BaseMotion base_motion;
+  std::vector<double> base_breakpoints_s;  // the tables' times, increasing.
 
   // Per node (n + 1 entries; entry 0 belongs to the clamped base and is unused
   // by the dynamics).
@@ -68,6 +83,14 @@ struct RodModel {
   // Element angles of the initial state: theta_j = theta_b + integral of
   // initial kappa from 0 to the element centre (j + 1/2) h.
   Eigen::VectorXd InitialAngles(const InitialState& initial) const;
+
+  // The prescribed clamp angle at t.
+  double BaseAngleAt(double t_s) const { return base_motion.angle.empty() ? base_angle_rad : base_motion.AngleAt(t_s); }
+  // The base at t; its velocity that of the position table's segment on
+  // `side` of t.
+  BaseState BaseAt(double t_s, BaseMotion::Side side = BaseMotion::Side::kAfter) const {
+    return {base_motion.PositionAt(t_s), base_motion.VelocityAt(t_s, side), BaseAngleAt(t_s)};
+  }
 };
 
 // One evaluation of kinematics, sensing, control and forces at (q, v, t).
@@ -116,19 +139,23 @@ enum class NodeTip {
   kHalfElementTurn,
 };
 
-// Tangent angles at the n + 1 nodes from the element angles q; the tip by
-// `tip`, with `last_kappa_per_m` = kappa_{n-1} for kHalfElementTurn.
-// ComputeKinematics gives the unit tangents by the same rule (kLastElement).
-std::vector<double> NodeAngles(const RodModel& model, const Eigen::VectorXd& q, NodeTip tip,
+// Tangent angles at the n + 1 nodes from the element angles q, the clamp
+// at `base_angle_rad`; the tip by `tip`, with `last_kappa_per_m` =
+// kappa_{n-1} for kHalfElementTurn. ComputeKinematics gives the unit
+// tangents by the same rule (kLastElement).
+std::vector<double> NodeAngles(const RodModel& model, double base_angle_rad, const Eigen::VectorXd& q, NodeTip tip,
                                double last_kappa_per_m = 0.0);
 
-// Stages of one evaluation, in the order of MuJoCo's step: kinematics, then
-// the controller (which sees same-stage positions), then the forces.
-void ComputeKinematics(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, RodEval* eval);
+// Stages of one evaluation, in the order of MuJoCo's step: kinematics (from
+// the base), then the controller (which sees same-stage positions), then the
+// forces.
+void ComputeKinematics(const RodModel& model, const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                       RodEval* eval);
 void ComputeControl(const RodModel& model, double t_s, RodEval* eval);
 void ComputeForces(const RodModel& model, const Eigen::VectorXd& v, RodEval* eval);
 // All three stages.
-void Evaluate(const RodModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t_s, RodEval* eval);
+void Evaluate(const RodModel& model, const BaseState& base, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+              double t_s, RodEval* eval);
 
 // Mechanical energy of the discrete rod: kinetic (nodes and element rotation)
 // and elastic (sum of EI kappa^2 l / 2). Needs ComputeKinematics first.

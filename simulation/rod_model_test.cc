@@ -24,7 +24,7 @@ TEST(NodeAngles, ClampAtTheBaseMeanInsideAndTheTipByItsRule) {
   const RodModel model = FourElements();
   Eigen::VectorXd q(4);
   q << 0.2, 0.4, 0.7, 1.5;
-  const std::vector<double> last = NodeAngles(model, q, NodeTip::kLastElement);
+  const std::vector<double> last = NodeAngles(model, model.base_angle_rad, q, NodeTip::kLastElement);
   ASSERT_EQ(last.size(), 5u);
   EXPECT_EQ(last[0], 0.1);
   EXPECT_DOUBLE_EQ(last[1], 0.3);
@@ -33,7 +33,7 @@ TEST(NodeAngles, ClampAtTheBaseMeanInsideAndTheTipByItsRule) {
   EXPECT_EQ(last[4], 1.5);
   // kappa falling linearly from 8 1/m to 0 over the last half element of
   // h = 0.05 m turns the tangent by h kappa / 8 = 0.05 rad.
-  const std::vector<double> turned = NodeAngles(model, q, NodeTip::kHalfElementTurn, 8.0);
+  const std::vector<double> turned = NodeAngles(model, model.base_angle_rad, q, NodeTip::kHalfElementTurn, 8.0);
   EXPECT_DOUBLE_EQ(turned[4], 1.55);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(turned[i], last[i]);
 }
@@ -44,8 +44,8 @@ TEST(NodeAngles, KinematicsTangentsAreTheirUnitVectorsWithTheLastElementAtTheTip
   q << 0.2, -0.4, 2.0, 3.0;
   RodEval eval;
   eval.Resize(model.n);
-  ComputeKinematics(model, q, Eigen::VectorXd::Zero(4), &eval);
-  const std::vector<double> theta = NodeAngles(model, q, NodeTip::kLastElement);
+  ComputeKinematics(model, model.BaseAt(0.0), q, Eigen::VectorXd::Zero(4), &eval);
+  const std::vector<double> theta = NodeAngles(model, model.base_angle_rad, q, NodeTip::kLastElement);
   for (int i = 0; i <= model.n; ++i) {
     EXPECT_NEAR(eval.tangent(0, i), std::cos(theta[i]), 1e-15) << "node " << i;
     EXPECT_NEAR(eval.tangent(1, i), std::sin(theta[i]), 1e-15) << "node " << i;

@@ -38,10 +38,11 @@ void CheckScenario(const Scenario& s) {
     throw InputError(where, "control.indicator_width must be non-negative");
 }
 
-// One output frame from the state (q, v) at time t; `eval` is scratch.
-ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                   bool with_control, RodEval* eval) {
-  ComputeKinematics(model, q, v, eval);
+// One output frame from the state (q, v) at time t, the base at `base`;
+// `eval` is scratch.
+ArmFrame MakeFrame(const RodModel& model, const BaseState& base, double t_s, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& v, bool with_control, RodEval* eval) {
+  ComputeKinematics(model, base, q, v, eval);
   ComputeControl(model, t_s, eval);
   const int n = model.n;
   ArmFrame f;
@@ -56,7 +57,7 @@ ArmFrame MakeFrame(const RodModel& model, double t_s, const Eigen::VectorXd& q, 
     f.vx_m_per_s[i] = eval->velocity_m_per_s(0, i);
     f.vy_m_per_s[i] = eval->velocity_m_per_s(1, i);
   }
-  f.theta_rad = NodeAngles(model, q, NodeTip::kHalfElementTurn, eval->kappa_per_m[n - 1]);
+  f.theta_rad = NodeAngles(model, base.angle_rad, q, NodeTip::kHalfElementTurn, eval->kappa_per_m[n - 1]);
   // Node k is couple point k (k = 0 the clamp cell's value); kappa(L) = 0.
   f.kappa_per_m.assign(eval->kappa_per_m.data(), eval->kappa_per_m.data() + n + 1);
   if (with_control) f.u.assign(eval->u_n_m.data(), eval->u_n_m.data() + n + 1);
@@ -90,9 +91,13 @@ class TimeLoop {
 
   const TrBdf2Integrator& integrator() const { return integrator_; }
 
-  // The output frame of the state (q, v) at t_s.
-  ArmFrame Frame(double t_s, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-    return MakeFrame(model_, t_s, q, v, with_control_, &scratch_);
+  // The output frame of the state (q, v) at t_s, the base moving at
+  // `base_velocity` (the velocity the state was integrated with: at a kink
+  // of the base's path, the one it arrived with).
+  ArmFrame Frame(double t_s, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::Vector2d& base_velocity) {
+    BaseState base = model_.BaseAt(t_s);
+    base.velocity_m_per_s = base_velocity;
+    return MakeFrame(model_, base, t_s, q, v, with_control_, &scratch_);
   }
 
   // Sets the initial state; false (the run diverged) when it is not finite.
@@ -103,9 +108,13 @@ class TimeLoop {
   }
 
   // Integrates up to the output time t_out_s; false when the run diverged on the way.
+  // Steps also end at the base tables' breakpoints.
   bool AdvanceTo(double t_out_s) {
-    while (t_out_s - integrator_.t_s() > 1e-12 * interval_s_) {
-      if (!AttemptStep(NextTrialStep(t_out_s - integrator_.t_s(), dt_s_, adaptive_))) return false;
+    const double epsilon_s = 1e-12 * interval_s_;
+    while (t_out_s - integrator_.t_s() > epsilon_s) {
+      const double t_s = integrator_.t_s();
+      const double stop_s = NextStop(t_s, t_out_s, model_.base_breakpoints_s, epsilon_s);
+      if (!AttemptStep(NextTrialStep(stop_s - t_s, dt_s_, adaptive_))) return false;
       ReportProgress(false);
     }
     return true;
@@ -118,7 +127,7 @@ class TimeLoop {
     summary_.final_s_bar_m = last.s_bar_m;
     if (last.has_target) {
       double distance = 0.0;
-      ComputeKinematics(model_, integrator_.q(), integrator_.v(), &scratch_);
+      ComputeKinematics(model_, integrator_.base(), integrator_.q(), integrator_.v(), &scratch_);
       ClosestArcLength(scratch_.position_m, model_.h_m, last.target_m, &distance);
       summary_.final_distance_to_target_m = distance;
       summary_.reached = TouchesTarget(rod_, distance, summary_.final_s_bar_m);
@@ -171,7 +180,7 @@ class TimeLoop {
   // evaluation); false on a contact blow-up.
   bool CheckContact() {
     if (model_.obstacles.empty()) return true;
-    ComputeKinematics(model_, integrator_.q(), integrator_.v(), &scratch_);
+    ComputeKinematics(model_, integrator_.base(), integrator_.q(), integrator_.v(), &scratch_);
     ComputeForces(model_, integrator_.v(), &scratch_);
     const double ratio = scratch_.max_penetration_ratio;
     summary_.max_penetration_ratio = std::max(summary_.max_penetration_ratio, ratio);
@@ -271,13 +280,19 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
 
   TimeLoop loop(model, scenario, options, wall_start, &result.summary);
   const Eigen::VectorXd q0 = model.InitialAngles(scenario.initial);
-  const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(model.n);
-  trajectory.frames.push_back(loop.Frame(0.0, q0, v0));
+  // The arm starts at rest relative to its base: every element turns with
+  // the base's angular velocity and, node 0 moving with the base, every node
+  // has the rigid velocity u + omega x (r - r_0). A base moving at constant
+  // velocity from t = 0 is then a Galilean boost of the arm at rest.
+  const BaseState base0 = model.BaseAt(0.0);
+  const Eigen::VectorXd v0 = Eigen::VectorXd::Constant(model.n, model.base_motion.AngularVelocityAt(0.0));
+  trajectory.frames.push_back(loop.Frame(0.0, q0, v0, base0.velocity_m_per_s));
   if (loop.Start(q0, v0)) {
     for (long k = 1; k <= last_frame; ++k) {
       const double t_out = k * interval;
       if (!loop.AdvanceTo(t_out)) break;
-      trajectory.frames.push_back(loop.Frame(t_out, loop.integrator().q(), loop.integrator().v()));
+      trajectory.frames.push_back(
+          loop.Frame(t_out, loop.integrator().q(), loop.integrator().v(), loop.integrator().base().velocity_m_per_s));
     }
   }
   loop.Finish(trajectory.frames.back());

@@ -10,6 +10,12 @@ long LastOutputFrame(double duration_s, double interval_s) {
   return static_cast<long>(std::floor(duration_s / interval_s + 1e-9));
 }
 
+double NextStop(double t_s, double t_out_s, const std::vector<double>& breakpoints_s, double epsilon_s) {
+  const auto next = std::upper_bound(breakpoints_s.begin(), breakpoints_s.end(), t_s + epsilon_s);
+  if (next != breakpoints_s.end() && *next < t_out_s - epsilon_s) return *next;
+  return t_out_s;
+}
+
 TrialStep NextTrialStep(double remaining_s, double dt_s, bool adaptive) {
   if (remaining_s <= dt_s) return {remaining_s, true};
   if (adaptive && remaining_s < 1.5 * dt_s) return {0.5 * remaining_s, true};

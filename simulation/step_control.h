@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace octoarm::simulation {
 
@@ -13,6 +14,13 @@ namespace octoarm::simulation {
 // k = 0..LastOutputFrame, the duration itself included when it is a multiple
 // of the interval (to 1e-9 of an interval).
 long LastOutputFrame(double duration_s, double interval_s);
+
+// Where the next step must end, from t_s toward the output time t_out_s:
+// the first of `breakpoints_s` (increasing; a prescribed base's table
+// times) more than epsilon_s after t_s, when it comes more than epsilon_s
+// before t_out_s; t_out_s otherwise. Ending steps there, no step straddles a
+// breakpoint.
+double NextStop(double t_s, double t_out_s, const std::vector<double>& breakpoints_s, double epsilon_s);
 
 // The next trial step toward an output time `remaining_s` ahead, at the
 // current step size dt_s: the whole rest when it is at most dt; with

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace octoarm::simulation {
 namespace {
@@ -16,6 +17,20 @@ TEST(LastOutputFrame, IncludesTheDurationWhenItIsAMultipleOfTheInterval) {
   EXPECT_EQ(LastOutputFrame(1.0, 0.3), 3);     // 0.9 s is the last frame
   EXPECT_EQ(LastOutputFrame(0.0, 0.01), 0);    // only t = 0
   EXPECT_EQ(LastOutputFrame(0.5, 0.5), 1);
+}
+
+TEST(NextStop, EndsStepsAtTheBaseBreakpointsBeforeTheOutputTime) {
+  const std::vector<double> breakpoints = {0.0, 0.25, 0.3, 0.6037, 1.0};
+  const double eps = 1e-14;
+  EXPECT_EQ(NextStop(0.2, 0.21, {}, eps), 0.21);                          // no base motion: the output time
+  EXPECT_EQ(NextStop(0.0, 0.01, breakpoints, eps), 0.01);                 // the breakpoint at t is behind
+  EXPECT_EQ(NextStop(0.24, 0.26, breakpoints, eps), 0.25);                // a breakpoint inside the interval
+  EXPECT_EQ(NextStop(0.25, 0.26, breakpoints, eps), 0.26);                // ... reached: on to the output time
+  EXPECT_EQ(NextStop(0.25 - 1e-16, 0.26, breakpoints, eps), 0.26);        // reached to round-off
+  EXPECT_EQ(NextStop(0.29, 0.3, breakpoints, eps), 0.3);                  // a breakpoint at the output time
+  EXPECT_EQ(NextStop(0.29, 0.3 - 1e-16, breakpoints, eps), 0.3 - 1e-16);  // ... to round-off
+  EXPECT_EQ(NextStop(0.3, 0.61, breakpoints, eps), 0.6037);               // the next one only
+  EXPECT_EQ(NextStop(1.0, 1.5, breakpoints, eps), 1.5);                   // past the last
 }
 
 TEST(NextTrialStep, LandsOnTheOutputTimeWithoutASliverStep) {
