@@ -77,6 +77,8 @@ nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
   nlohmann::json body = io::TrackToJson(result.track);
   nlohmann::json reasons = nlohmann::json::object();
   for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
+  nlohmann::json base_sources = nlohmann::json::object();
+  for (const auto& [source, count] : summary.base_sources) base_sources[source] = count;
   body["summary"] = {{"frames", summary.frames},
                      {"ok_frames", summary.ok_frames},
                      {"reasons", reasons},
@@ -86,7 +88,10 @@ nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
                      {"background", summary.background},
                      {"mean_threshold", summary.mean_threshold},
                      {"base_direction_px", {summary.base_direction_px.x(), summary.base_direction_px.y()}},
-                     {"base_direction_fitted", summary.fitted_base_direction_px.has_value()},
+                     {"base_direction_source", summary.base_direction_source},
+                     {"base_moves", summary.base_moves},
+                     {"base_sources", base_sources},
+                     {"passes", summary.passes},
                      {"wall_seconds", summary.wall_seconds},
                      {"frames_per_second", summary.frames_per_second}};
   body["stage"] = io::StageToJson({"track",

@@ -25,6 +25,12 @@ struct TrackedFrame {
   std::vector<Eigen::Vector2d> centerline_px;
   std::vector<Eigen::Vector2d> centerline_m;  // the same points, lab frame.
   std::vector<FrameMark> marks;
+  // The arm's base in this frame [px] (the centerline starts there when
+  // the frame is ok), and how it was found: "session" (the session's
+  // base_px), "mark" (the mark at arc length 0), "tracked" (the tracked
+  // base end of the arm) or "filled" (in time from the measured frames).
+  Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
+  std::string base_source;
   // Pixels of arc length the in-order tip check cut from this frame's
   // tracked tip (longer than its neighbours allowed); 0: untouched.
   double tip_cut_px = 0.0;

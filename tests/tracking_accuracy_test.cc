@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "core/io/session_io.h"
 #include "core/scenario.h"
@@ -51,16 +52,25 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
   return a;
 }
 
+// The base's motion over the clip: it translates by `shift_m` (lab frame)
+// and its tangent turns by `turn_rad`, both linear in time.
+struct BaseMotion {
+  Eigen::Vector2d shift_m = Eigen::Vector2d::Zero();
+  double turn_rad = 0;
+};
+
 // An arm whose curvature grows in time and propagates from base to tip (a
-// bend), in the style of the paper's bend formation; lab frame, base at 0.
-ArmTrajectory BendingArm(double length_m, double duration_s, double dt_s) {
+// bend), in the style of the paper's bend formation; lab frame, base at 0
+// unless `base` moves it.
+ArmTrajectory BendingArm(double length_m, double duration_s, double dt_s, const BaseMotion& base = {}) {
   ArmTrajectory trajectory;
   const int nodes = 101;
   for (int i = 0; i < nodes; ++i) trajectory.s_m.push_back(length_m * i / (nodes - 1));
   for (double t = 0; t <= duration_s + 1e-9; t += dt_s) {
     ArmFrame frame;
     frame.t_s = t;
-    double theta = 0, x = 0, y = 0;
+    const double progress = t / duration_s;
+    double theta = base.turn_rad * progress, x = base.shift_m.x() * progress, y = base.shift_m.y() * progress;
     const double ds = length_m / (nodes - 1);
     for (int i = 0; i < nodes; ++i) {
       const double s = trajectory.s_m[i];
@@ -129,6 +139,90 @@ TEST_F(TrackingAccuracy, ANoisyFlickeringRenderedSessionWithoutBackgroundIsTrack
   render.marks.drop_probability = 0.2;
   render.marks.layout = "deeplabcut";
   ExpectWithinPixelBounds(FilmAndMeasure("noisy", render), 1.5);
+}
+
+// A moving, turning base, filmed and tracked: the frames ok, the mean
+// distance to the true centerline, and every ok frame's base (base_px and
+// the centerline's first point) against the true base.
+struct MovingBaseAccuracy {
+  Accuracy track;
+  double max_base_px = 0;  // TrackedFrame::base_px against the true base, ok frames.
+  TrackingSummary summary;
+};
+
+MovingBaseAccuracy FilmMovingBase(const fs::path& folder, const synth::RenderParameters& render) {
+  const RodParameters rod;
+  BaseMotion motion;
+  motion.shift_m = Eigen::Vector2d(0.0, 0.03);  // 60 px up the image, across the arm.
+  motion.turn_rad = 0.4;
+  // 36 frames at 30 fps.
+  RenderSession(BendingArm(rod.length_m, 35.0 / 30.0, 1.0 / 30.0, motion), rod, render, folder.string());
+  const Session session = io::LoadSession(folder.string());
+  MarkerTable marks;
+  if (session.markers) marks = io::LoadMarkers(*session.markers);
+  MovingBaseAccuracy a;
+  const TrackingResult result = TrackArm(session, session.markers ? &marks : nullptr, TrackingOptions{}, "");
+  const nlohmann::json truth = testing::LoadTruth(folder.string());
+  a.track = testing::CompareTrack(result.track, truth, folder.filename().string());
+  a.summary = result.summary;
+  for (const TrackedFrame& frame : result.track.frames) {
+    if (!frame.ok) continue;
+    const Eigen::Vector2d true_base = testing::TrueCenterlinePx(truth.at("frames").at(frame.index)).front();
+    const double error = (frame.base_px - true_base).norm();
+    a.max_base_px = std::max(a.max_base_px, error);
+    EXPECT_EQ(frame.base_px, frame.centerline_px.front()) << "frame " << frame.index;
+    if (error > 1.0) {
+      std::printf("[%s] frame %d: base (%.2f, %.2f) px, true (%.2f, %.2f), %s\n", folder.filename().c_str(),
+                  frame.index, frame.base_px.x(), frame.base_px.y(), true_base.x(), true_base.y(),
+                  frame.base_source.c_str());
+    }
+  }
+  std::printf("[%s] %s\n[%s] frames ok %d/%d | mean distance %.3f px | base max %.2f px\n", folder.filename().c_str(),
+              result.summary.BriefReport().c_str(), folder.filename().c_str(), a.track.ok_frames, a.track.frames,
+              a.track.mean_px, a.max_base_px);
+  return a;
+}
+
+synth::RenderParameters MovingBaseRender() {
+  synth::RenderParameters render;
+  render.seed = 5;
+  render.base_px = {100, 380};
+  return render;
+}
+
+// At least 95 % of the frames ok, their centerlines within 1 px of the
+// truth on average, the base measured per frame, mostly from `base_source`.
+void ExpectMovingBaseTracked(const MovingBaseAccuracy& a, const std::string& base_source) {
+  EXPECT_GE(a.track.ok_frames, 0.95 * a.track.frames);
+  EXPECT_LE(a.track.mean_px, 1.0);
+  EXPECT_TRUE(a.summary.base_moves);
+  EXPECT_GE(a.summary.base_sources.count(base_source) ? a.summary.base_sources.at(base_source) : 0,
+            0.9 * a.track.frames);
+}
+
+synth::RenderParameters UnmarkedBaseRender() {
+  synth::RenderParameters render = MovingBaseRender();
+  render.marks.first_marker_m = 0.04;
+  render.marks.marker_spacing_m = 0.04;
+  return render;
+}
+
+TEST_F(TrackingAccuracy, AMovingTurningBaseWithoutABaseMarkIsTrackedFromTheArm) {
+  ExpectMovingBaseTracked(FilmMovingBase(folder_ / "moving_base", UnmarkedBaseRender()), "tracked");
+}
+
+// The target for the tracked base end, not met yet: within 1.5 px of the
+// true base in every ok frame (it wanders by up to a few arm radii).
+TEST_F(TrackingAccuracy, DISABLED_AMovingTurningBaseWithoutABaseMarkIsFoundWithinAPixel) {
+  EXPECT_LE(FilmMovingBase(folder_ / "moving_base", UnmarkedBaseRender()).max_base_px, 1.5);
+}
+
+TEST_F(TrackingAccuracy, AMovingTurningBaseIsTheMarkAtArcLengthZero) {
+  synth::RenderParameters render = MovingBaseRender();
+  render.marks.arclengths_m = {0.0, 0.04, 0.08, 0.12, 0.16};
+  const MovingBaseAccuracy a = FilmMovingBase(folder_ / "moving_base_marked", render);
+  ExpectMovingBaseTracked(a, "mark");
+  EXPECT_LE(a.max_base_px, 1.0);
 }
 
 TEST(TrackingAccuracyExternal, SessionFromEnvironment) {

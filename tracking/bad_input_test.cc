@@ -55,12 +55,14 @@ cv::Mat DrawArm(const std::vector<cv::Point2d>& path, double base_radius) {
 
 class StatusTest : public ::testing::Test {
  protected:
-  StatusTest() : segmenter_(Scene(), base_, SegmenterOptions{}), tracker_(segmenter_, base_, CenterlineOptions{}) {}
+  StatusTest()
+      : segmenter_(Scene(), base_, SegmenterOptions{}),
+        tracker_(segmenter_, SegmenterOptions{}, base_, CenterlineOptions{}, {}) {}
   TrackedFrame Track(const cv::Mat& image, const std::vector<Mark>& marks = {}) {
     VideoFrame frame;
     frame.index = 3;
     frame.image = image;
-    return tracker_.Track(frame, 0.1, marks, false).frame;
+    return tracker_.Track(frame, 0.1, marks, false, BaseSeed{base_, false, "session"}).frame;
   }
   const Eigen::Vector2d base_{60, 200};
   Segmenter segmenter_;
@@ -116,7 +118,7 @@ TEST_F(StatusTest, FrameThatDidNotDecodeIsFlagged) {
   VideoFrame frame;
   frame.index = 5;
   frame.error = "frame 5: failed to decode";
-  const TrackedFrame out = tracker_.Track(frame, 0.5, {}, false).frame;
+  const TrackedFrame out = tracker_.Track(frame, 0.5, {}, false, BaseSeed{base_, false, "session"}).frame;
   EXPECT_FALSE(out.ok);
   EXPECT_EQ(out.reason, "frame failed to decode: frame 5: failed to decode");
 }
@@ -152,10 +154,8 @@ TEST(TrackingOptionsCheck, ErrorsNameTheFieldItsValueAndTheRule) {
       {[](TrackingOptions& o) { o.queue_frames = 0; }, "tracking options: queue_frames: must be >= 1, got 0"},
       {[](TrackingOptions& o) { o.overlay_codec = "h264x"; },
        "tracking options: overlay_codec: must be a four-character code, got 'h264x'"},
-      {[](TrackingOptions& o) { o.base_direction_frames = 0; },
-       "tracking options: base_direction_frames: must be >= 1, got 0"},
-      {[](TrackingOptions& o) { o.base_direction_arc_fraction = 0; },
-       "tracking options: base_direction_arc_fraction: must be in (0, 1], got 0"},
+      {[](TrackingOptions& o) { o.base_motion_radii = 0; }, "tracking options: base_motion_radii: must be > 0, got 0"},
+      {[](TrackingOptions& o) { o.base_passes = 0; }, "tracking options: base_passes: must be >= 1, got 0"},
   };
   EXPECT_NO_THROW(TrackingOptions{}.Check());
   for (const Case& c : cases) {

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "core/polyline.h"
 
@@ -144,13 +145,19 @@ struct SkeletonPath {
   std::vector<Vec> path;  // region pixels, base to tip.
 };
 
-// nullopt when the skeleton has no pixel to start from.
-std::optional<SkeletonPath> TraceSkeleton(const ArmRegion& arm, const std::vector<Vec>& marks,
-                                          const CenterlineOptions& options) {
-  SkeletonPath skeleton;
-  skeleton.graph = SkeletonGraph::FromMask(arm.component.mask, options.thinning);
-  SkeletonGraph& graph = skeleton.graph;
+// The mask's skeleton, spurs pruned.
+SkeletonGraph PrunedSkeleton(const ArmRegion& arm, const CenterlineOptions& options) {
+  SkeletonGraph graph = SkeletonGraph::FromMask(arm.component.mask, options.thinning);
   graph.PruneSpurs([&](const cv::Point& junction) { return options.spur_radii * arm.distance.at<float>(junction); }, 3);
+  return graph;
+}
+
+// The path of `graph` from the base to the tip; nullopt when the skeleton
+// has no pixel to start from.
+std::optional<SkeletonPath> TraceSkeleton(const ArmRegion& arm, SkeletonGraph graph_in, const std::vector<Vec>& marks) {
+  SkeletonPath skeleton;
+  skeleton.graph = std::move(graph_in);
+  SkeletonGraph& graph = skeleton.graph;
   skeleton.source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
   if (skeleton.source < 0) return std::nullopt;
   std::vector<double> geodesic;
@@ -368,6 +375,118 @@ double ExtendToTheEnd(const RidgeLevel& ridge, double end_radius, Line& line) {
   return tip_radius;
 }
 
+// The tracked base end (region pixels). From the skeleton end nearest to
+// `arm.base`, the skeleton between 2 and 3 local radii inwards (past the
+// fork that thinning makes towards the corners of a cut base) gives a point
+// on the arm's axis and its direction; from there the arm is followed
+// outwards in 1-px steps, each re-centred between the mask's edges across
+// it (as the centerline's sub-pixel step), to where the mask ends; the end
+// is the crossing of half the arm's contrast on the difference image (a
+// cut base; an image edge the arm enters from ends the mask there).
+// Returns it with the arm's radius there; nullopt: no skeleton.
+std::optional<std::pair<Vec, double>> TrackedBaseEnd(const ArmRegion& arm, const SkeletonGraph& graph) {
+  int end = -1;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int v : graph.Endpoints()) {
+    const double d = (Vec(graph.pixel(v).x, graph.pixel(v).y) - arm.base).norm();
+    if (d < nearest) {
+      nearest = d;
+      end = v;
+    }
+  }
+  if (end < 0) end = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));  // a skeleton without ends.
+  if (end < 0) return std::nullopt;
+  const Vec end_px(graph.pixel(end).x, graph.pixel(end).y);
+  std::vector<double> geodesic;
+  std::vector<int> previous;
+  graph.ShortestPaths(end, geodesic, previous);
+  // The arm's radius there: the largest distance to the outline along the
+  // skeleton within 3 radii + 3 px of the end (the end of a fork lies near
+  // the outline), grown three times.
+  double radius = std::max(1.0, DistanceAt(arm.distance, end_px));
+  for (int round = 0; round < 3; ++round) {
+    double grown = radius;
+    for (int v = 0; v < graph.size(); ++v) {
+      if (!graph.removed(v) && geodesic[v] <= 3 * radius + 3) {
+        grown = std::max(grown, DistanceAt(arm.distance, Vec(graph.pixel(v).x, graph.pixel(v).y)));
+      }
+    }
+    radius = grown;
+  }
+  // The vertices nearest to 2 and 3 radii inwards.
+  auto at_depth = [&](double depth) {
+    int best = end;
+    for (int v = 0; v < graph.size(); ++v) {
+      if (!graph.removed(v) && std::isfinite(geodesic[v]) && geodesic[v] <= depth && geodesic[v] > geodesic[best]) {
+        best = v;
+      }
+    }
+    return Vec(graph.pixel(best).x, graph.pixel(best).y);
+  };
+  const Vec start = at_depth(2 * radius), inner = at_depth(3 * radius);
+  Vec direction = start - inner;
+  if (direction.norm() == 0) direction = end_px - inner;
+  if (direction.norm() == 0) return std::make_pair(end_px, radius);
+  direction.normalize();
+  const ArmComponent& component = arm.component;
+  const double reach = 2 * radius + 4;
+  Vec walker = start;
+  std::vector<Vec> axis = {walker};
+  std::vector<Vec> middles;  // of the chords across the mask, one per step.
+  for (double marched = 0; marched < 4 * radius + 6; marched += 1.0) {
+    Vec q = walker + direction;
+    if (Sample(component.mask, q) < 127.5) break;
+    const Vec normal(-direction.y(), direction.x());
+    const std::optional<double> plus =
+        EdgeDistance(component.mask, component.difference, arm.threshold, q, normal, reach);
+    const std::optional<double> minus =
+        EdgeDistance(component.mask, component.difference, arm.threshold, q, -normal, reach);
+    if (plus && minus) {
+      middles.push_back(q + 0.5 * (*plus - *minus) * normal);
+      q += std::clamp(0.5 * (*plus - *minus), -0.5, 0.5) * normal;
+    }
+    const Vec step = q - walker;
+    if (step.norm() == 0) break;
+    direction = (direction + step.normalized()).normalized();
+    walker = q;
+    axis.push_back(walker);
+  }
+  const double level = std::max(arm.threshold, 0.5 * MedianRidge(component.difference, axis, 0, axis.size()));
+  // The axis over the last radius before the end: a line through the
+  // chords' middles there (those within 2 px of a first fit), so a notch
+  // of the outline (a sucker at the edge) moves it little.
+  std::vector<Vec> last;
+  for (const Vec& m : middles) {
+    if ((m - walker).norm() <= radius + 1) last.push_back(m);
+  }
+  if (last.size() >= 4) {
+    const Vec normal(-direction.y(), direction.x());
+    auto fit = [&](const std::vector<Vec>& points, double& c0, double& c1) {
+      double sa = 0, so = 0, saa = 0, sao = 0;
+      for (const Vec& m : points) {
+        const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
+        sa += a, so += o, saa += a * a, sao += a * o;
+      }
+      const double n = static_cast<double>(points.size()), det = n * saa - sa * sa;
+      c1 = std::abs(det) > 1e-9 ? (n * sao - sa * so) / det : 0.0;
+      c0 = (so - c1 * sa) / n;
+    };
+    double c0 = 0, c1 = 0;
+    fit(last, c0, c1);
+    std::vector<Vec> kept;
+    for (const Vec& m : last) {
+      const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
+      if (std::abs(o - (c0 + c1 * a)) <= 2.0) kept.push_back(m);
+    }
+    if (kept.size() >= 4) fit(kept, c0, c1);
+    walker += c0 * normal;
+    direction = (direction + c1 * normal).normalized();
+  }
+  const std::optional<double> end_t =
+      EdgeDistance(component.mask, component.difference, level, walker, direction, reach);
+  return std::make_pair(end_t ? Vec(walker + *end_t * direction) : walker, radius);
+}
+
 // Back from the end by `inset` [px], along the line.
 void InsetTip(double inset, Line& line) {
   std::vector<Vec>& points = line.points;
@@ -458,8 +577,10 @@ bool SelfIntersects(const std::vector<Vec>& p) {
 }
 
 CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen::Vector2d& base_frame_px,
-                                   const std::vector<Mark>& frame_marks, const CenterlineOptions& options) {
+                                   const std::vector<Mark>& frame_marks, const CenterlineOptions& options,
+                                   bool start_at_tracked_base) {
   CenterlineResult result;
+  result.base_px = base_frame_px;
   if (!segmentation.arm) {
     result.reason = "arm not found";
     return result;
@@ -473,7 +594,16 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - arm.offset);
   }
 
-  const std::optional<SkeletonPath> skeleton = TraceSkeleton(arm, marks, options);
+  SkeletonGraph graph = PrunedSkeleton(arm, options);
+  if (const auto tracked = TrackedBaseEnd(arm, graph)) {
+    result.tracked_base_px = tracked->first + arm.offset;
+    result.tracked_base_radius_px = tracked->second;
+    if (start_at_tracked_base) {
+      arm.base = tracked->first;
+      result.base_px = *result.tracked_base_px;
+    }
+  }
+  const std::optional<SkeletonPath> skeleton = TraceSkeleton(arm, std::move(graph), marks);
   if (!skeleton) {
     result.reason = "arm not found";
     return result;

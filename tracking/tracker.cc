@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <opencv2/core/utility.hpp>
 #include <optional>
+#include <set>
 #include <thread>
 #include <utility>
 
@@ -53,25 +57,6 @@ std::vector<int> SampleIndices(int first, int last, int count) {
     if (indices.empty() || index != indices.back()) indices.push_back(index);
   }
   return indices;
-}
-
-// The base direction from the first ok frames: from the base to the
-// centerline point at `fraction` of its length, averaged.
-std::optional<Eigen::Vector2d> FitBaseDirection(const CenterlineTrack& track, const Eigen::Vector2d& base_px,
-                                                int frames, double fraction) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  int used = 0;
-  for (const TrackedFrame& frame : track.frames) {
-    if (!frame.ok || frame.centerline_px.size() < 2) continue;
-    const std::size_t k =
-        std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(fraction * (frame.centerline_px.size() - 1))));
-    const Eigen::Vector2d d = frame.centerline_px[k] - base_px;
-    if (d.norm() == 0) continue;
-    sum += d.normalized();
-    if (++used == frames) break;
-  }
-  if (used == 0 || sum.norm() == 0) return std::nullopt;
-  return sum.normalized();
 }
 
 std::string SessionFile(const Session& session) {
@@ -143,8 +128,13 @@ std::vector<Mark> MarksOf(const MarkerTable* marks, int frame) {
 // the overlay and the track.
 class InOrderFrames {
  public:
-  InOrderFrames(const TipFilterOptions& options, OverlayWriter* overlay, TrackingResult& result)
-      : tip_filter_(options), overlay_(overlay), result_(result) {}
+  InOrderFrames(const TipFilterOptions& options, OverlayWriter* overlay, TrackingResult& result,
+                std::vector<std::optional<Eigen::Vector2d>>& tracked_bases, std::vector<double>& tracked_radii)
+      : tip_filter_(options),
+        overlay_(overlay),
+        result_(result),
+        tracked_bases_(tracked_bases),
+        tracked_radii_(tracked_radii) {}
 
   void Add(FrameOutput output) {
     std::optional<double> tracked_px;
@@ -184,12 +174,16 @@ class InOrderFrames {
       ++result_.summary.decode_errors;
     }
     result_.track.frames.push_back(std::move(output.frame));
+    tracked_bases_.push_back(output.tracked_base_px);
+    tracked_radii_.push_back(output.tracked_base_radius_px);
   }
 
   TipFilter tip_filter_;
   std::deque<std::pair<FrameOutput, std::optional<double>>> pending_;  // with the tracked length of ok frames.
   OverlayWriter* overlay_;
   TrackingResult& result_;
+  std::vector<std::optional<Eigen::Vector2d>>& tracked_bases_;
+  std::vector<double>& tracked_radii_;
   double threshold_sum_ = 0;
   int threshold_count_ = 0;
 };
@@ -198,7 +192,9 @@ class InOrderFrames {
 // decodes, `options.threads` track, this thread checks the tips in order
 // and writes the overlay.
 void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTable* marks,
-                 const TrackingOptions& options, const std::string& overlay_path, TrackingResult& result) {
+                 const std::function<BaseSeed(int)>& seed_of, const TrackingOptions& options,
+                 const std::string& overlay_path, TrackingResult& result,
+                 std::vector<std::optional<Eigen::Vector2d>>& tracked_bases, std::vector<double>& tracked_radii) {
   std::unique_ptr<OverlayWriter> overlay;
   if (!overlay_path.empty()) {
     overlay = std::make_unique<OverlayWriter>(overlay_path, video.fps, video.info.size, options.overlay_codec);
@@ -207,7 +203,7 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
   const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   const int total = video.info.last ? *video.info.last - video.info.first + 1 : 0;
   ScopedOpenCvThreads opencv_threads(1);
-  InOrderFrames in_order(options.tip_filter, overlay.get(), result);
+  InOrderFrames in_order(options.tip_filter, overlay.get(), result, tracked_bases, tracked_radii);
   int done = 0;
   OrderedParallelMap(
       workers, options.queue_frames,
@@ -217,7 +213,8 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
         return frame;
       },
       [&](VideoFrame&& frame) {
-        return tracker.Track(frame, frame.index / video.fps, MarksOf(marks, frame.index), keep_images);
+        return tracker.Track(frame, frame.index / video.fps, MarksOf(marks, frame.index), keep_images,
+                             seed_of(frame.index));
       },
       [&](FrameOutput&& output) {
         in_order.Add(std::move(output));
@@ -229,22 +226,58 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
   if (options.progress && done != total) options.progress(done, done);
 }
 
-// The lab x axis in the image: the session's base direction, else one
-// fitted from the first ok frames, else +x of the image.
-void ChooseBaseDirection(const Session& session, const TrackingOptions& options, TrackingResult& result) {
-  TrackingSummary& summary = result.summary;
-  if (session.base_direction_px) {
-    summary.base_direction_px = *session.base_direction_px;
-    return;
+// The lab x axis in the image: the session's base direction, else +x of the image.
+void ChooseBaseDirection(const Session& session, TrackingSummary& summary) {
+  summary.base_direction_px = session.base_direction_px.value_or(Eigen::Vector2d(1, 0));
+  summary.base_direction_source = session.base_direction_px ? "session" : "image +x";
+}
+
+// Bases measured in some frames, by frame index; At() fills the others:
+// linear in time between the measured frames around, held at the ends.
+class BaseTrack {
+ public:
+  void Add(int index, const Eigen::Vector2d& base_px) { points_.emplace_back(index, base_px); }
+  bool empty() const { return points_.empty(); }
+  std::size_t size() const { return points_.size(); }
+
+  // Requires !empty(); the frames added in increasing index.
+  Eigen::Vector2d At(int index) const {
+    auto after = std::lower_bound(points_.begin(), points_.end(), index,
+                                  [](const std::pair<int, Eigen::Vector2d>& p, int i) { return p.first < i; });
+    if (after == points_.end()) return points_.back().second;
+    if (after->first == index || after == points_.begin()) return after->second;
+    const auto& [i1, b1] = *after;
+    const auto& [i0, b0] = *(after - 1);
+    const double w = static_cast<double>(index - i0) / (i1 - i0);
+    return (1 - w) * b0 + w * b1;
   }
-  summary.fitted_base_direction_px = FitBaseDirection(result.track, session.base_px, options.base_direction_frames,
-                                                      options.base_direction_arc_fraction);
-  if (summary.fitted_base_direction_px) {
-    summary.base_direction_px = *summary.fitted_base_direction_px;
-    return;
+
+ private:
+  std::vector<std::pair<int, Eigen::Vector2d>> points_;
+};
+
+// The marker ids whose arc length is 0: marks of the base.
+std::set<int> BaseMarkers(const Session& session) {
+  std::set<int> ids;
+  for (std::size_t id = 0; id < session.marker_arclengths_m.size(); ++id) {
+    if (session.marker_arclengths_m[id] == 0.0) ids.insert(static_cast<int>(id));
   }
-  log::Warning("{}: no frame was tracked to fit the base direction; using +x of the image", session.video);
-  summary.base_direction_px = Eigen::Vector2d(1, 0);
+  return ids;
+}
+
+// The base marks (likelihood at least `min_likelihood`, inside the image),
+// the first base marker's in a frame, by frame index.
+std::map<int, Eigen::Vector2d> BaseMarks(const MarkerTable* marks, const std::set<int>& base_markers,
+                                         double min_likelihood, cv::Size image) {
+  std::map<int, Eigen::Vector2d> bases;
+  if (!marks) return bases;
+  for (const Mark& mark : marks->marks) {
+    const Eigen::Vector2d& p = mark.position_px;
+    if (!base_markers.count(mark.marker) || mark.likelihood < min_likelihood) continue;
+    if (!(p.x() >= -0.5 && p.y() >= -0.5 && p.x() <= image.width - 0.5 && p.y() <= image.height - 0.5)) continue;
+    bases.emplace(mark.frame, p);
+  }
+  return bases;
 }
 
 void ToLabMetres(const Camera& camera, CenterlineTrack& track) {
@@ -269,13 +302,89 @@ void Summarize(const CenterlineTrack& track, std::chrono::steady_clock::time_poi
   summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
 }
 
+// One pass's track and the tracked base end of each of its frames.
+struct Pass {
+  TrackingResult result;
+  std::vector<std::optional<Eigen::Vector2d>> tracked_bases;
+  std::vector<double> tracked_radii;
+  int ok = 0;
+};
+
+// The tracked base ends of the ok frames.
+BaseTrack MeasuredBases(const Pass& pass) {
+  BaseTrack track;
+  for (std::size_t k = 0; k < pass.result.track.frames.size(); ++k) {
+    const TrackedFrame& frame = pass.result.track.frames[k];
+    if (frame.ok && pass.tracked_bases[k]) track.Add(frame.index, *pass.tracked_bases[k]);
+  }
+  return track;
+}
+
+// Whether pass 1 (every frame at the session's base) shows a moving base.
+enum class BaseMotion { kNone, kFramesLost, kMoves };
+
+double Median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+// kMoves when the tracked base end, as the median over 5 ok frames in a
+// row, lies farther than `radii` arm radii (their median) from `base_px`;
+// else kFramesLost when a frame found no arm there; else kNone.
+BaseMotion BaseMotionOf(const Pass& pass, const Eigen::Vector2d& base_px, double radii) {
+  std::vector<double> offsets, radius;
+  bool lost = false;
+  for (std::size_t k = 0; k < pass.result.track.frames.size(); ++k) {
+    const TrackedFrame& frame = pass.result.track.frames[k];
+    if (!frame.ok && frame.reason.rfind("arm not found", 0) == 0) lost = true;
+    if (!frame.ok || !pass.tracked_bases[k]) continue;
+    offsets.push_back((*pass.tracked_bases[k] - base_px).norm());
+    radius.push_back(pass.tracked_radii[k]);
+  }
+  double largest = 0;
+  constexpr std::size_t kRun = 5;
+  for (std::size_t k = 0; k + kRun <= offsets.size(); ++k) {
+    largest = std::max(largest, Median(std::vector<double>(offsets.begin() + k, offsets.begin() + k + kRun)));
+  }
+  if (offsets.size() < kRun && !offsets.empty()) largest = Median(offsets);
+  const double limit = radius.empty() ? 0.0 : radii * Median(radius);
+  log::Debug("the tracked base end lies up to {:.2f} px from base_px (limit {:.2f} px)", largest, limit);
+  if (!radius.empty() && largest > limit) return BaseMotion::kMoves;
+  return lost ? BaseMotion::kFramesLost : BaseMotion::kNone;
+}
+
+// The overlay of pass `pass` beside the final one, renamed over it when chosen.
+std::string PassOverlayPath(const std::string& overlay_path, int pass) {
+  if (overlay_path.empty()) return "";
+  const std::filesystem::path path(overlay_path);
+  return (path.parent_path() / fmt::format("{}.pass{}{}", path.stem().string(), pass, path.extension().string()))
+      .string();
+}
+
+// Frames whose base was not measured (no mark, and not ok with a tracked
+// base end) get it from the measured frames: linear in time between them, held at the ends.
+void FillBases(CenterlineTrack& track) {
+  BaseTrack measured;
+  for (std::size_t k = 0; k < track.frames.size(); ++k) {
+    TrackedFrame& frame = track.frames[k];
+    if (frame.base_source == "tracked" && !frame.ok) frame.base_source = "filled";
+    if (frame.base_source == "mark" || frame.base_source == "tracked") measured.Add(frame.index, frame.base_px);
+  }
+  if (measured.empty()) return;
+  for (TrackedFrame& frame : track.frames) {
+    if (frame.base_source == "filled") frame.base_px = measured.At(frame.index);
+  }
+}
+
 }  // namespace
 
-FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::vector<Mark>& marks,
-                                bool keep_image) const {
+FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::vector<Mark>& marks, bool keep_image,
+                                const BaseSeed& base) const {
   FrameOutput out;
   out.frame.index = frame.index;
   out.frame.t_s = t_s;
+  out.frame.base_px = base.px;
+  out.frame.base_source = base.track ? "filled" : base.source;
   for (const Mark& mark : marks) {
     FrameMark m;
     m.marker = mark.marker;
@@ -292,19 +401,29 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
     const Eigen::Vector2d& p = mark.position_px;
     if (mark.likelihood >= options_.min_mark_likelihood &&
         !(p.x() >= -0.5 && p.y() >= -0.5 && p.x() <= frame.image.cols - 0.5 && p.y() <= frame.image.rows - 0.5)) {
-      out.frame.reason = fmt::format("mark outside the image: marker {} at ({:.1f}, {:.1f}) px, image {}x{}",
-                                     mark.marker, p.x(), p.y(), frame.image.cols, frame.image.rows);
+      out.frame.reason = fmt::format("{}mark outside the image: marker {}{} at ({:.1f}, {:.1f}) px, image {}x{}",
+                                     base_markers_.count(mark.marker) ? "base " : "", mark.marker,
+                                     base_markers_.count(mark.marker) ? " (arc length 0)" : "", p.x(), p.y(),
+                                     frame.image.cols, frame.image.rows);
       return out;
     }
   }
   try {
-    const Segmentation segmentation = segmenter_.Segment(frame.image);
+    const Segmentation segmentation =
+        base.px == base_px_ ? segmenter_.Segment(frame.image)
+                            : Segmenter(segmenter_.background(), base.px, segmenter_options_).Segment(frame.image);
     if (segmentation.arm) out.outline = segmentation.arm->outline;
     out.threshold = segmentation.threshold;
-    CenterlineResult centerline = ExtractCenterline(segmentation, base_px_, marks, options_);
+    CenterlineResult centerline = ExtractCenterline(segmentation, base.px, marks, options_, base.track);
     out.frame.ok = centerline.ok;
     out.frame.reason = centerline.reason;
     out.frame.centerline_px = std::move(centerline.centerline_px);
+    out.tracked_base_px = centerline.tracked_base_px;
+    out.tracked_base_radius_px = centerline.tracked_base_radius_px;
+    if (base.track && centerline.tracked_base_px) {
+      out.frame.base_px = centerline.base_px;
+      out.frame.base_source = "tracked";
+    }
   } catch (const cv::Exception& e) {
     // An OpenCV failure on one frame's data flags that frame only.
     out.frame.ok = false;
@@ -320,9 +439,8 @@ void TrackingOptions::Check(const OptionsCheck& check) const {
   check.NonNegative("threads", threads)
       .AtLeast("queue_frames", queue_frames, 1)
       .Require(overlay_codec.size() == 4, "overlay_codec", "'" + overlay_codec + "'", "a four-character code")
-      .AtLeast("base_direction_frames", base_direction_frames, 1)
-      .Require(base_direction_arc_fraction > 0 && base_direction_arc_fraction <= 1, "base_direction_arc_fraction",
-               base_direction_arc_fraction, "in (0, 1]");
+      .Positive("base_motion_radii", base_motion_radii)
+      .AtLeast("base_passes", base_passes, 1);
 }
 
 std::string TrackingSummary::BriefReport() const {
@@ -330,6 +448,10 @@ std::string TrackingSummary::BriefReport() const {
       "tracked {}/{} frames ok in {:.2f} s ({:.0f} frames/s); {} input, background {}, mean threshold {:.1f}",
       ok_frames, frames, wall_seconds, frames_per_second, video_kind, background, mean_threshold);
   if (tips_cut > 0) text += fmt::format("; {} tips cut back to their neighbours' length", tips_cut);
+  if (base_moves) {
+    text += fmt::format("; base measured per frame in {} pass{}:", passes, passes == 1 ? "" : "es");
+    for (const auto& [source, count] : base_sources) text += fmt::format(" {} {}", count, source);
+  }
   for (const auto& [reason, count] : reasons) text += fmt::format("; {} x {}", count, reason);
   return text;
 }
@@ -339,15 +461,73 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   const auto start = std::chrono::steady_clock::now();
   options.Check();
   OpenedVideo video = OpenVideo(session);
-  TrackingResult result;
-  result.summary.video_kind = video.info.kind;
-  result.track.fps = video.fps;
-  const cv::Mat background = Background(session, video, options.segmenter, result.summary.background);
+  std::string background_description;
+  const cv::Mat background = Background(session, video, options.segmenter, background_description);
   const Segmenter segmenter(background, session.base_px, options.segmenter);
-  const FrameTracker tracker(segmenter, session.base_px, options.centerline);
-  TrackFrames(video, tracker, marks, options, overlay_path, result);
-  if (result.track.frames.empty()) throw InputError(session.video, "no frame in the range could be read");
-  ChooseBaseDirection(session, options, result);
+  const std::set<int> base_markers = BaseMarkers(session);
+  const FrameTracker tracker(segmenter, options.segmenter, session.base_px, options.centerline, base_markers);
+
+  // One pass over the video with the bases `seed_of` gives; `overlay` empty: none.
+  int passes = 0;
+  auto run_pass = [&](const std::function<BaseSeed(int)>& seed_of, const std::string& overlay) {
+    if (passes++ > 0) video = OpenVideo(session);
+    Pass pass;
+    pass.result.summary.video_kind = video.info.kind;
+    pass.result.summary.background = background_description;
+    pass.result.track.fps = video.fps;
+    TrackFrames(video, tracker, marks, seed_of, options, overlay, pass.result, pass.tracked_bases, pass.tracked_radii);
+    if (pass.result.track.frames.empty()) throw InputError(session.video, "no frame in the range could be read");
+    for (const TrackedFrame& frame : pass.result.track.frames) pass.ok += frame.ok;
+    return pass;
+  };
+
+  Pass chosen;
+  bool moving = false;
+  const std::map<int, Eigen::Vector2d> base_marks =
+      BaseMarks(marks, base_markers, options.centerline.min_mark_likelihood, video.info.size);
+  if (!base_marks.empty()) {
+    // The base mark where the frame has one, else the tracked base end near the marks' track.
+    moving = true;
+    BaseTrack mark_track;
+    for (const auto& [index, base] : base_marks) mark_track.Add(index, base);
+    chosen = run_pass(
+        [&](int index) {
+          const auto it = base_marks.find(index);
+          return it != base_marks.end() ? BaseSeed{it->second, false, "mark"}
+                                        : BaseSeed{mark_track.At(index), true, ""};
+        },
+        overlay_path);
+  } else {
+    chosen = run_pass([&](int) { return BaseSeed{session.base_px, false, "session"}; }, overlay_path);
+    const BaseMotion motion = BaseMotionOf(chosen, session.base_px, options.base_motion_radii);
+    // A moving base: every frame again from the bases the last pass measured
+    // (frames lost at base_px alone: only when that tracks more frames).
+    for (int pass = 2; motion != BaseMotion::kNone && pass <= options.base_passes; ++pass) {
+      const BaseTrack measured = MeasuredBases(chosen);
+      if (measured.empty()) break;
+      const std::string overlay = PassOverlayPath(overlay_path, pass);
+      Pass next = run_pass([&](int index) { return BaseSeed{measured.At(index), true, ""}; }, overlay);
+      const bool better = (pass == 2 && motion == BaseMotion::kMoves) || next.ok > chosen.ok;
+      moving = moving || better;
+      const bool grew = next.ok > chosen.ok;
+      if (!overlay.empty()) {
+        std::error_code ignored;
+        if (better) {
+          std::filesystem::rename(overlay, overlay_path);
+        } else {
+          std::filesystem::remove(overlay, ignored);
+        }
+      }
+      if (better) chosen = std::move(next);
+      if (!grew) break;
+    }
+  }
+  TrackingResult result = std::move(chosen.result);
+  result.summary.passes = passes;
+  result.summary.base_moves = moving;
+  if (moving) FillBases(result.track);
+  for (const TrackedFrame& frame : result.track.frames) ++result.summary.base_sources[frame.base_source];
+  ChooseBaseDirection(session, result.summary);
   ToLabMetres(Camera(session.meters_per_pixel, session.base_px, result.summary.base_direction_px), result.track);
   Summarize(result.track, start, result.summary);
   log::Info("{}", result.summary.BriefReport());

@@ -4,6 +4,9 @@
 
 #include <opencv2/core.hpp>
 #include <optional>
+#include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/centerline.h"
@@ -14,25 +17,46 @@
 
 namespace octoarm::tracking {
 
+// Where a frame's base is looked for: the arm is the component there, and
+// the centerline starts there or (`track`) at the tracked base end near it.
+struct BaseSeed {
+  Eigen::Vector2d px = Eigen::Vector2d::Zero();
+  bool track = false;
+  std::string source;  // TrackedFrame::base_source of a seed the centerline starts at.
+};
+
 struct FrameOutput {
-  TrackedFrame frame;                           // centerline_m and marks' position_m not yet set.
-  cv::Mat image;                                // the decoded frame, kept for the overlay (empty when not needed).
-  std::vector<std::vector<cv::Point>> outline;  // mask outline, frame pixels.
-  std::optional<double> threshold;              // the frame's difference threshold, when it was segmented.
+  TrackedFrame frame;                              // centerline_m and marks' position_m not yet set.
+  std::optional<Eigen::Vector2d> tracked_base_px;  // the tracked base end, when the mask has a skeleton.
+  double tracked_base_radius_px = 0;               // the arm's radius there.
+  cv::Mat image;                                   // the decoded frame, kept for the overlay (empty when not needed).
+  std::vector<std::vector<cv::Point>> outline;     // mask outline, frame pixels.
+  std::optional<double> threshold;                 // the frame's difference threshold, when it was segmented.
 };
 
 class FrameTracker {
  public:
-  FrameTracker(const Segmenter& segmenter, const Eigen::Vector2d& base_px, const CenterlineOptions& options)
-      : segmenter_(segmenter), base_px_(base_px), options_(options) {}
+  // `segmenter` looks for the arm at `base_px`; a frame seeded elsewhere
+  // gets a segmenter of the same background and `segmenter_options` there.
+  // `base_markers`: the marker ids at arc length 0.
+  FrameTracker(const Segmenter& segmenter, const SegmenterOptions& segmenter_options, const Eigen::Vector2d& base_px,
+               const CenterlineOptions& options, std::set<int> base_markers)
+      : segmenter_(segmenter),
+        segmenter_options_(segmenter_options),
+        base_px_(base_px),
+        options_(options),
+        base_markers_(std::move(base_markers)) {}
 
-  // Thread-safe. `marks` are this frame's marks; `t_s` its time.
-  FrameOutput Track(const VideoFrame& frame, double t_s, const std::vector<Mark>& marks, bool keep_image) const;
+  // Thread-safe. `marks` are this frame's marks; `t_s` its time; `base` where its base is looked for.
+  FrameOutput Track(const VideoFrame& frame, double t_s, const std::vector<Mark>& marks, bool keep_image,
+                    const BaseSeed& base) const;
 
  private:
   const Segmenter& segmenter_;
+  SegmenterOptions segmenter_options_;
   Eigen::Vector2d base_px_;
   CenterlineOptions options_;
+  std::set<int> base_markers_;
 };
 
 }  // namespace octoarm::tracking

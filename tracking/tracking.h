@@ -96,10 +96,15 @@ struct TrackingOptions {
   std::function<void(int done, int total)> progress;
   // FourCC of overlay.mp4: "mp4v" (MPEG-4 Part 2, fast) or "avc1" (H.264).
   std::string overlay_codec = "mp4v";
-  // Without base_direction_px in the session: fitted over this many first ok frames...
-  int base_direction_frames = 10;
-  // ...from the base to the centerline point at this fraction of its length.
-  double base_direction_arc_fraction = 0.1;
+  // Without a mark at arc length 0, the base is taken to move when the
+  // tracked base end (median over 5 ok frames in a row) lies farther than
+  // this many arm radii there from the session's base_px, or when a frame
+  // finds no arm at base_px; then the frames are tracked again from the
+  // bases measured in the others.
+  double base_motion_radii = 3.0;
+  // At most this many passes over the video for a moving base (the first
+  // included): each seeds every frame with the bases the previous measured.
+  int base_passes = 4;
 
   // Throws InputError naming the first field out of its range.
   void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
@@ -115,10 +120,13 @@ struct TrackingSummary {
   std::string video_kind;       // "video", "folder", "pattern" or "tiff".
   std::string background;       // "session image" or "estimated from N frames".
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
-  // The lab x axis in the image: the session's, else the fitted one, else +x.
+  // The lab x axis in the image: the session's base_direction_px, else +x.
   Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);
-  // Fitted from the first ok frames when the session gave none (and a frame allowed it).
-  std::optional<Eigen::Vector2d> fitted_base_direction_px;
+  std::string base_direction_source = "image +x";  // "session" or "image +x".
+  // Frames by how their base was found (TrackedFrame::base_source).
+  std::map<std::string, int> base_sources;
+  bool base_moves = false;  // the base was measured in every frame (a base mark, or a base seen to move).
+  int passes = 1;           // passes over the video.
   double wall_seconds = 0.0;
   double frames_per_second = 0.0;  // frames / wall_seconds, decode and overlay included.
 

@@ -36,6 +36,8 @@ nlohmann::json TrackToJson(const CenterlineTrack& track) {
     nlohmann::json f = {{"index", frame.index}, {"t", frame.t_s}, {"ok", frame.ok}};
     if (!frame.ok) f["reason"] = frame.reason;
     if (frame.tip_cut_px > 0) f["tip_cut_px"] = frame.tip_cut_px;
+    f["base_px"] = {frame.base_px.x(), frame.base_px.y()};
+    f["base_source"] = frame.base_source;
     f["centerline_px"] = Points(frame.centerline_px);
     f["centerline"] = Points(frame.centerline_m);
     f["markers_px"] = std::move(marks_px);
@@ -65,6 +67,8 @@ CenterlineTrack LoadTrack(const std::string& path) {
     frame.ok = f.Required("ok").Boolean();
     frame.reason = f.String("reason", "");
     frame.tip_cut_px = f.Number("tip_cut_px", 0.0);
+    if (const auto base = f.Optional("base_px")) frame.base_px = base->Vector2();
+    frame.base_source = f.String("base_source", "");
     frame.centerline_px = ReadPoints(f.Required("centerline_px"));
     frame.centerline_m = ReadPoints(f.Required("centerline"));
     if (frame.centerline_px.size() != frame.centerline_m.size()) {

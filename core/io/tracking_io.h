@@ -9,7 +9,8 @@
 
 namespace octoarm::io {
 
-// `fps` and `frames` (each: index, t, ok, reason when not ok, centerline_px,
+// `fps` and `frames` (each: index, t, ok, reason when not ok, base_px and
+// base_source (the frame's base and how it was found), centerline_px,
 // centerline (metres, lab frame), markers_px and markers (metres), each mark
 // {marker, x, y, likelihood}).
 nlohmann::json TrackToJson(const CenterlineTrack& track);
