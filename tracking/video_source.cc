@@ -179,9 +179,10 @@ class TiffSource : public VideoSource {
  public:
   TiffSource(const std::string& path, const FrameRange& range) {
     info_.path = path;
-    info_.kind = "tiff";
     const int pages = static_cast<int>(cv::imcount(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR));
     if (pages <= 0) throw InputError(path, "cannot read the TIFF (no decodable page)");
+    // A single page is a still image, like any other one-image file.
+    info_.kind = pages == 1 ? "image" : "tiff";
     info_.frame_count = pages;
     CheckRange(path, range, info_.frame_count);
     info_.first = range.first;
@@ -428,8 +429,8 @@ std::unique_ptr<VideoSource> VideoSource::Open(const std::string& path, const Fr
   if (fs::is_directory(path, ec)) return std::make_unique<ImageListSource>(path, "folder", ListFolder(path), range);
   if (fs::file_size(path, ec) == 0) throw InputError(path, "the video file is empty (0 bytes)");
   if (IsTiff(path)) return std::make_unique<TiffSource>(path, range);
-  if (IsImageFile(path))
-    return std::make_unique<ImageListSource>(path, "folder", std::vector<std::string>{path}, range);
+  // One image file (a photograph): a clip of one frame.
+  if (IsImageFile(path)) return std::make_unique<ImageListSource>(path, "image", std::vector<std::string>{path}, range);
   return std::make_unique<CaptureSource>(path, range);
 }
 

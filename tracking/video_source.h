@@ -1,8 +1,9 @@
 #pragma once
 // Tracking-internal: streams the frames of a session's video in order, one
 // at a time, whatever the container: a video file (OpenCV's FFmpeg backend),
-// a folder of images (natural order), a printf pattern (img_%04d.png) or a
-// multi-page TIFF. Frames are never all held in memory.
+// a folder of images (natural order), a printf pattern (img_%04d.png), a
+// multi-page TIFF, or one image file (a still photograph: a one-frame clip).
+// Frames are never all held in memory.
 
 #include <memory>
 #include <opencv2/core.hpp>
@@ -24,7 +25,7 @@ struct VideoFrame {
 
 struct VideoInfo {
   std::string path;
-  std::string kind;                // "video", "folder", "pattern" or "tiff".
+  std::string kind;                // "video", "folder", "pattern", "tiff" (multi-page) or "image" (one image file).
   cv::Size size;                   // of the first frame of the range.
   int channels = 0;                // of the first frame: 1 or 3.
   std::optional<double> fps;       // the container's frame rate, when it gives one (image sequences do not).

@@ -111,10 +111,58 @@ TEST_F(VideoSourceTest, MultiPageTiff) {
   ASSERT_TRUE(cv::imwritemulti(Path("stack.tif"), pages));
   std::unique_ptr<VideoSource> source = VideoSource::Open(Path("stack.tif"), FrameRange{});
   EXPECT_EQ(source->info().frame_count, 3);
+  EXPECT_EQ(source->info().kind, "tiff");
   std::vector<int> values;
   VideoFrame frame;
   while (source->Next(frame)) values.push_back(frame.image.at<cv::Vec3b>(0, 0)[0]);
   EXPECT_EQ(values, (std::vector<int>{5, 6, 7}));
+}
+
+// A photograph is a clip of one frame, whatever its format; the session gives the frame rate.
+TEST_F(VideoSourceTest, OneImageFileIsAOneFrameClip) {
+  for (const std::string name : {"photo.png", "photo.jpg", "photo.bmp", "photo.tif", "PHOTO.PNG"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(cv::imwrite(Path(name), Frame(200)));
+    std::unique_ptr<VideoSource> source = VideoSource::Open(Path(name), FrameRange{});
+    EXPECT_EQ(source->info().kind, "image");
+    EXPECT_EQ(source->info().frame_count, 1);
+    EXPECT_EQ(source->info().first, 0);
+    EXPECT_EQ(source->info().last, 0);
+    EXPECT_FALSE(source->info().fps.has_value());
+    EXPECT_EQ(source->info().size, cv::Size(32, 24));
+    EXPECT_EQ(source->info().channels, 3);
+    VideoFrame frame;
+    ASSERT_TRUE(source->Next(frame));
+    EXPECT_EQ(frame.index, 0);
+    EXPECT_NEAR(frame.image.at<cv::Vec3b>(0, 0)[0], 200, 8);  // jpg is lossy.
+    EXPECT_FALSE(source->Next(frame));
+    const std::vector<VideoFrame> sample = source->ReadSample({0});
+    ASSERT_EQ(sample.size(), 1u);
+    EXPECT_EQ(sample[0].image.size(), cv::Size(32, 24));
+  }
+}
+
+TEST_F(VideoSourceTest, OneGreyImageKeepsOneChannel) {
+  ASSERT_TRUE(cv::imwrite(Path("grey.png"), cv::Mat(24, 32, CV_8UC1, cv::Scalar(77))));
+  std::unique_ptr<VideoSource> source = VideoSource::Open(Path("grey.png"), FrameRange{});
+  EXPECT_EQ(source->info().kind, "image");
+  EXPECT_EQ(source->info().channels, 1);
+}
+
+TEST_F(VideoSourceTest, OneImagePastItsOnlyFrameIsAnError) {
+  ASSERT_TRUE(cv::imwrite(Path("still.png"), Frame(1)));
+  try {
+    VideoSource::Open(Path("still.png"), FrameRange{1, -1});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frames.first = 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(VideoSourceTest, UndecodableImageFileNamesIt) {
+  std::ofstream(Path("broken.png")) << "not a png";
+  const std::string error = ErrorOf(Path("broken.png"));
+  EXPECT_NE(error.find("broken.png"), std::string::npos) << error;
 }
 
 TEST_F(VideoSourceTest, RangePastTheEndIsAnError) {
