@@ -33,3 +33,7 @@ octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
 # Tracking against rendered ground truth: the renderer is the tracker's oracle.
 octoarm_add_test(NAME tests/tracking_accuracy_test SRCS tracking_accuracy_test.cc
   LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})
+# Tracking without background or motion: still photographs and still clips,
+# rendered (synth) and drawn, against their true centerlines.
+octoarm_add_test(NAME tests/still_frame_test SRCS still_frame_test.cc
+  LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})

@@ -21,6 +21,33 @@ constexpr int kGainGridPx = 4;
 // Margin [px] around the component's bounding box kept for the later stages.
 constexpr int kRoiMarginPx = 3;
 
+// Motion in the samples: a grid pixel moved when a sample leaves its temporal
+// median by more than this many noise sigmas, and by at least the level
+// [grey levels]; the samples move when this many grid pixels did (and at
+// least this fraction of the grid).
+constexpr double kMotionNoiseSigmas = 6.0;
+constexpr double kMinMotionLevel = 12.0;
+constexpr std::ptrdiff_t kMinMovedGridPixels = 8;
+constexpr double kMinMovedFraction = 0.0005;
+// The base stands out of an estimated background when the median of the
+// difference over the disc of this radius [px] at the base exceeds the
+// scene's noise by at least this many grey levels (and noise_sigmas sigmas).
+constexpr double kBaseDiscPx = 2.0;
+constexpr double kMinBaseContrast = 4.0;
+
+// The per-frame colour model's seeds. Definite arm: discs of this radius [px]
+// at the base and at each mark (the arm is wider than 2 x 2 px there).
+constexpr int kSeedRadiusPx = 2;
+// Definite scene: a strip of this width [px] along the image border, except
+// within this fraction of the image diagonal of the base (the arm enters the
+// image there) and within kSeedClearPx of a mark.
+constexpr int kBorderStripPx = 2;
+constexpr double kBorderClearFraction = 0.1;
+constexpr double kSeedClearPx = 12.0;
+// The mask's smoothed image is 0 outside the arm and 255 inside; its edge,
+// where the extractor places it, is half way.
+constexpr double kMaskEdgeLevel = 127.5;
+
 // Median of the ratio frame / background over a sparse grid: the arm covers
 // a small part of the image, so the median follows the illumination only.
 double BrightnessGain(const cv::Mat& frame, const cv::Mat& background) {
@@ -414,6 +441,100 @@ void AddArmAtTheBase(const cv::Mat& background, const ColourHistogram& arm_colou
   if (label > 0) unknown |= labels == label;
 }
 
+// ------------------------------------------------------------ whether the samples give the empty scene
+
+// Whether anything moves in the (brightness-normalised) samples: some pixels
+// of a sparse grid leave their temporal median by more than the noise
+// allows, in the channel that changes most. The noise is measured the same
+// way (the median over the grid of each pixel's median deviation), so a
+// clip whose only change is sensor noise or flicker does not move.
+bool SomethingMoves(const std::vector<cv::Mat>& normalized) {
+  const cv::Mat& first = normalized.front();
+  const int channels = first.channels();
+  const std::size_t n = normalized.size();
+  std::vector<double> typical, largest;
+  std::vector<std::uint8_t> values(n);
+  std::vector<double> deviation(n);
+  for (int y = kGainGridPx / 2; y < first.rows; y += kGainGridPx) {
+    for (int x = kGainGridPx / 2; x < first.cols; x += kGainGridPx) {
+      std::fill(deviation.begin(), deviation.end(), 0.0);
+      for (int c = 0; c < channels; ++c) {
+        for (std::size_t k = 0; k < n; ++k) values[k] = normalized[k].ptr<std::uint8_t>(y)[x * channels + c];
+        std::vector<std::uint8_t> sorted = values;
+        std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+        const double median = sorted[n / 2];
+        for (std::size_t k = 0; k < n; ++k) deviation[k] = std::max(deviation[k], std::abs(values[k] - median));
+      }
+      largest.push_back(*std::max_element(deviation.begin(), deviation.end()));
+      std::nth_element(deviation.begin(), deviation.begin() + n / 2, deviation.end());
+      typical.push_back(deviation[n / 2]);
+    }
+  }
+  if (typical.empty()) return false;
+  std::nth_element(typical.begin(), typical.begin() + typical.size() / 2, typical.end());
+  const double noise = 1.4826 * typical[typical.size() / 2];
+  // Far out of the noise (several sigmas beyond the largest of the samples'
+  // deviations that noise gives), and more than compression jitter.
+  const double level = std::max(kMinMotionLevel, kMotionNoiseSigmas * noise);
+  const auto moved = std::count_if(largest.begin(), largest.end(), [&](double d) { return d > level; });
+  return moved >=
+         std::max<std::ptrdiff_t>(kMinMovedGridPixels, static_cast<std::ptrdiff_t>(kMinMovedFraction * largest.size()));
+}
+
+// The median of `image` over the disc of `radius` around `centre` (clipped to the image).
+double MedianInDisc(const cv::Mat& image, const Eigen::Vector2d& centre, double radius) {
+  std::vector<std::uint8_t> values;
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - radius)));
+  const int x1 = std::min(image.cols - 1, static_cast<int>(std::ceil(centre.x() + radius)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - radius)));
+  const int y1 = std::min(image.rows - 1, static_cast<int>(std::ceil(centre.y() + radius)));
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      if (std::hypot(x - centre.x(), y - centre.y()) <= radius) values.push_back(image.at<std::uint8_t>(y, x));
+    }
+  }
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+// Whether the arm at its base stands out of `background` in most samples:
+// the difference image (as Segment computes it) at the base is above the
+// scene's noise, `noise_sigmas` robust sigmas of the difference over a
+// sparse grid above its median. An estimate that kept the arm (it held
+// still at the base) differs from the frames there by noise only.
+bool BaseStandsOut(const cv::Mat& background, const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
+                   const SegmenterOptions& options) {
+  int standing_out = 0;
+  std::vector<float> grid;
+  for (const cv::Mat& frame : samples) {
+    const double gain = options.normalize_illumination ? BrightnessGain(frame, background) : 1.0;
+    const cv::Mat difference = SmoothedDifference(frame, background, gain, options.blur_px);
+    grid.clear();
+    for (int y = kGainGridPx / 2; y < difference.rows; y += kGainGridPx) {
+      for (int x = kGainGridPx / 2; x < difference.cols; x += kGainGridPx)
+        grid.push_back(difference.at<std::uint8_t>(y, x));
+    }
+    std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
+    const double median = grid[grid.size() / 2];
+    for (float& v : grid) v = std::abs(v - static_cast<float>(median));
+    std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
+    const double sigma = std::max(0.5, 1.4826 * grid[grid.size() / 2]);
+    const double contrast = MedianInDisc(difference, base_px, kBaseDiscPx);
+    if (contrast > median + std::max(kMinBaseContrast, options.noise_sigmas * sigma)) ++standing_out;
+  }
+  return 2 * standing_out > static_cast<int>(samples.size());
+}
+
+// ------------------------------------------------------------ the per-frame colour model
+
+// Definite foreground: a disc of `radius` around `centre` (the arm is at
+// least that wide there); pixels already definite background stay so.
+void SeedForeground(cv::Mat& mask, const Eigen::Vector2d& centre, int radius) {
+  cv::circle(mask, cv::Point(static_cast<int>(std::lround(centre.x())), static_cast<int>(std::lround(centre.y()))),
+             radius, cv::Scalar(cv::GC_FGD), cv::FILLED, cv::LINE_8);
+}
+
 }  // namespace
 
 void SegmenterOptions::Check(const OptionsCheck& check) const {
@@ -421,7 +542,8 @@ void SegmenterOptions::Check(const OptionsCheck& check) const {
       .Require(blur_px >= 1 && blur_px % 2 == 1, "blur_px", blur_px, "odd and >= 1")
       .Positive("noise_sigmas", noise_sigmas)
       .Require(base_search_fraction > 0 && base_search_fraction <= 1, "base_search_fraction", base_search_fraction,
-               "in (0, 1]");
+               "in (0, 1]")
+      .AtLeast("colour_model_iterations", colour_model_iterations, 1);
 }
 
 int OtsuThreshold(const std::vector<double>& histogram) {
@@ -463,8 +585,12 @@ cv::Mat LoadBackgroundImage(const std::string& path, cv::Size frame_size, int ch
 cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
                            const SegmenterOptions& options) {
   CV_Assert(!samples.empty());
+  // One sample, or samples in which nothing moves, show the arm where it
+  // lies: no estimate can remove it.
+  if (samples.size() < 2) return cv::Mat();
   // 1. Bring every sample to a common brightness (flicker), then a first median.
   const std::vector<cv::Mat> normalized = NormalizeBrightness(samples);
+  if (!SomethingMoves(normalized)) return cv::Mat();
   // The window: 3 noise sigmas, at least a grey level per channel.
   const double window = std::max<double>(samples.front().channels(), 3.0 * TemporalNoise(normalized));
   const cv::Mat first = PixelBackground(normalized, nullptr, window, nullptr);
@@ -500,6 +626,8 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   if (!arm_colours.empty()) AddArmAtTheBase(background, arm_colours, base_px, options.base_search_fraction, unknown);
   cv::dilate(unknown, unknown, GrowKernel());
   FillUnknown(background, unknown);
+  // 5. The arm held still at its base (something else moved): the estimate kept it.
+  if (!BaseStandsOut(background, samples, base_px, options)) return cv::Mat();
   return background;
 }
 
@@ -508,7 +636,9 @@ Segmenter::Segmenter(cv::Mat background, const Eigen::Vector2d& base_px, const S
   search_radius_px_ = options_.base_search_fraction * std::hypot(background_.cols, background_.rows);
 }
 
-Segmentation Segmenter::Segment(const cv::Mat& input) const {
+Segmentation Segmenter::Segment(const cv::Mat& input, const std::vector<Mark>& marks,
+                                double min_mark_likelihood) const {
+  if (background_.empty()) return SegmentByColour(input, marks, min_mark_likelihood);
   Segmentation out;
   cv::Mat frame = input;
   if (frame.channels() != background_.channels()) {
@@ -526,6 +656,78 @@ Segmentation Segmenter::Segment(const cv::Mat& input) const {
   const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                      stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
   out.arm = Component(labels, label, box, difference);
+  return out;
+}
+
+// GrabCut (Rother et al. 2004) rather than watershed or a fixed colour
+// classifier: the arm and the scene are each several colours (skin, pale
+// suckers; sand, stones, blotches), which GrabCut's two Gaussian mixtures
+// hold, re-estimated from its own labelling so the few seed pixels only
+// start them; and its contrast-weighted smoothness term puts the boundary
+// on the colour change between arm and scene, not on the strongest edge of
+// either texture (where a watershed of the gradient floods to) nor pixel by
+// pixel (where a classifier leaves speckle and gaps).
+Segmentation Segmenter::SegmentByColour(const cv::Mat& input, const std::vector<Mark>& marks,
+                                        double min_mark_likelihood) const {
+  Segmentation out;
+  cv::Mat frame = input;
+  if (frame.channels() == 1) cv::cvtColor(input, frame, cv::COLOR_GRAY2BGR);
+  const double diagonal = std::hypot(frame.cols, frame.rows);
+
+  // Seeds: the arm at the base and the marks; the scene along the image border.
+  std::vector<Eigen::Vector2d> arm_seeds = {base_px_};
+  for (const Mark& mark : marks) {
+    const Eigen::Vector2d& p = mark.position_px;
+    if (mark.likelihood >= min_mark_likelihood && p.x() >= 0 && p.y() >= 0 && p.x() <= frame.cols - 1 &&
+        p.y() <= frame.rows - 1) {
+      arm_seeds.push_back(p);
+    }
+  }
+  cv::Mat mask(frame.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
+  const double base_clear = kBorderClearFraction * diagonal;
+  auto scene_seed = [&](int x, int y) {
+    const Eigen::Vector2d p(x, y);
+    if ((p - base_px_).norm() <= base_clear) return;
+    for (std::size_t k = 1; k < arm_seeds.size(); ++k) {
+      if ((p - arm_seeds[k]).norm() <= kSeedClearPx) return;
+    }
+    mask.at<std::uint8_t>(y, x) = cv::GC_BGD;
+  };
+  for (int y = 0; y < frame.rows; ++y) {
+    for (int x = 0; x < frame.cols; ++x) {
+      const bool border = x < kBorderStripPx || y < kBorderStripPx || x >= frame.cols - kBorderStripPx ||
+                          y >= frame.rows - kBorderStripPx;
+      if (border) scene_seed(x, y);
+    }
+  }
+  // Probable arm: the disc around the base within which the arm is searched
+  // for. It starts the arm's colour model with more pixels than the seeds
+  // give (the arm's colours near the base, with some of the scene's, which
+  // the iterations hand back); then the definite seeds.
+  const double search_radius = options_.base_search_fraction * diagonal;
+  cv::circle(mask, cv::Point(static_cast<int>(std::lround(base_px_.x())), static_cast<int>(std::lround(base_px_.y()))),
+             static_cast<int>(std::lround(search_radius)), cv::Scalar(cv::GC_PR_FGD), cv::FILLED, cv::LINE_8);
+  for (const Eigen::Vector2d& p : arm_seeds) SeedForeground(mask, p, kSeedRadiusPx);
+
+  cv::Mat scene_model, arm_model;
+  cv::grabCut(frame, mask, cv::Rect(), scene_model, arm_model, options_.colour_model_iterations, cv::GC_INIT_WITH_MASK);
+  cv::Mat binary = (mask & 1) != 0;  // GC_FGD and GC_PR_FGD are the odd labels.
+
+  cv::Mat labels, stats, centroids;
+  cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
+  const int label = LabelNearBase(labels, base_px_, search_radius);
+  if (label == 0 || stats.at<int>(label, cv::CC_STAT_AREA) < kMinArmAreaPx) return out;
+  const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                     stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+  out.arm = Component(labels, label, box, cv::Mat());
+  // The extractor's difference image: the arm's mask (holes filled), smoothed
+  // like a difference image, with its edge at the threshold. Its ridge falls
+  // at the arm's end as a difference image's does.
+  out.arm->mask.copyTo(out.arm->difference);
+  if (options_.blur_px > 1) {
+    cv::GaussianBlur(out.arm->difference, out.arm->difference, cv::Size(options_.blur_px, options_.blur_px), 0);
+  }
+  out.threshold = kMaskEdgeLevel;
   return out;
 }
 
@@ -553,7 +755,7 @@ ArmComponent Segmenter::Component(const cv::Mat& labels, int label, const cv::Re
     for (cv::Point& p : outline) p += arm.roi.tl();
     arm.outline.push_back(std::move(outline));
   }
-  arm.difference = difference(arm.roi).clone();
+  if (!difference.empty()) arm.difference = difference(arm.roi).clone();
 
   // Border contact: the farthest component pixel from the base on the image edge.
   if (box.x == 0 || box.y == 0 || box.x + box.width == labels.cols || box.y + box.height == labels.rows) {

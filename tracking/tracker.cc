@@ -106,7 +106,8 @@ OpenedVideo OpenVideo(const Session& session) {
 }
 
 // The session's image of the empty scene, or one estimated from frames
-// spread over the range; `description` says which.
+// spread over the range, or none (empty: the per-frame colour model);
+// `description` says which.
 cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOptions& options,
                    std::string& description) {
   const VideoInfo& info = video.info;
@@ -124,8 +125,9 @@ cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOp
     images.push_back(std::move(frame.image));
   }
   if (images.empty()) throw InputError(session.video, "no frame could be decoded to estimate the background");
-  description = fmt::format("estimated from {} frames", images.size());
-  return EstimateBackground(images, session.base_px, options);
+  cv::Mat background = EstimateBackground(images, session.base_px, options);
+  description = background.empty() ? kPerFrameColourModel : fmt::format("estimated from {} frames", images.size());
+  return background;
 }
 
 // The marks of one frame (the table is sorted by frame); none without a table.
@@ -298,7 +300,7 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
     }
   }
   try {
-    const Segmentation segmentation = segmenter_.Segment(frame.image);
+    const Segmentation segmentation = segmenter_.Segment(frame.image, marks, options_.min_mark_likelihood);
     if (segmentation.arm) out.outline = segmentation.arm->outline;
     out.threshold = segmentation.threshold;
     CenterlineResult centerline = ExtractCenterline(segmentation, base_px_, marks, options_);

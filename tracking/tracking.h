@@ -37,6 +37,10 @@ struct SegmenterOptions {
   // Radius, as a fraction of the image diagonal, within which the component
   // nearest to the base is taken as the arm.
   double base_search_fraction = 0.03;
+  // Without a background image and with none to estimate (a still
+  // photograph, or an arm that holds still): GrabCut iterations of each
+  // frame's colour model of arm and scene.
+  int colour_model_iterations = 3;
 
   void Check(const OptionsCheck& check) const;
 };
@@ -110,10 +114,11 @@ struct TrackingSummary {
   int ok_frames = 0;  // frames with ok = true.
   // Frames not ok, by reason (the text before any ':' detail).
   std::map<std::string, int> reasons;
-  int decode_errors = 0;        // frames that failed to decode (also in `reasons`).
-  int tips_cut = 0;             // ok frames whose tip TipFilterOptions cut back.
-  std::string video_kind;       // "video", "folder", "pattern" or "tiff".
-  std::string background;       // "session image" or "estimated from N frames".
+  int decode_errors = 0;   // frames that failed to decode (also in `reasons`).
+  int tips_cut = 0;        // ok frames whose tip TipFilterOptions cut back.
+  std::string video_kind;  // "video", "folder", "pattern", "tiff" or "image".
+  // "session image", "estimated from N frames", or "none: per-frame colour model (GrabCut)".
+  std::string background;
   double mean_threshold = 0.0;  // mean Otsu threshold on the difference image [grey levels].
   // The lab x axis in the image: the session's, else the fitted one, else +x.
   Eigen::Vector2d base_direction_px = Eigen::Vector2d(1, 0);
