@@ -107,5 +107,63 @@ TEST(EstimateBackground, TheSameInGrey) {
   });
 }
 
+// Samples in which the arm never moves: `count` copies of sample 0 of
+// Samples() with fresh noise; with `moving_pebble`, a dark pebble rolls
+// along the bottom of the scene, far from the arm.
+std::vector<cv::Mat> StillSamples(int count, bool moving_pebble) {
+  const cv::Mat still = Samples(2).front();
+  cv::RNG rng(3);
+  std::vector<cv::Mat> samples;
+  for (int k = 0; k < count; ++k) {
+    cv::Mat frame = still.clone();
+    if (moving_pebble) cv::circle(frame, cv::Point(20 + 8 * k, 108), 6, cv::Scalar(30, 40, 40), cv::FILLED);
+    cv::Mat noise(frame.size(), CV_16SC3), wide;
+    rng.fill(noise, cv::RNG::NORMAL, 0, 3.0);
+    frame.convertTo(wide, CV_16SC3);
+    wide += noise;
+    wide.convertTo(frame, CV_8UC3);
+    samples.push_back(frame);
+  }
+  return samples;
+}
+
+TEST(EstimateBackground, NoneFromASingleFrame) {
+  EXPECT_TRUE(EstimateBackground({Samples(2).front()}, Eigen::Vector2d(0, 70), {}).empty());
+}
+
+TEST(EstimateBackground, NoneWhenNothingMoves) {
+  EXPECT_TRUE(EstimateBackground(StillSamples(15, false), Eigen::Vector2d(0, 70), {}).empty());
+}
+
+TEST(EstimateBackground, NoneWhenTheArmHoldsStillWhileSomethingElseMoves) {
+  EXPECT_TRUE(EstimateBackground(StillSamples(15, true), Eigen::Vector2d(0, 70), {}).empty());
+}
+
+// Without a background the frame's own colour model finds the arm: its
+// still part and its sweep, suckers included, and not the stone beside it.
+TEST(Segmenter, PerFrameColourModelWithoutBackground) {
+  const cv::Mat frame = Samples(21)[10];  // the distal part straight along +x.
+  const Segmenter segmenter(cv::Mat(), Eigen::Vector2d(0, 70), {});
+  std::vector<Mark> marks;
+  for (double x : {40.0, 110.0, 150.0}) marks.push_back({0, static_cast<int>(marks.size()), {x, 70.0}, 1.0});
+  for (const std::vector<Mark>& seeds : {marks, std::vector<Mark>{}}) {
+    SCOPED_TRACE(seeds.size());
+    const Segmentation segmentation = segmenter.Segment(frame, seeds);
+    ASSERT_TRUE(segmentation.arm.has_value());
+    const ArmComponent& arm = *segmentation.arm;
+    EXPECT_DOUBLE_EQ(segmentation.threshold, 127.5);
+    auto inside = [&](int x, int y) {
+      const cv::Point p = cv::Point(x, y) - arm.roi.tl();
+      return arm.roi.contains(cv::Point(x, y)) && arm.mask.at<std::uint8_t>(p) == 255;
+    };
+    for (int x = 2; x < 170; x += 8) EXPECT_TRUE(inside(x, 70)) << "arm at x = " << x;
+    for (int x = 2; x < 170; x += 8) EXPECT_FALSE(inside(x, 52)) << "scene at x = " << x;
+    EXPECT_FALSE(inside(kStoneCenter.x, kStoneCenter.y - 4));
+    // The difference image is the smoothed mask: full inside, empty outside.
+    EXPECT_EQ(arm.difference.size(), arm.mask.size());
+    EXPECT_EQ(arm.difference.at<std::uint8_t>(cv::Point(100, 70) - arm.roi.tl()), 255);
+  }
+}
+
 }  // namespace
 }  // namespace octoarm::tracking
