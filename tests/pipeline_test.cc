@@ -129,16 +129,16 @@ struct TrueBend {
   int main_segment = 0;
   double onset_s = 0, end_s = 0, peak_speed = 0;
 };
-// Which filtered speed the figures pair: the bend point's in the lab (the
-// clamped samples), or the material speed relative to the base, the one
-// `compare` uses (the samples whose base turns and moves).
-enum class MeasuredSpeed { kBendPointLab, kMaterialBaseRelative };
+// Which filtered bend-point speed the figures pair: in the lab (the
+// clamped samples), or relative to the base, its translation removed (the
+// samples whose base moves).
+enum class MeasuredSpeed { kBendPointLab, kBendPointBaseRelative };
 const char* TruthKey(MeasuredSpeed speed) {
-  return speed == MeasuredSpeed::kBendPointLab ? "speed_filtered" : "material_speed_base_relative_filtered";
+  return speed == MeasuredSpeed::kBendPointLab ? "speed_filtered" : "speed_base_relative_filtered";
 }
 const std::vector<double>& Filtered(const BendTrack& track, MeasuredSpeed speed) {
   return speed == MeasuredSpeed::kBendPointLab ? track.speed_filtered_m_per_s
-                                               : track.base_relative_material_speed_filtered_m_per_s;
+                                               : track.base_relative_speed_filtered_m_per_s;
 }
 
 TrueBend LoadTrueBend(const nlohmann::json& truth, MeasuredSpeed speed) {
@@ -286,8 +286,7 @@ void MeasureBendPoint(const TrueBend& true_bend, const BendTrack& rb, double fps
 // Speed: the reconstructed arm over the true main segment's frames, through
 // the same core TrackBend, so that both filtered profiles cover the same
 // window (the zero-phase filter's edges then match).
-void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fps, MeasuredSpeed speed,
-                  Figures& a) {
+void MeasureSpeed(const TrueBend& true_bend, const ArmTrajectory& arm, double fps, MeasuredSpeed speed, Figures& a) {
   std::vector<double> main_t;
   for (std::size_t j = 0; j < true_bend.t_s.size(); ++j) {
     if (true_bend.segment[j] == true_bend.main_segment) main_t.push_back(true_bend.t_s[j]);
@@ -355,8 +354,7 @@ void PrintFigures(const std::string& name, const Figures& a) {
       a.peak_abs_kappa, 1e3 * a.bend_point_max_error_m, 1e3 * a.bend_point_median_error_m,
       1e3 * a.bend_point_rms_error_m, 1e3 * a.bend_point_mean_error_m, a.bend_point_frames, a.bend_point_missing,
       1e3 * a.centerline_max_m, a.centerline_worst_node, a.centerline_worst_frame, 1e3 * a.centerline_rms_m,
-      1e3 * a.centerline_mean_m, a.speed_r, a.speed_pairs, a.peak_speed, a.true_peak_speed,
-      100 * a.peak_speed_error);
+      1e3 * a.centerline_mean_m, a.speed_r, a.speed_pairs, a.peak_speed, a.true_peak_speed, 100 * a.peak_speed_error);
   std::fflush(stdout);
 }
 
@@ -411,8 +409,9 @@ void ExpectVideoSideAccuracy(const Figures& a) {
   EXPECT_LE(a.peak_speed_error, 0.10);
 }
 
-Figures MeasureSample(const std::string& name, double true_centerline_noise_m = -1) {
-  return Measure(name, "data/sessions/" + name, true_centerline_noise_m);
+Figures MeasureSample(const std::string& name, double true_centerline_noise_m = -1,
+                      MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
+  return Measure(name, "data/sessions/" + name, true_centerline_noise_m, speed);
 }
 
 TEST(Pipeline, CleanSession) { ExpectVideoSideAccuracy(MeasureSample("clean")); }
@@ -429,6 +428,57 @@ TEST(Pipeline, FromTheTrueCenterlineWithWhiteNoise) {
   const Figures a = MeasureSample("clean", 1e-4);
   EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
   EXPECT_GE(a.speed_r, 0.95);
+}
+
+// How far the true base turns and travels over the session (truth.json's
+// first two nodes), so that a sample meant to move its base does.
+struct BaseMotionExtent {
+  double turn_rad = 0, travel_m = 0;
+};
+BaseMotionExtent TrueBaseMotion(const std::string& folder) {
+  const nlohmann::json truth = testing::LoadTruth(folder);
+  BaseMotionExtent extent;
+  double first_angle = NAN;
+  Eigen::Vector2d first_base;
+  for (const auto& f : truth.at("frames")) {
+    const std::vector<double> x = f.at("x"), y = f.at("y");
+    const double angle = std::atan2(y[1] - y[0], x[1] - x[0]);
+    const Eigen::Vector2d base(x[0], y[0]);
+    if (std::isnan(first_angle)) first_angle = angle, first_base = base;
+    extent.turn_rad = std::max(extent.turn_rad, std::abs(angle - first_angle));
+    extent.travel_m = std::max(extent.travel_m, (base - first_base).norm());
+  }
+  return extent;
+}
+
+// A real arm's base turns and moves while the bend travels. The bounds of
+// such sessions, the bend point's speed taken relative to the base: tracking >= 95 % of frames ok
+// within 1 px on average; curvature RMSE within 10 % of the peak, bend point
+// within 5 mm (median over frames), centerline within 1 mm (mean), speed
+// r >= 0.97 and peak within 8 % of the truth.
+void ExpectMovingBaseAccuracy(const Figures& a) {
+  EXPECT_GE(a.ok_frames, 0.95 * a.frames);
+  EXPECT_LE(a.tracked_mean_px, 1.0);
+  EXPECT_LE(a.kappa_rmse, 0.10 * a.peak_abs_kappa);
+  EXPECT_LE(a.bend_point_median_error_m, 0.005);
+  EXPECT_LE(a.bend_point_missing, 3);
+  EXPECT_LE(a.centerline_mean_m, 0.001);
+  EXPECT_GE(a.speed_pairs, 40);
+  EXPECT_GE(a.speed_r, 0.97);
+  EXPECT_LE(a.peak_speed_error, 0.08);
+}
+
+// The base turns by 0.45 rad; background image; no mark at the base.
+TEST(Pipeline, TurningBaseSession) {
+  EXPECT_GE(TrueBaseMotion("data/sessions/turning_base").turn_rad, 0.4);
+  ExpectMovingBaseAccuracy(MeasureSample("turning_base", -1, MeasuredSpeed::kBendPointBaseRelative));
+}
+
+// The base shifts by 3.2 cm; no background image; a marked sucker at the
+// base, missing in 10 % of frames like every mark.
+TEST(Pipeline, MovingBaseSession) {
+  EXPECT_GE(TrueBaseMotion("data/sessions/moving_base").travel_m, 0.03);
+  ExpectMovingBaseAccuracy(MeasureSample("moving_base", -1, MeasuredSpeed::kBendPointBaseRelative));
 }
 
 // 10 fps, half resolution: printed only. At 10 fps the 1 Hz filter has 5

@@ -187,6 +187,7 @@ synth::RenderParameters MovingBaseRender() {
   synth::RenderParameters render;
   render.seed = 5;
   render.base_px = {100, 380};
+  render.meters_per_pixel = 0.0005;  // the arm 400 px long, 60 px of travel.
   return render;
 }
 

@@ -502,10 +502,13 @@ double MedianInDisc(const cv::Mat& image, const Eigen::Vector2d& centre, double 
 // the difference image (as Segment computes it) at the base is above the
 // scene's noise, `noise_sigmas` robust sigmas of the difference over a
 // sparse grid above its median. An estimate that kept the arm (it held
-// still at the base) differs from the frames there by noise only.
+// still at the base) differs from the frames there by noise only. The first
+// sample (the range's first frame) counts on its own: `base_px` is the base
+// there, while a base that moves leaves it in later samples.
 bool BaseStandsOut(const cv::Mat& background, const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
                    const SegmenterOptions& options) {
   int standing_out = 0;
+  bool first_stands_out = false;
   std::vector<float> grid;
   for (const cv::Mat& frame : samples) {
     const double gain = options.normalize_illumination ? BrightnessGain(frame, background) : 1.0;
@@ -521,9 +524,11 @@ bool BaseStandsOut(const cv::Mat& background, const std::vector<cv::Mat>& sample
     std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
     const double sigma = std::max(0.5, 1.4826 * grid[grid.size() / 2]);
     const double contrast = MedianInDisc(difference, base_px, kBaseDiscPx);
-    if (contrast > median + std::max(kMinBaseContrast, options.noise_sigmas * sigma)) ++standing_out;
+    const bool stands_out = contrast > median + std::max(kMinBaseContrast, options.noise_sigmas * sigma);
+    if (stands_out) ++standing_out;
+    if (&frame == &samples.front()) first_stands_out = stands_out;
   }
-  return 2 * standing_out > static_cast<int>(samples.size());
+  return first_stands_out || 2 * standing_out > static_cast<int>(samples.size());
 }
 
 // ------------------------------------------------------------ the per-frame colour model

@@ -411,11 +411,10 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
     }
   }
   try {
-    const Segmentation segmentation =
-        base.px == base_px_
-            ? segmenter_.Segment(frame.image, marks, options_.min_mark_likelihood)
-            : Segmenter(segmenter_.background(), base.px, segmenter_options_)
-                  .Segment(frame.image, marks, options_.min_mark_likelihood);
+    const Segmentation segmentation = base.px == base_px_
+                                          ? segmenter_.Segment(frame.image, marks, options_.min_mark_likelihood)
+                                          : Segmenter(segmenter_.background(), base.px, segmenter_options_)
+                                                .Segment(frame.image, marks, options_.min_mark_likelihood);
     if (segmentation.arm) out.outline = segmentation.arm->outline;
     out.threshold = segmentation.threshold;
     CenterlineResult centerline = ExtractCenterline(segmentation, base.px, marks, options_, base.track);
@@ -490,7 +489,9 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   const std::map<int, Eigen::Vector2d> base_marks =
       BaseMarks(marks, base_markers, options.centerline.min_mark_likelihood, video.info.size);
   if (!base_marks.empty()) {
-    // The base mark where the frame has one, else the tracked base end near the marks' track.
+    // The base mark where the frame has one, else the marks' track in time
+    // (interpolated, held at the ends): a base moves smoothly, and the tracked
+    // base end of a thick, cut base wanders by pixels.
     moving = true;
     BaseTrack mark_track;
     for (const auto& [index, base] : base_marks) mark_track.Add(index, base);
@@ -498,7 +499,7 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
         [&](int index) {
           const auto it = base_marks.find(index);
           return it != base_marks.end() ? BaseSeed{it->second, false, "mark"}
-                                        : BaseSeed{mark_track.At(index), true, ""};
+                                        : BaseSeed{mark_track.At(index), false, "filled"};
         },
         overlay_path);
   } else {
