@@ -144,6 +144,10 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   const BendTrack simulated = io::LoadBend(simulation_file.string());
+  if (experiment.main_segment < 0) {
+    throw InputError(inputs.session.folder, "nothing to compare: the video has no bend speed (" + experiment.reason +
+                                                ") (video: " + reconstruction_file.string() + ")");
+  }
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);
   if (!comparison.result) {
     throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason +

@@ -240,6 +240,11 @@ std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow
               "</td></tr>";
       continue;
     }
+    if (!row.not_compared.empty()) {
+      html += "<tr><td>" + Escape(row.session) + "</td><td colspan=\"4\">not compared: " + Escape(row.not_compared) +
+              "</td></tr>";
+      continue;
+    }
     html += fmt::format(
         "<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f} / {:.4f}</td></tr>",
         Escape(row.report_link), Escape(row.session), row.metrics.correlation, row.metrics.nrmse,

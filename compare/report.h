@@ -32,6 +32,9 @@ struct IndexRow {
   std::string session;
   std::string report_link;  // relative path; empty when the run failed.
   std::string error;        // empty when it succeeded.
+  // Tracked and reconstructed, but not compared (e.g. one frame has no bend
+  // speed): why. Empty when compared or failed.
+  std::string not_compared;
   ComparisonMetrics metrics;
   double experiment_peak_speed_m_per_s = 0.0;
   double simulation_peak_speed_m_per_s = 0.0;

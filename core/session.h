@@ -21,7 +21,7 @@ struct Session {
   std::optional<double> fps;  // unset: the video's own frame rate.
   double meters_per_pixel = 0.0;
   Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
-  // Unit vector; unset: the base direction is fitted from the data.
+  // Unit vector: the lab x axis (SPEC.md "Lab frame"); unset: the image's +x.
   std::optional<Eigen::Vector2d> base_direction_px;
   double arm_length_m = 0.0;
   FrameRange frames;

@@ -206,6 +206,37 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
                                ": simulation: no simulation to compare with: set this field or give --sim SIM_DIR\n");
 }
 
+// One photograph of an arm: tracked and reconstructed, and `run` says why
+// it does not compare (one frame has no bend speed) without failing.
+TEST(CliPipeline, ASinglePhotographIsReconstructedAndNotCompared) {
+  testing::TempDir dir;
+  const auto session = dir.path() / "sessions" / "photo";
+  std::filesystem::create_directories(session);
+  std::filesystem::copy_file("data/sessions/dlc_sequence/frames/frame_00010.png", session / "arm.png");
+  auto document = nlohmann::json::parse(std::ifstream("data/sessions/dlc_sequence/session.json"));
+  document["video"] = "arm.png";
+  document.erase("markers");
+  document.erase("marker_arclengths");
+  document["simulation"] = std::filesystem::absolute("data/sessions/dlc_sequence/scenario.json").string();
+  std::ofstream(session / "session.json") << document.dump();
+  const std::string out = (dir.path() / "out").string();
+  const auto run = RunShell(kOctoarm + " run --quiet " + (dir.path() / "sessions").string() + " --out " + out);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output, "warning: " + session.string() +
+                            ": not compared: the video has no bend speed (fewer than two frames were reconstructed)\n" +
+                            out + "/index.html\n");
+  const auto tracking = nlohmann::json::parse(std::ifstream(out + "/photo/tracking.json"));
+  EXPECT_EQ(tracking.at("summary").at("video_kind"), "image");
+  EXPECT_EQ(tracking.at("summary").at("background"), "none: per-frame colour model (GrabCut)");
+  EXPECT_TRUE(tracking.at("frames").at(0).at("ok").get<bool>());
+  const auto reconstruction = nlohmann::json::parse(std::ifstream(out + "/photo/reconstruction.json"));
+  EXPECT_EQ(reconstruction.at("frames").size(), 1u);
+  EXPECT_TRUE(reconstruction.at("bend").at("main_segment").is_null());
+  std::stringstream index;
+  index << std::ifstream(out + "/index.html").rdbuf();
+  EXPECT_NE(index.str().find("not compared: the video has no bend speed"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace octoarm
 
