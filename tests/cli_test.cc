@@ -99,6 +99,14 @@ TEST(Cli, SetOverridesAreAppliedAndValidated) {
               "the 8 GiB allowed: raise time.output_interval or shorten time.duration\n");
   }
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "huge" / "simulation.json"));
+  const auto overflow = RunShell(kOctoarm + " validate " + file + " --set control.mu_tilde=1e999");
+  EXPECT_EQ(overflow.exit_code, 1);
+  EXPECT_EQ(overflow.output, "error: --set control.mu_tilde: number out of range: 1e999\n");
+  const std::string huge_file =
+      dir.Write("huge.json", R"({"schema": "octoarm.scenario/1", "time": {"duration": 1e999}})");
+  const auto huge_number = RunShell(kOctoarm + " validate " + huge_file);
+  EXPECT_EQ(huge_number.exit_code, 1);
+  EXPECT_EQ(huge_number.output, "error: " + huge_file + ": not valid JSON: number overflow parsing '1e999'\n");
   const auto on_a_session = RunShell(kOctoarm + " validate data/sessions/clean --set control.mu_tilde=40");
   EXPECT_EQ(on_a_session.exit_code, 1);
   EXPECT_EQ(on_a_session.output, "error: --set: applies to scenarios, not to session folders\n");

@@ -40,8 +40,9 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& display_
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(display_name, "file is empty");
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's message starts with "[json.exception.parse_error.101] "; keep the rest.
+  } catch (const nlohmann::json::exception& e) {
+    // A syntax error or a number out of range (1e999). nlohmann's message
+    // starts with "[json.exception.parse_error.101] "; keep the rest.
     std::string what = e.what();
     const auto bracket = what.find("] ");
     if (bracket != std::string::npos) what = what.substr(bracket + 2);

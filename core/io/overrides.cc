@@ -66,6 +66,8 @@ Override ParseOverride(const std::string& text) {
     result.value = nlohmann::json::parse(value_text);
   } catch (const nlohmann::json::parse_error&) {
     result.value = value_text;  // a bare word: a string
+  } catch (const nlohmann::json::out_of_range&) {
+    throw InputError("--set " + result.path, "number out of range: " + value_text);
   }
   return result;
 }
