@@ -375,6 +375,39 @@ double ExtendToTheEnd(const RidgeLevel& ridge, double end_radius, Line& line) {
   return tip_radius;
 }
 
+// The axis over the last radius before the end: a line through the chords'
+// middles there (those within 2 px of a first fit), so a notch of the
+// outline (a sucker at the edge) moves it little. Moves `walker` onto it
+// and turns `direction` along it; unchanged with fewer than 4 middles.
+void FitAxisOverTheLastRadius(const std::vector<Vec>& middles, double radius, Vec& walker, Vec& direction) {
+  std::vector<Vec> last;
+  for (const Vec& m : middles) {
+    if ((m - walker).norm() <= radius + 1) last.push_back(m);
+  }
+  if (last.size() < 4) return;
+  const Vec normal(-direction.y(), direction.x());
+  auto fit = [&](const std::vector<Vec>& points, double& c0, double& c1) {
+    double sa = 0, so = 0, saa = 0, sao = 0;
+    for (const Vec& m : points) {
+      const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
+      sa += a, so += o, saa += a * a, sao += a * o;
+    }
+    const double n = static_cast<double>(points.size()), det = n * saa - sa * sa;
+    c1 = std::abs(det) > 1e-9 ? (n * sao - sa * so) / det : 0.0;
+    c0 = (so - c1 * sa) / n;
+  };
+  double c0 = 0, c1 = 0;
+  fit(last, c0, c1);
+  std::vector<Vec> kept;
+  for (const Vec& m : last) {
+    const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
+    if (std::abs(o - (c0 + c1 * a)) <= 2.0) kept.push_back(m);
+  }
+  if (kept.size() >= 4) fit(kept, c0, c1);
+  walker += c0 * normal;
+  direction = (direction + c1 * normal).normalized();
+}
+
 // The tracked base end (region pixels). From the skeleton end nearest to
 // `arm.base`, the skeleton between 2 and 3 local radii inwards (past the
 // fork that thinning makes towards the corners of a cut base) gives a point
@@ -452,36 +485,7 @@ std::optional<std::pair<Vec, double>> TrackedBaseEnd(const ArmRegion& arm, const
     axis.push_back(walker);
   }
   const double level = std::max(arm.threshold, 0.5 * MedianRidge(component.difference, axis, 0, axis.size()));
-  // The axis over the last radius before the end: a line through the
-  // chords' middles there (those within 2 px of a first fit), so a notch
-  // of the outline (a sucker at the edge) moves it little.
-  std::vector<Vec> last;
-  for (const Vec& m : middles) {
-    if ((m - walker).norm() <= radius + 1) last.push_back(m);
-  }
-  if (last.size() >= 4) {
-    const Vec normal(-direction.y(), direction.x());
-    auto fit = [&](const std::vector<Vec>& points, double& c0, double& c1) {
-      double sa = 0, so = 0, saa = 0, sao = 0;
-      for (const Vec& m : points) {
-        const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
-        sa += a, so += o, saa += a * a, sao += a * o;
-      }
-      const double n = static_cast<double>(points.size()), det = n * saa - sa * sa;
-      c1 = std::abs(det) > 1e-9 ? (n * sao - sa * so) / det : 0.0;
-      c0 = (so - c1 * sa) / n;
-    };
-    double c0 = 0, c1 = 0;
-    fit(last, c0, c1);
-    std::vector<Vec> kept;
-    for (const Vec& m : last) {
-      const double a = (m - walker).dot(direction), o = (m - walker).dot(normal);
-      if (std::abs(o - (c0 + c1 * a)) <= 2.0) kept.push_back(m);
-    }
-    if (kept.size() >= 4) fit(kept, c0, c1);
-    walker += c0 * normal;
-    direction = (direction + c1 * normal).normalized();
-  }
+  FitAxisOverTheLastRadius(middles, radius, walker, direction);
   const std::optional<double> end_t =
       EdgeDistance(component.mask, component.difference, level, walker, direction, reach);
   return std::make_pair(end_t ? Vec(walker + *end_t * direction) : walker, radius);
