@@ -7,6 +7,7 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/session_run.h"
+#include "core/error.h"
 
 namespace octoarm::app {
 
@@ -22,7 +23,13 @@ int CompareMain(int argc, char** argv) {
   SetUpCommand(app, common, "octoarm compare data/sessions/clean --out runs/clean");
   return RunCommand(app, common, argc, argv, [&] {
     const SessionInputs inputs = LoadSessionInputs(folder);
-    CompareSession(inputs, common.out, {sim_dir.empty() ? std::nullopt : std::optional(sim_dir), {}}, common.quiet);
+    const SessionComparison comparison =
+        CompareSession(inputs, common.out, {sim_dir.empty() ? std::nullopt : std::optional(sim_dir), {}}, common.quiet);
+    if (!comparison.result) {
+      throw InputError(inputs.session.folder,
+                       "nothing to compare: " + comparison.not_compared +
+                           " (video: " + (std::filesystem::path(common.out) / "reconstruction.json").string() + ")");
+    }
     std::printf("%s\n", (std::filesystem::path(common.out) / "report.html").string().c_str());
     return kExitSuccess;
   });

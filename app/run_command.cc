@@ -13,10 +13,8 @@
 #include "app/scenario_file.h"
 #include "app/session_run.h"
 #include "compare/report.h"
-#include "core/analysis/bend.h"
 #include "core/error.h"
 #include "core/io/output_writer.h"
-#include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
 
 namespace fs = std::filesystem;
@@ -84,16 +82,14 @@ int RunMain(int argc, char** argv) {
         const fs::path folder = out / name;
         TrackSession(inputs, folder, /*overlay=*/true, common.quiet);
         ReconstructSession(inputs, folder, {}, common.quiet);
-        // A video without a bend speed (a single image, a still arm) is
-        // tracked and reconstructed, and not compared: an outcome, not a failure.
-        const BendTrack video_bend = io::LoadBend((folder / "reconstruction.json").string());
-        if (video_bend.main_segment < 0) {
-          row.not_compared = "the video has no bend speed (" + video_bend.reason + ")";
+        const SessionComparison comparison = CompareSession(inputs, folder, source, common.quiet);
+        if (!comparison.result) {  // an outcome, not a failure
+          row.not_compared = comparison.not_compared;
           log::Warning("{}: not compared: {}", sessions[i].string(), row.not_compared);
           rows.push_back(row);
           continue;
         }
-        const compare::ComparisonResult result = CompareSession(inputs, folder, source, common.quiet);
+        const compare::ComparisonResult& result = *comparison.result;
         row.report_link = name + "/report.html";
         row.metrics = result.metrics;
         row.experiment_peak_speed_m_per_s = result.experiment.peak_speed_m_per_s;

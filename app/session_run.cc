@@ -137,17 +137,14 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
 
 }  // namespace
 
-compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::path& out,
-                                         const SimulationSource& source, bool quiet) {
+SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source,
+                                 bool quiet) {
   const fs::path reconstruction_file = out / "reconstruction.json";
   if (!fs::exists(reconstruction_file)) ReconstructSession(inputs, out, {}, quiet);
-  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
+  if (experiment.main_segment < 0) return {std::nullopt, "the video has no bend speed (" + experiment.reason + ")"};
+  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);
   const BendTrack simulated = io::LoadBend(simulation_file.string());
-  if (experiment.main_segment < 0) {
-    throw InputError(inputs.session.folder, "nothing to compare: the video has no bend speed (" + experiment.reason +
-                                                ") (video: " + reconstruction_file.string() + ")");
-  }
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);
   if (!comparison.result) {
     throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason +
@@ -179,7 +176,7 @@ compare::ComparisonResult CompareSession(const SessionInputs& inputs, const fs::
   log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s",
             report.title, result.metrics.correlation, result.metrics.nrmse, result.experiment.peak_speed_m_per_s,
             result.simulation.peak_speed_m_per_s);
-  return result;
+  return {result, ""};
 }
 
 }  // namespace octoarm::app

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "compare/compare.h"
@@ -49,9 +50,15 @@ struct SimulationSource {
 // with a simulation: `sim_dir`/simulation.json when given, else the
 // session's `simulation` field (a simulation folder, or a scenario that is
 // simulated into `out/simulation.json`). Writes `out/comparison.json` and
-// `out/report.html`. Throws InputError when there is nothing to compare.
-compare::ComparisonResult CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
-                                         const SimulationSource& source, bool quiet);
+// `out/report.html`. A video without a bend speed (one image, a still arm)
+// is an outcome: no result, `not_compared` says why, nothing simulated.
+// Throws InputError when the two bend tracks cannot be compared otherwise.
+struct SessionComparison {
+  std::optional<compare::ComparisonResult> result;
+  std::string not_compared;
+};
+SessionComparison CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
+                                 const SimulationSource& source, bool quiet);
 
 // The arm model for reconstruction: the rod of the session's scenario when
 // `simulation` names a scenario file, else Table I; its length is the
