@@ -70,10 +70,11 @@ BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed
 std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const ComparisonOptions& options) {
   options.Check();
   SpeedProfile profile;
+  const std::vector<double>& speed = FilteredSpeed(bend, options);
   for (std::size_t i = 0; i < bend.t_s.size(); ++i) {
     if (bend.segment[i] != bend.main_segment) continue;
     profile.t_s.push_back(bend.t_s[i]);
-    profile.speed_filtered_m_per_s.push_back(FilteredSpeed(bend, options)[i]);
+    profile.speed_filtered_m_per_s.push_back(speed[i]);
   }
   if (profile.t_s.size() < 3) return std::nullopt;
   const std::vector<double>& v = profile.speed_filtered_m_per_s;

@@ -190,14 +190,23 @@ bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<dou
   return true;
 }
 
-std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
-                                           double edge_fraction, double min_core_kappa_per_m) {
-  if (kappa.size() < 3) return std::nullopt;
-  const std::optional<std::size_t> core = HighestCoreMaximum(s_m, kappa, edge_fraction);
+namespace {
+
+// FrameBendPeak with the frame's core maximum already found.
+std::optional<CurvaturePeak> BendPeakGivenCore(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                               std::optional<std::size_t> core, double min_core_kappa_per_m) {
   if (core && std::abs(kappa[*core]) >= min_core_kappa_per_m) return SubGridPeak(s_m, kappa, *core);
   CurvaturePeak anywhere;
   if (!InteriorCurvaturePeak(s_m, kappa, anywhere.s_m, anywhere.kappa_per_m)) return std::nullopt;
   return anywhere;
+}
+
+}  // namespace
+
+std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                           double edge_fraction, double min_core_kappa_per_m) {
+  if (kappa.size() < 3) return std::nullopt;
+  return BendPeakGivenCore(s_m, kappa, HighestCoreMaximum(s_m, kappa, edge_fraction), min_core_kappa_per_m);
 }
 
 void BendOptions::Check(const OptionsCheck& check) const {
@@ -219,18 +228,21 @@ struct FramePeaks {
 FramePeaks FindFramePeaks(const ArmTrajectory& trajectory, const BendOptions& options) {
   const std::vector<double>& grid = trajectory.s_m;
   const std::size_t frames = trajectory.frames.size();
-  // The scale of a real bend: the largest core peak of the series.
+  // Each frame's core maximum, and the scale of a real bend: the largest of them.
+  std::vector<std::optional<std::size_t>> core(frames);
   double largest_core = 0.0;
-  for (const ArmFrame& frame : trajectory.frames) {
-    if (frame.kappa_per_m.size() < 3) continue;
-    if (const auto i = HighestCoreMaximum(grid, frame.kappa_per_m, options.edge_fraction)) {
-      largest_core = std::max(largest_core, std::abs(frame.kappa_per_m[*i]));
-    }
+  for (std::size_t k = 0; k < frames; ++k) {
+    const std::vector<double>& kappa = trajectory.frames[k].kappa_per_m;
+    if (kappa.size() < 3) continue;
+    core[k] = HighestCoreMaximum(grid, kappa, options.edge_fraction);
+    if (core[k]) largest_core = std::max(largest_core, std::abs(kappa[*core[k]]));
   }
   FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
   for (std::size_t k = 0; k < frames; ++k) {
-    const std::optional<CurvaturePeak> peak = FrameBendPeak(
-        grid, trajectory.frames[k].kappa_per_m, options.edge_fraction, options.min_peak_fraction * largest_core);
+    const std::vector<double>& kappa = trajectory.frames[k].kappa_per_m;
+    if (kappa.size() < 3) continue;
+    const std::optional<CurvaturePeak> peak =
+        BendPeakGivenCore(grid, kappa, core[k], options.min_peak_fraction * largest_core);
     if (!peak) continue;
     peaks.has_peak[k] = 1;
     peaks.s[k] = peak->s_m;
