@@ -33,21 +33,19 @@ Scenario OscillatingArm() {
 struct Difference {
   double position_m = 0.0, velocity_m_per_s = 0.0, theta_rad = 0.0, kappa_per_m = 0.0;
 };
-Difference Compare(const ArmTrajectory& fixed, const ArmTrajectory& moving, const BaseMotion& motion) {
+// The moving run against the fixed one, the base at u t with velocity u.
+Difference Compare(const ArmTrajectory& fixed, const ArmTrajectory& moving, const Eigen::Vector2d& u) {
   Difference d;
   EXPECT_EQ(fixed.frames.size(), moving.frames.size());
   for (std::size_t k = 0; k < std::min(fixed.frames.size(), moving.frames.size()); ++k) {
     const ArmFrame& a = fixed.frames[k];
     const ArmFrame& b = moving.frames[k];
-    const Eigen::Vector2d p = motion.PositionAt(b.t_s);
-    const Eigen::Vector2d u = motion.VelocityAt(b.t_s, BaseMotion::Side::kBefore);
+    const Eigen::Vector2d p = b.t_s * u;
     for (std::size_t i = 0; i < a.x_m.size(); ++i) {
       d.position_m =
           std::max({d.position_m, std::abs(b.x_m[i] - p.x() - a.x_m[i]), std::abs(b.y_m[i] - p.y() - a.y_m[i])});
-      // At t = 0 the base moves with the segment that begins there.
-      const Eigen::Vector2d ui = k == 0 ? motion.VelocityAt(0.0) : u;
-      d.velocity_m_per_s = std::max({d.velocity_m_per_s, std::abs(b.vx_m_per_s[i] - ui.x() - a.vx_m_per_s[i]),
-                                     std::abs(b.vy_m_per_s[i] - ui.y() - a.vy_m_per_s[i])});
+      d.velocity_m_per_s = std::max({d.velocity_m_per_s, std::abs(b.vx_m_per_s[i] - u.x() - a.vx_m_per_s[i]),
+                                     std::abs(b.vy_m_per_s[i] - u.y() - a.vy_m_per_s[i])});
       d.theta_rad = std::max(d.theta_rad, std::abs(b.theta_rad[i] - a.theta_rad[i]));
       d.kappa_per_m = std::max(d.kappa_per_m, std::abs(b.kappa_per_m[i] - a.kappa_per_m[i]));
     }
@@ -80,7 +78,7 @@ TEST(BaseMotion, ConstantVelocityIsAGalileanBoost) {
                                                    f.y_m.back() - a.trajectory.frames[0].y_m.back()));
     }
     EXPECT_GT(tip_travel, 0.01);
-    const Difference d = Compare(a.trajectory, b.trajectory, *moving.base_motion);
+    const Difference d = Compare(a.trajectory, b.trajectory, Eigen::Vector2d(0.05, 0.05));
     std::printf(
         "Galilean boost (%s): tip travel %.3g m; max |x - x_base - x_fixed| %.3g m, velocity %.3g m/s, "
         "theta %.3g rad, kappa %.3g 1/m\n",
@@ -111,7 +109,7 @@ TEST(BaseMotion, ConstantVelocityIsAGalileanBoostOfTheControlledArm) {
   const SimulationResult b = Simulate(moving);
   ASSERT_FALSE(a.summary.diverged) << a.summary.divergence_reason;
   ASSERT_FALSE(b.summary.diverged) << b.summary.divergence_reason;
-  const Difference d = Compare(a.trajectory, b.trajectory, *moving.base_motion);
+  const Difference d = Compare(a.trajectory, b.trajectory, Eigen::Vector2d(0.05, -0.03));
   std::printf("Galilean boost, controlled: max |x - x_base - x_fixed| %.3g m, velocity %.3g m/s, theta %.3g rad\n",
               d.position_m, d.velocity_m_per_s, d.theta_rad);
   EXPECT_LT(d.position_m, 1e-10);
@@ -139,7 +137,7 @@ TEST(BaseMotion, AStraightArmTurnsRigidlyWithItsBase) {
   ASSERT_FALSE(r.summary.diverged) << r.summary.divergence_reason;
   double theta_error = 0.0, tip_error = 0.0;
   for (const ArmFrame& f : r.trajectory.frames) {
-    const double a = s.base_motion->AngleAt(f.t_s);
+    const double a = 0.1 * f.t_s;  // the table: 0 rad at 0 s to 0.2 rad at 2 s.
     for (const double theta : f.theta_rad) theta_error = std::max(theta_error, std::abs(theta - a));
     const Eigen::Vector2d tip(f.x_m.back(), f.y_m.back());
     tip_error = std::max(tip_error, (tip - s.rod.length_m * Eigen::Vector2d(std::cos(a), std::sin(a))).norm());
@@ -172,15 +170,27 @@ TEST(BaseMotion, KinkedPathsAreFollowedExactly) {
     for (std::size_t k = 0; k < r.trajectory.frames.size(); ++k) {
       const ArmFrame& f = r.trajectory.frames[k];
       EXPECT_NEAR(f.t_s, 0.01 * k, 1e-12);
-      const Eigen::Vector2d p = s.base_motion->PositionAt(f.t_s);
-      EXPECT_EQ(f.x_m[0], p.x()) << "t = " << f.t_s;
-      EXPECT_EQ(f.y_m[0], p.y()) << "t = " << f.t_s;
-      EXPECT_EQ(f.theta_rad[0], s.base_motion->AngleAt(f.t_s)) << "t = " << f.t_s;
       for (std::size_t i = 0; i < f.x_m.size(); ++i) {
         ASSERT_TRUE(std::isfinite(f.x_m[i]) && std::isfinite(f.y_m[i]) && std::isfinite(f.vx_m_per_s[i]) &&
                     std::isfinite(f.vy_m_per_s[i]) && std::isfinite(f.kappa_per_m[i]))
             << "t = " << f.t_s << ", node " << i;
       }
+    }
+    // The base where the tables put it, by hand: on a breakpoint, between
+    // two (t = 0.5: 0.2449 s from (0.01, 0.015) to (-0.005, 0.005), and from
+    // 0.3 rad at 0.25 s to -0.1 rad at 0.6037 s), and after the last.
+    struct Expected {
+      std::size_t frame;
+      double x, y, angle;
+    };
+    const double f_position = (0.5 - 0.4551) / (0.7 - 0.4551), f_angle = (0.5 - 0.25) / (0.6037 - 0.25);
+    for (const Expected& e : {Expected{30, 0.01, 0.0, 0.3 - 0.4 * (0.05 / 0.3537)},
+                              Expected{50, 0.01 - 0.015 * f_position, 0.015 - 0.01 * f_position, 0.3 - 0.4 * f_angle},
+                              Expected{25, 0.01 * 0.25 / 0.3, 0.0, 0.3}, Expected{120, 0.0, 0.0, 0.2}}) {
+      const ArmFrame& f = r.trajectory.frames[e.frame];
+      EXPECT_NEAR(f.x_m[0], e.x, 1e-12) << "t = " << f.t_s;
+      EXPECT_NEAR(f.y_m[0], e.y, 1e-12) << "t = " << f.t_s;
+      EXPECT_NEAR(f.theta_rad[0], e.angle, 1e-12) << "t = " << f.t_s;
     }
   }
 }
@@ -200,8 +210,11 @@ TEST(BaseMotion, AnArmPulledAlongItsAxisMovesWithTheBase) {
   ASSERT_FALSE(r.summary.diverged) << r.summary.divergence_reason;
   double position_error = 0.0, velocity_error = 0.0;
   for (const ArmFrame& f : r.trajectory.frames) {
-    const Eigen::Vector2d p = s.base_motion->PositionAt(f.t_s);
-    const Eigen::Vector2d u = s.base_motion->VelocityAt(f.t_s, BaseMotion::Side::kBefore);
+    // The table by hand: still until 0.205 s, 4 cm/s along x until 0.705 s, then still at 2 cm.
+    const double t = f.t_s;
+    const double speed = t > 0.205 && t < 0.705 ? 0.04 : 0.0;
+    const Eigen::Vector2d p(t <= 0.205 ? 0.0 : t >= 0.705 ? 0.02 : 0.04 * (t - 0.205), 0.0);
+    const Eigen::Vector2d u(speed, 0.0);
     for (std::size_t i = 0; i < f.x_m.size(); ++i) {
       position_error = std::max(position_error, std::hypot(f.x_m[i] - p.x() - r.trajectory.s_m[i], f.y_m[i] - p.y()));
       velocity_error = std::max(velocity_error, std::hypot(f.vx_m_per_s[i] - u.x(), f.vy_m_per_s[i] - u.y()));

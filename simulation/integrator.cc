@@ -106,10 +106,11 @@ bool TrBdf2Integrator::SolveStage(double t_stage, double hd, const Eigen::Vector
   const int n = model_.n;
   const double newton_tol = settings_.newton_tolerance_ratio * settings_.tolerance_m;
   double previous_change = 0.0;
+  const BaseState base = BaseAt(t_stage);  // the same for every Newton iteration of the stage.
   for (int iter = 0; iter < settings_.max_newton_iterations; ++iter) {
     ++newton_iterations_;
     *q = zq + hd * *v;
-    Evaluate(model_, BaseAt(t_stage), *q, *v, t_stage, &eval_);
+    Evaluate(model_, base, *q, *v, t_stage, &eval_);
     // Residual R = M(q) (v - z_v) - hd Phi(q, v), split into node and element parts.
     dv_ = *v - zv;
     ApplyJacobian(chain_, dv_, &y_);
