@@ -114,6 +114,18 @@ TEST_F(StatusTest, MarkOutsideTheImageIsFlagged) {
   EXPECT_EQ(frame.reason, "mark outside the image: marker 2 at (-50.0, 10.0) px, image 320x240");
 }
 
+TEST_F(StatusTest, BaseMarkOutsideTheImageIsFlaggedAsTheBase) {
+  const FrameTracker tracker(segmenter_, SegmenterOptions{}, base_, CenterlineOptions{}, {0});
+  VideoFrame video_frame;
+  video_frame.index = 3;
+  video_frame.image = DrawArm({{60, 200}, {260, 200}}, 10);
+  const Mark outside{3, 0, Eigen::Vector2d(-12, 200), 1.0};
+  const TrackedFrame frame =
+      tracker.Track(video_frame, 0.1, {outside}, false, BaseSeed{outside.position_px, false, "mark"}).frame;
+  EXPECT_FALSE(frame.ok);
+  EXPECT_EQ(frame.reason, "base mark outside the image: marker 0 (arc length 0) at (-12.0, 200.0) px, image 320x240");
+}
+
 TEST_F(StatusTest, FrameThatDidNotDecodeIsFlagged) {
   VideoFrame frame;
   frame.index = 5;

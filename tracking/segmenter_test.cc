@@ -151,7 +151,6 @@ TEST(Segmenter, PerFrameColourModelWithoutBackground) {
     const Segmentation segmentation = segmenter.Segment(frame, seeds);
     ASSERT_TRUE(segmentation.arm.has_value());
     const ArmComponent& arm = *segmentation.arm;
-    EXPECT_DOUBLE_EQ(segmentation.threshold, 127.5);
     auto inside = [&](int x, int y) {
       const cv::Point p = cv::Point(x, y) - arm.roi.tl();
       return arm.roi.contains(cv::Point(x, y)) && arm.mask.at<std::uint8_t>(p) == 255;

@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/log/logging.h"
 #include "core/polyline.h"
+#include "core/statistics.h"
 #include "tracking/centerline_extractor.h"
 #include "tracking/ordered_parallel_map.h"
 #include "tracking/overlay.h"
@@ -324,11 +325,6 @@ BaseTrack MeasuredBases(const Pass& pass) {
 
 // Whether pass 1 (every frame at the session's base) shows a moving base.
 enum class BaseMotion { kNone, kFramesLost, kMoves };
-
-double Median(std::vector<double> values) {
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 // kMoves when the tracked base end, as the median over 5 ok frames in a
 // row, lies farther than `radii` arm radii (their median) from `base_px`;
