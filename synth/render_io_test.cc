@@ -21,7 +21,6 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(RenderIo, EmptySectionGivesTheDefaults) {
   const RenderParameters p = Parse("{}");
-  const RenderParameters defaults;
   EXPECT_EQ(p.width_px, 640);
   EXPECT_EQ(p.height_px, 480);
   EXPECT_EQ(p.fps, 30);

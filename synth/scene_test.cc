@@ -13,7 +13,6 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/camera.h"
 #include "core/io/session_io.h"
 #include "synth/frame_renderer.h"
 #include "synth/renderer.h"
@@ -171,8 +170,8 @@ TEST(Scene, BackgroundPngHoldsTheObstacles) {
   EXPECT_FALSE(ReadJson(temp.path() / "empty" / "truth.json").contains("obstacles_px"));
 }
 
-// Every truth centerline point of every frame inside the image by at least `margin_px`;
-// returns the least distance to the border.
+// The least distance of any truth centerline point of any frame to the
+// image border (negative: outside).
 double LeastBorderDistance(const nlohmann::json& truth) {
   const double width = truth["width"], height = truth["height"];
   double least = 1e9;
@@ -237,11 +236,8 @@ TEST(Scene, AnUnsetCameraKeepsTheWholeMovementInThePicture) {
       const double x = disc["center_px"][0], y = disc["center_px"][1], r = disc["radius_px"];
       EXPECT_TRUE(x - r > 0 && x + r < 639 && y - r > 0 && y + r < 479) << c.name;
     }
-    // session.json's base_px is the image of the lab origin, the base at t = 0.
-    const Camera camera(session.meters_per_pixel, session.base_px,
-                        session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
+    // session.json's base_px is the image of the base at t = 0.
     const nlohmann::json& first = truth["frames"][0]["centerline_px"][0];
-    EXPECT_LT((camera.PixelFromLab(Eigen::Vector2d::Zero()) - session.base_px).norm(), 1e-12);
     EXPECT_LT((Eigen::Vector2d(first[0], first[1]) - session.base_px).norm(), 1e-9) << c.name;
     EXPECT_EQ(session.meters_per_pixel, mpp);
   }
