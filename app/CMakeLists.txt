@@ -4,6 +4,8 @@ add_executable(octoarm
   cli.cc
   compare_command.cc
   equilibrium_command.cc
+  fit_command.cc
+  fit_run.cc
   progress.cc
   reconstruct_command.cc
   run_command.cc
@@ -16,6 +18,6 @@ add_executable(octoarm
   track_command.cc
   validate_command.cc)
 target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare
-  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core CLI11::CLI11 fmt::fmt)
+  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11 fmt::fmt)
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

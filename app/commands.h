@@ -12,6 +12,7 @@ int SynthMain(int argc, char** argv);
 int TrackMain(int argc, char** argv);
 int ReconstructMain(int argc, char** argv);
 int CompareMain(int argc, char** argv);
+int FitMain(int argc, char** argv);
 int RunMain(int argc, char** argv);
 
 }  // namespace octoarm::app

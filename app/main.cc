@@ -1,5 +1,7 @@
 // `octoarm <command> ...`: one binary, git-style subcommands (SPEC.md).
 
+#include <glog/logging.h>
+
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -27,6 +29,8 @@ constexpr Command kCommands[] = {
      octoarm::app::ReconstructMain},
     {"compare", "video against simulation: bend-speed profiles, metrics (comparison.json, report.html)",
      octoarm::app::CompareMain},
+    {"fit", "the scenario fields that make the simulated arm move like the video's (fit.json, report.html)",
+     octoarm::app::FitMain},
     {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunMain},
     {"validate", "check a scenario file or a session folder and print the resolved values", octoarm::app::ValidateMain},
 };
@@ -47,6 +51,10 @@ void PrintUsage(std::FILE* stream) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ceres (reconstruction, fit) logs through glog; what it would report (a
+  // search stopped by a failed simulation) the stages record themselves.
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_minloglevel = google::GLOG_FATAL;
   if (argc < 2) {
     PrintUsage(stderr);
     return octoarm::app::kExitUsage;

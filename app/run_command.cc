@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/fit_run.h"
 #include "app/scenario_file.h"
 #include "app/session_run.h"
 #include "compare/report.h"
@@ -51,17 +52,27 @@ int RunMain(int argc, char** argv) {
   CLI::App app(
       "Run every stage on one or more sessions (or folders of sessions): one sub-folder of --out per "
       "session with tracking.json, overlay.mp4, reconstruction.json, simulation.json, comparison.json and "
-      "report.html, plus index.html over all sessions.",
+      "report.html, plus index.html over all sessions. The simulation is the session's scenario, or with "
+      "--fit the scenario fitted to each video (as octoarm fit, adding fit.json and scenario.json).",
       "octoarm run");
   CommonOptions common;
   std::vector<std::string> arguments;
   std::vector<std::string> overrides;
+  FitCommandLine fit_line;
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
   AddOverrideOption(app, overrides);
-  SetUpCommand(app, common, "octoarm run data/sessions --set control.mu_tilde=40 --out runs/all");
+  AddFitOptions(app, fit_line, "--fit");
+  SetUpCommand(app, common,
+               "octoarm run data/sessions --set control.mu_tilde=40 --out runs/all\n"
+               "  octoarm run data/sessions/reaching --fit control.mu_tilde,target.position --out runs/fitted");
   return RunCommand(app, common, argc, argv, [&] {
     const std::vector<fs::path> sessions = ExpandSessions(arguments);
-    const SimulationSource source{std::nullopt, ParseOverrides(overrides)};
+    const bool fitting = !fit_line.params.empty();
+    // With --fit, --set and --scenario describe the fields not fitted.
+    const std::optional<FitRequest> fit_request =
+        fitting ? std::optional(MakeFitRequest(fit_line, "--fit", ParseOverrides(overrides))) : std::nullopt;
+    if (fit_request) CheckFitRequest(*fit_request);
+    const SimulationSource source{std::nullopt, fitting ? std::vector<io::Override>{} : ParseOverrides(overrides)};
     const fs::path out = common.out;
     std::vector<compare::IndexRow> rows;
     std::map<std::string, int> used_names;
@@ -75,14 +86,28 @@ int RunMain(int argc, char** argv) {
       row.session = name;
       try {
         const SessionInputs inputs = LoadSessionInputs(sessions[i].string());
-        // A bad --set fails the session before its video is tracked.
+        // A session without anything to compare with, or a bad --set, fails
+        // before its video is tracked.
+        if (!fit_request && !inputs.session.simulation) {
+          throw InputError((fs::path(inputs.session.folder) / "session.json").string() + ": simulation",
+                           "no scenario to compare with: name one in this field, or fit one with --fit PARAMS "
+                           "(e.g. --fit control.mu_tilde,target.position)");
+        }
         if (!source.overrides.empty() && inputs.session.simulation && fs::is_regular_file(*inputs.session.simulation)) {
           LoadScenarioFile(*inputs.session.simulation, source.overrides);
         }
         const fs::path folder = out / name;
         TrackSession(inputs, folder, /*overlay=*/true, common.quiet);
         ReconstructSession(inputs, folder, {}, common.quiet);
-        const SessionComparison comparison = CompareSession(inputs, folder, source, common.quiet);
+        std::optional<SessionFit> fit;
+        SimulationSource session_source = source;
+        if (fit_request) {
+          fit = FitSession(inputs, folder, *fit_request, common.quiet);
+          session_source.sim_dir = folder.string();
+          session_source.fit = &fit->report;
+          session_source.simulation_start_s = fit->start_s;
+        }
+        const SessionComparison comparison = CompareSession(inputs, folder, session_source, common.quiet);
         if (!comparison.result) {  // an outcome, not a failure
           row.not_compared = comparison.not_compared;
           log::Warning("{}: not compared: {}", sessions[i].string(), row.not_compared);

@@ -113,7 +113,7 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
   const Session& session = inputs.session;
   const std::string where = (fs::path(session.folder) / "session.json").string() + ": simulation";
   if (!session.simulation) {
-    throw InputError(where, "no simulation to compare with: set this field or give --sim SIM_DIR");
+    throw InputError(where, kNoSimulationRemedy);
   }
   if (fs::is_directory(*session.simulation)) {
     if (!source.overrides.empty()) {
@@ -164,6 +164,8 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   report.comparison = &result;
   report.experiment_arm = &experiment_arm;
   report.simulation_arm = &simulation_arm;
+  report.fit = source.fit;
+  report.simulation_start_s = source.simulation_start_s;
   for (const fs::path& file : {out / "tracking.json", reconstruction_file, simulation_file}) {
     if (!fs::exists(file)) continue;
     if (std::optional<StageSummary> stage = io::LoadStage(file.string())) report.stages.push_back(*stage);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "compare/report.h"
 #include "core/centerline.h"
 #include "core/io/output_writer.h"
 #include "core/io/overrides.h"
@@ -38,12 +39,22 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const std::filesystem:
 void ReconstructSession(const SessionInputs& inputs, const std::filesystem::path& out,
                         const reconstruction::ReconstructionOptions& options, bool quiet);
 
+// Without a simulation to compare with, the ways to get one.
+inline constexpr char kNoSimulationRemedy[] =
+    "no simulation to compare with: name a scenario in this field, or fit one to the video "
+    "(octoarm fit SESSION --params control.mu_tilde,target.position, or octoarm run --fit ...); "
+    "compare also takes --sim SIM_DIR";
+
 // What the video is compared with: an existing simulation folder (--sim),
 // else the session's `simulation` field, with `overrides` (--set) applied
 // when that field names a scenario.
 struct SimulationSource {
   std::optional<std::string> sim_dir;
   std::vector<io::Override> overrides;
+  // Set when sim_dir holds a fit: the report's fit section, and the video
+  // time of the simulation's t = 0.
+  const compare::FitReport* fit = nullptr;
+  double simulation_start_s = 0;
 };
 
 // Compares the session's reconstruction (made first when `out` has none)

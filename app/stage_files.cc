@@ -1,5 +1,9 @@
 #include "app/stage_files.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "core/io/scenario_io.h"
 #include "core/io/stage_io.h"
 #include "core/io/tracking_io.h"
@@ -158,6 +162,116 @@ nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
         {"peak_time_shift", result.metrics.peak_time_shift},
         {"peak_time_shift_s", result.metrics.peak_time_shift_s},
         {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+}
+
+nlohmann::json FitBody(const FitFileInputs& fit) {
+  const compare::FitResult& result = *fit.result;
+  const std::vector<compare::FitParameter>& parameters = *fit.parameters;
+  // A parameter's value: a number, or an array for a field of several;
+  // an infinite sigma (not determined) as null.
+  auto value = [&](std::size_t i, const Eigen::VectorXd& v) -> nlohmann::json {
+    auto number = [](double x) -> nlohmann::json { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    if ((*fit.scalar)[i]) return number(v(0));
+    nlohmann::json array = nlohmann::json::array();
+    for (int c = 0; c < v.size(); ++c) array.push_back(number(v(c)));
+    return array;
+  };
+  auto keyed = [&](const std::vector<Eigen::VectorXd>& values) {
+    nlohmann::json object = nlohmann::json::object();
+    for (std::size_t i = 0; i < parameters.size(); ++i) object[parameters[i].name] = value(i, values[i]);
+    return object;
+  };
+  nlohmann::json described = nlohmann::json::array();
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    described.push_back({{"name", parameters[i].name},
+                         {"lower", value(i, parameters[i].lower)},
+                         {"upper", value(i, parameters[i].upper)},
+                         {"initial", value(i, parameters[i].initial)}});
+  }
+  nlohmann::json terms = nlohmann::json::object();
+  const double weights[] = {fit.weights.path, fit.weights.profile, fit.weights.kappa, fit.weights.centerline};
+  for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
+    if (weights[term] > 0) {
+      terms[compare::FitCost::TermName(term)] = {{"weight", weights[term]}, {"cost", result.term_costs[term]}};
+    }
+  }
+  nlohmann::json intervals = nlohmann::json::object(), identified = nlohmann::json::object();
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    intervals[parameters[i].name] = {value(i, result.interval_lower[i]), value(i, result.interval_upper[i])};
+    identified[parameters[i].name] = result.sigma[i].allFinite();
+  }
+  nlohmann::json covariance = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < result.covariance.rows(); ++r) {
+    covariance.push_back(std::vector<double>(result.covariance.cols()));
+    for (Eigen::Index c = 0; c < result.covariance.cols(); ++c) covariance.back()[c] = result.covariance(r, c);
+  }
+  nlohmann::json starts = nlohmann::json::array();
+  for (const compare::FitStart& start : result.starts) {
+    starts.push_back({{"initial", keyed(start.initial)},
+                      {"final", keyed(start.final)},
+                      {"cost", start.cost ? nlohmann::json(*start.cost) : nlohmann::json()},
+                      {"iterations", start.iterations},
+                      {"termination", start.termination}});
+  }
+  nlohmann::json profiles = nlohmann::json::array();
+  for (const compare::CostProfile& profile : result.profiles) {
+    nlohmann::json costs = nlohmann::json::array();
+    for (const std::optional<double>& c : profile.costs) costs.push_back(c ? nlohmann::json(*c) : nlohmann::json());
+    profiles.push_back({{"parameter", parameters[static_cast<std::size_t>(profile.parameter)].name},
+                        {"component", profile.component},
+                        {"values", profile.values},
+                        {"cost", costs}});
+  }
+  nlohmann::json evaluations = nlohmann::json::array();
+  int failed = 0;
+  for (const compare::FitEvaluation& e : result.evaluations) {
+    nlohmann::json row = {{"start", e.start},
+                          {"kind", e.kind},
+                          {"parameters", keyed(e.values)},
+                          {"cost", e.cost ? nlohmann::json(*e.cost) : nlohmann::json()}};
+    if (e.cost) {
+      for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
+        if (weights[term] > 0) row["terms"][compare::FitCost::TermName(term)] = e.term_costs[term];
+      }
+    } else {
+      row["failure"] = e.failure;
+      ++failed;
+    }
+    evaluations.push_back(row);
+  }
+  const compare::FitOptions& options = *fit.options;
+  const std::string brief = fmt::format("cost {:.4g} after {} simulations ({} failed), {} searches", result.cost,
+                                        result.evaluations.size(), failed, result.starts.size());
+  return {
+      {"parameters", described},
+      {"best", keyed(result.best)},
+      {"cost", result.cost},
+      {"cost_terms", terms},
+      {"uncertainty",
+       {{"method", "gauss_newton"},
+        {"description", compare::kFitUncertaintyMethod},
+        {"sigma", keyed(result.sigma)},
+        {"interval_2sigma", intervals},
+        {"identified", identified},
+        {"covariance", covariance},
+        {"effective_residuals", result.effective_residuals}}},
+      {"start", {{"video_time", fit.start_s}, {"rule", fit.start_rule}}},
+      {"options",
+       {{"starts", options.starts},
+        {"seed", options.seed},
+        {"max_iterations", options.max_iterations},
+        {"derivative_step", options.derivative_step},
+        {"profile_points", options.profile_points}}},
+      {"starts", starts},
+      {"profiles", profiles},
+      {"evaluations", evaluations},
+      {"summary", {{"evaluations", result.evaluations.size()}, {"failed", failed}, {"wall_seconds", fit.wall_seconds}}},
+      {"stage",
+       io::StageToJson({"fit",
+                        true,
+                        brief,
+                        fit.wall_seconds,
+                        {{"cost", result.cost}, {"simulations", static_cast<double>(result.evaluations.size())}}})}};
 }
 
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,

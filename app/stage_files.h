@@ -4,8 +4,11 @@
 // fields. An undefined value is written as null.
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "compare/compare.h"
+#include "compare/fit.h"
 #include "core/scenario.h"
 #include "reconstruction/reconstruction.h"
 #include "simulation/equilibrium.h"
@@ -24,6 +27,20 @@ nlohmann::json ComparisonBody(const compare::ComparisonResult& result);
 // scenario and solver settings, stage.
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
                               const simulation::SimulationResult& result);
+// What fit.json is made of.
+struct FitFileInputs {
+  const std::vector<compare::FitParameter>* parameters = nullptr;
+  const std::vector<bool>* scalar = nullptr;  // per parameter: one number (not an array) in the scenario.
+  const compare::FitResult* result = nullptr;
+  compare::FitCostWeights weights;
+  const compare::FitOptions* options = nullptr;
+  double start_s = 0;
+  std::string start_rule;
+  double wall_seconds = 0;
+};
+// fit.json: parameters, best, cost, cost_terms, uncertainty, start, options,
+// starts, profiles, evaluations, summary, stage.
+nlohmann::json FitBody(const FitFileInputs& fit);
 // equilibrium.json.
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);
 

@@ -4,18 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/polyline.h"
 #include "core/statistics.h"
 
 namespace octoarm::compare {
 namespace {
-
-double Interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-  if (at <= x.front()) return y.front();
-  if (at >= x.back()) return y.back();
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
-  const double f = (at - x[i - 1]) / (x[i] - x[i - 1]);
-  return y[i - 1] + f * (y[i] - y[i - 1]);
-}
 
 // The filtered series that options compare.
 const std::vector<double>& FilteredSpeed(const BendTrack& bend, const ComparisonOptions& options) {
@@ -85,17 +78,39 @@ std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const Comparis
   std::size_t onset = peak, end = peak;
   while (onset > 0 && v[onset - 1] >= threshold) --onset;
   while (end + 1 < v.size() && v[end + 1] >= threshold) ++end;
-  profile.onset_s = profile.t_s[onset];
-  profile.duration_s = profile.t_s[end] - profile.t_s[onset];
+  // The crossings of the threshold, linear between samples, so that the
+  // normalisation moves continuously with the data (a fit differentiates it).
+  const std::vector<double>& t = profile.t_s;
+  auto crossing = [&](std::size_t below, std::size_t above) {
+    return t[below] + (threshold - v[below]) / (v[above] - v[below]) * (t[above] - t[below]);
+  };
+  const bool rises = onset > 0 && v[onset - 1] < threshold;
+  const bool falls = end + 1 < v.size() && v[end + 1] < threshold;
+  profile.onset_s = rises ? crossing(onset - 1, onset) : t[onset];
+  const double end_s = falls ? crossing(end + 1, end) : t[end];
+  profile.duration_s = end_s - profile.onset_s;
+  auto add_normalised = [&](double at_s, double speed) {
+    profile.t_norm.push_back(profile.duration_s > 0 ? (at_s - profile.onset_s) / profile.duration_s : 0.0);
+    profile.speed_norm.push_back(speed / v[peak]);
+  };
+  if (rises) add_normalised(profile.onset_s, threshold);
   std::vector<double> span_t, span_v;
   for (std::size_t i = onset; i <= end; ++i) {
-    span_t.push_back(profile.t_s[i]);
+    span_t.push_back(t[i]);
     span_v.push_back(v[i]);
-    profile.t_norm.push_back(profile.duration_s > 0 ? (profile.t_s[i] - profile.onset_s) / profile.duration_s : 0.0);
-    profile.speed_norm.push_back(v[i] / v[peak]);
+    add_normalised(t[i], v[i]);
   }
+  if (falls) add_normalised(end_s, threshold);
   profile.bell_fit = FitBell(span_t, span_v);
   return profile;
+}
+
+std::vector<double> NormalisedOnGrid(const SpeedProfile& profile, int grid_points) {
+  std::vector<double> values;
+  for (int i = 0; i < grid_points; ++i) {
+    values.push_back(InterpolateLinear(profile.t_norm, profile.speed_norm, static_cast<double>(i) / (grid_points - 1)));
+  }
+  return values;
 }
 
 Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulation, const ComparisonOptions& options) {
@@ -116,14 +131,10 @@ Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulat
   result.simulation = *simulated;
   const SpeedProfile& e = result.experiment;
   const SpeedProfile& s = result.simulation;
-  std::vector<double> ve, vs;
+  const std::vector<double> ve = NormalisedOnGrid(e, options.grid_points);
+  const std::vector<double> vs = NormalisedOnGrid(s, options.grid_points);
   double squared = 0;
-  for (int i = 0; i < options.grid_points; ++i) {
-    const double tau = static_cast<double>(i) / (options.grid_points - 1);
-    ve.push_back(Interpolate(e.t_norm, e.speed_norm, tau));
-    vs.push_back(Interpolate(s.t_norm, s.speed_norm, tau));
-    squared += std::pow(ve.back() - vs.back(), 2);
-  }
+  for (std::size_t i = 0; i < ve.size(); ++i) squared += std::pow(ve[i] - vs[i], 2);
   ComparisonMetrics& m = result.metrics;
   m.correlation = PearsonCorrelation(ve, vs);
   m.nrmse = std::sqrt(squared / options.grid_points);

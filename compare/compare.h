@@ -64,7 +64,10 @@ struct BellFit {
 // One side's profile: the main segment of a bend track.
 struct SpeedProfile {
   std::vector<double> t_s, speed_filtered_m_per_s;  // the main segment, as tracked
-  std::vector<double> t_norm, speed_norm;           // (t - onset) / duration, speed / peak, over the movement
+  // (t - onset) / duration and speed / peak over the movement: the samples
+  // between the threshold crossings, with the crossings themselves (linear
+  // between samples) first and last where the speed crosses inside the segment.
+  std::vector<double> t_norm, speed_norm;
   double peak_speed_m_per_s = 0.0;
   double peak_time_s = 0.0;
   double onset_s = 0.0;
@@ -97,6 +100,10 @@ struct Comparison {
 // The main segment's profile; nullopt when the track has no main segment
 // of at least three samples (no bend).
 std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const ComparisonOptions& options = {});
+// The normalised profile at grid_points equally spaced normalised times on
+// [0, 1] (linear between samples): where two profiles are compared.
+std::vector<double> NormalisedOnGrid(const SpeedProfile& profile, int grid_points);
+
 BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed);
 // Throws InputError for bad options only.
 Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,

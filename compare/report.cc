@@ -169,6 +169,40 @@ std::string MetricsRows(const ComparisonResult& c) {
   return rows;
 }
 
+std::string FitSection(const FitReport& fit) {
+  std::string html = "<h2>Fit</h2><p>" +
+                     Escape(fmt::format("The simulation is the best of {} local searches ({} simulations) over the "
+                                        "parameters below; cost {:.4g} = {}. Simulation t = 0 is {}.",
+                                        fit.starts, fit.evaluations, fit.cost, fit.cost_terms, fit.start_rule)) +
+                     "</p>";
+  html += "<table><tr><th>parameter</th><th>best</th><th>sigma</th><th>2-sigma interval</th><th>bounds</th></tr>";
+  for (const FitReport::Component& c : fit.components) {
+    html +=
+        fmt::format("<tr><td>{}</td><td>{:.5g}</td><td>{}</td><td>[{:.5g}, {:.5g}]</td><td>[{:.5g}, {:.5g}]</td></tr>",
+                    Escape(c.name), c.best, c.sigma ? fmt::format("{:.3g}", *c.sigma) : "not determined",
+                    c.interval_lower, c.interval_upper, c.bound_lower, c.bound_upper);
+  }
+  html += "</table><p>" + Escape(fit.uncertainty_method) + "</p><div class=\"plots\">";
+  html += LinePlot("bend point path", "video time (s)", "arc length s of the bend point (m)",
+                   {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
+                    {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
+  for (const FitReport::Component& c : fit.components) {
+    Series cost{"cost", "#444", "", {}, {}};
+    for (std::size_t i = 0; i < c.values.size(); ++i) {
+      if (!c.costs[i]) continue;  // a failed simulation: no point
+      cost.x.push_back(c.values[i]);
+      cost.y.push_back(*c.costs[i]);
+    }
+    const Series best{"best",
+                      "#d2552a",
+                      "4 3",
+                      {c.best, c.best},
+                      {0, cost.y.empty() ? 1.0 : *std::max_element(cost.y.begin(), cost.y.end())}};
+    html += LinePlot("cost along " + c.name + ", the others at their best", c.name, "cost", {cost, best});
+  }
+  return html + "</div>";
+}
+
 }  // namespace
 
 std::string RenderReportHtml(const ReportInputs& inputs) {
@@ -188,10 +222,15 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
           "compared after normalising speed by its peak and time by the movement's duration "
           "(Gutfreund et al. 1996).</p>";
   html += "<h2>Numbers</h2><table><tr><th>what</th><th>value</th><th>how</th></tr>" + MetricsRows(c) + "</table>";
+  if (inputs.fit) html += FitSection(*inputs.fit);
+  auto shifted = [&](std::vector<double> t) {
+    for (double& value : t) value += inputs.simulation_start_s;
+    return t;
+  };
   html += "<h2>Bend speed</h2><div class=\"plots\">";
   html += LinePlot("filtered bend speed", "time (s)", "speed (m/s)",
                    {{"video (reconstruction)", "#1f6fb4", "", c.experiment.t_s, c.experiment.speed_filtered_m_per_s},
-                    {"simulation", "#d2552a", "", c.simulation.t_s, c.simulation.speed_filtered_m_per_s}});
+                    {"simulation", "#d2552a", "", shifted(c.simulation.t_s), c.simulation.speed_filtered_m_per_s}});
   std::vector<double> tau;
   for (int i = 0; i <= 100; ++i) tau.push_back(i / 100.0);
   auto normalised_bell = [&](const SpeedProfile& p) {

@@ -4,6 +4,7 @@
 // simulation's: the two speed profiles, their normalised shapes with bell
 // fits, the curvature kappa(s, t) of both arms, and the numbers.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,11 +15,35 @@
 
 namespace octoarm::compare {
 
+// The report's section on a fit (compare/fit.h): the parameters with their
+// intervals, the cost along each one, and the bend paths.
+struct FitReport {
+  std::string cost_terms;  // e.g. "path x 1, profile x 1".
+  std::string start_rule;  // how the video time of simulation t = 0 was chosen.
+  double cost = 0;
+  int evaluations = 0, starts = 0;
+  std::string uncertainty_method;
+  struct Component {
+    std::string name;  // "control.mu_tilde", "target.position[0]".
+    double best = 0;
+    std::optional<double> sigma;  // unset: the data do not determine it.
+    double interval_lower = 0, interval_upper = 0, bound_lower = 0, bound_upper = 0;
+    std::vector<double> values;  // the cost through the optimum along this component.
+    std::vector<std::optional<double>> costs;
+  };
+  std::vector<Component> components;
+  std::vector<double> path_t_s, video_path_s_m, simulated_path_s_m;
+};
+
 struct ReportInputs {
   std::string title;  // e.g. the session's name.
   const ComparisonResult* comparison = nullptr;
   const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
   const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).
+  // The video time of the simulation's t = 0 (a fitted simulation starts at
+  // the video's movement): the simulated speed is drawn shifted by it.
+  double simulation_start_s = 0;
+  const FitReport* fit = nullptr;  // set: the simulation is a fit, shown with its parameters.
   // The stages that made the inputs, from their own summaries.
   std::vector<StageSummary> stages;
   // Rows of the "how this was made" table: (what, value), shown as given.

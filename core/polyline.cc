@@ -92,4 +92,12 @@ std::vector<Vec> CutPolyline(const std::vector<Vec>& polyline, double length) {
   return ResampleUniform(cut, static_cast<int>(polyline.size()));
 }
 
+double InterpolateLinear(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (at <= x.front()) return y.front();
+  if (at >= x.back()) return y.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
+  const double f = (at - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + f * (y[i] - y[i - 1]);
+}
+
 }  // namespace octoarm

@@ -39,4 +39,8 @@ std::vector<Eigen::Vector2d> ResampleUniform(const std::vector<Eigen::Vector2d>&
 // is shorter), resampled uniformly to its own point count.
 std::vector<Eigen::Vector2d> CutPolyline(const std::vector<Eigen::Vector2d>& polyline, double length);
 
+// y(at) for samples y at increasing x: linear between samples, held at the
+// end values outside them. x and y are non-empty and of equal size.
+double InterpolateLinear(const std::vector<double>& x, const std::vector<double>& y, double at);
+
 }  // namespace octoarm

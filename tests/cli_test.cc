@@ -211,7 +211,47 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
   const auto result = RunShell(kOctoarm + " compare --quiet " + session + " --out " + (dir.path() / "out").string());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_EQ(result.output, "error: " + session_file.string() +
-                               ": simulation: no simulation to compare with: set this field or give --sim SIM_DIR\n");
+                               ": simulation: no simulation to compare with: name a scenario in this field, or fit "
+                               "one to the video (octoarm fit SESSION --params control.mu_tilde,target.position, "
+                               "or octoarm run --fit ...); compare also takes --sim SIM_DIR\n");
+  // `run` names both remedies before it tracks anything.
+  const auto run = RunShell(kOctoarm + " run --quiet " + session + " --out " + (dir.path() / "run").string());
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.output.find("error: " + session_file.string() +
+                            ": simulation: no scenario to compare with: name one in this field, or fit one with "
+                            "--fit PARAMS (e.g. --fit control.mu_tilde,target.position)\n"),
+            std::string::npos)
+      << run.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "short" / "tracking.json"));
+}
+
+// A fit's command line is checked before the video is touched.
+TEST(CliFit, BadRequestsNameTheOption) {
+  testing::TempDir dir;
+  const std::string out = " --out " + (dir.path() / "out").string();
+  const std::string session = " data/sessions/reaching";
+  auto error = [&](const std::string& arguments) {
+    const auto result = RunShell(kOctoarm + " fit" + session + " " + arguments + out);
+    EXPECT_EQ(result.exit_code, 1) << arguments;
+    return result.output;
+  };
+  EXPECT_EQ(error("--params control.mu_tilde --cost path,speed"),
+            "error: --cost path,speed: unknown term 'speed' (path, profile, kappa, centerline)\n");
+  EXPECT_EQ(error("--params control.mu_tilde --cost path=-1"),
+            "error: --cost path=-1: the weight must be a positive number, got '-1'\n");
+  EXPECT_EQ(error("--params control.mu_tilde --bound target.position=0,1"),
+            "error: --bound target.position: not one of the fitted fields (--params)\n");
+  EXPECT_EQ(error("--params control.mu_tilde,control.mu_tilde"), "error: --params control.mu_tilde: named twice\n");
+  EXPECT_EQ(error("--params control.mu_tilde --bound control.mu_tilde=80,5"),
+            "error: --bound control.mu_tilde: the lower bound must be below the upper one, got [80,5]\n");
+  EXPECT_EQ(error("--params control.mu_tilde --bound control.mu_tilde=five"),
+            "error: --bound control.mu_tilde: expected low,high or [[low, ...], [high, ...]], got 'five'\n");
+  EXPECT_EQ(error("--params control.mu_tilde --starts 0"), "error: fit options: starts: must be >= 1, got 0\n");
+  EXPECT_EQ(error("--params control.mu"), "error: --params control.mu: no such scenario field\n");
+  EXPECT_EQ(error("--params rod.damping_model"),
+            "error: --params rod.damping_model: not a numeric scenario field (its value is \"inertia_scaled\")\n");
+  EXPECT_EQ(RunShell(kOctoarm + " fit" + session + out).exit_code, 2);  // --params is required
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "tracking.json"));
 }
 
 // One photograph of an arm: tracked and reconstructed, and `run` says why

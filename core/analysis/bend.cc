@@ -6,20 +6,11 @@
 #include <string>
 
 #include "core/check.h"
+#include "core/polyline.h"
 #include "core/statistics.h"
 
 namespace octoarm {
 namespace {
-
-// Linear interpolation of `values` (given at `grid`) at `s`.
-double Interpolate(const std::vector<double>& grid, const std::vector<double>& values, double s) {
-  if (s <= grid.front()) return values.front();
-  if (s >= grid.back()) return values.back();
-  const auto upper = std::upper_bound(grid.begin(), grid.end(), s);
-  const std::size_t i = static_cast<std::size_t>(upper - grid.begin());
-  const double f = (s - grid[i - 1]) / (grid[i] - grid[i - 1]);
-  return values[i - 1] + f * (values[i] - values[i - 1]);
-}
 
 // Interior local maxima of |kappa| that make a bend of their own, as arc
 // lengths: at least `floor` high and standing above the col towards any
@@ -127,7 +118,7 @@ Eigen::Vector2d MaterialVelocity(const ArmTrajectory& trajectory, std::size_t k,
   const ArmFrame& frame = trajectory.frames[k];
   const std::vector<double>& grid = trajectory.s_m;
   if (!frame.vx_m_per_s.empty()) {
-    return {Interpolate(grid, frame.vx_m_per_s, s), Interpolate(grid, frame.vy_m_per_s, s)};
+    return {InterpolateLinear(grid, frame.vx_m_per_s, s), InterpolateLinear(grid, frame.vy_m_per_s, s)};
   }
   const std::size_t n = trajectory.frames.size();
   if (n < 2) return Eigen::Vector2d::Zero();
@@ -136,8 +127,8 @@ Eigen::Vector2d MaterialVelocity(const ArmTrajectory& trajectory, std::size_t k,
   const ArmFrame& fa = trajectory.frames[a];
   const ArmFrame& fb = trajectory.frames[b];
   const double dt = fb.t_s - fa.t_s;
-  return {(Interpolate(grid, fb.x_m, s) - Interpolate(grid, fa.x_m, s)) / dt,
-          (Interpolate(grid, fb.y_m, s) - Interpolate(grid, fa.y_m, s)) / dt};
+  return {(InterpolateLinear(grid, fb.x_m, s) - InterpolateLinear(grid, fa.x_m, s)) / dt,
+          (InterpolateLinear(grid, fb.y_m, s) - InterpolateLinear(grid, fa.y_m, s)) / dt};
 }
 
 }  // namespace
@@ -296,8 +287,8 @@ std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const 
     const ArmFrame& frame = trajectory.frames[k];
     track.t.push_back(frame.t_s);
     track.s_peak.push_back(peaks.s[k]);
-    x_peak.push_back(Interpolate(grid, frame.x_m, peaks.s[k]));
-    y_peak.push_back(Interpolate(grid, frame.y_m, peaks.s[k]));
+    x_peak.push_back(InterpolateLinear(grid, frame.x_m, peaks.s[k]));
+    y_peak.push_back(InterpolateLinear(grid, frame.y_m, peaks.s[k]));
     x_relative.push_back(x_peak.back() - frame.x_m.front());
     y_relative.push_back(y_peak.back() - frame.y_m.front());
     track.kappa.push_back(peaks.kappa[k]);

@@ -53,6 +53,24 @@ std::string JoinPath(const std::vector<PathStep>& steps) {
 
 }  // namespace
 
+std::string NormalisePath(const std::string& path, const std::string& option) {
+  return JoinPath(SplitPath(path, option));
+}
+
+const nlohmann::json* FindPath(const nlohmann::json& document, const std::string& path) {
+  const nlohmann::json* node = &document;
+  for (const PathStep& step : SplitPath(path, path)) {
+    if (step.is_index) {
+      if (!node->is_array() || step.index >= node->size()) return nullptr;
+      node = &(*node)[step.index];
+    } else {
+      if (!node->is_object() || !node->contains(step.key)) return nullptr;
+      node = &(*node)[step.key];
+    }
+  }
+  return node;
+}
+
 Override ParseOverride(const std::string& text) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0) {
@@ -61,7 +79,7 @@ Override ParseOverride(const std::string& text) {
   const std::string key = text.substr(0, equals);
   const std::string value_text = text.substr(equals + 1);
   Override result;
-  result.path = JoinPath(SplitPath(key, text));
+  result.path = NormalisePath(key, text);
   try {
     result.value = nlohmann::json::parse(value_text);
   } catch (const nlohmann::json::parse_error&) {

@@ -20,6 +20,13 @@ struct Override {
 // Parses "key.path=value"; throws InputError naming the option when malformed.
 Override ParseOverride(const std::string& text);
 
+// The normalised form of a field path ("obstacles.0.radius" and
+// "obstacles[0].radius" are the same); `option` names the option in errors.
+std::string NormalisePath(const std::string& path, const std::string& option);
+
+// The value at a normalised path of `document`, or nullptr when absent.
+const nlohmann::json* FindPath(const nlohmann::json& document, const std::string& path);
+
 // Writes each override into `document`, creating missing objects on the way,
 // and records the paths in `source` so errors name the option.
 void ApplyOverrides(const std::vector<Override>& overrides, nlohmann::json& document, JsonSource& source);

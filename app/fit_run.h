@@ -1,0 +1,63 @@
+#pragma once
+// Fitting a session for the commands (`fit`, and `run --fit`): a scenario
+// started from the video, the named fields fitted by compare/fit.h with an
+// in-process simulation per evaluation, and fit.json, the fitted
+// scenario.json and its simulation.json written into the output folder.
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/session_run.h"
+#include "compare/fit.h"
+#include "compare/report.h"
+#include "core/io/overrides.h"
+
+namespace octoarm::app {
+
+// What the command line asks of a fit.
+struct FitRequest {
+  std::vector<std::string> parameters;      // field paths, e.g. "control.mu_tilde", "target.position".
+  std::vector<std::string> bounds;          // "path=low,high" or "path=[[low...],[high...]]".
+  std::string cost = "path,profile,kappa";  // terms, each optionally "=weight".
+  std::optional<std::string> scenario;      // the fields not fitted; unset: Table I.
+  std::vector<io::Override> overrides;      // --set on that scenario.
+  std::optional<double> start_s;            // unset: the video's movement onset.
+  compare::FitOptions options;
+};
+
+// The fit's command-line options, shared by `fit` (--params) and `run` (--fit).
+struct FitCommandLine {
+  std::string params;
+  std::vector<std::string> bounds;
+  std::string cost = "path,profile,kappa";
+  std::string scenario;
+  std::optional<double> start_s;
+  compare::FitOptions options;
+};
+// Adds `params_flag` (--params or --fit) and the options that tune a fit.
+void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& params_flag);
+// The request of a parsed command line; throws InputError naming the option.
+FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_flag,
+                          const std::vector<io::Override>& overrides);
+
+// Checks what needs no video (cost terms, bound syntax, the scenario file),
+// so a typo fails before a session is tracked. Throws InputError.
+void CheckFitRequest(const FitRequest& request);
+
+struct SessionFit {
+  compare::FitResult result;
+  compare::FitReport report;  // the report's fit section.
+  double start_s = 0;         // the video time of the simulation's t = 0.
+};
+
+// Fits the session (reconstructing first when `out` has no
+// reconstruction.json) and writes out/fit.json, out/scenario.json (the
+// fitted scenario) and out/simulation.json (its run). Throws InputError for
+// a bad request or a video without a movement.
+SessionFit FitSession(const SessionInputs& inputs, const std::filesystem::path& out, const FitRequest& request,
+                      bool quiet);
+
+}  // namespace octoarm::app
