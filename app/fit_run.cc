@@ -382,14 +382,13 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
   };
   const compare::FitModel model = [&](const std::vector<Eigen::VectorXd>& values,
                                       std::string& failure) -> std::optional<ArmTrajectory> {
-    Scenario scenario;
-    try {
-      scenario = scenario_for(values);
+    simulation::SimulationResult run;
+    try {  // a value the scenario or the simulator refuses is a failed evaluation
+      run = simulation::Simulate(scenario_for(values));
     } catch (const InputError& e) {
       failure = e.what();
       return std::nullopt;
     }
-    simulation::SimulationResult run = simulation::Simulate(scenario);
     if (run.summary.diverged) {
       failure = fmt::format("the simulation diverged at t = {:.4g} s ({})", run.summary.diverged_at_s,
                             run.summary.divergence_reason);

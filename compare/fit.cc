@@ -197,7 +197,7 @@ class Evaluator {
 
 // The residuals for Ceres, with central differences (one-sided at a bound)
 // for the Jacobian. Ceres asks for the residuals of an accepted step again
-// with the Jacobian: the last point is kept.
+// with the Jacobian, and for that Jacobian twice: the last point's are kept.
 class SimulatedResiduals : public ceres::CostFunction {
  public:
   SimulatedResiduals(Evaluator& evaluator, int start, int residuals, int size, double step,
@@ -216,6 +216,10 @@ class SimulatedResiduals : public ceres::CostFunction {
     if (jacobians == nullptr || jacobians[0] == nullptr) return true;
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jacobian(jacobians[0],
                                                                                                 num_residuals(), n);
+    if (last_jacobian_) {  // Ceres asks twice at an accepted point
+      jacobian = *last_jacobian_;
+      return true;
+    }
     for (int j = 0; j < n; ++j) {
       Eigen::VectorXd plus = z, minus = z;
       plus(j) = std::min(1.0, z(j) + step_);
@@ -225,6 +229,7 @@ class SimulatedResiduals : public ceres::CostFunction {
       if (!up.residuals || !down.residuals) return false;
       jacobian.col(j) = (*up.residuals - *down.residuals) / (plus(j) - minus(j));
     }
+    last_jacobian_ = jacobian;
     return true;
   }
 
@@ -234,6 +239,7 @@ class SimulatedResiduals : public ceres::CostFunction {
     const Evaluator::Outcome outcome = evaluator_.Evaluate(z, kind, start_, log_);
     last_z_ = z;
     last_residuals_ = outcome.residuals;
+    last_jacobian_.reset();
     return last_residuals_;
   }
 
@@ -244,6 +250,7 @@ class SimulatedResiduals : public ceres::CostFunction {
   std::vector<FitEvaluation>& log_;
   mutable std::optional<Eigen::VectorXd> last_z_;
   mutable std::optional<Eigen::VectorXd> last_residuals_;
+  mutable std::optional<Eigen::MatrixXd> last_jacobian_;  // at last_z_
 };
 
 // A portable uniform draw in [0, 1) (the standard distributions differ

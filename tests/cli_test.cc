@@ -225,6 +225,49 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "short" / "tracking.json"));
 }
 
+// `run --fit` on a video alone: the fit's files, the fitted scenario
+// holding the best value, every evaluation recorded, the report's section.
+TEST(CliFit, RunFitsTheVideoAndReportsTheFit) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("short.json", kShortPropagation);
+  const std::string session = (dir.path() / "short").string();
+  ASSERT_EQ(RunShell(kOctoarm + " synth --quiet " + scenario + " --out " + session).exit_code, 0);
+  const std::string options =
+      " --scenario " + scenario + " --bound control.mu_tilde=10,80 --starts 2 --max-iterations 3";
+  const std::string out = (dir.path() / "run").string();
+  const auto run =
+      RunShell(kOctoarm + " run --quiet " + session + " --fit control.mu_tilde" + options + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::filesystem::path folder = std::filesystem::path(out) / "short";
+  for (const char* file : {"fit.json", "scenario.json", "simulation.json", "comparison.json", "report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(folder / file)) << file;
+  }
+  const auto fit = nlohmann::json::parse(std::ifstream(folder / "fit.json"));
+  EXPECT_EQ(fit["schema"], "octoarm.fit/1");
+  const double best = fit["best"]["control.mu_tilde"].get<double>();
+  EXPECT_GE(best, 10);
+  EXPECT_LE(best, 80);
+  EXPECT_EQ(fit["start"]["video_time"].get<double>(), 0.0);
+  EXPECT_EQ(fit["evaluations"].size(), fit["summary"]["evaluations"].get<std::size_t>());
+  for (const auto& evaluation : fit["evaluations"]) {
+    EXPECT_TRUE(evaluation["cost"].is_number() || evaluation.contains("failure")) << evaluation.dump();
+  }
+  const auto fitted = nlohmann::json::parse(std::ifstream(folder / "scenario.json"));
+  EXPECT_EQ(fitted["control"]["mu_tilde"].get<double>(), best);
+  std::ifstream report(folder / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<h2>Fit</h2>"), std::string::npos);
+  EXPECT_NE(html.find("cost along control.mu_tilde"), std::string::npos);
+
+  // --start: the first frame at or after it (20 frames/s).
+  const std::string later = (dir.path() / "later").string();
+  const auto fit_later = RunShell(kOctoarm + " fit --quiet " + session + " --params control.mu_tilde --start 0.32" +
+                                  options + " --out " + later);
+  ASSERT_EQ(fit_later.exit_code, 0) << fit_later.output;
+  const auto later_fit = nlohmann::json::parse(std::ifstream(std::filesystem::path(later) / "fit.json"));
+  EXPECT_DOUBLE_EQ(later_fit["start"]["video_time"].get<double>(), 0.35);
+}
+
 // A fit's command line is checked before the video is touched.
 TEST(CliFit, BadRequestsNameTheOption) {
   testing::TempDir dir;
