@@ -7,7 +7,11 @@
 //   target (0.10, 0.08) m in reach), synthesized with the reaching camera;
 // - a target far out of reach (0.5, 0.25) m, whose distance the movement
 //   barely shows: its interval must span at least half of its bounds.
-// Each fit is mu_tilde in [5, 80] and the target position, 8 searches, seed 1.
+// - the committed turning_base and moving_base samples (mu_tilde 40, the
+//   base turned by 0.45 rad or shifted by 3.2 cm): mu_tilde alone, the rest
+//   from their scenario with mu_tilde set to 30, so the measured base motion
+//   must carry the base's movement into the simulation.
+// Each fit is mu_tilde in [5, 80] (and the target position), 8 searches, seed 1.
 
 #include <gtest/gtest.h>
 
@@ -68,6 +72,28 @@ void ExpectRecovered(const nlohmann::json& fit, double mu_tilde, double target_x
     EXPECT_GE(position[1][c].get<double>(), truth[c]) << "component " << c;
   }
 }
+
+// Fits mu_tilde alone to a committed sample rendered with mu_tilde 40.
+void ExpectGainOfMovingBaseSample(const std::string& name) {
+  const testing::TempDir dir;
+  const std::string out = (dir.path() / "fit").string();
+  const std::string session = "data/sessions/" + name;
+  const testing::CommandResult result =
+      testing::RunShell(kOctoarm + " fit " + session + " --params control.mu_tilde --bound control.mu_tilde=5,80 " +
+                        "--scenario " + session + "/scenario.json --set control.mu_tilde=30 --quiet --out " + out);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const nlohmann::json fit = nlohmann::json::parse(std::ifstream(out + "/fit.json"));
+  const double mu = fit.at("best").at("control.mu_tilde").get<double>();
+  const auto interval = fit.at("uncertainty").at("interval_2sigma").at("control.mu_tilde").get<std::vector<double>>();
+  std::printf("%s: mu_tilde %.3f (true 40), 2-sigma [%.2f, %.2f]\n", name.c_str(), mu, interval[0], interval[1]);
+  EXPECT_NEAR(mu, 40, 4);
+  EXPECT_LE(interval[0], 40);
+  EXPECT_GE(interval[1], 40);
+}
+
+TEST(FitRecovery, ATurningBaseIsPrescribed) { ExpectGainOfMovingBaseSample("turning_base"); }
+
+TEST(FitRecovery, AMovingBaseIsPrescribed) { ExpectGainOfMovingBaseSample("moving_base"); }
 
 TEST(FitRecovery, ALowGainAndATargetInReach) {
   const testing::TempDir dir;
