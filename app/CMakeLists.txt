@@ -7,6 +7,7 @@ add_executable(octoarm
   fit_command.cc
   fit_run.cc
   progress.cc
+  pursuit_command.cc
   reconstruct_command.cc
   run_command.cc
   scenario_file.cc

@@ -13,6 +13,7 @@ int TrackMain(int argc, char** argv);
 int ReconstructMain(int argc, char** argv);
 int CompareMain(int argc, char** argv);
 int FitMain(int argc, char** argv);
+int PursuitMain(int argc, char** argv);
 int RunMain(int argc, char** argv);
 
 }  // namespace octoarm::app

@@ -22,6 +22,8 @@ struct Command {
 constexpr Command kCommands[] = {
     {"simulate", "simulate the arm under the sensory feedback law (simulation.json)", octoarm::app::SimulateMain},
     {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::EquilibriumMain},
+    {"pursuit", "the closest point's path against classical pursuit and motion camouflage (pursuit.json)",
+     octoarm::app::PursuitMain},
     {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::SynthMain},
     {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
      octoarm::app::TrackMain},

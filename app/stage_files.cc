@@ -164,6 +164,38 @@ nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
         {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
 }
 
+nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const simulation::PursuitOptions& options) {
+  auto path = [](const simulation::PlanePath& p) {
+    std::vector<double> x, y;
+    for (const Eigen::Vector2d& point : p.position_m) {
+      x.push_back(point.x());
+      y.push_back(point.y());
+    }
+    return nlohmann::json{{"t", p.t_s}, {"x", x}, {"y", y}};
+  };
+  auto pursuer = [&](const simulation::PlanePath& p, const simulation::PathAgreement& a) {
+    nlohmann::json body = path(p);
+    body["mean_distance"] = a.mean_distance_m;
+    body["max_distance"] = a.max_distance_m;
+    body["frechet_distance"] = a.frechet_distance_m;
+    return body;
+  };
+  auto closer = [](double classical, double camouflage) {
+    return classical <= camouflage ? "classical_pursuit" : "motion_camouflage";
+  };
+  return {{"chi", options.chi_per_s},
+          {"s_bar", path(analysis.s_bar)},
+          {"target", path(analysis.target)},
+          {"speed", analysis.speed_m_per_s},
+          {"initial_heading", analysis.initial_heading_rad},
+          {"classical_pursuit", pursuer(analysis.classical_pursuit, analysis.classical_agreement)},
+          {"motion_camouflage", pursuer(analysis.motion_camouflage, analysis.camouflage_agreement)},
+          {"closer_at_equal_times",
+           closer(analysis.classical_agreement.mean_distance_m, analysis.camouflage_agreement.mean_distance_m)},
+          {"closer_by_frechet",
+           closer(analysis.classical_agreement.frechet_distance_m, analysis.camouflage_agreement.frechet_distance_m)}};
+}
+
 nlohmann::json FitBody(const FitFileInputs& fit) {
   const compare::FitResult& result = *fit.result;
   const std::vector<compare::FitParameter>& parameters = *fit.parameters;

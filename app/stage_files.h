@@ -12,6 +12,7 @@
 #include "core/scenario.h"
 #include "reconstruction/reconstruction.h"
 #include "simulation/equilibrium.h"
+#include "simulation/pursuit.h"
 #include "simulation/simulation.h"
 #include "tracking/tracking.h"
 
@@ -41,6 +42,9 @@ struct FitFileInputs {
 // fit.json: parameters, best, cost, cost_terms, uncertainty, start, options,
 // starts, profiles, evaluations, summary, stage.
 nlohmann::json FitBody(const FitFileInputs& fit);
+// pursuit.json: the s_bar and target paths, the two pursuers with their
+// agreement, which is closer at equal times and by the Frechet distance.
+nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const simulation::PursuitOptions& options);
 // equilibrium.json.
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);
 

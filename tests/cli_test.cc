@@ -268,6 +268,37 @@ TEST(CliFit, RunFitsTheVideoAndReportsTheFit) {
   EXPECT_DOUBLE_EQ(later_fit["start"]["video_time"].get<double>(), 0.35);
 }
 
+// `pursuit` on a moving-target simulation: both pursuers start at the
+// closest point, share its times, and their distances are reported; a
+// static-target-free simulation is refused naming the file.
+TEST(CliPursuit, ComparesBothPursuersWithTheClosestPoint) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("short.json", kShortPropagation);
+  const std::string sim = (dir.path() / "sim").string();
+  ASSERT_EQ(
+      RunShell(kOctoarm + " simulate --quiet " + scenario + " --set 'target.velocity=[-0.2,0]' --out " + sim).exit_code,
+      0);
+  const auto run = RunShell(kOctoarm + " pursuit --quiet " + sim + " --out " + sim);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto pursuit = nlohmann::json::parse(std::ifstream(std::filesystem::path(sim) / "pursuit.json"));
+  EXPECT_EQ(pursuit["schema"], "octoarm.pursuit/1");
+  for (const char* law : {"classical_pursuit", "motion_camouflage"}) {
+    EXPECT_EQ(pursuit[law]["t"], pursuit["s_bar"]["t"]) << law;
+    EXPECT_EQ(pursuit[law]["x"][0], pursuit["s_bar"]["x"][0]) << law;
+    EXPECT_GE(pursuit[law]["max_distance"].get<double>(), pursuit[law]["mean_distance"].get<double>()) << law;
+    EXPECT_GT(pursuit[law]["frechet_distance"].get<double>(), 0) << law;
+  }
+  const std::string passive = (dir.path() / "passive").string();
+  ASSERT_EQ(
+      RunShell(kOctoarm + " simulate --quiet " + scenario + " --set control=null --set target=null --out " + passive)
+          .exit_code,
+      0);
+  const auto refused = RunShell(kOctoarm + " pursuit --quiet " + passive + " --out " + passive);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.output, "error: " + (std::filesystem::path(passive) / "simulation.json").string() +
+                                ": no point target in the frames (s_bar and target are missing)\n");
+}
+
 // A fit's command line is checked before the video is touched.
 TEST(CliFit, BadRequestsNameTheOption) {
   testing::TempDir dir;
