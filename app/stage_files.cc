@@ -310,6 +310,11 @@ nlohmann::json SimulationBody(const Scenario& scenario, const simulation::Simula
                               const simulation::SimulationResult& result) {
   nlohmann::json body = io::TrajectoryToJson(result.trajectory);
   body["bend"] = io::BendToJson(TrackBend(result.trajectory));
+  if (scenario.target && scenario.target->AtInfinity()) {
+    // The direction the law steers toward (eq. 13), in every frame like a point target's position.
+    const Eigen::Vector2d direction = Eigen::Vector2d(1.0, *scenario.target->at_infinity_slope).normalized();
+    for (nlohmann::json& frame : body["frames"]) frame["target_direction"] = {direction.x(), direction.y()};
+  }
   if (scenario.target && !scenario.target->AtInfinity()) {
     // The authors' "bend velocity": the material speed of the point at s_bar.
     std::vector<double> s_bar;

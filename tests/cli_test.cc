@@ -299,6 +299,26 @@ TEST(CliPursuit, ComparesBothPursuersWithTheClosestPoint) {
                                 ": no point target in the frames (s_bar and target are missing)\n");
 }
 
+// A target at infinity (eq. 13) has its direction in every frame; pursuit
+// needs a point target and says so.
+TEST(CliPursuit, ATargetAtInfinityHasADirectionButNoPursuit) {
+  testing::TempDir dir;
+  const std::string sim = (dir.path() / "sim").string();
+  ASSERT_EQ(RunShell(kOctoarm +
+                     " simulate --quiet data/scenarios/target_at_infinity.json --set time.duration=0.2 --out " + sim)
+                .exit_code,
+            0);
+  const auto simulation = nlohmann::json::parse(std::ifstream(std::filesystem::path(sim) / "simulation.json"));
+  const double slope = simulation["scenario"]["target"]["at_infinity"]["slope"].get<double>();
+  for (const auto& frame : simulation["frames"]) {
+    EXPECT_DOUBLE_EQ(frame["target_direction"][0].get<double>(), 1 / std::sqrt(1 + slope * slope));
+    EXPECT_DOUBLE_EQ(frame["target_direction"][1].get<double>(), slope / std::sqrt(1 + slope * slope));
+  }
+  const auto refused = RunShell(kOctoarm + " pursuit --quiet " + sim + " --out " + sim);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("no point target in the frames"), std::string::npos) << refused.output;
+}
+
 // A fit's command line is checked before the video is touched.
 TEST(CliFit, BadRequestsNameTheOption) {
   testing::TempDir dir;
