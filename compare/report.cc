@@ -34,17 +34,13 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-struct Series {
-  std::string label, color, dash;  // dash: SVG stroke-dasharray, empty = solid
-  std::vector<double> x, y;
-};
+}  // namespace
 
-// A line plot as inline SVG, axes scaled to the data.
-std::string LinePlot(const std::string& title, const std::string& x_label, const std::string& y_label,
-                     const std::vector<Series>& series) {
+std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                        const std::vector<PlotSeries>& series) {
   const double width = 520, height = 300, left = 60, right = 20, top = 30, bottom = 45;
   double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = 0, y1 = -x0;
-  for (const Series& s : series) {
+  for (const PlotSeries& s : series) {
     for (double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
     for (double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
   }
@@ -71,7 +67,7 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
       R"svg(<text x="14" y="{:.1f}" class="label" transform="rotate(-90 14 {:.1f})" text-anchor="middle">{}</text>)svg",
       (top + height - bottom) / 2, (top + height - bottom) / 2, Escape(y_label));
   double legend_y = top + 14;
-  for (const Series& s : series) {
+  for (const PlotSeries& s : series) {
     std::string points;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
       points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
@@ -85,6 +81,8 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
   }
   return svg + "</svg>";
 }
+
+namespace {
 
 // kappa(s, t) as a diverging colour map (blue negative, red positive).
 std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
@@ -183,22 +181,22 @@ std::string FitSection(const FitReport& fit) {
                     c.interval_lower, c.interval_upper, c.bound_lower, c.bound_upper);
   }
   html += "</table><p>" + Escape(fit.uncertainty_method) + "</p><div class=\"plots\">";
-  html += LinePlot("bend point path", "video time (s)", "arc length s of the bend point (m)",
-                   {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
-                    {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
+  html += LinePlotSvg("bend point path", "video time (s)", "arc length s of the bend point (m)",
+                      {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
+                       {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
   for (const FitReport::Component& c : fit.components) {
-    Series cost{"cost", "#444", "", {}, {}};
+    PlotSeries cost{"cost", "#444", "", {}, {}};
     for (std::size_t i = 0; i < c.values.size(); ++i) {
       if (!c.costs[i]) continue;  // a failed simulation: no point
       cost.x.push_back(c.values[i]);
       cost.y.push_back(*c.costs[i]);
     }
-    const Series best{"best",
-                      "#d2552a",
-                      "4 3",
-                      {c.best, c.best},
-                      {0, cost.y.empty() ? 1.0 : *std::max_element(cost.y.begin(), cost.y.end())}};
-    html += LinePlot("cost along " + c.name + ", the others at their best", c.name, "cost", {cost, best});
+    const PlotSeries best{"best",
+                          "#d2552a",
+                          "4 3",
+                          {c.best, c.best},
+                          {0, cost.y.empty() ? 1.0 : *std::max_element(cost.y.begin(), cost.y.end())}};
+    html += LinePlotSvg("cost along " + c.name + ", the others at their best", c.name, "cost", {cost, best});
   }
   return html + "</div>";
 }
@@ -228,9 +226,9 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     return t;
   };
   html += "<h2>Bend speed</h2><div class=\"plots\">";
-  html += LinePlot("filtered bend speed", "time (s)", "speed (m/s)",
-                   {{"video (reconstruction)", "#1f6fb4", "", c.experiment.t_s, c.experiment.speed_filtered_m_per_s},
-                    {"simulation", "#d2552a", "", shifted(c.simulation.t_s), c.simulation.speed_filtered_m_per_s}});
+  html += LinePlotSvg("filtered bend speed", "time (s)", "speed (m/s)",
+                      {{"video (reconstruction)", "#1f6fb4", "", c.experiment.t_s, c.experiment.speed_filtered_m_per_s},
+                       {"simulation", "#d2552a", "", shifted(c.simulation.t_s), c.simulation.speed_filtered_m_per_s}});
   std::vector<double> tau;
   for (int i = 0; i <= 100; ++i) tau.push_back(i / 100.0);
   auto normalised_bell = [&](const SpeedProfile& p) {
@@ -240,11 +238,11 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     for (double& value : v) value /= p.peak_speed_m_per_s;
     return v;
   };
-  html += LinePlot("normalised profiles and bell fits", "normalised time", "speed / peak",
-                   {{"video", "#1f6fb4", "", c.experiment.t_norm, c.experiment.speed_norm},
-                    {"simulation", "#d2552a", "", c.simulation.t_norm, c.simulation.speed_norm},
-                    {"video bell fit", "#1f6fb4", "4 3", tau, normalised_bell(c.experiment)},
-                    {"simulation bell fit", "#d2552a", "4 3", tau, normalised_bell(c.simulation)}});
+  html += LinePlotSvg("normalised profiles and bell fits", "normalised time", "speed / peak",
+                      {{"video", "#1f6fb4", "", c.experiment.t_norm, c.experiment.speed_norm},
+                       {"simulation", "#d2552a", "", c.simulation.t_norm, c.simulation.speed_norm},
+                       {"video bell fit", "#1f6fb4", "4 3", tau, normalised_bell(c.experiment)},
+                       {"simulation bell fit", "#d2552a", "4 3", tau, normalised_bell(c.simulation)}});
   html += "</div><h2>Curvature kappa(s, t)</h2><div class=\"plots\">";
   if (inputs.experiment_arm) html += CurvatureMap("video (reconstruction)", *inputs.experiment_arm);
   if (inputs.simulation_arm) html += CurvatureMap("simulation", *inputs.simulation_arm);
@@ -264,6 +262,26 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   for (const auto& [what, value] : inputs.provenance)
     html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
   html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", Version());
+  return html;
+}
+
+std::string RenderTablePageHtml(const TablePage& page) {
+  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(page.title) +
+                     "</title>" + kStyle + "</head><body><h1>" + Escape(page.title) + "</h1>";
+  if (!page.note.empty()) html += "<p>" + Escape(page.note) + "</p>";
+  if (!page.series.empty()) {
+    html += "<div class=\"plots\">" + LinePlotSvg(page.title, page.x_label, page.y_label, page.series) + "</div>";
+  }
+  html += "<table><tr>";
+  for (const std::string& column : page.columns) html += "<th>" + Escape(column) + "</th>";
+  html += "</tr>";
+  for (const std::vector<std::optional<double>>& row : page.rows) {
+    html += "<tr>";
+    for (const std::optional<double>& value : row)
+      html += "<td>" + (value ? fmt::format("{:.6g}", *value) : "-") + "</td>";
+    html += "</tr>";
+  }
+  html += fmt::format("</table><p>octoarm {}</p></body></html>\n", Version());
   return html;
 }
 

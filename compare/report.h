@@ -52,6 +52,25 @@ struct ReportInputs {
 
 std::string RenderReportHtml(const ReportInputs& inputs);
 
+// One line of a plot: dash is an SVG stroke-dasharray, empty = solid.
+struct PlotSeries {
+  std::string label, color, dash;
+  std::vector<double> x, y;
+};
+// A line plot as inline SVG, axes scaled to the data.
+std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                        const std::vector<PlotSeries>& series);
+
+// A page of one plot and a table of numbers (a sweep), self-contained like the report.
+struct TablePage {
+  std::string title, note;
+  std::string x_label, y_label;
+  std::vector<PlotSeries> series;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::optional<double>>> rows;  // unset: no value ("-").
+};
+std::string RenderTablePageHtml(const TablePage& page);
+
 // One row of index.html: a session, a link to its report, its numbers or why it failed.
 struct IndexRow {
   std::string session;

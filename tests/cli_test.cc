@@ -319,6 +319,46 @@ TEST(CliPursuit, ATargetAtInfinityHasADirectionButNoPursuit) {
   EXPECT_NE(refused.output.find("no point target in the frames"), std::string::npos) << refused.output;
 }
 
+// Proposition 1 as a sweep: in reach the distance to the target falls with
+// the gain, out of reach the tip's misalignment does, at infinity every
+// point matches the closed form, and the dynamic runs settle onto the
+// low-gain equilibria.
+TEST(CliEquilibrium, SweepsProposition1) {
+  testing::TempDir dir;
+  auto sweep = [&](const std::string& scenario, const std::string& values, const std::string& name) {
+    const std::string out = (dir.path() / name).string();
+    const auto run = RunShell(kOctoarm + " equilibrium --quiet " + scenario + " --sweep control.mu_tilde=" + values +
+                              " --confirm 2 --out " + out);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "sweep.csv"));
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "sweep.html"));
+    return nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "equilibrium.json"))["sweep"]["points"];
+  };
+  const auto in_reach = sweep("data/scenarios/bend_formation.json", "5,10,20", "in_reach");
+  ASSERT_EQ(in_reach.size(), 3u);
+  for (std::size_t i = 0; i < in_reach.size(); ++i) {
+    EXPECT_TRUE(in_reach[i]["in_reach"].get<bool>());
+    if (i > 0) EXPECT_LT(in_reach[i]["distance_to_target"], in_reach[i - 1]["distance_to_target"]);
+  }
+  // First and last confirmed: mu_tilde 5 and 20 settle within 20 s.
+  for (const std::size_t i : {0u, 2u}) {
+    EXPECT_NEAR(in_reach[i]["dynamic"]["distance_to_target"].get<double>(),
+                in_reach[i]["distance_to_target"].get<double>(), 1e-4);
+  }
+  EXPECT_FALSE(in_reach[1].contains("dynamic"));
+  const auto out_of_reach = sweep("data/scenarios/bend_propagation.json", "10,20,40", "out_of_reach");
+  for (std::size_t i = 1; i < out_of_reach.size(); ++i) {
+    EXPECT_FALSE(out_of_reach[i]["in_reach"].get<bool>());
+    EXPECT_LT(out_of_reach[i]["tip_misalignment"], out_of_reach[i - 1]["tip_misalignment"]);
+  }
+  for (const auto& point : sweep("data/scenarios/target_at_infinity.json", "10,40", "infinity")) {
+    EXPECT_LT(point["closed_form_max_error"].get<double>(), 1e-6);
+  }
+  const auto bad = RunShell(kOctoarm + " equilibrium data/scenarios/bend_formation.json --sweep control.mu_tilde=5,x");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output, "error: --sweep control.mu_tilde: not a number: 'x'\n");
+}
+
 // A fit's command line is checked before the video is touched.
 TEST(CliFit, BadRequestsNameTheOption) {
   testing::TempDir dir;
