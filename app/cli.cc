@@ -1,5 +1,6 @@
 #include "app/cli.h"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -23,6 +24,36 @@ void AddOverrideOption(CLI::App& app, std::vector<std::string>& overrides) {
                  "--set 'target.position=[0.1,0.08]' (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
+}
+
+std::string Trim(const std::string& text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = text.find(',', begin);
+    parts.push_back(Trim(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  return parts;
+}
+
+std::optional<double> ParseNumber(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts) {

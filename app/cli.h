@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,13 @@ void SetUpCommand(CLI::App& app, CommonOptions& common, const std::string& examp
 
 // Adds `--set key.path=value` (repeatable).
 void AddOverrideOption(CLI::App& app, std::vector<std::string>& overrides);
+
+// `text` without leading and trailing blanks.
+std::string Trim(const std::string& text);
+// "a, b,c" -> {"a", "b", "c"}, each trimmed (an empty item stays, for the caller to refuse).
+std::vector<std::string> SplitList(const std::string& text);
+// The whole of `text` as a finite number, else nullopt.
+std::optional<double> ParseNumber(const std::string& text);
 std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts);
 
 // Parses the command line, applies the log level, runs `body`, and maps

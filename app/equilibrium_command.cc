@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -35,22 +36,10 @@ Sweep ParseSweep(const std::string& text) {
   if (equals == std::string::npos || equals == 0) throw InputError("--sweep " + text, "expected field.path=v1,v2,...");
   Sweep sweep;
   sweep.field = io::NormalisePath(text.substr(0, equals), text);
-  std::size_t begin = equals + 1;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    const std::string item = text.substr(begin, end - begin);
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !std::isfinite(value)) {
-      throw InputError("--sweep " + sweep.field, "not a number: '" + item + "'");
-    }
-    sweep.values.push_back(value);
-    begin = end + 1;
+  for (const std::string& item : SplitList(text.substr(equals + 1))) {
+    const std::optional<double> value = ParseNumber(item);
+    if (!value) throw InputError("--sweep " + sweep.field, "not a number: '" + item + "'");
+    sweep.values.push_back(*value);
   }
   return sweep;
 }
@@ -68,10 +57,6 @@ double TipMisalignment(const Scenario& scenario, const ArmFrame& frame) {
   return 1 - tangent.dot(direction);
 }
 
-std::optional<double> Optional(const nlohmann::json& value) {
-  return value.is_number() ? std::optional(value.get<double>()) : std::nullopt;
-}
-
 }  // namespace
 
 namespace {
@@ -86,7 +71,16 @@ int SweepMain(const std::string& scenario_path, const std::vector<io::Override>&
   for (int k = 0; k < std::min(confirm, n); ++k) {
     confirmed[static_cast<std::size_t>(confirm == 1 ? 0 : std::lround(k * (n - 1.0) / (confirm - 1)))] = true;
   }
-  nlohmann::json points = nlohmann::json::array();
+  // One sweep value: the equilibrium, and the end of its dynamic run when confirmed.
+  struct Point {
+    double value = 0;
+    simulation::EquilibriumSolution solution;
+    bool in_reach = false;
+    std::optional<simulation::SimulationSummary> dynamic;
+    std::optional<double> dynamic_misalignment;
+    double dynamic_t_s = 0;
+  };
+  std::vector<Point> points;
   Scenario first;
   for (std::size_t i = 0; i < sweep.values.size(); ++i) {
     std::vector<io::Override> with_value = overrides;
@@ -94,47 +88,61 @@ int SweepMain(const std::string& scenario_path, const std::vector<io::Override>&
     const Scenario scenario = LoadScenarioFile(scenario_path, with_value).scenario;
     if (!scenario.target) throw InputError(scenario_path, "target: a sweep of Proposition 1 needs a target");
     if (i == 0) first = scenario;
-    const simulation::EquilibriumSolution solution = simulation::SolveEquilibrium(scenario, options);
-    const bool at_infinity = scenario.target->AtInfinity();
-    const bool in_reach = !at_infinity && scenario.target->position_m.norm() <= scenario.rod.length_m;
-    nlohmann::json point = {
-        {sweep.field, sweep.values[i]},
-        {"converged", solution.converged},
-        {"in_reach", in_reach},
-        {"s_bar", solution.converged ? nlohmann::json(solution.s_bar_m) : nlohmann::json()},
-        {"distance_to_target", solution.converged && solution.distance_to_target_m
-                                   ? nlohmann::json(*solution.distance_to_target_m)
-                                   : nlohmann::json()},
-        {"tip_misalignment", solution.converged && solution.tip_alignment ? nlohmann::json(1 - *solution.tip_alignment)
-                                                                          : nlohmann::json()}};
-    if (!solution.converged) point["message"] = solution.message;
-    if (solution.closed_form) point["closed_form_max_error"] = solution.closed_form->max_error_rad;
+    Point point;
+    point.value = sweep.values[i];
+    point.solution = simulation::SolveEquilibrium(scenario, options);
+    point.in_reach = !scenario.target->AtInfinity() && scenario.target->position_m.norm() <= scenario.rod.length_m;
     if (confirmed[i]) {
       Scenario dynamic = scenario;
       dynamic.time.duration_s = confirm_duration_s;
       dynamic.time.output_interval_s = std::min(dynamic.time.output_interval_s, confirm_duration_s);
       const simulation::SimulationResult run = simulation::Simulate(dynamic);
-      if (run.summary.diverged) {
-        point["dynamic"] = {{"t", run.summary.diverged_at_s}, {"diverged", true}};
-      } else {
-        const ArmFrame& last = run.trajectory.frames.back();
-        point["dynamic"] = {{"t", last.t_s},
-                            {"diverged", false},
-                            {"distance_to_target", run.summary.final_distance_to_target_m
-                                                       ? nlohmann::json(*run.summary.final_distance_to_target_m)
-                                                       : nlohmann::json()},
-                            {"tip_misalignment", TipMisalignment(dynamic, last)}};
-      }
+      point.dynamic = run.summary;
+      point.dynamic_t_s = run.summary.diverged ? run.summary.diverged_at_s : run.trajectory.frames.back().t_s;
+      if (!run.summary.diverged) point.dynamic_misalignment = TipMisalignment(dynamic, run.trajectory.frames.back());
     }
-    log::Info("equilibrium {} = {}: {}", sweep.field, sweep.values[i],
-              solution.converged ? fmt::format("s_bar {:.4f} m", solution.s_bar_m) : solution.message);
-    points.push_back(point);
+    log::Info(
+        "equilibrium {} = {}: {}", sweep.field, point.value,
+        point.solution.converged ? fmt::format("s_bar {:.4f} m", point.solution.s_bar_m) : point.solution.message);
+    points.push_back(std::move(point));
   }
+  // What a point reports (unset: undefined there).
+  auto distance = [](const Point& p) -> std::optional<double> {
+    return p.solution.converged ? p.solution.distance_to_target_m : std::nullopt;
+  };
+  auto misalignment = [](const Point& p) -> std::optional<double> {
+    if (!p.solution.converged || !p.solution.tip_alignment) return std::nullopt;
+    return 1 - *p.solution.tip_alignment;
+  };
+  auto s_bar = [](const Point& p) { return p.solution.converged ? std::optional(p.solution.s_bar_m) : std::nullopt; };
+  auto dynamic_distance = [](const Point& p) -> std::optional<double> {
+    return p.dynamic && !p.dynamic->diverged ? p.dynamic->final_distance_to_target_m : std::nullopt;
+  };
+  auto json = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
 
   // The file, the table and the plot.
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Point& p : points) {
+    nlohmann::json row = {{sweep.field, p.value},
+                          {"converged", p.solution.converged},
+                          {"in_reach", p.in_reach},
+                          {"s_bar", json(s_bar(p))},
+                          {"distance_to_target", json(distance(p))},
+                          {"tip_misalignment", json(misalignment(p))}};
+    if (!p.solution.converged) row["message"] = p.solution.message;
+    if (p.solution.closed_form) row["closed_form_max_error"] = p.solution.closed_form->max_error_rad;
+    if (p.dynamic) {
+      row["dynamic"] = {{"t", p.dynamic_t_s}, {"diverged", p.dynamic->diverged}};
+      if (!p.dynamic->diverged) {
+        row["dynamic"]["distance_to_target"] = json(dynamic_distance(p));
+        row["dynamic"]["tip_misalignment"] = json(p.dynamic_misalignment);
+      }
+    }
+    rows.push_back(row);
+  }
   const std::filesystem::path out(out_dir);
   io::WriteJsonOutput(out / "equilibrium.json", "equilibrium",
-                      {{"sweep", {{"field", sweep.field}, {"points", points}}},
+                      {{"sweep", {{"field", sweep.field}, {"points", rows}}},
                        {"indicator", sharp ? "sharp" : "smooth"},
                        {"scenario", io::ScenarioToJson(first)}},
                       {io::DescribeInput(scenario_path)});
@@ -152,31 +160,29 @@ int SweepMain(const std::string& scenario_path, const std::vector<io::Override>&
                   "1 - cos alpha(L)",
                   "dynamic: distance (m)",
                   "dynamic: 1 - cos alpha(L)"};
-  compare::PlotSeries distance{"distance to target", "#1f6fb4", "", {}, {}};
-  compare::PlotSeries misalignment{"1 - cos alpha(L)", "#d2552a", "", {}, {}};
-  compare::PlotSeries dynamic_distance{"dynamic distance", "#1f6fb4", "4 3", {}, {}};
-  compare::PlotSeries dynamic_misalignment{"dynamic 1 - cos alpha(L)", "#d2552a", "4 3", {}, {}};
+  using Quantity = std::function<std::optional<double>(const Point&)>;
+  const std::pair<compare::PlotSeries, Quantity> plotted[] = {
+      {{"distance to target", "#1f6fb4", "", {}, {}}, distance},
+      {{"1 - cos alpha(L)", "#d2552a", "", {}, {}}, misalignment},
+      {{"dynamic distance", "#1f6fb4", "4 3", {}, {}}, dynamic_distance},
+      {{"dynamic 1 - cos alpha(L)", "#d2552a", "4 3", {}, {}}, [](const Point& p) { return p.dynamic_misalignment; }}};
+  for (const auto& [series, quantity] : plotted) {
+    compare::PlotSeries line = series;
+    for (const Point& p : points) {
+      if (const std::optional<double> v = quantity(p)) line.x.push_back(p.value), line.y.push_back(*v);
+    }
+    page.series.push_back(line);
+  }
   std::string csv = sweep.field +
                     ",converged,s_bar,distance_to_target,tip_misalignment,dynamic_distance_to_target,"
                     "dynamic_tip_misalignment\n";
   auto cell = [](const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : std::string(); };
-  for (const nlohmann::json& point : points) {
-    const double x = point[sweep.field].get<double>();
-    const std::optional<double> d = Optional(point["distance_to_target"]), m = Optional(point["tip_misalignment"]);
-    std::optional<double> dd, dm;
-    if (point.contains("dynamic") && !point["dynamic"]["diverged"].get<bool>()) {
-      dd = Optional(point["dynamic"]["distance_to_target"]);
-      dm = Optional(point["dynamic"]["tip_misalignment"]);
-    }
-    if (d) distance.x.push_back(x), distance.y.push_back(*d);
-    if (m) misalignment.x.push_back(x), misalignment.y.push_back(*m);
-    if (dd) dynamic_distance.x.push_back(x), dynamic_distance.y.push_back(*dd);
-    if (dm) dynamic_misalignment.x.push_back(x), dynamic_misalignment.y.push_back(*dm);
-    page.rows.push_back({x, Optional(point["s_bar"]), d, m, dd, dm});
-    csv += fmt::format("{:.9g},{},{},{},{},{},{}\n", x, point["converged"].get<bool>() ? 1 : 0,
-                       cell(Optional(point["s_bar"])), cell(d), cell(m), cell(dd), cell(dm));
+  for (const Point& p : points) {
+    page.rows.push_back({p.value, s_bar(p), distance(p), misalignment(p), dynamic_distance(p), p.dynamic_misalignment});
+    csv +=
+        fmt::format("{:.9g},{},{},{},{},{},{}\n", p.value, p.solution.converged ? 1 : 0, cell(s_bar(p)),
+                    cell(distance(p)), cell(misalignment(p)), cell(dynamic_distance(p)), cell(p.dynamic_misalignment));
   }
-  page.series = {distance, misalignment, dynamic_distance, dynamic_misalignment};
   io::WriteFileAtomic(out / "sweep.csv", csv);
   io::WriteFileAtomic(out / "sweep.html", compare::RenderTablePageHtml(page));
   std::printf("%s\n", (out / "equilibrium.json").string().c_str());

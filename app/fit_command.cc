@@ -34,10 +34,9 @@ int FitMain(int argc, char** argv) {
                "octoarm fit data/sessions/reaching --params control.mu_tilde,target.position "
                "--bound control.mu_tilde=5,80 --bound 'target.position=[[0,0],[0.3,0.3]]' --out runs/reaching_fit");
   return RunCommand(app, common, argc, argv, [&] {
-    const FitRequest request = MakeFitRequest(line, "--params", ParseOverrides(overrides));
-    CheckFitRequest(request);
+    const FitPlan plan = PlanFit(MakeFitRequest(line, "--params", ParseOverrides(overrides)));
     const SessionInputs inputs = LoadSessionInputs(folder);
-    const SessionFit fit = FitSession(inputs, common.out, request, common.quiet);
+    const SessionFit fit = FitSession(inputs, common.out, plan, common.quiet);
     SimulationSource source;
     source.sim_dir = common.out;
     source.fit = &fit.report;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "app/cli.h"
 #include "app/progress.h"
 #include "app/scenario_file.h"
 #include "app/simulation_run.h"
@@ -23,42 +24,20 @@ namespace fs = std::filesystem;
 namespace octoarm::app {
 namespace {
 
-std::string Trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string::npos) return "";
-  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
-}
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t end = text.find(',', begin);
-    parts.push_back(Trim(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
-    if (end == std::string::npos) break;
-    begin = end + 1;
-  }
-  return parts;
-}
-
 // --cost "path,profile=0.5,centerline": terms with optional weights.
 compare::FitCostWeights ParseCost(const std::string& text) {
   compare::FitCostWeights weights{0, 0, 0, 0};
-  for (const std::string& part : SplitCommas(text)) {
+  for (const std::string& part : SplitList(text)) {
     const std::size_t equals = part.find('=');
     const std::string name = Trim(part.substr(0, equals));
     double weight = 1;
     if (equals != std::string::npos) {
       const std::string value = Trim(part.substr(equals + 1));
-      std::size_t used = 0;
-      try {
-        weight = std::stod(value, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != value.size() || !(weight > 0) || !std::isfinite(weight)) {
+      const std::optional<double> number = ParseNumber(value);
+      if (!number || !(*number > 0)) {
         throw InputError("--cost " + part, "the weight must be a positive number, got '" + value + "'");
       }
+      weight = *number;
     }
     double* slot = name == "path"         ? &weights.path
                    : name == "profile"    ? &weights.profile
@@ -84,33 +63,30 @@ std::string CostText(const compare::FitCostWeights& w) {
 
 // One --bound: the field's path and its JSON value (a pair of numbers, or
 // of arrays).
-struct BoundText {
-  std::string path;
-  nlohmann::json value;
-};
+using BoundText = std::pair<std::string, nlohmann::json>;
 
 BoundText ParseBound(const std::string& text) {
   const std::size_t equals = text.find('=');
   if (equals == std::string::npos || equals == 0) throw InputError("--bound " + text, "expected field.path=low,high");
   BoundText bound;
-  bound.path = io::NormalisePath(Trim(text.substr(0, equals)), text);
+  bound.first = io::NormalisePath(Trim(text.substr(0, equals)), text);
   const std::string value = Trim(text.substr(equals + 1));
   for (const std::string& candidate : {value, "[" + value + "]"}) {
     try {
-      bound.value = nlohmann::json::parse(candidate);
+      bound.second = nlohmann::json::parse(candidate);
       return bound;
     } catch (const nlohmann::json::exception&) {
     }
   }
-  throw InputError("--bound " + bound.path, "expected low,high or [[low, ...], [high, ...]], got '" + value + "'");
+  throw InputError("--bound " + bound.first, "expected low,high or [[low, ...], [high, ...]], got '" + value + "'");
 }
 
 // The bounds of a field of `size` numbers from its --bound value.
 void BoundsFromJson(const BoundText& bound, int size, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
-  const std::string where = "--bound " + bound.path;
+  const std::string where = "--bound " + bound.first;
   const std::string expected =
       size == 1 ? "low,high" : fmt::format("[[low x {}], [high x {}]] or low,high for every component", size, size);
-  const nlohmann::json& v = bound.value;
+  const nlohmann::json& v = bound.second;
   if (!v.is_array() || v.size() != 2) throw InputError(where, "expected " + expected + ", got " + v.dump());
   lower.resize(size);
   upper.resize(size);
@@ -184,7 +160,7 @@ nlohmann::json ValueJson(const Eigen::VectorXd& value, bool scalar) {
 
 const BoundText* FindBound(const std::vector<BoundText>& bounds, const std::string& path) {
   for (const BoundText& bound : bounds) {
-    if (bound.path == path) return &bound;
+    if (bound.first == path) return &bound;
   }
   return nullptr;
 }
@@ -234,7 +210,7 @@ void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& param
 FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_flag,
                           const std::vector<io::Override>& overrides) {
   FitRequest request;
-  for (const std::string& part : SplitCommas(line.params)) {
+  for (const std::string& part : SplitList(line.params)) {
     if (part.empty()) {
       throw InputError(params_flag + " " + line.params,
                        "an empty field name (expected e.g. control.mu_tilde,target.position)");
@@ -250,49 +226,53 @@ FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_
   return request;
 }
 
-void CheckFitRequest(const FitRequest& request) {
+FitPlan PlanFit(const FitRequest& request) {
   if (request.parameters.empty()) throw InputError("--params", "no field to fit (e.g. --params control.mu_tilde)");
   for (std::size_t i = 0; i < request.parameters.size(); ++i) {
     if (std::count(request.parameters.begin(), request.parameters.end(), request.parameters[i]) > 1) {
       throw InputError("--params " + request.parameters[i], "named twice");
     }
   }
+  FitPlan plan;
+  plan.request = request;
+  plan.weights = ParseCost(request.cost);
   compare::FitCostOptions cost;
-  cost.weights = ParseCost(request.cost);
+  cost.weights = plan.weights;
   cost.Check(OptionsCheck("--cost"));
   request.options.Check(OptionsCheck("fit options"));
   for (const std::string& text : request.bounds) {
     const BoundText bound = ParseBound(text);
-    if (std::find(request.parameters.begin(), request.parameters.end(), bound.path) == request.parameters.end()) {
-      throw InputError("--bound " + bound.path, "not one of the fitted fields (--params)");
+    if (std::find(request.parameters.begin(), request.parameters.end(), bound.first) == request.parameters.end()) {
+      throw InputError("--bound " + bound.first, "not one of the fitted fields (--params)");
     }
-    const nlohmann::json& corner = bound.value.is_array() && !bound.value.empty() ? bound.value[0] : bound.value;
+    const nlohmann::json& corner = bound.second.is_array() && !bound.second.empty() ? bound.second[0] : bound.second;
     Eigen::VectorXd lower, upper;
     BoundsFromJson(bound, corner.is_array() ? static_cast<int>(corner.size()) : 1, lower, upper);
+    plan.bounds.push_back(bound);
   }
   // The fields exist in the scenario the video will start (its target may
   // still be unset: then it is fitted).
-  const Scenario rest = RestScenario(request);
-  nlohmann::json document = io::ScenarioToJson(rest);
-  if (!rest.target) {
+  plan.rest = RestScenario(request);
+  nlohmann::json document = io::ScenarioToJson(plan.rest);
+  if (!plan.rest.target) {
     Scenario with_target;
     with_target.target = TargetParameters{};
     document["target"] = io::ScenarioToJson(with_target)["target"];
   }
   for (const std::string& name : request.parameters) RequireNumericField(document, name);
+  return plan;
 }
 
-SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const FitRequest& request, bool quiet) {
-  CheckFitRequest(request);
+SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const FitPlan& plan, bool quiet) {
+  const FitRequest& request = plan.request;
   const auto started = std::chrono::steady_clock::now();
-  const fs::path reconstruction_file = out / "reconstruction.json";
-  if (!fs::exists(reconstruction_file)) ReconstructSession(inputs, out, {}, quiet);
+  const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet);
   const ArmTrajectory video = io::LoadTrajectory(reconstruction_file.string());
   const BendTrack video_bend = io::LoadBend(reconstruction_file.string());
   const std::string where = reconstruction_file.string();
 
   compare::FitCostOptions cost_options;
-  cost_options.weights = ParseCost(request.cost);
+  cost_options.weights = plan.weights;
   // The start: --start, else the onset of the video's movement.
   double start_s = 0;
   std::string start_rule;
@@ -314,16 +294,12 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
   }
   start_rule = fmt::format("video time {:.4g} s: {}", start_s, start_rule);
 
-  Scenario rest = RestScenario(request);
+  Scenario rest = plan.rest;
   const double length_m = inputs.session.arm_length_m;
   rest.rod.length_m = length_m;
   rest.name = fs::path(inputs.session.folder).filename().string() + "_fit";
   rest.comment = "fitted to " + inputs.session.folder + " by octoarm fit";
-  const std::vector<BoundText> bounds = [&] {
-    std::vector<BoundText> parsed;
-    for (const std::string& text : request.bounds) parsed.push_back(ParseBound(text));
-    return parsed;
-  }();
+  const std::vector<BoundText>& bounds = plan.bounds;
   const bool fits_target = std::any_of(request.parameters.begin(), request.parameters.end(),
                                        [](const std::string& p) { return p.rfind("target.", 0) == 0; });
   if (rest.control && !rest.target) {

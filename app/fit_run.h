@@ -6,8 +6,10 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/session_run.h"
@@ -43,9 +45,20 @@ void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& param
 FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_flag,
                           const std::vector<io::Override>& overrides);
 
-// Checks what needs no video (cost terms, bound syntax, the scenario file),
-// so a typo fails before a session is tracked. Throws InputError.
-void CheckFitRequest(const FitRequest& request);
+// A request checked and parsed once, for every session it is run on: the
+// cost terms, the bounds as given (field path and JSON value), and the
+// scenario of the fields not fitted (its target unset when it must be fitted).
+struct FitPlan {
+  FitRequest request;
+  compare::FitCostWeights weights;
+  std::vector<std::pair<std::string, nlohmann::json>> bounds;
+  Scenario rest;
+};
+
+// Checks what needs no video (names, cost terms, bounds, the scenario file,
+// that every field exists and is numeric), so a typo fails before a session
+// is tracked. Throws InputError naming the option.
+FitPlan PlanFit(const FitRequest& request);
 
 struct SessionFit {
   compare::FitResult result;
@@ -57,7 +70,6 @@ struct SessionFit {
 // reconstruction.json) and writes out/fit.json, out/scenario.json (the
 // fitted scenario) and out/simulation.json (its run). Throws InputError for
 // a bad request or a video without a movement.
-SessionFit FitSession(const SessionInputs& inputs, const std::filesystem::path& out, const FitRequest& request,
-                      bool quiet);
+SessionFit FitSession(const SessionInputs& inputs, const std::filesystem::path& out, const FitPlan& plan, bool quiet);
 
 }  // namespace octoarm::app

@@ -69,9 +69,8 @@ int RunMain(int argc, char** argv) {
     const std::vector<fs::path> sessions = ExpandSessions(arguments);
     const bool fitting = !fit_line.params.empty();
     // With --fit, --set and --scenario describe the fields not fitted.
-    const std::optional<FitRequest> fit_request =
-        fitting ? std::optional(MakeFitRequest(fit_line, "--fit", ParseOverrides(overrides))) : std::nullopt;
-    if (fit_request) CheckFitRequest(*fit_request);
+    const std::optional<FitPlan> fit_plan =
+        fitting ? std::optional(PlanFit(MakeFitRequest(fit_line, "--fit", ParseOverrides(overrides)))) : std::nullopt;
     const SimulationSource source{std::nullopt, fitting ? std::vector<io::Override>{} : ParseOverrides(overrides)};
     const fs::path out = common.out;
     std::vector<compare::IndexRow> rows;
@@ -88,7 +87,7 @@ int RunMain(int argc, char** argv) {
         const SessionInputs inputs = LoadSessionInputs(sessions[i].string());
         // A session without anything to compare with, or a bad --set, fails
         // before its video is tracked.
-        if (!fit_request && !inputs.session.simulation) {
+        if (!fit_plan && !inputs.session.simulation) {
           throw InputError((fs::path(inputs.session.folder) / "session.json").string() + ": simulation",
                            "no scenario to compare with: name one in this field, or fit one with --fit PARAMS "
                            "(e.g. --fit control.mu_tilde,target.position)");
@@ -101,8 +100,8 @@ int RunMain(int argc, char** argv) {
         ReconstructSession(inputs, folder, {}, common.quiet);
         std::optional<SessionFit> fit;
         SimulationSource session_source = source;
-        if (fit_request) {
-          fit = FitSession(inputs, folder, *fit_request, common.quiet);
+        if (fit_plan) {
+          fit = FitSession(inputs, folder, *fit_plan, common.quiet);
           session_source.sim_dir = folder.string();
           session_source.fit = &fit->report;
           session_source.simulation_start_s = fit->start_s;

@@ -101,6 +101,12 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", ReconstructionBody(result), records);
 }
 
+fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, bool quiet) {
+  const fs::path file = out / "reconstruction.json";
+  if (!fs::exists(file)) ReconstructSession(inputs, out, {}, quiet);
+  return file;
+}
+
 namespace {
 
 // The simulation.json to compare with, simulating the session's scenario when needed.
@@ -139,8 +145,7 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
 
 SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source,
                                  bool quiet) {
-  const fs::path reconstruction_file = out / "reconstruction.json";
-  if (!fs::exists(reconstruction_file)) ReconstructSession(inputs, out, {}, quiet);
+  const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   if (experiment.main_segment < 0) return {std::nullopt, "the video has no bend speed (" + experiment.reason + ")"};
   const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);

@@ -45,6 +45,9 @@ inline constexpr char kNoSimulationRemedy[] =
     "(octoarm fit SESSION --params control.mu_tilde,target.position, or octoarm run --fit ...); "
     "compare also takes --sim SIM_DIR";
 
+// out/reconstruction.json, reconstructed first (tracking when needed) when missing.
+std::filesystem::path EnsureReconstruction(const SessionInputs& inputs, const std::filesystem::path& out, bool quiet);
+
 // What the video is compared with: an existing simulation folder (--sim),
 // else the session's `simulation` field, with `overrides` (--set) applied
 // when that field names a scenario.

@@ -141,12 +141,10 @@ class ParameterSpace {
 // Simulations and their record: thread-safe.
 class Evaluator {
  public:
-  Evaluator(const FitModel& model, const ParameterSpace& space, const FitOptions& options)
-      : model_(model), space_(space), options_(options) {
+  Evaluator(const FitModel& model, const ParameterSpace& space, const FitCost& cost, const FitOptions& options)
+      : model_(model), space_(space), cost_(cost), options_(options) {
     progress_.starts = options.starts;
   }
-  // The cost of the evaluations that follow (not while any is running).
-  void SetCost(const FitCost& cost) { cost_ = &cost; }
 
   struct Outcome {
     std::optional<Eigen::VectorXd> residuals;
@@ -159,7 +157,7 @@ class Evaluator {
     record.values = space_.Values(z);
     Outcome outcome;
     if (std::optional<ArmTrajectory> arm = model_(record.values, outcome.failure)) {
-      outcome.residuals = cost_->Residuals(*arm);
+      outcome.residuals = cost_.Residuals(*arm);
       if (!outcome.residuals->allFinite()) {
         outcome.residuals.reset();
         outcome.failure = "the cost is not finite";
@@ -167,8 +165,7 @@ class Evaluator {
         record.cost = outcome.residuals->squaredNorm();
         for (int term = 0; term < FitCost::kTermCount; ++term) {
           record.term_costs[term] =
-              outcome.residuals->segment(cost_->Offset(term), cost_->Offset(term + 1) - cost_->Offset(term))
-                  .squaredNorm();
+              outcome.residuals->segment(cost_.Offset(term), cost_.Offset(term + 1) - cost_.Offset(term)).squaredNorm();
         }
       }
     }
@@ -189,7 +186,7 @@ class Evaluator {
  private:
   const FitModel& model_;
   const ParameterSpace& space_;
-  const FitCost* cost_ = nullptr;
+  const FitCost& cost_;
   const FitOptions& options_;
   std::mutex mutex_;
   FitProgress progress_;
@@ -526,7 +523,7 @@ FitResult FitParameters(const FitModel& model, const std::vector<FitParameter>& 
   const ParameterSpace space(parameters);
   const int n = space.size();
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  Evaluator evaluator(model, space, options);
+  Evaluator evaluator(model, space, cost, options);
 
   // Start points: the initial values, then uniform draws.
   std::vector<Eigen::VectorXd> start_points{space.Unit([&] {
@@ -543,7 +540,6 @@ FitResult FitParameters(const FitModel& model, const std::vector<FitParameter>& 
 
   FitResult result;
   Eigen::VectorXd z_best;
-  evaluator.SetCost(cost);
   result.starts.resize(start_points.size());
   std::vector<std::vector<FitEvaluation>> logs(start_points.size());
   ParallelFor(static_cast<int>(start_points.size()), jobs, [&](int s) {
@@ -575,10 +571,7 @@ FitResult FitParameters(const FitModel& model, const std::vector<FitParameter>& 
     start.unit_final = z;
     start.iterations = static_cast<int>(summary.iterations.size());
     start.termination = summary.message;
-    if (std::optional<Eigen::VectorXd> r = residuals->At(z, "search")) {
-      start.cost = r->squaredNorm();
-      start.residuals = *r;
-    }
+    if (std::optional<Eigen::VectorXd> r = residuals->At(z, "search")) start.cost = r->squaredNorm();
     evaluator.StartDone();
   });
   for (std::vector<FitEvaluation>& log : logs) {

@@ -177,7 +177,6 @@ struct FitEvaluation {
 struct FitStart {
   std::vector<Eigen::VectorXd> initial, final;
   Eigen::VectorXd unit_final;  // `final` in bound units.
-  Eigen::VectorXd residuals;   // at `final`, of the round's cost.
   std::optional<double> cost;  // unset when no evaluation of it succeeded.
   int iterations = 0;
   std::string termination;  // Ceres' message.
