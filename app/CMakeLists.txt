@@ -15,6 +15,7 @@ add_executable(octoarm
   stage_files.cc
   simulate_command.cc
   simulation_run.cc
+  stability_command.cc
   synth_command.cc
   track_command.cc
   validate_command.cc)

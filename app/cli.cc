@@ -1,5 +1,6 @@
 #include "app/cli.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -54,6 +55,52 @@ std::optional<double> ParseNumber(const std::string& text) {
   }
   if (used != text.size() || !std::isfinite(value)) return std::nullopt;
   return value;
+}
+
+bool SweepAxis::Numeric() const {
+  return std::all_of(values.begin(), values.end(), [](const nlohmann::json& v) { return v.is_number(); });
+}
+
+SweepAxis ParseSweep(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw InputError("--sweep " + text, "expected field.path=v1,v2,... or field.path=first:last:step");
+  }
+  SweepAxis sweep;
+  sweep.field = io::NormalisePath(text.substr(0, equals), text);
+  const std::string list = text.substr(equals + 1);
+  const std::vector<std::string> range = [&] {
+    std::vector<std::string> parts;
+    for (std::size_t begin = 0, end = 0; end != std::string::npos; begin = end + 1) {
+      end = list.find(':', begin);
+      parts.push_back(Trim(list.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
+    }
+    return parts;
+  }();
+  if (range.size() == 3) {
+    const std::optional<double> first = ParseNumber(range[0]), last = ParseNumber(range[1]),
+                                step = ParseNumber(range[2]);
+    if (!first || !last || !step || !(*step > 0) || *last < *first) {
+      throw InputError("--sweep " + sweep.field,
+                       "a range is first:last:step with first <= last and step > 0, got '" + list + "'");
+    }
+    const double count = std::floor((*last - *first) / *step * (1 + 1e-12)) + 1;
+    if (count > 10000)
+      throw InputError("--sweep " + sweep.field, "a range of at most 10000 values, got '" + list + "'");
+    for (int i = 0; i < static_cast<int>(count); ++i) sweep.values.emplace_back(*first + i * *step);
+    return sweep;
+  }
+  if (range.size() != 1) throw InputError("--sweep " + sweep.field, "a range is first:last:step, got '" + list + "'");
+  for (const std::string& item : SplitList(list)) {
+    if (item.empty()) throw InputError("--sweep " + sweep.field, "an empty value in '" + list + "'");
+    const std::optional<double> value = ParseNumber(item);
+    if (value) {
+      sweep.values.emplace_back(*value);
+    } else {
+      sweep.values.emplace_back(item);
+    }
+  }
+  return sweep;
 }
 
 std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts) {

@@ -39,6 +39,19 @@ std::vector<std::string> SplitList(const std::string& text);
 std::optional<double> ParseNumber(const std::string& text);
 std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts);
 
+// `--sweep field=v1,v2,...` or `field=first:last:step`: a scenario field and
+// its values, numbers or, for a field that takes words (rod.damping_model),
+// words.
+struct SweepAxis {
+  std::string field;  // normalised path.
+  std::vector<nlohmann::json> values;
+  // Every value is a number; the first word otherwise.
+  bool Numeric() const;
+  double Number(std::size_t i) const { return values[i].get<double>(); }
+};
+// Throws InputError "--sweep <text>: ..." when malformed.
+SweepAxis ParseSweep(const std::string& text);
+
 // Parses the command line, applies the log level, runs `body`, and maps
 // failures to exit codes: a command-line error prints CLI11's message and
 // returns 2; an InputError or any other exception prints "error: <cause>" on

@@ -14,6 +14,7 @@ int ReconstructMain(int argc, char** argv);
 int CompareMain(int argc, char** argv);
 int FitMain(int argc, char** argv);
 int PursuitMain(int argc, char** argv);
+int StabilityMain(int argc, char** argv);
 int RunMain(int argc, char** argv);
 
 }  // namespace octoarm::app

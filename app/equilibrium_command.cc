@@ -26,24 +26,6 @@
 namespace octoarm::app {
 namespace {
 
-// "field=v1,v2,...": the field's path and its values.
-struct Sweep {
-  std::string field;
-  std::vector<double> values;
-};
-Sweep ParseSweep(const std::string& text) {
-  const std::size_t equals = text.find('=');
-  if (equals == std::string::npos || equals == 0) throw InputError("--sweep " + text, "expected field.path=v1,v2,...");
-  Sweep sweep;
-  sweep.field = io::NormalisePath(text.substr(0, equals), text);
-  for (const std::string& item : SplitList(text.substr(equals + 1))) {
-    const std::optional<double> value = ParseNumber(item);
-    if (!value) throw InputError("--sweep " + sweep.field, "not a number: '" + item + "'");
-    sweep.values.push_back(*value);
-  }
-  return sweep;
-}
-
 // 1 - cos(alpha(L)) of a frame: the tip's tangent against the direction to
 // the target (a point, or at infinity).
 double TipMisalignment(const Scenario& scenario, const ArmFrame& frame) {
@@ -61,8 +43,17 @@ double TipMisalignment(const Scenario& scenario, const ArmFrame& frame) {
 
 namespace {
 
-int SweepMain(const std::string& scenario_path, const std::vector<io::Override>& overrides, const Sweep& sweep,
+int SweepMain(const std::string& scenario_path, const std::vector<io::Override>& overrides, const SweepAxis& axis,
               bool sharp, int confirm, double confirm_duration_s, const std::string& out_dir) {
+  for (const nlohmann::json& value : axis.values) {
+    if (!value.is_number())
+      throw InputError("--sweep " + axis.field, "not a number: '" + value.get<std::string>() + "'");
+  }
+  struct {
+    std::string field;
+    std::vector<double> values;
+  } sweep{axis.field, {}};
+  for (std::size_t i = 0; i < axis.values.size(); ++i) sweep.values.push_back(axis.Number(i));
   simulation::EquilibriumOptions options;
   options.sharp_indicator = sharp;
   // The points confirmed dynamically: first, last and evenly between.
@@ -205,8 +196,8 @@ int EquilibriumMain(int argc, char** argv) {
   AddOverrideOption(app, overrides);
   app.add_flag("--sharp", sharp, "use the sharp indicator 1{s <= s_bar} instead of the smooth one");
   app.add_option("--sweep", sweep_text,
-                 "solve for each value of one numeric field, e.g. --sweep control.mu_tilde=5,10,20,40 (writes "
-                 "sweep.csv and sweep.html too)");
+                 "solve for each value of one numeric field, e.g. --sweep control.mu_tilde=5,10,20,40 or "
+                 "control.mu_tilde=5:40:5 (writes sweep.csv and sweep.html too)");
   app.add_option("--confirm", confirm, "sweep points confirmed by a dynamic run (first, last and between)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

@@ -24,6 +24,10 @@ constexpr Command kCommands[] = {
     {"equilibrium", "solve the static closed loop directly (equilibrium.json)", octoarm::app::EquilibriumMain},
     {"pursuit", "the closest point's path against classical pursuit and motion camouflage (pursuit.json)",
      octoarm::app::PursuitMain},
+    {"stability",
+     "the closed loop linearised about its equilibrium: eigenvalues, modes, flutter boundary "
+     "(stability.json)",
+     octoarm::app::StabilityMain},
     {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::SynthMain},
     {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
      octoarm::app::TrackMain},

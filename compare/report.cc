@@ -270,7 +270,9 @@ std::string RenderTablePageHtml(const TablePage& page) {
                      "</title>" + kStyle + "</head><body><h1>" + Escape(page.title) + "</h1>";
   if (!page.note.empty()) html += "<p>" + Escape(page.note) + "</p>";
   if (!page.series.empty()) {
-    html += "<div class=\"plots\">" + LinePlotSvg(page.title, page.x_label, page.y_label, page.series) + "</div>";
+    html += "<div class=\"plots\">" + LinePlotSvg(page.title, page.x_label, page.y_label, page.series);
+    for (const std::string& svg : page.more_plots) html += svg;
+    html += "</div>";
   }
   html += "<table><tr>";
   for (const std::string& column : page.columns) html += "<th>" + Escape(column) + "</th>";

@@ -66,6 +66,7 @@ struct TablePage {
   std::string title, note;
   std::string x_label, y_label;
   std::vector<PlotSeries> series;
+  std::vector<std::string> more_plots;  // further plots, inline SVG (LinePlotSvg).
   std::vector<std::string> columns;
   std::vector<std::vector<std::optional<double>>> rows;  // unset: no value ("-").
 };

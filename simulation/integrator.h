@@ -63,6 +63,9 @@ class TrBdf2Integrator {
   double t_s() const { return t_s_; }
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& v() const { return v_; }
+  // The acceleration theta_tt = M^{-1} Phi at the current state: the right-hand
+  // side the steps integrate (stability.h linearises it).
+  const Eigen::VectorXd& acceleration() const { return a_; }
   // The base at the current time, moving with the velocity the state has
   // been integrated with.
   BaseState base() const { return BaseAt(t_s_); }

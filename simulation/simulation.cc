@@ -279,13 +279,22 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
   trajectory.frames.reserve(last_frame + 1);
 
   TimeLoop loop(model, scenario, options, wall_start, &result.summary);
-  const Eigen::VectorXd q0 = model.InitialAngles(scenario.initial);
+  for (const auto& [name, values] : {std::pair{"initial_angles", &options.initial_angles_rad},
+                                     std::pair{"initial_rates", &options.initial_rates_rad_per_s}}) {
+    if (*values && (*values)->size() != model.n) {
+      throw InputError("simulation options", std::string(name) +
+                                                 ": must have rod.elements = " + std::to_string(model.n) +
+                                                 " entries, got " + std::to_string((*values)->size()));
+    }
+  }
+  const Eigen::VectorXd q0 = options.initial_angles_rad.value_or(model.InitialAngles(scenario.initial));
   // The arm starts at rest relative to its base: every element turns with
   // the base's angular velocity and, node 0 moving with the base, every node
   // has the rigid velocity u + omega x (r - r_0). A base moving at constant
   // velocity from t = 0 is then a Galilean boost of the arm at rest.
   const BaseState base0 = model.BaseAt(0.0);
-  const Eigen::VectorXd v0 = Eigen::VectorXd::Constant(model.n, model.base_motion.AngularVelocityAt(0.0));
+  const Eigen::VectorXd v0 = options.initial_rates_rad_per_s.value_or(
+      Eigen::VectorXd::Constant(model.n, model.base_motion.AngularVelocityAt(0.0)));
   trajectory.frames.push_back(loop.Frame(0.0, q0, v0, base0.velocity_m_per_s));
   if (loop.Start(q0, v0)) {
     for (long k = 1; k <= last_frame; ++k) {

@@ -11,6 +11,7 @@
 //   SimulationResult result = Simulate(scenario);
 //   if (result.summary.diverged) { ... result.summary.divergence_reason ... }
 
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <string>
@@ -43,7 +44,11 @@ struct SimulationOptions {
   double min_step_s = 1e-10;
   std::optional<double> max_step_s;
   int max_newton_iterations = 12;  // per implicit stage.
-  long max_steps = 100'000'000;    // a safety net: more steps is a divergence.
+  // Element angles and angular rates (rod.elements of each) to start from
+  // instead of scenario.initial's shape at rest. Set by stability.h to start
+  // on a mode of the linearised loop.
+  std::optional<Eigen::VectorXd> initial_angles_rad, initial_rates_rad_per_s;
+  long max_steps = 100'000'000;  // a safety net: more steps is a divergence.
 
   // Throws InputError "simulation options: field: must be ..., got value"
   // for the first unusable field.

@@ -359,6 +359,62 @@ TEST(CliEquilibrium, SweepsProposition1) {
   EXPECT_EQ(bad.output, "error: --sweep control.mu_tilde: not a number: 'x'\n");
 }
 
+// The flutter boundary of bend formation along mu_tilde for both damping
+// models, each side confirmed by a dynamic run; scenarios without an
+// equilibrium refused.
+TEST(CliStability, FindsTheFlutterBoundaryOverAGrid) {
+  testing::TempDir dir;
+  const std::string out = (dir.path() / "grid").string();
+  const auto run = RunShell(kOctoarm +
+                            " stability --quiet data/scenarios/bend_formation.json --sweep control.mu_tilde=20:40:10 "
+                            "--sweep rod.damping_model=inertia_scaled,paper --set rod.damping=0.001 --out " +
+                            out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* file : {"stability.csv", "stability.html"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / file)) << file;
+  const auto stability = nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "stability.json"));
+  const auto& points = stability["points"];
+  ASSERT_EQ(points.size(), 6u);
+  EXPECT_EQ(points[0]["control.mu_tilde"], 20);
+  EXPECT_EQ(points[0]["rod.damping_model"], "inertia_scaled");
+  EXPECT_EQ(points[5]["rod.damping_model"], "paper");
+  for (const auto& p : points) {
+    EXPECT_EQ(p["stable"].get<bool>(), p["leading_eigenvalue"]["re"].get<double>() < 0);
+    if (p.contains("dynamic")) EXPECT_TRUE(p["dynamic"]["agrees"].get<bool>()) << p["control.mu_tilde"];
+  }
+  // docs/simulation.md at zeta 0.001: inertia_scaled cycles from mu_tilde 30,
+  // paper settles at 30 and cycles at 40.
+  EXPECT_TRUE(points[0]["stable"].get<bool>());
+  EXPECT_FALSE(points[1]["stable"].get<bool>());
+  EXPECT_TRUE(points[4]["stable"].get<bool>());
+  EXPECT_FALSE(points[5]["stable"].get<bool>());
+  const auto& boundary = stability["boundary"];
+  ASSERT_EQ(boundary.size(), 2u);
+  EXPECT_EQ(boundary[1]["rod.damping_model"], "paper");
+  EXPECT_GT(boundary[1]["control.mu_tilde"].get<double>(), 30);
+  EXPECT_LT(boundary[1]["control.mu_tilde"].get<double>(), 40);
+  EXPECT_EQ(boundary[1]["kind"], "flutter");
+  EXPECT_TRUE(points[4].contains("dynamic") && points[5].contains("dynamic"));
+
+  auto error = [&](const std::string& arguments) {
+    const auto result = RunShell(kOctoarm + " stability " + arguments + " --out " + (dir.path() / "bad").string());
+    EXPECT_EQ(result.exit_code, 1) << arguments;
+    return result.output;
+  };
+  EXPECT_EQ(error("data/scenarios/moving_target.json"),
+            "error: data/scenarios/moving_target.json: target.velocity: a moving target has no equilibrium; "
+            "stability needs a fixed target\n");
+  EXPECT_EQ(error("data/scenarios/bend_formation.json --set 'base_motion.angle=[[0,0],[1,0.3]]'"),
+            "error: data/scenarios/bend_formation.json: base_motion: a driven base has no equilibrium; stability "
+            "needs a fixed clamp\n");
+  EXPECT_EQ(error("data/scenarios/bend_formation.json --sweep rod.damping_model=paper,inertia_scaled"),
+            "error: --sweep rod.damping_model: the first swept field must be numeric (the boundary is found along "
+            "it)\n");
+  EXPECT_EQ(error("data/scenarios/bend_formation.json --sweep control.mu_tilde=40:20:5"),
+            "error: --sweep control.mu_tilde: a range is first:last:step with first <= last and step > 0, got "
+            "'40:20:5'\n");
+}
+
 // A fit's command line is checked before the video is touched.
 TEST(CliFit, BadRequestsNameTheOption) {
   testing::TempDir dir;
