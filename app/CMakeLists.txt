@@ -1,5 +1,18 @@
+# The paper's scenarios, compiled in so `reproduce` runs from any folder.
+set(paper_scenarios bend_formation bend_propagation obstacle hole moving_target target_at_infinity)
+list(TRANSFORM paper_scenarios PREPEND ${PROJECT_SOURCE_DIR}/data/scenarios/ OUTPUT_VARIABLE paper_scenario_files)
+list(TRANSFORM paper_scenario_files APPEND .json)
+set(paper_scenarios_cc ${CMAKE_CURRENT_BINARY_DIR}/paper_scenarios.cc)
+add_custom_command(OUTPUT ${paper_scenarios_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${paper_scenarios_cc} -DNAMESPACE=octoarm::app -DSYMBOL=PaperScenarios
+          "-DFILES=${paper_scenario_files}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${paper_scenario_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the paper's scenarios"
+  VERBATIM)
+
 # The `octoarm` executable: the command table and one file per command.
 add_executable(octoarm
+  ${paper_scenarios_cc}
   main.cc
   cli.cc
   compare_command.cc
@@ -8,6 +21,7 @@ add_executable(octoarm
   fit_run.cc
   progress.cc
   pursuit_command.cc
+  reproduce_command.cc
   reconstruct_command.cc
   run_command.cc
   scenario_file.cc

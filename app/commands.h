@@ -15,6 +15,7 @@ int CompareMain(int argc, char** argv);
 int FitMain(int argc, char** argv);
 int PursuitMain(int argc, char** argv);
 int StabilityMain(int argc, char** argv);
+int ReproduceMain(int argc, char** argv);
 int RunMain(int argc, char** argv);
 
 }  // namespace octoarm::app

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 
+#include "app/analyses.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/scenario_file.h"
@@ -41,10 +42,9 @@ double TipMisalignment(const Scenario& scenario, const ArmFrame& frame) {
 
 }  // namespace
 
-namespace {
-
-int SweepMain(const std::string& scenario_path, const std::vector<io::Override>& overrides, const SweepAxis& axis,
-              bool sharp, int confirm, double confirm_duration_s, const std::string& out_dir) {
+compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const std::vector<io::Override>& overrides,
+                                       const SweepAxis& axis, bool sharp, int confirm, double confirm_duration_s,
+                                       const std::string& out_dir) {
   for (const nlohmann::json& value : axis.values) {
     if (!value.is_number())
       throw InputError("--sweep " + axis.field, "not a number: '" + value.get<std::string>() + "'");
@@ -176,11 +176,8 @@ int SweepMain(const std::string& scenario_path, const std::vector<io::Override>&
   }
   io::WriteFileAtomic(out / "sweep.csv", csv);
   io::WriteFileAtomic(out / "sweep.html", compare::RenderTablePageHtml(page));
-  std::printf("%s\n", (out / "equilibrium.json").string().c_str());
-  return kExitSuccess;
+  return page;
 }
-
-}  // namespace
 
 int EquilibriumMain(int argc, char** argv) {
   CLI::App app("Solve the static equilibrium of the closed loop (eqs. 10-11); writes equilibrium.json into --out.",
@@ -210,8 +207,10 @@ int EquilibriumMain(int argc, char** argv) {
                "--out runs/prop1");
   return RunCommand(app, common, argc, argv, [&] {
     if (!sweep_text.empty()) {
-      return SweepMain(scenario_path, ParseOverrides(overrides), ParseSweep(sweep_text), sharp, confirm,
-                       confirm_duration_s, common.out);
+      RunEquilibriumSweep(scenario_path, ParseOverrides(overrides), ParseSweep(sweep_text), sharp, confirm,
+                          confirm_duration_s, common.out);
+      std::printf("%s\n", (std::filesystem::path(common.out) / "equilibrium.json").string().c_str());
+      return kExitSuccess;
     }
     const Scenario scenario = LoadScenarioFile(scenario_path, ParseOverrides(overrides)).scenario;
     simulation::EquilibriumOptions options;

@@ -28,6 +28,8 @@ constexpr Command kCommands[] = {
      "the closed loop linearised about its equilibrium: eigenvalues, modes, flutter boundary "
      "(stability.json)",
      octoarm::app::StabilityMain},
+    {"reproduce", "every simulated figure of the paper, the sweeps and the stability map on one page",
+     octoarm::app::ReproduceMain},
     {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::SynthMain},
     {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
      octoarm::app::TrackMain},

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/analyses.h"
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/scenario_file.h"
@@ -84,9 +85,13 @@ nlohmann::json PointJson(const std::vector<SweepAxis>& axes, const Point& p) {
   return row;
 }
 
-int StabilityRun(const std::string& scenario_path, const std::vector<io::Override>& overrides,
-                 const std::vector<SweepAxis>& axes, double boundary_tolerance, double confirm_duration_s,
-                 double perturbation_rad, int modes, const std::string& out_dir) {
+}  // namespace
+
+compare::TablePage RunStabilityMap(const std::string& scenario_path, const std::vector<io::Override>& overrides,
+                                   const std::vector<SweepAxis>& axes, const StabilityRunOptions& run,
+                                   const std::string& out_dir) {
+  const double boundary_tolerance = run.boundary_tolerance, confirm_duration_s = run.confirm_duration_s,
+               perturbation_rad = run.perturbation_rad;
   if (axes.size() > 2)
     throw InputError("--sweep", "at most two fields (a line or a grid), got " + std::to_string(axes.size()));
   if (!axes.empty() && !axes[0].Numeric()) {
@@ -94,7 +99,7 @@ int StabilityRun(const std::string& scenario_path, const std::vector<io::Overrid
                      "the first swept field must be numeric (the boundary is found along it)");
   }
   simulation::StabilityOptions options;
-  options.reported_modes = modes;
+  options.reported_modes = run.modes;
   auto scenario_at = [&](const std::vector<nlohmann::json>& values) {
     std::vector<io::Override> with_values = overrides;
     for (std::size_t a = 0; a < axes.size(); ++a) with_values.push_back({axes[a].field, values[a]});
@@ -267,11 +272,8 @@ int StabilityRun(const std::string& scenario_path, const std::vector<io::Overrid
       compare::LinePlotSvg("Frequency of the leading mode", page.x_label, "frequency (Hz)", frequency));
   io::WriteFileAtomic(out / "stability.csv", csv);
   io::WriteFileAtomic(out / "stability.html", compare::RenderTablePageHtml(page));
-  std::printf("%s\n", (out / "stability.json").string().c_str());
-  return kExitSuccess;
+  return page;
 }
-
-}  // namespace
 
 int StabilityMain(int argc, char** argv) {
   CLI::App app(
@@ -282,28 +284,25 @@ int StabilityMain(int argc, char** argv) {
   CommonOptions common;
   std::string scenario_path;
   std::vector<std::string> overrides, sweeps;
-  double boundary_tolerance = 0;
-  double confirm_duration_s = 10;
-  double perturbation_rad = 1e-3;
-  int modes = 3;
+  StabilityRunOptions run;
   app.add_option("scenario", scenario_path, "scenario file (octoarm.scenario/1) with a fixed clamp and target")
       ->required();
   AddOverrideOption(app, overrides);
   app.add_option("--sweep", sweeps,
                  "field=v1,v2,... or field=first:last:step; twice for a grid (the boundary is sought along the first)");
-  app.add_option("--boundary-tolerance", boundary_tolerance,
+  app.add_option("--boundary-tolerance", run.boundary_tolerance,
                  "width of the bracket the boundary is bisected to, in the first field's units (default: 1/100 of "
                  "the sweep's spacing)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--confirm-duration", confirm_duration_s,
+  app.add_option("--confirm-duration", run.confirm_duration_s,
                  "simulated time of each confirming dynamic run [s]; 0 skips them")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--perturbation", perturbation_rad,
+  app.add_option("--perturbation", run.perturbation_rad,
                  "largest angle of the leading mode a dynamic run starts with [rad]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--modes", modes, "leading modes whose shapes are written per point")
+  app.add_option("--modes", run.modes, "leading modes whose shapes are written per point")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   SetUpCommand(app, common,
@@ -312,8 +311,9 @@ int StabilityMain(int argc, char** argv) {
   return RunCommand(app, common, argc, argv, [&] {
     std::vector<SweepAxis> axes;
     for (const std::string& text : sweeps) axes.push_back(ParseSweep(text));
-    return StabilityRun(scenario_path, ParseOverrides(overrides), axes, boundary_tolerance, confirm_duration_s,
-                        perturbation_rad, modes, common.out);
+    RunStabilityMap(scenario_path, ParseOverrides(overrides), axes, run, common.out);
+    std::printf("%s\n", (std::filesystem::path(common.out) / "stability.json").string().c_str());
+    return kExitSuccess;
   });
 }
 

@@ -1,7 +1,7 @@
 # The compare stage: bend-speed profiles of video and simulation, bell fits,
 # agreement metrics, and the fit of scenario parameters to a video.
 octoarm_add_library(NAME compare
-  SRCS compare.cc fit.cc report.cc
+  SRCS compare.cc figures.cc fit.cc report.cc
   PUBLIC_LINK_LIBS octoarm::core octoarm::analysis
   PRIVATE_LINK_LIBS Ceres::ceres fmt::fmt)
 

@@ -8,6 +8,10 @@
 #include "core/statistics.h"
 
 namespace octoarm::compare {
+
+double BellFit::At(double t_s) const {
+  return width_s > 0 ? peak_m_per_s * std::exp(-0.5 * std::pow((t_s - center_s) / width_s, 2)) : 0.0;
+}
 namespace {
 
 // The filtered series that options compare.
@@ -51,7 +55,7 @@ BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed
   mean /= static_cast<double>(speed.size());
   double residual = 0, total = 0;
   for (std::size_t i = 0; i < t_s.size(); ++i) {
-    const double model = fit.peak_m_per_s * std::exp(-0.5 * std::pow((t_s[i] - fit.center_s) / fit.width_s, 2));
+    const double model = fit.At(t_s[i]);
     residual += std::pow(speed[i] - model, 2);
     total += std::pow(speed[i] - mean, 2);
   }

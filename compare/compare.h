@@ -59,6 +59,8 @@ struct BellFit {
   // time span (a monotone ramp is well fitted by a Gaussian's flank, but it
   // is no bell).
   bool bell = false;
+  // The fitted curve at t; 0 without a width (no fit).
+  double At(double t_s) const;
 };
 
 // One side's profile: the main segment of a bend track.

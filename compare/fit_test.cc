@@ -173,7 +173,7 @@ FitResult FitBend(const ArmTrajectory& video, const FitCostOptions& weights, Fit
 
 TEST(FitParameters, RecoversTheSpeedAndLeavesAnUnseenParameterOpen) {
   // The path only: a bend's amplitude (scaled kappa) does not move its peak.
-  const FitResult fit = FitBend(TravellingBend(0.07), Weights(1, 0, 0, 0), {.starts = 3, .jobs = 2});
+  const FitResult fit = FitBend(TravellingBend(0.07), Weights(1, 0, 0, 0), {.starts = 3, .jobs = 2, .progress = {}});
   EXPECT_NEAR(fit.best[0](0), 0.07, 1e-3);
   EXPECT_LT(fit.cost, 1e-6);
   EXPECT_TRUE(std::isfinite(fit.sigma[0](0)));
@@ -187,7 +187,9 @@ TEST(FitParameters, RecoversTheSpeedAndLeavesAnUnseenParameterOpen) {
   // The cost along the speed is lowest at the optimum.
   const CostProfile& along_speed = fit.profiles[0];
   for (std::size_t i = 0; i < along_speed.values.size(); ++i) {
-    if (along_speed.costs[i]) EXPECT_GE(*along_speed.costs[i], fit.cost - 1e-12);
+    if (along_speed.costs[i]) {
+      EXPECT_GE(*along_speed.costs[i], fit.cost - 1e-12);
+    }
   }
 }
 
@@ -196,7 +198,7 @@ TEST(FitParameters, TheKappaFieldSeesTheAmplitude) {
   for (ArmFrame& frame : video.frames) {
     for (double& k : frame.kappa_per_m) k *= 1.3;
   }
-  const FitResult fit = FitBend(video, Weights(1, 0, 1, 0), {.starts = 2});
+  const FitResult fit = FitBend(video, Weights(1, 0, 1, 0), {.starts = 2, .progress = {}});
   EXPECT_NEAR(fit.best[0](0), 0.07, 1e-3);
   EXPECT_NEAR(fit.best[1](0), 1.3, 1e-3);
   EXPECT_TRUE(std::isfinite(fit.sigma[1](0)));
@@ -204,7 +206,7 @@ TEST(FitParameters, TheKappaFieldSeesTheAmplitude) {
 
 TEST(FitParameters, AFixedSeedGivesTheSameFitAndEveryEvaluationIsRecorded) {
   const ArmTrajectory video = TravellingBend(0.07);
-  FitOptions options{.starts = 4, .seed = 7};
+  FitOptions options{.starts = 4, .seed = 7, .progress = {}};
   int calls = 0;
   const FitResult first = FitBend(video, Weights(1, 1, 0, 0), options, &calls);
   EXPECT_EQ(static_cast<int>(first.evaluations.size()), calls);

@@ -9,9 +9,7 @@
 #include "core/version.h"
 
 namespace octoarm::compare {
-namespace {
-
-std::string Escape(const std::string& text) {
+std::string EscapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
@@ -34,24 +32,38 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
 std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                        const std::vector<PlotSeries>& series) {
+                        const std::vector<PlotSeries>& series, bool equal_axes) {
   const double width = 520, height = 300, left = 60, right = 20, top = 30, bottom = 45;
   double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = 0, y1 = -x0;
   for (const PlotSeries& s : series) {
     for (double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
     for (double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
   }
+  if (equal_axes) {
+    y0 = std::numeric_limits<double>::max();
+    for (const PlotSeries& s : series)
+      for (double v : s.y) y0 = std::min(y0, v);
+  }
   if (!(x1 > x0)) x1 = x0 + 1;
   if (!(y1 > y0)) y1 = y0 + 1;
   y1 += 0.05 * (y1 - y0);
+  if (equal_axes) {
+    // Widen the narrower range about its centre so both scales match.
+    const double units_x = (x1 - x0) / (width - left - right), units_y = (y1 - y0) / (height - top - bottom);
+    if (units_x > units_y) {
+      const double grow = 0.5 * (units_x * (height - top - bottom) - (y1 - y0));
+      y0 -= grow, y1 += grow;
+    } else {
+      const double grow = 0.5 * (units_y * (width - left - right) - (x1 - x0));
+      x0 -= grow, x1 += grow;
+    }
+  }
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (width - left - right); };
   auto py = [&](double y) { return height - bottom - (y - y0) / (y1 - y0) * (height - top - bottom); };
   std::string svg =
       fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
-  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{}</text>)svg", left, Escape(title));
+  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{}</text>)svg", left, EscapeHtml(title));
   svg += fmt::format(R"svg(<rect x="{}" y="{}" width="{}" height="{}" class="frame"/>)svg", left, top,
                      width - left - right, height - top - bottom);
   for (int i = 0; i <= 4; ++i) {
@@ -62,10 +74,10 @@ std::string LinePlotSvg(const std::string& title, const std::string& x_label, co
                        py(yv) + 4, yv);
   }
   svg += fmt::format(R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">{}</text>)svg",
-                     (left + width - right) / 2, height - 8, Escape(x_label));
+                     (left + width - right) / 2, height - 8, EscapeHtml(x_label));
   svg += fmt::format(
       R"svg(<text x="14" y="{:.1f}" class="label" transform="rotate(-90 14 {:.1f})" text-anchor="middle">{}</text>)svg",
-      (top + height - bottom) / 2, (top + height - bottom) / 2, Escape(y_label));
+      (top + height - bottom) / 2, (top + height - bottom) / 2, EscapeHtml(y_label));
   double legend_y = top + 14;
   for (const PlotSeries& s : series) {
     std::string points;
@@ -76,7 +88,8 @@ std::string LinePlotSvg(const std::string& title, const std::string& x_label, co
     svg += fmt::format(
         R"svg(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2" {}/><text x="{}" y="{}" class="tick">{}</text>)svg",
         width - right - 170, legend_y - 4, width - right - 145, legend_y - 4, s.color,
-        s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", width - right - 140, legend_y, Escape(s.label));
+        s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", width - right - 140, legend_y,
+        EscapeHtml(s.label));
     legend_y += 16;
   }
   return svg + "</svg>";
@@ -98,7 +111,7 @@ std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
   std::string svg =
       fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
   svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{} (|kappa| up to {:.0f} 1/m)</text>)svg", left,
-                     Escape(title), scale);
+                     EscapeHtml(title), scale);
   // At most ~150 x 100 cells keeps the page light.
   const std::size_t step_t = std::max<std::size_t>(1, n_t / 150), step_s = std::max<std::size_t>(1, n_s / 100);
   for (std::size_t k = 0; k < n_t; k += step_t) {
@@ -124,11 +137,17 @@ std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
   return svg + "</svg>";
 }
 
+// "How this was made" (what, value rows and the version) and the end of the page.
+std::string ProvenanceAndEnd(const std::vector<std::pair<std::string, std::string>>& provenance) {
+  std::string html = "<h2>How this was made</h2><table>";
+  for (const auto& [what, value] : provenance)
+    html += "<tr><td>" + EscapeHtml(what) + "</td><td>" + EscapeHtml(value) + "</td></tr>";
+  return html + fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", Version());
+}
+
 std::vector<double> BellCurve(const BellFit& fit, const std::vector<double>& t) {
   std::vector<double> v;
-  for (double x : t)
-    v.push_back(fit.width_s > 0 ? fit.peak_m_per_s * std::exp(-0.5 * std::pow((x - fit.center_s) / fit.width_s, 2))
-                                : 0.0);
+  for (double x : t) v.push_back(fit.At(x));
   return v;
 }
 
@@ -169,18 +188,18 @@ std::string MetricsRows(const ComparisonResult& c) {
 
 std::string FitSection(const FitReport& fit) {
   std::string html = "<h2>Fit</h2><p>" +
-                     Escape(fmt::format("The simulation is the best of {} local searches ({} simulations) over the "
-                                        "parameters below; cost {:.4g} = {}. Simulation t = 0 is {}.",
-                                        fit.starts, fit.evaluations, fit.cost, fit.cost_terms, fit.start_rule)) +
+                     EscapeHtml(fmt::format("The simulation is the best of {} local searches ({} simulations) over the "
+                                            "parameters below; cost {:.4g} = {}. Simulation t = 0 is {}.",
+                                            fit.starts, fit.evaluations, fit.cost, fit.cost_terms, fit.start_rule)) +
                      "</p>";
   html += "<table><tr><th>parameter</th><th>best</th><th>sigma</th><th>2-sigma interval</th><th>bounds</th></tr>";
   for (const FitReport::Component& c : fit.components) {
     html +=
         fmt::format("<tr><td>{}</td><td>{:.5g}</td><td>{}</td><td>[{:.5g}, {:.5g}]</td><td>[{:.5g}, {:.5g}]</td></tr>",
-                    Escape(c.name), c.best, c.sigma ? fmt::format("{:.3g}", *c.sigma) : "not determined",
+                    EscapeHtml(c.name), c.best, c.sigma ? fmt::format("{:.3g}", *c.sigma) : "not determined",
                     c.interval_lower, c.interval_upper, c.bound_lower, c.bound_upper);
   }
-  html += "</table><p>" + Escape(fit.uncertainty_method) + "</p><div class=\"plots\">";
+  html += "</table><p>" + EscapeHtml(fit.uncertainty_method) + "</p><div class=\"plots\">";
   html += LinePlotSvg("bend point path", "video time (s)", "arc length s of the bend point (m)",
                       {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
                        {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
@@ -206,9 +225,9 @@ std::string FitSection(const FitReport& fit) {
 std::string RenderReportHtml(const ReportInputs& inputs) {
   const ComparisonResult& c = *inputs.comparison;
   std::string html =
-      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " + Escape(inputs.title) +
+      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " + EscapeHtml(inputs.title) +
       "</title>" + kStyle + "</head><body>";
-  html += "<h1>" + Escape(inputs.title) + ": bend movement, video against simulation</h1>";
+  html += "<h1>" + EscapeHtml(inputs.title) + ": bend movement, video against simulation</h1>";
   html += std::string(
               "<p>The bend point is the curvature peak of each arm, followed in time by a line fit over 0.2 s. "
               "Compared here: ") +
@@ -251,31 +270,27 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     html += "<h2>Stages</h2><table><tr><th>stage</th><th>summary</th><th>figures</th><th>wall time</th></tr>";
     for (const StageSummary& stage : inputs.stages) {
       std::string figures;
-      for (const auto& [name, value] : stage.figures) figures += Escape(name) + fmt::format(": {:.4g}<br>", value);
-      html += "<tr><td" + std::string(stage.usable ? "" : " class=\"bad\"") + ">" + Escape(stage.stage) + "</td><td>" +
-              Escape(stage.brief) + "</td><td>" + figures + "</td><td>" + fmt::format("{:.2f} s", stage.wall_seconds) +
-              "</td></tr>";
+      for (const auto& [name, value] : stage.figures) figures += EscapeHtml(name) + fmt::format(": {:.4g}<br>", value);
+      html += "<tr><td" + std::string(stage.usable ? "" : " class=\"bad\"") + ">" + EscapeHtml(stage.stage) +
+              "</td><td>" + EscapeHtml(stage.brief) + "</td><td>" + figures + "</td><td>" +
+              fmt::format("{:.2f} s", stage.wall_seconds) + "</td></tr>";
     }
     html += "</table>";
   }
-  html += "<h2>How this was made</h2><table>";
-  for (const auto& [what, value] : inputs.provenance)
-    html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>";
-  html += fmt::format("<tr><td>octoarm</td><td>{}</td></tr></table></body></html>\n", Version());
-  return html;
+  return html + ProvenanceAndEnd(inputs.provenance);
 }
 
 std::string RenderTablePageHtml(const TablePage& page) {
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(page.title) +
-                     "</title>" + kStyle + "</head><body><h1>" + Escape(page.title) + "</h1>";
-  if (!page.note.empty()) html += "<p>" + Escape(page.note) + "</p>";
+  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(page.title) +
+                     "</title>" + kStyle + "</head><body><h1>" + EscapeHtml(page.title) + "</h1>";
+  if (!page.note.empty()) html += "<p>" + EscapeHtml(page.note) + "</p>";
   if (!page.series.empty()) {
     html += "<div class=\"plots\">" + LinePlotSvg(page.title, page.x_label, page.y_label, page.series);
     for (const std::string& svg : page.more_plots) html += svg;
     html += "</div>";
   }
   html += "<table><tr>";
-  for (const std::string& column : page.columns) html += "<th>" + Escape(column) + "</th>";
+  for (const std::string& column : page.columns) html += "<th>" + EscapeHtml(column) + "</th>";
   html += "</tr>";
   for (const std::vector<std::optional<double>>& row : page.rows) {
     html += "<tr>";
@@ -287,26 +302,45 @@ std::string RenderTablePageHtml(const TablePage& page) {
   return html;
 }
 
+std::string RenderPanelPageHtml(const PanelPage& page) {
+  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(page.title) +
+                     "</title>" + kStyle + "</head><body><h1>" + EscapeHtml(page.title) + "</h1>";
+  if (!page.note.empty()) html += "<p>" + EscapeHtml(page.note) + "</p>";
+  for (const PanelSection& section : page.sections) {
+    html += "<h2>" + EscapeHtml(section.heading) + "</h2>";
+    if (!section.note.empty()) html += "<p>" + EscapeHtml(section.note) + "</p>";
+    for (const Panel& panel : section.panels) {
+      html += "<figure><figcaption><b>" + EscapeHtml(panel.title) + "</b> " + EscapeHtml(panel.caption);
+      for (const auto& [label, href] : panel.links)
+        html += " <a href=\"" + EscapeHtml(href) + "\">" + EscapeHtml(label) + "</a>";
+      html += "</figcaption><div class=\"plots\">";
+      for (const std::string& svg : panel.svgs) html += svg;
+      html += "</div></figure>";
+    }
+  }
+  return html + ProvenanceAndEnd(page.provenance);
+}
+
 std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows) {
   std::string html =
-      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + Escape(title) + "</title>" + kStyle +
-      "</head><body><h1>" + Escape(title) +
+      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(title) + "</title>" +
+      kStyle + "</head><body><h1>" + EscapeHtml(title) +
       "</h1><table><tr><th>session</th>"
       "<th>correlation</th><th>NRMSE</th><th>peak time shift</th><th>peak speed video / simulation (m/s)</th></tr>";
   for (const IndexRow& row : rows) {
     if (!row.error.empty()) {
-      html += "<tr><td>" + Escape(row.session) + "</td><td colspan=\"4\" class=\"bad\">failed: " + Escape(row.error) +
-              "</td></tr>";
+      html += "<tr><td>" + EscapeHtml(row.session) +
+              "</td><td colspan=\"4\" class=\"bad\">failed: " + EscapeHtml(row.error) + "</td></tr>";
       continue;
     }
     if (!row.not_compared.empty()) {
-      html += "<tr><td>" + Escape(row.session) + "</td><td colspan=\"4\">not compared: " + Escape(row.not_compared) +
-              "</td></tr>";
+      html += "<tr><td>" + EscapeHtml(row.session) +
+              "</td><td colspan=\"4\">not compared: " + EscapeHtml(row.not_compared) + "</td></tr>";
       continue;
     }
     html += fmt::format(
         "<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f} / {:.4f}</td></tr>",
-        Escape(row.report_link), Escape(row.session), row.metrics.correlation, row.metrics.nrmse,
+        EscapeHtml(row.report_link), EscapeHtml(row.session), row.metrics.correlation, row.metrics.nrmse,
         row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s);
   }
   return html + "</table></body></html>\n";

@@ -57,9 +57,31 @@ struct PlotSeries {
   std::string label, color, dash;
   std::vector<double> x, y;
 };
-// A line plot as inline SVG, axes scaled to the data.
+// A line plot as inline SVG, axes scaled to the data; with `equal_axes` one
+// unit is as long on both (paths in the plane).
 std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                        const std::vector<PlotSeries>& series);
+                        const std::vector<PlotSeries>& series, bool equal_axes = false);
+
+// `text` with the characters HTML gives a meaning to escaped.
+std::string EscapeHtml(const std::string& text);
+
+// A page of figures in sections, each panel with its caption and links to
+// the files behind it; self-contained like the report.
+struct Panel {
+  std::string title, caption;
+  std::vector<std::string> svgs;                           // inline SVG, side by side.
+  std::vector<std::pair<std::string, std::string>> links;  // (label, relative path).
+};
+struct PanelSection {
+  std::string heading, note;
+  std::vector<Panel> panels;
+};
+struct PanelPage {
+  std::string title, note;
+  std::vector<PanelSection> sections;
+  std::vector<std::pair<std::string, std::string>> provenance;  // (what, value).
+};
+std::string RenderPanelPageHtml(const PanelPage& page);
 
 // A page of one plot and a table of numbers (a sweep), self-contained like the report.
 struct TablePage {

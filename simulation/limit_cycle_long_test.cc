@@ -58,11 +58,11 @@ LateMetrics RunLate(const char* label, Scenario s) {
   return m;
 }
 
-TEST(Stability, ModerateGainSettles) {
+TEST(LimitCycle, ModerateGainSettles) {
   EXPECT_LT(RunLate("mu_tilde 20", testing::BendFormationWithGain(20)).max_speed_m_per_s, 1e-3);
 }
 
-TEST(Stability, LimitCycleAtHighGainIsPhysical) {
+TEST(LimitCycle, LimitCycleAtHighGainIsPhysical) {
   const LateMetrics reference = RunLate("mu_tilde 40", testing::BendFormationWithGain(40));
   ASSERT_GT(reference.tip_amplitude_m, 1e-3) << "expected a limit cycle";
   ASSERT_GT(reference.frequency_hz, 0.5);
