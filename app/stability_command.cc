@@ -235,7 +235,10 @@ compare::TablePage RunStabilityMap(const std::string& scenario_path, const std::
   compare::PlotSeries zero{"Re = 0", "#999999", "2 3", {}, {}};
   std::vector<compare::PlotSeries> frequency;
   for (std::size_t l = 0; l < n_second; ++l) {
-    const std::string label = axes.size() > 1 ? axes[1].field + " = " + ValueText(axes[1].values[l]) : "leading";
+    // The field's last name keeps the legend short: "damping_model = paper".
+    const std::string label =
+        axes.size() > 1 ? axes[1].field.substr(axes[1].field.rfind('.') + 1) + " = " + ValueText(axes[1].values[l])
+                        : "leading";
     compare::PlotSeries re{label, kColours[l % 6], "", {}, {}}, hz{label, kColours[l % 6], "", {}, {}};
     for (std::size_t i = 0; i < n_first; ++i) {
       const Point& p = lines[l][i];
