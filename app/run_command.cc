@@ -118,6 +118,8 @@ int RunMain(int argc, char** argv) {
         row.metrics = result.metrics;
         row.experiment_peak_speed_m_per_s = result.experiment.peak_speed_m_per_s;
         row.simulation_peak_speed_m_per_s = result.simulation.peak_speed_m_per_s;
+        row.experiment_profile = result.experiment;
+        row.simulation_profile = result.simulation;
       } catch (const std::exception& e) {
         row.error = e.what();
         ++failures;

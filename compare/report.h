@@ -105,6 +105,8 @@ struct IndexRow {
   ComparisonMetrics metrics;
   double experiment_peak_speed_m_per_s = 0.0;
   double simulation_peak_speed_m_per_s = 0.0;
+  // Both sides' profiles (empty unless compared), for a small plot per row.
+  SpeedProfile experiment_profile, simulation_profile;
 };
 std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows);
 
