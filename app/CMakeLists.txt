@@ -26,6 +26,7 @@ add_executable(octoarm
   run_command.cc
   scenario_file.cc
   session_run.cc
+  stage_cache.cc
   stage_files.cc
   simulate_command.cc
   simulation_run.cc

@@ -53,7 +53,8 @@ int RunMain(int argc, char** argv) {
       "Run every stage on one or more sessions (or folders of sessions): one sub-folder of --out per "
       "session with tracking.json, overlay.mp4, reconstruction.json, simulation.json, comparison.json and "
       "report.html, plus index.html over all sessions. The simulation is the session's scenario, or with "
-      "--fit the scenario fitted to each video (as octoarm fit, adding fit.json and scenario.json).",
+      "--fit the scenario fitted to each video (as octoarm fit, adding fit.json and scenario.json). A rerun "
+      "skips every stage whose output is up to date.",
       "octoarm run");
   CommonOptions common;
   std::vector<std::string> arguments;
@@ -62,6 +63,10 @@ int RunMain(int argc, char** argv) {
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
   AddOverrideOption(app, overrides);
   AddFitOptions(app, fit_line, "--fit");
+  bool force = false;
+  app.add_flag("--force", force,
+               "redo every stage; without it a stage whose output records the same inputs (SHA-256), options and "
+               "octoarm version is skipped and its files left as they are");
   SetUpCommand(app, common,
                "octoarm run data/sessions --set control.mu_tilde=40 --out runs/all\n"
                "  octoarm run data/sessions/reaching --fit control.mu_tilde,target.position --out runs/fitted");
@@ -73,6 +78,7 @@ int RunMain(int argc, char** argv) {
         fitting ? std::optional(PlanFit(MakeFitRequest(fit_line, "--fit", ParseOverrides(overrides)))) : std::nullopt;
     const SimulationSource source{std::nullopt, fitting ? std::vector<io::Override>{} : ParseOverrides(overrides)};
     const fs::path out = common.out;
+    const Reuse reuse = force ? Reuse::kNever : Reuse::kIfCurrent;
     std::vector<compare::IndexRow> rows;
     std::map<std::string, int> used_names;
     int failures = 0;
@@ -96,8 +102,6 @@ int RunMain(int argc, char** argv) {
           LoadScenarioFile(*inputs.session.simulation, source.overrides);
         }
         const fs::path folder = out / name;
-        TrackSession(inputs, folder, /*overlay=*/true, common.quiet);
-        ReconstructSession(inputs, folder, {}, common.quiet);
         std::optional<SessionFit> fit;
         SimulationSource session_source = source;
         if (fit_plan) {
@@ -106,7 +110,8 @@ int RunMain(int argc, char** argv) {
           session_source.fit = &fit->report;
           session_source.simulation_start_s = fit->start_s;
         }
-        const SessionComparison comparison = CompareSession(inputs, folder, session_source, common.quiet);
+        const SessionComparison comparison =
+            CompareSession(inputs, folder, session_source, common.quiet, {reuse, reuse});
         if (!comparison.result) {  // an outcome, not a failure
           row.not_compared = comparison.not_compared;
           log::Warning("{}: not compared: {}", sessions[i].string(), row.not_compared);

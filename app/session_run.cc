@@ -10,6 +10,7 @@
 #include "app/progress.h"
 #include "app/scenario_file.h"
 #include "app/simulation_run.h"
+#include "app/stage_cache.h"
 #include "app/stage_files.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -42,6 +43,23 @@ SessionInputs LoadSessionInputs(const std::string& folder) {
   return inputs;
 }
 
+namespace {
+
+StageKey TrackingKey(const SessionInputs& inputs) { return {inputs.records, nlohmann::json::object()}; }
+
+// The reconstruction's inputs: the session's, the tracking, and the scenario
+// whose rod it fits (SessionRod).
+StageKey ReconstructionKey(const SessionInputs& inputs, const fs::path& tracking_file,
+                           const reconstruction::ReconstructionOptions& options) {
+  StageKey key{inputs.records, ReconstructionOptionsJson(options)};
+  key.inputs.push_back(io::DescribeInput(tracking_file));
+  const std::optional<std::string>& scenario = inputs.session.simulation;
+  if (scenario && fs::is_regular_file(*scenario)) key.inputs.push_back(io::DescribeInput(*scenario));
+  return key;
+}
+
+}  // namespace
+
 CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, bool overlay, bool quiet) {
   tracking::TrackingOptions options;
   ProgressLine progress(!quiet);
@@ -63,7 +81,8 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
                                                              options, overlay ? overlay_path.string() : "");
   progress.Finish();
   const tracking::TrackingSummary& summary = result.summary;
-  io::WriteJsonOutput(out / "tracking.json", "tracking", TrackingBody(result), inputs.records);
+  const StageKey key = TrackingKey(inputs);
+  io::WriteJsonOutput(out / "tracking.json", "tracking", WithStageOptions(TrackingBody(result), key), key.inputs);
   if (summary.ok_frames == 0) log::Warning("no frame of {} could be tracked", inputs.session.folder);
   return result.track;
 }
@@ -77,16 +96,20 @@ RodParameters SessionRod(const Session& session) {
   return rod;
 }
 
-void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
-                        const reconstruction::ReconstructionOptions& options, bool quiet) {
-  const fs::path tracking_file = out / "tracking.json";
-  CenterlineTrack track;
-  if (fs::exists(tracking_file)) {
-    track = io::LoadTrack(tracking_file.string());
-    log::Info("using {}", tracking_file.string());
+fs::path EnsureTracking(const SessionInputs& inputs, const fs::path& out, bool quiet, Reuse reuse) {
+  const fs::path file = out / "tracking.json";
+  if (IsCurrent(file, TrackingKey(inputs), reuse) && (reuse != Reuse::kIfCurrent || fs::exists(out / "overlay.mp4"))) {
+    log::Info("{} is up to date", file.string());
   } else {
-    track = TrackSession(inputs, out, /*overlay=*/true, quiet);
+    TrackSession(inputs, out, /*overlay=*/true, quiet);
   }
+  return file;
+}
+
+void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
+                        const reconstruction::ReconstructionOptions& options, bool quiet, Reuse tracking_reuse) {
+  const fs::path tracking_file = EnsureTracking(inputs, out, quiet, tracking_reuse);
+  const CenterlineTrack track = io::LoadTrack(tracking_file.string());
   const Session& session = inputs.session;
   // The base tangent is measured in every frame: a real arm's base turns.
   const reconstruction::ReconstructionResult result = reconstruction::Reconstruct(
@@ -96,21 +119,27 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
     throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");
   }
 
-  std::vector<io::InputRecord> records = inputs.records;
-  records.push_back(io::DescribeInput(tracking_file));
-  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", ReconstructionBody(result), records);
+  const StageKey key = ReconstructionKey(inputs, tracking_file, options);
+  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", WithStageOptions(ReconstructionBody(result), key),
+                      key.inputs);
 }
 
-fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, bool quiet) {
+fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, bool quiet, Reuse reuse) {
   const fs::path file = out / "reconstruction.json";
-  if (!fs::exists(file)) ReconstructSession(inputs, out, {}, quiet);
+  const fs::path tracking_file = EnsureTracking(inputs, out, quiet, reuse);
+  if (IsCurrent(file, ReconstructionKey(inputs, tracking_file, {}), reuse)) {
+    log::Info("{} is up to date", file.string());
+  } else {
+    ReconstructSession(inputs, out, {}, quiet, reuse);
+  }
   return file;
 }
 
 namespace {
 
 // The simulation.json to compare with, simulating the session's scenario when needed.
-fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source, bool quiet) {
+fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source, bool quiet,
+                        Reuse reuse) {
   if (source.sim_dir) {
     const fs::path file = fs::path(*source.sim_dir) / "simulation.json";
     if (!fs::exists(file)) throw InputError("--sim " + *source.sim_dir, "no simulation.json in this folder");
@@ -130,36 +159,48 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     return file;
   }
   const Scenario scenario = LoadScenarioFile(*session.simulation, source.overrides).scenario;
+  const fs::path file = out / "simulation.json";
+  const StageKey key{{io::DescribeInput(*session.simulation)}, {{"scenario", io::ScenarioToJson(scenario)}}};
+  if (IsCurrent(file, key, reuse)) {
+    log::Info("{} is up to date", file.string());
+    return file;
+  }
   const SimulationRun run = RunSimulation(scenario, quiet);
   if (run.result.summary.diverged) {
     ReportDivergence(run.result.summary, "nothing was compared");
     throw std::runtime_error(*session.simulation + ": the simulation diverged");
   }
-  const fs::path file = out / "simulation.json";
-  io::WriteJsonOutput(file, "simulation", SimulationBody(scenario, run.options, run.result),
-                      {io::DescribeInput(*session.simulation)});
+  io::WriteJsonOutput(file, "simulation", WithStageOptions(SimulationBody(scenario, run.options, run.result), key),
+                      key.inputs);
   return file;
 }
 
 }  // namespace
 
 SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source,
-                                 bool quiet) {
-  const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet);
+                                 bool quiet, const StageReuse& reuse) {
+  const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet, reuse.upstream);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   if (experiment.main_segment < 0) return {std::nullopt, "the video has no bend speed (" + experiment.reason + ")"};
-  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet);
+  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream);
   const BendTrack simulated = io::LoadBend(simulation_file.string());
-  const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated);
+  const compare::ComparisonOptions options;
+  const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated, options);
   if (!comparison.result) {
     throw InputError(inputs.session.folder, "nothing to compare: " + comparison.reason +
                                                 " (video: " + reconstruction_file.string() +
                                                 ", simulation: " + simulation_file.string() + ")");
   }
   const compare::ComparisonResult& result = *comparison.result;
-  const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file),
-                                                io::DescribeInput(simulation_file)};
-  io::WriteJsonOutput(out / "comparison.json", "comparison", ComparisonBody(result), records);
+  const StageKey key{{io::DescribeInput(reconstruction_file), io::DescribeInput(simulation_file)},
+                     {{"comparison", ComparisonOptionsJson(options)},
+                      {"simulation_start", source.simulation_start_s},
+                      {"fit", source.fit != nullptr}}};
+  if (IsCurrent(out / "comparison.json", key, reuse.own) && fs::exists(out / "report.html")) {
+    log::Info("{} is up to date", (out / "comparison.json").string());
+    return {result, ""};
+  }
+  io::WriteJsonOutput(out / "comparison.json", "comparison", WithStageOptions(ComparisonBody(result), key), key.inputs);
 
   const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
   const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());

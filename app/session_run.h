@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/stage_cache.h"
 #include "compare/compare.h"
 #include "compare/report.h"
 #include "core/centerline.h"
@@ -33,11 +34,17 @@ SessionInputs LoadSessionInputs(const std::string& folder);
 // unless `overlay` is false) and returns the track.
 CenterlineTrack TrackSession(const SessionInputs& inputs, const std::filesystem::path& out, bool overlay, bool quiet);
 
-// Reconstructs the session into `out/reconstruction.json`, reading
-// `out/tracking.json` or tracking first (with overlay) when it is missing.
-// Throws when no frame can be reconstructed.
+// out/tracking.json, tracked first (with overlay) unless `reuse` keeps the
+// one there (kIfCurrent also wants its overlay.mp4).
+std::filesystem::path EnsureTracking(const SessionInputs& inputs, const std::filesystem::path& out, bool quiet,
+                                     Reuse reuse);
+
+// Reconstructs the session into `out/reconstruction.json` from
+// `out/tracking.json`, tracking first when `tracking_reuse` does not keep it
+// (stale or missing). Throws when no frame can be reconstructed.
 void ReconstructSession(const SessionInputs& inputs, const std::filesystem::path& out,
-                        const reconstruction::ReconstructionOptions& options, bool quiet);
+                        const reconstruction::ReconstructionOptions& options, bool quiet,
+                        Reuse tracking_reuse = Reuse::kIfInputsCurrent);
 
 // Without a simulation to compare with, the ways to get one.
 inline constexpr char kNoSimulationRemedy[] =
@@ -45,8 +52,10 @@ inline constexpr char kNoSimulationRemedy[] =
     "(octoarm fit SESSION --params control.mu_tilde,target.position, or octoarm run --fit ...); "
     "compare also takes --sim SIM_DIR";
 
-// out/reconstruction.json, reconstructed first (tracking when needed) when missing.
-std::filesystem::path EnsureReconstruction(const SessionInputs& inputs, const std::filesystem::path& out, bool quiet);
+// out/reconstruction.json (and its tracking.json), remade unless `reuse`
+// keeps them; a remade reconstruction has the default options.
+std::filesystem::path EnsureReconstruction(const SessionInputs& inputs, const std::filesystem::path& out, bool quiet,
+                                           Reuse reuse = Reuse::kIfInputsCurrent);
 
 // What the video is compared with: an existing simulation folder (--sim),
 // else the session's `simulation` field, with `overrides` (--set) applied
@@ -71,8 +80,14 @@ struct SessionComparison {
   std::optional<compare::ComparisonResult> result;
   std::string not_compared;
 };
+// What CompareSession keeps: upstream outputs (tracking, reconstruction, a
+// simulated scenario) and its own (comparison.json with report.html).
+struct StageReuse {
+  Reuse upstream = Reuse::kIfInputsCurrent;
+  Reuse own = Reuse::kNever;
+};
 SessionComparison CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
-                                 const SimulationSource& source, bool quiet);
+                                 const SimulationSource& source, bool quiet, const StageReuse& reuse = {});
 
 // The arm model for reconstruction: the rod of the session's scenario when
 // `simulation` names a scenario file, else Table I; its length is the

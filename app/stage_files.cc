@@ -150,18 +150,46 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
   return body;
 }
 
+namespace {
+
+const char* QuantityName(compare::BendSpeed quantity) {
+  return quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend" : "bend_point_speed";
+}
+const char* FrameName(compare::SpeedFrame frame) {
+  return frame == compare::SpeedFrame::kBaseRelative ? "base_relative" : "lab";
+}
+nlohmann::json Optional(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json();
+}
+
+}  // namespace
+
+nlohmann::json ReconstructionOptionsJson(const reconstruction::ReconstructionOptions& options) {
+  return {{"elements", options.elements},
+          {"chi_r", Optional(options.chi_r_n_per_m)},
+          {"chi_c", Optional(options.chi_c_n_per_m)},
+          {"chi_u", Optional(options.chi_u_n_m4)},
+          {"temporal_smoothing", Optional(options.temporal_smoothing_s)}};
+}
+
+nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options) {
+  return {{"quantity", QuantityName(options.quantity)},
+          {"speed_frame", FrameName(options.frame)},
+          {"grid_points", options.grid_points},
+          {"onset_fraction", options.onset_fraction}};
+}
+
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
-  return {
-      {"quantity", result.quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend" : "bend_point_speed"},
-      {"speed_frame", result.frame == compare::SpeedFrame::kBaseRelative ? "base_relative" : "lab"},
-      {"experiment", ProfileToJson(result.experiment)},
-      {"simulation", ProfileToJson(result.simulation)},
-      {"metrics",
-       {{"correlation", result.metrics.correlation},
-        {"nrmse", result.metrics.nrmse},
-        {"peak_time_shift", result.metrics.peak_time_shift},
-        {"peak_time_shift_s", result.metrics.peak_time_shift_s},
-        {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+  return {{"quantity", QuantityName(result.quantity)},
+          {"speed_frame", FrameName(result.frame)},
+          {"experiment", ProfileToJson(result.experiment)},
+          {"simulation", ProfileToJson(result.simulation)},
+          {"metrics",
+           {{"correlation", result.metrics.correlation},
+            {"nrmse", result.metrics.nrmse},
+            {"peak_time_shift", result.metrics.peak_time_shift},
+            {"peak_time_shift_s", result.metrics.peak_time_shift_s},
+            {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
 }
 
 nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const simulation::PursuitOptions& options) {

@@ -45,6 +45,10 @@ nlohmann::json FitBody(const FitFileInputs& fit);
 // pursuit.json: the s_bar and target paths, the two pursuers with their
 // agreement, which is closer at equal times and by the Frechet distance.
 nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const simulation::PursuitOptions& options);
+// A stage's settings as recorded in its output's `stage_options` (stage_cache.h):
+// those a command line can change.
+nlohmann::json ReconstructionOptionsJson(const reconstruction::ReconstructionOptions& options);
+nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options);
 // equilibrium.json.
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -227,6 +229,51 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
 
 // `run --fit` on a video alone: the fit's files, the fitted scenario
 // holding the best value, every evaluation recorded, the report's section.
+// A rerun keeps every current output; a changed input redoes exactly the
+// stages downstream of it; --force redoes everything.
+TEST(CliRun, ARerunRedoesOnlyWhatAChangedInputFeeds) {
+  testing::TempDir dir;
+  const std::filesystem::path session = dir.path() / "clean", out = dir.path() / "out";
+  std::filesystem::copy("data/sessions/clean", session, std::filesystem::copy_options::recursive);
+  const std::string command = kOctoarm + " run --quiet " + session.string() + " --out " + out.string();
+  ASSERT_EQ(RunShell(command).exit_code, 0);
+  const char* kFiles[] = {"tracking.json",   "overlay.mp4",     "reconstruction.json",
+                          "simulation.json", "comparison.json", "report.html"};
+  auto times = [&] {
+    std::map<std::string, std::filesystem::file_time_type> t;
+    for (const char* file : kFiles) t[file] = std::filesystem::last_write_time(out / "clean" / file);
+    return t;
+  };
+  const auto first = times();
+  const auto rerun = RunShell(kOctoarm + " run " + session.string() + " --out " + out.string());
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("comparison.json is up to date"), std::string::npos) << rerun.output;
+  EXPECT_EQ(times(), first) << "an unchanged session is left as it is";
+
+  // A mark moved by 0.1 px: tracking and everything after it, not the simulation.
+  std::string marks;
+  {
+    std::ifstream in(session / "markers.csv");
+    marks.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t at = marks.find("239.4435");
+  ASSERT_NE(at, std::string::npos);
+  marks.replace(at, 8, "239.5435");
+  std::ofstream(session / "markers.csv") << marks;
+  ASSERT_EQ(RunShell(command).exit_code, 0);
+  const auto second = times();
+  for (const char* file : kFiles) {
+    if (std::string(file) == "simulation.json") {
+      EXPECT_EQ(second.at(file), first.at(file)) << file;
+    } else {
+      EXPECT_GT(second.at(file), first.at(file)) << file;
+    }
+  }
+  ASSERT_EQ(RunShell(command + " --force").exit_code, 0);
+  const auto forced = times();
+  for (const char* file : kFiles) EXPECT_GT(forced.at(file), second.at(file)) << file;
+}
+
 TEST(CliFit, RunFitsTheVideoAndReportsTheFit) {
   testing::TempDir dir;
   const std::string scenario = dir.Write("short.json", kShortPropagation);
@@ -338,7 +385,9 @@ TEST(CliEquilibrium, SweepsProposition1) {
   ASSERT_EQ(in_reach.size(), 3u);
   for (std::size_t i = 0; i < in_reach.size(); ++i) {
     EXPECT_TRUE(in_reach[i]["in_reach"].get<bool>());
-    if (i > 0) EXPECT_LT(in_reach[i]["distance_to_target"], in_reach[i - 1]["distance_to_target"]);
+    if (i > 0) {
+      EXPECT_LT(in_reach[i]["distance_to_target"], in_reach[i - 1]["distance_to_target"]);
+    }
   }
   // First and last confirmed: mu_tilde 5 and 20 settle within 20 s.
   for (const std::size_t i : {0u, 2u}) {
@@ -380,7 +429,9 @@ TEST(CliStability, FindsTheFlutterBoundaryOverAGrid) {
   EXPECT_EQ(points[5]["rod.damping_model"], "paper");
   for (const auto& p : points) {
     EXPECT_EQ(p["stable"].get<bool>(), p["leading_eigenvalue"]["re"].get<double>() < 0);
-    if (p.contains("dynamic")) EXPECT_TRUE(p["dynamic"]["agrees"].get<bool>()) << p["control.mu_tilde"];
+    if (p.contains("dynamic")) {
+      EXPECT_TRUE(p["dynamic"]["agrees"].get<bool>()) << p["control.mu_tilde"];
+    }
   }
   // docs/simulation.md at zeta 0.001: inertia_scaled cycles from mu_tilde 30,
   // paper settles at 30 and cycles at 40.

@@ -56,7 +56,7 @@ CenterlineTrack LoadTrack(const std::string& path) {
     schema.Fail("expected \"octoarm.tracking/1\", got \"" + schema.String() + "\"");
   }
   // Provenance and the tracker's summary are for people; the track is below.
-  for (const char* key : {"octoarm_version", "inputs", "summary", "stage"}) root.Optional(key);
+  for (const char* key : {"octoarm_version", "inputs", "summary", "stage", "stage_options"}) root.Optional(key);
   CenterlineTrack track;
   track.fps = root.Required("fps").Number();
   for (const JsonValue& frame_value : root.Required("frames").Array()) {
