@@ -181,7 +181,7 @@ Scenario RestScenario(const FitRequest& request) {
 
 }  // namespace
 
-void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& params_flag) {
+void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& params_flag, bool with_jobs) {
   app.add_option(params_flag, line.params,
                  "scenario fields to fit, comma-separated, each a number or an array of numbers, e.g. "
                  "control.mu_tilde,target.position");
@@ -203,7 +203,8 @@ void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& param
   app.add_option("--starts", line.options.starts, "local searches (the first from the starting values)")
       ->capture_default_str();
   app.add_option("--seed", line.options.seed, "seed of the searches' random starting points")->capture_default_str();
-  app.add_option("--jobs", line.options.jobs, "parallel searches (0: one per core)")->capture_default_str();
+  if (with_jobs)
+    app.add_option("--jobs", line.options.jobs, "parallel searches (0: one per core)")->capture_default_str();
   app.add_option("--max-iterations", line.options.max_iterations, "iterations per local search")->capture_default_str();
 }
 

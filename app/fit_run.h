@@ -40,7 +40,8 @@ struct FitCommandLine {
   compare::FitOptions options;
 };
 // Adds `params_flag` (--params or --fit) and the options that tune a fit.
-void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& params_flag);
+// `with_jobs`: also --jobs for the parallel searches (`run` has its own --jobs for sessions).
+void AddFitOptions(CLI::App& app, FitCommandLine& line, const std::string& params_flag, bool with_jobs = true);
 // The request of a parsed command line; throws InputError naming the option.
 FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_flag,
                           const std::vector<io::Override>& overrides);

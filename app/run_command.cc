@@ -4,9 +4,11 @@
 // reported and the others go on.
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -62,7 +64,11 @@ int RunMain(int argc, char** argv) {
   FitCommandLine fit_line;
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
   AddOverrideOption(app, overrides);
-  AddFitOptions(app, fit_line, "--fit");
+  AddFitOptions(app, fit_line, "--fit", /*with_jobs=*/false);
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("--jobs", jobs, "sessions run in parallel (default: the machine's cores)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   bool force = false;
   app.add_flag("--force", force,
                "redo every stage; without it a stage whose output records the same inputs (SHA-256), options and "
@@ -73,21 +79,30 @@ int RunMain(int argc, char** argv) {
   return RunCommand(app, common, argc, argv, [&] {
     const std::vector<fs::path> sessions = ExpandSessions(arguments);
     const bool fitting = !fit_line.params.empty();
+    // Parallel sessions each fit on one core; one session at a time fits on all.
+    fit_line.options.jobs = jobs > 1 ? 1 : 0;
     // With --fit, --set and --scenario describe the fields not fitted.
     const std::optional<FitPlan> fit_plan =
         fitting ? std::optional(PlanFit(MakeFitRequest(fit_line, "--fit", ParseOverrides(overrides)))) : std::nullopt;
     const SimulationSource source{std::nullopt, fitting ? std::vector<io::Override>{} : ParseOverrides(overrides)};
     const fs::path out = common.out;
     const Reuse reuse = force ? Reuse::kNever : Reuse::kIfCurrent;
-    std::vector<compare::IndexRow> rows;
+    // Folder names first, so that parallel sessions write where a sequential run would.
+    std::vector<std::string> names;
     std::map<std::string, int> used_names;
-    int failures = 0;
-    for (std::size_t i = 0; i < sessions.size(); ++i) {
-      std::string name = sessions[i].filename().string();
+    for (const fs::path& session : sessions) {
+      std::string name = session.filename().string();
       if (name.empty()) name = "session";
       if (used_names[name]++ > 0) name += "_" + std::to_string(used_names[name]);
+      names.push_back(name);
+    }
+    // Progress lines of parallel sessions would overwrite one another.
+    const bool quiet = common.quiet || jobs > 1;
+    std::vector<compare::IndexRow> rows(sessions.size());
+    auto run_session = [&](std::size_t i) {
+      const std::string& name = names[i];
       log::Info("session {} / {}: {}", i + 1, sessions.size(), sessions[i].string());
-      compare::IndexRow row;
+      compare::IndexRow& row = rows[i];
       row.session = name;
       try {
         const SessionInputs inputs = LoadSessionInputs(sessions[i].string());
@@ -105,18 +120,16 @@ int RunMain(int argc, char** argv) {
         std::optional<SessionFit> fit;
         SimulationSource session_source = source;
         if (fit_plan) {
-          fit = FitSession(inputs, folder, *fit_plan, common.quiet);
+          fit = FitSession(inputs, folder, *fit_plan, quiet);
           session_source.sim_dir = folder.string();
           session_source.fit = &fit->report;
           session_source.simulation_start_s = fit->start_s;
         }
-        const SessionComparison comparison =
-            CompareSession(inputs, folder, session_source, common.quiet, {reuse, reuse});
+        const SessionComparison comparison = CompareSession(inputs, folder, session_source, quiet, {reuse, reuse});
         if (!comparison.result) {  // an outcome, not a failure
           row.not_compared = comparison.not_compared;
           log::Warning("{}: not compared: {}", sessions[i].string(), row.not_compared);
-          rows.push_back(row);
-          continue;
+          return;
         }
         const compare::ComparisonResult& result = *comparison.result;
         row.report_link = name + "/report.html";
@@ -127,11 +140,19 @@ int RunMain(int argc, char** argv) {
         row.simulation_profile = result.simulation;
       } catch (const std::exception& e) {
         row.error = e.what();
-        ++failures;
         std::fprintf(stderr, "error: %s\n", e.what());
       }
-      rows.push_back(row);
-    }
+    };
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t i = next++; i < sessions.size(); i = next++) run_session(i);
+    };
+    std::vector<std::thread> threads;
+    for (int t = 1; t < std::min<int>(jobs, static_cast<int>(sessions.size())); ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& thread : threads) thread.join();
+    const int failures =
+        static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const auto& row) { return !row.error.empty(); }));
     io::WriteFileAtomic(out / "index.html",
                         compare::RenderIndexHtml("octoarm: " + std::to_string(sessions.size()) + " sessions", rows));
     std::printf("%s\n", (out / "index.html").string().c_str());

@@ -274,6 +274,41 @@ TEST(CliRun, ARerunRedoesOnlyWhatAChangedInputFeeds) {
   for (const char* file : kFiles) EXPECT_GT(forced.at(file), second.at(file)) << file;
 }
 
+// Provenance and timing: what two equal runs may differ in.
+nlohmann::json WithoutTiming(nlohmann::json value) {
+  if (value.is_object()) {
+    for (const char* key : {"stage", "inputs", "wall_seconds", "frames_per_second", "real_time_factor"})
+      value.erase(key);
+    for (auto& [key, item] : value.items()) item = WithoutTiming(item);
+  } else if (value.is_array()) {
+    for (auto& item : value) item = WithoutTiming(item);
+  }
+  return value;
+}
+
+TEST(CliRun, ParallelSessionsWriteWhatASequentialRunWrites) {
+  testing::TempDir dir;
+  const std::filesystem::path one = dir.path() / "one", two = dir.path() / "two";
+  const std::string sessions = " data/sessions/clean data/sessions/noisy data/sessions/turning_base";
+  ASSERT_EQ(RunShell(kOctoarm + " run --quiet --jobs 1" + sessions + " --out " + one.string()).exit_code, 0);
+  ASSERT_EQ(RunShell(kOctoarm + " run --quiet --jobs 3" + sessions + " --out " + two.string()).exit_code, 0);
+  int compared = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(one)) {
+    const std::filesystem::path relative = std::filesystem::relative(entry.path(), one);
+    if (!entry.is_regular_file()) continue;
+    ASSERT_TRUE(std::filesystem::exists(two / relative)) << relative;
+    if (entry.path().extension() != ".json") continue;
+    const auto a = nlohmann::json::parse(std::ifstream(entry.path()));
+    const auto b = nlohmann::json::parse(std::ifstream(two / relative));
+    EXPECT_EQ(WithoutTiming(a), WithoutTiming(b)) << relative;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 12);  // tracking, reconstruction, simulation, comparison per session.
+  std::ifstream index_one(one / "index.html"), index_two(two / "index.html");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(index_one), {}),
+            std::string(std::istreambuf_iterator<char>(index_two), {}));
+}
+
 TEST(CliFit, RunFitsTheVideoAndReportsTheFit) {
   testing::TempDir dir;
   const std::string scenario = dir.Write("short.json", kShortPropagation);
