@@ -399,8 +399,8 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
     throw std::runtime_error(inputs.session.folder + ": the best fit's simulation diverged on a repeat");
   }
   const std::vector<io::InputRecord> records = {io::DescribeInput(reconstruction_file)};
-  io::WriteJsonOutput(out / "simulation.json", "simulation", SimulationBody(fitted, run.options, run.result),
-                      {io::DescribeInput(out / "scenario.json")});
+  WriteStageOutput(out / "simulation.json", "simulation", SimulationBody(fitted, run.options, run.result),
+                   {io::DescribeInput(out / "scenario.json")});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   FitFileInputs file;
   file.parameters = &parameters;

@@ -106,8 +106,8 @@ int Reproduce(const std::string& scenarios_dir, const std::string& out_dir) {
                        "the simulation diverged at t = " + FormatNumber(run.result.summary.diverged_at_s) + " s (" +
                            run.result.summary.divergence_reason + ")");
     }
-    io::WriteJsonOutput(out / name / "simulation.json", "simulation",
-                        SimulationBody(c.scenario, run.options, run.result), {io::DescribeInput(c.scenario_path)});
+    WriteStageOutput(out / name / "simulation.json", "simulation", SimulationBody(c.scenario, run.options, run.result),
+                     {io::DescribeInput(c.scenario_path)});
     c.trajectory = run.result.trajectory;
     log::Info("reproduce: {} simulated ({:.1f} s)", name, elapsed());
     cases.emplace(name, std::move(c));

@@ -82,7 +82,7 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
   progress.Finish();
   const tracking::TrackingSummary& summary = result.summary;
   const StageKey key = TrackingKey(inputs);
-  io::WriteJsonOutput(out / "tracking.json", "tracking", WithStageOptions(TrackingBody(result), key), key.inputs);
+  WriteStageOutput(out / "tracking.json", "tracking", WithStageOptions(TrackingBody(result), key), key.inputs);
   if (summary.ok_frames == 0) log::Warning("no frame of {} could be tracked", inputs.session.folder);
   return result.track;
 }
@@ -120,8 +120,8 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   }
 
   const StageKey key = ReconstructionKey(inputs, tracking_file, options);
-  io::WriteJsonOutput(out / "reconstruction.json", "reconstruction", WithStageOptions(ReconstructionBody(result), key),
-                      key.inputs);
+  WriteStageOutput(out / "reconstruction.json", "reconstruction", WithStageOptions(ReconstructionBody(result), key),
+                   key.inputs);
 }
 
 fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, bool quiet, Reuse reuse) {
@@ -170,8 +170,8 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     ReportDivergence(run.result.summary, "nothing was compared");
     throw std::runtime_error(*session.simulation + ": the simulation diverged");
   }
-  io::WriteJsonOutput(file, "simulation", WithStageOptions(SimulationBody(scenario, run.options, run.result), key),
-                      key.inputs);
+  WriteStageOutput(file, "simulation", WithStageOptions(SimulationBody(scenario, run.options, run.result), key),
+                   key.inputs);
   return file;
 }
 

@@ -29,8 +29,8 @@ int SimulateMain(int argc, char** argv) {
     const SimulationRun run = RunSimulation(scenario, common.quiet);
     if (run.result.summary.diverged) return ReportDivergence(run.result.summary, "no simulation.json was written");
     const auto out = std::filesystem::path(common.out) / "simulation.json";
-    io::WriteJsonOutput(out, "simulation", SimulationBody(scenario, run.options, run.result),
-                        {io::DescribeInput(scenario_path)});
+    WriteStageOutput(out, "simulation", SimulationBody(scenario, run.options, run.result),
+                     {io::DescribeInput(scenario_path)});
     std::printf("%s\n", out.string().c_str());
     return kExitSuccess;
   });

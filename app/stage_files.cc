@@ -6,6 +6,7 @@
 
 #include "core/io/scenario_io.h"
 #include "core/io/stage_io.h"
+#include "core/io/tables.h"
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
 
@@ -394,6 +395,12 @@ nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::Equil
     body["closed_form_max_error"] = solution.closed_form->max_error_rad;
   }
   return body;
+}
+
+void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
+                      const std::vector<io::InputRecord>& inputs) {
+  io::WriteTables(path, body);
+  io::WriteJsonOutput(path, kind, std::move(body), inputs);
 }
 
 }  // namespace octoarm::app

@@ -3,12 +3,14 @@
 // docs/formats.md): the one place where the stages' results become file
 // fields. An undefined value is written as null.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "compare/compare.h"
 #include "compare/fit.h"
+#include "core/io/output_writer.h"
 #include "core/scenario.h"
 #include "reconstruction/reconstruction.h"
 #include "simulation/equilibrium.h"
@@ -49,6 +51,10 @@ nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const si
 // those a command line can change.
 nlohmann::json ReconstructionOptionsJson(const reconstruction::ReconstructionOptions& options);
 nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options);
+// Writes a stage's JSON output (io::WriteJsonOutput) after the tables of
+// io/tables.h beside it, so a file that reads as current has its tables.
+void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
+                      const std::vector<io::InputRecord>& inputs);
 // equilibrium.json.
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);
 

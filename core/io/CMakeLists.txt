@@ -12,6 +12,7 @@ octoarm_add_library(NAME io
     trajectory_io.cc
     tracking_io.cc
     stage_io.cc
+    tables.cc
   PUBLIC_LINK_LIBS octoarm::core octoarm::analysis nlohmann_json::nlohmann_json
   PRIVATE_LINK_LIBS OpenSSL::Crypto)
 
@@ -20,3 +21,4 @@ octoarm_add_test(NAME core/io/session_io_test SRCS session_io_test.cc LINK_LIBS 
 octoarm_add_test(NAME core/io/output_writer_test SRCS output_writer_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/tracking_io_test SRCS tracking_io_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/trajectory_io_test SRCS trajectory_io_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/tables_test SRCS tables_test.cc LINK_LIBS octoarm::io)

@@ -1,0 +1,25 @@
+#pragma once
+// Long-format CSV tables beside a stage's JSON output, one observation per
+// row, for tools that read a table in one line (pandas.read_csv, R's
+// read.csv): docs/formats.md, "Tables".
+//
+//   simulation.json, reconstruction.json ->
+//     <stem>_bend.csv        t, s, x, y, s_peak, kappa, segment, main, the bend speeds
+//     <stem>_kappa.csv       [frame,] t, s, kappa
+//     <stem>_centerline.csv  [frame,] t, s, x, y, theta[, u]
+//   tracking.json ->
+//     tracking_centerline.csv  frame, t, ok, point, x_px, y_px, x, y
+//     tracking_marks.csv       frame, t, marker, x_px, y_px, x, y, likelihood
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace octoarm::io {
+
+// The tables of the output `body` (the JSON written to `json_path`, before
+// its common fields) that it has data for, written atomically beside
+// `json_path`; returns their paths. Undefined values are empty cells.
+std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body);
+
+}  // namespace octoarm::io

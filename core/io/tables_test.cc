@@ -1,0 +1,81 @@
+// The long-format tables written beside JSON outputs, from hand-made bodies.
+#include "core/io/tables.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "tests/testing/temp_dir.h"
+
+namespace octoarm::io {
+namespace {
+
+std::string Read(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(Tables, ArmAndBendTablesHaveOneRowPerNodeAndPerBendSample) {
+  testing::TempDir dir;
+  const nlohmann::json body = {{"s", {0.0, 0.1}},
+                               {"frames",
+                                {{{"t", 0.0},
+                                  {"x", {0.0, 0.1}},
+                                  {"y", {0.0, 0.0}},
+                                  {"theta", {0.0, 0.0}},
+                                  {"kappa", {1.5, 0.0}},
+                                  {"u", {-2.0, 0.0}}},
+                                 {{"t", 0.5},
+                                  {"x", {0.0, 0.09}},
+                                  {"y", {0.0, 0.02}},
+                                  {"theta", {0.1, 0.3}},
+                                  {"kappa", {2.0, 0.0}},
+                                  {"u", {-1.0, 0.0}}}}},
+                               {"bend",
+                                {{"t", {0.0, 0.5}},
+                                 {"s", {0.05, 0.06}},
+                                 {"x", {0.05, 0.055}},
+                                 {"y", {0.0, 0.01}},
+                                 {"s_peak", {0.05, 0.06}},
+                                 {"kappa", {1.5, 2.0}},
+                                 {"segment", {0, 1}},
+                                 {"main_segment", 1},
+                                 {"speed", {0.25, nullptr}}}}};
+  const auto written = WriteTables(dir.path() / "simulation.json", body);
+  ASSERT_EQ(written.size(), 3u);
+  EXPECT_EQ(Read(dir.path() / "simulation_bend.csv"),
+            "t,s,x,y,s_peak,kappa,segment,main,speed\n"
+            "0,0.05,0.05,0,0.05,1.5,0,0,0.25\n"
+            "0.5,0.06,0.055,0.01,0.06,2,1,1,\n");
+  EXPECT_EQ(Read(dir.path() / "simulation_kappa.csv"), "t,s,kappa\n0,0,1.5\n0,0.1,0\n0.5,0,2\n0.5,0.1,0\n");
+  EXPECT_EQ(Read(dir.path() / "simulation_centerline.csv"),
+            "t,s,x,y,theta,u\n0,0,0,0,0,-2\n0,0.1,0.1,0,0,0\n0.5,0,0,0,0.1,-1\n0.5,0.1,0.09,0.02,0.3,0\n");
+}
+
+TEST(Tables, TrackingTablesHoldCenterlinePointsAndMarks) {
+  testing::TempDir dir;
+  const nlohmann::json body = {{"fps", 30.0},
+                               {"frames",
+                                {{{"index", 4},
+                                  {"t", 0.125},
+                                  {"ok", true},
+                                  {"centerline_px", {{10.0, 20.0}, {12.5, 21.0}}},
+                                  {"centerline", {{0.0, 0.0}, {0.00125, 0.0005}}},
+                                  {"markers_px", {{{"marker", 0}, {"x", 11.0}, {"y", 20.5}, {"likelihood", 0.9}}}},
+                                  {"markers", {{{"marker", 0}, {"x", 0.0005}, {"y", 0.00025}, {"likelihood", 0.9}}}}},
+                                 {{"index", 5}, {"t", 0.15}, {"ok", false}, {"reason", "no arm"}}}}};
+  WriteTables(dir.path() / "tracking.json", body);
+  EXPECT_EQ(Read(dir.path() / "tracking_centerline.csv"),
+            "frame,t,ok,point,x_px,y_px,x,y\n4,0.125,1,0,10,20,0,0\n4,0.125,1,1,12.5,21,0.00125,5e-04\n");
+  EXPECT_EQ(Read(dir.path() / "tracking_marks.csv"),
+            "frame,t,marker,x_px,y_px,x,y,likelihood\n4,0.125,0,11,20.5,5e-04,0.00025,0.9\n");
+}
+
+TEST(Tables, OutputsWithoutFramesHaveNone) {
+  testing::TempDir dir;
+  EXPECT_TRUE(WriteTables(dir.path() / "comparison.json", {{"metrics", {{"correlation", 0.9}}}}).empty());
+}
+
+}  // namespace
+}  // namespace octoarm::io
