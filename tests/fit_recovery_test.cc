@@ -18,8 +18,10 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "tests/testing/golden.h"
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
 
@@ -54,7 +56,18 @@ nlohmann::json Fit(const std::string& session, const std::string& out, const std
   return file.good() ? nlohmann::json::parse(file) : nlohmann::json::object();
 }
 
-void ExpectRecovered(const nlohmann::json& fit, double mu_tilde, double target_x, double target_y) {
+// The fitted values' errors against those that rendered the session, held
+// to tests/golden/fit_<golden>.json.
+void ExpectNoWorseThanGolden(const std::string& golden, double mu_error, std::optional<double> target_error_m) {
+  std::vector<testing::GoldenFigure> figures = {
+      {"mu_tilde_relative_error", mu_error, true, std::max(0.2 * mu_error, 0.005)}};
+  if (target_error_m)
+    figures.push_back({"target_error_m", *target_error_m, true, std::max(0.2 * *target_error_m, 5e-4)});
+  testing::CheckGolden("fit_" + golden, figures);
+}
+
+void ExpectRecovered(const std::string& golden, const nlohmann::json& fit, double mu_tilde, double target_x,
+                     double target_y) {
   const double mu = fit.at("best").at("control.mu_tilde").get<double>();
   const std::vector<double> target = fit.at("best").at("target.position").get<std::vector<double>>();
   const nlohmann::json& interval = fit.at("uncertainty").at("interval_2sigma");
@@ -62,6 +75,7 @@ void ExpectRecovered(const nlohmann::json& fit, double mu_tilde, double target_x
               target[0], target[1], target_x, target_y, interval.dump().c_str());
   EXPECT_NEAR(mu, mu_tilde, 0.1 * mu_tilde);
   EXPECT_LT(std::hypot(target[0] - target_x, target[1] - target_y), 0.01);
+  ExpectNoWorseThanGolden(golden, std::abs(mu / mu_tilde - 1), std::hypot(target[0] - target_x, target[1] - target_y));
   const auto mu_interval = interval.at("control.mu_tilde").get<std::vector<double>>();
   EXPECT_LE(mu_interval[0], mu_tilde);
   EXPECT_GE(mu_interval[1], mu_tilde);
@@ -89,6 +103,7 @@ void ExpectGainOfMovingBaseSample(const std::string& name) {
   EXPECT_NEAR(mu, 40, 4);
   EXPECT_LE(interval[0], 40);
   EXPECT_GE(interval[1], 40);
+  ExpectNoWorseThanGolden(name, std::abs(mu / 40 - 1), std::nullopt);
 }
 
 TEST(FitRecovery, ATurningBaseIsPrescribed) { ExpectGainOfMovingBaseSample("turning_base"); }
@@ -97,14 +112,15 @@ TEST(FitRecovery, AMovingBaseIsPrescribed) { ExpectGainOfMovingBaseSample("movin
 
 TEST(FitRecovery, ALowGainAndATargetInReach) {
   const testing::TempDir dir;
-  ExpectRecovered(Fit("data/sessions/reaching", (dir.path() / "fit").string(), "[[0,0],[0.3,0.3]]"), 15, 0.12, 0.06);
+  ExpectRecovered("reaching", Fit("data/sessions/reaching", (dir.path() / "fit").string(), "[[0,0],[0.3,0.3]]"), 15,
+                  0.12, 0.06);
 }
 
 TEST(FitRecovery, AGainNearTheStabilityLimit) {
   const testing::TempDir dir;
   const std::string session = (dir.path() / "session").string();
   Synthesize(session, 40, "[0.1,0.08]", 17);
-  ExpectRecovered(Fit(session, (dir.path() / "fit").string(), "[[0,0],[0.3,0.3]]"), 40, 0.10, 0.08);
+  ExpectRecovered("synthesized_mu40", Fit(session, (dir.path() / "fit").string(), "[[0,0],[0.3,0.3]]"), 40, 0.10, 0.08);
 }
 
 TEST(FitRecovery, ATargetOutOfReachLeavesItsDistanceOpen) {

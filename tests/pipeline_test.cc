@@ -45,6 +45,7 @@
 #include "core/session.h"
 #include "core/statistics.h"
 #include "reconstruction/reconstruction.h"
+#include "tests/testing/golden.h"
 #include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 
@@ -409,9 +410,30 @@ void ExpectVideoSideAccuracy(const Figures& a) {
   EXPECT_LE(a.peak_speed_error, 0.10);
 }
 
+// The figures held to tests/golden/<golden>.json, each with a tolerance of
+// about a tenth of its value (at least the floor a figure's noise needs).
+void ExpectNoWorseThanGolden(const std::string& golden, const Figures& a) {
+  auto tolerance = [](double value, double floor) { return std::max(0.1 * std::abs(value), floor); };
+  const double kappa_fraction = a.kappa_rmse / a.peak_abs_kappa;
+  testing::CheckGolden(
+      golden,
+      {{"ok_frame_fraction", static_cast<double>(a.ok_frames) / a.frames, false, 0.0},
+       {"tracked_mean_px", a.tracked_mean_px, true, tolerance(a.tracked_mean_px, 0.02)},
+       {"kappa_rmse_fraction", kappa_fraction, true, tolerance(kappa_fraction, 0.002)},
+       {"bend_point_median_error_m", a.bend_point_median_error_m, true, tolerance(a.bend_point_median_error_m, 2e-4)},
+       {"bend_point_max_error_m", a.bend_point_max_error_m, true, tolerance(a.bend_point_max_error_m, 2e-4)},
+       {"bend_point_missing", static_cast<double>(a.bend_point_missing), true, 1.0},
+       {"centerline_mean_m", a.centerline_mean_m, true, tolerance(a.centerline_mean_m, 2e-5)},
+       {"centerline_max_m", a.centerline_max_m, true, tolerance(a.centerline_max_m, 5e-5)},
+       {"speed_r", a.speed_r, false, std::max(0.1 * (1 - a.speed_r), 0.002)},
+       {"peak_speed_error", a.peak_speed_error, true, tolerance(a.peak_speed_error, 0.005)}});
+}
+
 Figures MeasureSample(const std::string& name, double true_centerline_noise_m = -1,
                       MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
-  return Measure(name, "data/sessions/" + name, true_centerline_noise_m, speed);
+  const Figures a = Measure(name, "data/sessions/" + name, true_centerline_noise_m, speed);
+  ExpectNoWorseThanGolden(true_centerline_noise_m >= 0 ? name + "_true_centerline" : name, a);
+  return a;
 }
 
 TEST(Pipeline, CleanSession) { ExpectVideoSideAccuracy(MeasureSample("clean")); }
@@ -439,7 +461,7 @@ BaseMotionExtent TrueBaseMotion(const std::string& folder) {
   const nlohmann::json truth = testing::LoadTruth(folder);
   BaseMotionExtent extent;
   double first_angle = NAN;
-  Eigen::Vector2d first_base;
+  Eigen::Vector2d first_base = Eigen::Vector2d::Zero();
   for (const auto& f : truth.at("frames")) {
     const std::vector<double> x = f.at("x"), y = f.at("y");
     const double angle = std::atan2(y[1] - y[0], x[1] - x[0]);
