@@ -41,8 +41,9 @@ struct Problem {
   const InitialState* prescribed = nullptr;
 
   // sin(alpha) of eq. (5) (finite target) or eq. (13) (target at infinity).
-  double SinAlpha(const State& q) const {
-    const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
+  double SinAlpha(const State& q) const { return SinAlpha(q, std::cos(q.theta_rad), std::sin(q.theta_rad)); }
+  // The same with the tangent's cos and sin given.
+  double SinAlpha(const State& q, double c, double s) const {
     if (slope) return (*slope * c - s) / std::sqrt(1.0 + *slope * *slope);
     const double rx = target_m->x() - q.x_m, ry = target_m->y() - q.y_m;
     const double rho = std::hypot(rx, ry);
@@ -62,20 +63,23 @@ struct Problem {
   // Eq. (10): kappa = mu/EI sin(alpha), mu = mu_tilde EI chi (eq. 7). For the
   // sharp indicator chi is evaluated at s_chi (a point inside the current RK4
   // step, which never straddles s_bar) so its jump is taken one-sidedly.
+  // EI cancels in mu / EI = mu_tilde chi, so the taper never enters the shape.
   double Kappa(double s_m, double s_chi_m, const State& q, double s_bar_m) const {
+    return Kappa(s_m, s_chi_m, q, s_bar_m, std::cos(q.theta_rad), std::sin(q.theta_rad));
+  }
+  double Kappa(double s_m, double s_chi_m, const State& q, double s_bar_m, double c, double s) const {
     if (prescribed) return prescribed->CurvatureAt(s_m);
     if (!active) return 0.0;
     // The dynamics' indicator (control.h). The sharp step is taken at s_chi,
     // never equal to s_bar, so its value 1/2 at the jump never enters.
     const double chi = SmoothIndicator(width_m > 0.0 ? s_m : s_chi_m, s_bar_m, width_m);
     if (chi == 0.0) return 0.0;
-    const double ei = rod->BendingStiffnessAt(s_m);
-    const double mu = mu_tilde_per_m * ei * chi;
-    return mu / ei * SinAlpha(q);
+    return mu_tilde_per_m * chi * SinAlpha(q, c, s);
   }
 
   State Rhs(double s_m, double s_chi_m, const State& q, double s_bar_m) const {
-    return {std::cos(q.theta_rad), std::sin(q.theta_rad), Kappa(s_m, s_chi_m, q, s_bar_m)};
+    const double c = std::cos(q.theta_rad), s = std::sin(q.theta_rad);
+    return {c, s, Kappa(s_m, s_chi_m, q, s_bar_m, c, s)};
   }
 };
 
@@ -99,17 +103,29 @@ State Rk4Step(const Problem& p, double s_m, double h_m, const State& q, double s
 // curvature just right of each sample (for the Hermite refinement of the
 // argmin) and just left of it (for output), and the state at s_bar.
 struct Shot {
+  const Problem* problem = nullptr;
+  double s_bar_m = 0.0;
   std::vector<double> s_m;
   std::vector<State> q;
-  std::vector<double> kappa_right_per_m, kappa_left_per_m;
   std::vector<size_t> grid_index;  // sample index of the uniform grid point j
   State at_s_bar;
+
+  // The curvature at sample i, the sharp indicator taken inside the interval
+  // to its right or to its left (computed when asked: few samples need it).
+  double KappaRight(size_t i) const {
+    return problem->Kappa(s_m[i], i + 1 < s_m.size() ? 0.5 * (s_m[i] + s_m[i + 1]) : s_m[i], q[i], s_bar_m);
+  }
+  double KappaLeft(size_t i) const {
+    return problem->Kappa(s_m[i], i > 0 ? 0.5 * (s_m[i] + s_m[i - 1]) : s_m[i], q[i], s_bar_m);
+  }
 };
 
 // Shoots from the base (r(0) = 0, theta(0) = base angle) over [0, L] with
 // `steps` uniform RK4 steps plus the break point s_bar.
 Shot Shoot(const Problem& p, int steps, double s_bar_m) {
   Shot shot;
+  shot.problem = &p;
+  shot.s_bar_m = s_bar_m;
   shot.s_m.reserve(steps + 2);
   shot.q.reserve(steps + 2);
   const double h = p.length_m / steps;
@@ -139,17 +155,6 @@ Shot Shoot(const Problem& p, int steps, double s_bar_m) {
     shot.grid_index.push_back(shot.s_m.size() - 1);
     if (std::abs(s - s_bar_m) <= snap) shot.at_s_bar = q;
   }
-  const size_t n = shot.s_m.size();
-  shot.kappa_right_per_m.resize(n);
-  shot.kappa_left_per_m.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double si = shot.s_m[i];
-    // One-sided indicator points for the sharp case: inside the neighbouring intervals.
-    const double right = i + 1 < n ? 0.5 * (si + shot.s_m[i + 1]) : si;
-    const double left = i > 0 ? 0.5 * (si + shot.s_m[i - 1]) : si;
-    shot.kappa_right_per_m[i] = p.Kappa(si, right, shot.q[i], s_bar_m);
-    shot.kappa_left_per_m[i] = p.Kappa(si, left, shot.q[i], s_bar_m);
-  }
   return shot;
 }
 
@@ -177,7 +182,7 @@ double ClosestArcLengthOnShot(const Shot& shot, const Eigen::Vector2d& target) {
     }
   }
   auto h_at = [&](size_t i, bool right_side, double* h, double* dh) {
-    HAndSlope(target, shot.q[i], right_side ? shot.kappa_right_per_m[i] : shot.kappa_left_per_m[i], h, dh);
+    HAndSlope(target, shot.q[i], right_side ? shot.KappaRight(i) : shot.KappaLeft(i), h, dh);
   };
   // Root of the Hermite cubic of h on [i, i+1], given h(i) > 0 >= h(i+1).
   auto refine = [&](size_t i) {
@@ -261,7 +266,15 @@ SBarSolution SolveActiveSBar(const Problem& p, const InitialState& initial, int 
                              const EquilibriumOptions& options) {
   // g(s_bar) = argmin_s rho(s; s_bar) - s_bar.
   auto residual = [&](double s_bar) { return ClosestArcLengthOnShot(Shoot(p, steps, s_bar), *p.target_m) - s_bar; };
-  const SBarScan scan = ScanSelfConsistentSBar(residual, p.length_m, options.scan_points, options.tolerance_m);
+  // The scan only brackets the roots (their signs are checked on the full
+  // shots): a sixteenth of the steps, RK4's error 16^4 times larger, still
+  // far below the residual's size away from a root, at a sixteenth of the cost.
+  const int scan_steps = std::max(1, steps / 16);
+  auto scan_residual = [&](double s_bar) {
+    return ClosestArcLengthOnShot(Shoot(p, scan_steps, s_bar), *p.target_m) - s_bar;
+  };
+  const SBarScan scan =
+      ScanSelfConsistentSBar(residual, p.length_m, options.scan_points, options.tolerance_m, scan_residual);
   SBarSolution out;
   for (const SBarRoot& r : scan.roots) out.roots_m.push_back(r.s_bar_m);
   std::ostringstream msg;
@@ -311,7 +324,7 @@ void SampleAtNodes(const Shot& shot, int k, int n_elements, EquilibriumSolution*
     sol->x_m.push_back(q.x_m);
     sol->y_m.push_back(q.y_m);
     sol->theta_rad.push_back(q.theta_rad);
-    sol->kappa_per_m.push_back(shot.kappa_left_per_m[fine]);
+    sol->kappa_per_m.push_back(shot.KappaLeft(fine));
   }
 }
 
@@ -350,14 +363,15 @@ void EquilibriumOptions::Check(const OptionsCheck& check) const {
 }
 
 SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
-                                double tolerance_m) {
+                                double tolerance_m, const std::function<double(double)>& scan_residual) {
+  const std::function<double(double)>& coarse = scan_residual ? scan_residual : residual;
   SBarScan scan;
   const int m = scan_points;
   scan.grid_m.resize(m);
   scan.residual_m.resize(m);
   for (int i = 0; i < m; ++i) {
     scan.grid_m[i] = (i + 1 == m) ? length_m : length_m * i / (m - 1);
-    scan.residual_m[i] = residual(scan.grid_m[i]);
+    scan.residual_m[i] = coarse(scan.grid_m[i]);
   }
   const std::vector<double>& grid = scan.grid_m;
   const std::vector<double>& g = scan.residual_m;
@@ -368,15 +382,46 @@ SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, d
     const bool last = i + 2 == m;
     if (last && g[i + 1] >= -continuity_m) break;  // handled as the tip root below
     if (!(g[i] > 0.0 && g[i + 1] <= 0.0)) continue;
+    // The bracket on the residual itself: a coarse scan's sign can differ
+    // from it within the coarse error of a grid point; the neighbouring cell
+    // then holds the crossing.
     double lo = grid[i], hi = grid[i + 1];
-    int it = 0;
+    double g_lo = scan_residual ? residual(lo) : g[i], g_hi = scan_residual ? residual(hi) : g[i + 1];
+    if (!(g_lo > 0.0) && i > 0) lo = grid[i - 1], g_lo = residual(lo);
+    if (!(g_hi <= 0.0) && i + 2 < m) hi = grid[i + 2], g_hi = residual(hi);
+    if (!(g_lo > 0.0 && g_hi <= 0.0)) continue;
+    // Illinois regula falsi (superlinear where g is smooth), each step
+    // safeguarded by bisection when it does not shrink the bracket enough.
+    int it = 0, side = 0;
+    double root = 0.5 * (lo + hi);
     while (hi - lo > tolerance_m && it < 200) {
-      const double mid = 0.5 * (lo + hi);
-      const double gm = residual(mid);
+      const double width = hi - lo;
+      double x = (g_lo * hi - g_hi * lo) / (g_lo - g_hi);
+      if (!(x > lo && x < hi) || it % 4 == 3) x = 0.5 * (lo + hi);
+      const double gx = residual(x);
       ++it;
-      (gm > 0.0 ? lo : hi) = mid;
+      root = x;
+      if (gx > 0.0) {
+        lo = x, g_lo = gx;
+        if (side == 1) g_hi *= 0.5;
+        side = 1;
+      } else {
+        hi = x, g_hi = gx;
+        if (side == -1) g_lo *= 0.5;
+        side = -1;
+      }
+      if (gx == 0.0 || std::abs(gx) < 0.01 * tolerance_m) break;
+      if (hi - lo > 0.5 * width) {  // a slow side: bisect once
+        const double mid = 0.5 * (lo + hi);
+        const double gm = residual(mid);
+        ++it;
+        root = mid;
+        (gm > 0.0 ? lo : hi) = mid;
+        (gm > 0.0 ? g_lo : g_hi) = gm;
+        side = 0;
+      }
     }
-    const double root = 0.5 * (lo + hi);
+    if (hi - lo <= tolerance_m) root = 0.5 * (lo + hi);
     if (std::abs(residual(root)) <= continuity_m) scan.roots.push_back({root, it});
   }
   if (g[m - 1] >= -continuity_m) scan.roots.push_back({length_m, 0});  // out of reach: the tip is closest

@@ -124,13 +124,17 @@ struct SBarScan {
 // The roots of `residual` g(s_bar) = argmin_s rho(s; s_bar) - s_bar over
 // [0, L]: g is scanned at scan_points uniform points; roots are its downward
 // sign changes (g above 0 below the root, below 0 above it: the quasi-static
-// iteration s_bar <- argmin converges to them), bisected to tolerance_m and
+// iteration s_bar <- argmin converges to them), refined to tolerance_m
+// (regula falsi, Illinois, safeguarded by bisection) and
 // kept only where g is continuous (|g| <= max(1e-6, 1e3 tolerance_m) m at the
 // root; an argmin jump between two local minima is not a root); plus s_bar = 0
 // when the base is the closest point (g(0) <= that bound) and s_bar = L when
 // the tip is (g(L) >= -bound: out of reach, Prop. 1(ii)).
+// `scan_residual`, when set, is a cheaper approximation of `residual` used
+// for the scan alone (the brackets are checked, and the roots refined, on
+// `residual`).
 SBarScan ScanSelfConsistentSBar(const std::function<double(double)>& residual, double length_m, int scan_points,
-                                double tolerance_m);
+                                double tolerance_m, const std::function<double(double)>& scan_residual = {});
 
 // The root a dynamic run reaches from the closest point s0 of its initial
 // shape, where the residual is g0, by the same quasi-static argument: the

@@ -375,7 +375,7 @@ TEST(SolveEquilibrium, PassiveArmIsStraightMovingTargetAndObstaclesAreReported) 
 }
 
 // The root scan on residuals written out here: only downward sign changes
-// are roots, bisected to the tolerance; a jump is not a root; the base and
+// are roots, refined to the tolerance; a jump is not a root; the base and
 // the tip are roots when they are the closest point.
 TEST(ScanSelfConsistentSBar, FindsDownwardCrossingsAndTheEnds) {
   const double tol = 1e-10;
@@ -412,6 +412,34 @@ TEST(ScanSelfConsistentSBar, FindsDownwardCrossingsAndTheEnds) {
   scan = ScanSelfConsistentSBar([](double s) { return s < 0.1 ? 0.05 : -0.05; }, 0.2, 201, tol);
   EXPECT_TRUE(scan.roots.empty());
   EXPECT_EQ(scan.residual_m.front(), 0.05);
+}
+
+// A cheaper scan residual only brackets: a root whose coarse sign is wrong
+// at the grid point next to it (an error of 1e-9 m there) is found all the
+// same, on the residual itself, as are roots far from grid points, in few
+// evaluations of the residual.
+TEST(ScanSelfConsistentSBar, ACoarseScanFindsTheRootsOfTheResidual) {
+  const double tol = 1e-10, root = 0.1 + 5e-10;  // 0.1 m is a grid point of the 201-point scan.
+  int evaluations = 0;
+  auto residual = [&](double s) {
+    ++evaluations;
+    return root - s;
+  };
+  auto coarse = [&](double s) { return root - s - 1e-9; };  // says the root lies below 0.1 m.
+  SBarScan scan = ScanSelfConsistentSBar(residual, 0.2, 201, tol, coarse);
+  ASSERT_EQ(scan.roots.size(), 1u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, root, tol);
+  evaluations = 0;
+  auto curved = [&](double s) {
+    ++evaluations;
+    return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1);
+  };
+  scan = ScanSelfConsistentSBar(curved, 0.2, 201, tol,
+                                [](double s) { return 0.01 * std::cos(2.0 * std::numbers::pi * s / 0.1) + 1e-9; });
+  ASSERT_EQ(scan.roots.size(), 3u);
+  EXPECT_NEAR(scan.roots[0].s_bar_m, 0.025, tol);
+  EXPECT_NEAR(scan.roots[1].s_bar_m, 0.125, tol);
+  EXPECT_LT(evaluations, 30) << "two roots refined superlinearly, not by 24 bisections each";
 }
 
 TEST(ChooseReachedRoot, FirstRootTowardTheResidualsSignElseTheNearest) {
