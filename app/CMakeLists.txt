@@ -10,31 +10,50 @@ add_custom_command(OUTPUT ${paper_scenarios_cc}
   COMMENT "Embedding the paper's scenarios"
   VERBATIM)
 
-# The `octoarm` executable: the command table and one file per command.
-add_executable(octoarm
+# Two executables from one command table (main.cc). `octoarm` holds the
+# commands that need only the simulation (validate, simulate, equilibrium,
+# stability, pursuit, reproduce) and links neither OpenCV nor Ceres, so it
+# starts in milliseconds; it runs the video commands (synth, track,
+# reconstruct, compare, fit, run) by executing `octoarm-video` beside it,
+# which holds every command.
+set(octoarm_simulation_sources
   ${paper_scenarios_cc}
   main.cc
   cli.cc
-  compare_command.cc
   equilibrium_command.cc
-  fit_command.cc
-  fit_run.cc
   progress.cc
   pursuit_command.cc
   reproduce_command.cc
-  reconstruct_command.cc
-  run_command.cc
   scenario_file.cc
-  session_run.cc
-  stage_cache.cc
-  stage_files.cc
   simulate_command.cc
   simulation_run.cc
   stability_command.cc
+  stage_files.cc
+  validate_command.cc)
+set(octoarm_video_sources
+  compare_command.cc
+  fit_command.cc
+  fit_run.cc
+  reconstruct_command.cc
+  run_command.cc
+  session_run.cc
+  stage_cache.cc
   synth_command.cc
   track_command.cc
-  validate_command.cc)
-target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare
-  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11 fmt::fmt)
-# SPEC.md: the binary is build/octoarm.
-set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  video_files.cc)
+
+add_executable(octoarm ${octoarm_simulation_sources})
+target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::compare octoarm::synth octoarm::io
+  octoarm::analysis octoarm::log octoarm::core CLI11::CLI11 fmt::fmt)
+# Libraries the simulation commands never call are not loaded at start-up.
+target_link_options(octoarm PRIVATE -Wl,--as-needed)
+
+add_executable(octoarm-video ${octoarm_simulation_sources} ${octoarm_video_sources})
+target_compile_definitions(octoarm-video PRIVATE OCTOARM_VIDEO_COMMANDS=1)
+target_link_libraries(octoarm-video PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction
+  octoarm::compare octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11
+  fmt::fmt)
+# SPEC.md: the binary is build/octoarm; octoarm-video sits beside it.
+set_target_properties(octoarm octoarm-video PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# `octoarm` is not complete without the executable it hands video commands to.
+add_dependencies(octoarm octoarm-video)

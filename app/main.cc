@@ -1,10 +1,18 @@
-// `octoarm <command> ...`: one binary, git-style subcommands (SPEC.md).
+// `octoarm <command> ...`: git-style subcommands (SPEC.md). Built twice
+// (app/CMakeLists.txt): `octoarm` runs the simulation commands itself and
+// hands the video commands to `octoarm-video` beside it, which runs them all.
 
-#include <glog/logging.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
+
+#ifdef OCTOARM_VIDEO_COMMANDS
+#include <glog/logging.h>
+#endif
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -15,8 +23,14 @@ namespace {
 struct Command {
   const char* name;
   const char* summary;
-  int (*run)(int argc, char** argv);
+  int (*run)(int argc, char** argv);  // null: a video command, run by octoarm-video.
 };
+
+#ifdef OCTOARM_VIDEO_COMMANDS
+#define OCTOARM_VIDEO(main) main
+#else
+#define OCTOARM_VIDEO(main) nullptr
+#endif
 
 // The command table: name, one line for --help, entry point.
 constexpr Command kCommands[] = {
@@ -30,16 +44,18 @@ constexpr Command kCommands[] = {
      octoarm::app::StabilityMain},
     {"reproduce", "every simulated figure of the paper, the sweeps and the stability map on one page",
      octoarm::app::ReproduceMain},
-    {"synth", "simulate a scenario and render it into a session folder with truth.json", octoarm::app::SynthMain},
+    {"synth", "simulate a scenario and render it into a session folder with truth.json",
+     OCTOARM_VIDEO(octoarm::app::SynthMain)},
     {"track", "track the arm's centerline in every frame of a session (tracking.json, overlay.mp4)",
-     octoarm::app::TrackMain},
+     OCTOARM_VIDEO(octoarm::app::TrackMain)},
     {"reconstruct", "smooth arm, curvature, bend point and speed of a session (reconstruction.json)",
-     octoarm::app::ReconstructMain},
+     OCTOARM_VIDEO(octoarm::app::ReconstructMain)},
     {"compare", "video against simulation: bend-speed profiles, metrics (comparison.json, report.html)",
-     octoarm::app::CompareMain},
+     OCTOARM_VIDEO(octoarm::app::CompareMain)},
     {"fit", "the scenario fields that make the simulated arm move like the video's (fit.json, report.html)",
-     octoarm::app::FitMain},
-    {"run", "every stage on one or more sessions, with index.html over all of them", octoarm::app::RunMain},
+     OCTOARM_VIDEO(octoarm::app::FitMain)},
+    {"run", "every stage on one or more sessions, with index.html over all of them",
+     OCTOARM_VIDEO(octoarm::app::RunMain)},
     {"validate", "check a scenario file or a session folder and print the resolved values", octoarm::app::ValidateMain},
 };
 
@@ -56,13 +72,27 @@ void PrintUsage(std::FILE* stream) {
                "Example:\n  octoarm run data/sessions --out runs/all\n");
 }
 
+// Replaces this process with octoarm-video (beside this executable) on the
+// same arguments; returns only when that fails.
+int RunVideoCommand(char** argv) {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::filesystem::path video = (error ? std::filesystem::path(argv[0]) : self).parent_path() / "octoarm-video";
+  execv(video.c_str(), argv);
+  std::fprintf(stderr, "error: octoarm %s runs %s, which cannot be started (%s); build it beside octoarm\n", argv[1],
+               video.c_str(), std::strerror(errno));
+  return octoarm::app::kExitFailure;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef OCTOARM_VIDEO_COMMANDS
   // Ceres (reconstruction, fit) logs through glog; what it would report (a
   // search stopped by a failed simulation) the stages record themselves.
   google::InitGoogleLogging(argv[0]);
   FLAGS_minloglevel = google::GLOG_FATAL;
+#endif
   if (argc < 2) {
     PrintUsage(stderr);
     return octoarm::app::kExitUsage;
@@ -77,7 +107,7 @@ int main(int argc, char** argv) {
     return octoarm::app::kExitSuccess;
   }
   for (const Command& command : kCommands) {
-    if (name == command.name) return command.run(argc - 1, argv + 1);
+    if (name == command.name) return command.run ? command.run(argc - 1, argv + 1) : RunVideoCommand(argv);
   }
   std::fprintf(stderr, "error: unknown command '%s' (octoarm --help lists the commands)\n", name.c_str());
   return octoarm::app::kExitUsage;

@@ -11,7 +11,6 @@
 #include "core/io/trajectory_io.h"
 
 namespace octoarm::app {
-namespace {
 
 // An unset value is "not defined" inside the stage; files say it with null.
 nlohmann::json NumberOrNull(std::optional<double> value) {
@@ -24,9 +23,7 @@ nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values) {
   return out;
 }
 
-const char* SourceName(reconstruction::WeightSource source) {
-  return source == reconstruction::WeightSource::kUser ? "user" : "data";
-}
+namespace {
 
 nlohmann::json SummaryToJson(const Scenario& scenario, const simulation::SimulationResult& result) {
   const simulation::SimulationSummary& summary = result.summary;
@@ -58,140 +55,7 @@ nlohmann::json SolverToJson(const simulation::SimulationOptions& options) {
           {"max_newton_iterations", options.max_newton_iterations}};
 }
 
-nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
-  return {{"t", p.t_s},
-          {"speed_filtered", p.speed_filtered_m_per_s},
-          {"t_norm", p.t_norm},
-          {"speed_norm", p.speed_norm},
-          {"peak_speed", p.peak_speed_m_per_s},
-          {"peak_time", p.peak_time_s},
-          {"onset", p.onset_s},
-          {"duration", p.duration_s},
-          {"bell_fit",
-           {{"peak", p.bell_fit.peak_m_per_s},
-            {"center", p.bell_fit.center_s},
-            {"width", p.bell_fit.width_s},
-            {"r2", p.bell_fit.r2},
-            {"bell", p.bell_fit.bell}}}};
-}
-
 }  // namespace
-
-nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
-  const tracking::TrackingSummary& summary = result.summary;
-  nlohmann::json body = io::TrackToJson(result.track);
-  nlohmann::json reasons = nlohmann::json::object();
-  for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
-  nlohmann::json base_sources = nlohmann::json::object();
-  for (const auto& [source, count] : summary.base_sources) base_sources[source] = count;
-  body["summary"] = {{"frames", summary.frames},
-                     {"ok_frames", summary.ok_frames},
-                     {"reasons", reasons},
-                     {"decode_errors", summary.decode_errors},
-                     {"tips_cut", summary.tips_cut},
-                     {"video_kind", summary.video_kind},
-                     {"background", summary.background},
-                     {"mean_threshold", summary.mean_threshold},
-                     {"base_direction_px", {summary.base_direction_px.x(), summary.base_direction_px.y()}},
-                     {"base_direction_source", summary.base_direction_source},
-                     {"base_moves", summary.base_moves},
-                     {"base_sources", base_sources},
-                     {"passes", summary.passes},
-                     {"wall_seconds", summary.wall_seconds},
-                     {"frames_per_second", summary.frames_per_second}};
-  body["stage"] = io::StageToJson({"track",
-                                   summary.ok_frames > 0,
-                                   summary.BriefReport(),
-                                   summary.wall_seconds,
-                                   {{"frames", summary.frames},
-                                    {"frames ok", summary.ok_frames},
-                                    {"frames per second", summary.frames_per_second}}});
-  return body;
-}
-
-nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& result) {
-  const reconstruction::ReconstructionSummary& summary = result.summary;
-  nlohmann::json body = io::TrajectoryToJson(result.arm);
-  for (std::size_t k = 0; k < result.arm.frames.size(); ++k) {
-    nlohmann::json& frame = body["frames"][k];
-    frame["index"] = result.frame_index[k];
-    frame["bridged"] = static_cast<bool>(result.bridged[k]);
-    frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
-  }
-  body["bend"] = io::BendToJson(result.bend);
-  body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
-                     {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
-                     {"chi_u", NumberOrNull(summary.chi_u_n_m4)},
-                     {"chi_r_source", SourceName(summary.chi_r_source)},
-                     {"chi_c_source", SourceName(summary.chi_c_source)},
-                     {"chi_u_source", SourceName(summary.chi_u_source)},
-                     {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
-                     {"mark_noise", NumberOrNull(summary.mark_noise_m)},
-                     {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
-                     {"weight_rule", summary.weight_rule},
-                     {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
-                     {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
-                     {"frames_fitted", summary.frames_fitted},
-                     {"frames_bridged", summary.frames_bridged},
-                     {"frames_skipped", summary.frames_skipped},
-                     {"frames_unconverged", summary.frames_unconverged},
-                     {"wall_seconds", summary.wall_seconds}};
-  StageSummary stage{"reconstruct",
-                     true,
-                     summary.BriefReport(),
-                     summary.wall_seconds,
-                     {{"frames fitted", summary.frames_fitted}, {"frames bridged", summary.frames_bridged}}};
-  // The weights are unset when no frame could be fitted: left out of the table then.
-  for (const auto& [name, value] :
-       {std::pair{"chi_r [N/m]", summary.chi_r_n_per_m}, std::pair{"chi_c [N/m]", summary.chi_c_n_per_m},
-        std::pair{"chi_u [N m^4]", summary.chi_u_n_m4}}) {
-    if (value) stage.figures.emplace_back(name, *value);
-  }
-  body["stage"] = io::StageToJson(stage);
-  return body;
-}
-
-namespace {
-
-const char* QuantityName(compare::BendSpeed quantity) {
-  return quantity == compare::BendSpeed::kMaterial ? "material_speed_at_bend" : "bend_point_speed";
-}
-const char* FrameName(compare::SpeedFrame frame) {
-  return frame == compare::SpeedFrame::kBaseRelative ? "base_relative" : "lab";
-}
-nlohmann::json Optional(const std::optional<double>& value) {
-  return value ? nlohmann::json(*value) : nlohmann::json();
-}
-
-}  // namespace
-
-nlohmann::json ReconstructionOptionsJson(const reconstruction::ReconstructionOptions& options) {
-  return {{"elements", options.elements},
-          {"chi_r", Optional(options.chi_r_n_per_m)},
-          {"chi_c", Optional(options.chi_c_n_per_m)},
-          {"chi_u", Optional(options.chi_u_n_m4)},
-          {"temporal_smoothing", Optional(options.temporal_smoothing_s)}};
-}
-
-nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options) {
-  return {{"quantity", QuantityName(options.quantity)},
-          {"speed_frame", FrameName(options.frame)},
-          {"grid_points", options.grid_points},
-          {"onset_fraction", options.onset_fraction}};
-}
-
-nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
-  return {{"quantity", QuantityName(result.quantity)},
-          {"speed_frame", FrameName(result.frame)},
-          {"experiment", ProfileToJson(result.experiment)},
-          {"simulation", ProfileToJson(result.simulation)},
-          {"metrics",
-           {{"correlation", result.metrics.correlation},
-            {"nrmse", result.metrics.nrmse},
-            {"peak_time_shift", result.metrics.peak_time_shift},
-            {"peak_time_shift_s", result.metrics.peak_time_shift_s},
-            {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
-}
 
 nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const simulation::PursuitOptions& options) {
   auto path = [](const simulation::PlanePath& p) {
@@ -223,116 +87,6 @@ nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const si
            closer(analysis.classical_agreement.mean_distance_m, analysis.camouflage_agreement.mean_distance_m)},
           {"closer_by_frechet",
            closer(analysis.classical_agreement.frechet_distance_m, analysis.camouflage_agreement.frechet_distance_m)}};
-}
-
-nlohmann::json FitBody(const FitFileInputs& fit) {
-  const compare::FitResult& result = *fit.result;
-  const std::vector<compare::FitParameter>& parameters = *fit.parameters;
-  // A parameter's value: a number, or an array for a field of several;
-  // an infinite sigma (not determined) as null.
-  auto value = [&](std::size_t i, const Eigen::VectorXd& v) -> nlohmann::json {
-    auto number = [](double x) -> nlohmann::json { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-    if ((*fit.scalar)[i]) return number(v(0));
-    nlohmann::json array = nlohmann::json::array();
-    for (int c = 0; c < v.size(); ++c) array.push_back(number(v(c)));
-    return array;
-  };
-  auto keyed = [&](const std::vector<Eigen::VectorXd>& values) {
-    nlohmann::json object = nlohmann::json::object();
-    for (std::size_t i = 0; i < parameters.size(); ++i) object[parameters[i].name] = value(i, values[i]);
-    return object;
-  };
-  nlohmann::json described = nlohmann::json::array();
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    described.push_back({{"name", parameters[i].name},
-                         {"lower", value(i, parameters[i].lower)},
-                         {"upper", value(i, parameters[i].upper)},
-                         {"initial", value(i, parameters[i].initial)}});
-  }
-  nlohmann::json terms = nlohmann::json::object();
-  const double weights[] = {fit.weights.path, fit.weights.profile, fit.weights.kappa, fit.weights.centerline};
-  for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
-    if (weights[term] > 0) {
-      terms[compare::FitCost::TermName(term)] = {{"weight", weights[term]}, {"cost", result.term_costs[term]}};
-    }
-  }
-  nlohmann::json intervals = nlohmann::json::object(), identified = nlohmann::json::object();
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    intervals[parameters[i].name] = {value(i, result.interval_lower[i]), value(i, result.interval_upper[i])};
-    identified[parameters[i].name] = result.sigma[i].allFinite();
-  }
-  nlohmann::json covariance = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < result.covariance.rows(); ++r) {
-    covariance.push_back(std::vector<double>(result.covariance.cols()));
-    for (Eigen::Index c = 0; c < result.covariance.cols(); ++c) covariance.back()[c] = result.covariance(r, c);
-  }
-  nlohmann::json starts = nlohmann::json::array();
-  for (const compare::FitStart& start : result.starts) {
-    starts.push_back({{"initial", keyed(start.initial)},
-                      {"final", keyed(start.final)},
-                      {"cost", start.cost ? nlohmann::json(*start.cost) : nlohmann::json()},
-                      {"iterations", start.iterations},
-                      {"termination", start.termination}});
-  }
-  nlohmann::json profiles = nlohmann::json::array();
-  for (const compare::CostProfile& profile : result.profiles) {
-    nlohmann::json costs = nlohmann::json::array();
-    for (const std::optional<double>& c : profile.costs) costs.push_back(c ? nlohmann::json(*c) : nlohmann::json());
-    profiles.push_back({{"parameter", parameters[static_cast<std::size_t>(profile.parameter)].name},
-                        {"component", profile.component},
-                        {"values", profile.values},
-                        {"cost", costs}});
-  }
-  nlohmann::json evaluations = nlohmann::json::array();
-  int failed = 0;
-  for (const compare::FitEvaluation& e : result.evaluations) {
-    nlohmann::json row = {{"start", e.start},
-                          {"kind", e.kind},
-                          {"parameters", keyed(e.values)},
-                          {"cost", e.cost ? nlohmann::json(*e.cost) : nlohmann::json()}};
-    if (e.cost) {
-      for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
-        if (weights[term] > 0) row["terms"][compare::FitCost::TermName(term)] = e.term_costs[term];
-      }
-    } else {
-      row["failure"] = e.failure;
-      ++failed;
-    }
-    evaluations.push_back(row);
-  }
-  const compare::FitOptions& options = *fit.options;
-  const std::string brief = fmt::format("cost {:.4g} after {} simulations ({} failed), {} searches", result.cost,
-                                        result.evaluations.size(), failed, result.starts.size());
-  return {
-      {"parameters", described},
-      {"best", keyed(result.best)},
-      {"cost", result.cost},
-      {"cost_terms", terms},
-      {"uncertainty",
-       {{"method", "gauss_newton"},
-        {"description", compare::kFitUncertaintyMethod},
-        {"sigma", keyed(result.sigma)},
-        {"interval_2sigma", intervals},
-        {"identified", identified},
-        {"covariance", covariance},
-        {"effective_residuals", result.effective_residuals}}},
-      {"start", {{"video_time", fit.start_s}, {"rule", fit.start_rule}}},
-      {"options",
-       {{"starts", options.starts},
-        {"seed", options.seed},
-        {"max_iterations", options.max_iterations},
-        {"derivative_step", options.derivative_step},
-        {"profile_points", options.profile_points}}},
-      {"starts", starts},
-      {"profiles", profiles},
-      {"evaluations", evaluations},
-      {"summary", {{"evaluations", result.evaluations.size()}, {"failed", failed}, {"wall_seconds", fit.wall_seconds}}},
-      {"stage",
-       io::StageToJson({"fit",
-                        true,
-                        brief,
-                        fit.wall_seconds,
-                        {{"cost", result.cost}, {"simulations", static_cast<double>(result.evaluations.size())}}})}};
 }
 
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,

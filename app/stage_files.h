@@ -20,6 +20,11 @@
 
 namespace octoarm::app {
 
+// An unset value is "not defined" inside a stage; files say it with null.
+nlohmann::json NumberOrNull(std::optional<double> value);
+nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values);
+
+// The video side's (video_files.cc).
 // tracking.json: frames, summary, stage.
 nlohmann::json TrackingBody(const tracking::TrackingResult& result);
 // reconstruction.json: s, frames (with index, bridged, fit_rms), bend, summary, stage.

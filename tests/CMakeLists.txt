@@ -27,7 +27,7 @@ add_test(NAME layering/allows_a_stage_test_to_read_files
 
 octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::io)
 target_compile_definitions(tests_cli_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
-add_dependencies(tests_cli_test octoarm)
+add_dependencies(tests_cli_test octoarm octoarm-video)
 octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::io octoarm::log ${OpenCV_LIBS})
 # Tracking against rendered ground truth: the renderer is the tracker's oracle.
@@ -40,8 +40,8 @@ octoarm_add_test(NAME tests/still_frame_test SRCS still_frame_test.cc
 # `reproduce` end to end: every panel, its files, the figures' numbers (about 10 s).
 octoarm_add_test(NAME tests/reproduce_test SRCS reproduce_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
 target_compile_definitions(tests_reproduce_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
-add_dependencies(tests_reproduce_test octoarm)
+add_dependencies(tests_reproduce_test octoarm octoarm-video)
 # The fit recovers the gain and target a session was rendered with (about 2 minutes).
 octoarm_add_test(NAME tests/fit_recovery_test SRCS fit_recovery_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
 target_compile_definitions(tests_fit_recovery_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
-add_dependencies(tests_fit_recovery_test octoarm)
+add_dependencies(tests_fit_recovery_test octoarm octoarm-video)

@@ -29,6 +29,19 @@ TEST(Cli, HelpListsCommandsWithAnExample) {
   EXPECT_NE(result.output.find("Example:"), std::string::npos);
 }
 
+// The simulation commands start without loading the video stack or the
+// solver: `octoarm` links neither, and hands video commands to octoarm-video.
+TEST(Cli, TheSimulationBinaryLoadsNoVideoOrSolverLibrary) {
+  const auto libraries = RunShell("ldd " + kOctoarm);
+  ASSERT_EQ(libraries.exit_code, 0) << libraries.output;
+  for (const char* library : {"libopencv", "libceres", "libgdal", "libhdf5", "libglog"}) {
+    EXPECT_EQ(libraries.output.find(library), std::string::npos) << library << " in\n" << libraries.output;
+  }
+  const auto video = RunShell(kOctoarm + " track --help");
+  EXPECT_EQ(video.exit_code, 0);
+  EXPECT_NE(video.output.find("Usage: octoarm track"), std::string::npos) << video.output;
+}
+
 TEST(Cli, EverySubcommandHelpHasAnExampleAndTheGlobalOptions) {
   const auto list = RunShell(kOctoarm + " --help");
   std::size_t position = list.output.find("Commands:\n");

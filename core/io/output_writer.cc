@@ -132,7 +132,24 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
   }
 }
 
+namespace {
+
+bool AllFinite(const nlohmann::json& value) {
+  if (value.is_number_float()) return std::isfinite(value.get<double>());
+  if (value.is_structured()) {
+    for (const nlohmann::json& item : value) {
+      if (!AllFinite(item)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void CheckAllFinite(const nlohmann::json& value, const std::string& path) {
+  // Paths are built only on the way to a non-finite number: an output holds
+  // hundreds of thousands of numbers.
+  if (AllFinite(value)) return;
   if (value.is_number_float()) {
     if (!std::isfinite(value.get<double>())) {
       throw std::runtime_error("refusing to write a non-finite number at " + (path.empty() ? "<root>" : path));
