@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -161,8 +162,64 @@ void CheckAllFinite(const nlohmann::json& value, const std::string& path) {
   }
 }
 
+namespace {
+
+void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
+  switch (value.type()) {
+    case nlohmann::json::value_t::object: {
+      out += '{';
+      bool first = true;
+      for (const auto& [key, item] : value.items()) {
+        if (!first) out += ',';
+        first = false;
+        out += nlohmann::json(key).dump();
+        out += ':';
+        AppendJson(item, digits, out);
+      }
+      out += '}';
+      break;
+    }
+    case nlohmann::json::value_t::array: {
+      out += '[';
+      bool first = true;
+      for (const nlohmann::json& item : value) {
+        if (!first) out += ',';
+        first = false;
+        AppendJson(item, digits, out);
+      }
+      out += ']';
+      break;
+    }
+    case nlohmann::json::value_t::number_float: {
+      const double number = value.get<double>();
+      char text[32];
+      const auto result = digits > 0
+                              ? std::to_chars(text, text + sizeof text, number, std::chars_format::general, digits)
+                              : std::to_chars(text, text + sizeof text, number);
+      out.append(text, result.ptr);
+      // "1e-05" and "3" read back as numbers, but a float stays a float.
+      if (std::find_if(text, result.ptr, [](char c) { return c == '.' || c == 'e' || c == 'n' || c == 'i'; }) ==
+          result.ptr) {
+        out += ".0";
+      }
+      break;
+    }
+    default:
+      out += value.dump();
+  }
+}
+
+}  // namespace
+
+std::string DumpJson(const nlohmann::json& value, int significant_digits) {
+  std::string out;
+  out.reserve(1 << 16);
+  AppendJson(value, significant_digits, out);
+  return out;
+}
+
 void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::json body,
-                     const std::vector<InputRecord>& inputs) {
+                     const std::vector<InputRecord>& inputs, int significant_digits) {
   nlohmann::json document = nlohmann::json::object();
   document["schema"] = "octoarm." + kind + "/1";
   document["octoarm_version"] = Version();
@@ -171,7 +228,9 @@ void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::js
   document["inputs"] = records;
   for (auto& [key, item] : body.items()) document[key] = std::move(item);
   CheckAllFinite(document);
-  WriteFileAtomic(path, document.dump() + "\n");
+  std::string text = DumpJson(document, significant_digits);
+  text += '\n';
+  WriteFileAtomic(path, text);
 }
 
 }  // namespace octoarm::io

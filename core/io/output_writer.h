@@ -31,9 +31,15 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
 
 // Stamps `body` with schema "octoarm.<kind>/1", octoarm_version and inputs,
 // refuses non-finite numbers (nlohmann would write them as null), and
-// writes it atomically.
+// writes it atomically, compact. `significant_digits` > 0 writes every
+// non-integer number with at most that many significant digits (what a
+// solution's accuracy carries); 0 writes the shortest text that reads back
+// exactly.
 void WriteJsonOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
-                     const std::vector<InputRecord>& inputs);
+                     const std::vector<InputRecord>& inputs, int significant_digits = 0);
+
+// `value` as compact JSON, as WriteJsonOutput writes it.
+std::string DumpJson(const nlohmann::json& value, int significant_digits = 0);
 
 // Throws std::runtime_error naming the first JSON path that holds a NaN or infinity.
 void CheckAllFinite(const nlohmann::json& value, const std::string& path = "");

@@ -108,5 +108,16 @@ TEST(WriteFileAtomic, ReplacesContentsCompletely) {
   EXPECT_EQ(ReadAll(file), "short");
 }
 
+// The writer's own serialiser reads back as the value it wrote: floats stay
+// floats, strings are escaped; with significant digits, numbers are rounded.
+TEST(DumpJson, ReadsBackAsTheValue) {
+  const nlohmann::json value = {
+      {"a", {0.1, 3.0, 1e-5, -2.5e20, 123456789012.0, 7}}, {"b \"q\"", "line\nnext"}, {"c", nullptr}, {"d", true}};
+  const std::string text = DumpJson(value);
+  EXPECT_EQ(nlohmann::json::parse(text), value);
+  EXPECT_EQ(text, value.dump());
+  EXPECT_EQ(DumpJson(nlohmann::json::array({0.123456789, 2.0}), 4), "[0.1235,2.0]");
+}
+
 }  // namespace
 }  // namespace octoarm::io
