@@ -21,6 +21,7 @@ add_executable(octoarm
   fit_run.cc
   progress.cc
   pursuit_command.cc
+  report_inputs.cc
   reproduce_command.cc
   reconstruct_command.cc
   run_command.cc
@@ -34,6 +35,7 @@ add_executable(octoarm
   track_command.cc
   validate_command.cc)
 target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction octoarm::compare
-  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11 fmt::fmt)
+  octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11 fmt::fmt
+  ${OCTOARM_OPENCV_LIBS})
 # SPEC.md: the binary is build/octoarm.
 set_target_properties(octoarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -60,7 +60,7 @@ compare::Panel ArmPanel(const std::string& name, const Case& c, const std::strin
   scene.times_s = compare::EvenInstants(c.trajectory, 6);
   return {name,
           caption,
-          {compare::ArmSnapshotsSvg(scene), compare::CurvatureSnapshotsSvg(scene)},
+          {compare::ArmSnapshotsSvg(scene), compare::CurvatureSnapshotsPlot(scene)},
           Links(name, {"scenario.json", "simulation.json"})};
 }
 
@@ -72,7 +72,7 @@ compare::PlotSeries Path(const std::string& label, const std::string& color, con
 }
 
 std::vector<std::string> PagePlots(const compare::TablePage& page) {
-  std::vector<std::string> svgs = {compare::LinePlotSvg(page.title, page.x_label, page.y_label, page.series)};
+  std::vector<std::string> svgs = {compare::LinePlot(page.title, page.x_label, page.y_label, page.series)};
   svgs.insert(svgs.end(), page.more_plots.begin(), page.more_plots.end());
   return svgs;
 }
@@ -152,7 +152,7 @@ int Reproduce(const std::string& scenarios_dir, const std::string& out_dir) {
                    1e3 * pursuit.camouflage_agreement.mean_distance_m,
                    1e3 * pursuit.classical_agreement.frechet_distance_m,
                    1e3 * pursuit.camouflage_agreement.frechet_distance_m),
-       {compare::LinePlotSvg("Paths in the plane", "x (m)", "y (m)", paths, true)},
+       {compare::LinePlot("Paths in the plane", "x (m)", "y (m)", paths, true)},
        Links("moving_target", {"pursuit.json", "simulation.json", "scenario.json"})});
   page.sections.push_back(fig4);
 
@@ -179,7 +179,7 @@ int Reproduce(const std::string& scenarios_dir, const std::string& out_dir) {
                          "The speed of the material point at the bend point in the bend-propagation run, raw and "
                          "low-passed at 1 Hz as in the paper, with its bell fit: " +
                              bell_caption + ".",
-                         {compare::LinePlotSvg("Bend speed, bend propagation", "t (s)", "speed (m/s)", profile)},
+                         {compare::LinePlot("Bend speed, bend propagation", "t (s)", "speed (m/s)", profile)},
                          Links("bend_propagation", {"simulation.json", "scenario.json"})});
   page.sections.push_back(fig5);
 

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "app/progress.h"
+#include "app/report_inputs.h"
 #include "app/scenario_file.h"
 #include "app/simulation_run.h"
 #include "app/stage_files.h"
@@ -161,28 +162,10 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
                                                 io::DescribeInput(simulation_file)};
   io::WriteJsonOutput(out / "comparison.json", "comparison", ComparisonBody(result), records);
 
-  const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
-  const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());
-  compare::ReportInputs report;
-  report.title = fs::path(inputs.session.folder).filename().string();
-  if (report.title.empty()) report.title = inputs.session.folder;
-  report.comparison = &result;
-  report.experiment_arm = &experiment_arm;
-  report.simulation_arm = &simulation_arm;
-  report.fit = source.fit;
-  report.simulation_start_s = source.simulation_start_s;
-  for (const fs::path& file : {out / "tracking.json", reconstruction_file, simulation_file}) {
-    if (!fs::exists(file)) continue;
-    if (std::optional<StageSummary> stage = io::LoadStage(file.string())) report.stages.push_back(*stage);
-  }
-  report.provenance = {{"session", inputs.session.folder},
-                       {"video", inputs.session.video},
-                       {"reconstruction", reconstruction_file.string()},
-                       {"simulation", simulation_file.string()}};
-  io::WriteFileAtomic(out / "report.html", compare::RenderReportHtml(report));
+  WriteSessionReport(inputs, out, reconstruction_file, simulation_file, result, source);
   log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s",
-            report.title, result.metrics.correlation, result.metrics.nrmse, result.experiment.peak_speed_m_per_s,
-            result.simulation.peak_speed_m_per_s);
+            fs::path(inputs.session.folder).filename().string(), result.metrics.correlation, result.metrics.nrmse,
+            result.experiment.peak_speed_m_per_s, result.simulation.peak_speed_m_per_s);
   return {result, ""};
 }
 

@@ -272,7 +272,7 @@ compare::TablePage RunStabilityMap(const std::string& scenario_path, const std::
   }
   page.series.push_back(zero);
   page.more_plots.push_back(
-      compare::LinePlotSvg("Frequency of the leading mode", page.x_label, "frequency (Hz)", frequency));
+      compare::LinePlot("Frequency of the leading mode", page.x_label, "frequency (Hz)", frequency));
   io::WriteFileAtomic(out / "stability.csv", csv);
   io::WriteFileAtomic(out / "stability.html", compare::RenderTablePageHtml(page));
   return page;

@@ -62,6 +62,13 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
     for (const auto& p : outlines.back().right) include(p, 0);
     for (double u : f->u) u_scale = std::max(u_scale, std::abs(u));
   }
+  for (double t : scene.bounds_times_s) {
+    const ArmFrame& f = NearestFrame(arm, t);
+    const Outline outline = OutlineOf(f, arm.s_m, scene.rod);
+    for (double u : f.u) u_scale = std::max(u_scale, std::abs(u));
+    for (const auto& p : outline.left) include(p, 0);
+    for (const auto& p : outline.right) include(p, 0);
+  }
   for (const Obstacle& o : scene.obstacles) include(o.center_m, o.radius_m);
   const bool point_target = scene.target && !scene.target->AtInfinity();
   if (point_target) {
@@ -125,7 +132,7 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
   return svg + "</svg>";
 }
 
-std::string CurvatureSnapshotsSvg(const ArmScene& scene) {
+std::string CurvatureSnapshotsPlot(const ArmScene& scene) {
   if (scene.arm == nullptr || scene.arm->frames.empty()) return "";
   std::vector<PlotSeries> series;
   const int count = static_cast<int>(scene.times_s.size());
@@ -138,7 +145,7 @@ std::string CurvatureSnapshotsSvg(const ArmScene& scene) {
                     "", scene.arm->s_m, f.kappa_per_m};
     series.push_back(line);
   }
-  return LinePlotSvg(scene.title + ": curvature", "arc length s (m)", "kappa (1/m)", series);
+  return LinePlot(scene.title + ": curvature", "arc length s (m)", "kappa (1/m)", series);
 }
 
 }  // namespace octoarm::compare

@@ -1,8 +1,9 @@
 #pragma once
-// Figures of the paper's kind, as inline SVG like report.h's plots: the arm
-// at a few instants with its muscle activation, the target and the
-// obstacles (Figs. 3 and 4a), the curvature at those instants, and paths in
-// the plane with equal axes (Fig. 4b).
+// Figures of the paper's kind: the arm at a few instants with its muscle
+// activation, the target and the obstacles (Figs. 3 and 4a), as inline SVG
+// (a tapered outline with the muscle coloured along one edge per element is
+// a drawing, not a chart), and the curvature at those instants (a Vega-Lite
+// plot, report.h's LinePlot).
 
 #include <optional>
 #include <string>
@@ -22,6 +23,9 @@ struct ArmScene {
   std::vector<Obstacle> obstacles;
   std::optional<TargetParameters> target;  // a point (where it is at each instant) or a direction.
   std::vector<double> times_s;             // the instants; each drawn at the nearest frame.
+  // Further instants whose arms, not drawn, widen the bounds: snapshots of
+  // one movement drawn one instant each then share their axes.
+  std::vector<double> bounds_times_s;
 };
 
 // `count` instants evenly over the trajectory, first and last frame included.
@@ -34,6 +38,6 @@ std::vector<double> EvenInstants(const ArmTrajectory& arm, int count);
 std::string ArmSnapshotsSvg(const ArmScene& scene);
 
 // kappa(s) at the scene's instants, one line each.
-std::string CurvatureSnapshotsSvg(const ArmScene& scene);
+std::string CurvatureSnapshotsPlot(const ArmScene& scene);
 
 }  // namespace octoarm::compare

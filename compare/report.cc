@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "compare/figures.h"
+#include "compare/vega.h"
 #include "core/version.h"
 
 namespace octoarm::compare {
@@ -32,109 +34,136 @@ std::string EscapeHtml(const std::string& text) {
   return out;
 }
 
-std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                        const std::vector<PlotSeries>& series, bool equal_axes) {
-  const double width = 520, height = 300, left = 60, right = 20, top = 30, bottom = 45;
-  double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = 0, y1 = -x0;
+std::string LinePlot(const std::string& title, const std::string& x_label, const std::string& y_label,
+                     const std::vector<PlotSeries>& series, bool equal_axes) {
+  const double width = 440, height = 260;
+  std::string values, labels, colors, dashes;
   for (const PlotSeries& s : series) {
-    for (double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
-    for (double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
+    const std::size_t n = std::min(s.x.size(), s.y.size());
+    const std::vector<double> x(s.x.begin(), s.x.begin() + n), y(s.y.begin(), s.y.begin() + n);
+    const std::string sep = values.empty() ? "" : ",";
+    values +=
+        sep + fmt::format(R"j({{"label":{},"x":{},"y":{}}})j", JsonString(s.label), JsonNumbers(x), JsonNumbers(y));
+    labels += (labels.empty() ? "" : ",") + JsonString(s.label);
+    colors += (colors.empty() ? "" : ",") + JsonString(s.color);
+    std::string dash = s.dash.empty() ? "1,0" : s.dash;
+    std::replace(dash.begin(), dash.end(), ' ', ',');
+    dashes += (dashes.empty() ? "" : ",") + ("[" + dash + "]");
   }
+  std::string x_scale = R"j("zero":false)j", y_scale = R"j("zero":false)j";
   if (equal_axes) {
-    y0 = std::numeric_limits<double>::max();
-    for (const PlotSeries& s : series)
-      for (double v : s.y) y0 = std::min(y0, v);
-  }
-  if (!(x1 > x0)) x1 = x0 + 1;
-  if (!(y1 > y0)) y1 = y0 + 1;
-  y1 += 0.05 * (y1 - y0);
-  if (equal_axes) {
-    // Widen the narrower range about its centre so both scales match.
-    const double units_x = (x1 - x0) / (width - left - right), units_y = (y1 - y0) / (height - top - bottom);
+    // Widen the narrower range about its centre so one metre is as long on both axes.
+    double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (const PlotSeries& s : series) {
+      for (double v : s.x)
+        if (std::isfinite(v)) x0 = std::min(x0, v), x1 = std::max(x1, v);
+      for (double v : s.y)
+        if (std::isfinite(v)) y0 = std::min(y0, v), y1 = std::max(y1, v);
+    }
+    if (!(x1 > x0)) x1 = x0 + 1;
+    if (!(y1 > y0)) y1 = y0 + 1;
+    const double units_x = (x1 - x0) / width, units_y = (y1 - y0) / height;
     if (units_x > units_y) {
-      const double grow = 0.5 * (units_x * (height - top - bottom) - (y1 - y0));
+      const double grow = 0.5 * (units_x * height - (y1 - y0));
       y0 -= grow, y1 += grow;
     } else {
-      const double grow = 0.5 * (units_y * (width - left - right) - (x1 - x0));
+      const double grow = 0.5 * (units_y * width - (x1 - x0));
       x0 -= grow, x1 += grow;
     }
+    x_scale = fmt::format(R"j("domain":[{:.6g},{:.6g}],"nice":false,"zero":false)j", x0, x1);
+    y_scale = fmt::format(R"j("domain":[{:.6g},{:.6g}],"nice":false,"zero":false)j", y0, y1);
   }
-  auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (width - left - right); };
-  auto py = [&](double y) { return height - bottom - (y - y0) / (y1 - y0) * (height - top - bottom); };
-  std::string svg =
-      fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
-  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{}</text>)svg", left, EscapeHtml(title));
-  svg += fmt::format(R"svg(<rect x="{}" y="{}" width="{}" height="{}" class="frame"/>)svg", left, top,
-                     width - left - right, height - top - bottom);
-  for (int i = 0; i <= 4; ++i) {
-    const double xv = x0 + i * (x1 - x0) / 4, yv = y0 + i * (y1 - y0) / 4;
-    svg += fmt::format(R"svg(<text x="{:.1f}" y="{}" class="tick" text-anchor="middle">{:.3g}</text>)svg", px(xv),
-                       height - bottom + 16, xv);
-    svg += fmt::format(R"svg(<text x="{}" y="{:.1f}" class="tick" text-anchor="end">{:.3g}</text>)svg", left - 6,
-                       py(yv) + 4, yv);
-  }
-  svg += fmt::format(R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">{}</text>)svg",
-                     (left + width - right) / 2, height - 8, EscapeHtml(x_label));
-  svg += fmt::format(
-      R"svg(<text x="14" y="{:.1f}" class="label" transform="rotate(-90 14 {:.1f})" text-anchor="middle">{}</text>)svg",
-      (top + height - bottom) / 2, (top + height - bottom) / 2, EscapeHtml(y_label));
-  double legend_y = top + 14;
-  for (const PlotSeries& s : series) {
-    std::string points;
-    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
-      points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
-    svg += fmt::format(R"svg(<polyline fill="none" stroke="{}" stroke-width="2" {} points="{}"/>)svg", s.color,
-                       s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", points);
-    svg += fmt::format(
-        R"svg(<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2" {}/><text x="{}" y="{}" class="tick">{}</text>)svg",
-        width - right - 170, legend_y - 4, width - right - 145, legend_y - 4, s.color,
-        s.dash.empty() ? "" : "stroke-dasharray=\"" + s.dash + "\"", width - right - 140, legend_y,
-        EscapeHtml(s.label));
-    legend_y += 16;
-  }
-  return svg + "</svg>";
+  // One object per series with its arrays, flattened by Vega-Lite: half the
+  // text of one object per point. The row number keeps a path's order.
+  const std::string spec = fmt::format(
+      R"j({{"title":{},"width":{},"height":{},"data":{{"values":[{}]}},)j"
+      R"j("transform":[{{"flatten":["x","y"]}},{{"window":[{{"op":"row_number","as":"i"}}],"groupby":["label"]}}],)j"
+      R"j("mark":{{"type":"line","strokeWidth":2,"clip":true}},"encoding":{{)j"
+      R"j("x":{{"field":"x","type":"quantitative","title":{},"scale":{{{}}}}},)j"
+      R"j("y":{{"field":"y","type":"quantitative","title":{},"scale":{{{}}}}},)j"
+      R"j("color":{{"field":"label","type":"nominal","title":null,"scale":{{"domain":[{}],"range":[{}]}},)j"
+      R"j("legend":{{"orient":"bottom","columns":2}}}},)j"
+      R"j("strokeDash":{{"field":"label","type":"nominal","scale":{{"domain":[{}],"range":[{}]}},"legend":null}},)j"
+      R"j("order":{{"field":"i","type":"quantitative"}}}}}})j",
+      JsonString(title), width, height, values, JsonString(x_label), x_scale, JsonString(y_label), y_scale, labels,
+      colors, labels, dashes);
+  return VegaLiteDiv(spec);
 }
 
 namespace {
 
-// kappa(s, t) as a diverging colour map (blue negative, red positive).
-std::string CurvatureMap(const std::string& title, const ArmTrajectory& arm) {
-  const double width = 520, height = 260, left = 60, right = 20, top = 30, bottom = 45;
-  if (arm.frames.empty() || arm.s_m.size() < 2) return "";
+// kappa(s, t) as a diverging colour map (blue negative, red positive, scaled
+// to the arm's largest |kappa|), times shifted by `t_shift_s`, with the bend
+// point's arc length over time drawn on it, one line per bend segment.
+std::string Kymograph(const std::string& title, const ArmTrajectory& arm, const BendTrack* bend, double t_shift_s) {
+  if (arm.frames.size() < 2 || arm.s_m.size() < 2) return "";
   double scale = 0;
   for (const ArmFrame& f : arm.frames) {
-    for (double k : f.kappa_per_m) scale = std::max(scale, std::abs(k));
+    for (double k : f.kappa_per_m)
+      if (std::isfinite(k)) scale = std::max(scale, std::abs(k));
   }
   if (scale == 0) scale = 1;
   const std::size_t n_t = arm.frames.size(), n_s = arm.s_m.size();
-  const double cell_w = (width - left - right) / n_t, cell_h = (height - top - bottom) / n_s;
-  std::string svg =
-      fmt::format(R"svg(<svg viewBox="0 0 {} {}" width="{}" height="{}" role="img">)svg", width, height, width, height);
-  svg += fmt::format(R"svg(<text x="{}" y="18" class="title">{} (|kappa| up to {:.0f} 1/m)</text>)svg", left,
-                     EscapeHtml(title), scale);
-  // At most ~150 x 100 cells keeps the page light.
-  const std::size_t step_t = std::max<std::size_t>(1, n_t / 150), step_s = std::max<std::size_t>(1, n_s / 100);
-  for (std::size_t k = 0; k < n_t; k += step_t) {
+  // At most ~120 x 60 cells: the page stays light and the map fine enough to read.
+  const std::size_t step_t = std::max<std::size_t>(1, (n_t + 119) / 120),
+                    step_s = std::max<std::size_t>(1, (n_s + 59) / 60);
+  const double dt = (arm.frames.back().t_s - arm.frames.front().t_s) / (n_t - 1) * step_t;
+  const double ds = (arm.s_m.back() - arm.s_m.front()) / (n_s - 1) * step_s;
+  std::vector<double> t, s, k;
+  for (std::size_t j = 0; j < n_t; j += step_t) {
     for (std::size_t i = 0; i < n_s; i += step_s) {
-      const double v = std::clamp(arm.frames[k].kappa_per_m[i] / scale, -1.0, 1.0);
-      const int r = v > 0 ? 255 : static_cast<int>(255 * (1 + v));
-      const int b = v < 0 ? 255 : static_cast<int>(255 * (1 - v));
-      const int g = static_cast<int>(255 * (1 - std::abs(v)));
-      svg += fmt::format(R"svg(<rect x="{:.1f}" y="{:.1f}" width="{:.1f}" height="{:.1f}" fill="rgb({},{},{})"/>)svg",
-                         left + k * cell_w, height - bottom - (i + step_s) * cell_h, cell_w * step_t + 0.5,
-                         cell_h * step_s + 0.5, r, g, b);
+      t.push_back(arm.frames[j].t_s + t_shift_s);
+      s.push_back(arm.s_m[i]);
+      k.push_back(arm.frames[j].kappa_per_m[i]);
     }
   }
-  svg += fmt::format(
-      R"svg(<text x="{}" y="{}" class="tick">t = {:.2f} s</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} s</text>)svg",
-      left, height - bottom + 16, arm.frames.front().t_s, width - right, height - bottom + 16, arm.frames.back().t_s);
-  svg += fmt::format(
-      R"svg(<text x="{}" y="{}" class="tick" text-anchor="end">s = 0</text><text x="{}" y="{}" class="tick" text-anchor="end">{:.2f} m</text>)svg",
-      left - 6, height - bottom, left - 6, top + 10, arm.s_m.back());
-  svg += fmt::format(
-      R"svg(<text x="{:.1f}" y="{}" class="label" text-anchor="middle">time (s); arc length s up the axis</text>)svg",
-      (left + width - right) / 2, height - 8);
-  return svg + "</svg>";
+  std::string layers = fmt::format(
+      R"j({{"data":{{"values":[{{"t":{},"s":{},"k":{}}}]}},"transform":[{{"flatten":["t","s","k"]}},)j"
+      R"j({{"calculate":"datum.t+{:.6g}","as":"t2"}},{{"calculate":"datum.s+{:.6g}","as":"s2"}}],"mark":"rect",)j"
+      R"j("encoding":{{"x":{{"field":"t","type":"quantitative","title":"time (s)","scale":{{"zero":false,"nice":false}}}},)j"
+      R"j("x2":{{"field":"t2"}},"y":{{"field":"s","type":"quantitative","title":"arc length s (m)","scale":{{"nice":false}}}},)j"
+      R"j("y2":{{"field":"s2"}},"color":{{"field":"k","type":"quantitative","title":"kappa (1/m)",)j"
+      R"j("scale":{{"scheme":"redblue","reverse":true,"domain":[{:.4g},{:.4g}]}}}}}}}})j",
+      JsonNumbers(t), JsonNumbers(s), JsonNumbers(k), dt, ds, -scale, scale);
+  if (bend != nullptr && !bend->t_s.empty()) {
+    std::vector<double> bt, segment;
+    for (double value : bend->t_s) bt.push_back(value + t_shift_s);
+    for (int id : bend->segment) segment.push_back(id);
+    layers += fmt::format(
+        R"j(,{{"data":{{"values":[{{"t":{},"s":{},"segment":{}}}]}},"transform":[{{"flatten":["t","s","segment"]}}],)j"
+        R"j("mark":{{"type":"line","color":"black","strokeWidth":1.5}},"encoding":{{"x":{{"field":"t","type":"quantitative"}},)j"
+        R"j("y":{{"field":"s","type":"quantitative"}},"detail":{{"field":"segment","type":"nominal"}}}}}})j",
+        JsonNumbers(bt), JsonNumbers(bend->s_m), JsonNumbers(segment));
+  }
+  return VegaLiteDiv(fmt::format(R"j({{"title":{},"width":400,"height":220,"layer":[{}]}})j",
+                                 JsonString(title + ", bend point in black"), layers),
+                     "canvas");
+}
+
+// The compared speed before filtering, over the main segment.
+PlotSeries RawSpeed(const BendTrack& bend, const ComparisonResult& c) {
+  const bool material = c.quantity == BendSpeed::kMaterial, base = c.frame == SpeedFrame::kBaseRelative;
+  const std::vector<double>& speed =
+      material ? (base ? bend.base_relative_material_speed_m_per_s : bend.material_speed_m_per_s)
+               : (base ? bend.base_relative_speed_m_per_s : bend.speed_m_per_s);
+  PlotSeries raw;
+  for (std::size_t i = 0; i < bend.t_s.size() && i < speed.size() && i < bend.segment.size(); ++i) {
+    if (bend.segment[i] != bend.main_segment) continue;
+    raw.x.push_back(bend.t_s[i]);
+    raw.y.push_back(speed[i]);
+  }
+  return raw;
+}
+
+// The bend point's lab position over the main segment.
+PlotSeries BendPath(const BendTrack& bend, const std::string& label, const std::string& color) {
+  PlotSeries path{label, color, "", {}, {}};
+  for (std::size_t i = 0; i < bend.x_m.size() && i < bend.segment.size(); ++i) {
+    if (bend.segment[i] != bend.main_segment) continue;
+    path.x.push_back(bend.x_m[i]);
+    path.y.push_back(bend.y_m[i]);
+  }
+  return path;
 }
 
 // "How this was made" (what, value rows and the version) and the end of the page.
@@ -151,13 +180,23 @@ std::vector<double> BellCurve(const BellFit& fit, const std::vector<double>& t) 
   return v;
 }
 
-constexpr char kStyle[] = R"svg(<style>
-body{font-family:sans-serif;margin:2em;max-width:1100px;color:#222}
+constexpr char kStyle[] = R"css(<style>
+body{font-family:sans-serif;margin:2em;max-width:1400px;color:#222}
 h1{font-size:1.4em}h2{font-size:1.1em;margin-top:1.6em}
 table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}
 .title{font-size:13px;font-weight:bold}.tick{font-size:11px}.label{font-size:12px}
-.frame{fill:none;stroke:#999}.plots{display:flex;flex-wrap:wrap;gap:16px}.bad{color:#b00}
-</style>)svg";
+.frame{fill:none;stroke:#999}.plots{display:flex;flex-wrap:wrap;gap:16px;align-items:flex-start}.bad{color:#b00}
+.instants{display:grid;grid-template-columns:repeat(2,auto);gap:12px}.instants figure{margin:0}
+.instants svg,.scrub svg{width:320px;height:auto}.scrub input{width:640px}
+table.sortable th{cursor:pointer}table.sortable th[data-order=ascending]::after{content:" \25B2"}
+table.sortable th[data-order=descending]::after{content:" \25BC"}
+</style>)css";
+
+// The head of every page: title, style and the inlined scripts.
+std::string PageHead(const std::string& title) {
+  return "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(title) + "</title>" +
+         kStyle + PageScripts() + "</head><body>";
+}
 
 std::string MetricsRows(const ComparisonResult& c) {
   const ComparisonMetrics& m = c.metrics;
@@ -186,6 +225,58 @@ std::string MetricsRows(const ComparisonResult& c) {
   return rows;
 }
 
+// The video frames with what was tracked drawn on, beside the simulated arm
+// at the same video time: six instants side by side (paper Fig. 3), then a
+// slider over every frame given.
+std::string FramesSection(const ReportInputs& inputs) {
+  const std::vector<ReportFrame>& frames = inputs.frames;
+  ArmScene scene;
+  scene.arm = inputs.simulation_arm;
+  scene.rod = inputs.rod;
+  scene.obstacles = inputs.obstacles;
+  scene.target = inputs.target;
+  for (const ReportFrame& f : frames) scene.bounds_times_s.push_back(f.t_s - inputs.simulation_start_s);
+  auto simulated = [&](double video_t_s) {
+    if (scene.arm == nullptr || scene.arm->frames.empty()) return std::string();
+    ArmScene one = scene;
+    one.title = fmt::format("simulation at video t = {:.2f} s", video_t_s);
+    one.times_s = {video_t_s - inputs.simulation_start_s};
+    return ArmSnapshotsSvg(one);
+  };
+  std::string html =
+      "<h2>Video and simulation at six instants</h2><p>On each frame: the tracked centerline (green), the "
+      "reconstructed arm (orange) and the marks (magenta). Beside it, the simulated arm at the same video time: its "
+      "outline, the contracting longitudinal muscle in red (Remark 1), the target in yellow and the obstacles in "
+      "grey, as in Wang et al. 2022, Fig. 3.</p><div class=\"instants\">";
+  const std::size_t shown = std::min<std::size_t>(6, frames.size());
+  for (std::size_t k = 0; k < shown; ++k) {
+    const std::size_t i = shown == 1 ? 0 : k * (frames.size() - 1) / (shown - 1);
+    html += fmt::format(
+        R"j(<figure><div class="plots"><img alt="video frame" src="data:image/jpeg;base64,{}">{}</div><figcaption>video t = {:.2f} s</figcaption></figure>)j",
+        frames[i].jpeg_base64, simulated(frames[i].t_s), frames[i].t_s);
+  }
+  html +=
+      "</div><h2>Over time</h2><p>The slider steps through the movement in video time: the frame, what was "
+      "tracked on it, and the simulated arm.</p>";
+  std::string data;
+  for (const ReportFrame& f : frames) {
+    data += fmt::format(R"j({}{{"t":{:.4f},"sim_t":{:.4f},"jpeg":{},"sim":{}}})j", data.empty() ? "" : ",", f.t_s,
+                        f.t_s - inputs.simulation_start_s, JsonString(f.jpeg_base64), JsonString(simulated(f.t_s)));
+  }
+  // "</" would end the script element; "<\/" is the same JSON string.
+  std::string safe;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    safe += data[i];
+    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') safe += '\\';
+  }
+  html += fmt::format(
+      R"j(<div class="scrub"><input type="range" min="0" max="{}" value="0" step="1" aria-label="time">)j"
+      R"j( <span class="when"></span><div class="plots"><img alt="video frame"><div class="sim"></div></div>)j"
+      R"j(<script type="application/json">[{}]</script></div>)j",
+      frames.size() - 1, safe);
+  return html;
+}
+
 std::string FitSection(const FitReport& fit) {
   std::string html = "<h2>Fit</h2><p>" +
                      EscapeHtml(fmt::format("The simulation is the best of {} local searches ({} simulations) over the "
@@ -200,9 +291,9 @@ std::string FitSection(const FitReport& fit) {
                     c.interval_lower, c.interval_upper, c.bound_lower, c.bound_upper);
   }
   html += "</table><p>" + EscapeHtml(fit.uncertainty_method) + "</p><div class=\"plots\">";
-  html += LinePlotSvg("bend point path", "video time (s)", "arc length s of the bend point (m)",
-                      {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
-                       {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
+  html += LinePlot("bend point path", "video time (s)", "arc length s of the bend point (m)",
+                   {{"video", "#1f6fb4", "", fit.path_t_s, fit.video_path_s_m},
+                    {"fitted simulation", "#d2552a", "", fit.path_t_s, fit.simulated_path_s_m}});
   for (const FitReport::Component& c : fit.components) {
     PlotSeries cost{"cost", "#444", "", {}, {}};
     for (std::size_t i = 0; i < c.values.size(); ++i) {
@@ -215,7 +306,7 @@ std::string FitSection(const FitReport& fit) {
                           "4 3",
                           {c.best, c.best},
                           {0, cost.y.empty() ? 1.0 : *std::max_element(cost.y.begin(), cost.y.end())}};
-    html += LinePlotSvg("cost along " + c.name + ", the others at their best", c.name, "cost", {cost, best});
+    html += LinePlot("cost along " + c.name + ", the others at their best", c.name, "cost", {cost, best});
   }
   return html + "</div>";
 }
@@ -224,9 +315,7 @@ std::string FitSection(const FitReport& fit) {
 
 std::string RenderReportHtml(const ReportInputs& inputs) {
   const ComparisonResult& c = *inputs.comparison;
-  std::string html =
-      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>octoarm: " + EscapeHtml(inputs.title) +
-      "</title>" + kStyle + "</head><body>";
+  std::string html = PageHead("octoarm: " + inputs.title);
   html += "<h1>" + EscapeHtml(inputs.title) + ": bend movement, video against simulation</h1>";
   html += std::string(
               "<p>The bend point is the curvature peak of each arm, followed in time by a line fit over 0.2 s. "
@@ -244,28 +333,67 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
     for (double& value : t) value += inputs.simulation_start_s;
     return t;
   };
-  html += "<h2>Bend speed</h2><div class=\"plots\">";
-  html += LinePlotSvg("filtered bend speed", "time (s)", "speed (m/s)",
-                      {{"video (reconstruction)", "#1f6fb4", "", c.experiment.t_s, c.experiment.speed_filtered_m_per_s},
-                       {"simulation", "#d2552a", "", shifted(c.simulation.t_s), c.simulation.speed_filtered_m_per_s}});
-  std::vector<double> tau;
-  for (int i = 0; i <= 100; ++i) tau.push_back(i / 100.0);
-  auto normalised_bell = [&](const SpeedProfile& p) {
-    std::vector<double> t, v;
-    for (double x : tau) t.push_back(p.onset_s + x * p.duration_s);
-    v = BellCurve(p.bell_fit, t);
-    for (double& value : v) value /= p.peak_speed_m_per_s;
-    return v;
+  const std::string video_color = "#1f6fb4", simulation_color = "#d2552a";
+  std::vector<PlotSeries> speeds, normalised;
+  // Each side: raw and filtered speed with the bell fit in seconds, and the
+  // same normalised by peak and movement.
+  auto add_side = [&](const std::string& name, const std::string& color, const SpeedProfile& p, const BendTrack* bend,
+                      double shift_s) {
+    std::vector<double> t_fit, t_norm_raw, v_norm_raw;
+    for (int i = 0; i <= 100; ++i) t_fit.push_back(p.onset_s + i / 100.0 * p.duration_s);
+    std::vector<double> v_fit = BellCurve(p.bell_fit, t_fit), v_fit_norm = v_fit, tau;
+    for (double& v : v_fit_norm) v /= p.peak_speed_m_per_s;
+    for (int i = 0; i <= 100; ++i) tau.push_back(i / 100.0);
+    std::vector<double> t_fit_shifted = t_fit;
+    for (double& value : t_fit_shifted) value += shift_s;
+    std::vector<double> t_filtered = p.t_s;
+    for (double& value : t_filtered) value += shift_s;
+    if (bend != nullptr) {
+      PlotSeries raw = RawSpeed(*bend, c);
+      for (std::size_t i = 0; i < raw.x.size(); ++i) {
+        const double tau_i = (raw.x[i] - p.onset_s) / p.duration_s;
+        if (tau_i < 0 || tau_i > 1) continue;
+        t_norm_raw.push_back(tau_i);
+        v_norm_raw.push_back(raw.y[i] / p.peak_speed_m_per_s);
+      }
+      for (double& value : raw.x) value += shift_s;
+      speeds.push_back({name + " raw", color, "1 2", raw.x, raw.y});
+      normalised.push_back({name + " raw", color, "1 2", t_norm_raw, v_norm_raw});
+    }
+    speeds.push_back({name + " filtered", color, "", t_filtered, p.speed_filtered_m_per_s});
+    speeds.push_back({name + " bell fit", color, "6 3", t_fit_shifted, v_fit});
+    normalised.push_back({name + " filtered", color, "", p.t_norm, p.speed_norm});
+    normalised.push_back({name + " bell fit", color, "6 3", tau, v_fit_norm});
   };
-  html += LinePlotSvg("normalised profiles and bell fits", "normalised time", "speed / peak",
-                      {{"video", "#1f6fb4", "", c.experiment.t_norm, c.experiment.speed_norm},
-                       {"simulation", "#d2552a", "", c.simulation.t_norm, c.simulation.speed_norm},
-                       {"video bell fit", "#1f6fb4", "4 3", tau, normalised_bell(c.experiment)},
-                       {"simulation bell fit", "#d2552a", "4 3", tau, normalised_bell(c.simulation)}});
-  html += "</div><h2>Curvature kappa(s, t)</h2><div class=\"plots\">";
-  if (inputs.experiment_arm) html += CurvatureMap("video (reconstruction)", *inputs.experiment_arm);
-  if (inputs.simulation_arm) html += CurvatureMap("simulation", *inputs.simulation_arm);
+  add_side("video", video_color, c.experiment, inputs.experiment_bend, 0);
+  add_side("simulation", simulation_color, c.simulation, inputs.simulation_bend, inputs.simulation_start_s);
+  html +=
+      "<h2>Bend speed</h2><p>The compared speed before (dotted) and after the 1 Hz low-pass, and the bell "
+      "fit (dashed); the simulation is drawn in video time. Right: the same over the movement, normalised by "
+      "its peak and duration.</p><div class=\"plots\">";
+  html += LinePlot("bend speed", "video time (s)", "speed (m/s)", speeds);
+  html += LinePlot("normalised profiles and bell fits", "normalised time", "speed / peak", normalised);
+  html +=
+      "</div><h2>Curvature kappa(s, t)</h2><p>Colour: curvature along the arm (vertical) over time, blue "
+      "negative, red positive, each arm to its own largest |kappa|; black: the bend point's arc length. Both in "
+      "video time.</p><div class=\"plots\">";
+  if (inputs.experiment_arm)
+    html += Kymograph("video (reconstruction)", *inputs.experiment_arm, inputs.experiment_bend, 0);
+  if (inputs.simulation_arm)
+    html += Kymograph("simulation", *inputs.simulation_arm, inputs.simulation_bend, inputs.simulation_start_s);
   html += "</div>";
+  if (inputs.experiment_bend && inputs.simulation_bend) {
+    html +=
+        "<h2>Bend point in the lab frame</h2><p>Where the bend point travels over the main segment, in metres "
+        "from the base at the start (x along the base's direction); one metre is as long on both axes.</p>";
+    html += "<div class=\"plots\">" +
+            LinePlot("bend point path", "x (m)", "y (m)",
+                     {BendPath(*inputs.experiment_bend, "video", video_color),
+                      BendPath(*inputs.simulation_bend, "simulation", simulation_color)},
+                     /*equal_axes=*/true) +
+            "</div>";
+  }
+  if (!inputs.frames.empty()) html += FramesSection(inputs);
   if (!inputs.stages.empty()) {
     html += "<h2>Stages</h2><table><tr><th>stage</th><th>summary</th><th>figures</th><th>wall time</th></tr>";
     for (const StageSummary& stage : inputs.stages) {
@@ -281,11 +409,10 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
 }
 
 std::string RenderTablePageHtml(const TablePage& page) {
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(page.title) +
-                     "</title>" + kStyle + "</head><body><h1>" + EscapeHtml(page.title) + "</h1>";
+  std::string html = PageHead(page.title) + "<h1>" + EscapeHtml(page.title) + "</h1>";
   if (!page.note.empty()) html += "<p>" + EscapeHtml(page.note) + "</p>";
   if (!page.series.empty()) {
-    html += "<div class=\"plots\">" + LinePlotSvg(page.title, page.x_label, page.y_label, page.series);
+    html += "<div class=\"plots\">" + LinePlot(page.title, page.x_label, page.y_label, page.series);
     for (const std::string& svg : page.more_plots) html += svg;
     html += "</div>";
   }
@@ -303,8 +430,7 @@ std::string RenderTablePageHtml(const TablePage& page) {
 }
 
 std::string RenderPanelPageHtml(const PanelPage& page) {
-  std::string html = "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(page.title) +
-                     "</title>" + kStyle + "</head><body><h1>" + EscapeHtml(page.title) + "</h1>";
+  std::string html = PageHead(page.title) + "<h1>" + EscapeHtml(page.title) + "</h1>";
   if (!page.note.empty()) html += "<p>" + EscapeHtml(page.note) + "</p>";
   for (const PanelSection& section : page.sections) {
     html += "<h2>" + EscapeHtml(section.heading) + "</h2>";
@@ -322,28 +448,39 @@ std::string RenderPanelPageHtml(const PanelPage& page) {
 }
 
 std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows) {
-  std::string html =
-      "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + EscapeHtml(title) + "</title>" +
-      kStyle + "</head><body><h1>" + EscapeHtml(title) +
-      "</h1><table><tr><th>session</th>"
-      "<th>correlation</th><th>NRMSE</th><th>peak time shift</th><th>peak speed video / simulation (m/s)</th></tr>";
+  std::string html = PageHead(title) + "<h1>" + EscapeHtml(title) +
+                     "</h1><p>One row per session; click a column's heading to sort by it. Profiles: the normalised "
+                     "bend speed of the video (blue) and the simulation (orange).</p>"
+                     "<table class=\"sortable\"><thead><tr><th>session</th><th>correlation</th><th>NRMSE</th>"
+                     "<th>peak time shift</th><th>peak speed video (m/s)</th><th>peak speed simulation (m/s)</th>"
+                     "<th>profiles</th></tr></thead><tbody>";
   for (const IndexRow& row : rows) {
     if (!row.error.empty()) {
       html += "<tr><td>" + EscapeHtml(row.session) +
-              "</td><td colspan=\"4\" class=\"bad\">failed: " + EscapeHtml(row.error) + "</td></tr>";
+              "</td><td colspan=\"6\" class=\"bad\">failed: " + EscapeHtml(row.error) + "</td></tr>";
       continue;
     }
     if (!row.not_compared.empty()) {
       html += "<tr><td>" + EscapeHtml(row.session) +
-              "</td><td colspan=\"4\">not compared: " + EscapeHtml(row.not_compared) + "</td></tr>";
+              "</td><td colspan=\"6\">not compared: " + EscapeHtml(row.not_compared) + "</td></tr>";
       continue;
     }
+    const std::string profiles = fmt::format(
+        R"j({{"width":160,"height":50,"data":{{"values":[{{"side":"video","t":{},"v":{}}},{{"side":"simulation","t":{},"v":{}}}]}},)j"
+        R"j("transform":[{{"flatten":["t","v"]}}],"mark":{{"type":"line","strokeWidth":1.5}},"encoding":{{)j"
+        R"j("x":{{"field":"t","type":"quantitative","axis":null}},"y":{{"field":"v","type":"quantitative","axis":null}},)j"
+        R"j("color":{{"field":"side","type":"nominal","legend":null,"scale":{{"domain":["video","simulation"],)j"
+        R"j("range":["#1f6fb4","#d2552a"]}}}}}}}})j",
+        JsonNumbers(row.experiment_profile.t_norm), JsonNumbers(row.experiment_profile.speed_norm),
+        JsonNumbers(row.simulation_profile.t_norm), JsonNumbers(row.simulation_profile.speed_norm));
     html += fmt::format(
-        "<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f} / {:.4f}</td></tr>",
+        "<tr><td><a href=\"{}\">{}</a></td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.4f}</td>"
+        "<td>{:.4f}</td><td>{}</td></tr>",
         EscapeHtml(row.report_link), EscapeHtml(row.session), row.metrics.correlation, row.metrics.nrmse,
-        row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s);
+        row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s,
+        VegaLiteDiv(profiles));
   }
-  return html + "</table></body></html>\n";
+  return html + fmt::format("</tbody></table><p>octoarm {}</p></body></html>\n", Version());
 }
 
 }  // namespace octoarm::compare

@@ -1,8 +1,9 @@
 #pragma once
-// report.html: one self-contained page (inline SVG, no scripts, no network)
-// that shows a person how the video's bend movement compares with the
-// simulation's: the two speed profiles, their normalised shapes with bell
-// fits, the curvature kappa(s, t) of both arms, and the numbers.
+// report.html: one self-contained page (Vega-Lite plots and the library
+// inlined, nothing fetched) that shows a person how the video's bend movement
+// compares with the simulation's: the speed profiles with their bell fits,
+// kappa(s, t) of both arms with the bend's path, video frames with what was
+// tracked beside the simulated arm, a time slider over both, and the numbers.
 
 #include <optional>
 #include <string>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "compare/compare.h"
+#include "core/analysis/bend.h"
+#include "core/scenario.h"
 #include "core/stage_summary.h"
 #include "core/trajectory.h"
 
@@ -35,11 +38,28 @@ struct FitReport {
   std::vector<double> path_t_s, video_path_s_m, simulated_path_s_m;
 };
 
+// One video frame of the report: the tracked centerline, the reconstructed
+// arm and the marks drawn on it (the app draws them; compare sees no image).
+struct ReportFrame {
+  double t_s = 0;           // video time.
+  std::string jpeg_base64;  // the frame as JPEG, base64.
+};
+
 struct ReportInputs {
   std::string title;  // e.g. the session's name.
   const ComparisonResult* comparison = nullptr;
   const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
   const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).
+  // Both bend tracks (may be null): the bend's path on the kymographs and in the lab frame.
+  const BendTrack* experiment_bend = nullptr;
+  const BendTrack* simulation_bend = nullptr;
+  // Frames in time order over the movement (empty: no frames shown). The
+  // slider steps through them; six of them are shown side by side.
+  std::vector<ReportFrame> frames;
+  // What the simulated arm is drawn with beside each frame (compare/figures.h).
+  RodParameters rod;
+  std::vector<Obstacle> obstacles;
+  std::optional<TargetParameters> target;
   // The video time of the simulation's t = 0 (a fitted simulation starts at
   // the video's movement): the simulated speed is drawn shifted by it.
   double simulation_start_s = 0;
@@ -57,10 +77,10 @@ struct PlotSeries {
   std::string label, color, dash;
   std::vector<double> x, y;
 };
-// A line plot as inline SVG, axes scaled to the data; with `equal_axes` one
-// unit is as long on both (paths in the plane).
-std::string LinePlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                        const std::vector<PlotSeries>& series, bool equal_axes = false);
+// A line plot as a Vega-Lite container (compare/vega.h), axes scaled to the
+// data; with `equal_axes` one unit is as long on both (paths in the plane).
+std::string LinePlot(const std::string& title, const std::string& x_label, const std::string& y_label,
+                     const std::vector<PlotSeries>& series, bool equal_axes = false);
 
 // `text` with the characters HTML gives a meaning to escaped.
 std::string EscapeHtml(const std::string& text);
@@ -69,7 +89,7 @@ std::string EscapeHtml(const std::string& text);
 // the files behind it; self-contained like the report.
 struct Panel {
   std::string title, caption;
-  std::vector<std::string> svgs;                           // inline SVG, side by side.
+  std::vector<std::string> svgs;                           // inline SVG or LinePlot, side by side.
   std::vector<std::pair<std::string, std::string>> links;  // (label, relative path).
 };
 struct PanelSection {
@@ -88,7 +108,7 @@ struct TablePage {
   std::string title, note;
   std::string x_label, y_label;
   std::vector<PlotSeries> series;
-  std::vector<std::string> more_plots;  // further plots, inline SVG (LinePlotSvg).
+  std::vector<std::string> more_plots;  // further plots (LinePlot).
   std::vector<std::string> columns;
   std::vector<std::vector<std::optional<double>>> rows;  // unset: no value ("-").
 };

@@ -45,3 +45,19 @@ add_dependencies(tests_reproduce_test octoarm)
 octoarm_add_test(NAME tests/fit_recovery_test SRCS fit_recovery_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
 target_compile_definitions(tests_fit_recovery_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_fit_recovery_test octoarm)
+
+# The pages in headless Chromium, driven by puppeteer-core (compare/web's
+# lockfile): plots drawn, nothing fetched, no error, the slider moves the
+# frames; screenshots in build/tests/browser/ (about 20 s).
+find_program(OCTOARM_NODE node)
+find_program(OCTOARM_CHROMIUM NAMES chromium chromium-browser)
+if(OCTOARM_NODE AND OCTOARM_CHROMIUM AND EXISTS ${PROJECT_SOURCE_DIR}/compare/web/node_modules/puppeteer-core)
+  add_test(NAME browser/pages_work_offline_in_chromium
+    COMMAND ${CMAKE_COMMAND} -DOCTOARM=$<TARGET_FILE:octoarm> -DNODE=${OCTOARM_NODE} -DCHROMIUM=${OCTOARM_CHROMIUM}
+            -DWEB=${PROJECT_SOURCE_DIR}/compare/web -DWORK=${CMAKE_CURRENT_BINARY_DIR}/browser/pages
+            -DSHOTS=${CMAKE_CURRENT_BINARY_DIR}/browser -P ${CMAKE_CURRENT_SOURCE_DIR}/browser/browser_test.cmake
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(browser/pages_work_offline_in_chromium PROPERTIES LABELS browser TIMEOUT 300)
+else()
+  message(WARNING "node, chromium or compare/web/node_modules missing: no browser test (run scripts/install-deps)")
+endif()

@@ -38,18 +38,30 @@ TEST(Reproduce, OnePageWithEveryFigureAndItsFiles) {
                               "Proposition 1: equilibria over the gain", "Linear stability: where Prop. 2 fails"}) {
     EXPECT_NE(html.find(std::string("<h2>") + heading + "</h2>"), std::string::npos) << heading;
   }
-  // Offline: no script and nothing fetched; every link is a file written beside the page.
-  EXPECT_EQ(html.find("<script"), std::string::npos);
-  EXPECT_EQ(html.find("http"), std::string::npos);
+  // Offline: no URL, the plotting library inlined; every link is a file written beside the page.
+  EXPECT_EQ(html.find("://"), std::string::npos);
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  // The page's own markup: the inlined scripts and the plots' specs left out.
+  std::string markup;
+  for (std::size_t at = 0; at < html.size();) {
+    const std::size_t script = html.find("<script", at);
+    markup += html.substr(at, script - at);
+    if (script == std::string::npos) break;
+    at = html.find("</script>", script) + std::string("</script>").size();
+  }
   const std::regex href("href=\"([^\"]+)\"");
   int links = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), href); it != std::sregex_iterator(); ++it, ++links) {
+  for (auto it = std::sregex_iterator(markup.begin(), markup.end(), href); it != std::sregex_iterator();
+       ++it, ++links) {
     EXPECT_TRUE(std::filesystem::exists(out / (*it)[1].str())) << (*it)[1].str();
   }
   EXPECT_GE(links, 20);
-  int svgs = 0;
-  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1)) ++svgs;
-  EXPECT_EQ(svgs, 18);
+  // Arm figures are drawn as SVG, plots are Vega-Lite containers.
+  int figures = 0;
+  for (const char* tag : {"<svg", "<div class=\"vl\""}) {
+    for (std::size_t at = markup.find(tag); at != std::string::npos; at = markup.find(tag, at + 1)) ++figures;
+  }
+  EXPECT_EQ(figures, 18);
 
   // The compiled-in scenarios are the repository's.
   for (const char* name :

@@ -1,0 +1,206 @@
+#include "app/report_inputs.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/core/version.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "compare/report.h"
+#include "compare/vega.h"
+#include "core/camera.h"
+#include "core/io/json_reader.h"
+#include "core/io/output_writer.h"
+#include "core/io/scenario_io.h"
+#include "core/io/stage_io.h"
+#include "core/io/tracking_io.h"
+#include "core/io/trajectory_io.h"
+#include "core/log/logging.h"
+#include "tracking/video_source.h"
+
+namespace fs = std::filesystem;
+
+namespace octoarm::app {
+namespace {
+
+// At most this many frames on the slider, and this wide: a page stays a few MB.
+constexpr int kMaxFrames = 60;
+constexpr int kFrameWidthPx = 320;
+
+std::string Base64(const std::vector<unsigned char>& bytes) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned value =
+        bytes[i] << 16 | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) | (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += kAlphabet[value >> 18 & 63];
+    out += kAlphabet[value >> 12 & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[value >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[value & 63] : '=';
+  }
+  return out;
+}
+
+template <typename Frames>
+std::size_t Nearest(const Frames& frames, double t_s) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    if (std::abs(frames[i].t_s - t_s) < std::abs(frames[best].t_s - t_s)) best = i;
+  }
+  return best;
+}
+
+void Polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness) {
+  std::vector<cv::Point> pixels;
+  for (const cv::Point2d& p : points) pixels.emplace_back(cvRound(p.x * 4), cvRound(p.y * 4));  // 2 bits sub-pixel
+  if (pixels.size() >= 2) cv::polylines(image, pixels, false, color, thickness, cv::LINE_AA, 2);
+}
+
+// Frames at up to kMaxFrames video times evenly over the span both the video
+// and the simulation cover (the video's alone when they do not overlap),
+// with the tracked centerline, the reconstructed arm and the marks drawn on.
+std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const fs::path& out,
+                                              const ArmTrajectory& experiment, const ArmTrajectory& simulation,
+                                              double simulation_start_s) {
+  std::vector<compare::ReportFrame> frames;
+  const fs::path tracking_file = out / "tracking.json";
+  if (experiment.frames.empty() || !fs::exists(tracking_file)) return frames;
+  const CenterlineTrack track = io::LoadTrack(tracking_file.string());
+  if (track.frames.empty()) return frames;
+  double t0 = experiment.frames.front().t_s, t1 = experiment.frames.back().t_s;
+  if (!simulation.frames.empty()) {
+    const double s0 = std::max(t0, simulation.frames.front().t_s + simulation_start_s);
+    const double s1 = std::min(t1, simulation.frames.back().t_s + simulation_start_s);
+    if (s1 > s0) t0 = s0, t1 = s1;
+  }
+  // Video frame numbers at evenly spaced times, each once.
+  std::vector<std::size_t> tracked;
+  for (int k = 0; k < kMaxFrames; ++k) {
+    const std::size_t i = Nearest(track.frames, t0 + (t1 - t0) * k / (kMaxFrames - 1));
+    if (tracked.empty() || tracked.back() != i) tracked.push_back(i);
+  }
+  std::vector<int> indices;
+  for (std::size_t i : tracked) indices.push_back(track.frames[i].index);
+  const std::unique_ptr<tracking::VideoSource> video =
+      tracking::VideoSource::Open(inputs.session.video, inputs.session.frames);
+  const std::vector<tracking::VideoFrame> images = video->ReadSample(indices);
+  const Session& session = inputs.session;
+  const Camera camera(session.meters_per_pixel, session.base_px,
+                      session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
+  for (const tracking::VideoFrame& image : images) {
+    const auto it = std::find_if(tracked.begin(), tracked.end(),
+                                 [&](std::size_t i) { return track.frames[i].index == image.index; });
+    if (it == tracked.end() || image.image.empty()) continue;
+    const TrackedFrame& t = track.frames[*it];
+    cv::Mat bgr = tracking::ToWorkingImage(image.image);
+    if (bgr.channels() == 1) cv::cvtColor(bgr, bgr, cv::COLOR_GRAY2BGR);
+    const double zoom = static_cast<double>(kFrameWidthPx) / bgr.cols;
+    cv::resize(bgr, bgr, cv::Size(kFrameWidthPx, std::max(1, cvRound(bgr.rows * zoom))), 0, 0, cv::INTER_AREA);
+    std::vector<cv::Point2d> centerline, arm;
+    for (const Eigen::Vector2d& p : t.centerline_px) centerline.emplace_back(p.x() * zoom, p.y() * zoom);
+    const ArmFrame& reconstructed = experiment.frames[Nearest(experiment.frames, t.t_s)];
+    for (std::size_t i = 0; i < reconstructed.x_m.size(); ++i) {
+      const Eigen::Vector2d p = camera.PixelFromLab({reconstructed.x_m[i], reconstructed.y_m[i]});
+      arm.emplace_back(p.x() * zoom, p.y() * zoom);
+    }
+    Polyline(bgr, centerline, cv::Scalar(60, 200, 60), 3);
+    Polyline(bgr, arm, cv::Scalar(0, 140, 255), 1);
+    for (const FrameMark& mark : t.marks) {
+      cv::circle(bgr, cv::Point(cvRound(mark.position_px.x() * zoom), cvRound(mark.position_px.y() * zoom)), 3,
+                 cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    }
+    std::vector<unsigned char> jpeg;
+    cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 75});
+    frames.push_back({t.t_s, Base64(jpeg)});
+  }
+  return frames;
+}
+
+std::string Vector(const Eigen::Vector2d& v) { return fmt::format("({:.4g}, {:.4g})", v.x(), v.y()); }
+
+}  // namespace
+
+void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const fs::path& reconstruction_file,
+                        const fs::path& simulation_file, const compare::ComparisonResult& result,
+                        const SimulationSource& source) {
+  const auto start = std::chrono::steady_clock::now();
+  const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
+  const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());
+  const BendTrack experiment_bend = io::LoadBend(reconstruction_file.string());
+  const BendTrack simulation_bend = io::LoadBend(simulation_file.string());
+  compare::ReportInputs report;
+  report.title = fs::path(inputs.session.folder).filename().string();
+  if (report.title.empty()) report.title = inputs.session.folder;
+  report.comparison = &result;
+  report.experiment_arm = &experiment_arm;
+  report.simulation_arm = &simulation_arm;
+  report.experiment_bend = &experiment_bend;
+  report.simulation_bend = &simulation_bend;
+  report.fit = source.fit;
+  report.simulation_start_s = source.simulation_start_s;
+
+  // The simulated scene, from the resolved scenario simulation.json holds.
+  std::optional<Scenario> scenario;
+  const nlohmann::json simulation_json = io::ReadJsonFile(simulation_file.string(), simulation_file.string());
+  if (simulation_json.contains("scenario")) {
+    scenario = io::ParseScenario(simulation_json["scenario"], {simulation_file.string() + " scenario", {}});
+    report.rod = scenario->rod;
+    report.obstacles = scenario->obstacles;
+    report.target = scenario->target;
+  }
+  try {
+    report.frames = VideoFrames(inputs, out, experiment_arm, simulation_arm, source.simulation_start_s);
+  } catch (const std::exception& e) {
+    // The frames illustrate; a video that cannot be read again costs them, not the report.
+    log::Warning("report.html of {} shows no video frames: {}", report.title, e.what());
+  }
+
+  for (const fs::path& file : {out / "tracking.json", reconstruction_file, simulation_file}) {
+    if (!fs::exists(file)) continue;
+    if (std::optional<StageSummary> stage = io::LoadStage(file.string())) report.stages.push_back(*stage);
+  }
+  report.provenance.push_back({"session", inputs.session.folder});
+  std::vector<io::InputRecord> records = inputs.records;
+  for (const fs::path& file : {out / "tracking.json", reconstruction_file, simulation_file}) {
+    if (fs::exists(file)) records.push_back(io::DescribeInput(file));
+  }
+  for (const io::InputRecord& record : records) report.provenance.push_back({record.path, "SHA-256 " + record.sha256});
+  const Session& session = inputs.session;
+  report.provenance.push_back(
+      {"camera",
+       fmt::format("{:.4g} m/px, base at {} px, base direction {} px", session.meters_per_pixel,
+                   Vector(session.base_px), Vector(session.base_direction_px.value_or(Eigen::Vector2d(1, 0))))});
+  report.provenance.push_back({"arm length", fmt::format("{:.4g} m", session.arm_length_m)});
+  if (scenario) {
+    std::string control = "passive";
+    if (scenario->control) control = fmt::format("mu_tilde {:.4g} 1/m", scenario->control->mu_tilde_per_m);
+    std::string target = "none";
+    if (scenario->target) {
+      target = scenario->target->AtInfinity()
+                   ? fmt::format("at infinity, slope {:.4g}", *scenario->target->at_infinity_slope)
+                   : fmt::format("{} m, velocity {} m/s", Vector(scenario->target->position_m),
+                                 Vector(scenario->target->velocity_m_per_s));
+    }
+    report.provenance.push_back(
+        {"scenario (resolved)",
+         fmt::format("{}: rod L {:.4g} m, radius {:.4g} to {:.4g} m, E {:.4g} Pa, damping {:.4g}; control {}; target "
+                     "{}; {} obstacles; {:.4g} s every {:.4g} s",
+                     scenario->name, scenario->rod.length_m, scenario->rod.base_radius_m, scenario->rod.tip_radius_m,
+                     scenario->rod.youngs_modulus_pa, scenario->rod.damping, control, target,
+                     scenario->obstacles.size(), scenario->time.duration_s, scenario->time.output_interval_s)});
+  }
+  if (source.simulation_start_s != 0)
+    report.provenance.push_back({"simulation t = 0", fmt::format("video t = {:.4g} s", source.simulation_start_s)});
+  report.provenance.push_back({"plots", compare::PlotLibraryVersions()});
+  report.provenance.push_back({"OpenCV (video frames)", CV_VERSION});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.provenance.push_back({"report assembled in", fmt::format("{:.2f} s", seconds)});
+  io::WriteFileAtomic(out / "report.html", compare::RenderReportHtml(report));
+}
+
+}  // namespace octoarm::app

@@ -1,0 +1,64 @@
+#include "compare/vega.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "compare/web_assets.h"
+
+namespace octoarm::compare {
+
+std::string PageScripts() {
+  std::string html;
+  for (const WebAsset& asset : WebAssets()) html += "<script>" + std::string(asset.text) + "</script>\n";
+  return html;
+}
+
+std::string PlotLibraryVersions() { return OCTOARM_PLOT_LIBRARY_VERSIONS; }
+
+std::string VegaLiteDiv(const std::string& spec_json, const std::string& renderer) {
+  // "</" would end the script element early; "<\/" is the same JSON string.
+  std::string safe;
+  safe.reserve(spec_json.size());
+  for (std::size_t i = 0; i < spec_json.size(); ++i) {
+    safe += spec_json[i];
+    if (spec_json[i] == '<' && i + 1 < spec_json.size() && spec_json[i + 1] == '/') safe += '\\';
+  }
+  return "<div class=\"vl\" data-renderer=\"" + renderer + "\"><script type=\"application/json\">" + safe +
+         "</script></div>";
+}
+
+std::string JsonNumbers(const std::vector<double>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out += ',';
+    out += std::isfinite(values[i]) ? fmt::format("{:.5g}", values[i]) : "null";
+  }
+  return out + "]";
+}
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<int>(c));
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace octoarm::compare
