@@ -63,10 +63,11 @@ void Polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::
 
 // Frames at up to kMaxFrames video times evenly over the span both the video
 // and the simulation cover (the video's alone when they do not overlap),
-// with the tracked centerline, the reconstructed arm and the marks drawn on.
+// with the tracked centerline, the reconstructed arm (its outline, of the
+// radii of `rod`) and the marks drawn on.
 std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const fs::path& out,
                                               const ArmTrajectory& experiment, const ArmTrajectory& simulation,
-                                              double simulation_start_s) {
+                                              const RodParameters& rod, double simulation_start_s) {
   std::vector<compare::ReportFrame> frames;
   const fs::path tracking_file = out / "tracking.json";
   if (experiment.frames.empty() || !fs::exists(tracking_file)) return frames;
@@ -101,21 +102,29 @@ std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const
     if (bgr.channels() == 1) cv::cvtColor(bgr, bgr, cv::COLOR_GRAY2BGR);
     const double zoom = static_cast<double>(kFrameWidthPx) / bgr.cols;
     cv::resize(bgr, bgr, cv::Size(kFrameWidthPx, std::max(1, cvRound(bgr.rows * zoom))), 0, 0, cv::INTER_AREA);
-    std::vector<cv::Point2d> centerline, arm;
+    std::vector<cv::Point2d> centerline, left, right;
     for (const Eigen::Vector2d& p : t.centerline_px) centerline.emplace_back(p.x() * zoom, p.y() * zoom);
+    // The reconstruction as the arm's outline r +- radius n: its centerline
+    // lies on the tracked one, the outline shows both.
     const ArmFrame& reconstructed = experiment.frames[Nearest(experiment.frames, t.t_s)];
-    for (std::size_t i = 0; i < reconstructed.x_m.size(); ++i) {
-      const Eigen::Vector2d p = camera.PixelFromLab({reconstructed.x_m[i], reconstructed.y_m[i]});
-      arm.emplace_back(p.x() * zoom, p.y() * zoom);
+    for (std::size_t i = 0; i < reconstructed.x_m.size() && i < reconstructed.theta_rad.size(); ++i) {
+      const Eigen::Vector2d r(reconstructed.x_m[i], reconstructed.y_m[i]);
+      const Eigen::Vector2d n(-std::sin(reconstructed.theta_rad[i]), std::cos(reconstructed.theta_rad[i]));
+      const double radius = rod.RadiusAt(experiment.s_m[i]);
+      for (auto [side, sign] : {std::pair{&left, 1.0}, std::pair{&right, -1.0}}) {
+        const Eigen::Vector2d p = camera.PixelFromLab(r + sign * radius * n);
+        side->emplace_back(p.x() * zoom, p.y() * zoom);
+      }
     }
-    Polyline(bgr, centerline, cv::Scalar(60, 200, 60), 3);
-    Polyline(bgr, arm, cv::Scalar(0, 140, 255), 1);
+    Polyline(bgr, left, cv::Scalar(0, 140, 255), 2);
+    Polyline(bgr, right, cv::Scalar(0, 140, 255), 2);
+    Polyline(bgr, centerline, cv::Scalar(60, 200, 60), 2);
     for (const FrameMark& mark : t.marks) {
       cv::circle(bgr, cv::Point(cvRound(mark.position_px.x() * zoom), cvRound(mark.position_px.y() * zoom)), 3,
                  cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
     }
     std::vector<unsigned char> jpeg;
-    cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 75});
+    cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
     frames.push_back({t.t_s, Base64(jpeg)});
   }
   return frames;
@@ -154,7 +163,8 @@ void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const 
     report.target = scenario->target;
   }
   try {
-    report.frames = VideoFrames(inputs, out, experiment_arm, simulation_arm, source.simulation_start_s);
+    report.frames =
+        VideoFrames(inputs, out, experiment_arm, simulation_arm, SessionRod(inputs.session), source.simulation_start_s);
   } catch (const std::exception& e) {
     // The frames illustrate; a video that cannot be read again costs them, not the report.
     log::Warning("report.html of {} shows no video frames: {}", report.title, e.what());

@@ -67,8 +67,12 @@ async function checkPage(browser, file, screenshots) {
     if (order !== 'ascending') problems.push('a click on a column heading did not sort the table');
   }
 
-  const shot = path.join(screenshots, path.basename(path.dirname(file)) + '_' + path.basename(file, '.html') + '.png');
+  const name = path.basename(path.dirname(file)) + '_' + path.basename(file, '.html');
+  const shot = path.join(screenshots, name + '.png');
   await page.screenshot({path: shot, fullPage: true});
+  // The frames at full size, where the full page is too tall to read them.
+  const instants = await page.$('.instants');
+  if (instants) await instants.screenshot({path: path.join(screenshots, name + '_instants.png')});
   await page.close();
   return {file, plots: plots.length, bytes: text.length, shot, problems};
 }
