@@ -416,16 +416,16 @@ std::string RenderTablePageHtml(const TablePage& page) {
     for (const std::string& svg : page.more_plots) html += svg;
     html += "</div>";
   }
-  html += "<table><tr>";
+  html += "<table class=\"sortable\"><thead><tr>";
   for (const std::string& column : page.columns) html += "<th>" + EscapeHtml(column) + "</th>";
-  html += "</tr>";
+  html += "</tr></thead><tbody>";
   for (const std::vector<std::optional<double>>& row : page.rows) {
     html += "<tr>";
     for (const std::optional<double>& value : row)
       html += "<td>" + (value ? fmt::format("{:.6g}", *value) : "-") + "</td>";
     html += "</tr>";
   }
-  html += fmt::format("</table><p>octoarm {}</p></body></html>\n", Version());
+  html += fmt::format("</tbody></table><p>octoarm {}</p></body></html>\n", Version());
   return html;
 }
 
