@@ -34,8 +34,21 @@ std::string EscapeHtml(const std::string& text) {
   return out;
 }
 
-std::string LinePlot(const std::string& title, const std::string& x_label, const std::string& y_label,
-                     const std::vector<PlotSeries>& series, bool equal_axes) {
+namespace {
+
+// The slider's time on a plot over video time: a vertical rule at the
+// parameter cursor_t, which compare/web/report.js sets as the slider moves.
+std::string CursorLayer(const std::string& field) {
+  return fmt::format(
+      R"j({{"data":{{"values":[{{}}]}},"transform":[{{"filter":"cursor_t !== null"}},{{"calculate":"cursor_t","as":"{}"}}],)j"
+      R"j("mark":{{"type":"rule","color":"#222","strokeWidth":1.5}},"encoding":{{"x":{{"field":"{}","type":"quantitative"}}}}}})j",
+      field, field);
+}
+constexpr char kCursorParam[] = R"j("params":[{"name":"cursor_t","value":null}],)j";
+
+// LinePlot's spec; with `time_cursor` the slider's time is drawn on it (x is video time).
+std::string LinePlotSpec(const std::string& title, const std::string& x_label, const std::string& y_label,
+                         const std::vector<PlotSeries>& series, bool equal_axes, bool time_cursor) {
   const double width = 440, height = 260;
   std::string values, labels, colors, dashes;
   for (const PlotSeries& s : series) {
@@ -75,8 +88,8 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
   }
   // One object per series with its arrays, flattened by Vega-Lite: half the
   // text of one object per point. The row number keeps a path's order.
-  const std::string spec = fmt::format(
-      R"j({{"title":{},"width":{},"height":{},"data":{{"values":[{}]}},)j"
+  const std::string lines = fmt::format(
+      R"j({{"data":{{"values":[{}]}},)j"
       R"j("transform":[{{"flatten":["x","y"]}},{{"window":[{{"op":"row_number","as":"i"}}],"groupby":["label"]}}],)j"
       R"j("mark":{{"type":"line","strokeWidth":2,"clip":true}},"encoding":{{)j"
       R"j("x":{{"field":"x","type":"quantitative","title":{},"scale":{{{}}}}},)j"
@@ -85,12 +98,11 @@ std::string LinePlot(const std::string& title, const std::string& x_label, const
       R"j("legend":{{"orient":"bottom","columns":2}}}},)j"
       R"j("strokeDash":{{"field":"label","type":"nominal","scale":{{"domain":[{}],"range":[{}]}},"legend":null}},)j"
       R"j("order":{{"field":"i","type":"quantitative"}}}}}})j",
-      JsonString(title), width, height, values, JsonString(x_label), x_scale, JsonString(y_label), y_scale, labels,
-      colors, labels, dashes);
-  return VegaLiteDiv(spec);
+      values, JsonString(x_label), x_scale, JsonString(y_label), y_scale, labels, colors, labels, dashes);
+  const std::string view = fmt::format(R"j("title":{},"width":{},"height":{},)j", JsonString(title), width, height);
+  if (time_cursor) return "{" + view + kCursorParam + R"j("layer":[)j" + lines + "," + CursorLayer("x") + "]}";
+  return "{" + view + lines.substr(1);
 }
-
-namespace {
 
 // kappa(s, t) as a diverging colour map (blue negative, red positive, scaled
 // to the arm's largest |kappa|), times shifted by `t_shift_s`, with the bend
@@ -135,8 +147,9 @@ std::string Kymograph(const std::string& title, const ArmTrajectory& arm, const 
         R"j("y":{{"field":"s","type":"quantitative"}},"detail":{{"field":"segment","type":"nominal"}}}}}})j",
         JsonNumbers(bt), JsonNumbers(bend->s_m), JsonNumbers(segment));
   }
-  return VegaLiteDiv(fmt::format(R"j({{"title":{},"width":400,"height":220,"layer":[{}]}})j",
-                                 JsonString(title + ", bend point in black"), layers),
+  layers += "," + CursorLayer("t");
+  return VegaLiteDiv(fmt::format(R"j({{"title":{},"width":400,"height":220,{}"layer":[{}]}})j",
+                                 JsonString(title + ", bend point in black"), kCursorParam, layers),
                      "canvas");
 }
 
@@ -313,6 +326,11 @@ std::string FitSection(const FitReport& fit) {
 
 }  // namespace
 
+std::string LinePlot(const std::string& title, const std::string& x_label, const std::string& y_label,
+                     const std::vector<PlotSeries>& series, bool equal_axes) {
+  return VegaLiteDiv(LinePlotSpec(title, x_label, y_label, series, equal_axes, /*time_cursor=*/false));
+}
+
 std::string RenderReportHtml(const ReportInputs& inputs) {
   const ComparisonResult& c = *inputs.comparison;
   std::string html = PageHead("octoarm: " + inputs.title);
@@ -371,7 +389,8 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
       "<h2>Bend speed</h2><p>The compared speed before (dotted) and after the 1 Hz low-pass, and the bell "
       "fit (dashed); the simulation is drawn in video time. Right: the same over the movement, normalised by "
       "its peak and duration.</p><div class=\"plots\">";
-  html += LinePlot("bend speed", "video time (s)", "speed (m/s)", speeds);
+  html += VegaLiteDiv(LinePlotSpec("bend speed", "video time (s)", "speed (m/s)", speeds, /*equal_axes=*/false,
+                                   /*time_cursor=*/!inputs.frames.empty()));
   html += LinePlot("normalised profiles and bell fits", "normalised time", "speed / peak", normalised);
   html +=
       "</div><h2>Curvature kappa(s, t)</h2><p>Colour: curvature along the arm (vertical) over time, blue "

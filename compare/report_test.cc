@@ -76,7 +76,7 @@ TEST(Report, InlinesThePlottingLibraryAndNamesNoUrl) {
   // Two speed plots, two kymographs, the bend path; no frames given, no slider.
   const std::vector<nlohmann::json> specs = Specs(html);
   ASSERT_EQ(specs.size(), 5u);
-  EXPECT_EQ(specs[2]["layer"].size(), 2u);  // kappa(s, t) with the bend path on it
+  EXPECT_EQ(specs[2]["layer"].size(), 3u);  // kappa(s, t), the bend path and the slider's time
   EXPECT_EQ(html.find("class=\"scrub\""), std::string::npos);
 }
 

@@ -5,13 +5,29 @@
 (function () {
   'use strict';
 
+  // Plots with a time cursor (a cursor_t parameter), and the slider's time.
+  var cursorViews = [];
+  var cursorTime = null;
+
+  function setCursor(view) {
+    view.signal('cursor_t', cursorTime).runAsync().catch(function (error) { console.error(error); });
+  }
+
   function drawPlots() {
     var pending = [];
     document.querySelectorAll('div.vl').forEach(function (div) {
       var spec = JSON.parse(div.querySelector('script[type="application/json"]').textContent);
       var target = document.createElement('div');
       div.appendChild(target);
-      pending.push(vegaEmbed(target, spec, {actions: false, renderer: div.dataset.renderer || 'svg'}));
+      var embedded = vegaEmbed(target, spec, {actions: false, renderer: div.dataset.renderer || 'svg'});
+      if ((spec.params || []).some(function (p) { return p.name === 'cursor_t'; })) {
+        embedded = embedded.then(function (result) {
+          cursorViews.push(result.view);
+          setCursor(result.view);
+          return result;
+        });
+      }
+      pending.push(embedded);
     });
     // The browser test waits for this mark before it looks at the plots.
     Promise.all(pending).then(
@@ -49,8 +65,8 @@
     });
   }
 
-  // The slider shows frame i: the video frame with its drawings, and the
-  // simulated arm at the same video time.
+  // The slider shows frame i: the video frame with its drawings, the
+  // simulated arm at the same video time, and that time on the plots over it.
   function setUpSlider(scrub) {
     var frames = JSON.parse(scrub.querySelector('script[type="application/json"]').textContent);
     var slider = scrub.querySelector('input[type="range"]');
@@ -63,6 +79,8 @@
       simulated.innerHTML = frame.sim;
       label.textContent = 'video t = ' + frame.t.toFixed(3) + ' s, simulation t = ' + frame.sim_t.toFixed(3) + ' s';
       scrub.dataset.frame = String(i);
+      cursorTime = frame.t;
+      cursorViews.forEach(setCursor);
     }
     slider.max = String(frames.length - 1);
     slider.addEventListener('input', function () { show(parseInt(slider.value, 10)); });
