@@ -155,12 +155,17 @@ void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const 
 
   // The simulated scene, from the resolved scenario simulation.json holds.
   std::optional<Scenario> scenario;
-  const nlohmann::json simulation_json = io::ReadJsonFile(simulation_file.string(), simulation_file.string());
-  if (simulation_json.contains("scenario")) {
-    scenario = io::ParseScenario(simulation_json["scenario"], {simulation_file.string() + " scenario", {}});
-    report.rod = scenario->rod;
-    report.obstacles = scenario->obstacles;
-    report.target = scenario->target;
+  try {
+    const nlohmann::json simulation_json = io::ReadJsonFile(simulation_file.string(), simulation_file.string());
+    if (simulation_json.contains("scenario")) {
+      scenario = io::ParseScenario(simulation_json["scenario"], {simulation_file.string() + " scenario", {}});
+      report.rod = scenario->rod;
+      report.obstacles = scenario->obstacles;
+      report.target = scenario->target;
+    }
+  } catch (const std::exception& e) {
+    // The scene illustrates: without it the simulated arm is drawn with Table I's radii and nothing around it.
+    log::Warning("report.html of {} draws the simulated arm without its scenario: {}", report.title, e.what());
   }
   try {
     report.frames =

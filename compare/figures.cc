@@ -73,6 +73,7 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
   const bool point_target = scene.target && !scene.target->AtInfinity();
   if (point_target) {
     for (const ArmFrame* f : frames) include(scene.target->PositionAt(f->t_s), 0.005);
+    for (double t : scene.bounds_times_s) include(scene.target->PositionAt(NearestFrame(arm, t).t_s), 0.005);
   }
   const double scale =
       std::min((width - 2 * margin) / std::max(x1 - x0, 1e-9), (height - top - margin) / std::max(y1 - y0, 1e-9));

@@ -276,17 +276,11 @@ std::string FramesSection(const ReportInputs& inputs) {
     data += fmt::format(R"j({}{{"t":{:.4f},"sim_t":{:.4f},"jpeg":{},"sim":{}}})j", data.empty() ? "" : ",", f.t_s,
                         f.t_s - inputs.simulation_start_s, JsonString(f.jpeg_base64), JsonString(simulated(f.t_s)));
   }
-  // "</" would end the script element; "<\/" is the same JSON string.
-  std::string safe;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    safe += data[i];
-    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') safe += '\\';
-  }
   html += fmt::format(
       R"j(<div class="scrub"><input type="range" min="0" max="{}" value="0" step="1" aria-label="time">)j"
       R"j( <span class="when"></span><div class="plots"><img alt="video frame"><div class="sim"></div></div>)j"
       R"j(<script type="application/json">[{}]</script></div>)j",
-      frames.size() - 1, safe);
+      frames.size() - 1, ScriptSafe(data));
   return html;
 }
 

@@ -16,16 +16,19 @@ std::string PageScripts() {
 
 std::string PlotLibraryVersions() { return OCTOARM_PLOT_LIBRARY_VERSIONS; }
 
-std::string VegaLiteDiv(const std::string& spec_json, const std::string& renderer) {
-  // "</" would end the script element early; "<\/" is the same JSON string.
+std::string ScriptSafe(const std::string& json) {
   std::string safe;
-  safe.reserve(spec_json.size());
-  for (std::size_t i = 0; i < spec_json.size(); ++i) {
-    safe += spec_json[i];
-    if (spec_json[i] == '<' && i + 1 < spec_json.size() && spec_json[i + 1] == '/') safe += '\\';
+  safe.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    safe += json[i];
+    if (json[i] == '<' && i + 1 < json.size() && json[i + 1] == '/') safe += '\\';
   }
-  return "<div class=\"vl\" data-renderer=\"" + renderer + "\"><script type=\"application/json\">" + safe +
-         "</script></div>";
+  return safe;
+}
+
+std::string VegaLiteDiv(const std::string& spec_json, const std::string& renderer) {
+  return "<div class=\"vl\" data-renderer=\"" + renderer + "\"><script type=\"application/json\">" +
+         ScriptSafe(spec_json) + "</script></div>";
 }
 
 std::string JsonNumbers(const std::vector<double>& values) {

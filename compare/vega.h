@@ -20,6 +20,10 @@ std::string PlotLibraryVersions();
 // "canvas" (many marks, e.g. a colour map, draw faster on a canvas).
 std::string VegaLiteDiv(const std::string& spec_json, const std::string& renderer = "svg");
 
+// JSON text safe inside a <script> element: "</" would end the element
+// early, "<\/" is the same JSON string.
+std::string ScriptSafe(const std::string& json);
+
 // JSON text of numbers; a value that is not finite is null (Vega-Lite skips it).
 std::string JsonNumbers(const std::vector<double>& values);
 // A JSON string literal of `text`.

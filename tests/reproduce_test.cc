@@ -47,7 +47,9 @@ TEST(Reproduce, OnePageWithEveryFigureAndItsFiles) {
     const std::size_t script = html.find("<script", at);
     markup += html.substr(at, script - at);
     if (script == std::string::npos) break;
-    at = html.find("</script>", script) + std::string("</script>").size();
+    const std::size_t end = html.find("</script>", script);
+    if (end == std::string::npos) break;
+    at = end + std::string("</script>").size();
   }
   const std::regex href("href=\"([^\"]+)\"");
   int links = 0;
