@@ -70,7 +70,8 @@ std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const
                                               const RodParameters& rod, double simulation_start_s) {
   std::vector<compare::ReportFrame> frames;
   const fs::path tracking_file = out / "tracking.json";
-  if (experiment.frames.empty() || !fs::exists(tracking_file)) return frames;
+  if (!fs::exists(tracking_file)) throw std::runtime_error("no " + tracking_file.string());
+  if (experiment.frames.empty()) return frames;
   const CenterlineTrack track = io::LoadTrack(tracking_file.string());
   if (track.frames.empty()) return frames;
   double t0 = experiment.frames.front().t_s, t1 = experiment.frames.back().t_s;

@@ -12,8 +12,10 @@
 namespace octoarm::app {
 
 // Writes `out`/report.html for a comparison of the session's reconstruction
-// (`reconstruction_file`) with `simulation_file`; `tracking.json` in `out`
-// adds the tracked centerlines and marks to the frames when present.
+// (`reconstruction_file`) with `simulation_file`. The video frames need
+// `out`/tracking.json (which frame is which, the tracked centerlines and
+// marks): without it, or when the video cannot be read again, the page has
+// no frames and says so in a warning.
 void WriteSessionReport(const SessionInputs& inputs, const std::filesystem::path& out,
                         const std::filesystem::path& reconstruction_file, const std::filesystem::path& simulation_file,
                         const compare::ComparisonResult& result, const SimulationSource& source);

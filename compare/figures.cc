@@ -128,8 +128,8 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
   }
   std::string instants;
   for (const ArmFrame* f : frames) instants += fmt::format("{}{:.2g}", instants.empty() ? "" : ", ", f->t_s);
-  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick">t = {} s (faint to solid); 1 cm = {:.0f} px</text>)svg",
-                     margin, height - 8, instants, 0.01 * scale);
+  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick">t = {} s{}; 1 cm = {:.0f} px</text>)svg", margin,
+                     height - 8, instants, count > 1 ? " (faint to solid)" : "", 0.01 * scale);
   return svg + "</svg>";
 }
 

@@ -341,10 +341,6 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
           "(Gutfreund et al. 1996).</p>";
   html += "<h2>Numbers</h2><table><tr><th>what</th><th>value</th><th>how</th></tr>" + MetricsRows(c) + "</table>";
   if (inputs.fit) html += FitSection(*inputs.fit);
-  auto shifted = [&](std::vector<double> t) {
-    for (double& value : t) value += inputs.simulation_start_s;
-    return t;
-  };
   const std::string video_color = "#1f6fb4", simulation_color = "#d2552a";
   std::vector<PlotSeries> speeds, normalised;
   // Each side: raw and filtered speed with the bell fit in seconds, and the
