@@ -163,9 +163,11 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   io::WriteJsonOutput(out / "comparison.json", "comparison", ComparisonBody(result), records);
 
   WriteSessionReport(inputs, out, reconstruction_file, simulation_file, result, source);
-  log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s",
-            fs::path(inputs.session.folder).filename().string(), result.metrics.correlation, result.metrics.nrmse,
-            result.experiment.peak_speed_m_per_s, result.simulation.peak_speed_m_per_s);
+  std::string name = fs::path(inputs.session.folder).filename().string();
+  if (name.empty()) name = inputs.session.folder;
+  log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s", name,
+            result.metrics.correlation, result.metrics.nrmse, result.experiment.peak_speed_m_per_s,
+            result.simulation.peak_speed_m_per_s);
   return {result, ""};
 }
 
