@@ -35,6 +35,7 @@ set(octoarm_video_sources
   fit_command.cc
   fit_run.cc
   reconstruct_command.cc
+  report_inputs.cc
   run_command.cc
   session_run.cc
   stage_cache.cc
@@ -52,7 +53,7 @@ add_executable(octoarm-video ${octoarm_simulation_sources} ${octoarm_video_sourc
 target_compile_definitions(octoarm-video PRIVATE OCTOARM_VIDEO_COMMANDS=1)
 target_link_libraries(octoarm-video PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction
   octoarm::compare octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11
-  fmt::fmt)
+  fmt::fmt ${OCTOARM_OPENCV_LIBS})
 # SPEC.md: the binary is build/octoarm; octoarm-video sits beside it.
 set_target_properties(octoarm octoarm-video PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `octoarm` is not complete without the executable it hands video commands to.

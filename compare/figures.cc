@@ -62,10 +62,18 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
     for (const auto& p : outlines.back().right) include(p, 0);
     for (double u : f->u) u_scale = std::max(u_scale, std::abs(u));
   }
+  for (double t : scene.bounds_times_s) {
+    const ArmFrame& f = NearestFrame(arm, t);
+    const Outline outline = OutlineOf(f, arm.s_m, scene.rod);
+    for (double u : f.u) u_scale = std::max(u_scale, std::abs(u));
+    for (const auto& p : outline.left) include(p, 0);
+    for (const auto& p : outline.right) include(p, 0);
+  }
   for (const Obstacle& o : scene.obstacles) include(o.center_m, o.radius_m);
   const bool point_target = scene.target && !scene.target->AtInfinity();
   if (point_target) {
     for (const ArmFrame* f : frames) include(scene.target->PositionAt(f->t_s), 0.005);
+    for (double t : scene.bounds_times_s) include(scene.target->PositionAt(NearestFrame(arm, t).t_s), 0.005);
   }
   const double scale =
       std::min((width - 2 * margin) / std::max(x1 - x0, 1e-9), (height - top - margin) / std::max(y1 - y0, 1e-9));
@@ -120,12 +128,12 @@ std::string ArmSnapshotsSvg(const ArmScene& scene) {
   }
   std::string instants;
   for (const ArmFrame* f : frames) instants += fmt::format("{}{:.2g}", instants.empty() ? "" : ", ", f->t_s);
-  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick">t = {} s (faint to solid); 1 cm = {:.0f} px</text>)svg",
-                     margin, height - 8, instants, 0.01 * scale);
+  svg += fmt::format(R"svg(<text x="{}" y="{}" class="tick">t = {} s{}; 1 cm = {:.0f} px</text>)svg", margin,
+                     height - 8, instants, count > 1 ? " (faint to solid)" : "", 0.01 * scale);
   return svg + "</svg>";
 }
 
-std::string CurvatureSnapshotsSvg(const ArmScene& scene) {
+std::string CurvatureSnapshotsPlot(const ArmScene& scene) {
   if (scene.arm == nullptr || scene.arm->frames.empty()) return "";
   std::vector<PlotSeries> series;
   const int count = static_cast<int>(scene.times_s.size());
@@ -138,7 +146,7 @@ std::string CurvatureSnapshotsSvg(const ArmScene& scene) {
                     "", scene.arm->s_m, f.kappa_per_m};
     series.push_back(line);
   }
-  return LinePlotSvg(scene.title + ": curvature", "arc length s (m)", "kappa (1/m)", series);
+  return LinePlot(scene.title + ": curvature", "arc length s (m)", "kappa (1/m)", series);
 }
 
 }  // namespace octoarm::compare
