@@ -209,11 +209,20 @@ void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
   }
 }
 
+// Leaves of `value`: about how many numbers the text will hold.
+std::size_t CountLeaves(const nlohmann::json& value) {
+  if (!value.is_structured()) return 1;
+  std::size_t count = 0;
+  for (const nlohmann::json& item : value) count += CountLeaves(item);
+  return count;
+}
+
 }  // namespace
 
 std::string DumpJson(const nlohmann::json& value, int significant_digits) {
   std::string out;
-  out.reserve(1 << 16);
+  // One allocation for the whole text instead of a copy at every doubling.
+  out.reserve(24 * CountLeaves(value) + 1024);
   AppendJson(value, significant_digits, out);
   return out;
 }

@@ -27,16 +27,25 @@ void AppendCell(std::string& row, const nlohmann::json& value) {
 
 struct Table {
   std::string text;
+  bool row_started = false;
   void Header(const std::vector<std::string>& columns) {
     for (std::size_t c = 0; c < columns.size(); ++c) text += (c ? "," : "") + columns[c];
     text += '\n';
   }
-  void Row(const std::vector<nlohmann::json>& cells) {
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (c) text += ',';
-      AppendCell(text, cells[c]);
-    }
+  // Cells are appended in place: a table has a row per node per frame.
+  Table& Cell(const nlohmann::json& value) {
+    if (row_started) text += ',';
+    row_started = true;
+    AppendCell(text, value);
+    return *this;
+  }
+  void EndRow() {
     text += '\n';
+    row_started = false;
+  }
+  void Row(const std::vector<nlohmann::json>& cells) {
+    for (const nlohmann::json& cell : cells) Cell(cell);
+    EndRow();
   }
 };
 
@@ -85,18 +94,21 @@ bool ArmTables(const nlohmann::json& body, Table* kappa, Table* centerline) {
   if (controlled) centerline_columns.push_back("u");
   kappa->Header(kappa_columns);
   centerline->Header(centerline_columns);
+  const std::size_t rows = frames.size() * s.size();
+  kappa->text.reserve(rows * 48);
+  centerline->text.reserve(rows * (controlled ? 110 : 90));
   for (const nlohmann::json& frame : frames) {
+    const nlohmann::json &k = frame["kappa"], &x = frame["x"], &y = frame["y"], &theta = frame["theta"];
+    const nlohmann::json& u = controlled ? frame["u"] : frame["t"];
     for (std::size_t i = 0; i < s.size(); ++i) {
-      std::vector<nlohmann::json> cells;
-      if (indexed) cells.push_back(frame["index"]);
-      cells.push_back(frame["t"]);
-      cells.push_back(s[i]);
-      std::vector<nlohmann::json> arm = cells;
-      cells.push_back(At(frame["kappa"], i));
-      kappa->Row(cells);
-      for (const char* c : {"x", "y", "theta"}) arm.push_back(At(frame[c], i));
-      if (controlled) arm.push_back(At(frame["u"], i));
-      centerline->Row(arm);
+      for (Table* table : {kappa, centerline}) {
+        if (indexed) table->Cell(frame["index"]);
+        table->Cell(frame["t"]).Cell(s[i]);
+      }
+      kappa->Cell(At(k, i)).EndRow();
+      centerline->Cell(At(x, i)).Cell(At(y, i)).Cell(At(theta, i));
+      if (controlled) centerline->Cell(At(u, i));
+      centerline->EndRow();
     }
   }
   return true;
