@@ -18,7 +18,6 @@ add_custom_command(OUTPUT ${paper_scenarios_cc}
 # which holds every command.
 set(octoarm_simulation_sources
   ${paper_scenarios_cc}
-  main.cc
   cli.cc
   equilibrium_command.cc
   progress.cc
@@ -43,17 +42,20 @@ set(octoarm_video_sources
   track_command.cc
   video_files.cc)
 
-add_executable(octoarm ${octoarm_simulation_sources})
-target_link_libraries(octoarm PRIVATE octoarm::simulation octoarm::compare octoarm::synth octoarm::io
-  octoarm::analysis octoarm::log octoarm::core CLI11::CLI11 fmt::fmt)
+# Compiled once for both executables; only main.cc differs between them.
+add_library(octoarm_simulation_commands OBJECT ${octoarm_simulation_sources})
+target_link_libraries(octoarm_simulation_commands PUBLIC octoarm::simulation octoarm::compare octoarm::synth
+  octoarm::io octoarm::analysis octoarm::log octoarm::core CLI11::CLI11 fmt::fmt)
+
+add_executable(octoarm main.cc)
+target_link_libraries(octoarm PRIVATE octoarm_simulation_commands)
 # Libraries the simulation commands never call are not loaded at start-up.
 target_link_options(octoarm PRIVATE -Wl,--as-needed)
 
-add_executable(octoarm-video ${octoarm_simulation_sources} ${octoarm_video_sources})
+add_executable(octoarm-video main.cc ${octoarm_video_sources})
 target_compile_definitions(octoarm-video PRIVATE OCTOARM_VIDEO_COMMANDS=1)
-target_link_libraries(octoarm-video PRIVATE octoarm::simulation octoarm::tracking octoarm::reconstruction
-  octoarm::compare octoarm::synth octoarm::io octoarm::analysis octoarm::log octoarm::core Ceres::ceres CLI11::CLI11
-  fmt::fmt ${OCTOARM_OPENCV_LIBS})
+target_link_libraries(octoarm-video PRIVATE octoarm_simulation_commands octoarm::tracking octoarm::reconstruction
+  Ceres::ceres ${OCTOARM_OPENCV_LIBS})
 # SPEC.md: the binary is build/octoarm; octoarm-video sits beside it.
 set_target_properties(octoarm octoarm-video PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `octoarm` is not complete without the executable it hands video commands to.
