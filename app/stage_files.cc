@@ -153,8 +153,12 @@ nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::Equil
 
 void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
                       const std::vector<io::InputRecord>& inputs) {
-  io::WriteTables(path, body);
-  io::WriteJsonOutput(path, kind, std::move(body), inputs);
+  // A simulation is accurate to its local error tolerance (1e-6 m by
+  // default) on arms of decimetres: 9 significant digits (1e-10 m there)
+  // carry all of it; the shortest exact form takes up to 17.
+  const int digits = kind == "simulation" ? 9 : 0;
+  io::WriteTables(path, body, digits);
+  io::WriteJsonOutput(path, kind, std::move(body), inputs, digits);
 }
 
 }  // namespace octoarm::app

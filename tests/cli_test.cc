@@ -405,9 +405,10 @@ TEST(CliPursuit, ATargetAtInfinityHasADirectionButNoPursuit) {
             0);
   const auto simulation = nlohmann::json::parse(std::ifstream(std::filesystem::path(sim) / "simulation.json"));
   const double slope = simulation["scenario"]["target"]["at_infinity"]["slope"].get<double>();
+  // Frames carry 9 significant digits (docs/formats.md).
   for (const auto& frame : simulation["frames"]) {
-    EXPECT_DOUBLE_EQ(frame["target_direction"][0].get<double>(), 1 / std::sqrt(1 + slope * slope));
-    EXPECT_DOUBLE_EQ(frame["target_direction"][1].get<double>(), slope / std::sqrt(1 + slope * slope));
+    EXPECT_NEAR(frame["target_direction"][0].get<double>(), 1 / std::sqrt(1 + slope * slope), 1e-9);
+    EXPECT_NEAR(frame["target_direction"][1].get<double>(), slope / std::sqrt(1 + slope * slope), 1e-9);
   }
   const auto refused = RunShell(kOctoarm + " pursuit --quiet " + sim + " --out " + sim);
   EXPECT_EQ(refused.exit_code, 1);

@@ -164,21 +164,29 @@ void CheckAllFinite(const nlohmann::json& value, const std::string& path) {
 
 namespace {
 
+void AppendJson(const nlohmann::json& value, int digits, std::string& out);
+
+// An object, each member with the digits `digits_of` gives its key.
+template <typename DigitsOf>
+void AppendObject(const nlohmann::json& value, const DigitsOf& digits_of, std::string& out) {
+  out += '{';
+  bool first = true;
+  for (const auto& [key, item] : value.items()) {
+    if (!first) out += ',';
+    first = false;
+    out += nlohmann::json(key).dump();
+    out += ':';
+    AppendJson(item, digits_of(key), out);
+  }
+  out += '}';
+}
+
 void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
   switch (value.type()) {
-    case nlohmann::json::value_t::object: {
-      out += '{';
-      bool first = true;
-      for (const auto& [key, item] : value.items()) {
-        if (!first) out += ',';
-        first = false;
-        out += nlohmann::json(key).dump();
-        out += ':';
-        AppendJson(item, digits, out);
-      }
-      out += '}';
+    case nlohmann::json::value_t::object:
+      AppendObject(
+          value, [digits](const std::string&) { return digits; }, out);
       break;
-    }
     case nlohmann::json::value_t::array: {
       out += '[';
       bool first = true;
@@ -223,7 +231,18 @@ std::string DumpJson(const nlohmann::json& value, int significant_digits) {
   std::string out;
   // One allocation for the whole text instead of a copy at every doubling.
   out.reserve(24 * CountLeaves(value) + 1024);
-  AppendJson(value, significant_digits, out);
+  if (significant_digits <= 0 || !value.is_object()) {
+    AppendJson(value, significant_digits, out);
+    return out;
+  }
+  // The digits apply to the per-frame series only; provenance, options and
+  // the resolved scenario stay exact, so they compare equal when read back.
+  AppendObject(
+      value,
+      [significant_digits](const std::string& key) {
+        return key == "frames" || key == "bend" ? significant_digits : 0;
+      },
+      out);
   return out;
 }
 

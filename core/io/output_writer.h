@@ -32,9 +32,9 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view content
 // Stamps `body` with schema "octoarm.<kind>/1", octoarm_version and inputs,
 // refuses non-finite numbers (nlohmann would write them as null), and
 // writes it atomically, compact. `significant_digits` > 0 writes every
-// non-integer number with at most that many significant digits (what a
-// solution's accuracy carries); 0 writes the shortest text that reads back
-// exactly.
+// non-integer number of the top-level `frames` and `bend` with at most that
+// many significant digits (what a solution's accuracy carries); everything
+// else, and every number with 0, in the shortest text that reads back exactly.
 void WriteJsonOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
                      const std::vector<InputRecord>& inputs, int significant_digits = 0);
 

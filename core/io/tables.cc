@@ -11,12 +11,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // The shortest text that reads back as the cell's value; empty for null.
-void AppendCell(std::string& row, const nlohmann::json& value) {
+void AppendCell(std::string& row, const nlohmann::json& value, int digits) {
   if (value.is_number_integer()) {
     row += std::to_string(value.get<long long>());
   } else if (value.is_number()) {
     char buffer[32];
-    const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value.get<double>());
+    const auto [end, error] = digits > 0 ? std::to_chars(buffer, buffer + sizeof buffer, value.get<double>(),
+                                                         std::chars_format::general, digits)
+                                         : std::to_chars(buffer, buffer + sizeof buffer, value.get<double>());
     row.append(buffer, end);
   } else if (value.is_boolean()) {
     row += value.get<bool>() ? "1" : "0";
@@ -27,6 +29,7 @@ void AppendCell(std::string& row, const nlohmann::json& value) {
 
 struct Table {
   std::string text;
+  int digits = 0;  // significant digits of non-integer numbers; 0: shortest exact.
   bool row_started = false;
   void Header(const std::vector<std::string>& columns) {
     for (std::size_t c = 0; c < columns.size(); ++c) text += (c ? "," : "") + columns[c];
@@ -36,7 +39,7 @@ struct Table {
   Table& Cell(const nlohmann::json& value) {
     if (row_started) text += ',';
     row_started = true;
-    AppendCell(text, value);
+    AppendCell(text, value, digits);
     return *this;
   }
   void EndRow() {
@@ -141,11 +144,12 @@ bool TrackingTables(const nlohmann::json& body, Table* centerline, Table* marks)
 
 }  // namespace
 
-std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body) {
+std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body, int significant_digits) {
   const fs::path folder = json_path.parent_path();
   const std::string stem = json_path.stem().string();
   std::vector<std::pair<fs::path, Table>> tables;
   Table a, b;
+  a.digits = b.digits = significant_digits;
   if (body.contains("fps") && !body.contains("s")) {  // tracking.json
     if (TrackingTables(body, &a, &b)) {
       tables.emplace_back(folder / (stem + "_centerline.csv"), std::move(a));
@@ -155,6 +159,7 @@ std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::jso
     if (body.contains("bend") && BendTable(body["bend"], &a))
       tables.emplace_back(folder / (stem + "_bend.csv"), std::move(a));
     Table kappa, centerline;
+    kappa.digits = centerline.digits = significant_digits;
     if (ArmTables(body, &kappa, &centerline)) {
       tables.emplace_back(folder / (stem + "_kappa.csv"), std::move(kappa));
       tables.emplace_back(folder / (stem + "_centerline.csv"), std::move(centerline));

@@ -19,7 +19,9 @@ namespace octoarm::io {
 
 // The tables of the output `body` (the JSON written to `json_path`, before
 // its common fields) that it has data for, written atomically beside
-// `json_path`; returns their paths. Undefined values are empty cells.
-std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body);
+// `json_path`; returns their paths. Undefined values are empty cells;
+// numbers as io::WriteJsonOutput writes them with `significant_digits`.
+std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body,
+                                               int significant_digits = 0);
 
 }  // namespace octoarm::io
