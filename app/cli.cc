@@ -33,11 +33,11 @@ std::string Trim(const std::string& text) {
   return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
+std::vector<std::string> SplitList(const std::string& text, char separator) {
   std::vector<std::string> parts;
   std::size_t begin = 0;
   while (true) {
-    const std::size_t end = text.find(',', begin);
+    const std::size_t end = text.find(separator, begin);
     parts.push_back(Trim(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
     if (end == std::string::npos) break;
     begin = end + 1;
@@ -69,14 +69,7 @@ SweepAxis ParseSweep(const std::string& text) {
   SweepAxis sweep;
   sweep.field = io::NormalisePath(text.substr(0, equals), text);
   const std::string list = text.substr(equals + 1);
-  const std::vector<std::string> range = [&] {
-    std::vector<std::string> parts;
-    for (std::size_t begin = 0, end = 0; end != std::string::npos; begin = end + 1) {
-      end = list.find(':', begin);
-      parts.push_back(Trim(list.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
-    }
-    return parts;
-  }();
+  const std::vector<std::string> range = SplitList(list, ':');
   if (range.size() == 3) {
     const std::optional<double> first = ParseNumber(range[0]), last = ParseNumber(range[1]),
                                 step = ParseNumber(range[2]);

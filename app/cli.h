@@ -33,8 +33,9 @@ void AddOverrideOption(CLI::App& app, std::vector<std::string>& overrides);
 
 // `text` without leading and trailing blanks.
 std::string Trim(const std::string& text);
-// "a, b,c" -> {"a", "b", "c"}, each trimmed (an empty item stays, for the caller to refuse).
-std::vector<std::string> SplitList(const std::string& text);
+// "a, b,c" -> {"a", "b", "c"}, each trimmed (an empty item stays, for the caller to refuse);
+// `separator` ':' splits a range "first:last:step".
+std::vector<std::string> SplitList(const std::string& text, char separator = ',');
 // The whole of `text` as a finite number, else nullopt.
 std::optional<double> ParseNumber(const std::string& text);
 std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts);

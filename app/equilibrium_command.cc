@@ -49,16 +49,13 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
     if (!value.is_number())
       throw InputError("--sweep " + axis.field, "not a number: '" + value.get<std::string>() + "'");
   }
-  struct {
-    std::string field;
-    std::vector<double> values;
-  } sweep{axis.field, {}};
-  for (std::size_t i = 0; i < axis.values.size(); ++i) sweep.values.push_back(axis.Number(i));
+  std::vector<double> values;
+  for (std::size_t i = 0; i < axis.values.size(); ++i) values.push_back(axis.Number(i));
   simulation::EquilibriumOptions options;
   options.sharp_indicator = sharp;
   // The points confirmed dynamically: first, last and evenly between.
-  std::vector<bool> confirmed(sweep.values.size(), false);
-  const int n = static_cast<int>(sweep.values.size());
+  std::vector<bool> confirmed(values.size(), false);
+  const int n = static_cast<int>(values.size());
   for (int k = 0; k < std::min(confirm, n); ++k) {
     confirmed[static_cast<std::size_t>(confirm == 1 ? 0 : std::lround(k * (n - 1.0) / (confirm - 1)))] = true;
   }
@@ -73,14 +70,14 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
   };
   std::vector<Point> points;
   Scenario first;
-  for (std::size_t i = 0; i < sweep.values.size(); ++i) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
     std::vector<io::Override> with_value = overrides;
-    with_value.push_back({sweep.field, sweep.values[i]});
+    with_value.push_back({axis.field, values[i]});
     const Scenario scenario = LoadScenarioFile(scenario_path, with_value).scenario;
     if (!scenario.target) throw InputError(scenario_path, "target: a sweep of Proposition 1 needs a target");
     if (i == 0) first = scenario;
     Point point;
-    point.value = sweep.values[i];
+    point.value = values[i];
     point.solution = simulation::SolveEquilibrium(scenario, options);
     point.in_reach = !scenario.target->AtInfinity() && scenario.target->position_m.norm() <= scenario.rod.length_m;
     if (confirmed[i]) {
@@ -93,7 +90,7 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
       if (!run.summary.diverged) point.dynamic_misalignment = TipMisalignment(dynamic, run.trajectory.frames.back());
     }
     log::Info(
-        "equilibrium {} = {}: {}", sweep.field, point.value,
+        "equilibrium {} = {}: {}", axis.field, point.value,
         point.solution.converged ? fmt::format("s_bar {:.4f} m", point.solution.s_bar_m) : point.solution.message);
     points.push_back(std::move(point));
   }
@@ -114,7 +111,7 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
   // The file, the table and the plot.
   nlohmann::json rows = nlohmann::json::array();
   for (const Point& p : points) {
-    nlohmann::json row = {{sweep.field, p.value},
+    nlohmann::json row = {{axis.field, p.value},
                           {"converged", p.solution.converged},
                           {"in_reach", p.in_reach},
                           {"s_bar", json(s_bar(p))},
@@ -133,19 +130,19 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
   }
   const std::filesystem::path out(out_dir);
   io::WriteJsonOutput(out / "equilibrium.json", "equilibrium",
-                      {{"sweep", {{"field", sweep.field}, {"points", rows}}},
+                      {{"sweep", {{"field", axis.field}, {"points", rows}}},
                        {"indicator", sharp ? "sharp" : "smooth"},
                        {"scenario", io::ScenarioToJson(first)}},
                       {io::DescribeInput(scenario_path)});
   compare::TablePage page;
-  page.title = "Proposition 1: " + first.name + " over " + sweep.field;
+  page.title = "Proposition 1: " + first.name + " over " + axis.field;
   page.note =
       "The static closed loop (eqs. 10-11) at each value; the distance |rho(s_bar)| to a target in reach "
       "and 1 - cos alpha(L) of the tip against the line of sight. The dynamic columns are the state after "
       "the confirming runs (--confirm-duration).";
-  page.x_label = sweep.field;
+  page.x_label = axis.field;
   page.y_label = "distance to target (m), 1 - cos alpha(L)";
-  page.columns = {sweep.field,
+  page.columns = {axis.field,
                   "s_bar (m)",
                   "distance to target (m)",
                   "1 - cos alpha(L)",
@@ -164,7 +161,7 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
     }
     page.series.push_back(line);
   }
-  std::string csv = sweep.field +
+  std::string csv = axis.field +
                     ",converged,s_bar,distance_to_target,tip_misalignment,dynamic_distance_to_target,"
                     "dynamic_tip_misalignment\n";
   auto cell = [](const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : std::string(); };

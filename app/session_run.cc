@@ -107,9 +107,12 @@ fs::path EnsureTracking(const SessionInputs& inputs, const fs::path& out, bool q
   return file;
 }
 
-void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
-                        const reconstruction::ReconstructionOptions& options, bool quiet, Reuse tracking_reuse) {
-  const fs::path tracking_file = EnsureTracking(inputs, out, quiet, tracking_reuse);
+namespace {
+
+// The reconstruction from `tracking_file` into out/reconstruction.json,
+// recorded under `key` (ReconstructionKey of that tracking file).
+void ReconstructFromTracking(const SessionInputs& inputs, const fs::path& out, const fs::path& tracking_file,
+                             const reconstruction::ReconstructionOptions& options, const StageKey& key) {
   const CenterlineTrack track = io::LoadTrack(tracking_file.string());
   const Session& session = inputs.session;
   // The base tangent is measured in every frame: a real arm's base turns.
@@ -119,19 +122,26 @@ void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
   if (result.arm.frames.empty()) {
     throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");
   }
-
-  const StageKey key = ReconstructionKey(inputs, tracking_file, options);
   WriteStageOutput(out / "reconstruction.json", "reconstruction", WithStageOptions(ReconstructionBody(result), key),
                    key.inputs);
+}
+
+}  // namespace
+
+void ReconstructSession(const SessionInputs& inputs, const fs::path& out,
+                        const reconstruction::ReconstructionOptions& options, bool quiet, Reuse tracking_reuse) {
+  const fs::path tracking_file = EnsureTracking(inputs, out, quiet, tracking_reuse);
+  ReconstructFromTracking(inputs, out, tracking_file, options, ReconstructionKey(inputs, tracking_file, options));
 }
 
 fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, bool quiet, Reuse reuse) {
   const fs::path file = out / "reconstruction.json";
   const fs::path tracking_file = EnsureTracking(inputs, out, quiet, reuse);
-  if (IsCurrent(file, ReconstructionKey(inputs, tracking_file, {}), reuse)) {
+  const StageKey key = ReconstructionKey(inputs, tracking_file, {});
+  if (IsCurrent(file, key, reuse)) {
     log::Info("{} is up to date", file.string());
   } else {
-    ReconstructSession(inputs, out, {}, quiet, reuse);
+    ReconstructFromTracking(inputs, out, tracking_file, {}, key);
   }
   return file;
 }

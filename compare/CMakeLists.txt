@@ -26,7 +26,7 @@ add_custom_command(OUTPUT ${web_assets_cc}
 octoarm_add_library(NAME compare
   SRCS compare.cc figures.cc fit.cc report.cc vega.cc ${web_assets_cc}
   PUBLIC_LINK_LIBS octoarm::core octoarm::analysis
-  PRIVATE_LINK_LIBS Ceres::ceres fmt::fmt)
+  PRIVATE_LINK_LIBS Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json)
 
 # The versions the page names, as the lockfile pins them.
 file(READ ${web}/package-lock.json lock)

@@ -115,15 +115,6 @@ void RequireEquilibrium(const Scenario& scenario, const std::string& where) {
   }
 }
 
-Eigen::MatrixXd LinearisedSystem(const Scenario& scenario, const Eigen::VectorXd& q, const StabilityOptions& options) {
-  options.Check();
-  RightHandSide rhs(WithoutObstacles(scenario));
-  if (q.size() != rhs.model().n) throw InputError("stability", "q must have rod.elements entries");
-  Eigen::MatrixXd system;
-  if (!rhs.System(q, options, &system)) throw InputError("stability", "the acceleration is not finite at q");
-  return system;
-}
-
 StabilityAnalysis AnalyseStability(const Scenario& input, const StabilityOptions& options) {
   options.Check();
   RequireEquilibrium(input, "scenario");

@@ -76,11 +76,6 @@ void RequireEquilibrium(const Scenario& scenario, const std::string& where);
 // with no modes.
 StabilityAnalysis AnalyseStability(const Scenario& scenario, const StabilityOptions& options = {});
 
-// The linearised system matrix [0, I; K, C] (2n x 2n) at element angles q
-// with the arm at rest, t = 0.
-Eigen::MatrixXd LinearisedSystem(const Scenario& scenario, const Eigen::VectorXd& q,
-                                 const StabilityOptions& options = {});
-
 // Where the leading eigenvalue crosses the imaginary axis between two values
 // of a scalar parameter with different stability: bisection until the
 // interval is below `tolerance` (same units), `analyse` giving the analysis at
