@@ -211,7 +211,8 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
     log::Info("{} is up to date", (out / "comparison.json").string());
     return {result, ""};
   }
-  io::WriteJsonOutput(out / "comparison.json", "comparison", WithStageOptions(ComparisonBody(result), key), key.inputs);
+  io::WriteJsonOutput(out / "comparison.json", "comparison", WithStageOptions(ComparisonBody(result), key).fields,
+                      key.inputs);
 
   WriteSessionReport(inputs, out, reconstruction_file, simulation_file, result, source);
   std::string name = fs::path(inputs.session.folder).filename().string();

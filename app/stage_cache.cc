@@ -31,8 +31,8 @@ bool IsCurrent(const std::filesystem::path& output, const StageKey& key, Reuse r
   return true;
 }
 
-nlohmann::json WithStageOptions(nlohmann::json body, const StageKey& key) {
-  body["stage_options"] = key.options;
+StageBody WithStageOptions(StageBody body, const StageKey& key) {
+  body.fields["stage_options"] = key.options;
   return body;
 }
 

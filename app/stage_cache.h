@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "app/stage_body.h"
 #include "core/io/output_writer.h"
 
 namespace octoarm::app {
@@ -32,7 +33,7 @@ enum class Reuse {
 // false for kNever and for a file that does not parse.
 bool IsCurrent(const std::filesystem::path& output, const StageKey& key, Reuse reuse);
 
-// `body` with key.options as `stage_options`, for io::WriteJsonOutput.
-nlohmann::json WithStageOptions(nlohmann::json body, const StageKey& key);
+// `body` with key.options as `stage_options`.
+StageBody WithStageOptions(StageBody body, const StageKey& key);
 
 }  // namespace octoarm::app

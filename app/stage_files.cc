@@ -89,14 +89,23 @@ nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const si
            closer(analysis.classical_agreement.frechet_distance_m, analysis.camouflage_agreement.frechet_distance_m)}};
 }
 
-nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
-                              const simulation::SimulationResult& result) {
-  nlohmann::json body = io::TrajectoryToJson(result.trajectory);
+StageBody SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
+                         const simulation::SimulationResult& result) {
+  StageBody stage_body;
+  stage_body.arm = &result.trajectory;
+  nlohmann::json& body = stage_body.fields;
+  body["s"] = result.trajectory.s_m;
   body["bend"] = io::BendToJson(TrackBend(result.trajectory));
   if (scenario.target && scenario.target->AtInfinity()) {
     // The direction the law steers toward (eq. 13), in every frame like a point target's position.
     const Eigen::Vector2d direction = Eigen::Vector2d(1.0, *scenario.target->at_infinity_slope).normalized();
-    for (nlohmann::json& frame : body["frames"]) frame["target_direction"] = {direction.x(), direction.y()};
+    stage_body.frame_members.push_back({"target_direction", [direction](std::size_t, int digits, std::string& out) {
+                                          out += '[';
+                                          io::AppendJsonNumber(direction.x(), digits, out);
+                                          out += ',';
+                                          io::AppendJsonNumber(direction.y(), digits, out);
+                                          out += ']';
+                                        }});
   }
   if (scenario.target && !scenario.target->AtInfinity()) {
     // The authors' "bend velocity": the material speed of the point at s_bar.
@@ -123,7 +132,7 @@ nlohmann::json SimulationBody(const Scenario& scenario, const simulation::Simula
                                    {{"steps", static_cast<double>(summary.steps)},
                                     {"simulated seconds", summary.simulated_s},
                                     {"final s_bar [m]", summary.final_s_bar_m}}});
-  return body;
+  return stage_body;
 }
 
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution) {
@@ -151,14 +160,19 @@ nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::Equil
   return body;
 }
 
-void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
+void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, StageBody body,
                       const std::vector<io::InputRecord>& inputs) {
   // A simulation is accurate to its local error tolerance (1e-6 m by
   // default) on arms of decimetres: 9 significant digits (1e-10 m there)
   // carry all of it; the shortest exact form takes up to 17.
   const int digits = kind == "simulation" ? 9 : 0;
-  io::WriteTables(path, body, digits);
-  io::WriteJsonOutput(path, kind, std::move(body), inputs, digits);
+  io::WriteTables(path, body.fields, digits, body.arm, body.frame_index);
+  std::vector<io::JsonText> texts;
+  if (body.arm) {
+    texts.push_back(
+        {"frames", [&](io::TextSink& out) { io::WriteFramesJson(*body.arm, digits, body.frame_members, out); }});
+  }
+  io::WriteJsonOutput(path, kind, std::move(body.fields), inputs, digits, texts);
 }
 
 }  // namespace octoarm::app

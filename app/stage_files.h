@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/stage_body.h"
 #include "compare/compare.h"
 #include "compare/fit.h"
 #include "core/io/output_writer.h"
@@ -28,13 +29,13 @@ nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values);
 // tracking.json: frames, summary, stage.
 nlohmann::json TrackingBody(const tracking::TrackingResult& result);
 // reconstruction.json: s, frames (with index, bridged, fit_rms), bend, summary, stage.
-nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& result);
+StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result);
 // comparison.json: quantity, both profiles, metrics.
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result);
 // simulation.json: s, frames, bend (with s_bar_speed), summary, the resolved
-// scenario and solver settings, stage.
-nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
-                              const simulation::SimulationResult& result);
+// scenario and solver settings, stage. The body refers to `result`.
+StageBody SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
+                         const simulation::SimulationResult& result);
 // What fit.json is made of.
 struct FitFileInputs {
   const std::vector<compare::FitParameter>* parameters = nullptr;
@@ -58,7 +59,7 @@ nlohmann::json ReconstructionOptionsJson(const reconstruction::ReconstructionOpt
 nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options);
 // Writes a stage's JSON output (io::WriteJsonOutput) after the tables of
 // io/tables.h beside it, so a file that reads as current has its tables.
-void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, nlohmann::json body,
+void WriteStageOutput(const std::filesystem::path& path, const std::string& kind, StageBody body,
                       const std::vector<io::InputRecord>& inputs);
 // equilibrium.json.
 nlohmann::json EquilibriumBody(const Scenario& scenario, const simulation::EquilibriumSolution& solution);

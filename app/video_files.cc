@@ -68,15 +68,28 @@ nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
   return body;
 }
 
-nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& result) {
+StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result) {
   const reconstruction::ReconstructionSummary& summary = result.summary;
-  nlohmann::json body = io::TrajectoryToJson(result.arm);
-  for (std::size_t k = 0; k < result.arm.frames.size(); ++k) {
-    nlohmann::json& frame = body["frames"][k];
-    frame["index"] = result.frame_index[k];
-    frame["bridged"] = static_cast<bool>(result.bridged[k]);
-    frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
-  }
+  StageBody stage_body;
+  stage_body.arm = &result.arm;
+  stage_body.frame_index = &result.frame_index;
+  stage_body.frame_members = {
+      {"index", [&result](std::size_t k, int, std::string& out) { out += std::to_string(result.frame_index[k]); }},
+      {"bridged", [&result](std::size_t k, int, std::string& out) { out += result.bridged[k] ? "true" : "false"; }},
+      {"fit_rms", [&result](std::size_t k, int digits, std::string& out) {
+         const std::optional<double>& rms = result.fit_rms_m[k];
+         if (rms && !std::isfinite(*rms)) {
+           throw std::runtime_error("refusing to write a non-finite number at frames[" + std::to_string(k) +
+                                    "].fit_rms");
+         }
+         if (rms) {
+           io::AppendJsonNumber(*rms, digits, out);
+         } else {
+           out += "null";
+         }
+       }}};
+  nlohmann::json& body = stage_body.fields;
+  body["s"] = result.arm.s_m;
   body["bend"] = io::BendToJson(result.bend);
   body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
                      {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
@@ -107,7 +120,7 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
     if (value) stage.figures.emplace_back(name, *value);
   }
   body["stage"] = io::StageToJson(stage);
-  return body;
+  return stage_body;
 }
 
 namespace {

@@ -9,6 +9,7 @@ octoarm_add_library(NAME io
     scenario_io.cc
     session_io.cc
     output_writer.cc
+    number_text.cc
     trajectory_io.cc
     tracking_io.cc
     stage_io.cc
@@ -22,3 +23,4 @@ octoarm_add_test(NAME core/io/output_writer_test SRCS output_writer_test.cc LINK
 octoarm_add_test(NAME core/io/tracking_io_test SRCS tracking_io_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/trajectory_io_test SRCS trajectory_io_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/tables_test SRCS tables_test.cc LINK_LIBS octoarm::io)
+octoarm_add_test(NAME core/io/number_text_test SRCS number_text_test.cc LINK_LIBS octoarm::io)

@@ -19,12 +19,17 @@
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/io/number_text.h"
 #include "core/version.h"
 
 namespace fs = std::filesystem;
 
 namespace octoarm::io {
 namespace {
+
+// Writes happen in pieces of this size: large enough for few system calls,
+// small enough that the buffer stays in cache and is allocated once.
+constexpr std::size_t kChunkBytes = 1 << 18;
 
 // Incremental SHA-256 over OpenSSL's EVP interface.
 class Sha256 {
@@ -92,7 +97,7 @@ InputRecord DescribeInput(const fs::path& path) {
   return {path.string(), hash.HexDigest()};
 }
 
-void WriteFileAtomic(const fs::path& path, std::string_view contents) {
+AtomicFile::AtomicFile(const fs::path& path) : path_(path) {
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code error;
   fs::create_directories(folder, error);
@@ -101,36 +106,63 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
   std::string temp_name = ".";
   temp_name += path.filename().string();
   temp_name += ".XXXXXX";
-  std::string temp = (folder / temp_name).string();
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
-  auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    close(fd);
-    unlink(temp.c_str());
-    throw std::runtime_error(path.string() + ": " + what + ": " + reason);
-  };
+  temp_ = (folder / temp_name).string();
+  fd_ = mkstemp(temp_.data());
+  if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) close(fd_);
+  if (!temp_.empty()) unlink(temp_.c_str());
+}
+
+void AtomicFile::Fail(const std::string& what) {
+  const std::string reason = std::strerror(errno);
+  close(fd_);
+  fd_ = -1;
+  unlink(temp_.c_str());
+  temp_.clear();
+  throw std::runtime_error(path_.string() + ": " + what + ": " + reason);
+}
+
+void AtomicFile::WriteOut(std::string_view bytes) {
   std::size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t n = write(fd, contents.data() + written, contents.size() - written);
+  while (written < bytes.size()) {
+    const ssize_t n = write(fd_, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("write failed");
+      Fail("write failed");
     }
     written += static_cast<std::size_t>(n);
   }
-  if (fsync(fd) != 0) fail("fsync failed");
+}
+
+void AtomicFile::Write(std::string_view bytes) {
+  WriteOut(text);
+  text.clear();  // keeps its capacity: the next chunk reuses the memory.
+  WriteOut(bytes);
+}
+
+void AtomicFile::Spill() {
+  if (text.capacity() < kChunkBytes) text.reserve(kChunkBytes + kChunkBytes / 4);
+  if (text.size() >= kChunkBytes) Write({});
+}
+
+void AtomicFile::Commit() {
+  Write({});
   // mkstemp creates 0600; outputs are ordinary files.
-  fchmod(fd, 0644);
-  if (close(fd) != 0) {
-    unlink(temp.c_str());
-    throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    unlink(temp.c_str());
-    throw std::runtime_error(path.string() + ": cannot replace the file: " + reason);
-  }
+  fchmod(fd_, 0644);
+  const int fd = fd_;
+  fd_ = -1;
+  if (close(fd) != 0) Fail("close failed");
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) Fail("cannot replace the file");
+  temp_.clear();
+}
+
+void WriteFileAtomic(const fs::path& path, std::string_view contents) {
+  AtomicFile file(path);
+  file.Write(contents);
+  file.Commit();
 }
 
 namespace {
@@ -160,6 +192,16 @@ void CheckAllFinite(const nlohmann::json& value, const std::string& path) {
   } else if (value.is_object()) {
     for (const auto& [key, item] : value.items()) CheckAllFinite(item, ChildPath(path, key));
   }
+}
+
+void AppendJsonNumber(double number, int significant_digits, std::string& out) {
+  char text[32];
+  const auto result = significant_digits > 0 ? std::to_chars(text, text + sizeof text, number,
+                                                             std::chars_format::general, significant_digits)
+                                             : std::to_chars(text, text + sizeof text, number);
+  out.append(text, result.ptr);
+  // "1e-05" and "3" read back as numbers, but a float stays a float.
+  if (std::find_if(text, result.ptr, [](char c) { return c == '.' || c == 'e'; }) == result.ptr) out += ".0";
 }
 
 namespace {
@@ -198,20 +240,9 @@ void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
       out += ']';
       break;
     }
-    case nlohmann::json::value_t::number_float: {
-      const double number = value.get<double>();
-      char text[32];
-      const auto result = digits > 0
-                              ? std::to_chars(text, text + sizeof text, number, std::chars_format::general, digits)
-                              : std::to_chars(text, text + sizeof text, number);
-      out.append(text, result.ptr);
-      // "1e-05" and "3" read back as numbers, but a float stays a float.
-      if (std::find_if(text, result.ptr, [](char c) { return c == '.' || c == 'e' || c == 'n' || c == 'i'; }) ==
-          result.ptr) {
-        out += ".0";
-      }
+    case nlohmann::json::value_t::number_float:
+      AppendJsonNumber(value.get<double>(), digits, out);
       break;
-    }
     default:
       out += value.dump();
   }
@@ -225,6 +256,12 @@ std::size_t CountLeaves(const nlohmann::json& value) {
   return count;
 }
 
+// The digits apply to the per-frame series only; provenance, options and
+// the resolved scenario stay exact, so they compare equal when read back.
+int DigitsOfMember(const std::string& key, int significant_digits) {
+  return key == "frames" || key == "bend" ? significant_digits : 0;
+}
+
 }  // namespace
 
 std::string DumpJson(const nlohmann::json& value, int significant_digits) {
@@ -235,19 +272,14 @@ std::string DumpJson(const nlohmann::json& value, int significant_digits) {
     AppendJson(value, significant_digits, out);
     return out;
   }
-  // The digits apply to the per-frame series only; provenance, options and
-  // the resolved scenario stay exact, so they compare equal when read back.
   AppendObject(
-      value,
-      [significant_digits](const std::string& key) {
-        return key == "frames" || key == "bend" ? significant_digits : 0;
-      },
-      out);
+      value, [significant_digits](const std::string& key) { return DigitsOfMember(key, significant_digits); }, out);
   return out;
 }
 
 void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::json body,
-                     const std::vector<InputRecord>& inputs, int significant_digits) {
+                     const std::vector<InputRecord>& inputs, int significant_digits,
+                     const std::vector<JsonText>& texts) {
   nlohmann::json document = nlohmann::json::object();
   document["schema"] = "octoarm." + kind + "/1";
   document["octoarm_version"] = Version();
@@ -256,9 +288,38 @@ void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::js
   document["inputs"] = records;
   for (auto& [key, item] : body.items()) document[key] = std::move(item);
   CheckAllFinite(document);
-  std::string text = DumpJson(document, significant_digits);
-  text += '\n';
-  WriteFileAtomic(path, text);
+
+  // Members of the tree and texts, merged in key order (the tree's own order).
+  std::vector<const JsonText*> sorted;
+  for (const JsonText& text : texts) {
+    if (document.contains(text.key)) throw std::logic_error("WriteJsonOutput: member " + text.key + " given twice");
+    sorted.push_back(&text);
+  }
+  std::sort(sorted.begin(), sorted.end(), [](const JsonText* a, const JsonText* b) { return a->key < b->key; });
+  AtomicFile file(path);
+  std::string& out = file.text;
+  out += '{';
+  auto next = sorted.begin();
+  bool first = true;
+  auto key_of = [&](const std::string& key) {
+    if (!first) out += ',';
+    first = false;
+    out += nlohmann::json(key).dump();
+    out += ':';
+  };
+  auto write_text = [&](const JsonText& text) {
+    key_of(text.key);
+    text.write(file);
+  };
+  for (const auto& [key, item] : document.items()) {
+    for (; next != sorted.end() && (*next)->key < key; ++next) write_text(**next);
+    key_of(key);
+    AppendJson(item, DigitsOfMember(key, significant_digits), out);
+    file.Spill();
+  }
+  for (; next != sorted.end(); ++next) write_text(**next);
+  out += "}\n";
+  file.Commit();
 }
 
 }  // namespace octoarm::io

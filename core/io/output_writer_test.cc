@@ -100,6 +100,31 @@ TEST(WriteFileAtomic, FailedWriteLeavesTheOldFileIntactAndNoTemporary) {
   }
 }
 
+TEST(AtomicFile, AFileAbandonedHalfwayLeavesTheOldOneAndNoTemporary) {
+  TempDir dir;
+  const auto file = dir.path() / "frames.json";
+  WriteFileAtomic(file, "old");
+  {
+    AtomicFile partial(file);
+    for (int chunk = 0; chunk < 4; ++chunk) {
+      partial.text.append(300000, 'x');  // more than a chunk: written out to the temporary
+      partial.Spill();
+    }
+  }  // destroyed without Commit(), as when an exception unwinds the writer
+  EXPECT_EQ(ReadAll(file), "old");
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++entries;
+  EXPECT_EQ(entries, 1u);
+
+  AtomicFile whole(file);
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    whole.text.append(300000, 'y');
+    whole.Spill();
+  }
+  whole.Commit();
+  EXPECT_EQ(ReadAll(file), std::string(1200000, 'y'));
+}
+
 TEST(WriteFileAtomic, ReplacesContentsCompletely) {
   TempDir dir;
   const auto file = dir.path() / "f.txt";

@@ -1,8 +1,12 @@
 #include "core/io/tables.h"
 
 #include <charconv>
+#include <cstring>
+#include <memory>
 #include <string>
+#include <string_view>
 
+#include "core/io/number_text.h"
 #include "core/io/output_writer.h"
 
 namespace octoarm::io {
@@ -10,16 +14,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+void AppendNumber(std::string& row, double value, int digits) {
+  char buffer[32];
+  const auto [end, error] =
+      digits > 0 ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits)
+                 : std::to_chars(buffer, buffer + sizeof buffer, value);
+  row.append(buffer, end);
+}
+
 // The shortest text that reads back as the cell's value; empty for null.
 void AppendCell(std::string& row, const nlohmann::json& value, int digits) {
   if (value.is_number_integer()) {
     row += std::to_string(value.get<long long>());
   } else if (value.is_number()) {
-    char buffer[32];
-    const auto [end, error] = digits > 0 ? std::to_chars(buffer, buffer + sizeof buffer, value.get<double>(),
-                                                         std::chars_format::general, digits)
-                                         : std::to_chars(buffer, buffer + sizeof buffer, value.get<double>());
-    row.append(buffer, end);
+    AppendNumber(row, value.get<double>(), digits);
   } else if (value.is_boolean()) {
     row += value.get<bool>() ? "1" : "0";
   } else if (value.is_string()) {
@@ -27,8 +35,13 @@ void AppendCell(std::string& row, const nlohmann::json& value, int digits) {
   }
 }
 
+// A table written as it is made (AtomicFile): a table has a row per node per frame.
 struct Table {
-  std::string text;
+  Table(const fs::path& table_path, int significant_digits)
+      : path(table_path), file(table_path), digits(significant_digits) {}
+  fs::path path;
+  AtomicFile file;
+  std::string& text = file.text;
   int digits = 0;  // significant digits of non-integer numbers; 0: shortest exact.
   bool row_started = false;
   void Header(const std::vector<std::string>& columns) {
@@ -45,6 +58,7 @@ struct Table {
   void EndRow() {
     text += '\n';
     row_started = false;
+    file.Spill();
   }
   void Row(const std::vector<nlohmann::json>& cells) {
     for (const nlohmann::json& cell : cells) Cell(cell);
@@ -58,8 +72,11 @@ const nlohmann::json& At(const nlohmann::json& array, std::size_t i) {
 }
 
 // The bend track's arrays, one row per bend sample.
-bool BendTable(const nlohmann::json& bend, Table* table) {
-  if (!bend.is_object() || !bend.contains("t") || !bend["t"].is_array()) return false;
+bool HasBendSeries(const nlohmann::json& bend) {
+  return bend.is_object() && bend.contains("t") && bend["t"].is_array();
+}
+
+void BendTable(const nlohmann::json& bend, Table* table) {
   std::vector<std::string> columns = {"t", "s", "x", "y", "s_peak", "kappa", "segment", "main"};
   for (const char* speed : {"speed", "speed_filtered", "arclength_speed", "material_speed", "material_speed_filtered",
                             "speed_base_relative", "speed_base_relative_filtered", "material_speed_base_relative",
@@ -79,47 +96,97 @@ bool BendTable(const nlohmann::json& bend, Table* table) {
     }
     table->Row(cells);
   }
-  return true;
 }
 
+// Cells formatted on the stack and appended to a table in pieces: one
+// append per cell would cost more than the formatting.
+class PendingText {
+ public:
+  explicit PendingText(Table& table) : table_(table) {}
+  ~PendingText() { Flush(); }
+  PendingText(const PendingText&) = delete;
+  PendingText& operator=(const PendingText&) = delete;
+  void Text(std::string_view text) {
+    Room(text.size());
+    std::memcpy(end_, text.data(), text.size());
+    end_ += text.size();
+  }
+  void Char(char c) {
+    Room(1);
+    *end_++ = c;
+  }
+  void Number(double value) {
+    Room(32);
+    end_ =
+        table_.digits > 0 ? FormatSignificant(value, table_.digits, end_) : std::to_chars(end_, end_ + 32, value).ptr;
+  }
+  // An array's entry i, or an empty cell past its end.
+  void NumberAt(const std::vector<double>& values, std::size_t i) {
+    if (i < values.size()) Number(values[i]);
+  }
+  void Flush() {
+    table_.text.append(buffer_, end_);
+    end_ = buffer_;
+    table_.file.Spill();
+  }
+
+ private:
+  void Room(std::size_t bytes) {
+    if (end_ + bytes > buffer_ + sizeof buffer_) Flush();
+  }
+  Table& table_;
+  char buffer_[1 << 14];
+  char* end_ = buffer_;
+};
+
 // Per node of every frame: the curvature, and the centerline.
-bool ArmTables(const nlohmann::json& body, Table* kappa, Table* centerline) {
-  if (!body.contains("s") || !body.contains("frames") || !body["frames"].is_array()) return false;
-  const nlohmann::json& s = body["s"];
-  const nlohmann::json& frames = body["frames"];
-  const bool indexed = !frames.empty() && frames[0].contains("index");
-  const bool controlled = !frames.empty() && frames[0].contains("u");
+void ArmTables(const ArmTrajectory& arm, const std::vector<int>* frame_index, Table* kappa, Table* centerline) {
+  const bool controlled = !arm.frames.empty() && !arm.frames.front().u.empty();
   std::vector<std::string> key =
-      indexed ? std::vector<std::string>{"frame", "t", "s"} : std::vector<std::string>{"t", "s"};
+      frame_index ? std::vector<std::string>{"frame", "t", "s"} : std::vector<std::string>{"t", "s"};
   std::vector<std::string> kappa_columns = key, centerline_columns = key;
   kappa_columns.push_back("kappa");
   for (const char* c : {"x", "y", "theta"}) centerline_columns.push_back(c);
   if (controlled) centerline_columns.push_back("u");
   kappa->Header(kappa_columns);
   centerline->Header(centerline_columns);
-  const std::size_t rows = frames.size() * s.size();
-  kappa->text.reserve(rows * 48);
-  centerline->text.reserve(rows * (controlled ? 110 : 90));
-  for (const nlohmann::json& frame : frames) {
-    const nlohmann::json &k = frame["kappa"], &x = frame["x"], &y = frame["y"], &theta = frame["theta"];
-    const nlohmann::json& u = controlled ? frame["u"] : frame["t"];
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      for (Table* table : {kappa, centerline}) {
-        if (indexed) table->Cell(frame["index"]);
-        table->Cell(frame["t"]).Cell(s[i]);
+  // The key columns repeat on every row of a frame: their text is made once.
+  std::vector<std::string> s_text;
+  for (double s : arm.s_m) {
+    std::string text;
+    AppendNumber(text, s, kappa->digits);
+    s_text.push_back(text + ',');
+  }
+  PendingText kappa_rows(*kappa), centerline_rows(*centerline);
+  for (std::size_t k = 0; k < arm.frames.size(); ++k) {
+    const ArmFrame& frame = arm.frames[k];
+    std::string frame_key;
+    if (frame_index) frame_key = std::to_string((*frame_index)[k]) + ',';
+    AppendNumber(frame_key, frame.t_s, kappa->digits);
+    frame_key += ',';
+    for (std::size_t i = 0; i < arm.s_m.size(); ++i) {
+      for (PendingText* rows : {&kappa_rows, &centerline_rows}) {
+        rows->Text(frame_key);
+        rows->Text(s_text[i]);
       }
-      kappa->Cell(At(k, i)).EndRow();
-      centerline->Cell(At(x, i)).Cell(At(y, i)).Cell(At(theta, i));
-      if (controlled) centerline->Cell(At(u, i));
-      centerline->EndRow();
+      kappa_rows.NumberAt(frame.kappa_per_m, i);
+      kappa_rows.Char('\n');
+      centerline_rows.NumberAt(frame.x_m, i);
+      centerline_rows.Char(',');
+      centerline_rows.NumberAt(frame.y_m, i);
+      centerline_rows.Char(',');
+      centerline_rows.NumberAt(frame.theta_rad, i);
+      if (controlled) {
+        centerline_rows.Char(',');
+        centerline_rows.NumberAt(frame.u, i);
+      }
+      centerline_rows.Char('\n');
     }
   }
-  return true;
 }
 
 // tracking.json: each frame's centerline points and marks, pixels and metres.
-bool TrackingTables(const nlohmann::json& body, Table* centerline, Table* marks) {
-  if (!body.contains("frames") || !body["frames"].is_array() || !body.contains("fps")) return false;
+void TrackingTables(const nlohmann::json& body, Table* centerline, Table* marks) {
   centerline->Header({"frame", "t", "ok", "point", "x_px", "y_px", "x", "y"});
   marks->Header({"frame", "t", "marker", "x_px", "y_px", "x", "y", "likelihood"});
   for (const nlohmann::json& frame : body["frames"]) {
@@ -139,36 +206,29 @@ bool TrackingTables(const nlohmann::json& body, Table* centerline, Table* marks)
                   marks_px[k].value("likelihood", nlohmann::json())});
     }
   }
-  return true;
 }
 
 }  // namespace
 
-std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body, int significant_digits) {
+std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body, int significant_digits,
+                                  const ArmTrajectory* arm, const std::vector<int>* frame_index) {
   const fs::path folder = json_path.parent_path();
   const std::string stem = json_path.stem().string();
-  std::vector<std::pair<fs::path, Table>> tables;
-  Table a, b;
-  a.digits = b.digits = significant_digits;
-  if (body.contains("fps") && !body.contains("s")) {  // tracking.json
-    if (TrackingTables(body, &a, &b)) {
-      tables.emplace_back(folder / (stem + "_centerline.csv"), std::move(a));
-      tables.emplace_back(folder / (stem + "_marks.csv"), std::move(b));
-    }
-  } else {
-    if (body.contains("bend") && BendTable(body["bend"], &a))
-      tables.emplace_back(folder / (stem + "_bend.csv"), std::move(a));
-    Table kappa, centerline;
-    kappa.digits = centerline.digits = significant_digits;
-    if (ArmTables(body, &kappa, &centerline)) {
-      tables.emplace_back(folder / (stem + "_kappa.csv"), std::move(kappa));
-      tables.emplace_back(folder / (stem + "_centerline.csv"), std::move(centerline));
-    }
+  // Committed together once all are made, so a failure leaves none new.
+  std::vector<std::unique_ptr<Table>> tables;
+  auto table = [&](const std::string& suffix) {
+    return tables.emplace_back(std::make_unique<Table>(folder / (stem + suffix), significant_digits)).get();
+  };
+  const bool tracking = body.contains("fps") && !arm;
+  if (tracking && body.contains("frames") && body["frames"].is_array()) {
+    TrackingTables(body, table("_centerline.csv"), table("_marks.csv"));
   }
+  if (!tracking && body.contains("bend") && HasBendSeries(body["bend"])) BendTable(body["bend"], table("_bend.csv"));
+  if (arm) ArmTables(*arm, frame_index, table("_kappa.csv"), table("_centerline.csv"));
   std::vector<fs::path> written;
-  for (const auto& [path, table] : tables) {
-    WriteFileAtomic(path, table.text);
-    written.push_back(path);
+  for (const std::unique_ptr<Table>& t : tables) {
+    t->file.Commit();
+    written.push_back(t->path);
   }
   return written;
 }

@@ -15,13 +15,18 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "core/trajectory.h"
+
 namespace octoarm::io {
 
 // The tables of the output `body` (the JSON written to `json_path`, before
-// its common fields) that it has data for, written atomically beside
-// `json_path`; returns their paths. Undefined values are empty cells;
-// numbers as io::WriteJsonOutput writes them with `significant_digits`.
+// its common fields) and of `arm` (its `s` and `frames`, written without a
+// JSON tree; `frame_index`: the `frame` column, a reconstruction's) that
+// there is data for, written atomically beside `json_path`; returns their
+// paths. Undefined values are empty cells; numbers as io::WriteJsonOutput
+// writes them with `significant_digits`.
 std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body,
-                                               int significant_digits = 0);
+                                               int significant_digits = 0, const ArmTrajectory* arm = nullptr,
+                                               const std::vector<int>* frame_index = nullptr);
 
 }  // namespace octoarm::io

@@ -18,21 +18,24 @@ std::string Read(const std::filesystem::path& path) {
 
 TEST(Tables, ArmAndBendTablesHaveOneRowPerNodeAndPerBendSample) {
   testing::TempDir dir;
-  const nlohmann::json body = {{"s", {0.0, 0.1}},
-                               {"frames",
-                                {{{"t", 0.0},
-                                  {"x", {0.0, 0.1}},
-                                  {"y", {0.0, 0.0}},
-                                  {"theta", {0.0, 0.0}},
-                                  {"kappa", {1.5, 0.0}},
-                                  {"u", {-2.0, 0.0}}},
-                                 {{"t", 0.5},
-                                  {"x", {0.0, 0.09}},
-                                  {"y", {0.0, 0.02}},
-                                  {"theta", {0.1, 0.3}},
-                                  {"kappa", {2.0, 0.0}},
-                                  {"u", {-1.0, 0.0}}}}},
-                               {"bend",
+  ArmTrajectory arm;
+  arm.s_m = {0.0, 0.1};
+  ArmFrame first;
+  first.t_s = 0.0;
+  first.x_m = {0.0, 0.1};
+  first.y_m = {0.0, 0.0};
+  first.theta_rad = {0.0, 0.0};
+  first.kappa_per_m = {1.5, 0.0};
+  first.u = {-2.0, 0.0};
+  ArmFrame second;
+  second.t_s = 0.5;
+  second.x_m = {0.0, 0.09};
+  second.y_m = {0.0, 0.02};
+  second.theta_rad = {0.1, 0.3};
+  second.kappa_per_m = {2.0, 0.0};
+  second.u = {-1.0, 0.0};
+  arm.frames = {first, second};
+  const nlohmann::json body = {{"bend",
                                 {{"t", {0.0, 0.5}},
                                  {"s", {0.05, 0.06}},
                                  {"x", {0.05, 0.055}},
@@ -42,7 +45,7 @@ TEST(Tables, ArmAndBendTablesHaveOneRowPerNodeAndPerBendSample) {
                                  {"segment", {0, 1}},
                                  {"main_segment", 1},
                                  {"speed", {0.25, nullptr}}}}};
-  const auto written = WriteTables(dir.path() / "simulation.json", body);
+  const auto written = WriteTables(dir.path() / "simulation.json", body, 0, &arm);
   ASSERT_EQ(written.size(), 3u);
   EXPECT_EQ(Read(dir.path() / "simulation_bend.csv"),
             "t,s,x,y,s_peak,kappa,segment,main,speed\n"
@@ -51,6 +54,24 @@ TEST(Tables, ArmAndBendTablesHaveOneRowPerNodeAndPerBendSample) {
   EXPECT_EQ(Read(dir.path() / "simulation_kappa.csv"), "t,s,kappa\n0,0,1.5\n0,0.1,0\n0.5,0,2\n0.5,0.1,0\n");
   EXPECT_EQ(Read(dir.path() / "simulation_centerline.csv"),
             "t,s,x,y,theta,u\n0,0,0,0,0,-2\n0,0.1,0.1,0,0,0\n0.5,0,0,0,0.1,-1\n0.5,0.1,0.09,0.02,0.3,0\n");
+}
+
+TEST(Tables, AReconstructionsTablesStartWithItsFrameIndex) {
+  testing::TempDir dir;
+  ArmTrajectory arm;
+  arm.s_m = {0.0, 0.125};
+  ArmFrame frame;
+  frame.t_s = 0.25;
+  frame.x_m = {0.0, 0.125};
+  frame.y_m = {0.0, 0.0};
+  frame.theta_rad = {0.0, 0.0};
+  frame.kappa_per_m = {0.5, 0.0};
+  arm.frames = {frame};
+  const std::vector<int> index = {7};
+  WriteTables(dir.path() / "reconstruction.json", nlohmann::json::object(), 0, &arm, &index);
+  EXPECT_EQ(Read(dir.path() / "reconstruction_kappa.csv"), "frame,t,s,kappa\n7,0.25,0,0.5\n7,0.25,0.125,0\n");
+  EXPECT_EQ(Read(dir.path() / "reconstruction_centerline.csv"),
+            "frame,t,s,x,y,theta\n7,0.25,0,0,0,0\n7,0.25,0.125,0.125,0,0\n");
 }
 
 TEST(Tables, TrackingTablesHoldCenterlinePointsAndMarks) {

@@ -1,28 +1,94 @@
 #include "core/io/trajectory_io.h"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/io/output_writer.h"
 
 namespace octoarm::io {
 
-nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory) {
-  nlohmann::json frames = nlohmann::json::array();
-  for (const ArmFrame& frame : trajectory.frames) {
-    nlohmann::json f = {
-        {"t", frame.t_s}, {"x", frame.x_m}, {"y", frame.y_m}, {"theta", frame.theta_rad}, {"kappa", frame.kappa_per_m}};
+namespace {
+
+// Appends a finite number; throws naming its JSON path otherwise.
+void AppendFinite(double value, int digits, std::size_t frame, const char* key, std::ptrdiff_t index,
+                  std::string& out) {
+  if (!std::isfinite(value)) {
+    std::string path = "frames[" + std::to_string(frame) + "]." + key;
+    if (index >= 0) path += "[" + std::to_string(index) + "]";
+    throw std::runtime_error("refusing to write a non-finite number at " + path);
+  }
+  AppendJsonNumber(value, digits, out);
+}
+
+void AppendArray(const std::vector<double>& values, int digits, std::size_t frame, const char* key, std::string& out) {
+  out += '[';
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    AppendFinite(values[i], digits, frame, key, static_cast<std::ptrdiff_t>(i), out);
+  }
+  out += ']';
+}
+
+}  // namespace
+
+void WriteFramesJson(const ArmTrajectory& trajectory, int significant_digits, const std::vector<FrameMember>& extra,
+                     TextSink& sink) {
+  const int digits = significant_digits;
+  std::string& out = sink.text;
+  out += '[';
+  using Append = std::function<void(std::string&)>;
+  std::vector<std::pair<std::string_view, Append>> members;
+  for (std::size_t k = 0; k < trajectory.frames.size(); ++k) {
+    const ArmFrame& frame = trajectory.frames[k];
+    members.clear();
+    auto array = [&](const char* key, const std::vector<double>& values) {
+      members.emplace_back(key, [&values, digits, k, key](std::string& o) { AppendArray(values, digits, k, key, o); });
+    };
+    members.emplace_back("t", [&](std::string& o) { AppendFinite(frame.t_s, digits, k, "t", -1, o); });
+    array("x", frame.x_m);
+    array("y", frame.y_m);
+    array("theta", frame.theta_rad);
+    array("kappa", frame.kappa_per_m);
+    MuscleSplit split;
     if (!frame.u.empty()) {
-      const MuscleSplit split = SplitLongitudinalMuscles(frame.u);
-      f["u"] = frame.u;
-      f["muscle_top"] = split.top;
-      f["muscle_bottom"] = split.bottom;
+      split = SplitLongitudinalMuscles(frame.u);
+      array("u", frame.u);
+      array("muscle_top", split.top);
+      array("muscle_bottom", split.bottom);
     }
     if (frame.has_target) {
-      f["s_bar"] = frame.s_bar_m;
-      f["target"] = {frame.target_m.x(), frame.target_m.y()};
+      members.emplace_back("s_bar", [&](std::string& o) { AppendFinite(frame.s_bar_m, digits, k, "s_bar", -1, o); });
+      members.emplace_back("target", [&](std::string& o) {
+        o += '[';
+        AppendFinite(frame.target_m.x(), digits, k, "target", 0, o);
+        o += ',';
+        AppendFinite(frame.target_m.y(), digits, k, "target", 1, o);
+        o += ']';
+      });
     }
-    frames.push_back(std::move(f));
+    for (const FrameMember& member : extra) {
+      members.emplace_back(member.key, [&member, k, digits](std::string& o) { member.append(k, digits, o); });
+    }
+    // The order of a JSON tree's members (std::map), as every other output.
+    std::sort(members.begin(), members.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (k) out += ',';
+    out += '{';
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      if (m) out += ',';
+      out += '"';
+      out += members[m].first;
+      out += "\":";
+      members[m].second(out);
+    }
+    out += '}';
+    sink.Spill();
   }
-  return {{"s", trajectory.s_m}, {"frames", std::move(frames)}};
+  out += ']';
 }
 
 nlohmann::json BendToJson(const BendTrack& bend) {

@@ -2,18 +2,36 @@
 // JSON layout of arm trajectories and bend tracks, shared by
 // simulation.json and reconstruction.json (SPEC.md, "Outputs").
 
+#include <cstddef>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/analysis/bend.h"
+#include "core/io/output_writer.h"
 #include "core/trajectory.h"
 
 namespace octoarm::io {
 
-// `s` and `frames` (each: t, x, y, theta, kappa; u, muscle_top,
-// muscle_bottom when a control couple is present; s_bar and target when a
-// target is present).
-nlohmann::json TrajectoryToJson(const ArmTrajectory& trajectory);
+// A member of every frame beside the arm's own (a reconstruction's index,
+// say): its key, and what appends the JSON text of its value in frame k
+// (non-integer numbers with the frames' significant digits).
+struct FrameMember {
+  std::string key;
+  std::function<void(std::size_t frame, int significant_digits, std::string& out)> append;
+};
+
+// Appends the `frames` array as JSON text to `out`, straight from the
+// trajectory and a frame at a time (a long recording's frames never exist as
+// a JSON tree, nor as one text): each frame's t, x, y,
+// theta, kappa; u, muscle_top, muscle_bottom when a control couple is
+// present; s_bar and target when a target is present; and `extra`; keys in
+// order and numbers as io::WriteJsonOutput writes them with
+// `significant_digits`. Throws std::runtime_error naming frames[k].field[i]
+// at a non-finite number.
+void WriteFramesJson(const ArmTrajectory& trajectory, int significant_digits, const std::vector<FrameMember>& extra,
+                     TextSink& out);
 
 // `bend`: t, s, x, y, kappa, segment, speed, speed_filtered,
 // arclength_speed, material_speed, material_speed_filtered, and the main
