@@ -12,7 +12,7 @@ add_custom_command(OUTPUT ${paper_scenarios_cc}
 
 # Two executables from one command table (main.cc). `octoarm` holds the
 # commands that need only the simulation (validate, simulate, equilibrium,
-# stability, pursuit, reproduce) and links neither OpenCV nor Ceres, so it
+# stability, pursuit, reproduce, sweep, index) and links neither OpenCV nor Ceres, so it
 # starts in milliseconds; it runs the video commands (synth, track,
 # reconstruct, compare, fit, run) by executing `octoarm-video` beside it,
 # which holds every command.
@@ -20,14 +20,19 @@ set(octoarm_simulation_sources
   ${paper_scenarios_cc}
   cli.cc
   equilibrium_command.cc
+  index_command.cc
   progress.cc
   pursuit_command.cc
   reproduce_command.cc
   scenario_file.cc
+  session_index.cc
+  session_simulation.cc
   simulate_command.cc
   simulation_run.cc
   stability_command.cc
+  stage_cache.cc
   stage_files.cc
+  sweep_command.cc
   validate_command.cc)
 set(octoarm_video_sources
   compare_command.cc
@@ -37,7 +42,6 @@ set(octoarm_video_sources
   report_inputs.cc
   run_command.cc
   session_run.cc
-  stage_cache.cc
   synth_command.cc
   track_command.cc
   video_files.cc)

@@ -84,11 +84,21 @@ SweepAxis ParseSweep(const std::string& text) {
     return sweep;
   }
   if (range.size() != 1) throw InputError("--sweep " + sweep.field, "a range is first:last:step, got '" + list + "'");
-  for (const std::string& item : SplitList(list)) {
+  // Vectors hold commas: a list of them is separated by ';'.
+  const bool vectors = list.find(';') != std::string::npos || Trim(list).starts_with('[');
+  for (const std::string& item : SplitList(list, vectors ? ';' : ',')) {
     if (item.empty()) throw InputError("--sweep " + sweep.field, "an empty value in '" + list + "'");
     const std::optional<double> value = ParseNumber(item);
     if (value) {
       sweep.values.emplace_back(*value);
+    } else if (item.starts_with('[')) {
+      nlohmann::json vector = nlohmann::json::parse(item, nullptr, /*allow_exceptions=*/false);
+      const bool numbers = vector.is_array() && !vector.empty() &&
+                           std::all_of(vector.begin(), vector.end(), [](const auto& v) { return v.is_number(); });
+      if (!numbers) {
+        throw InputError("--sweep " + sweep.field, "a vector is [number, number, ...], got '" + item + "'");
+      }
+      sweep.values.push_back(std::move(vector));
     } else {
       sweep.values.emplace_back(item);
     }

@@ -42,7 +42,7 @@ std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts);
 
 // `--sweep field=v1,v2,...` or `field=first:last:step`: a scenario field and
 // its values, numbers or, for a field that takes words (rod.damping_model),
-// words.
+// words; vectors are separated by ';' (`target.position=[0.1,0.08];[0.12,0.06]`).
 struct SweepAxis {
   std::string field;  // normalised path.
   std::vector<nlohmann::json> values;

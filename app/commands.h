@@ -17,5 +17,7 @@ int PursuitMain(int argc, char** argv);
 int StabilityMain(int argc, char** argv);
 int ReproduceMain(int argc, char** argv);
 int RunMain(int argc, char** argv);
+int SweepMain(int argc, char** argv);
+int IndexMain(int argc, char** argv);
 
 }  // namespace octoarm::app

@@ -56,6 +56,9 @@ constexpr Command kCommands[] = {
      OCTOARM_VIDEO(octoarm::app::FitMain)},
     {"run", "every stage on one or more sessions, with index.html over all of them",
      OCTOARM_VIDEO(octoarm::app::RunMain)},
+    {"sweep", "simulate a scenario at every point of a grid over its fields (sweep.csv)", octoarm::app::SweepMain},
+    {"index", "index.html over the session folders of a run's output folder (and its sweep.csv)",
+     octoarm::app::IndexMain},
     {"validate", "check a scenario file or a session folder and print the resolved values", octoarm::app::ValidateMain},
 };
 

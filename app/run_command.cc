@@ -14,6 +14,7 @@
 #include "app/commands.h"
 #include "app/fit_run.h"
 #include "app/scenario_file.h"
+#include "app/session_index.h"
 #include "app/session_run.h"
 #include "compare/report.h"
 #include "core/error.h"
@@ -126,18 +127,10 @@ int RunMain(int argc, char** argv) {
           session_source.simulation_start_s = fit->start_s;
         }
         const SessionComparison comparison = CompareSession(inputs, folder, session_source, quiet, {reuse, reuse});
-        if (!comparison.result) {  // an outcome, not a failure
-          row.not_compared = comparison.not_compared;
-          log::Warning("{}: not compared: {}", sessions[i].string(), row.not_compared);
-          return;
-        }
-        const compare::ComparisonResult& result = *comparison.result;
-        row.report_link = name + "/report.html";
-        row.metrics = result.metrics;
-        row.experiment_peak_speed_m_per_s = result.experiment.peak_speed_m_per_s;
-        row.simulation_peak_speed_m_per_s = result.simulation.peak_speed_m_per_s;
-        row.experiment_profile = result.experiment;
-        row.simulation_profile = result.simulation;
+        if (!comparison.result) log::Warning("{}: not compared: {}", sessions[i].string(), comparison.not_compared);
+        // The row as `index` reads it back from the files.
+        row = ReadIndexRow(folder, name, name);
+        if (!row.error.empty()) throw std::runtime_error(row.error);
       } catch (const std::exception& e) {
         row.error = e.what();
         std::fprintf(stderr, "error: %s\n", e.what());
@@ -153,9 +146,7 @@ int RunMain(int argc, char** argv) {
     for (std::thread& thread : threads) thread.join();
     const int failures =
         static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const auto& row) { return !row.error.empty(); }));
-    io::WriteFileAtomic(out / "index.html",
-                        compare::RenderIndexHtml("octoarm: " + std::to_string(sessions.size()) + " sessions", rows));
-    std::printf("%s\n", (out / "index.html").string().c_str());
+    std::printf("%s\n", WriteIndex(out, rows).string().c_str());
     if (failures > 0) {
       std::fprintf(stderr, "error: %d of %zu sessions failed (see above and index.html)\n", failures, sessions.size());
       return kExitFailure;

@@ -10,6 +10,8 @@
 #include "app/progress.h"
 #include "app/report_inputs.h"
 #include "app/scenario_file.h"
+#include "app/session_index.h"
+#include "app/session_simulation.h"
 #include "app/simulation_run.h"
 #include "app/stage_cache.h"
 #include "app/stage_files.h"
@@ -156,34 +158,7 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
     if (!fs::exists(file)) throw InputError("--sim " + *source.sim_dir, "no simulation.json in this folder");
     return file;
   }
-  const Session& session = inputs.session;
-  const std::string where = (fs::path(session.folder) / "session.json").string() + ": simulation";
-  if (!session.simulation) {
-    throw InputError(where, kNoSimulationRemedy);
-  }
-  if (fs::is_directory(*session.simulation)) {
-    if (!source.overrides.empty()) {
-      throw InputError(where, "--set applies to a scenario, and this names a simulation folder");
-    }
-    const fs::path file = fs::path(*session.simulation) / "simulation.json";
-    if (!fs::exists(file)) throw InputError(where, "no simulation.json in " + *session.simulation);
-    return file;
-  }
-  const Scenario scenario = LoadScenarioFile(*session.simulation, source.overrides).scenario;
-  const fs::path file = out / "simulation.json";
-  const StageKey key{{io::DescribeInput(*session.simulation)}, {{"scenario", io::ScenarioToJson(scenario)}}};
-  if (IsCurrent(file, key, reuse)) {
-    log::Info("{} is up to date", file.string());
-    return file;
-  }
-  const SimulationRun run = RunSimulation(scenario, quiet);
-  if (run.result.summary.diverged) {
-    ReportDivergence(run.result.summary, "nothing was compared");
-    throw std::runtime_error(*session.simulation + ": the simulation diverged");
-  }
-  WriteStageOutput(file, "simulation", WithStageOptions(SimulationBody(scenario, run.options, run.result), key),
-                   key.inputs);
-  return file;
+  return EnsureSessionSimulation(inputs.session, out, source.overrides, quiet, reuse);
 }
 
 }  // namespace
@@ -192,7 +167,7 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
                                  bool quiet, const StageReuse& reuse) {
   const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet, reuse.upstream);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
-  if (experiment.main_segment < 0) return {std::nullopt, "the video has no bend speed (" + experiment.reason + ")"};
+  if (const std::string reason = NotComparedReason(experiment); !reason.empty()) return {std::nullopt, reason};
   const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream);
   const BendTrack simulated = io::LoadBend(simulation_file.string());
   const compare::ComparisonOptions options;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/session_simulation.h"
 #include "app/stage_cache.h"
 #include "compare/compare.h"
 #include "compare/report.h"
@@ -45,12 +46,6 @@ std::filesystem::path EnsureTracking(const SessionInputs& inputs, const std::fil
 void ReconstructSession(const SessionInputs& inputs, const std::filesystem::path& out,
                         const reconstruction::ReconstructionOptions& options, bool quiet,
                         Reuse tracking_reuse = Reuse::kIfInputsCurrent);
-
-// Without a simulation to compare with, the ways to get one.
-inline constexpr char kNoSimulationRemedy[] =
-    "no simulation to compare with: name a scenario in this field, or fit one to the video "
-    "(octoarm fit SESSION --params control.mu_tilde,target.position, or octoarm run --fit ...); "
-    "compare also takes --sim SIM_DIR";
 
 // out/reconstruction.json (and its tracking.json), remade unless `reuse`
 // keeps them; a remade reconstruction has the default options.

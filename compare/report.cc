@@ -438,25 +438,35 @@ std::string RenderTablePageHtml(const TablePage& page) {
   return html;
 }
 
+namespace {
+
+std::string PanelHtml(const Panel& panel) {
+  std::string html = "<figure><figcaption><b>" + EscapeHtml(panel.title) + "</b> " + EscapeHtml(panel.caption);
+  for (const auto& [label, href] : panel.links)
+    html += " <a href=\"" + EscapeHtml(href) + "\">" + EscapeHtml(label) + "</a>";
+  html += "</figcaption><div class=\"plots\">";
+  for (const std::string& svg : panel.svgs) html += svg;
+  return html + "</div></figure>";
+}
+
+std::string SectionHtml(const PanelSection& section) {
+  std::string html = "<h2>" + EscapeHtml(section.heading) + "</h2>";
+  if (!section.note.empty()) html += "<p>" + EscapeHtml(section.note) + "</p>";
+  for (const Panel& panel : section.panels) html += PanelHtml(panel);
+  return html;
+}
+
+}  // namespace
+
 std::string RenderPanelPageHtml(const PanelPage& page) {
   std::string html = PageHead(page.title) + "<h1>" + EscapeHtml(page.title) + "</h1>";
   if (!page.note.empty()) html += "<p>" + EscapeHtml(page.note) + "</p>";
-  for (const PanelSection& section : page.sections) {
-    html += "<h2>" + EscapeHtml(section.heading) + "</h2>";
-    if (!section.note.empty()) html += "<p>" + EscapeHtml(section.note) + "</p>";
-    for (const Panel& panel : section.panels) {
-      html += "<figure><figcaption><b>" + EscapeHtml(panel.title) + "</b> " + EscapeHtml(panel.caption);
-      for (const auto& [label, href] : panel.links)
-        html += " <a href=\"" + EscapeHtml(href) + "\">" + EscapeHtml(label) + "</a>";
-      html += "</figcaption><div class=\"plots\">";
-      for (const std::string& svg : panel.svgs) html += svg;
-      html += "</div></figure>";
-    }
-  }
+  for (const PanelSection& section : page.sections) html += SectionHtml(section);
   return html + ProvenanceAndEnd(page.provenance);
 }
 
-std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows) {
+std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows,
+                            const std::vector<PanelSection>& sections) {
   std::string html = PageHead(title) + "<h1>" + EscapeHtml(title) +
                      "</h1><p>One row per session; click a column's heading to sort by it. Profiles: the normalised "
                      "bend speed of the video (blue) and the simulation (orange).</p>"
@@ -489,7 +499,9 @@ std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow
         row.metrics.peak_time_shift, row.experiment_peak_speed_m_per_s, row.simulation_peak_speed_m_per_s,
         VegaLiteDiv(profiles));
   }
-  return html + fmt::format("</tbody></table><p>octoarm {}</p></body></html>\n", Version());
+  html += "</tbody></table>";
+  for (const PanelSection& section : sections) html += SectionHtml(section);
+  return html + fmt::format("<p>octoarm {}</p></body></html>\n", Version());
 }
 
 }  // namespace octoarm::compare

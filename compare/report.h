@@ -128,6 +128,8 @@ struct IndexRow {
   // Both sides' profiles (empty unless compared), for a small plot per row.
   SpeedProfile experiment_profile, simulation_profile;
 };
-std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows);
+// `sections` (a sweep's plot) follow the table.
+std::string RenderIndexHtml(const std::string& title, const std::vector<IndexRow>& rows,
+                            const std::vector<PanelSection>& sections = {});
 
 }  // namespace octoarm::compare

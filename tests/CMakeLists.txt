@@ -61,3 +61,12 @@ if(OCTOARM_NODE AND OCTOARM_CHROMIUM AND EXISTS ${PROJECT_SOURCE_DIR}/compare/we
 else()
   message(WARNING "node, chromium or compare/web/node_modules missing: no browser test (run scripts/install-deps)")
 endif()
+
+# The Snakemake workflow against `octoarm run` on two sample sessions, a 2x2
+# sweep, the rerun that has nothing to do and the Slurm profile's dry run
+# (about a minute on 2 cores); skipped when snakemake is not installed.
+add_test(NAME workflow/snakemake_writes_what_run_writes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/workflow_test.sh $<TARGET_FILE:octoarm> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/workflow)
+set_tests_properties(workflow/snakemake_writes_what_run_writes PROPERTIES LABELS workflow SKIP_RETURN_CODE 77
+  TIMEOUT 600)

@@ -212,6 +212,24 @@ TEST(CliPipeline, RunWritesEveryStageAndTheIndex) {
   const auto bad = RunShell(kOctoarm + " run --quiet " + session + " --set control.mu_tilde=-1 --out " + rerun);
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("error: --set control.mu_tilde: must be >= 0, got -1"), std::string::npos) << bad.output;
+
+  // The workflow's steps: `index` writes run's page from the files, and
+  // `simulate --session` the simulation run compares with.
+  auto read = [](const std::filesystem::path& file) {
+    std::stringstream text;
+    text << std::ifstream(file, std::ios::binary).rdbuf();
+    return text.str();
+  };
+  const std::string page = read(std::filesystem::path(out) / "index.html");
+  ASSERT_EQ(RunShell(kOctoarm + " index --quiet " + out).exit_code, 0);
+  EXPECT_EQ(read(std::filesystem::path(out) / "index.html"), page);
+  const std::string alone = (dir.path() / "alone").string();
+  ASSERT_EQ(RunShell(kOctoarm + " simulate --quiet --session " + session + " --out " + alone).exit_code, 0);
+  const auto by_run = nlohmann::json::parse(std::ifstream(std::filesystem::path(out) / "short" / "simulation.json"));
+  const auto by_session = nlohmann::json::parse(std::ifstream(std::filesystem::path(alone) / "simulation.json"));
+  for (const char* field : {"inputs", "stage_options", "frames", "bend", "scenario"}) {
+    EXPECT_EQ(by_session[field], by_run[field]) << field;
+  }
 }
 
 TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
@@ -607,6 +625,120 @@ TEST(CliSimulate, ADivergingRunExitsOneAndWritesNothing) {
   EXPECT_EQ(result.output.rfind("error: simulation diverged at t = ", 0), 0u) << result.output;
   EXPECT_NE(result.output.find("hint: "), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "simulation.json"));
+}
+
+}  // namespace
+}  // namespace octoarm
+
+namespace octoarm {
+namespace {
+
+std::string ReadText(const std::filesystem::path& file) {
+  std::stringstream text;
+  text << std::ifstream(file, std::ios::binary).rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+const std::string kSweep =
+    " sweep --quiet data/scenarios/bend_formation.json --set time.duration=0.5 "
+    "--sweep control.mu_tilde=20,40 --sweep 'target.position=[0.1,0.08];[0.12,0.06]'";
+
+// Each row is its point simulated alone (`simulate --set`), in grid order,
+// and Proposition 1 holds along the gain: in reach, a higher gain ends closer.
+TEST(CliSweep, EveryPointOfTheGridIsTheSimulationAtThatPoint) {
+  testing::TempDir dir;
+  const auto run = RunShell(kOctoarm + kSweep + " --jobs 2 --out " + dir.path().string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::vector<std::string> rows = Lines(ReadText(dir.path() / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0],
+            "control.mu_tilde,target.position[0],target.position[1],diverged,final_distance_to_target,final_s_bar,"
+            "max_penetration_ratio,max_step,min_step,newton_iterations,reached,rejected_steps,steps,tip[0],tip[1],"
+            "warnings");
+  const char* const points[] = {"20,0.1,0.08,0,", "20,0.12,0.06,0,", "40,0.1,0.08,0,", "40,0.12,0.06,0,"};
+  std::vector<double> distance;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i + 1].rfind(points[i], 0), 0u) << rows[i + 1];
+    distance.push_back(std::stod(rows[i + 1].substr(std::string(points[i]).size())));
+  }
+  EXPECT_LT(distance[2], distance[0]);
+  EXPECT_LT(distance[3], distance[1]);
+  const auto alone = RunShell(kOctoarm +
+                              " simulate --quiet data/scenarios/bend_formation.json --set time.duration=0.5 "
+                              "--set control.mu_tilde=40 --set 'target.position=[0.12,0.06]' --out " +
+                              (dir.path() / "alone").string());
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir.path() / "alone" / "simulation.json"))["summary"];
+  EXPECT_EQ(distance[3], summary["final_distance_to_target"].get<double>());
+  EXPECT_NE(rows[4].find("," + std::to_string(summary["steps"].get<int>()) + ","), std::string::npos);
+
+  const auto plan = RunShell(kOctoarm + kSweep + " --plan");
+  EXPECT_EQ(plan.output, "{\"points\":4,\"simulated_seconds\":2.0}\n");
+}
+
+// Batches joined are the whole grid run at once, byte for byte; a batch out
+// of order, a missing one or a slice outside the grid is refused.
+TEST(CliSweep, BatchesGatherIntoTheWholeGrid) {
+  testing::TempDir dir;
+  const std::string whole = (dir.path() / "whole").string(), first = (dir.path() / "first").string(),
+                    rest = (dir.path() / "rest").string(), joined = (dir.path() / "joined").string();
+  ASSERT_EQ(RunShell(kOctoarm + kSweep + " --jobs 1 --out " + whole).exit_code, 0);
+  ASSERT_EQ(RunShell(kOctoarm + kSweep + " --points 0:1 --out " + first).exit_code, 0);
+  ASSERT_EQ(RunShell(kOctoarm + kSweep + " --points 1:4 --out " + rest).exit_code, 0);
+  const auto gathered =
+      RunShell(kOctoarm + kSweep + " --gather " + first + "/sweep.csv " + rest + "/sweep.csv --out " + joined);
+  ASSERT_EQ(gathered.exit_code, 0) << gathered.output;
+  EXPECT_EQ(ReadText(joined + "/sweep.csv"), ReadText(whole + "/sweep.csv"));
+
+  const auto swapped = RunShell(kOctoarm + kSweep + " --gather " + rest + "/sweep.csv " + first + "/sweep.csv");
+  EXPECT_EQ(swapped.exit_code, 1);
+  EXPECT_EQ(swapped.output.rfind("error: " + rest + "/sweep.csv:2: expected point 0 (20,0.1,0.08), got '20,0.12,", 0),
+            0u)
+      << swapped.output;
+  const auto missing = RunShell(kOctoarm + kSweep + " --gather " + first + "/sweep.csv");
+  EXPECT_EQ(missing.output, "error: --gather: 1 of the grid's 4 points in the files given\n");
+  const auto outside = RunShell(kOctoarm + kSweep + " --points 3:5");
+  EXPECT_EQ(outside.exit_code, 1);
+  EXPECT_EQ(outside.output, "error: --points 3:5: expected I:J with 0 <= I < J <= 4 (the grid's points)\n");
+}
+
+TEST(CliSweep, BadValuesNameTheField) {
+  auto error = [](const std::string& sweep) {
+    return RunShell(kOctoarm + " sweep data/scenarios/bend_formation.json --sweep '" + sweep + "'").output;
+  };
+  EXPECT_EQ(error("target.position=[0.1,x];[0.1,0.2]"),
+            "error: --sweep target.position: a vector is [number, number, ...], got '[0.1,x]'\n");
+  EXPECT_EQ(error("target.position=[0.1,0.08];0.3"),
+            "error: --sweep target.position: every value must have the shape of the first ('[0.1,0.08]'), got "
+            "'0.3'\n");
+  EXPECT_EQ(error("control.mu_tilde=20,-1"), "error: --set control.mu_tilde: must be >= 0, got -1\n");
+}
+
+// index.html plots a sweep.csv beside it; a figure it does not hold is named.
+TEST(CliIndex, PlotsTheSweepBesideTheSessions) {
+  testing::TempDir dir;
+  ASSERT_EQ(RunShell(kOctoarm + kSweep + " --out " + dir.path().string()).exit_code, 0);
+  const auto index = RunShell(kOctoarm + " index --quiet " + dir.path().string());
+  ASSERT_EQ(index.exit_code, 0) << index.output;
+  const std::string page = ReadText(dir.path() / "index.html");
+  EXPECT_NE(page.find("octoarm: 0 sessions"), std::string::npos);
+  EXPECT_NE(page.find("<h2>Sweep</h2>"), std::string::npos);
+  EXPECT_NE(page.find("final_distance_to_target over control.mu_tilde"), std::string::npos);
+  EXPECT_NE(page.find("target.position[0] = 0.12, target.position[1] = 0.06"), std::string::npos);
+  const auto bad = RunShell(kOctoarm + " index " + dir.path().string() + " --sweep-figure speed");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output.rfind("error: " + (dir.path() / "sweep.csv").string() +
+                                 ": no column 'speed' to plot (the header: control.mu_tilde,",
+                             0),
+            0u)
+      << bad.output;
 }
 
 }  // namespace
