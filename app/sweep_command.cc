@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -103,10 +104,9 @@ struct Row {
   std::vector<std::string> columns, cells;
 };
 
-// Point i simulated: its swept cells, diverged, then the summary's figures.
-Row SimulatePoint(const std::string& scenario_path, const std::vector<io::Override>& overrides, const Grid& grid,
-                  std::size_t i) {
-  const Scenario scenario = grid.ScenarioAt(scenario_path, overrides, i);
+// Point i of the grid, `scenario`, simulated: its swept cells, diverged,
+// then the summary's figures.
+Row SimulatePoint(const Scenario& scenario, const Grid& grid, std::size_t i) {
   const simulation::SimulationOptions options;
   const simulation::SimulationResult result = simulation::Simulate(scenario, options);
   if (result.summary.diverged) {
@@ -128,19 +128,28 @@ std::string CsvLine(const std::vector<std::string>& cells) { return fmt::format(
 // Points [first, last) simulated on `jobs` threads, as sweep.csv text.
 std::string RunPoints(const std::string& scenario_path, const std::vector<io::Override>& overrides, const Grid& grid,
                       std::size_t first, std::size_t last, int jobs, bool quiet) {
-  // The first point in this thread: a bad field fails before any thread starts.
+  // Every point's scenario first: a bad value fails before anything is simulated.
+  std::vector<Scenario> scenarios;
+  for (std::size_t i = first; i < last; ++i) scenarios.push_back(grid.ScenarioAt(scenario_path, overrides, i));
+  log::Info("sweep {}: points {} to {} of {}", scenario_path, first, last - 1, grid.size());
   std::vector<Row> rows(last - first);
-  rows[0] = SimulatePoint(scenario_path, overrides, grid, first);
   ProgressLine progress(!quiet);
   std::mutex mutex;
-  std::size_t done = 1;
-  std::atomic<std::size_t> next{first + 1};
+  std::size_t done = 0;
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{first};
   auto worker = [&] {
     for (std::size_t i = next++; i < last; i = next++) {
-      Row row = SimulatePoint(scenario_path, overrides, grid, i);
-      const std::lock_guard lock(mutex);
-      rows[i - first] = std::move(row);
-      progress.Update(fmt::format("sweep: {} / {} points", ++done, last - first));
+      try {
+        Row row = SimulatePoint(scenarios[i - first], grid, i);
+        const std::lock_guard lock(mutex);
+        rows[i - first] = std::move(row);
+        progress.Update(fmt::format("sweep: {} / {} points", ++done, last - first));
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = last;  // the other threads stop after their point
+      }
     }
   };
   std::vector<std::thread> threads;
@@ -148,6 +157,7 @@ std::string RunPoints(const std::string& scenario_path, const std::vector<io::Ov
   worker();
   for (std::thread& thread : threads) thread.join();
   progress.Finish();
+  if (failure) std::rethrow_exception(failure);
   std::string csv = CsvLine(rows[0].columns);
   for (const Row& row : rows) csv += CsvLine(row.cells);
   return csv;
@@ -254,7 +264,6 @@ int SweepMain(int argc, char** argv) {
     } else {
       const auto [first, last] = points_text.empty() ? std::pair<std::size_t, std::size_t>{0, grid.size()}
                                                      : ParsePoints(points_text, grid.size());
-      log::Info("sweep {}: points {} to {} of {}", scenario_path, first, last - 1, grid.size());
       csv = RunPoints(scenario_path, ParseOverrides(overrides), grid, first, last,
                       std::min<int>(jobs, static_cast<int>(last - first)), common.quiet);
     }

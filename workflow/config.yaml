@@ -42,10 +42,10 @@ sweep:
   # outweigh a job's overhead, below).
   batch: auto
   # Wall seconds per simulated second of one point (docs/workflow.md, "Batches").
-  seconds_per_simulated_second: 0.012
+  seconds_per_simulated_second: 0.015
   # A job's start-up cost in seconds, on this machine and under a cluster's scheduler.
   job_overhead:
-    local: 0.4
+    local: 0.1
     cluster: 30
   # The summary figure index.html plots over the first swept field.
   figure: final_distance_to_target
