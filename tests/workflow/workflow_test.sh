@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The Snakemake workflow (workflow/Snakefile) on two sample sessions and a 2x2
-# sweep, on 2 cores: its files equal `octoarm run`'s (but for timing fields)
+# The Snakemake workflow (workflow/Snakefile) on two sample sessions, a
+# photograph and a 2x2 sweep, on 2 cores: its files equal `octoarm run`'s (but for timing fields)
 # and a single-process `octoarm sweep`'s, a second invocation has nothing to
 # do, a fit is planned per session, and the Slurm profile passes a dry run.
 # Usage: workflow_test.sh OCTOARM SOURCE_DIR WORK_DIR. Exit 77 (skipped)
@@ -18,6 +18,20 @@ fail() {
 rm -rf "$work"
 mkdir -p "$work/sessions"
 cp -r "$root/data/sessions/clean" "$root/data/sessions/reaching" "$work/sessions/"
+# A single photograph has no bend speed: reconstructed, not compared (the checkpoint's other branch).
+mkdir "$work/sessions/photo"
+cp "$root/data/sessions/dlc_sequence/frames/frame_00010.png" "$work/sessions/photo/arm.png"
+python3 - "$root/data/sessions/dlc_sequence" "$work/sessions/photo" <<'PY'
+import json, os, sys
+source, photo = sys.argv[1:]
+with open(os.path.join(source, "session.json")) as f:
+    session = json.load(f)
+session.update(video="arm.png", simulation=os.path.join(source, "scenario.json"))
+for key in ("markers", "marker_arclengths"):
+    session.pop(key)
+with open(os.path.join(photo, "session.json"), "w") as f:
+    json.dump(session, f)
+PY
 cd "$work"  # Snakemake's .snakemake/ goes here, not into the sources
 smk=(snakemake -s "$root/workflow/Snakefile" --directory "$work")
 sessions=(octoarm="$octoarm" sessions="$work/sessions" out="$work/wf")
@@ -26,7 +40,10 @@ sweep="sweep={scenario: $root/data/scenarios/bend_formation.json, set: [time.dur
   grid: {control.mu_tilde: '20,40', target.position: '[0.1,0.08];[0.12,0.06]'}}"
 
 echo "== octoarm run"
-"$octoarm" run "$work/sessions" --out "$work/run" --jobs 2 --quiet >/dev/null
+"$octoarm" run "$work/sessions" --out "$work/run" --jobs 2 --quiet >"$work/run.log" 2>&1 || {
+  cat "$work/run.log"
+  fail "octoarm run failed"
+}
 
 echo "== the workflow, sessions only"
 "${smk[@]}" --cores 2 --quiet --config "${sessions[@]}" >"$work/first.log" 2>&1 || {
@@ -61,6 +78,8 @@ head -1 "$work/wf/sweep.csv" | grep -q '^control.mu_tilde,target.position\[0\],t
   fail "the second point is mu 20 at (0.12, 0.06), got: $(sed -n 3p "$work/wf/sweep.csv")"
 [ "$(wc -l <"$work/wf/sweep.csv")" -eq 5 ] || fail "sweep.csv: a header and 4 points expected"
 grep -q "<h2>Sweep</h2>" "$work/wf/index.html" || fail "index.html has no sweep section"
+grep -q "not compared: the video has no bend speed" "$work/wf/index.html" || fail "index.html lost the photograph"
+[ ! -e "$work/wf/photo/simulation.json" ] || fail "a session without a bend speed was simulated"
 grep -q 'href="clean/report.html"' "$work/wf/index.html" || fail "index.html lost its sessions"
 "${smk[@]}" --cores 2 -n --config "${sessions[@]}" "$sweep" >"$work/third.log" 2>&1
 grep -q "Nothing to be done" "$work/third.log" || {
@@ -86,9 +105,9 @@ echo "== the Slurm profile, dry run"
   cat "$work/slurm.log"
   fail "the Slurm profile's dry run failed"
 }
-grep -Eq "^track +2 " "$work/slurm.log" || {
+grep -Eq "^track +3 " "$work/slurm.log" || {
   cat "$work/slurm.log"
-  fail "the Slurm dry run plans no track job per session"
+  fail "the Slurm dry run plans no track job per session (3)"
 }
 grep -q -- "--points 0:2 --jobs 4 " "$work/slurm.log" || fail "the profile's set-threads: a sweep batch on 4 threads"
 grep -A8 "^rule track:" "$work/slurm.log" | grep -q "mem_mb=2000,.* runtime=30" ||
