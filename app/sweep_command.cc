@@ -116,7 +116,7 @@ Row SimulatePoint(const Scenario& scenario, const Grid& grid, std::size_t i) {
   Row row;
   std::tie(row.columns, row.cells) = grid.SweptCells(i);
   AddCells("diverged", result.summary.diverged, row.columns, row.cells);
-  const nlohmann::json summary = SimulationBody(scenario, options, result)["summary"];
+  const nlohmann::json summary = SimulationBody(scenario, options, result).fields["summary"];
   for (const auto& [key, value] : summary.items()) {
     if (!IsTiming(key)) AddCells(key, value, row.columns, row.cells);
   }
