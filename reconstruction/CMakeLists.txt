@@ -3,6 +3,7 @@
 octoarm_add_library(NAME reconstruction
   SRCS
     bridging.cc
+    chain_solver.cc
     reconstruction.cc
     smoother.cc
     temporal.cc
@@ -31,3 +32,5 @@ octoarm_add_test(NAME reconstruction/weights_test SRCS weights_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
 octoarm_add_test(NAME reconstruction/temporal_test SRCS temporal_test.cc LINK_LIBS octoarm::reconstruction)
 octoarm_add_test(NAME reconstruction/bridging_test SRCS bridging_test.cc LINK_LIBS octoarm::reconstruction)
+octoarm_add_test(NAME reconstruction/chain_solver_test SRCS chain_solver_test.cc
+  LINK_LIBS octoarm::reconstruction Ceres::ceres)

@@ -212,13 +212,14 @@ void RecordFit(const RodGrid& grid, const TrackedFrame& frame, const FrameData& 
   summary.termination[f] = solve.termination;
   if (solve.termination == "NO_CONVERGENCE") ++summary.frames_unconverged;
   ++summary.frames_fitted;
+  const RodShape shape(grid, solve.state.theta_rad);
   double sum = 0.0;
-  for (const Eigen::Vector2d& p : frame.centerline_m) sum += std::pow(CenterlineResidual(grid, solve.state, p), 2);
+  for (const Eigen::Vector2d& p : frame.centerline_m) sum += std::pow(shape.CenterlineResidual(p), 2);
   summary.fit_rms_m[f] = std::sqrt(sum / static_cast<double>(frame.centerline_m.size()));
   if (data.marks.empty()) return;
   double marks = 0.0;
   for (const MarkObservation& mark : data.marks) {
-    marks += (PositionAt(grid, solve.state, mark.arclength_m) - mark.position_m).squaredNorm();
+    marks += (shape.PositionAt(mark.arclength_m) - mark.position_m).squaredNorm();
   }
   summary.mark_rms_m[f] = std::sqrt(marks / static_cast<double>(data.marks.size()));
 }

@@ -10,9 +10,9 @@
 //   J = 1/2 int EI kappa^2 ds + 1/2 chi_u int (d kappa/ds)^2 ds
 //     + 1/2 chi_r sum_i rho(|x(s_i) - x_hat_i|^2)       (marks, robust loss rho)
 //     + 1/2 chi_c sum_j rho(dist(p_j, arm)^2)           (tracked centerline points)
-// with the rod's tapered EI(s), solved by Ceres per frame and warm-started
-// from the previous frame. Ceres is an implementation detail: it does not
-// appear in this header.
+// with the rod's tapered EI(s), solved per frame (FrameSolver) and
+// warm-started from the previous frame. Ceres is an implementation detail:
+// it does not appear in this header.
 
 #include <optional>
 #include <string>
@@ -28,8 +28,19 @@ namespace octoarm::reconstruction {
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
 
-// Limits of one frame's Ceres solve.
-struct SolverLimits {
+// How one frame's cost is minimised. Both solvers minimise the same J
+// (same terms, same robust losses) to the same tolerances.
+enum class FrameSolver {
+  // Levenberg-Marquardt whose normal equations are solved by a recursion
+  // along the rod's chain of elements, O(N) per iteration.
+  kChain,
+  // Ceres with dense normal Cholesky, O(N^3) per iteration: the reference.
+  kCeres,
+};
+
+// One frame's solve: the solver and its limits.
+struct SolverOptions {
+  FrameSolver method = FrameSolver::kChain;
   int max_iterations = 50;
   double function_tolerance = 1e-7;  // relative cost change that ends a solve.
   double gradient_tolerance = 1e-10;
@@ -96,7 +107,7 @@ struct ReconstructionOptions {
   // out either way (there is nothing to interpolate between).
   bool bridge_invalid_frames = true;
 
-  SolverLimits solver;
+  SolverOptions solver;
   BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
 
   // Throws InputError "reconstruction options: field: must be ..., got value"
@@ -129,8 +140,8 @@ struct ReconstructionSummary {
   std::vector<std::optional<double>>
       fit_rms_m;  // RMS distance of the tracked centerline points to the arm; unset if not fitted.
   std::vector<std::optional<double>> mark_rms_m;  // RMS mark residual; unset without marks.
-  std::vector<int> iterations;                    // Ceres iterations (0 if not fitted).
-  std::vector<std::string> termination;           // Ceres termination type, "bridged" or "skipped".
+  std::vector<int> iterations;                    // solver iterations (0 if not fitted).
+  std::vector<std::string> termination;           // termination type (Ceres' names), "bridged" or "skipped".
   int frames_fitted = 0, frames_bridged = 0, frames_skipped = 0;
   int frames_unconverged = 0;  // solves that hit the iteration limit.
 

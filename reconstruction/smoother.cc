@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -13,24 +14,9 @@
 #include "reconstruction/cost_functions/mark_position_cost.h"
 #include "reconstruction/cost_functions/rod_prior_cost.h"
 #include "reconstruction/cost_functions/smoothness_cost.h"
+#include "reconstruction/frame_terms.h"
 
 namespace octoarm::reconstruction {
-namespace {
-
-std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss kind, double scale) {
-  if (!(scale > 0)) return nullptr;
-  switch (kind) {
-    case RobustLoss::kHuber:
-      return std::make_unique<ceres::HuberLoss>(scale);
-    case RobustLoss::kCauchy:
-      return std::make_unique<ceres::CauchyLoss>(scale);
-    case RobustLoss::kNone:
-      break;
-  }
-  return nullptr;
-}
-
-}  // namespace
 
 RodGrid RodGrid::Make(const RodParameters& rod, int elements) {
   RodGrid grid;
@@ -72,7 +58,13 @@ std::vector<MarkObservation> MarkObservations(const TrackedFrame& frame,
 }
 
 FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
-                      const FrameState& initial, bool fit_base_angle, const SolverLimits& limits) {
+                      const FrameState& initial, bool fit_base_angle, const SolverOptions& options) {
+  return options.method == FrameSolver::kCeres ? SolveFrameCeres(grid, data, weights, initial, fit_base_angle, options)
+                                               : SolveFrameChain(grid, data, weights, initial, fit_base_angle, options);
+}
+
+FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, bool fit_base_angle, const SolverOptions& limits) {
   const int n = grid.elements;
   const double h = grid.element_length_m;
   FrameSolve solve;
@@ -91,39 +83,26 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
   problem.AddParameterBlock(theta, n);
   if (!fit_base_angle) problem.SetParameterBlockConstant(base);
 
-  // Elastic term at the N curvature points: the base one from the base
-  // tangent to the first element (distance h/2, Voronoi length h/2);
-  // smoothness between consecutive curvature points.
   auto* prior = new RodPriorCost(n);
-  prior->AddElastic(ElasticCost(grid.bending_stiffness_n_m2[0], 0.5 * h, 0.5 * h), -1, 0);
-  for (int k = 1; k < n; ++k) prior->AddElastic(ElasticCost(grid.bending_stiffness_n_m2[k], h, h), k - 1, k);
-  if (weights.chi_u_n_m4 > 0 && n >= 2) {
-    prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, 0.5 * h, h, h), -1, 0, 1);
-    for (int k = 1; k + 1 < n; ++k) prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, h, h, h), k - 1, k, k + 1);
-    // kappa at the tip is zero: the "right" curvature (theta_c - theta_b)
-    // vanishes with c = b, and the residual is (0 - kappa_{N-1}) / h.
-    if (weights.free_tip) prior->AddSmoothness(SmoothnessCost(weights.chi_u_n_m4, h, h, h), n - 2, n - 1, n - 1);
-  }
+  AddRodPriorTerms(grid, weights, *prior);
   prior->Finalize();
   problem.AddResidualBlock(prior, nullptr, base, theta);
 
   if (weights.chi_c_n_per_m > 0) {
-    // An average of m points has noise sigma / sqrt(m): weight m chi_c, and
-    // the same loss scale in residual units as one point.
-    losses.push_back(MakeLoss(weights.centerline_loss, std::sqrt(weights.chi_c_n_per_m) * weights.centerline_loss_m));
+    losses.push_back(CenterlineLoss(weights));
     ceres::LossFunction* loss = losses.back().get();
     for (std::size_t j = 0; j < data.points_m.size(); ++j) {
-      const double w = weights.chi_c_n_per_m * data.point_counts[j];
-      problem.AddResidualBlock(CenterlineDistanceCost::Create(data.points_m[j], h, n, std::sqrt(w)), loss, theta);
+      problem.AddResidualBlock(
+          CenterlineDistanceCost::Create(data.points_m[j], h, n, CenterlineSqrtWeight(weights, data.point_counts[j])),
+          loss, theta);
     }
   }
   if (weights.chi_r_n_per_m > 0 && !data.marks.empty()) {
-    losses.push_back(MakeLoss(weights.mark_loss, std::sqrt(weights.chi_r_n_per_m) * weights.mark_loss_m));
+    losses.push_back(MarkLoss(weights));
     ceres::LossFunction* loss = losses.back().get();
     for (const MarkObservation& mark : data.marks) {
       problem.AddResidualBlock(
-          MarkPositionCost::Create(mark.position_m, mark.arclength_m, h, n, std::sqrt(weights.chi_r_n_per_m)), loss,
-          theta);
+          MarkPositionCost::Create(mark.position_m, mark.arclength_m, h, n, MarkSqrtWeight(weights)), loss, theta);
     }
   }
 
@@ -140,10 +119,55 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
   options.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  solve.cost = summary.final_cost;
   solve.iterations = static_cast<int>(summary.iterations.size()) - 1;
   solve.termination = ceres::TerminationTypeToString(summary.termination_type);
   solve.converged = summary.termination_type == ceres::CONVERGENCE;
   return solve;
+}
+
+void RodShape::Set(const RodGrid& grid, const std::vector<double>& theta_rad) {
+  const int n = grid.elements;
+  element_length_m = grid.element_length_m;
+  node_m.resize(n + 1);
+  tangent.resize(n);
+  double x = 0.0, y = 0.0;
+  node_m[0] = Eigen::Vector2d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const double c = std::cos(theta_rad[k]), s = std::sin(theta_rad[k]);
+    tangent[k] = Eigen::Vector2d(c, s);
+    x += element_length_m * c;
+    y += element_length_m * s;
+    node_m[k + 1] = Eigen::Vector2d(x, y);
+  }
+}
+
+int RodShape::NearestElement(const Eigen::Vector2d& point_m) const {
+  const int n = elements();
+  double best = std::numeric_limits<double>::infinity();
+  int nearest = 0;
+  for (int j = 0; j < n; ++j) {
+    const double d2 = ElementDistanceSquared(point_m.x() - node_m[j].x(), point_m.y() - node_m[j].y(), tangent[j].x(),
+                                             tangent[j].y(), element_length_m, j, n);
+    if (d2 < best) {
+      best = d2;
+      nearest = j;
+    }
+  }
+  return nearest;
+}
+
+double RodShape::CenterlineResidual(const Eigen::Vector2d& point_m) const {
+  const int k = NearestElement(point_m);
+  const Eigen::Vector2d d = point_m - node_m[k];
+  return -tangent[k].y() * d.x() + tangent[k].x() * d.y();
+}
+
+Eigen::Vector2d RodShape::PositionAt(double s_m) const {
+  const double length = elements() * element_length_m;
+  s_m = std::clamp(s_m, 0.0, length);
+  const int k = ElementAt(s_m, element_length_m, elements());
+  return node_m[k] + (s_m - k * element_length_m) * tangent[k];
 }
 
 void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m, std::vector<double>& y_m) {
@@ -157,21 +181,11 @@ void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<dou
 }
 
 Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double s_m) {
-  s_m = std::clamp(s_m, 0.0, grid.length_m);
-  const int k = ElementAt(s_m, grid.element_length_m, grid.elements);
-  Eigen::Vector2d p = Eigen::Vector2d::Zero();
-  for (int j = 0; j < k; ++j)
-    p += grid.element_length_m * Eigen::Vector2d(std::cos(state.theta_rad[j]), std::sin(state.theta_rad[j]));
-  const double rest = s_m - k * grid.element_length_m;
-  return p + rest * Eigen::Vector2d(std::cos(state.theta_rad[k]), std::sin(state.theta_rad[k]));
+  return RodShape(grid, state.theta_rad).PositionAt(s_m);
 }
 
 double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m) {
-  const CenterlineDistanceCost cost(point_m, grid.element_length_m, grid.elements, 1.0);
-  const double* blocks[] = {state.theta_rad.data()};
-  double r = 0.0;
-  cost.Evaluate(blocks, &r, nullptr);
-  return r;
+  return RodShape(grid, state.theta_rad).CenterlineResidual(point_m);
 }
 
 double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,

@@ -1,7 +1,8 @@
 #pragma once
 // One frame's smoothing problem (private to the stage): the discretised
-// planar rod, the data of one frame, and a Ceres solve of Kim et al.'s
-// planar cost over the element angles (see reconstruction.h).
+// planar rod, the data of one frame, and the solve of Kim et al.'s planar
+// cost over the element angles (see reconstruction.h), by Ceres or by the
+// chain solver (chain_solver.cc).
 
 #include <Eigen/Core>
 #include <optional>
@@ -69,15 +70,40 @@ struct FrameWeights {
 
 struct FrameSolve {
   FrameState state;
+  double cost = 0.0;  // J at `state` (Ceres' convention: 1/2 sum rho(|r|^2)).
   int iterations = 0;
-  std::string termination;
+  std::string termination;  // Ceres' names: CONVERGENCE, NO_CONVERGENCE, FAILURE.
   bool converged = false;
 };
 
-// Solves one frame from `initial`. The base angle stays at
-// initial.base_angle_rad unless fit_base_angle.
+// Solves one frame from `initial` with options.method. The base angle
+// stays at initial.base_angle_rad unless fit_base_angle.
 FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
-                      const FrameState& initial, bool fit_base_angle, const SolverLimits& limits);
+                      const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
+FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
+FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
+
+// The rod's nodes and element tangents in one state (base at the origin),
+// summed as the cost functions sum them: positions and centerline
+// residuals from it cost O(1) each instead of O(N).
+struct RodShape {
+  double element_length_m = 0.0;
+  std::vector<Eigen::Vector2d> node_m;   // N + 1.
+  std::vector<Eigen::Vector2d> tangent;  // N unit tangents.
+
+  RodShape() = default;
+  RodShape(const RodGrid& grid, const std::vector<double>& theta_rad) { Set(grid, theta_rad); }
+  void Set(const RodGrid& grid, const std::vector<double>& theta_rad);
+  int elements() const { return static_cast<int>(tangent.size()); }
+  // The element a tracked point is pulled to (centerline_distance_cost.h).
+  int NearestElement(const Eigen::Vector2d& point_m) const;
+  // Signed distance n_k . (p - x_k) to the nearest element k.
+  double CenterlineResidual(const Eigen::Vector2d& point_m) const;
+  // Position at arc length s (clamped to the arm).
+  Eigen::Vector2d PositionAt(double s_m) const;
+};
 
 // Node positions (N + 1, base at the origin).
 void NodePositions(const RodGrid& grid, const FrameState& state, std::vector<double>& x_m, std::vector<double>& y_m);

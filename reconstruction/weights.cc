@@ -50,8 +50,9 @@ double DiscrepancyRatio(const RodGrid& grid, const std::vector<FrameData>& data,
                         double sigma_c_m) {
   std::vector<double> z;
   for (std::size_t i = 0; i < data.size(); ++i) {
+    const RodShape shape(grid, states[i].theta_rad);
     for (std::size_t j = 0; j < data[i].points_m.size(); ++j) {
-      const double r = CenterlineResidual(grid, states[i], data[i].points_m[j]);
+      const double r = shape.CenterlineResidual(data[i].points_m[j]);
       z.push_back(std::abs(r) * std::sqrt(static_cast<double>(data[i].point_counts[j])) / sigma_c_m);
     }
   }
@@ -112,8 +113,9 @@ double MarkNoise(const RodGrid& grid, const CenterlineTrack& track, const std::v
                  double sigma_c_m) {
   std::vector<double> components;
   for (std::size_t i = 0; i < frames.size(); ++i) {
+    const RodShape shape(grid, states[i].theta_rad);
     for (const MarkObservation& mark : MarkObservations(track.frames[frames[i]], arclengths_m)) {
-      const Eigen::Vector2d r = PositionAt(grid, states[i], mark.arclength_m) - mark.position_m;
+      const Eigen::Vector2d r = shape.PositionAt(mark.arclength_m) - mark.position_m;
       components.push_back(std::abs(r.x()));
       components.push_back(std::abs(r.y()));
     }

@@ -44,7 +44,7 @@ struct CenterlineFit {
   const RodGrid& grid;
   FrameWeights weights;  // all but chi_c, which each Fit sets.
   bool fit_base_angle = false;
-  SolverLimits limits;
+  SolverOptions limits;
   double sigma_c_m = 0.0;
 
   // Fits data[i] from states[i] (replaced by the fit) at centerline weight

@@ -109,7 +109,7 @@ TEST(ChooseCenterlineWeight, LeavesResidualsAtTheKnownNoise) {
   weights.chi_u_n_m4 = grid.mean_bending_stiffness_n_m2 * 0.02 * 0.02;
   weights.free_tip = true;
   weights.centerline_loss_m = 3 * sigma_c;
-  const CenterlineFit fit{grid, weights, false, SolverLimits{}, sigma_c};
+  const CenterlineFit fit{grid, weights, false, SolverOptions{}, sigma_c};
   std::vector<FrameData> data;
   std::vector<FrameState> states;
   for (const TrackedFrame& frame : track.frames) {

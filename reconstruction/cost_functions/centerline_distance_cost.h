@@ -48,12 +48,8 @@ class CenterlineDistanceCost : public ceres::CostFunction {
     for (int j = 0; j < elements_; ++j) {
       const double th = ValueOf(theta_rad[0][j]);
       const double c = std::cos(th), s = std::sin(th);
-      const double dx = point_m_.x() - x, dy = point_m_.y() - y;
-      double u = c * dx + s * dy;  // foot along the element
-      if (j > 0 && u < 0) u = 0;
-      if (j + 1 < elements_ && u > element_length_m_) u = element_length_m_;
-      const double ex = dx - u * c, ey = dy - u * s;
-      const double d2 = ex * ex + ey * ey;
+      const double d2 =
+          ElementDistanceSquared(point_m_.x() - x, point_m_.y() - y, c, s, element_length_m_, j, elements_);
       if (d2 < best) {
         best = d2;
         nearest = j;

@@ -28,4 +28,16 @@ inline int ElementAt(double s_m, double element_length_m, int elements) {
   return k < 0 ? 0 : (k >= elements ? elements - 1 : k);
 }
 
+// Squared distance to element j (of n, direction (c, s), length h) of a
+// point at (dx, dy) from the element's first node; the first and last
+// elements extend as lines beyond the rod's ends. The rule by which a
+// tracked centerline point picks the element it is pulled to (the nearest).
+inline double ElementDistanceSquared(double dx, double dy, double c, double s, double h, int j, int n) {
+  double u = c * dx + s * dy;  // foot along the element
+  if (j > 0 && u < 0) u = 0;
+  if (j + 1 < n && u > h) u = h;
+  const double ex = dx - u * c, ey = dy - u * s;
+  return ex * ex + ey * ey;
+}
+
 }  // namespace octoarm::reconstruction

@@ -42,14 +42,14 @@ class RodPriorCost : public ceres::CostFunction {
     smoothness_.push_back({term, {angle_a, angle_b, angle_c}});
   }
 
-  // Builds U from the terms added; call after the last Add and before Evaluate.
-  void Finalize() {
+  // Calls add(i, j, a_i a_j) for every pair of coefficients of every term
+  // (angle indices -1..N-1, both orders): the entries of A^T A.
+  template <typename Add>
+  void ForEachProduct(Add add) const {
     using Jet3 = ceres::Jet<double, 3>;
-    const int size = elements_ + 1;
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(size, size);
     auto accumulate = [&](const Jet3& r, const int* index, int count) {
       for (int i = 0; i < count; ++i) {
-        for (int j = 0; j < count; ++j) normal(index[i] + 1, index[j] + 1) += r.v[i] * r.v[j];
+        for (int j = 0; j < count; ++j) add(index[i], index[j], r.v[i] * r.v[j]);
       }
     };
     auto seed = [](int slot) {
@@ -69,8 +69,20 @@ class RodPriorCost : public ceres::CostFunction {
       term(&a, &b, &c, &r);
       accumulate(r, index.data(), 3);
     }
-    const double ridge = 1e-12 * normal.diagonal().maxCoeff();
-    normal.diagonal().array() += ridge > 0 ? ridge : 1e-300;
+  }
+
+  // The ridge added to every diagonal entry of A^T A, given its largest.
+  static double Ridge(double max_diagonal) {
+    const double ridge = 1e-12 * max_diagonal;
+    return ridge > 0 ? ridge : 1e-300;
+  }
+
+  // Builds U from the terms added; call after the last Add and before Evaluate.
+  void Finalize() {
+    const int size = elements_ + 1;
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(size, size);
+    ForEachProduct([&](int i, int j, double v) { normal(i + 1, j + 1) += v; });
+    normal.diagonal().array() += Ridge(normal.diagonal().maxCoeff());
     const Eigen::LLT<Eigen::MatrixXd> llt(normal);
     // A sum of squares fails to factor only when a term is not finite: a
     // negative or non-finite EI or chi_u under the square root.

@@ -1,0 +1,377 @@
+// The chain solver of one frame: Levenberg-Marquardt on the cost J of
+// smoother.h, with the normal equations solved in O(N).
+//
+// In the angles the Gauss-Newton matrix is dense: node x_k depends on every
+// angle before k. But every residual is local in (x_k, theta_k) of one
+// element k (a mark: x_k + (s - k h) t_k; a centerline point: n_k . (p - x_k)),
+// the rod prior couples at most three consecutive angles, and the nodes
+// follow x_{k+1} = x_k + h t_k, linearised dx_{k+1} = dx_k + h n_k dtheta_k.
+// The step's quadratic model is thus a linear-quadratic control problem
+// along the rod: state s_k = (dx_k, dtheta_{k-2}, dtheta_{k-1}) (4 numbers),
+// control dtheta_k. A backward Riccati recursion from the tip gives the
+// step's gain per element, a forward sweep from the base the step: exact
+// minimisation of the model, 5 x 5 work per element.
+//
+// Robust losses as Ceres applies them to Huber and Cauchy (rho'' <= 0): the
+// residual and its Jacobian scaled by sqrt(rho'), no curvature correction.
+// The trust region follows Ceres' Levenberg-Marquardt strategy (radius
+// 1e4, damping diag(J^T J) / radius, its growth and shrink rules) and its
+// stopping rules (gradient, parameter and function tolerances).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "reconstruction/cost_functions/planar_rod.h"
+#include "reconstruction/frame_terms.h"
+#include "reconstruction/smoother.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+using Vector4 = Eigen::Matrix<double, 4, 1>;
+using Vector5 = Eigen::Matrix<double, 5, 1>;
+using Matrix4 = Eigen::Matrix<double, 4, 4>;
+using Matrix5 = Eigen::Matrix<double, 5, 5>;
+
+// Ceres' defaults for the Levenberg-Marquardt strategy.
+constexpr double kInitialRadius = 1e4;
+constexpr double kMaxRadius = 1e16;
+constexpr double kMinRadius = 1e-32;
+constexpr double kMinDiagonal = 1e-6;
+constexpr double kMaxDiagonal = 1e32;
+constexpr double kMinRelativeDecrease = 1e-3;
+
+// One data residual linearised at its element k: r + jx dx_k + jt dtheta_k,
+// weighed by rho' (a centerline residual has one component, the second row
+// zero; a mark two).
+struct Linearised {
+  int element = 0;
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d jx = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d jt = Eigen::Vector2d::Zero();
+  double weight = 1.0;
+};
+
+class ChainProblem {
+ public:
+  ChainProblem(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, bool fit_base_angle)
+      : grid_(grid), data_(data), weights_(weights), fit_base_(fit_base_angle), n_(grid.elements) {
+    RodPriorCost prior(n_);
+    AddRodPriorTerms(grid, weights, prior);
+    // band_[d][i] = A(i, i - d) over x = (base, theta_0..theta_{N-1}).
+    for (auto& diagonal : band_) diagonal.assign(n_ + 1, 0.0);
+    prior.ForEachProduct([&](int i, int j, double v) {
+      if (i >= j && i - j <= 2) band_[i - j][i + 1] += v;
+    });
+    const double ridge = RodPriorCost::Ridge(*std::max_element(band_[0].begin(), band_[0].end()));
+    for (double& d : band_[0]) d += ridge;
+    use_centerline_ = weights.chi_c_n_per_m > 0;
+    use_marks_ = weights.chi_r_n_per_m > 0 && !data.marks.empty();
+    if (use_centerline_) centerline_loss_ = CenterlineLoss(weights);
+    if (use_marks_) mark_loss_ = MarkLoss(weights);
+    for (const MarkObservation& mark : data.marks) {
+      mark_element_.push_back(ElementAt(mark.arclength_m, grid.element_length_m, n_));
+    }
+    x_.resize(n_ + 1);
+    ax_.resize(n_ + 1);
+    gradient_.resize(n_ + 1);
+    diagonal_.resize(n_ + 1);
+    stage_q_.resize(n_);
+    stage_g_.resize(n_);
+    gain_.resize(n_);
+    offset_.resize(n_);
+    step_.resize(n_ + 1);
+    normal_.resize(n_);
+  }
+
+  // J at `state`; with `linearise`, also the residuals' linearisation, the
+  // gradient, diag(J^T J) and each element's quadratic model.
+  double Evaluate(const FrameState& state, bool linearise) {
+    x_[0] = state.base_angle_rad;
+    std::copy(state.theta_rad.begin(), state.theta_rad.end(), x_.begin() + 1);
+    double cost = PriorCost();
+    shape_.Set(grid_, state.theta_rad);
+    residuals_.clear();
+    if (use_centerline_) {
+      for (std::size_t j = 0; j < data_.points_m.size(); ++j) {
+        const double sqrt_w = CenterlineSqrtWeight(weights_, data_.point_counts[j]);
+        const int k = shape_.NearestElement(data_.points_m[j]);
+        const Eigen::Vector2d d = data_.points_m[j] - shape_.node_m[k];
+        const Eigen::Vector2d t = shape_.tangent[k], normal(-t.y(), t.x());
+        Linearised r;  // one component: the second row stays zero.
+        r.element = k;
+        r.r(0) = sqrt_w * (normal.x() * d.x() + normal.y() * d.y());
+        r.jx.row(0) = -sqrt_w * normal.transpose();
+        r.jt(0) = -sqrt_w * t.dot(d);
+        cost += Robust(centerline_loss_.get(), r);
+        residuals_.push_back(r);
+      }
+    }
+    if (use_marks_) {
+      const double sqrt_w = MarkSqrtWeight(weights_);
+      for (std::size_t i = 0; i < data_.marks.size(); ++i) {
+        const int k = mark_element_[i];
+        const double rest = data_.marks[i].arclength_m - k * grid_.element_length_m;
+        const Eigen::Vector2d t = shape_.tangent[k], normal(-t.y(), t.x());
+        Linearised r;
+        r.element = k;
+        r.r = sqrt_w * (shape_.node_m[k] + rest * t - data_.marks[i].position_m);
+        r.jx = sqrt_w * Eigen::Matrix2d::Identity();
+        r.jt = sqrt_w * rest * normal;
+        cost += Robust(mark_loss_.get(), r);
+        residuals_.push_back(r);
+      }
+    }
+    if (linearise) Linearise();
+    return cost;
+  }
+
+  double GradientMaxNorm() const {
+    double g = 0.0;
+    for (int i = fit_base_ ? 0 : 1; i <= n_; ++i) g = std::max(g, std::abs(gradient_[i]));
+    return g;
+  }
+
+  // The step minimising the model plus (1 / radius) diag(J^T J) |step|^2
+  // into `state` (added to the angles); the model's change of J. False
+  // when a pivot is not positive (the step is invalid).
+  bool Step(double radius, FrameState& state, double& model_change, double& step_norm) {
+    const double mu = 1.0 / radius;
+    const double h = grid_.element_length_m;
+    Matrix4 p = Matrix4::Zero();
+    Vector4 q = Vector4::Zero();
+    for (int m = n_ - 1; m >= 0; --m) {
+      // z = (dx_m, dtheta_{m-2}, dtheta_{m-1}, dtheta_m); s_{m+1} = F z.
+      Matrix5 a = stage_q_[m];
+      Vector5 b = stage_g_[m];
+      a(4, 4) += mu * Damping(m + 1);
+      if (m == 0 && fit_base_) a(3, 3) += mu * Damping(0);
+      const Eigen::Vector2d nh = h * normal_[m];
+      // F^T P F and F^T q with F rows: dx + h n u, theta_{m-1}, u.
+      Eigen::Matrix<double, 4, 5> f = Eigen::Matrix<double, 4, 5>::Zero();
+      f(0, 0) = 1;
+      f(1, 1) = 1;
+      f(0, 4) = nh.x();
+      f(1, 4) = nh.y();
+      f(2, 3) = 1;
+      f(3, 4) = 1;
+      a.noalias() += f.transpose() * p * f;
+      b.noalias() += f.transpose() * q;
+      const double pivot = a(4, 4);
+      if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+      gain_[m] = -a.block<1, 4>(4, 0).transpose() / pivot;
+      offset_[m] = -b(4) / pivot;
+      p = a.topLeftCorner<4, 4>() + a.block<4, 1>(0, 4) * gain_[m].transpose();
+      q = b.head<4>() + a.block<4, 1>(0, 4) * offset_[m];
+    }
+    Vector4 s = Vector4::Zero();
+    if (fit_base_) {
+      if (!(p(3, 3) > 0) || !std::isfinite(p(3, 3))) return false;
+      s(3) = -q(3) / p(3, 3);
+    }
+    step_[0] = s(3);
+    model_change = 0.0;
+    for (int m = 0; m < n_; ++m) {
+      const double u = gain_[m].dot(s) + offset_[m];
+      step_[m + 1] = u;
+      Vector5 z;
+      z << s, u;
+      model_change += stage_g_[m].dot(z) + 0.5 * z.dot(stage_q_[m] * z);
+      const Eigen::Vector2d nh = h * normal_[m];
+      s = Vector4(s(0) + nh.x() * u, s(1) + nh.y() * u, s(3), u);
+    }
+    if (!std::isfinite(model_change)) return false;
+    step_norm = 0.0;
+    for (int i = 0; i <= n_; ++i) step_norm += step_[i] * step_[i];
+    step_norm = std::sqrt(step_norm);
+    state.base_angle_rad += step_[0];
+    for (int k = 0; k < n_; ++k) state.theta_rad[k] += step_[k + 1];
+    return true;
+  }
+
+  // |x| of the linearised state.
+  double ParameterNorm() const { return x_norm_; }
+
+ private:
+  double Damping(int i) const { return std::clamp(diagonal_[i], kMinDiagonal, kMaxDiagonal); }
+
+  // 1/2 x^T A x; sets A x.
+  double PriorCost() {
+    for (int i = 0; i <= n_; ++i) {
+      double v = band_[0][i] * x_[i];
+      for (int d = 1; d <= 2; ++d) {
+        if (i - d >= 0) v += band_[d][i] * x_[i - d];
+        if (i + d <= n_) v += band_[d][i + d] * x_[i + d];
+      }
+      ax_[i] = v;
+    }
+    double cost = 0.0;
+    for (int i = 0; i <= n_; ++i) cost += 0.5 * x_[i] * ax_[i];
+    return cost;
+  }
+
+  // 1/2 rho(|r|^2); sets the residual's weight rho'.
+  static double Robust(const ceres::LossFunction* loss, Linearised& r) {
+    const double s = r.r.squaredNorm();
+    if (loss == nullptr) {
+      r.weight = 1.0;
+      return 0.5 * s;
+    }
+    double rho[3];
+    loss->Evaluate(s, rho);
+    r.weight = rho[1];
+    return 0.5 * rho[0];
+  }
+
+  void Linearise() {
+    for (int k = 0; k < n_; ++k) normal_[k] = Eigen::Vector2d(-shape_.tangent[k].y(), shape_.tangent[k].x());
+    x_norm_ = 0.0;
+    for (int i = fit_base_ ? 0 : 1; i <= n_; ++i) x_norm_ += x_[i] * x_[i];
+    x_norm_ = std::sqrt(x_norm_);
+    // Stage models: the data residuals of each element in z, the prior's
+    // band entries whose later index is the element's angle.
+    for (int m = 0; m < n_; ++m) {
+      stage_q_[m].setZero();
+      stage_g_[m].setZero();
+      const int i = m + 1;
+      stage_q_[m](4, 4) = band_[0][i];
+      stage_q_[m](3, 4) = stage_q_[m](4, 3) = band_[1][i];
+      if (i >= 2) stage_q_[m](2, 4) = stage_q_[m](4, 2) = band_[2][i];
+      stage_g_[m](4) = ax_[i];
+    }
+    stage_q_[0](3, 3) += band_[0][0];
+    stage_g_[0](3) += ax_[0];
+    // Gradient and diag(J^T J) in the angles: a residual at element k
+    // depends on theta_j (j < k) through h n_j: suffix sums over k.
+    suffix_g_.assign(n_, Eigen::Vector2d::Zero());
+    suffix_h_.assign(n_, Eigen::Matrix2d::Zero());
+    std::vector<Eigen::Vector2d>& suffix_g = suffix_g_;
+    std::vector<Eigen::Matrix2d>& suffix_h = suffix_h_;
+    for (int i = 0; i <= n_; ++i) {
+      gradient_[i] = ax_[i];
+      diagonal_[i] = band_[0][i];
+    }
+    for (const Linearised& r : residuals_) {
+      const int k = r.element;
+      Eigen::Matrix<double, 2, 5> jz = Eigen::Matrix<double, 2, 5>::Zero();
+      jz.leftCols<2>() = r.jx;
+      jz.col(4) = r.jt;
+      stage_q_[k].noalias() += r.weight * jz.transpose() * jz;
+      stage_g_[k].noalias() += r.weight * jz.transpose() * r.r;
+      suffix_g[k].noalias() += r.weight * r.jx.transpose() * r.r;
+      suffix_h[k].noalias() += r.weight * r.jx.transpose() * r.jx;
+      gradient_[k + 1] += r.weight * r.jt.dot(r.r);
+      diagonal_[k + 1] += r.weight * r.jt.squaredNorm();
+    }
+    // suffix[j] := sum over elements k > j.
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d hh = Eigen::Matrix2d::Zero();
+    const double h = grid_.element_length_m;
+    for (int j = n_ - 1; j >= 0; --j) {
+      const Eigen::Vector2d nh = h * normal_[j];
+      gradient_[j + 1] += nh.dot(g);
+      diagonal_[j + 1] += nh.dot(hh * nh);
+      g += suffix_g[j];
+      hh += suffix_h[j];
+    }
+  }
+
+  const RodGrid& grid_;
+  const FrameData& data_;
+  const FrameWeights& weights_;
+  const bool fit_base_;
+  const int n_;
+  std::array<std::vector<double>, 3> band_;
+  bool use_centerline_ = false, use_marks_ = false;
+  std::unique_ptr<ceres::LossFunction> centerline_loss_, mark_loss_;
+  std::vector<int> mark_element_;
+
+  RodShape shape_;  // of the state last evaluated.
+  std::vector<Linearised> residuals_;
+  // Of the linearised state: element normals, |x|, per-element sums of
+  // the residuals' gradients and Gauss-Newton blocks in dx.
+  std::vector<Eigen::Vector2d> normal_;
+  double x_norm_ = 0.0;
+  std::vector<Eigen::Vector2d> suffix_g_;
+  std::vector<Eigen::Matrix2d> suffix_h_;
+  std::vector<double> x_, ax_, gradient_, diagonal_, step_;
+  std::vector<Matrix5> stage_q_;  // per element: the model's Hessian in z (undamped).
+  std::vector<Vector5> stage_g_;  // and gradient.
+  std::vector<Vector4> gain_;     // dtheta_m = gain . s_m + offset.
+  std::vector<double> offset_;
+};
+
+}  // namespace
+
+FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, bool fit_base_angle, const SolverOptions& options) {
+  ChainProblem problem(grid, data, weights, fit_base_angle);
+  FrameSolve solve;
+  solve.state = initial;
+  double cost = problem.Evaluate(solve.state, true);
+  if (!std::isfinite(cost)) {
+    solve.cost = cost;
+    solve.termination = "FAILURE";
+    return solve;
+  }
+  double radius = kInitialRadius, decrease = 2.0;
+  solve.termination = "NO_CONVERGENCE";
+  FrameState candidate = solve.state;
+  for (;;) {
+    if (problem.GradientMaxNorm() <= options.gradient_tolerance) {
+      solve.termination = "CONVERGENCE";
+      break;
+    }
+    if (solve.iterations >= options.max_iterations) break;
+    ++solve.iterations;
+    candidate = solve.state;
+    double model_change = 0.0, step_norm = 0.0;
+    const bool valid = problem.Step(radius, candidate, model_change, step_norm) && model_change < 0;
+    if (!valid) {
+      radius /= decrease;
+      decrease *= 2;
+      if (radius < kMinRadius) {
+        solve.termination = "CONVERGENCE";
+        break;
+      }
+      continue;
+    }
+    const double x_norm = problem.ParameterNorm();
+    const double candidate_cost = problem.Evaluate(candidate, false);
+    const bool decreased = candidate_cost < cost;
+    const bool small_step = step_norm <= options.parameter_tolerance * (x_norm + options.parameter_tolerance);
+    const bool small_change = std::abs(cost - candidate_cost) <= options.function_tolerance * cost;
+    const double quality = (cost - candidate_cost) / -model_change;
+    if (small_step || small_change) {
+      // Converged: the better of the two points is the solution.
+      if (decreased) {
+        solve.state = candidate;
+        cost = candidate_cost;
+      }
+      solve.termination = "CONVERGENCE";
+      break;
+    }
+    if (std::isfinite(candidate_cost) && quality > kMinRelativeDecrease) {
+      solve.state = candidate;
+      cost = problem.Evaluate(solve.state, true);
+      radius = std::min(kMaxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * quality - 1.0, 3)));
+      decrease = 2.0;
+    } else {
+      radius /= decrease;
+      decrease *= 2;
+      if (radius < kMinRadius) {
+        solve.termination = "CONVERGENCE";
+        break;
+      }
+    }
+  }
+  solve.cost = cost;
+  solve.converged = solve.termination == "CONVERGENCE";
+  return solve;
+}
+
+}  // namespace octoarm::reconstruction

@@ -1,0 +1,188 @@
+// The chain solver against Ceres on the same frame problems: the same cost
+// J at any state, and the same optimum.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reconstruction/smoother.h"
+#include "reconstruction/testing/synthetic_track.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+RodParameters Rod() {
+  RodParameters rod;  // Table I, tapered.
+  rod.length_m = 0.2;
+  return rod;
+}
+
+// Frames of the travelling bend (1 px centerline noise, 2 px marks, one mark
+// 30 px off in the middle frame) with weights of the size the weight choice
+// gives them: sigma_c 0.5 mm, sigma_m 1 mm, chi_r = chi_c (sigma_c/sigma_m)^2.
+struct Frames {
+  testing::TravellingBendOptions options;
+  testing::SyntheticTrack synth;
+  RodGrid grid;
+  FrameWeights weights;
+  std::vector<FrameData> data;
+
+  explicit Frames(RobustLoss loss, bool free_tip, double chi_c = 4e3) {
+    options.fps = 10;  // 31 frames over the whole movement.
+    synth = testing::MakeTravellingBendTrack(options);
+    grid = RodGrid::Make(Rod(), 100);
+    const double sigma_c = 0.0005, sigma_m = 0.001;
+    weights.chi_c_n_per_m = chi_c;
+    weights.chi_r_n_per_m = chi_c * std::pow(sigma_c / sigma_m, 2);
+    const double length = 0.1 * grid.length_m;
+    weights.chi_u_n_m4 = grid.mean_bending_stiffness_n_m2 * length * length;
+    weights.free_tip = free_tip;
+    weights.centerline_loss = weights.mark_loss = loss;
+    weights.centerline_loss_m = 3 * sigma_c;
+    weights.mark_loss_m = 2 * sigma_m;
+    for (const TrackedFrame& frame : synth.track.frames) {
+      FrameData d = CenterlineData(frame, 50);
+      std::vector<std::optional<double>> arclengths(synth.marker_arclengths_m.begin(), synth.marker_arclengths_m.end());
+      d.marks = MarkObservations(frame, arclengths);
+      data.push_back(d);
+    }
+  }
+  FrameState Initial(int f) const { return StateFromPolyline(grid, synth.track.frames[f].centerline_m); }
+};
+
+SolverOptions Method(FrameSolver method, int max_iterations = 50) {
+  SolverOptions options;
+  options.method = method;
+  options.max_iterations = max_iterations;
+  return options;
+}
+
+TEST(ChainSolver, CostIsCeresCostAtAnyState) {
+  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    const Frames frames(loss, true);
+    for (int f : {0, 15, 30}) {
+      // The tracked polyline's own angles, perturbed: far from the optimum,
+      // with points beyond the loss scales.
+      FrameState state = frames.Initial(f);
+      for (std::size_t k = 0; k < state.theta_rad.size(); ++k) state.theta_rad[k] += 0.05 * std::sin(0.3 * k);
+      const FrameSolve ceres =
+          SolveFrame(frames.grid, frames.data[f], frames.weights, state, true, Method(FrameSolver::kCeres, 0));
+      const FrameSolve chain =
+          SolveFrame(frames.grid, frames.data[f], frames.weights, state, true, Method(FrameSolver::kChain, 0));
+      EXPECT_EQ(chain.iterations, 0);
+      EXPECT_NEAR(chain.cost, ceres.cost, 1e-12 * ceres.cost) << "frame " << f;
+    }
+  }
+}
+
+SolverOptions Tight(FrameSolver method) {
+  SolverOptions options = Method(method, 500);
+  options.function_tolerance = 1e-15;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-14;
+  return options;
+}
+
+double MaxNodeDistance(const Frames& frames, const FrameState& a, const FrameState& b) {
+  const RodShape shape_a(frames.grid, a.theta_rad), shape_b(frames.grid, b.theta_rad);
+  double d = 0.0;
+  for (std::size_t k = 0; k < shape_a.node_m.size(); ++k)
+    d = std::max(d, (shape_a.node_m[k] - shape_b.node_m[k]).norm());
+  return d;
+}
+
+// Compares the two solvers' solutions of a sequence of frames. The cost
+// jumps (slightly) where a centerline point's nearest element changes, so
+// a solve can end on such a step a hair from the other's optimum: J agrees
+// to `relative` on all but a tenth of the frames, to 1e-4 on those, and the
+// arm is the same everywhere, to 0.05 sigma_c (25 um) at every node.
+class SameOptimum {
+ public:
+  SameOptimum(const Frames& frames, double relative) : frames_(frames), relative_(relative) {}
+  void Expect(std::size_t f, const FrameSolve& ceres, const FrameSolve& chain) {
+    const std::string where = "frame " + std::to_string(f);
+    EXPECT_EQ(chain.termination, "CONVERGENCE") << where;
+    EXPECT_EQ(ceres.termination, "CONVERGENCE") << where;
+    const double difference = std::abs(chain.cost - ceres.cost);
+    EXPECT_LT(difference, 1e-4 * ceres.cost) << where;
+    if (difference > relative_ * ceres.cost) ++steps_;
+    EXPECT_LT(MaxNodeDistance(frames_, ceres.state, chain.state), 2.5e-5) << where;
+  }
+  ~SameOptimum() {
+    EXPECT_LE(steps_, static_cast<int>(frames_.data.size()) / 10)
+        << "frames whose J differs by more than " << relative_;
+  }
+
+ private:
+  const Frames& frames_;
+  const double relative_;
+  int steps_ = 0;
+};
+
+struct Case {
+  RobustLoss loss = RobustLoss::kHuber;
+  bool free_tip = true;
+  bool fit_base_angle = true;
+  bool marks = true;
+};
+
+// Every frame solved to tight tolerances by both from the same start (the
+// previous frame's Ceres solution): the optimum to 1e-9 in J.
+void ExpectSameTightOptimum(const Case& c) {
+  Frames frames(c.loss, c.free_tip);
+  if (!c.marks) frames.weights.chi_r_n_per_m = 0;
+  FrameState start = frames.Initial(0);
+  if (!c.fit_base_angle) start.base_angle_rad = frames.options.base_angle_rad;
+  SameOptimum same(frames, 1e-9);
+  for (std::size_t f = 0; f < frames.data.size(); ++f) {
+    const FrameSolve ceres =
+        SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kCeres));
+    const FrameSolve chain =
+        SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kChain));
+    same.Expect(f, ceres, chain);
+    if (!c.fit_base_angle) EXPECT_EQ(chain.state.base_angle_rad, frames.options.base_angle_rad);
+    start = ceres.state;
+  }
+}
+
+TEST(ChainSolver, ReachesCeresOptimumWithHuberLoss) { ExpectSameTightOptimum({}); }
+TEST(ChainSolver, ReachesCeresOptimumWithCauchyLoss) { ExpectSameTightOptimum({.loss = RobustLoss::kCauchy}); }
+TEST(ChainSolver, ReachesCeresOptimumWithoutLoss) { ExpectSameTightOptimum({.loss = RobustLoss::kNone}); }
+TEST(ChainSolver, ReachesCeresOptimumWithTheNaturalTip) { ExpectSameTightOptimum({.free_tip = false}); }
+TEST(ChainSolver, ReachesCeresOptimumWithTheBaseAngleHeld) { ExpectSameTightOptimum({.fit_base_angle = false}); }
+TEST(ChainSolver, ReachesCeresOptimumOnTheCenterlineAlone) { ExpectSameTightOptimum({.marks = false}); }
+
+// As the stage runs them: default tolerances, each solver warm-started
+// from its own previous frame: J within 1e-6.
+void ExpectSameWarmStartedCosts(RobustLoss loss) {
+  const Frames frames(loss, true);
+  FrameState ceres_start = frames.Initial(0), chain_start = ceres_start;
+  SameOptimum same(frames, 1e-6);
+  for (std::size_t f = 0; f < frames.data.size(); ++f) {
+    const FrameSolve ceres =
+        SolveFrame(frames.grid, frames.data[f], frames.weights, ceres_start, true, Method(FrameSolver::kCeres));
+    const FrameSolve chain =
+        SolveFrame(frames.grid, frames.data[f], frames.weights, chain_start, true, Method(FrameSolver::kChain));
+    same.Expect(f, ceres, chain);
+    ceres_start = ceres.state;
+    chain_start = chain.state;
+  }
+}
+
+TEST(ChainSolver, WarmStartedSolvesMatchCeresWithHuberLoss) { ExpectSameWarmStartedCosts(RobustLoss::kHuber); }
+TEST(ChainSolver, WarmStartedSolvesMatchCeresWithCauchyLoss) { ExpectSameWarmStartedCosts(RobustLoss::kCauchy); }
+
+TEST(ChainSolver, StopsAtTheIterationLimit) {
+  const Frames frames(RobustLoss::kHuber, true);
+  const FrameSolve solve = SolveFrame(frames.grid, frames.data[15], frames.weights, frames.Initial(15), true,
+                                      Method(FrameSolver::kChain, 1));
+  EXPECT_EQ(solve.iterations, 1);
+  EXPECT_EQ(solve.termination, "NO_CONVERGENCE");
+  EXPECT_FALSE(solve.converged);
+}
+
+}  // namespace
+}  // namespace octoarm::reconstruction
