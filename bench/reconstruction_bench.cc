@@ -1,11 +1,14 @@
 // Frames per second of the reconstruction stage at 100 elements on the
-// synthetic travelling bend (151 frames of 150 centerline
-// points and 10 marks): the whole stage with weights chosen from the data,
-// and the per-frame smoothing alone with the weights given.
+// synthetic travelling bend (151 frames of 150 centerline points and 10
+// marks): the whole stage with weights chosen from the data (and the share
+// of its time spent choosing them), the stage with the weights given, and
+// the per-frame fits alone (each frame warm-started from the previous one,
+// as the stage fits them) with either frame solver.
 #include <benchmark/benchmark.h>
 
 #include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
+#include "reconstruction/smoother.h"
 #include "reconstruction/testing/synthetic_track.h"
 
 namespace {
@@ -31,12 +34,61 @@ void Run(benchmark::State& state, bool choose_weights) {
   }
   const std::vector<double> arclengths = choose_weights ? std::vector<double>{} : synth.marker_arclengths_m;
   std::size_t frames = 0;
+  double pilot_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     const ReconstructionResult result = Reconstruct(synth.track, rod, arclengths, bend.base_angle_rad, options);
     benchmark::DoNotOptimize(result.arm.frames.data());
     frames += result.arm.frames.size();
+    pilot_s += result.summary.pilot_seconds;
+    wall_s += result.summary.wall_seconds;
   }
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["weights_share"] = pilot_s / wall_s;
+}
+
+// The per-frame fits of the stage with the weights it chooses: what
+// FitFrames does, without the weight choice, smoothing and output.
+void BM_FitFrames(benchmark::State& state) {
+  namespace rc = octoarm::reconstruction;
+  octoarm::log::SetLevel(octoarm::log::Level::kWarning);
+  const rc::testing::TravellingBendOptions bend;
+  const auto synth = rc::testing::MakeTravellingBendTrack(bend);
+  octoarm::RodParameters rod;
+  rod.length_m = bend.arm_length_m;
+  const ReconstructionOptions options;
+  const ReconstructionResult first =
+      Reconstruct(synth.track, rod, synth.marker_arclengths_m, bend.base_angle_rad, options);
+  const rc::RodGrid grid = rc::RodGrid::Make(rod, static_cast<int>(state.range(0)));
+  rc::FrameWeights weights;
+  weights.chi_c_n_per_m = *first.summary.chi_c_n_per_m;
+  weights.chi_r_n_per_m = *first.summary.chi_r_n_per_m;
+  weights.chi_u_n_m4 = *first.summary.chi_u_n_m4;
+  weights.free_tip = options.free_tip;
+  weights.centerline_loss_m = options.centerline_loss_scale_sigma * *first.summary.centerline_noise_m;
+  weights.mark_loss_m = options.mark_loss_scale_sigma * *first.summary.mark_noise_m;
+  const std::vector<std::optional<double>> arclengths(synth.marker_arclengths_m.begin(),
+                                                      synth.marker_arclengths_m.end());
+  std::vector<rc::FrameData> data;
+  for (const octoarm::TrackedFrame& frame : synth.track.frames) {
+    data.push_back(rc::CenterlineData(frame, options.max_centerline_points));
+    data.back().marks = rc::MarkObservations(frame, arclengths);
+  }
+  rc::SolverOptions solver;
+  solver.method = state.range(1) == 0 ? rc::FrameSolver::kChain : rc::FrameSolver::kCeres;
+  state.SetLabel(state.range(1) == 0 ? "chain" : "ceres");
+  std::size_t frames = 0, iterations = 0;
+  for (auto _ : state) {
+    rc::FrameState start = rc::StateFromPolyline(grid, synth.track.frames[0].centerline_m);
+    start.base_angle_rad = bend.base_angle_rad;
+    for (const rc::FrameData& d : data) {
+      const rc::FrameSolve solve = rc::SolveFrame(grid, d, weights, start, false, solver);
+      start = solve.state;
+      iterations += solve.iterations;
+    }
+    frames += data.size();
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["iterations_per_frame"] = static_cast<double>(iterations) / static_cast<double>(frames);
 }
 
 void BM_ReconstructChoosingWeights(benchmark::State& state) { Run(state, true); }
@@ -44,6 +96,7 @@ void BM_ReconstructGivenWeights(benchmark::State& state) { Run(state, false); }
 
 BENCHMARK(BM_ReconstructChoosingWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_ReconstructGivenWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_FitFrames)->Args({100, 0})->Args({100, 1})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 

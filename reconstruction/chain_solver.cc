@@ -44,6 +44,10 @@ constexpr double kMinRadius = 1e-32;
 constexpr double kMinDiagonal = 1e-6;
 constexpr double kMaxDiagonal = 1e32;
 constexpr double kMinRelativeDecrease = 1e-3;
+// A step whose quality exceeds this is tried again up to this many times
+// as long (a line search along it).
+constexpr double kExtrapolateQuality = 1.2;
+constexpr double kMaxExtrapolation = 16.0;
 
 // One data residual linearised at its element k: r + jx dx_k + jt dtheta_k,
 // weighed by rho' (a centerline residual has one component, the second row
@@ -136,10 +140,10 @@ class ChainProblem {
     return g;
   }
 
-  // The step minimising the model plus (1 / radius) diag(J^T J) |step|^2
-  // into `state` (added to the angles); the model's change of J. False
-  // when a pivot is not positive (the step is invalid).
-  bool Step(double radius, FrameState& state, double& model_change, double& step_norm) {
+  // The step minimising the model plus (1 / radius) diag(J^T J) |step|^2;
+  // the model's change of J is slope + curvature / 2 (g . step and
+  // step^T H step). False when a pivot is not positive (the step is invalid).
+  bool Step(double radius, double& slope, double& curvature) {
     const double mu = 1.0 / radius;
     const double h = grid_.element_length_m;
     Matrix4 p = Matrix4::Zero();
@@ -174,23 +178,29 @@ class ChainProblem {
       s(3) = -q(3) / p(3, 3);
     }
     step_[0] = s(3);
-    model_change = 0.0;
+    slope = curvature = 0.0;
     for (int m = 0; m < n_; ++m) {
       const double u = gain_[m].dot(s) + offset_[m];
       step_[m + 1] = u;
       Vector5 z;
       z << s, u;
-      model_change += stage_g_[m].dot(z) + 0.5 * z.dot(stage_q_[m] * z);
+      slope += stage_g_[m].dot(z);
+      curvature += z.dot(stage_q_[m] * z);
       const Eigen::Vector2d nh = h * normal_[m];
       s = Vector4(s(0) + nh.x() * u, s(1) + nh.y() * u, s(3), u);
     }
-    if (!std::isfinite(model_change)) return false;
-    step_norm = 0.0;
-    for (int i = 0; i <= n_; ++i) step_norm += step_[i] * step_[i];
-    step_norm = std::sqrt(step_norm);
-    state.base_angle_rad += step_[0];
-    for (int k = 0; k < n_; ++k) state.theta_rad[k] += step_[k + 1];
-    return true;
+    return std::isfinite(slope) && std::isfinite(curvature);
+  }
+
+  // `from` plus `scale` times the last step.
+  void Advance(const FrameState& from, double scale, FrameState& to) const {
+    to.base_angle_rad = from.base_angle_rad + scale * step_[0];
+    for (int k = 0; k < n_; ++k) to.theta_rad[k] = from.theta_rad[k] + scale * step_[k + 1];
+  }
+  double StepNorm() const {
+    double sum = 0.0;
+    for (double v : step_) sum += v * v;
+    return std::sqrt(sum);
   }
 
   // |x| of the linearised state.
@@ -320,7 +330,7 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
   }
   double radius = kInitialRadius, decrease = 2.0;
   solve.termination = "NO_CONVERGENCE";
-  FrameState candidate = solve.state;
+  FrameState candidate = solve.state, extrapolated = solve.state;
   for (;;) {
     if (problem.GradientMaxNorm() <= options.gradient_tolerance) {
       solve.termination = "CONVERGENCE";
@@ -328,9 +338,8 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
     }
     if (solve.iterations >= options.max_iterations) break;
     ++solve.iterations;
-    candidate = solve.state;
-    double model_change = 0.0, step_norm = 0.0;
-    const bool valid = problem.Step(radius, candidate, model_change, step_norm) && model_change < 0;
+    double slope = 0.0, curvature = 0.0;
+    const bool valid = problem.Step(radius, slope, curvature) && slope + 0.5 * curvature < 0;
     if (!valid) {
       radius /= decrease;
       decrease *= 2;
@@ -340,10 +349,12 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
       }
       continue;
     }
+    const double model_change = slope + 0.5 * curvature;
     const double x_norm = problem.ParameterNorm();
-    const double candidate_cost = problem.Evaluate(candidate, false);
+    problem.Advance(solve.state, 1.0, candidate);
+    double candidate_cost = problem.Evaluate(candidate, false);
     const bool decreased = candidate_cost < cost;
-    const bool small_step = step_norm <= options.parameter_tolerance * (x_norm + options.parameter_tolerance);
+    const bool small_step = problem.StepNorm() <= options.parameter_tolerance * (x_norm + options.parameter_tolerance);
     const bool small_change = std::abs(cost - candidate_cost) <= options.function_tolerance * cost;
     const double quality = (cost - candidate_cost) / -model_change;
     if (small_step || small_change) {
@@ -356,6 +367,21 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
       break;
     }
     if (std::isfinite(candidate_cost) && quality > kMinRelativeDecrease) {
+      if (quality > kExtrapolateQuality) {
+        // J fell by more than the model said: its curvature along the step
+        // (from the candidate's J) is below the model's, as the IRLS model
+        // of a robust loss overstates it where residuals lie beyond the
+        // loss scale. The minimum of the quadratic through the two values
+        // and the slope, if J is lower there.
+        const double along = 2 * (candidate_cost - cost - slope);
+        const double scale = along > 0 ? std::min(kMaxExtrapolation, -slope / along) : kMaxExtrapolation;
+        problem.Advance(solve.state, scale, extrapolated);
+        const double extrapolated_cost = problem.Evaluate(extrapolated, false);
+        if (extrapolated_cost < candidate_cost) {
+          std::swap(candidate, extrapolated);
+          candidate_cost = extrapolated_cost;
+        }
+      }
       solve.state = candidate;
       cost = problem.Evaluate(solve.state, true);
       radius = std::min(kMaxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * quality - 1.0, 3)));
