@@ -3,7 +3,8 @@
 //
 // In the angles the Gauss-Newton matrix is dense: node x_k depends on every
 // angle before k. But every residual is local in (x_k, theta_k) of one
-// element k (a mark: x_k + (s - k h) t_k; a centerline point: n_k . (p - x_k)),
+// element k (a mark: x_k + (s - k h) t_k; a centerline point: n_k . (p - x_k),
+// or its distance to the node x_k),
 // the rod prior couples at most three consecutive angles, and the nodes
 // follow x_{k+1} = x_k + h t_k, linearised dx_{k+1} = dx_k + h n_k dtheta_k.
 // The step's quadratic model is thus a linear-quadratic control problem
@@ -16,7 +17,10 @@
 // residual and its Jacobian scaled by sqrt(rho'), no curvature correction.
 // The trust region follows Ceres' Levenberg-Marquardt strategy (radius
 // 1e4, damping diag(J^T J) / radius, its growth and shrink rules) and its
-// stopping rules (gradient, parameter and function tolerances).
+// stopping rules (gradient, parameter and function tolerances). Where that
+// model overstates J's curvature (residuals beyond a loss scale, which
+// IRLS weighs by rho' although J grows only linearly there), an accepted
+// step is extended to the minimum of J's quadratic along it.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -101,16 +105,24 @@ class ChainProblem {
     shape_.Set(grid_, state.theta_rad);
     residuals_.clear();
     if (use_centerline_) {
+      int k = -1;
       for (std::size_t j = 0; j < data_.points_m.size(); ++j) {
         const double sqrt_w = CenterlineSqrtWeight(weights_, data_.point_counts[j]);
-        const int k = shape_.NearestElement(data_.points_m[j]);
+        k = shape_.NearestElement(data_.points_m[j], k);
         const Eigen::Vector2d d = data_.points_m[j] - shape_.node_m[k];
         const Eigen::Vector2d t = shape_.tangent[k], normal(-t.y(), t.x());
+        const ElementProjection p = ProjectOntoElement(d.x(), d.y(), t.x(), t.y(), grid_.element_length_m, k, n_);
         Linearised r;  // one component: the second row stays zero.
-        r.element = k;
-        r.r(0) = sqrt_w * (normal.x() * d.x() + normal.y() * d.y());
-        r.jx.row(0) = -sqrt_w * normal.transpose();
-        r.jt(0) = -sqrt_w * t.dot(d);
+        r.r(0) = sqrt_w * SignedDistance(d.x(), d.y(), t.x(), t.y(), p);
+        if (p.node >= 0 && p.SquaredDistance() > 0) {
+          // The distance to node m: a residual of x_m alone.
+          r.element = p.node;
+          r.jx.row(0) = -r.r(0) / p.SquaredDistance() * Eigen::Vector2d(p.ex, p.ey).transpose();
+        } else {
+          r.element = k;
+          r.jx.row(0) = -sqrt_w * normal.transpose();
+          r.jt(0) = -sqrt_w * t.dot(d);
+        }
         cost += Robust(centerline_loss_.get(), r);
         residuals_.push_back(r);
       }

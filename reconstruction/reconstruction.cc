@@ -214,7 +214,8 @@ void RecordFit(const RodGrid& grid, const TrackedFrame& frame, const FrameData& 
   ++summary.frames_fitted;
   const RodShape shape(grid, solve.state.theta_rad);
   double sum = 0.0;
-  for (const Eigen::Vector2d& p : frame.centerline_m) sum += std::pow(shape.CenterlineResidual(p), 2);
+  int hint = -1;
+  for (const Eigen::Vector2d& p : frame.centerline_m) sum += std::pow(shape.CenterlineResidual(p, &hint), 2);
   summary.fit_rms_m[f] = std::sqrt(sum / static_cast<double>(frame.centerline_m.size()));
   if (data.marks.empty()) return;
   double marks = 0.0;

@@ -142,25 +142,54 @@ void RodShape::Set(const RodGrid& grid, const std::vector<double>& theta_rad) {
   }
 }
 
-int RodShape::NearestElement(const Eigen::Vector2d& point_m) const {
+namespace {
+
+// Elements per block of the nearest-element search. A block of B elements
+// lies within B h / 2 of its middle node (the arc is B h long).
+constexpr int kBlock = 8;
+
+}  // namespace
+
+int RodShape::NearestElement(const Eigen::Vector2d& point_m, int hint) const {
   const int n = elements();
   double best = std::numeric_limits<double>::infinity();
   int nearest = 0;
-  for (int j = 0; j < n; ++j) {
+  // The first of the nearest, as the plain scan over all elements finds it.
+  auto consider = [&](int j) {
     const double d2 = ElementDistanceSquared(point_m.x() - node_m[j].x(), point_m.y() - node_m[j].y(), tangent[j].x(),
                                              tangent[j].y(), element_length_m, j, n);
-    if (d2 < best) {
+    if (d2 < best || (d2 == best && j < nearest)) {
       best = d2;
       nearest = j;
     }
+  };
+  // The end elements extend as lines (no bound holds them); the hint's
+  // neighbourhood makes `best` small before the blocks are bounded.
+  consider(0);
+  consider(n - 1);
+  if (hint >= 0 && hint < n) {
+    for (int j = std::max(1, hint - 1); j <= std::min(n - 2, hint + 1); ++j) consider(j);
+  }
+  for (int first = 1; first < n - 1; first += kBlock) {
+    const int last = std::min(n - 1, first + kBlock);  // elements [first, last)
+    const int middle = (first + last + 1) / 2;
+    const double radius = element_length_m * (0.5 * (last - first) + 1.0);
+    const double lower = (point_m - node_m[middle]).norm() - radius;
+    // Skipped only when every element of the block is farther than the
+    // best by far more than rounding.
+    if (lower > 0 && lower * lower > best * (1 + 1e-9)) continue;
+    for (int j = first; j < last; ++j) consider(j);
   }
   return nearest;
 }
 
-double RodShape::CenterlineResidual(const Eigen::Vector2d& point_m) const {
-  const int k = NearestElement(point_m);
+double RodShape::CenterlineResidual(const Eigen::Vector2d& point_m, int* hint) const {
+  const int k = NearestElement(point_m, hint != nullptr ? *hint : -1);
+  if (hint != nullptr) *hint = k;
   const Eigen::Vector2d d = point_m - node_m[k];
-  return -tangent[k].y() * d.x() + tangent[k].x() * d.y();
+  const Eigen::Vector2d& t = tangent[k];
+  return SignedDistance(d.x(), d.y(), t.x(), t.y(),
+                        ProjectOntoElement(d.x(), d.y(), t.x(), t.y(), element_length_m, k, elements()));
 }
 
 Eigen::Vector2d RodShape::PositionAt(double s_m) const {

@@ -86,8 +86,9 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
 
 // The rod's nodes and element tangents in one state (base at the origin),
-// summed as the cost functions sum them: positions and centerline
-// residuals from it cost O(1) each instead of O(N).
+// summed as the cost functions sum them: positions from it cost O(1) each
+// instead of O(N), and the nearest element is searched with bounds on
+// blocks of elements.
 struct RodShape {
   double element_length_m = 0.0;
   std::vector<Eigen::Vector2d> node_m;   // N + 1.
@@ -97,10 +98,13 @@ struct RodShape {
   RodShape(const RodGrid& grid, const std::vector<double>& theta_rad) { Set(grid, theta_rad); }
   void Set(const RodGrid& grid, const std::vector<double>& theta_rad);
   int elements() const { return static_cast<int>(tangent.size()); }
-  // The element a tracked point is pulled to (centerline_distance_cost.h).
-  int NearestElement(const Eigen::Vector2d& point_m) const;
-  // Signed distance n_k . (p - x_k) to the nearest element k.
-  double CenterlineResidual(const Eigen::Vector2d& point_m) const;
+  // The element a tracked point is pulled to (centerline_distance_cost.h:
+  // the first of the nearest); `hint`, an element likely near (the
+  // previous point's), only speeds the search up.
+  int NearestElement(const Eigen::Vector2d& point_m, int hint = -1) const;
+  // The signed distance of a tracked point to the rod (SignedDistance);
+  // `hint` as for NearestElement, set to the point's nearest element.
+  double CenterlineResidual(const Eigen::Vector2d& point_m, int* hint = nullptr) const;
   // Position at arc length s (clamped to the arm).
   Eigen::Vector2d PositionAt(double s_m) const;
 };

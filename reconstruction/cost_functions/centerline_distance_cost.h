@@ -1,8 +1,12 @@
 #pragma once
 // The centerline term: a tracked centerline point p is pulled towards the
-// rod along the normal of the rod element nearest to it,
+// nearest point of the rod, along the normal of the element nearest to it,
 //   r = sqrt(w) n_k . (p - x_k),
-// x_k the element's first node and n_k its normal. Distance to the nearest
+// x_k the element's first node and n_k its normal; where p lies beyond a
+// corner's convex side (its foot clamped at the node x_m between two
+// elements) r = +-sqrt(w) |p - x_m|, on the side n_k gives: r is the signed
+// distance to the rod and continuous as the nearest element changes
+// (planar_rod.h, SignedDistance). Distance to the nearest
 // point rather than "point j sits at arc length j/M * L": the tracked
 // centerline can be shorter (tip lost) or longer (a blob at the tip) than
 // the arm and slides along it with segmentation noise, and a fixed arc
@@ -15,7 +19,9 @@
 // The nearest element is chosen anew at each evaluation (a discrete choice
 // made on values); for a fixed choice the residual is smooth, with
 //   d r / d theta_j = -sqrt(w) h cos(theta_k - theta_j)   (j < k),
-//   d r / d theta_k = -sqrt(w) t_k . (p - x_k),           0 (j > k).
+//   d r / d theta_k = -sqrt(w) t_k . (p - x_k),           0 (j > k);
+// at a node x_m, d r / d theta_j = -r / |p - x_m| h n_j . (p - x_m) / |p - x_m|
+// for j < m, 0 else.
 // It depends on every element angle (one parameter block of size N).
 
 #include <ceres/cost_function.h>
@@ -71,7 +77,18 @@ class CenterlineDistanceCost : public ceres::CostFunction {
     T xk, yk;
     const int k = NearestElement(theta_rad, &xk, &yk);
     const T& th = theta_rad[0][k];
-    residual[0] = T(sqrt_weight_) * (-sin(th) * (T(point_m_.x()) - xk) + cos(th) * (T(point_m_.y()) - yk));
+    const T dx = T(point_m_.x()) - xk, dy = T(point_m_.y()) - yk;
+    const T along_normal = -sin(th) * dx + cos(th) * dy;
+    const ElementProjection p = ProjectOntoElement(ValueOf(dx), ValueOf(dy), std::cos(ValueOf(th)),
+                                                   std::sin(ValueOf(th)), element_length_m_, k, elements_);
+    if (p.node < 0 || p.SquaredDistance() == 0) {
+      residual[0] = T(sqrt_weight_) * along_normal;
+      return true;
+    }
+    const double foot = p.node == k ? 0.0 : element_length_m_;
+    const T ex = dx - T(foot) * cos(th), ey = dy - T(foot) * sin(th);
+    const T distance = sqrt(ex * ex + ey * ey);
+    residual[0] = T(sqrt_weight_) * (ValueOf(along_normal) < 0 ? -distance : distance);
     return true;
   }
 
@@ -81,10 +98,20 @@ class CenterlineDistanceCost : public ceres::CostFunction {
     const double th = theta_rad[0][k];
     const double c = std::cos(th), s = std::sin(th);
     const double dx = point_m_.x() - xk, dy = point_m_.y() - yk;
-    residuals[0] = sqrt_weight_ * (-s * dx + c * dy);
+    const ElementProjection p = ProjectOntoElement(dx, dy, c, s, element_length_m_, k, elements_);
+    const double r = SignedDistance(dx, dy, c, s, p);
+    residuals[0] = sqrt_weight_ * r;
     if (jacobians == nullptr) return true;
     double* jacobian = jacobians[0];
     if (jacobian == nullptr) return true;
+    if (p.node >= 0 && p.SquaredDistance() > 0) {
+      // The point's distance to node m: the node moves by h n_j per theta_j, j < m.
+      const double scale = -sqrt_weight_ * element_length_m_ * r / p.SquaredDistance();
+      for (int j = 0; j < elements_; ++j) {
+        jacobian[j] = j < p.node ? scale * (-std::sin(theta_rad[0][j]) * p.ex + std::cos(theta_rad[0][j]) * p.ey) : 0.0;
+      }
+      return true;
+    }
     for (int j = 0; j < k; ++j) {
       // cos(theta_k - theta_j) = c cos(theta_j) + s sin(theta_j)
       jacobian[j] = -sqrt_weight_ * element_length_m_ * (c * std::cos(theta_rad[0][j]) + s * std::sin(theta_rad[0][j]));

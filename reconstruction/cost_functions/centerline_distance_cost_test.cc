@@ -57,6 +57,29 @@ TEST(CenterlineDistanceCost, TrackedLineLongerThanTheArmPullsAlongTheTipDirectio
   EXPECT_NEAR(Evaluate(cost, kL).r, -0.6, 1e-12);
 }
 
+TEST(CenterlineDistanceCost, PointBeyondACornerIsAtItsDistanceToTheCorner) {
+  // (1.2, -0.1) lies beyond the convex side of the corner (1, 0): both
+  // elements' feet clamp to it. The distance to the corner, on the side of
+  // both normals (below element 0, right of element 1): r = -3 sqrt(0.05),
+  // not the distance to either element's line (0.1 or 0.2), which would jump
+  // as the nearest element changes. Only theta_0 moves the corner, by
+  // n_0 = (0, 1), away from the point: d|p - x_1|/dtheta_0 = 0.1 / sqrt(0.05),
+  // dr/dtheta_0 = -3 times that.
+  const CenterlineDistanceCost cost({1.2, -0.1}, 1.0, 2, 3.0);
+  const Evaluated e = Evaluate(cost, kL);
+  EXPECT_NEAR(e.r, -3 * std::sqrt(0.05), 1e-12);
+  EXPECT_NEAR(e.jacobian[0], -0.3 / std::sqrt(0.05), 1e-12);
+  EXPECT_NEAR(e.jacobian[1], 0.0, 1e-12);
+  const std::vector<const double*> blocks = {kL.data()};
+  EXPECT_TRUE(JacobianMatchesNumeric(cost, blocks));
+  // Continuous across the corner's bisector, where the nearest element changes.
+  for (double offset : {-1e-9, 1e-9}) {
+    const Eigen::Vector2d p =
+        Eigen::Vector2d(1, 0) + 0.1 * Eigen::Vector2d(1, -1).normalized() + offset * Eigen::Vector2d(1, 1).normalized();
+    EXPECT_NEAR(Evaluate(CenterlineDistanceCost(p, 1.0, 2, 1.0), kL).r, -0.1, 1e-8);
+  }
+}
+
 TEST(CenterlineDistanceCost, AnalyticJacobianMatchesNumericAndAutodiff) {
   const int n = 30;
   const double h = 0.01;

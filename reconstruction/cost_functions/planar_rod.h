@@ -28,16 +28,49 @@ inline int ElementAt(double s_m, double element_length_m, int elements) {
   return k < 0 ? 0 : (k >= elements ? elements - 1 : k);
 }
 
-// Squared distance to element j (of n, direction (c, s), length h) of a
-// point at (dx, dy) from the element's first node; the first and last
-// elements extend as lines beyond the rod's ends. The rule by which a
-// tracked centerline point picks the element it is pulled to (the nearest).
+// A point seen from element j (of n, direction (c, s), length h): (dx, dy)
+// is the point minus the element's first node. The foot of the
+// perpendicular is clamped to the element, except beyond the rod's ends:
+// the first and last elements extend as lines.
+struct ElementProjection {
+  double foot_m = 0.0;        // along the element from its first node.
+  int node = -1;              // the node the foot is clamped at (j or j + 1); -1: on the element's line.
+  double ex = 0.0, ey = 0.0;  // from the foot to the point.
+  double SquaredDistance() const { return ex * ex + ey * ey; }
+};
+inline ElementProjection ProjectOntoElement(double dx, double dy, double c, double s, double h, int j, int n) {
+  ElementProjection p;
+  p.foot_m = c * dx + s * dy;
+  if (j > 0 && p.foot_m < 0) {
+    p.foot_m = 0;
+    p.node = j;
+  }
+  if (j + 1 < n && p.foot_m > h) {
+    p.foot_m = h;
+    p.node = j + 1;
+  }
+  p.ex = dx - p.foot_m * c;
+  p.ey = dy - p.foot_m * s;
+  return p;
+}
+
+// The rule by which a tracked centerline point picks the element it is
+// pulled to: the nearest, by this squared distance.
 inline double ElementDistanceSquared(double dx, double dy, double c, double s, double h, int j, int n) {
-  double u = c * dx + s * dy;  // foot along the element
-  if (j > 0 && u < 0) u = 0;
-  if (j + 1 < n && u > h) u = h;
-  const double ex = dx - u * c, ey = dy - u * s;
-  return ex * ex + ey * ey;
+  return ProjectOntoElement(dx, dy, c, s, h, j, n).SquaredDistance();
+}
+
+// The signed distance of the point to the rod, seen from its nearest
+// element j: along the element's normal (-s, c) where the foot lies on it,
+// else the distance to the node the foot is clamped at, with the side the
+// normal gives. Continuous where the nearest element changes: beyond a
+// corner's convex side both neighbours clamp to the shared node, and the
+// distance to either's line would jump between the two.
+inline double SignedDistance(double dx, double dy, double c, double s, const ElementProjection& p) {
+  const double along_normal = -s * dx + c * dy;
+  if (p.node < 0) return along_normal;
+  const double distance = std::sqrt(p.SquaredDistance());
+  return along_normal < 0 ? -distance : distance;
 }
 
 }  // namespace octoarm::reconstruction
