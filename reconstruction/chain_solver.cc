@@ -329,6 +329,10 @@ class ChainProblem {
 
 }  // namespace
 
+double FrameCost(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, const FrameState& state) {
+  return ChainProblem(grid, data, weights, false).Evaluate(state, false);
+}
+
 FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& options) {
   ChainProblem problem(grid, data, weights, fit_base_angle);

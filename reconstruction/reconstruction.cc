@@ -149,7 +149,7 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
   });
   summary.chi_c_n_per_m = chi_c;
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
-  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c);
+  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c, true);
   return pilot_states;
 }
 

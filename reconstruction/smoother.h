@@ -85,6 +85,9 @@ FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const Fra
 FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
 
+// J at `state` (as FrameSolve::cost).
+double FrameCost(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, const FrameState& state);
+
 // The rod's nodes and element tangents in one state (base at the origin),
 // summed as the cost functions sum them: positions from it cost O(1) each
 // instead of O(N), and the nearest element is searched with bounds on

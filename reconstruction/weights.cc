@@ -70,11 +70,15 @@ double WeightByDiscrepancy(const std::function<double(double weight)>& ratio, do
   return std::pow(10.0, 0.5 * (lo + hi));
 }
 
-double CenterlineFit::Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c) const {
+double CenterlineFit::Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c,
+                          bool in_sequence) const {
   FrameWeights w = weights;
   w.chi_c_n_per_m = chi_c;
   w.chi_r_n_per_m = 0.0;
   for (std::size_t i = 0; i < data.size(); ++i) {
+    if (in_sequence && i > 0 && FrameCost(grid, data[i], w, states[i - 1]) < FrameCost(grid, data[i], w, states[i])) {
+      states[i] = states[i - 1];
+    }
     states[i] = SolveFrame(grid, data[i], w, states[i], fit_base_angle, limits).state;
   }
   return DiscrepancyRatio(grid, data, states, sigma_c_m);

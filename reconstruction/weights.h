@@ -48,8 +48,11 @@ struct CenterlineFit {
   double sigma_c_m = 0.0;
 
   // Fits data[i] from states[i] (replaced by the fit) at centerline weight
-  // chi_c; returns the fits' DiscrepancyRatio.
-  double Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c) const;
+  // chi_c; returns the fits' DiscrepancyRatio. `in_sequence` (frames in
+  // time order): each frame starts from the previous frame's fit where J
+  // is lower there than at states[i].
+  double Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c,
+             bool in_sequence = false) const;
 };
 
 // chi_c [N/m] by the discrepancy principle on `data`: each bisection step
