@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "reconstruction/reconstruction.h"
 #include "reconstruction/smoother.h"
 #include "reconstruction/testing/synthetic_track.h"
 
@@ -182,6 +183,34 @@ TEST(ChainSolver, StopsAtTheIterationLimit) {
   EXPECT_EQ(solve.iterations, 1);
   EXPECT_EQ(solve.termination, "NO_CONVERGENCE");
   EXPECT_FALSE(solve.converged);
+}
+
+// The whole stage with either solver: the weights it chooses (bisection
+// decisions, marker arc lengths, noise) and the arm it outputs.
+TEST(ChainSolver, TheStageChoosesTheSameWeightsAndArmAsWithCeres) {
+  testing::TravellingBendOptions o;
+  o.fps = 15;
+  const testing::SyntheticTrack synth = testing::MakeTravellingBendTrack(o);
+  ReconstructionOptions options;
+  options.solver.method = FrameSolver::kCeres;
+  const ReconstructionResult ceres = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, options);
+  options.solver.method = FrameSolver::kChain;
+  const ReconstructionResult chain = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, options);
+  EXPECT_EQ(*chain.summary.chi_c_n_per_m, *ceres.summary.chi_c_n_per_m);
+  EXPECT_NEAR(*chain.summary.chi_r_n_per_m, *ceres.summary.chi_r_n_per_m, 1e-3 * *ceres.summary.chi_r_n_per_m);
+  ASSERT_EQ(chain.summary.marker_arclengths_m.size(), ceres.summary.marker_arclengths_m.size());
+  for (std::size_t id = 0; id < ceres.summary.marker_arclengths_m.size(); ++id) {
+    EXPECT_NEAR(*chain.summary.marker_arclengths_m[id], *ceres.summary.marker_arclengths_m[id], 1e-5) << id;
+  }
+  ASSERT_EQ(chain.arm.frames.size(), ceres.arm.frames.size());
+  double worst_m = 0.0;
+  for (std::size_t f = 0; f < ceres.arm.frames.size(); ++f) {
+    for (std::size_t k = 0; k < ceres.arm.s_m.size(); ++k) {
+      worst_m = std::max(worst_m, std::hypot(chain.arm.frames[f].x_m[k] - ceres.arm.frames[f].x_m[k],
+                                             chain.arm.frames[f].y_m[k] - ceres.arm.frames[f].y_m[k]));
+    }
+  }
+  EXPECT_LT(worst_m, 2.5e-5);  // 0.05 sigma_c
 }
 
 }  // namespace
