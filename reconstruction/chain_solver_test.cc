@@ -95,33 +95,18 @@ double MaxNodeDistance(const Frames& frames, const FrameState& a, const FrameSta
   return d;
 }
 
-// Compares the two solvers' solutions of a sequence of frames. The cost
-// jumps (slightly) where a centerline point's nearest element changes, so
-// a solve can end on such a step a hair from the other's optimum: J agrees
-// to `relative` on all but a tenth of the frames, to 1e-4 on those, and the
-// arm is the same everywhere, to 0.05 sigma_c (25 um) at every node.
-class SameOptimum {
- public:
-  SameOptimum(const Frames& frames, double relative) : frames_(frames), relative_(relative) {}
-  void Expect(std::size_t f, const FrameSolve& ceres, const FrameSolve& chain) {
-    const std::string where = "frame " + std::to_string(f);
-    EXPECT_EQ(chain.termination, "CONVERGENCE") << where;
-    EXPECT_EQ(ceres.termination, "CONVERGENCE") << where;
-    const double difference = std::abs(chain.cost - ceres.cost);
-    EXPECT_LT(difference, 1e-4 * ceres.cost) << where;
-    if (difference > relative_ * ceres.cost) ++steps_;
-    EXPECT_LT(MaxNodeDistance(frames_, ceres.state, chain.state), 2.5e-5) << where;
-  }
-  ~SameOptimum() {
-    EXPECT_LE(steps_, static_cast<int>(frames_.data.size()) / 10)
-        << "frames whose J differs by more than " << relative_;
-  }
-
- private:
-  const Frames& frames_;
-  const double relative_;
-  int steps_ = 0;
-};
+// The two solvers' solutions of one frame are the same optimum: J within
+// `relative`, and the same arm, to 0.05 sigma_c (25 um) at every node (the
+// free tip is held by little more than the smoothness term, so J changes
+// little along it).
+void ExpectSameOptimum(const Frames& frames, std::size_t f, const FrameSolve& ceres, const FrameSolve& chain,
+                       double relative) {
+  const std::string where = "frame " + std::to_string(f);
+  EXPECT_EQ(chain.termination, "CONVERGENCE") << where;
+  EXPECT_EQ(ceres.termination, "CONVERGENCE") << where;
+  EXPECT_NEAR(chain.cost, ceres.cost, relative * ceres.cost) << where;
+  EXPECT_LT(MaxNodeDistance(frames, ceres.state, chain.state), 2.5e-5) << where;
+}
 
 struct Case {
   RobustLoss loss = RobustLoss::kHuber;
@@ -137,13 +122,12 @@ void ExpectSameTightOptimum(const Case& c) {
   if (!c.marks) frames.weights.chi_r_n_per_m = 0;
   FrameState start = frames.Initial(0);
   if (!c.fit_base_angle) start.base_angle_rad = frames.options.base_angle_rad;
-  SameOptimum same(frames, 1e-9);
   for (std::size_t f = 0; f < frames.data.size(); ++f) {
     const FrameSolve ceres =
         SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kCeres));
     const FrameSolve chain =
         SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kChain));
-    same.Expect(f, ceres, chain);
+    ExpectSameOptimum(frames, f, ceres, chain, 1e-9);
     if (!c.fit_base_angle) EXPECT_EQ(chain.state.base_angle_rad, frames.options.base_angle_rad);
     start = ceres.state;
   }
@@ -161,13 +145,12 @@ TEST(ChainSolver, ReachesCeresOptimumOnTheCenterlineAlone) { ExpectSameTightOpti
 void ExpectSameWarmStartedCosts(RobustLoss loss) {
   const Frames frames(loss, true);
   FrameState ceres_start = frames.Initial(0), chain_start = ceres_start;
-  SameOptimum same(frames, 1e-6);
   for (std::size_t f = 0; f < frames.data.size(); ++f) {
     const FrameSolve ceres =
         SolveFrame(frames.grid, frames.data[f], frames.weights, ceres_start, true, Method(FrameSolver::kCeres));
     const FrameSolve chain =
         SolveFrame(frames.grid, frames.data[f], frames.weights, chain_start, true, Method(FrameSolver::kChain));
-    same.Expect(f, ceres, chain);
+    ExpectSameOptimum(frames, f, ceres, chain, 1e-6);
     ceres_start = ceres.state;
     chain_start = chain.state;
   }
