@@ -50,8 +50,9 @@ double DiscrepancyRatio(const RodGrid& grid, const std::vector<FrameData>& data,
                         double sigma_c_m) {
   std::vector<double> z;
   for (std::size_t i = 0; i < data.size(); ++i) {
+    const RodShape shape(grid, states[i].theta_rad);
     for (std::size_t j = 0; j < data[i].points_m.size(); ++j) {
-      const double r = CenterlineResidual(grid, states[i], data[i].points_m[j]);
+      const double r = shape.CenterlineResidual(data[i].points_m[j]);
       z.push_back(std::abs(r) * std::sqrt(static_cast<double>(data[i].point_counts[j])) / sigma_c_m);
     }
   }
@@ -69,11 +70,15 @@ double WeightByDiscrepancy(const std::function<double(double weight)>& ratio, do
   return std::pow(10.0, 0.5 * (lo + hi));
 }
 
-double CenterlineFit::Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c) const {
+double CenterlineFit::Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c,
+                          bool in_sequence) const {
   FrameWeights w = weights;
   w.chi_c_n_per_m = chi_c;
   w.chi_r_n_per_m = 0.0;
   for (std::size_t i = 0; i < data.size(); ++i) {
+    if (in_sequence && i > 0 && FrameCost(grid, data[i], w, states[i - 1]) < FrameCost(grid, data[i], w, states[i])) {
+      states[i] = states[i - 1];
+    }
     states[i] = SolveFrame(grid, data[i], w, states[i], fit_base_angle, limits).state;
   }
   return DiscrepancyRatio(grid, data, states, sigma_c_m);
@@ -112,8 +117,9 @@ double MarkNoise(const RodGrid& grid, const CenterlineTrack& track, const std::v
                  double sigma_c_m) {
   std::vector<double> components;
   for (std::size_t i = 0; i < frames.size(); ++i) {
+    const RodShape shape(grid, states[i].theta_rad);
     for (const MarkObservation& mark : MarkObservations(track.frames[frames[i]], arclengths_m)) {
-      const Eigen::Vector2d r = PositionAt(grid, states[i], mark.arclength_m) - mark.position_m;
+      const Eigen::Vector2d r = shape.PositionAt(mark.arclength_m) - mark.position_m;
       components.push_back(std::abs(r.x()));
       components.push_back(std::abs(r.y()));
     }
