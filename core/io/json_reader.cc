@@ -1,8 +1,11 @@
 #include "core/io/json_reader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "core/error.h"
@@ -43,6 +46,40 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& display_
   } catch (const nlohmann::json::exception& e) {
     // A syntax error or a number out of range (1e999). nlohmann's message
     // starts with "[json.exception.parse_error.101] "; keep the rest.
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InputError(display_name, "not valid JSON: " + what);
+  }
+}
+
+nlohmann::json ReadJsonFileStreaming(const std::string& path, const std::string& display_name,
+                                     const std::string& array_key,
+                                     const std::function<void(const nlohmann::json&, std::size_t)>& element) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), std::fclose);
+  if (!file) throw InputError(display_name, "cannot open file");
+  int c = 0;
+  while ((c = std::fgetc(file.get())) != EOF && std::isspace(c)) {
+  }
+  if (c == EOF) throw InputError(display_name, "file is empty");
+  std::ungetc(c, file.get());
+  using Json = nlohmann::json;
+  std::string top_key;  // the top-level member being parsed
+  std::size_t index = 0;
+  try {
+    Json rest = Json::parse(file.get(), [&](int depth, Json::parse_event_t event, Json& parsed) {
+      if (depth == 1 && event == Json::parse_event_t::key) top_key = parsed.get<std::string>();
+      const bool element_done =
+          depth == 2 && (event == Json::parse_event_t::object_end || event == Json::parse_event_t::array_end ||
+                         event == Json::parse_event_t::value);
+      if (element_done && top_key == array_key) {
+        element(parsed, index++);
+        return false;  // dropped: the next element reuses the memory
+      }
+      return true;
+    });
+    return rest;
+  } catch (const nlohmann::json::exception& e) {
     std::string what = e.what();
     const auto bracket = what.find("] ");
     if (bracket != std::string::npos) what = what.substr(bracket + 2);

@@ -29,6 +29,15 @@ struct JsonSource {
 // Reads and parses a JSON file; throws InputError naming the file.
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& display_name);
 
+// Reads a JSON file whose top-level object holds a long array under
+// `array_key` (a stage output's frames): each element is handed to
+// `element(value, index)` as soon as it is parsed and then dropped, so the
+// file is never held whole, as text or as a tree. Returns the rest of the
+// document, with `array_key` an empty array. Errors as ReadJsonFile.
+nlohmann::json ReadJsonFileStreaming(const std::string& path, const std::string& display_name,
+                                     const std::string& array_key,
+                                     const std::function<void(const nlohmann::json&, std::size_t)>& element);
+
 // Joins JSON paths: Child("rod", "length") = "rod.length", Index("a", 2) = "a[2]".
 std::string ChildPath(const std::string& parent, const std::string& key);
 std::string IndexPath(const std::string& parent, std::size_t index);

@@ -47,9 +47,53 @@ nlohmann::json TrackToJson(const CenterlineTrack& track) {
   return {{"fps", track.fps}, {"frames", std::move(frames)}};
 }
 
+namespace {
+
+TrackedFrame ReadFrame(const JsonValue& frame_value) {
+  JsonObject f(frame_value);
+  TrackedFrame frame;
+  frame.index = f.Required("index").Integer();
+  frame.t_s = f.Required("t").Number();
+  frame.ok = f.Required("ok").Boolean();
+  frame.reason = f.String("reason", "");
+  frame.tip_cut_px = f.Number("tip_cut_px", 0.0);
+  if (const auto base = f.Optional("base_px")) frame.base_px = base->Vector2();
+  frame.base_source = f.String("base_source", "");
+  frame.centerline_px = ReadPoints(f.Required("centerline_px"));
+  frame.centerline_m = ReadPoints(f.Required("centerline"));
+  if (frame.centerline_px.size() != frame.centerline_m.size()) {
+    frame_value.Fail("centerline_px and centerline must have the same number of points");
+  }
+  const std::vector<JsonValue> marks_px = f.Required("markers_px").Array();
+  const std::vector<JsonValue> marks_m = f.Required("markers").Array();
+  if (marks_px.size() != marks_m.size()) frame_value.Fail("markers_px and markers must list the same marks");
+  for (std::size_t i = 0; i < marks_px.size(); ++i) {
+    JsonObject px(marks_px[i]), m(marks_m[i]);
+    FrameMark mark;
+    mark.marker = px.Required("marker").Integer();
+    mark.position_px = {px.Required("x").Number(), px.Required("y").Number()};
+    mark.likelihood = px.Number("likelihood", 1.0);
+    if (m.Required("marker").Integer() != mark.marker) marks_m[i].Fail("lists another marker than markers_px");
+    mark.position_m = {m.Required("x").Number(), m.Required("y").Number()};
+    m.Number("likelihood", 1.0);
+    px.Finish();
+    m.Finish();
+    frame.marks.push_back(mark);
+  }
+  f.Finish();
+  return frame;
+}
+
+}  // namespace
+
 CenterlineTrack LoadTrack(const std::string& path) {
-  const nlohmann::json document = ReadJsonFile(path, path);
   const JsonSource source{path, {}};
+  CenterlineTrack track;
+  // Frame by frame: a long recording's tracking.json is never held whole.
+  const nlohmann::json document =
+      ReadJsonFileStreaming(path, path, "frames", [&](const nlohmann::json& value, std::size_t k) {
+        track.frames.push_back(ReadFrame(JsonValue(value, source, IndexPath("frames", k))));
+      });
   JsonObject root(JsonValue(document, source, ""));
   const JsonValue schema = root.Required("schema");
   if (schema.String() != "octoarm.tracking/1") {
@@ -57,42 +101,8 @@ CenterlineTrack LoadTrack(const std::string& path) {
   }
   // Provenance and the tracker's summary are for people; the track is below.
   for (const char* key : {"octoarm_version", "inputs", "summary", "stage", "stage_options"}) root.Optional(key);
-  CenterlineTrack track;
   track.fps = root.Required("fps").Number();
-  for (const JsonValue& frame_value : root.Required("frames").Array()) {
-    JsonObject f(frame_value);
-    TrackedFrame frame;
-    frame.index = f.Required("index").Integer();
-    frame.t_s = f.Required("t").Number();
-    frame.ok = f.Required("ok").Boolean();
-    frame.reason = f.String("reason", "");
-    frame.tip_cut_px = f.Number("tip_cut_px", 0.0);
-    if (const auto base = f.Optional("base_px")) frame.base_px = base->Vector2();
-    frame.base_source = f.String("base_source", "");
-    frame.centerline_px = ReadPoints(f.Required("centerline_px"));
-    frame.centerline_m = ReadPoints(f.Required("centerline"));
-    if (frame.centerline_px.size() != frame.centerline_m.size()) {
-      frame_value.Fail("centerline_px and centerline must have the same number of points");
-    }
-    const std::vector<JsonValue> marks_px = f.Required("markers_px").Array();
-    const std::vector<JsonValue> marks_m = f.Required("markers").Array();
-    if (marks_px.size() != marks_m.size()) frame_value.Fail("markers_px and markers must list the same marks");
-    for (std::size_t i = 0; i < marks_px.size(); ++i) {
-      JsonObject px(marks_px[i]), m(marks_m[i]);
-      FrameMark mark;
-      mark.marker = px.Required("marker").Integer();
-      mark.position_px = {px.Required("x").Number(), px.Required("y").Number()};
-      mark.likelihood = px.Number("likelihood", 1.0);
-      if (m.Required("marker").Integer() != mark.marker) marks_m[i].Fail("lists another marker than markers_px");
-      mark.position_m = {m.Required("x").Number(), m.Required("y").Number()};
-      m.Number("likelihood", 1.0);
-      px.Finish();
-      m.Finish();
-      frame.marks.push_back(mark);
-    }
-    f.Finish();
-    track.frames.push_back(std::move(frame));
-  }
+  root.Required("frames").Array();
   root.Finish();
   return track;
 }
