@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "core/error.h"
 #include "core/log/logging.h"
@@ -78,8 +79,10 @@ SweepAxis ParseSweep(const std::string& text) {
                        "a range is first:last:step with first <= last and step > 0, got '" + list + "'");
     }
     const double count = std::floor((*last - *first) / *step * (1 + 1e-12)) + 1;
-    if (count > 10000)
-      throw InputError("--sweep " + sweep.field, "a range of at most 10000 values, got '" + list + "'");
+    if (count > kMaxSweepValues) {
+      throw InputError("--sweep " + sweep.field,
+                       "a range of at most " + std::to_string(kMaxSweepValues) + " values, got '" + list + "'");
+    }
     for (int i = 0; i < static_cast<int>(count); ++i) sweep.values.emplace_back(*first + i * *step);
     return sweep;
   }
@@ -102,6 +105,25 @@ std::vector<io::Override> ParseOverrides(const std::vector<std::string>& texts) 
   return overrides;
 }
 
+namespace {
+
+// --out is a folder, or is made one: a regular file on its way is refused
+// before any work is done, not when the first output is written.
+void CheckOutFolder(const std::string& out) {
+  std::filesystem::path prefix;
+  for (const std::filesystem::path& part : std::filesystem::path(out)) {
+    prefix /= part;
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(prefix, error);
+    if (!std::filesystem::exists(status)) return;
+    if (!std::filesystem::is_directory(status)) {
+      throw InputError("--out " + out, prefix.string() + " is a file, not a folder");
+    }
+  }
+}
+
+}  // namespace
+
 int RunCommand(CLI::App& app, const CommonOptions& common, int argc, char** argv, const std::function<int()>& body) {
   try {
     app.parse(argc, argv);
@@ -116,6 +138,7 @@ int RunCommand(CLI::App& app, const CommonOptions& common, int argc, char** argv
   if (common.quiet && level < log::Level::kWarning) level = log::Level::kWarning;
   log::SetLevel(level);
   try {
+    CheckOutFolder(common.out);
     return body();
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

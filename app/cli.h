@@ -50,6 +50,8 @@ struct SweepAxis {
   bool Numeric() const;
   double Number(std::size_t i) const { return values[i].get<double>(); }
 };
+// The values one sweep (or a stability grid) may hold.
+inline constexpr std::size_t kMaxSweepValues = 10000;
 // Throws InputError "--sweep <text>: ..." when malformed.
 SweepAxis ParseSweep(const std::string& text);
 

@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "core/io/interrupt.h"
 #include "core/version.h"
 
 namespace {
@@ -92,7 +94,12 @@ int main(int argc, char** argv) {
   // search stopped by a failed simulation) the stages record themselves.
   google::InitGoogleLogging(argv[0]);
   FLAGS_minloglevel = google::GLOG_FATAL;
+  // FFmpeg's own log lines ("moov atom not found") would stand beside the
+  // one-line error that names the file; a user's setting wins.
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
 #endif
+  // Ctrl-C and kill leave no temporary behind and exit 130 / 143.
+  octoarm::io::InstallInterruptHandlers();
   if (argc < 2) {
     PrintUsage(stderr);
     return octoarm::app::kExitUsage;

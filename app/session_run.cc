@@ -15,6 +15,7 @@
 #include "app/stage_files.h"
 #include "compare/report.h"
 #include "core/error.h"
+#include "core/io/interrupt.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
 #include "core/io/stage_io.h"
@@ -76,10 +77,20 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
     progress.Update(total > 0 ? fmt::format("tracking frame {} / {}, {:.0f} frames/s", done, total, rate)
                               : fmt::format("tracking frame {}, {:.0f} frames/s", done, rate));
   };
-  const fs::path overlay_path = out / "overlay.mp4";
+  // The overlay is written under a temporary name and renamed when whole,
+  // like every output: an interrupted or failed run leaves no half video.
   if (overlay) fs::create_directories(out);
-  const tracking::TrackingResult result = tracking::TrackArm(inputs.session, inputs.marks ? &*inputs.marks : nullptr,
-                                                             options, overlay ? overlay_path.string() : "");
+  const io::PendingFile overlay_file(out, "overlay.mp4");
+  tracking::TrackingResult result;
+  try {
+    result = tracking::TrackArm(inputs.session, inputs.marks ? &*inputs.marks : nullptr, options,
+                                overlay ? overlay_file.path() : "");
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(overlay_file.path(), ignored);
+    throw;
+  }
+  if (overlay && fs::exists(overlay_file.path())) fs::rename(overlay_file.path(), out / "overlay.mp4");
   progress.Finish();
   const tracking::TrackingSummary& summary = result.summary;
   const StageKey key = TrackingKey(inputs);

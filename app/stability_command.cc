@@ -94,6 +94,12 @@ compare::TablePage RunStabilityMap(const std::string& scenario_path, const std::
                perturbation_rad = run.perturbation_rad;
   if (axes.size() > 2)
     throw InputError("--sweep", "at most two fields (a line or a grid), got " + std::to_string(axes.size()));
+  // Each point is an eigenproblem and its dynamic runs: as many as one --sweep may hold.
+  if (axes.size() == 2 && axes[0].values.size() * axes[1].values.size() > kMaxSweepValues) {
+    throw InputError("--sweep", "a grid of " + std::to_string(axes[0].values.size()) + " x " +
+                                    std::to_string(axes[1].values.size()) + " points, more than the " +
+                                    std::to_string(kMaxSweepValues) + " allowed");
+  }
   if (!axes.empty() && !axes[0].Numeric()) {
     throw InputError("--sweep " + axes[0].field,
                      "the first swept field must be numeric (the boundary is found along it)");

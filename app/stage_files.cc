@@ -9,6 +9,7 @@
 #include "core/io/tables.h"
 #include "core/io/tracking_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/log/logging.h"
 
 namespace octoarm::app {
 
@@ -89,10 +90,20 @@ nlohmann::json PursuitBody(const simulation::PursuitAnalysis& analysis, const si
            closer(analysis.classical_agreement.frechet_distance_m, analysis.camouflage_agreement.frechet_distance_m)}};
 }
 
+void RecordSkipped(nlohmann::json& body, const std::string& stage, const std::string& analysis,
+                   const std::string& reason) {
+  if (!body.contains("skipped")) body["skipped"] = nlohmann::json::array();
+  body["skipped"].push_back({{"analysis", analysis}, {"reason", reason}});
+  log::Warning("{}: {} skipped: {}", stage, analysis, reason);
+}
+
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
                               const simulation::SimulationResult& result) {
   nlohmann::json body = io::TrajectoryToJson(result.trajectory);
-  body["bend"] = io::BendToJson(TrackBend(result.trajectory));
+  body["skipped"] = nlohmann::json::array();
+  const BendTrack bend = TrackBend(result.trajectory);
+  body["bend"] = io::BendToJson(bend);
+  if (bend.skipped) RecordSkipped(body, "simulation", "bend", bend.reason);
   if (scenario.target && scenario.target->AtInfinity()) {
     // The direction the law steers toward (eq. 13), in every frame like a point target's position.
     const Eigen::Vector2d direction = Eigen::Vector2d(1.0, *scenario.target->at_infinity_slope).normalized();
@@ -110,6 +121,7 @@ nlohmann::json SimulationBody(const Scenario& scenario, const simulation::Simula
     } else {
       series["speed_filtered"] = nullptr;  // the frame rate is too low for the filter
       series["reason"] = at_s_bar.reason;
+      RecordSkipped(body, "simulation", "bend.s_bar_speed.speed_filtered", at_s_bar.reason);
     }
   }
   body["summary"] = SummaryToJson(scenario, result);

@@ -33,6 +33,12 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result);
 // simulation.json: s, frames, bend (with s_bar_speed), summary, the resolved
 // scenario and solver settings, stage.
+// Records an analysis that could not run on the primary result (the frame
+// rate too low for the bend's filter): body.skipped gets {analysis, reason}
+// and a warning names the stage and the analysis. The primary result is written all the same.
+void RecordSkipped(nlohmann::json& body, const std::string& stage, const std::string& analysis,
+                   const std::string& reason);
+
 nlohmann::json SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
                               const simulation::SimulationResult& result);
 // What fit.json is made of.

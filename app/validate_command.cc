@@ -29,6 +29,7 @@ int ValidateMain(int argc, char** argv) {
   return RunCommand(app, common, argc, argv, [&] {
     nlohmann::json resolved;
     std::string file_name;
+    if (!std::filesystem::exists(path)) throw InputError(path, "no such file or folder");
     if (std::filesystem::is_directory(path)) {
       if (!overrides.empty()) throw InputError("--set", "applies to scenarios, not to session folders");
       const Session session = io::LoadSession(path);

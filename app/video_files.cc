@@ -77,7 +77,9 @@ nlohmann::json ReconstructionBody(const reconstruction::ReconstructionResult& re
     frame["bridged"] = static_cast<bool>(result.bridged[k]);
     frame["fit_rms"] = NumberOrNull(result.fit_rms_m[k]);
   }
+  body["skipped"] = nlohmann::json::array();
   body["bend"] = io::BendToJson(result.bend);
+  if (result.bend.skipped) RecordSkipped(body, "reconstruction", "bend", result.bend.reason);
   body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
                      {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
                      {"chi_u", NumberOrNull(summary.chi_u_n_m4)},

@@ -338,11 +338,13 @@ void FitCostOptions::Check(const OptionsCheck& check) const {
 }
 
 void FitOptions::Check(const OptionsCheck& check) const {
-  check.AtLeast("starts", starts, 1)
+  // The upper bounds are plausible sizes (each start is a search of many
+  // simulations): beyond them a request is a slip that would run for days.
+  check.Within("starts", starts, 1, 1000)
       .NonNegative("jobs", jobs)
-      .AtLeast("max_iterations", max_iterations, 1)
+      .Within("max_iterations", max_iterations, 1, 100000)
       .Between("derivative_step", derivative_step, 0, 0.5)
-      .AtLeast("profile_points", profile_points, 2);
+      .Within("profile_points", profile_points, 2, 10000);
 }
 
 const char* FitCost::TermName(int term) {

@@ -6,6 +6,7 @@ octoarm_add_library(NAME core
   SRCS
     camera.cc
     check.cc
+    limits.cc
     polyline.cc
     scenario.cc
     statistics.cc

@@ -361,7 +361,7 @@ const char* SourceName(WeightSource source) { return source == WeightSource::kUs
 }  // namespace
 
 void ReconstructionOptions::Check(const OptionsCheck& check) const {
-  check.AtLeast("elements", elements, 4);
+  check.Within("elements", elements, 4, 10000);  // a scenario's rod.elements allow as many.
   // Named as the command line and reconstruction.json name them.
   if (chi_r_n_per_m) check.NonNegative("chi_r", *chi_r_n_per_m);
   if (chi_c_n_per_m) check.Positive("chi_c", *chi_c_n_per_m);

@@ -45,6 +45,20 @@ TEST(Divergence, ContactBlowUpIsReported) {
   EXPECT_GT(r.summary.diverged_at_s, 0.0);
 }
 
+// A gain 1e12 1/m makes the loop so stiff that the step size collapses to
+// ~1e-9 s: the run ends as diverged within some thousands of steps (a
+// fraction of a second), not after the hundred million of the step limit.
+TEST(Divergence, AFarTooHighGainEndsAsAStepSizeCollapseEarly) {
+  Scenario s = testing::BendFormation();
+  s.control->mu_tilde_per_m = 1e12;
+  SimulationResult r;
+  ASSERT_NO_THROW(r = Simulate(s));
+  EXPECT_TRUE(r.summary.diverged);
+  EXPECT_EQ(r.summary.divergence_reason.rfind("step size collapse", 0), 0u) << r.summary.divergence_reason;
+  EXPECT_LE(r.summary.steps, 20000);
+  EXPECT_LT(r.summary.diverged_at_s, 1e-3);
+}
+
 TEST(Divergence, BadInputThrows) {
   Scenario s = testing::BendFormation();
   s.rod.elements = 1;

@@ -83,6 +83,7 @@ class TimeLoop {
         with_control_(model.control.has_value() && model.target.has_value()),
         adaptive_(!scenario.time.dt_s.has_value()),
         interval_s_(scenario.time.output_interval_s),
+        end_s_(scenario.time.duration_s),
         max_step_s_(options.max_step_s.value_or(interval_s_)),
         dt_s_(adaptive_ ? std::min(options.initial_step_s, max_step_s_) : *scenario.time.dt_s) {
     scratch_.Resize(model.n);
@@ -165,6 +166,10 @@ class TimeLoop {
     if (!CheckContact()) return false;
     if (adaptive_) dt_s_ = StepSizeAfterAcceptance(err, trial.dt_s, dt_s_, trial.clipped, max_step_s_);
     if (summary_.steps >= options_.max_steps) return Diverge(integrator_.t_s(), "step limit reached");
+    if (adaptive_) {
+      const auto collapse = pace_.AfterStep(summary_.steps, integrator_.t_s(), end_s_, options_.max_steps);
+      if (collapse) return Diverge(integrator_.t_s(), *collapse);
+    }
     return true;
   }
 
@@ -226,6 +231,8 @@ class TimeLoop {
   bool with_control_;
   bool adaptive_;
   double interval_s_;
+  double end_s_;
+  PaceWatch pace_;
   double max_step_s_;
   double dt_s_;
   double last_progress_s_ = 0.0;

@@ -46,6 +46,20 @@ std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_conver
   return os.str();
 }
 
+std::optional<std::string> PaceWatch::AfterStep(long steps, double t_s, double end_s, long max_steps) {
+  if (steps % kWindowSteps != 0) return std::nullopt;
+  const double advanced_s = t_s - window_start_s_;
+  window_start_s_ = t_s;
+  const double mean_step_s = advanced_s / kWindowSteps;
+  const double projected = steps + (end_s - t_s) / mean_step_s;
+  slow_windows_ = mean_step_s > 0 && projected <= static_cast<double>(max_steps) ? 0 : slow_windows_ + 1;
+  if (slow_windows_ < kSlowWindows) return std::nullopt;
+  std::ostringstream os;
+  os << "step size collapse (mean step " << mean_step_s << " s over the last " << kSlowWindows * kWindowSteps
+     << " steps: the end would take about " << projected << " steps, more than the " << max_steps << " allowed)";
+  return os.str();
+}
+
 std::optional<std::string> ContactBlowUp(double penetration_ratio, double blowup_ratio) {
   if (!(penetration_ratio > blowup_ratio)) return std::nullopt;
   std::ostringstream os;

@@ -49,6 +49,27 @@ double StepSizeAfterRejection(bool newton_converged, double error_ratio, double 
 std::optional<std::string> RejectionDivergence(bool adaptive, bool newton_converged, double trial_s, double next_dt_s,
                                                double min_step_s);
 
+// A collapsed step size: steps so small, for so long, that the run could
+// not reach its end within the step budget (SimulationOptions::max_steps).
+// Every kWindowSteps accepted steps the pace of the last window projects the
+// steps still needed; kSlowWindows windows in a row over budget end the run
+// (a stiff instability, e.g. a gain far too high), within some thousands of
+// steps instead of a hundred million. A passing transient of small steps
+// (a contact) is shorter than that and resets the count.
+class PaceWatch {
+ public:
+  static constexpr long kWindowSteps = 500;
+  static constexpr int kSlowWindows = 8;
+
+  // After accepted step number `steps` reaching t_s of a run to end_s;
+  // why the run ends, or unset.
+  std::optional<std::string> AfterStep(long steps, double t_s, double end_s, long max_steps);
+
+ private:
+  double window_start_s_ = 0.0;
+  int slow_windows_ = 0;
+};
+
 // Why an obstacle contact ends the run: a penetration deeper than
 // `blowup_ratio` of the local radius. Unset otherwise.
 std::optional<std::string> ContactBlowUp(double penetration_ratio, double blowup_ratio);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,38 @@ TEST(ContactBlowUp, PenetrationDeeperThanTheLimitEndsTheRun) {
   const auto reason = ContactBlowUp(1.25, 1.0);
   ASSERT_TRUE(reason.has_value());
   EXPECT_EQ(*reason, "contact blow-up: penetration 1.25 of the local radius");
+}
+
+// A run 1 s long with a budget of 1e6 steps: steps of 1e-7 s would need 1e7.
+TEST(PaceWatch, EndsARunWhoseStepsStayFarTooSmallForItsBudget) {
+  PaceWatch watch;
+  long steps = 0;
+  double t = 0.0;
+  std::optional<std::string> verdict;
+  while (!verdict && steps < 100000) {
+    ++steps;
+    t += 1e-7;
+    verdict = watch.AfterStep(steps, t, 1.0, 1'000'000);
+  }
+  ASSERT_TRUE(verdict);
+  // The verdict comes after kSlowWindows windows in a row, not before.
+  EXPECT_EQ(steps, PaceWatch::kWindowSteps * PaceWatch::kSlowWindows);
+  EXPECT_EQ(verdict->rfind("step size collapse (mean step 1e-07 s over the last 4000 steps", 0), 0u) << *verdict;
+}
+
+TEST(PaceWatch, APassingStretchOfSmallStepsDoesNotEndTheRun) {
+  PaceWatch watch;
+  long steps = 0;
+  double t = 0.0;
+  // Seven slow windows (a contact), then steps of 1e-4 s: 1e4 steps for 1 s, well in budget.
+  for (int window = 0; window < 20; ++window) {
+    const double dt = window < PaceWatch::kSlowWindows - 1 ? 1e-7 : 1e-4;
+    for (long k = 0; k < PaceWatch::kWindowSteps; ++k) {
+      ++steps;
+      t += dt;
+      EXPECT_FALSE(watch.AfterStep(steps, t, 1.0, 1'000'000)) << "step " << steps;
+    }
+  }
 }
 
 }  // namespace

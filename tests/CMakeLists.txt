@@ -28,6 +28,15 @@ add_test(NAME layering/allows_a_stage_test_to_read_files
 octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::io)
 target_compile_definitions(tests_cli_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_cli_test octoarm octoarm-video)
+# The bad-input corpus: one test per folder of tests/bad_inputs/ (docs/reliability.md).
+octoarm_add_test(NAME tests/bad_inputs_test SRCS bad_inputs_test.cc LINK_LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tests_bad_inputs_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>"
+  OCTOARM_BAD_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs" OCTOARM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(tests_bad_inputs_test octoarm octoarm-video)
+# `octoarm run` killed at several points: nothing partial, the next run resumes (about 30 s).
+octoarm_add_test(NAME tests/interrupt_test SRCS interrupt_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
+target_compile_definitions(tests_interrupt_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+add_dependencies(tests_interrupt_test octoarm octoarm-video)
 octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::io octoarm::log ${OpenCV_LIBS})
 # Tracking against rendered ground truth: the renderer is the tracker's oracle.

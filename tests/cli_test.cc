@@ -14,11 +14,13 @@
 
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/without_timing.h"
 
 namespace octoarm {
 namespace {
 
 using testing::RunShell;
+using testing::WithoutTiming;
 
 const std::string kOctoarm = OCTOARM_BINARY;
 
@@ -86,7 +88,7 @@ TEST(Cli, BadInputExitsWithOneAndOneLineNamingFileAndField) {
   EXPECT_EQ(result.output, "error: " + file + ": rod.length: must be > 0, got -1\n");
   const auto missing = RunShell(kOctoarm + " validate " + dir.path().string() + "/absent.json");
   EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_EQ(missing.output, "error: " + dir.path().string() + "/absent.json: cannot open file\n");
+  EXPECT_EQ(missing.output, "error: " + dir.path().string() + "/absent.json: no such file or folder\n");
 }
 
 TEST(Cli, SetOverridesAreAppliedAndValidated) {
@@ -285,18 +287,6 @@ TEST(CliRun, ARerunRedoesOnlyWhatAChangedInputFeeds) {
   ASSERT_EQ(RunShell(command + " --force").exit_code, 0);
   const auto forced = times();
   for (const char* file : kFiles) EXPECT_GT(forced.at(file), second.at(file)) << file;
-}
-
-// Provenance and timing: what two equal runs may differ in.
-nlohmann::json WithoutTiming(nlohmann::json value) {
-  if (value.is_object()) {
-    for (const char* key : {"stage", "inputs", "wall_seconds", "frames_per_second", "real_time_factor"})
-      value.erase(key);
-    for (auto& [key, item] : value.items()) item = WithoutTiming(item);
-  } else if (value.is_array()) {
-    for (auto& item : value) item = WithoutTiming(item);
-  }
-  return value;
 }
 
 TEST(CliRun, ParallelSessionsWriteWhatASequentialRunWrites) {
@@ -536,7 +526,7 @@ TEST(CliFit, BadRequestsNameTheOption) {
             "error: --bound control.mu_tilde: the lower bound must be below the upper one, got [80,5]\n");
   EXPECT_EQ(error("--params control.mu_tilde --bound control.mu_tilde=five"),
             "error: --bound control.mu_tilde: expected low,high or [[low, ...], [high, ...]], got 'five'\n");
-  EXPECT_EQ(error("--params control.mu_tilde --starts 0"), "error: fit options: starts: must be >= 1, got 0\n");
+  EXPECT_EQ(error("--params control.mu_tilde --starts 0"), "error: fit options: starts: must be in [1, 1000], got 0\n");
   EXPECT_EQ(error("--params control.mu"), "error: --params control.mu: no such scenario field\n");
   EXPECT_EQ(error("--params rod.damping_model"),
             "error: --params rod.damping_model: not a numeric scenario field (its value is \"inertia_scaled\")\n");
@@ -606,6 +596,48 @@ TEST(CliSimulate, ADivergingRunExitsOneAndWritesNothing) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_EQ(result.output.rfind("error: simulation diverged at t = ", 0), 0u) << result.output;
   EXPECT_NE(result.output.find("hint: "), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "simulation.json"));
+}
+
+// A long run at one frame per second: the bend's 1 Hz low-pass cannot run
+// on it, and the trajectory is written all the same, the bend skipped with
+// its reason and a warning.
+TEST(CliSimulate, AnAnalysisThatCannotRunIsSkippedAndTheTrajectoryWritten) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("bf.json", R"({"schema": "octoarm.scenario/1", "rod": {"elements": 20},
+      "target": {"position": [0.1, 0.1]}, "time": {"duration": 60, "output_interval": 1}})");
+  const auto result = RunShell(kOctoarm + " simulate --quiet " + scenario + " --out " + dir.path().string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string reason = "a 1 Hz low-pass needs more than 2 frames per second, got 1";
+  EXPECT_EQ(result.output, "warning: simulation: bend skipped: " + reason +
+                               "\nwarning: simulation: bend.s_bar_speed.speed_filtered skipped: " + reason + "\n" +
+                               (dir.path() / "simulation.json").string() + "\n");
+  const auto sim = nlohmann::json::parse(std::ifstream(dir.path() / "simulation.json"));
+  EXPECT_EQ(sim["frames"].size(), 61u);  // t = 0, 1, ..., 60
+  EXPECT_EQ(sim["skipped"], nlohmann::json::parse(R"([{"analysis": "bend", "reason": ")" + reason +
+                                                  R"("}, {"analysis": "bend.s_bar_speed.speed_filtered", "reason": ")" +
+                                                  reason + R"("}])"));
+  EXPECT_TRUE(sim["bend"]["main_segment"].is_null());
+  EXPECT_EQ(sim["bend"]["reason"], reason);
+  EXPECT_TRUE(sim["bend"]["s_bar_speed"]["speed_filtered"].is_null());
+  EXPECT_EQ(sim["bend"]["s_bar_speed"]["speed"].size(), 61u);
+}
+
+// A gain of 1e12 1/m: the step size collapses at once, and the run says so
+// at the simulated time it happened, with the fields to change.
+TEST(CliSimulate, AFarTooHighGainIsReportedAsDivergedAtOnce) {
+  testing::TempDir dir;
+  const auto result =
+      RunShell(kOctoarm + " simulate --quiet data/scenarios/bend_formation.json --set control.mu_tilde=1e12 --out " +
+               dir.path().string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.output.rfind("error: simulation diverged at t = ", 0), 0u) << result.output;
+  EXPECT_NE(result.output.find("(step size collapse (mean step "), std::string::npos) << result.output;
+  EXPECT_NE(
+      result.output.find("\nhint: try a tighter time.tolerance, a smaller fixed time.dt, or a lower control.mu_tilde; "
+                         "no simulation.json was written\n"),
+      std::string::npos)
+      << result.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "simulation.json"));
 }
 

@@ -17,6 +17,7 @@
 
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/log/logging.h"
 #include "core/polyline.h"
 #include "core/statistics.h"
@@ -89,6 +90,30 @@ OpenedVideo OpenVideo(const Session& session) {
     throw InputError(session_file, "fps is required: the video " + session.video + " does not give a frame rate");
   }
   return video;
+}
+
+// What tracking `video` implies in memory, refused before the first frame
+// is read: the images of the video's size held at once (the background
+// sample, the frames queued and in flight, each with its grey, mask and
+// distance images) and the track of every frame (the centerline's points,
+// their widths and curvature, the marks).
+void CheckMemory(const Session& session, const OpenedVideo& video, const TrackingOptions& options) {
+  const cv::Size size = video.info.size;
+  const double pixels = static_cast<double>(size.width) * size.height;
+  const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const double images = options.segmenter.background_samples + 2.0 * (options.queue_frames + workers);
+  const double image_bytes = images * pixels * (std::max(1, video.info.channels) + 3 * sizeof(float));
+  if (const auto excess =
+          MemoryExcess(image_bytes, fmt::format("{} frames of {}x{} px in flight", images, size.width, size.height))) {
+    throw InputError(session.video, *excess);
+  }
+  if (!video.info.last) return;
+  const double frames = *video.info.last - video.info.first + 1.0;
+  const double track_bytes = frames * options.centerline.points * 16.0 * sizeof(double);
+  if (const auto excess = MemoryExcess(track_bytes, fmt::format("the tracks of {} frames", frames),
+                                       "track a shorter range (session.json frames.first, frames.last)")) {
+    throw InputError(session.video, *excess);
+  }
 }
 
 // The session's image of the empty scene, or one estimated from frames
@@ -460,6 +485,7 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   const auto start = std::chrono::steady_clock::now();
   options.Check();
   OpenedVideo video = OpenVideo(session);
+  CheckMemory(session, video, options);
   std::string background_description;
   const cv::Mat background = Background(session, video, options.segmenter, background_description);
   const Segmenter segmenter(background, session.base_px, options.segmenter);

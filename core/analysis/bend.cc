@@ -383,6 +383,7 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
     if (!segment) {
       BendTrack unfiltered;
       unfiltered.reason = track.reason;
+      unfiltered.skipped = true;
       return unfiltered;
     }
     if (members.size() > main_length) {

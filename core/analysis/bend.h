@@ -86,6 +86,9 @@ struct BendTrack {
   double onset_time_s = 0.0;
   double end_time_s = 0.0;
   std::string reason;  // why there is no main segment; empty when there is one.
+  // The analysis could not run on these frames (their rate is too low for
+  // the filter), as opposed to finding no bend in them.
+  bool skipped = false;
 };
 
 // Tracks the bend over `trajectory`. Material velocities come from the

@@ -4,6 +4,7 @@
 # OpenSSL is private.
 octoarm_add_library(NAME io
   SRCS
+    interrupt.cc
     json_reader.cc
     overrides.cc
     scenario_io.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -32,6 +33,9 @@ std::string JsonSource::Where(const std::string& path) const {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& display_name) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(display_name, "is a folder, not a JSON file");
+  if (!std::filesystem::exists(path, error)) throw InputError(display_name, "file not found");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(display_name, "cannot open file");
   std::stringstream buffer;

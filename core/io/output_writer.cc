@@ -14,10 +14,12 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/io/interrupt.h"
 #include "core/io/json_reader.h"
 #include "core/version.h"
 
@@ -97,12 +99,12 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
   std::error_code error;
   fs::create_directories(folder, error);
   if (error) throw std::runtime_error(path.string() + ": cannot create folder: " + error.message());
-  // Hidden temporary beside the target, so the rename stays on one file system.
-  std::string temp_name = ".";
-  temp_name += path.filename().string();
-  temp_name += ".XXXXXX";
-  std::string temp = (folder / temp_name).string();
-  const int fd = mkstemp(temp.data());
+  // Hidden temporary beside the target, so the rename stays on one file
+  // system; registered before it is created, so an interruption cannot
+  // leave it behind.
+  const PendingFile pending(folder, path.filename().string());
+  const std::string& temp = pending.path();
+  const int fd = open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
   auto fail = [&](const std::string& what) {
     const std::string reason = std::strerror(errno);
@@ -120,8 +122,6 @@ void WriteFileAtomic(const fs::path& path, std::string_view contents) {
     written += static_cast<std::size_t>(n);
   }
   if (fsync(fd) != 0) fail("fsync failed");
-  // mkstemp creates 0600; outputs are ordinary files.
-  fchmod(fd, 0644);
   if (close(fd) != 0) {
     unlink(temp.c_str());
     throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));

@@ -1,18 +1,19 @@
 #include "core/io/scenario_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/limits.h"
 
 namespace octoarm::io {
 namespace {
 
 constexpr int kMaxElements = 10000;
+// A plausible arm: the longest octopus arms are some metres; 1e3 m is a slip.
+constexpr double kMaxRodLengthM = 1e3;
 
 RodParameters ParseRod(JsonObject rod) {
   RodParameters p;
@@ -24,6 +25,9 @@ RodParameters ParseRod(JsonObject rod) {
     return number;
   };
   p.length_m = positive("length", p.length_m);
+  if (p.length_m > kMaxRodLengthM) {
+    rod.Optional("length")->Fail("must be <= " + FormatNumber(kMaxRodLengthM) + " m, got " + FormatNumber(p.length_m));
+  }
   p.base_radius_m = positive("base_radius", p.base_radius_m);
   p.tip_radius_m = positive("tip_radius", p.tip_radius_m);
   p.density_kg_per_m3 = positive("density", p.density_kg_per_m3);
@@ -223,35 +227,37 @@ TimeParameters ParseTime(JsonObject time) {
 void CheckOutputSize(const Scenario& scenario, JsonObject& root) {
   const double frames = std::floor(scenario.time.duration_s / scenario.time.output_interval_s) + 1;
   const double bytes = frames * (scenario.rod.elements + 1) * kOutputBytesPerNodeAndFrame;
-  const double limit = OutputMemoryLimitBytes();
-  if (bytes <= limit) return;
-  // Named where the user set it: a --set of either field, else the output
-  // interval as written, else the duration.
+  // Beyond a double's range (1e308 s at 0.01 s) the count is "more than 1e308".
+  const std::string count = std::isfinite(frames) ? FormatNumber(frames) : "more than 1e308";
+  const std::optional<std::string> excess =
+      MemoryExcess(bytes, count + " output frames of " + std::to_string(scenario.rod.elements + 1) + " nodes",
+                   "raise time.output_interval or shorten time.duration");
+  if (!excess) return;
+  // Named where the user set it: a --set of either field, else the one
+  // written farthest from its default (by ratio), else the document.
   const std::optional<JsonValue> time = root.Optional("time");
   std::optional<JsonValue> where;
+  double farthest = -1;
+  const TimeParameters defaults;
   for (const bool only_overridden : {true, false}) {
     for (const char* key : {"output_interval", "duration"}) {
       const std::string path = ChildPath("time", key);
-      if (where || !time || !time->raw().contains(key)) continue;
+      if ((only_overridden && where) || !time || !time->raw().contains(key)) continue;
       if (only_overridden && !time->source().overridden_paths.count(path)) continue;
-      where = JsonValue(time->raw().at(key), time->source(), path);
+      const double value = std::string(key) == "duration" ? scenario.time.duration_s : scenario.time.output_interval_s;
+      const double fallback = std::string(key) == "duration" ? defaults.duration_s : defaults.output_interval_s;
+      const double distance = std::abs(std::log(value / fallback));
+      if (only_overridden || distance > farthest) {
+        farthest = distance;
+        where = JsonValue(time->raw().at(key), time->source(), path);
+      }
     }
+    if (where) break;
   }
-  (where ? *where : root.value())
-      .Fail(FormatNumber(frames) + " output frames of " + std::to_string(scenario.rod.elements + 1) +
-            " nodes need about " + FormatNumber(std::round(bytes / (1 << 30))) + " GiB, more than the " +
-            FormatNumber(std::round(limit / (1 << 30))) +
-            " GiB allowed: raise time.output_interval or shorten time.duration");
+  (where ? *where : root.value()).Fail(*excess);
 }
 
 }  // namespace
-
-double OutputMemoryLimitBytes() {
-  const double eight_gib = 8.0 * (1 << 30);
-  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return eight_gib;
-  return std::min(eight_gib, 0.5 * static_cast<double>(pages) * static_cast<double>(page_size));
-}
 
 const char* DampingModelName(DampingModel model) {
   switch (model) {

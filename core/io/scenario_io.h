@@ -34,11 +34,9 @@ nlohmann::json ScenarioToJson(const Scenario& scenario);
 
 const char* DampingModelName(DampingModel model);
 
-// Memory a run may plan for its output: 8 GiB or half the machine's memory,
-// whichever is less. A scenario whose frames x nodes would need more is
-// refused when read (about kOutputBytesPerNodeAndFrame each: seven arrays in
-// memory, their JSON values and text).
+// A scenario whose frames x nodes would need more than MemoryLimitBytes()
+// (core/limits.h) is refused when read (about kOutputBytesPerNodeAndFrame
+// each: seven arrays in memory, their JSON values and text).
 inline constexpr double kOutputBytesPerNodeAndFrame = 320;
-double OutputMemoryLimitBytes();
 
 }  // namespace octoarm::io

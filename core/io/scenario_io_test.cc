@@ -336,7 +336,7 @@ TEST(ScenarioIo, FileErrorsNameTheFile) {
         try {
           LoadScenario(missing);
         } catch (const InputError& e) {
-          EXPECT_EQ(std::string(e.what()), missing + ": cannot open file");
+          EXPECT_EQ(std::string(e.what()), missing + ": file not found");
           throw;
         }
       },

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/io/json_reader.h"
 #include "core/io/output_writer.h"
+#include "core/limits.h"
 
 namespace fs = std::filesystem;
 
@@ -36,6 +37,15 @@ std::string ResolveExisting(const JsonValue& value, const fs::path& folder) {
 double PositiveNumber(const JsonValue& value) {
   const double number = value.Number();
   CheckPositive(value, number);
+  return number;
+}
+
+// A positive number no larger than `limit` (a plausible range, core/limits.h).
+double PositiveAtMost(const JsonValue& value, double limit, const char* unit) {
+  const double number = PositiveNumber(value);
+  if (number > limit) {
+    value.Fail("must be <= " + FormatNumber(limit) + " " + unit + ", got " + FormatNumber(number));
+  }
   return number;
 }
 
@@ -88,6 +98,8 @@ std::vector<std::string> ReadLines(const std::string& path) {
   std::string line;
   while (std::getline(in, line)) lines.push_back(line);
   if (lines.empty()) throw InputError(path, "file is empty");
+  // A spreadsheet's UTF-8 byte order mark is not part of the header.
+  if (lines[0].rfind("\xEF\xBB\xBF", 0) == 0) lines[0].erase(0, 3);
   return lines;
 }
 
@@ -117,11 +129,13 @@ MarkerTable ParseSimpleMarkers(const std::vector<std::string>& lines, const std:
       throw InputError(where, "expected 4 fields (frame,marker,x_px,y_px), got " + std::to_string(fields.size()));
     }
     Mark mark;
-    if (!ParseInt(fields[0], mark.frame) || mark.frame < 0) {
-      throw InputError(where, "frame: expected an integer >= 0, got '" + fields[0] + "'");
+    if (!ParseInt(fields[0], mark.frame) || mark.frame < 0 || mark.frame > kMaxFrameIndex) {
+      throw InputError(
+          where, "frame: expected an integer in [0, " + std::to_string(kMaxFrameIndex) + "], got '" + fields[0] + "'");
     }
-    if (!ParseInt(fields[1], mark.marker) || mark.marker < 0) {
-      throw InputError(where, "marker: expected an integer id >= 0, got '" + fields[1] + "'");
+    if (!ParseInt(fields[1], mark.marker) || mark.marker < 0 || mark.marker >= kMaxMarkers) {
+      throw InputError(where, "marker: expected an integer id in [0, " + std::to_string(kMaxMarkers - 1) + "], got '" +
+                                  fields[1] + "'");
     }
     // An empty coordinate means the sucker was not visible in that frame.
     if (IsMissing(fields[2]) && IsMissing(fields[3])) continue;
@@ -174,6 +188,10 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
     columns[c] = {ids[name], axis};
   }
   table.marker_count = static_cast<int>(table.names.size());
+  if (table.marker_count > kMaxMarkers) {
+    throw InputError(path + ":2", std::to_string(table.marker_count) + " body parts, more than the " +
+                                      std::to_string(kMaxMarkers) + " allowed");
+  }
   for (std::size_t i = 3; i < lines.size(); ++i) {
     const std::string where = path + ":" + std::to_string(i + 1);
     if (lines[i].find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -186,6 +204,10 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
     if (!ParseInt(fields[0], frame)) {
       const std::string& index = fields[first_column - 1];
       if (!TrailingNumber(index, frame)) throw InputError(where, "cannot read a frame number from '" + index + "'");
+    }
+    if (frame < 0 || frame > kMaxFrameIndex) {
+      throw InputError(where, "frame: expected an integer in [0, " + std::to_string(kMaxFrameIndex) + "], got " +
+                                  std::to_string(frame));
     }
     std::vector<Mark> row(table.names.size());
     std::vector<int> seen(table.names.size(), 0);
@@ -241,8 +263,8 @@ Session LoadSession(const std::string& folder) {
     schema.Fail("expected \"" + std::string(kSessionSchema) + "\", got \"" + schema.String() + "\"");
   }
   session.video = ResolveExisting(root.Required("video"), base);
-  if (const auto fps = root.Optional("fps")) session.fps = PositiveNumber(*fps);
-  session.meters_per_pixel = PositiveNumber(root.Required("meters_per_pixel"));
+  if (const auto fps = root.Optional("fps")) session.fps = PositiveAtMost(*fps, kMaxFps, "frames/s");
+  session.meters_per_pixel = PositiveAtMost(root.Required("meters_per_pixel"), kMaxMetersPerPixel, "m/px");
   session.base_px = root.Required("base_px").Vector2();
   if (const auto direction = root.Optional("base_direction_px"); direction && !direction->IsNull()) {
     const Eigen::Vector2d d = direction->Vector2();

@@ -181,8 +181,9 @@ TEST(Markers, MalformedFilesNameFileAndLine) {
   EXPECT_EQ(error_of(""), ": file is empty");
   EXPECT_EQ(error_of("frame,id,x,y\n"), ":1: expected the header frame,marker,x_px,y_px (or a DeepLabCut CSV)");
   EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1\n"), ":2: expected 4 fields (frame,marker,x_px,y_px), got 3");
-  EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1,2\n-1,0,1,2\n"), ":3: frame: expected an integer >= 0, got '-1'");
-  EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,a,1,2\n"), ":2: marker: expected an integer id >= 0, got 'a'");
+  EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1,2\n-1,0,1,2\n"),
+            ":3: frame: expected an integer in [0, 100000000], got '-1'");
+  EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,a,1,2\n"), ":2: marker: expected an integer id in [0, 999], got 'a'");
   EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1px,2\n"), ":2: x_px: expected a number, got '1px'");
   EXPECT_EQ(error_of("frame,marker,x_px,y_px\n0,0,1,2\n0,0,3,4\n"), ": marker 0 is marked twice in frame 0");
   EXPECT_EQ(error_of("scorer,a,a\nbodyparts,s0,s0\ncoords,x,y\n0,1\n"), ":4: expected 3 fields, got 2");
