@@ -235,7 +235,7 @@ TEST(FitParameters, BadParametersAndOptionsAreBadInput) {
   FitOptions options;
   options.starts = 0;
   EXPECT_EQ(testing::InputErrorOf([&] { FitParameters(BendModel(), BendParameters(), cost, options); }),
-            "fit options: starts: must be >= 1, got 0");
+            "fit options: starts: must be in [1, 1000], got 0");
   const FitModel failing = [](const std::vector<Eigen::VectorXd>&, std::string& why) -> std::optional<ArmTrajectory> {
     why = "diverged";
     return std::nullopt;

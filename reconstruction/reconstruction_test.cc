@@ -246,9 +246,9 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
   ReconstructionOptions options;
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "");
   options.elements = 3;
-  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements: must be >= 4, got 3");
+  EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements: must be in [4, 10000], got 3");
   EXPECT_EQ(InputErrorOf([&] { Reconstruct({}, Rod(), {}, 0.0, options); }),
-            "reconstruction options: elements: must be >= 4, got 3");
+            "reconstruction options: elements: must be in [4, 10000], got 3");
   options = {};
   options.temporal_smoothing_s = -1;
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: temporal_smoothing: must be >= 0, got -1");

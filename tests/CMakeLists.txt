@@ -33,8 +33,8 @@ octoarm_add_test(NAME tests/bad_inputs_test SRCS bad_inputs_test.cc LINK_LIBS nl
 target_compile_definitions(tests_bad_inputs_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>"
   OCTOARM_BAD_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs" OCTOARM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(tests_bad_inputs_test octoarm octoarm-video)
-# `octoarm run` killed at several points: nothing partial, the next run resumes (about 30 s).
-octoarm_add_test(NAME tests/interrupt_test SRCS interrupt_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
+# `octoarm run` killed at six points: nothing partial, the next run resumes (about 17 s).
+octoarm_add_test(NAME tests/interrupt_test SRCS interrupt_test.cc LINK_LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(tests_interrupt_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_interrupt_test octoarm octoarm-video)
 octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc

@@ -641,5 +641,29 @@ TEST(CliSimulate, AFarTooHighGainIsReportedAsDivergedAtOnce) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "simulation.json"));
 }
 
+// A session filmed at 1.5 frames/s: tracking and the reconstruction are
+// written; the bend, which needs more than 2 frames/s for its 1 Hz filter,
+// is skipped with its reason and a warning.
+TEST(CliReconstruct, ASessionTooSparseForTheBendIsReconstructedAndTheBendSkipped) {
+  testing::TempDir dir;
+  const std::filesystem::path session = dir.path() / "sparse";
+  std::filesystem::copy("data/sessions/clean", session, std::filesystem::copy_options::recursive);
+  nlohmann::json file = nlohmann::json::parse(std::ifstream(session / "session.json"));
+  file["fps"] = 1.5;
+  std::ofstream(session / "session.json") << file.dump(2);
+  const std::filesystem::path out = dir.path() / "out";
+  const auto result = RunShell(kOctoarm + " reconstruct --quiet " + session.string() + " --out " + out.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string warning =
+      "warning: reconstruction: bend skipped: a 1 Hz low-pass needs more than 2 frames per second, got 1.4";
+  EXPECT_EQ(result.output.rfind(warning, 0), 0u) << result.output;
+  EXPECT_TRUE(std::filesystem::exists(out / "tracking.json"));
+  const auto reconstruction = nlohmann::json::parse(std::ifstream(out / "reconstruction.json"));
+  EXPECT_EQ(reconstruction["frames"].size(), 61u);
+  ASSERT_EQ(reconstruction["skipped"].size(), 1u);
+  EXPECT_EQ(reconstruction["skipped"][0]["analysis"], "bend");
+  EXPECT_TRUE(reconstruction["bend"]["main_segment"].is_null());
+}
+
 }  // namespace
 }  // namespace octoarm

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -32,9 +33,11 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kOctoarm = OCTOARM_BINARY;
 
-// Starts `octoarm run SESSION --out OUT --quiet`, sends `signal_number` after
-// `delay`, and returns the exit status (-1 when it did not exit normally).
-int RunAndInterrupt(const fs::path& session, const fs::path& out, std::chrono::milliseconds delay, int signal_number) {
+// Starts `octoarm run SESSION --out OUT --quiet`, sends `signal_number`
+// after `delay` or, when `after_file` is given, as soon as that file
+// appears under OUT (a stage just finished), and returns the exit status.
+int RunAndInterrupt(const fs::path& session, const fs::path& out, std::chrono::milliseconds delay, int signal_number,
+                    const std::string& after_file) {
   std::vector<std::string> args = {kOctoarm, "run", "--quiet", session.string(), "--out", out.string()};
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
@@ -47,10 +50,19 @@ int RunAndInterrupt(const fs::path& session, const fs::path& out, std::chrono::m
   const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return -2;
-  std::this_thread::sleep_for(delay);
-  kill(pid, signal_number);
   int status = 0;
+  if (after_file.empty()) {
+    std::this_thread::sleep_for(delay);
+  } else {
+    while (!fs::exists(out / after_file) && waitpid(pid, &status, WNOHANG) == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  kill(pid, signal_number);
   waitpid(pid, &status, 0);
+  // Before main installs the handlers (loading the libraries), the signal's
+  // default action ends the process, as a shell reports it: 128 + the signal.
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -79,16 +91,30 @@ TEST(Interrupt, AKilledRunLeavesNothingPartialAndTheNextRunResumes) {
   const auto expected = Files(reference);
 
   int interrupted = 0;
-  // From start-up to the last stage, by both signals (the run takes a few seconds).
-  const std::pair<int, int> points[] = {{50, SIGINT},    {300, SIGTERM}, {700, SIGINT},
-                                        {1200, SIGTERM}, {2000, SIGINT}, {3000, SIGTERM}};
-  for (const auto& [delay_ms, signal_number] : points) {
-    SCOPED_TRACE("killed after " + std::to_string(delay_ms) + " ms by signal " + std::to_string(signal_number));
-    const fs::path out = dir.path() / ("out_" + std::to_string(delay_ms));
-    const int status = RunAndInterrupt(session, out, std::chrono::milliseconds(delay_ms), signal_number);
+  // At start-up, during tracking, and just after each stage's output appears,
+  // by both signals.
+  struct Point {
+    int delay_ms;
+    std::string after_file;
+    int signal_number;
+  };
+  const Point points[] = {{50, "", SIGINT},
+                          {400, "", SIGTERM},
+                          {0, "clean/tracking.json", SIGINT},
+                          {0, "clean/reconstruction.json", SIGTERM},
+                          {0, "clean/simulation.json", SIGINT},
+                          {0, "clean/comparison.json", SIGTERM}};
+  for (const Point& point : points) {
+    const std::string at = point.after_file.empty() ? std::to_string(point.delay_ms) + " ms" : point.after_file;
+    SCOPED_TRACE("signal " + std::to_string(point.signal_number) + " at " + at);
+    const fs::path out = dir.path() / ("out_" + std::to_string(&point - points));
+    const int status =
+        RunAndInterrupt(session, out, std::chrono::milliseconds(point.delay_ms), point.signal_number, point.after_file);
     // A run that finished before the signal exits 0; one that was stopped, 128 + the signal.
-    ASSERT_TRUE(status == 0 || status == 128 + signal_number) << "exit status " << status;
+    ASSERT_TRUE(status == 0 || status == 128 + point.signal_number) << "exit status " << status;
     if (status != 0) ++interrupted;
+    std::printf("signal %d at %s: exit %d, %zu of %zu files written\n", point.signal_number, at.c_str(), status,
+                Files(out).size(), expected.size());
     const auto left = Files(out);
     for (const auto& [file, time] : left) {
       const std::string name = fs::path(file).filename().string();
@@ -104,7 +130,10 @@ TEST(Interrupt, AKilledRunLeavesNothingPartialAndTheNextRunResumes) {
     ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
     const auto after = Files(out);
     for (const auto& [file, time] : left) {
-      if (fs::path(file).extension() == ".json") {
+      // The comparison stage ends with its report.html: without it the stage is redone.
+      const bool stage_whole =
+          fs::path(file).filename() != "comparison.json" || left.count((fs::path(file).parent_path() / "report.html"));
+      if (fs::path(file).extension() == ".json" && stage_whole) {
         EXPECT_EQ(after.at(file), time) << "redone: " << file;
       }
     }
@@ -116,8 +145,8 @@ TEST(Interrupt, AKilledRunLeavesNothingPartialAndTheNextRunResumes) {
           << file;
     }
   }
-  // The points must have caught the run mid-way, not only after it ended.
-  EXPECT_GE(interrupted, 3);
+  // The points after a stage's output catch the run mid-way.
+  EXPECT_GE(interrupted, 4);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 
 #include "core/error.h"
 
@@ -34,7 +35,9 @@ std::vector<PathStep> SplitPath(const std::string& path, const std::string& opti
     PathStep step;
     if (std::all_of(token.begin(), token.end(), [](unsigned char c) { return std::isdigit(c); })) {
       step.is_index = true;
-      step.index = std::stoul(token);
+      const auto [end_of_number, error] = std::from_chars(token.data(), token.data() + token.size(), step.index);
+      if (error != std::errc())
+        throw InputError("--set " + option, "index " + token + " in path '" + path + "' is too large");
     } else {
       step.key = token;
     }
