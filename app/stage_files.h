@@ -36,6 +36,11 @@ nlohmann::json ComparisonBody(const compare::ComparisonResult& result);
 // scenario and solver settings, stage. The body refers to `result`.
 StageBody SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
                          const simulation::SimulationResult& result);
+// Records an analysis that could not run on the primary result (the frame
+// rate too low for the bend's filter): body.skipped gets {analysis, reason}
+// and a warning names the stage and the analysis. The primary result is written all the same.
+void RecordSkipped(nlohmann::json& body, const std::string& stage, const std::string& analysis,
+                   const std::string& reason);
 // What fit.json is made of.
 struct FitFileInputs {
   const std::vector<compare::FitParameter>* parameters = nullptr;

@@ -90,7 +90,9 @@ StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result)
        }}};
   nlohmann::json& body = stage_body.fields;
   body["s"] = result.arm.s_m;
+  body["skipped"] = nlohmann::json::array();
   body["bend"] = io::BendToJson(result.bend);
+  if (result.bend.skipped) RecordSkipped(body, "reconstruction", "bend", result.bend.reason);
   body["summary"] = {{"chi_r", NumberOrNull(summary.chi_r_n_per_m)},
                      {"chi_c", NumberOrNull(summary.chi_c_n_per_m)},
                      {"chi_u", NumberOrNull(summary.chi_u_n_m4)},

@@ -14,10 +14,12 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/io/interrupt.h"
 #include "core/io/json_reader.h"
 #include "core/io/number_text.h"
 #include "core/version.h"
@@ -102,13 +104,16 @@ AtomicFile::AtomicFile(const fs::path& path) : path_(path) {
   std::error_code error;
   fs::create_directories(folder, error);
   if (error) throw std::runtime_error(path.string() + ": cannot create folder: " + error.message());
-  // Hidden temporary beside the target, so the rename stays on one file system.
-  std::string temp_name = ".";
-  temp_name += path.filename().string();
-  temp_name += ".XXXXXX";
-  temp_ = (folder / temp_name).string();
-  fd_ = mkstemp(temp_.data());
-  if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
+  // Hidden temporary beside the target, so the rename stays on one file
+  // system; registered before it is created, so an interruption cannot
+  // leave it behind.
+  pending_ = std::make_unique<PendingFile>(folder, path.filename().string());
+  temp_ = pending_->path();
+  fd_ = open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    temp_.clear();
+    throw std::runtime_error(path.string() + ": cannot create a temporary file: " + std::strerror(errno));
+  }
 }
 
 AtomicFile::~AtomicFile() {
@@ -118,7 +123,7 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::Fail(const std::string& what) {
   const std::string reason = std::strerror(errno);
-  close(fd_);
+  if (fd_ >= 0) close(fd_);
   fd_ = -1;
   unlink(temp_.c_str());
   temp_.clear();
@@ -150,13 +155,12 @@ void AtomicFile::Spill() {
 
 void AtomicFile::Commit() {
   Write({});
-  // mkstemp creates 0600; outputs are ordinary files.
-  fchmod(fd_, 0644);
   const int fd = fd_;
   fd_ = -1;
   if (close(fd) != 0) Fail("close failed");
   if (std::rename(temp_.c_str(), path_.c_str()) != 0) Fail("cannot replace the file");
   temp_.clear();
+  pending_.reset();
 }
 
 void WriteFileAtomic(const fs::path& path, std::string_view contents) {

@@ -6,12 +6,15 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace octoarm::io {
+
+class PendingFile;
 
 // Hex SHA-256 of a file's bytes; throws InputError naming the file.
 std::string Sha256OfFile(const std::filesystem::path& path);
@@ -54,6 +57,7 @@ class AtomicFile : public TextSink {
   void WriteOut(std::string_view bytes);
   [[noreturn]] void Fail(const std::string& what);
   std::filesystem::path path_;
+  std::unique_ptr<PendingFile> pending_;  // removes the temporary on an interruption
   std::string temp_;
   int fd_ = -1;
 };
