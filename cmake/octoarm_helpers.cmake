@@ -17,6 +17,11 @@ function(octoarm_add_test)
     return()
   endif()
   cmake_parse_arguments(ARG "" "NAME" "SRCS;LINK_LIBS;LABELS" ${ARGN})
+  # The sanitizer tree runs the unit tests only (scripts/test): the long
+  # verification runs in the release tree, and is not built here.
+  if(OCTOARM_SANITIZE AND "long" IN_LIST ARG_LABELS)
+    return()
+  endif()
   string(REPLACE "/" "_" target ${ARG_NAME})
   add_executable(${target} ${ARG_SRCS})
   target_link_libraries(${target} PRIVATE ${ARG_LINK_LIBS} octoarm_gtest_main GTest::gtest GTest::gmock)
