@@ -178,8 +178,9 @@ void WriteStageOutput(const std::filesystem::path& path, const std::string& kind
   // default) on arms of decimetres: 9 significant digits (1e-10 m there)
   // carry all of it; the shortest exact form takes up to 17.
   const int digits = kind == "simulation" ? 9 : 0;
-  io::WriteTables(path, body.fields, digits, body.arm, body.frame_index);
+  io::WriteTables(path, body.fields, digits, body.arm, body.frame_index, body.track);
   std::vector<io::JsonText> texts;
+  if (body.track) texts.push_back({"frames", [&](io::TextSink& out) { io::WriteTrackFramesJson(*body.track, out); }});
   if (body.arm) {
     texts.push_back(
         {"frames", [&](io::TextSink& out) { io::WriteFramesJson(*body.arm, digits, body.frame_members, out); }});

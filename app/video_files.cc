@@ -36,9 +36,12 @@ nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
 
 }  // namespace
 
-nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
+StageBody TrackingBody(const tracking::TrackingResult& result) {
   const tracking::TrackingSummary& summary = result.summary;
-  nlohmann::json body = io::TrackToJson(result.track);
+  StageBody stage_body;
+  stage_body.track = &result.track;
+  nlohmann::json& body = stage_body.fields;
+  body["fps"] = result.track.fps;
   nlohmann::json reasons = nlohmann::json::object();
   for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
   nlohmann::json base_sources = nlohmann::json::object();
@@ -65,7 +68,7 @@ nlohmann::json TrackingBody(const tracking::TrackingResult& result) {
                                    {{"frames", summary.frames},
                                     {"frames ok", summary.ok_frames},
                                     {"frames per second", summary.frames_per_second}}});
-  return body;
+  return stage_body;
 }
 
 StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result) {

@@ -8,6 +8,7 @@
 
 #include "core/io/number_text.h"
 #include "core/io/output_writer.h"
+#include "core/io/tracking_io.h"
 
 namespace octoarm::io {
 namespace {
@@ -186,32 +187,35 @@ void ArmTables(const ArmTrajectory& arm, const std::vector<int>* frame_index, Ta
 }
 
 // tracking.json: each frame's centerline points and marks, pixels and metres.
-void TrackingTables(const nlohmann::json& body, Table* centerline, Table* marks) {
+void TrackingHeaders(Table* centerline, Table* marks) {
   centerline->Header({"frame", "t", "ok", "point", "x_px", "y_px", "x", "y"});
   marks->Header({"frame", "t", "marker", "x_px", "y_px", "x", "y", "likelihood"});
-  for (const nlohmann::json& frame : body["frames"]) {
-    const nlohmann::json& px = frame.value("centerline_px", nlohmann::json::array());
-    const nlohmann::json& m = frame.value("centerline", nlohmann::json::array());
-    for (std::size_t k = 0; k < px.size(); ++k) {
-      centerline->Row({frame["index"], frame["t"], frame.value("ok", false), static_cast<long long>(k), px[k][0],
-                       px[k][1], At(At(m, k), 0), At(At(m, k), 1)});
-    }
-    const nlohmann::json& marks_px = frame.value("markers_px", nlohmann::json::array());
-    const nlohmann::json& marks_m = frame.value("markers", nlohmann::json::array());
-    for (std::size_t k = 0; k < marks_px.size(); ++k) {
-      const nlohmann::json& metres = At(marks_m, k);
-      marks->Row({frame["index"], frame["t"], marks_px[k]["marker"], marks_px[k]["x"], marks_px[k]["y"],
-                  metres.is_object() ? metres["x"] : nlohmann::json(),
-                  metres.is_object() ? metres["y"] : nlohmann::json(),
-                  marks_px[k].value("likelihood", nlohmann::json())});
-    }
+}
+
+// One frame's rows of the tracking tables.
+void TrackingRows(const nlohmann::json& frame, Table* centerline, Table* marks) {
+  const nlohmann::json& px = frame.value("centerline_px", nlohmann::json::array());
+  const nlohmann::json& m = frame.value("centerline", nlohmann::json::array());
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    centerline->Row({frame["index"], frame["t"], frame.value("ok", false), static_cast<long long>(k), px[k][0],
+                     px[k][1], At(At(m, k), 0), At(At(m, k), 1)});
+  }
+  const nlohmann::json& marks_px = frame.value("markers_px", nlohmann::json::array());
+  const nlohmann::json& marks_m = frame.value("markers", nlohmann::json::array());
+  for (std::size_t k = 0; k < marks_px.size(); ++k) {
+    const nlohmann::json& metres = At(marks_m, k);
+    marks->Row({frame["index"], frame["t"], marks_px[k]["marker"], marks_px[k]["x"], marks_px[k]["y"],
+                metres.is_object() ? metres["x"] : nlohmann::json(),
+                metres.is_object() ? metres["y"] : nlohmann::json(),
+                marks_px[k].value("likelihood", nlohmann::json())});
   }
 }
 
 }  // namespace
 
 std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body, int significant_digits,
-                                  const ArmTrajectory* arm, const std::vector<int>* frame_index) {
+                                  const ArmTrajectory* arm, const std::vector<int>* frame_index,
+                                  const CenterlineTrack* track) {
   const fs::path folder = json_path.parent_path();
   const std::string stem = json_path.stem().string();
   // Committed together once all are made, so a failure leaves none new.
@@ -219,9 +223,17 @@ std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::jso
   auto table = [&](const std::string& suffix) {
     return tables.emplace_back(std::make_unique<Table>(folder / (stem + suffix), significant_digits)).get();
   };
-  const bool tracking = body.contains("fps") && !arm;
-  if (tracking && body.contains("frames") && body["frames"].is_array()) {
-    TrackingTables(body, table("_centerline.csv"), table("_marks.csv"));
+  const bool tracking = track || (body.contains("fps") && !arm);
+  if (tracking && (track || (body.contains("frames") && body["frames"].is_array()))) {
+    Table* centerline = table("_centerline.csv");
+    Table* marks = table("_marks.csv");
+    TrackingHeaders(centerline, marks);
+    if (track) {
+      // A frame at a time: a long recording's frames never exist as one JSON tree.
+      for (const TrackedFrame& frame : track->frames) TrackingRows(TrackedFrameToJson(frame), centerline, marks);
+    } else {
+      for (const nlohmann::json& frame : body["frames"]) TrackingRows(frame, centerline, marks);
+    }
   }
   if (!tracking && body.contains("bend") && HasBendSeries(body["bend"])) BendTable(body["bend"], table("_bend.csv"));
   if (arm) ArmTables(*arm, frame_index, table("_kappa.csv"), table("_centerline.csv"));

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "core/centerline.h"
 #include "core/trajectory.h"
 
 namespace octoarm::io {
@@ -25,8 +26,10 @@ namespace octoarm::io {
 // there is data for, written atomically beside `json_path`; returns their
 // paths. Undefined values are empty cells; numbers as io::WriteJsonOutput
 // writes them with `significant_digits`.
+// `track`: tracking.json's frames (its tables, instead of body's).
 std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body,
                                                int significant_digits = 0, const ArmTrajectory* arm = nullptr,
-                                               const std::vector<int>* frame_index = nullptr);
+                                               const std::vector<int>* frame_index = nullptr,
+                                               const CenterlineTrack* track = nullptr);
 
 }  // namespace octoarm::io

@@ -19,32 +19,46 @@ std::vector<Eigen::Vector2d> ReadPoints(const JsonValue& value) {
 
 }  // namespace
 
+nlohmann::json TrackedFrameToJson(const TrackedFrame& frame) {
+  nlohmann::json marks_px = nlohmann::json::array(), marks_m = nlohmann::json::array();
+  for (const FrameMark& mark : frame.marks) {
+    marks_px.push_back({{"marker", mark.marker},
+                        {"x", mark.position_px.x()},
+                        {"y", mark.position_px.y()},
+                        {"likelihood", mark.likelihood}});
+    marks_m.push_back({{"marker", mark.marker},
+                       {"x", mark.position_m.x()},
+                       {"y", mark.position_m.y()},
+                       {"likelihood", mark.likelihood}});
+  }
+  nlohmann::json f = {{"index", frame.index}, {"t", frame.t_s}, {"ok", frame.ok}};
+  if (!frame.ok) f["reason"] = frame.reason;
+  if (frame.tip_cut_px > 0) f["tip_cut_px"] = frame.tip_cut_px;
+  f["base_px"] = {frame.base_px.x(), frame.base_px.y()};
+  f["base_source"] = frame.base_source;
+  f["centerline_px"] = Points(frame.centerline_px);
+  f["centerline"] = Points(frame.centerline_m);
+  f["markers_px"] = std::move(marks_px);
+  f["markers"] = std::move(marks_m);
+  return f;
+}
+
 nlohmann::json TrackToJson(const CenterlineTrack& track) {
   nlohmann::json frames = nlohmann::json::array();
-  for (const TrackedFrame& frame : track.frames) {
-    nlohmann::json marks_px = nlohmann::json::array(), marks_m = nlohmann::json::array();
-    for (const FrameMark& mark : frame.marks) {
-      marks_px.push_back({{"marker", mark.marker},
-                          {"x", mark.position_px.x()},
-                          {"y", mark.position_px.y()},
-                          {"likelihood", mark.likelihood}});
-      marks_m.push_back({{"marker", mark.marker},
-                         {"x", mark.position_m.x()},
-                         {"y", mark.position_m.y()},
-                         {"likelihood", mark.likelihood}});
-    }
-    nlohmann::json f = {{"index", frame.index}, {"t", frame.t_s}, {"ok", frame.ok}};
-    if (!frame.ok) f["reason"] = frame.reason;
-    if (frame.tip_cut_px > 0) f["tip_cut_px"] = frame.tip_cut_px;
-    f["base_px"] = {frame.base_px.x(), frame.base_px.y()};
-    f["base_source"] = frame.base_source;
-    f["centerline_px"] = Points(frame.centerline_px);
-    f["centerline"] = Points(frame.centerline_m);
-    f["markers_px"] = std::move(marks_px);
-    f["markers"] = std::move(marks_m);
-    frames.push_back(std::move(f));
-  }
+  for (const TrackedFrame& frame : track.frames) frames.push_back(TrackedFrameToJson(frame));
   return {{"fps", track.fps}, {"frames", std::move(frames)}};
+}
+
+void WriteTrackFramesJson(const CenterlineTrack& track, TextSink& out) {
+  out.text += '[';
+  for (std::size_t k = 0; k < track.frames.size(); ++k) {
+    if (k) out.text += ',';
+    const nlohmann::json frame = TrackedFrameToJson(track.frames[k]);
+    CheckAllFinite(frame, IndexPath("frames", k));
+    out.text += DumpJson(frame);
+    out.Spill();
+  }
+  out.text += ']';
 }
 
 namespace {
