@@ -48,12 +48,16 @@ octoarm_add_test(NAME tests/still_frame_test SRCS still_frame_test.cc
   LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})
 # `reproduce` end to end: every panel, its files, the figures' numbers (about 10 s).
 octoarm_add_test(NAME tests/reproduce_test SRCS reproduce_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
-target_compile_definitions(tests_reproduce_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
-add_dependencies(tests_reproduce_test octoarm octoarm-video)
+if(TARGET tests_reproduce_test)  # not in the sanitizer tree (long)
+  target_compile_definitions(tests_reproduce_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+  add_dependencies(tests_reproduce_test octoarm octoarm-video)
+endif()
 # The fit recovers the gain and target a session was rendered with (about 2 minutes).
 octoarm_add_test(NAME tests/fit_recovery_test SRCS fit_recovery_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
-target_compile_definitions(tests_fit_recovery_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
-add_dependencies(tests_fit_recovery_test octoarm octoarm-video)
+if(TARGET tests_fit_recovery_test)  # not in the sanitizer tree (long)
+  target_compile_definitions(tests_fit_recovery_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+  add_dependencies(tests_fit_recovery_test octoarm octoarm-video)
+endif()
 
 # The pages in headless Chromium, driven by puppeteer-core (compare/web's
 # lockfile): plots drawn, nothing fetched, no error, the slider moves the
