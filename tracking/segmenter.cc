@@ -21,6 +21,9 @@ constexpr int kGainGridPx = 4;
 // Margin [px] around the component's bounding box kept for the later stages.
 constexpr int kRoiMarginPx = 3;
 
+// Grid points kGainGridPx / 2 + i * kGainGridPx within `extent` pixels.
+int GridCount(int extent) { return extent > kGainGridPx / 2 ? (extent - kGainGridPx / 2 - 1) / kGainGridPx + 1 : 0; }
+
 // Motion in the samples: a grid pixel moved when a sample leaves its temporal
 // median by more than this many noise sigmas, and by at least the level
 // [grey levels]; the samples move when this many grid pixels did (and at
@@ -151,24 +154,80 @@ cv::Mat CleanMask(const cv::Mat& difference, double threshold) {
 // (plus what brightness normalisation left of the flicker).
 double TemporalNoise(const std::vector<cv::Mat>& frames) {
   const int channels = frames.front().channels();
-  std::vector<double> deviations, values(frames.size());
-  for (int y = kGainGridPx / 2; y < frames.front().rows; y += kGainGridPx) {
-    for (int x = kGainGridPx / 2; x < frames.front().cols; x += kGainGridPx) {
-      for (std::size_t k = 0; k < frames.size(); ++k) {
-        const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
-        values[k] = 0;
-        for (int c = 0; c < channels; ++c) values[k] += v[c];
+  const int grid_rows = GridCount(frames.front().rows), grid_cols = GridCount(frames.front().cols);
+  std::vector<double> deviations(static_cast<std::size_t>(grid_rows) * grid_cols);
+  // Grid rows in parallel, each pixel's deviation in its own place.
+  cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
+    std::vector<double> values(frames.size());
+    for (int row = range.start; row < range.end; ++row) {
+      const int y = kGainGridPx / 2 + row * kGainGridPx;
+      for (int col = 0; col < grid_cols; ++col) {
+        const int x = kGainGridPx / 2 + col * kGainGridPx;
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+          const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
+          values[k] = 0;
+          for (int c = 0; c < channels; ++c) values[k] += v[c];
+        }
+        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+        const double median = values[values.size() / 2];
+        for (double& v : values) v = std::abs(v - median);
+        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+        deviations[static_cast<std::size_t>(row) * grid_cols + col] = values[values.size() / 2];
       }
-      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-      const double median = values[values.size() / 2];
-      for (double& v : values) v = std::abs(v - median);
-      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-      deviations.push_back(values[values.size() / 2]);
     }
-  }
+  });
   if (deviations.empty()) return 0.0;
   std::nth_element(deviations.begin(), deviations.begin() + deviations.size() / 2, deviations.end());
   return 1.4826 * deviations[deviations.size() / 2];
+}
+
+// The comparators (a < b: the smaller value to a) of Batcher's odd-even
+// merge sort of `n` values. Padded to a power of two, with the comparators
+// that touch a padding wire dropped (padding sorts last, as +infinity).
+std::vector<std::pair<int, int>> SortingNetwork(int n) {
+  int size = 1;
+  while (size < n) size <<= 1;
+  std::vector<std::pair<int, int>> network;
+  for (int p = 1; p < size; p <<= 1) {
+    for (int k = p; k >= 1; k >>= 1) {
+      for (int j = k % p; j + k < size; j += 2 * k) {
+        for (int i = 0; i < std::min(k, size - j - k); ++i) {
+          if ((i + j) / (2 * p) == (i + j + k) / (2 * p) && i + j + k < n) network.emplace_back(i + j, i + j + k);
+        }
+      }
+    }
+  }
+  return network;
+}
+
+// The comparators of `network` on which the value sorted to `wire` depends.
+std::vector<std::pair<int, int>> SelectionNetwork(const std::vector<std::pair<int, int>>& network, int n, int wire) {
+  std::vector<char> needed(n, 0);
+  needed[wire] = 1;
+  std::vector<std::pair<int, int>> selection;
+  for (auto it = network.rbegin(); it != network.rend(); ++it) {
+    if (!needed[it->first] && !needed[it->second]) continue;
+    needed[it->first] = needed[it->second] = 1;
+    selection.push_back(*it);
+  }
+  std::reverse(selection.begin(), selection.end());
+  return selection;
+}
+
+// Pixels that go through the networks together.
+constexpr int kNetworkBlock = 64;
+
+// Applies `network` to `values` (row k, kNetworkBlock long: wire k, one column per pixel).
+void ApplyNetwork(const std::vector<std::pair<int, int>>& network, std::int16_t* values) {
+  for (const auto& [a, b] : network) {
+    std::int16_t* __restrict low = values + a * kNetworkBlock;
+    std::int16_t* __restrict high = values + b * kNetworkBlock;
+    for (int x = 0; x < kNetworkBlock; ++x) {
+      const std::int16_t u = low[x], v = high[x];
+      low[x] = u < v ? u : v;
+      high[x] = u < v ? v : u;
+    }
+  }
 }
 
 // Per pixel, the background from `frames` (skipping pixels where
@@ -183,58 +242,119 @@ double TemporalNoise(const std::vector<cv::Mat>& frames) {
 // `previous` and `exclude_any` (both or neither): the result of a call
 // without `exclude`, and the union of `exclude`; pixels no sample excludes
 // are copied from `previous` (the same result, not recomputed).
+//
+// The window is the range [s, s + 2 x window] of brightness sums, s a
+// sample's, holding the most samples (ties: the lowest s). Blocks of pixels
+// go through sorting networks together (the same comparisons for every
+// pixel, so they vectorise): the sums are sorted to find the window; each
+// channel's median is the middle wire of a network over all samples, the
+// ones outside the window replaced by as many values below and above every
+// value as leave the window's median (the upper one for an even count) in
+// the middle.
 cv::Mat PixelBackground(const std::vector<cv::Mat>& frames, const std::vector<cv::Mat>* exclude, double window,
                         cv::Mat* known, const cv::Mat* previous = nullptr, const cv::Mat* exclude_any = nullptr) {
   const cv::Mat& first = frames.front();
   const int channels = first.channels();
-  CV_Assert(frames.size() < 65536);
+  const int n = static_cast<int>(frames.size());
+  CV_Assert(n < 16384);
   cv::Mat out = previous ? previous->clone() : cv::Mat(first.size(), first.type(), cv::Scalar::all(0));
-  if (known) *known = cv::Mat(first.size(), CV_32S, cv::Scalar(static_cast<int>(frames.size())));
-  // Key: the brightness sum (<= 765) above the sample index, so sorting the
-  // keys sorts by brightness, ties by sample.
+  if (known) *known = cv::Mat(first.size(), CV_32S, cv::Scalar(n));
+  constexpr std::int16_t kAbsent = INT16_MAX;       // an excluded sample's sum: sorts last.
+  constexpr std::int16_t kBelow = 0, kAbove = 257;  // channel values are stored + 1.
+  constexpr std::int16_t kMember = -1;
+  const int width = window > 0 ? static_cast<int>(std::min(2 * window, 32767.0)) : 32767;
+  const std::vector<std::pair<int, int>> sort = SortingNetwork(n);
+  const std::vector<std::pair<int, int>> median = SelectionNetwork(sort, n, n / 2);
+  constexpr int kBlock = kNetworkBlock;
+  const auto width16 = static_cast<std::int16_t>(width);
   // Rows in parallel (each pixel is independent; the result does not depend on the split).
   cv::parallel_for_(cv::Range(0, first.rows), [&](const cv::Range& range) {
-    std::vector<std::uint32_t> lum(frames.size());
-    std::vector<std::uint8_t> values(frames.size());
-    std::vector<const std::uint8_t*> rows(frames.size()), excluded(frames.size());
+    std::vector<std::int16_t> sums(n * kBlock), sorted(n * kBlock), values(n * kBlock), padding(n * kBlock);
+    alignas(16) std::array<std::int16_t, kBlock> count, best, low_left, in_window;
+    std::array<int, kBlock> columns;
+    std::vector<const std::uint8_t*> rows(n), excluded(n);
     for (int y = range.start; y < range.end; ++y) {
       std::uint8_t* o = out.ptr<std::uint8_t>(y);
       const std::uint8_t* any = exclude_any ? exclude_any->ptr<std::uint8_t>(y) : nullptr;
-      for (std::size_t k = 0; k < frames.size(); ++k) {
+      for (int k = 0; k < n; ++k) {
         rows[k] = frames[k].ptr<std::uint8_t>(y);
         excluded[k] = exclude ? (*exclude)[k].ptr<std::uint8_t>(y) : nullptr;
       }
-      for (int x = 0; x < first.cols; ++x) {
-        if (any && !any[x]) continue;
-        std::size_t n = 0;
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-          if (excluded[k] && excluded[k][x]) continue;
-          const std::uint8_t* v = rows[k] + x * channels;
-          std::uint32_t sum = 0;
-          for (int c = 0; c < channels; ++c) sum += v[c];
-          lum[n++] = (sum << 16) | static_cast<std::uint32_t>(k);
+      for (int x = 0; x < first.cols;) {
+        // The block: the next pixels to compute, the last repeated to fill it.
+        int m = 0;
+        for (; x < first.cols && m < kBlock; ++x) {
+          if (!any || any[x]) columns[m++] = x;
         }
-        if (known) known->at<int>(y, x) = static_cast<int>(n);
-        if (n == 0) continue;
-        std::sort(lum.begin(), lum.begin() + n);
-        // Densest window [i, j]: the most samples within 2 x window; ties: the first.
-        std::size_t best_i = 0, best_j = n - 1;
-        if (window > 0) {
-          std::size_t best = 0;
-          for (std::size_t i = 0, j = 0; i < n; ++i) {
-            while (j + 1 < n && static_cast<double>((lum[j + 1] >> 16) - (lum[i] >> 16)) <= 2 * window) ++j;
-            if (j - i + 1 > best) {
-              best = j - i + 1;
-              best_i = i;
-              best_j = j;
+        if (m == 0) continue;
+        for (int q = m; q < kBlock; ++q) columns[q] = columns[m - 1];
+        for (int k = 0; k < n; ++k) {
+          std::int16_t* s = sums.data() + k * kBlock;
+          for (int q = 0; q < kBlock; ++q) {
+            const int x_q = columns[q];
+            if (excluded[k] && excluded[k][x_q]) {
+              s[q] = kAbsent;
+              continue;
             }
+            const std::uint8_t* v = rows[k] + x_q * channels;
+            int sum = 0;
+            for (int c = 0; c < channels; ++c) sum += v[c];
+            s[q] = static_cast<std::int16_t>(sum);
           }
         }
-        const std::size_t m = best_j - best_i + 1;
+        std::copy(sums.begin(), sums.end(), sorted.begin());
+        ApplyNetwork(sort, sorted.data());
+        // The densest window: per start i, the samples from i within `width`.
+        count.fill(0);
+        best.fill(0);
+        for (int i = 0; i < n; ++i) {
+          const std::int16_t* __restrict s_i = sorted.data() + i * kBlock;
+          in_window.fill(0);
+          for (int k = i; k < n; ++k) {
+            const std::int16_t* __restrict s_k = sorted.data() + k * kBlock;
+            for (int q = 0; q < kBlock; ++q) {
+              const auto d = static_cast<std::int16_t>(s_k[q] - s_i[q]);
+              in_window[q] = static_cast<std::int16_t>(in_window[q] + (d <= width16 ? 1 : 0));
+            }
+          }
+          for (int q = 0; q < kBlock; ++q) {
+            const bool better = (s_i[q] != kAbsent) & (in_window[q] > count[q]);
+            count[q] = better ? in_window[q] : count[q];
+            best[q] = better ? s_i[q] : best[q];
+          }
+        }
+        if (known) {
+          for (int q = 0; q < m; ++q) {
+            int present = 0;
+            for (int k = 0; k < n; ++k) present += sums[k * kBlock + q] != kAbsent;
+            known->at<int>(y, columns[q]) = present;
+          }
+        }
+        // Per sample: in the window (kMember), else the padding that keeps
+        // the window's median on the middle wire.
+        for (int q = 0; q < kBlock; ++q) low_left[q] = static_cast<std::int16_t>(n / 2 - count[q] / 2);
+        for (int k = 0; k < n; ++k) {
+          const std::int16_t* __restrict s = sums.data() + k * kBlock;
+          std::int16_t* __restrict p = padding.data() + k * kBlock;
+          for (int q = 0; q < kBlock; ++q) {
+            const bool member = (s[q] != kAbsent) & (s[q] >= best[q]) & (s[q] - best[q] <= width16);
+            const bool below = !member & (low_left[q] > 0);
+            low_left[q] = static_cast<std::int16_t>(low_left[q] - (below ? 1 : 0));
+            p[q] = member ? kMember : below ? kBelow : kAbove;
+          }
+        }
         for (int c = 0; c < channels; ++c) {
-          for (std::size_t q = 0; q < m; ++q) values[q] = rows[lum[best_i + q] & 0xffff][x * channels + c];
-          std::nth_element(values.begin(), values.begin() + m / 2, values.begin() + m);
-          o[x * channels + c] = values[m / 2];
+          for (int k = 0; k < n; ++k) {
+            const std::uint8_t* row = rows[k] + c;
+            std::int16_t* v = values.data() + k * kBlock;
+            for (int q = 0; q < kBlock; ++q) v[q] = row[columns[q] * channels];
+          }
+          for (int j = 0; j < n * kBlock; ++j) values[j] = padding[j] == kMember ? values[j] + 1 : padding[j];
+          ApplyNetwork(median, values.data());
+          const std::int16_t* middle = values.data() + (n / 2) * kBlock;
+          for (int q = 0; q < m; ++q) {
+            if (count[q] > 0) o[columns[q] * channels + c] = static_cast<std::uint8_t>(middle[q] - 1);
+          }
         }
       }
     }
@@ -245,11 +365,19 @@ cv::Mat PixelBackground(const std::vector<cv::Mat>& frames, const std::vector<cv
 // Fills the pixels of `image` where `unknown` is set from the known pixels
 // around them, ring by ring inwards: each pass gives the unknown pixels next
 // to known ones the mean of their known 3x3 neighbours.
-void FillUnknown(cv::Mat& image, const cv::Mat& unknown) {
-  if (cv::countNonZero(unknown) == 0) return;
+void FillUnknown(cv::Mat& full_image, const cv::Mat& full_unknown) {
+  if (cv::countNonZero(full_unknown) == 0) return;
+  if (cv::countNonZero(full_unknown) == static_cast<int>(full_unknown.total())) return;  // nothing to fill from.
+  // Only the unknown pixels' bounding box and its 1-px ring take part: each
+  // pass reads the 3x3 neighbours of unknown pixels only. The views keep the
+  // image's own border (reflected) where the box meets it.
+  cv::Rect box = cv::boundingRect(full_unknown);
+  box = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) &
+        cv::Rect(0, 0, full_unknown.cols, full_unknown.rows);
+  cv::Mat image = full_image(box);
+  const cv::Mat unknown = full_unknown(box).clone();
   cv::Mat weight;
   cv::Mat known = unknown == 0;
-  if (cv::countNonZero(known) == 0) return;  // nothing to fill from.
   known.convertTo(weight, CV_32F, 1.0 / 255.0);
   cv::Mat value;
   image.convertTo(value, CV_32F);
@@ -319,6 +447,11 @@ class ColourHistogram {
     counts_[Bin(pixel)] += 1;
     total_ += 1;
   }
+  // Whole counts: the sum does not depend on the order of addition.
+  void Add(const ColourHistogram& other) {
+    for (std::size_t bin = 0; bin < counts_.size(); ++bin) counts_[bin] += other.counts_[bin];
+    total_ += other.total_;
+  }
   double Frequency(std::size_t bin) const { return total_ > 0 ? counts_[bin] / total_ : 0.0; }
   std::size_t bins() const { return counts_.size(); }
   bool empty() const { return total_ == 0; }
@@ -374,13 +507,18 @@ cv::Mat ArmlikePixels(const ColourModels& models, const cv::Mat& image) {
 // Every sample scaled to the median brightness of the samples (flicker).
 std::vector<cv::Mat> NormalizeBrightness(const std::vector<cv::Mat>& samples) {
   std::vector<double> levels;
-  for (const cv::Mat& frame : samples) levels.push_back(cv::mean(frame)[0] + cv::mean(frame)[1] + cv::mean(frame)[2]);
+  for (const cv::Mat& frame : samples) {
+    const cv::Scalar mean = cv::mean(frame);
+    levels.push_back(mean[0] + mean[1] + mean[2]);
+  }
   std::vector<double> sorted = levels;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double reference = sorted[sorted.size() / 2];
   std::vector<cv::Mat> normalized(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k)
-    samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  cv::parallel_for_(cv::Range(0, static_cast<int>(samples.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      samples[k].convertTo(normalized[k], -1, reference / std::max(1e-6, levels[k]));
+  });
   return normalized;
 }
 
@@ -390,22 +528,27 @@ std::vector<cv::Mat> ArmInSamples(const std::vector<cv::Mat>& normalized, const 
                                   const SegmenterOptions& options, ColourHistogram& arm_colours) {
   const int channels = first.channels();
   std::vector<cv::Mat> arm(normalized.size());
-  for (std::size_t k = 0; k < normalized.size(); ++k) {
-    const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
-    const double t = ChooseThreshold(difference, options.noise_sigmas);
-    const cv::Mat mask = CleanMask(difference, t);
-    cv::Mat core;
-    cv::erode(mask, core, GrowKernel());
-    for (int y = 0; y < core.rows; ++y) {
-      const std::uint8_t* m = core.ptr<std::uint8_t>(y);
-      const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
-      for (int x = 0; x < core.cols; ++x) {
-        if (!m[x]) continue;
-        arm_colours.Add(v + x * channels);
+  std::vector<ColourHistogram> colours(normalized.size(), ColourHistogram(channels));
+  // Samples in parallel (each is independent).
+  cv::parallel_for_(cv::Range(0, static_cast<int>(normalized.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const cv::Mat difference = SmoothedDifference(normalized[k], first, 1.0, options.blur_px);
+      const double t = ChooseThreshold(difference, options.noise_sigmas);
+      const cv::Mat mask = CleanMask(difference, t);
+      cv::Mat core;
+      cv::erode(mask, core, GrowKernel());
+      for (int y = 0; y < core.rows; ++y) {
+        const std::uint8_t* m = core.ptr<std::uint8_t>(y);
+        const std::uint8_t* v = normalized[k].ptr<std::uint8_t>(y);
+        for (int x = 0; x < core.cols; ++x) {
+          if (!m[x]) continue;
+          colours[k].Add(v + x * channels);
+        }
       }
+      cv::dilate(mask, arm[k], GrowKernel());
     }
-    cv::dilate(mask, arm[k], GrowKernel());
-  }
+  });
+  for (const ColourHistogram& c : colours) arm_colours.Add(c);
   return arm;
 }
 
@@ -415,14 +558,16 @@ std::vector<cv::Mat> SeenOrArmColoured(const std::vector<cv::Mat>& normalized, c
                                        const ColourModels& models, cv::Mat& exclude_any) {
   std::vector<cv::Mat> exclude(normalized.size());
   exclude_any = cv::Mat::zeros(normalized.front().size(), CV_8U);
-  for (std::size_t k = 0; k < normalized.size(); ++k) {
-    cv::Mat armlike = ArmlikePixels(models, normalized[k]);
-    // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
-    cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, GrowKernel());
-    cv::dilate(armlike, armlike, GrowKernel());
-    exclude[k] = arm[k] | armlike;
-    exclude_any |= exclude[k];
-  }
+  cv::parallel_for_(cv::Range(0, static_cast<int>(normalized.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      cv::Mat armlike = ArmlikePixels(models, normalized[k]);
+      // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
+      cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, GrowKernel());
+      cv::dilate(armlike, armlike, GrowKernel());
+      exclude[k] = arm[k] | armlike;
+    }
+  });
+  for (const cv::Mat& e : exclude) exclude_any |= e;
   return exclude;
 }
 
@@ -452,24 +597,31 @@ bool SomethingMoves(const std::vector<cv::Mat>& normalized) {
   const cv::Mat& first = normalized.front();
   const int channels = first.channels();
   const std::size_t n = normalized.size();
-  std::vector<double> typical, largest;
-  std::vector<std::uint8_t> values(n);
-  std::vector<double> deviation(n);
-  for (int y = kGainGridPx / 2; y < first.rows; y += kGainGridPx) {
-    for (int x = kGainGridPx / 2; x < first.cols; x += kGainGridPx) {
-      std::fill(deviation.begin(), deviation.end(), 0.0);
-      for (int c = 0; c < channels; ++c) {
-        for (std::size_t k = 0; k < n; ++k) values[k] = normalized[k].ptr<std::uint8_t>(y)[x * channels + c];
-        std::vector<std::uint8_t> sorted = values;
-        std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-        const double median = sorted[n / 2];
-        for (std::size_t k = 0; k < n; ++k) deviation[k] = std::max(deviation[k], std::abs(values[k] - median));
+  const int grid_rows = GridCount(first.rows), grid_cols = GridCount(first.cols);
+  std::vector<double> typical(static_cast<std::size_t>(grid_rows) * grid_cols), largest(typical.size());
+  // Grid rows in parallel, each pixel's figures in their own place.
+  cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
+    std::vector<std::uint8_t> values(n), sorted(n);
+    std::vector<double> deviation(n);
+    for (int row = range.start; row < range.end; ++row) {
+      const int y = kGainGridPx / 2 + row * kGainGridPx;
+      for (int col = 0; col < grid_cols; ++col) {
+        const int x = kGainGridPx / 2 + col * kGainGridPx;
+        std::fill(deviation.begin(), deviation.end(), 0.0);
+        for (int c = 0; c < channels; ++c) {
+          for (std::size_t k = 0; k < n; ++k) values[k] = normalized[k].ptr<std::uint8_t>(y)[x * channels + c];
+          sorted = values;
+          std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+          const double median = sorted[n / 2];
+          for (std::size_t k = 0; k < n; ++k) deviation[k] = std::max(deviation[k], std::abs(values[k] - median));
+        }
+        const std::size_t at = static_cast<std::size_t>(row) * grid_cols + col;
+        largest[at] = *std::max_element(deviation.begin(), deviation.end());
+        std::nth_element(deviation.begin(), deviation.begin() + n / 2, deviation.end());
+        typical[at] = deviation[n / 2];
       }
-      largest.push_back(*std::max_element(deviation.begin(), deviation.end()));
-      std::nth_element(deviation.begin(), deviation.begin() + n / 2, deviation.end());
-      typical.push_back(deviation[n / 2]);
     }
-  }
+  });
   if (typical.empty()) return false;
   std::nth_element(typical.begin(), typical.begin() + typical.size() / 2, typical.end());
   const double noise = 1.4826 * typical[typical.size() / 2];
@@ -498,6 +650,26 @@ double MedianInDisc(const cv::Mat& image, const Eigen::Vector2d& centre, double 
   return values[values.size() / 2];
 }
 
+// Whether the difference image at the base of one sample stands out of the
+// scene's noise (below); `grid` is scratch.
+bool BaseStandsOutOf(const cv::Mat& frame, const cv::Mat& background, const Eigen::Vector2d& base_px,
+                     const SegmenterOptions& options, std::vector<float>& grid) {
+  const double gain = options.normalize_illumination ? BrightnessGain(frame, background) : 1.0;
+  const cv::Mat difference = SmoothedDifference(frame, background, gain, options.blur_px);
+  grid.clear();
+  for (int y = kGainGridPx / 2; y < difference.rows; y += kGainGridPx) {
+    for (int x = kGainGridPx / 2; x < difference.cols; x += kGainGridPx)
+      grid.push_back(difference.at<std::uint8_t>(y, x));
+  }
+  std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
+  const double median = grid[grid.size() / 2];
+  for (float& v : grid) v = std::abs(v - static_cast<float>(median));
+  std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
+  const double sigma = std::max(0.5, 1.4826 * grid[grid.size() / 2]);
+  const double contrast = MedianInDisc(difference, base_px, kBaseDiscPx);
+  return contrast > median + std::max(kMinBaseContrast, options.noise_sigmas * sigma);
+}
+
 // Whether the arm at its base stands out of `background` in most samples:
 // the difference image (as Segment computes it) at the base is above the
 // scene's noise, `noise_sigmas` robust sigmas of the difference over a
@@ -507,28 +679,14 @@ double MedianInDisc(const cv::Mat& image, const Eigen::Vector2d& centre, double 
 // there, while a base that moves leaves it in later samples.
 bool BaseStandsOut(const cv::Mat& background, const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
                    const SegmenterOptions& options) {
-  int standing_out = 0;
-  bool first_stands_out = false;
-  std::vector<float> grid;
-  for (const cv::Mat& frame : samples) {
-    const double gain = options.normalize_illumination ? BrightnessGain(frame, background) : 1.0;
-    const cv::Mat difference = SmoothedDifference(frame, background, gain, options.blur_px);
-    grid.clear();
-    for (int y = kGainGridPx / 2; y < difference.rows; y += kGainGridPx) {
-      for (int x = kGainGridPx / 2; x < difference.cols; x += kGainGridPx)
-        grid.push_back(difference.at<std::uint8_t>(y, x));
-    }
-    std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
-    const double median = grid[grid.size() / 2];
-    for (float& v : grid) v = std::abs(v - static_cast<float>(median));
-    std::nth_element(grid.begin(), grid.begin() + grid.size() / 2, grid.end());
-    const double sigma = std::max(0.5, 1.4826 * grid[grid.size() / 2]);
-    const double contrast = MedianInDisc(difference, base_px, kBaseDiscPx);
-    const bool stands_out = contrast > median + std::max(kMinBaseContrast, options.noise_sigmas * sigma);
-    if (stands_out) ++standing_out;
-    if (&frame == &samples.front()) first_stands_out = stands_out;
-  }
-  return first_stands_out || 2 * standing_out > static_cast<int>(samples.size());
+  std::vector<char> stands_out(samples.size(), 0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(samples.size())), [&](const cv::Range& range) {
+    std::vector<float> grid;
+    for (int k = range.start; k < range.end; ++k)
+      stands_out[k] = BaseStandsOutOf(samples[k], background, base_px, options, grid);
+  });
+  const auto standing_out = std::count(stands_out.begin(), stands_out.end(), 1);
+  return stands_out.front() || 2 * standing_out > static_cast<std::ptrdiff_t>(samples.size());
 }
 
 // ------------------------------------------------------------ the per-frame colour model
