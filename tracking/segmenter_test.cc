@@ -107,6 +107,52 @@ TEST(EstimateBackground, TheSameInGrey) {
   });
 }
 
+// Without noise, a pixel that shows the scene in two thirds of the samples
+// or more is the scene exactly, whether the number of samples is odd or
+// even, below, at or above a power of two (the per-pixel medians' networks
+// are built for the count). The scene is textured, the arm a bar that sweeps from a
+// base always covered; around the joint, where the bar covers nearly half
+// the samples, the estimate fills the arm at its base from its surroundings.
+TEST(EstimateBackground, TheSceneExactlyWhereMostSamplesShowIt) {
+  cv::Mat scene(120, 200, CV_8UC3);
+  cv::RNG texture(11);
+  texture.fill(scene, cv::RNG::UNIFORM, cv::Scalar(90, 120, 100), cv::Scalar(130, 160, 140));
+  const cv::Rect base(0, 62, 30, 16);
+  for (int count : {13, 17, 31, 32, 33, 40}) {
+    std::vector<cv::Mat> samples;
+    cv::Mat covered(scene.size(), CV_32S, cv::Scalar(0));
+    for (int k = 0; k < count; ++k) {
+      cv::Mat arm = cv::Mat::zeros(scene.size(), CV_8U);
+      cv::rectangle(arm, base, cv::Scalar(255), cv::FILLED);
+      const double angle = -0.6 + 1.2 * k / (count - 1);
+      const cv::Point2f joint(30, 70);
+      const cv::Point2f tip =
+          joint + 150.0f * cv::Point2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+      cv::line(arm, joint, tip, cv::Scalar(255), 12, cv::LINE_8);
+      cv::Mat image = scene.clone();
+      image.setTo(kArm, arm);
+      samples.push_back(image);
+      cv::add(covered, cv::Scalar(1), covered, arm);
+    }
+    const cv::Mat background = EstimateBackground(samples, Eigen::Vector2d(2, 70), {});
+    ASSERT_FALSE(background.empty()) << count << " samples";
+    // The base's surroundings are filled from the scene around them: left out.
+    cv::Mat near_base = cv::Mat::zeros(scene.size(), CV_8U);
+    cv::rectangle(near_base, cv::Rect(base.x - 10, base.y - 10, base.width + 20, base.height + 20), cv::Scalar(255),
+                  cv::FILLED);
+    int checked = 0, exact = 0;
+    for (int y = 0; y < scene.rows; ++y) {
+      for (int x = 0; x < scene.cols; ++x) {
+        if (near_base.at<std::uint8_t>(y, x) || 3 * covered.at<int>(y, x) >= count) continue;
+        ++checked;
+        exact += background.at<cv::Vec3b>(y, x) == scene.at<cv::Vec3b>(y, x);
+      }
+    }
+    ASSERT_GT(checked, scene.rows * scene.cols / 2);
+    EXPECT_EQ(exact, checked) << count << " samples";
+  }
+}
+
 // Samples in which the arm never moves: `count` copies of sample 0 of
 // Samples() with fresh noise; with `moving_pebble`, a dark pebble rolls
 // along the bottom of the scene, far from the arm.
