@@ -148,39 +148,6 @@ cv::Mat CleanMask(const cv::Mat& difference, double threshold) {
   return binary;
 }
 
-// The temporal noise of the samples: 1.4826 x the median over a sparse grid
-// of each pixel's median absolute deviation over time, on the sum of the
-// channels. Most pixels show the background, so this is the sensor noise
-// (plus what brightness normalisation left of the flicker).
-double TemporalNoise(const std::vector<cv::Mat>& frames) {
-  const int channels = frames.front().channels();
-  const int grid_rows = GridCount(frames.front().rows), grid_cols = GridCount(frames.front().cols);
-  std::vector<double> deviations(static_cast<std::size_t>(grid_rows) * grid_cols);
-  // Grid rows in parallel, each pixel's deviation in its own place.
-  cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
-    std::vector<double> values(frames.size());
-    for (int row = range.start; row < range.end; ++row) {
-      const int y = kGainGridPx / 2 + row * kGainGridPx;
-      for (int col = 0; col < grid_cols; ++col) {
-        const int x = kGainGridPx / 2 + col * kGainGridPx;
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-          const std::uint8_t* v = frames[k].ptr<std::uint8_t>(y) + x * channels;
-          values[k] = 0;
-          for (int c = 0; c < channels; ++c) values[k] += v[c];
-        }
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        const double median = values[values.size() / 2];
-        for (double& v : values) v = std::abs(v - median);
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        deviations[static_cast<std::size_t>(row) * grid_cols + col] = values[values.size() / 2];
-      }
-    }
-  });
-  if (deviations.empty()) return 0.0;
-  std::nth_element(deviations.begin(), deviations.begin() + deviations.size() / 2, deviations.end());
-  return 1.4826 * deviations[deviations.size() / 2];
-}
-
 // The comparators (a < b: the smaller value to a) of Batcher's odd-even
 // merge sort of `n` values. Padded to a power of two, with the comparators
 // that touch a padding wire dropped (padding sorts last, as +infinity).
@@ -228,6 +195,52 @@ void ApplyNetwork(const std::vector<std::pair<int, int>>& network, std::int16_t*
       high[x] = u < v ? v : u;
     }
   }
+}
+
+// The temporal noise of the samples: 1.4826 x the median over a sparse grid
+// of each pixel's median absolute deviation over time, on the sum of the
+// channels. Most pixels show the background, so this is the sensor noise
+// (plus what brightness normalisation left of the flicker).
+double TemporalNoise(const std::vector<cv::Mat>& frames) {
+  const int channels = frames.front().channels();
+  const int grid_rows = GridCount(frames.front().rows), grid_cols = GridCount(frames.front().cols);
+  std::vector<double> deviations(static_cast<std::size_t>(grid_rows) * grid_cols);
+  const int n = static_cast<int>(frames.size());
+  const std::vector<std::pair<int, int>> median = SelectionNetwork(SortingNetwork(n), n, n / 2);
+  // Grid rows in parallel, blocks of grid points through the median's network.
+  cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
+    std::vector<std::int16_t> sums(n * kNetworkBlock), values(n * kNetworkBlock);
+    std::array<std::int16_t, kNetworkBlock> middle;
+    for (int row = range.start; row < range.end; ++row) {
+      const int y = kGainGridPx / 2 + row * kGainGridPx;
+      for (int col0 = 0; col0 < grid_cols; col0 += kNetworkBlock) {
+        for (int k = 0; k < n; ++k) {
+          const std::uint8_t* r = frames[k].ptr<std::uint8_t>(y);
+          for (int q = 0; q < kNetworkBlock; ++q) {
+            const int x = kGainGridPx / 2 + std::min(col0 + q, grid_cols - 1) * kGainGridPx;
+            int sum = 0;
+            for (int c = 0; c < channels; ++c) sum += r[x * channels + c];
+            sums[k * kNetworkBlock + q] = static_cast<std::int16_t>(sum);
+          }
+        }
+        values = sums;
+        ApplyNetwork(median, values.data());
+        std::copy_n(values.begin() + (n / 2) * kNetworkBlock, kNetworkBlock, middle.begin());
+        for (int k = 0; k < n; ++k) {
+          for (int q = 0; q < kNetworkBlock; ++q) {
+            const int d = sums[k * kNetworkBlock + q] - middle[q];
+            values[k * kNetworkBlock + q] = static_cast<std::int16_t>(d < 0 ? -d : d);
+          }
+        }
+        ApplyNetwork(median, values.data());
+        for (int q = 0; q < kNetworkBlock && col0 + q < grid_cols; ++q)
+          deviations[static_cast<std::size_t>(row) * grid_cols + col0 + q] = values[(n / 2) * kNetworkBlock + q];
+      }
+    }
+  });
+  if (deviations.empty()) return 0.0;
+  std::nth_element(deviations.begin(), deviations.begin() + deviations.size() / 2, deviations.end());
+  return 1.4826 * deviations[deviations.size() / 2];
 }
 
 // Per pixel, the background from `frames` (skipping pixels where
@@ -599,26 +612,39 @@ bool SomethingMoves(const std::vector<cv::Mat>& normalized) {
   const std::size_t n = normalized.size();
   const int grid_rows = GridCount(first.rows), grid_cols = GridCount(first.cols);
   std::vector<double> typical(static_cast<std::size_t>(grid_rows) * grid_cols), largest(typical.size());
-  // Grid rows in parallel, each pixel's figures in their own place.
+  const std::vector<std::pair<int, int>> median =
+      SelectionNetwork(SortingNetwork(static_cast<int>(n)), static_cast<int>(n), static_cast<int>(n / 2));
+  // Grid rows in parallel, blocks of grid points through the median's network.
   cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
-    std::vector<std::uint8_t> values(n), sorted(n);
-    std::vector<double> deviation(n);
+    std::vector<std::int16_t> values(n * kNetworkBlock), sorted(n * kNetworkBlock), deviation(n * kNetworkBlock);
     for (int row = range.start; row < range.end; ++row) {
       const int y = kGainGridPx / 2 + row * kGainGridPx;
-      for (int col = 0; col < grid_cols; ++col) {
-        const int x = kGainGridPx / 2 + col * kGainGridPx;
-        std::fill(deviation.begin(), deviation.end(), 0.0);
+      for (int col0 = 0; col0 < grid_cols; col0 += kNetworkBlock) {
+        std::fill(deviation.begin(), deviation.end(), std::int16_t{0});
         for (int c = 0; c < channels; ++c) {
-          for (std::size_t k = 0; k < n; ++k) values[k] = normalized[k].ptr<std::uint8_t>(y)[x * channels + c];
+          for (std::size_t k = 0; k < n; ++k) {
+            const std::uint8_t* r = normalized[k].ptr<std::uint8_t>(y);
+            for (int q = 0; q < kNetworkBlock; ++q) {
+              const int x = kGainGridPx / 2 + std::min(col0 + q, grid_cols - 1) * kGainGridPx;
+              values[k * kNetworkBlock + q] = r[x * channels + c];
+            }
+          }
           sorted = values;
-          std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-          const double median = sorted[n / 2];
-          for (std::size_t k = 0; k < n; ++k) deviation[k] = std::max(deviation[k], std::abs(values[k] - median));
+          ApplyNetwork(median, sorted.data());
+          const std::int16_t* middle = sorted.data() + (n / 2) * kNetworkBlock;
+          for (std::size_t j = 0; j < n * kNetworkBlock; ++j) {
+            const int d = values[j] - middle[j % kNetworkBlock];
+            deviation[j] = std::max<std::int16_t>(deviation[j], static_cast<std::int16_t>(d < 0 ? -d : d));
+          }
         }
-        const std::size_t at = static_cast<std::size_t>(row) * grid_cols + col;
-        largest[at] = *std::max_element(deviation.begin(), deviation.end());
-        std::nth_element(deviation.begin(), deviation.begin() + n / 2, deviation.end());
-        typical[at] = deviation[n / 2];
+        for (int q = 0; q < kNetworkBlock && col0 + q < grid_cols; ++q) {
+          std::int16_t most = 0;
+          for (std::size_t k = 0; k < n; ++k) most = std::max(most, deviation[k * kNetworkBlock + q]);
+          largest[static_cast<std::size_t>(row) * grid_cols + col0 + q] = most;
+        }
+        ApplyNetwork(median, deviation.data());
+        for (int q = 0; q < kNetworkBlock && col0 + q < grid_cols; ++q)
+          typical[static_cast<std::size_t>(row) * grid_cols + col0 + q] = deviation[(n / 2) * kNetworkBlock + q];
       }
     }
   });
