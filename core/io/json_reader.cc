@@ -23,6 +23,15 @@ std::string TypeName(const nlohmann::json& value) {
   return "null";
 }
 
+// A syntax error or a number out of range (1e999). nlohmann's message
+// starts with "[json.exception.parse_error.101] "; keep the rest.
+InputError NotValidJson(const std::string& display_name, const nlohmann::json::exception& e) {
+  std::string what = e.what();
+  const auto bracket = what.find("] ");
+  if (bracket != std::string::npos) what = what.substr(bracket + 2);
+  return InputError(display_name, "not valid JSON: " + what);
+}
+
 }  // namespace
 
 std::string JsonSource::Where(const std::string& path) const {
@@ -48,12 +57,7 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& display_
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    // A syntax error or a number out of range (1e999). nlohmann's message
-    // starts with "[json.exception.parse_error.101] "; keep the rest.
-    std::string what = e.what();
-    const auto bracket = what.find("] ");
-    if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw InputError(display_name, "not valid JSON: " + what);
+    throw NotValidJson(display_name, e);
   }
 }
 
@@ -84,10 +88,7 @@ nlohmann::json ReadJsonFileStreaming(const std::string& path, const std::string&
     });
     return rest;
   } catch (const nlohmann::json::exception& e) {
-    std::string what = e.what();
-    const auto bracket = what.find("] ");
-    if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw InputError(display_name, "not valid JSON: " + what);
+    throw NotValidJson(display_name, e);
   }
 }
 

@@ -15,12 +15,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A number cell into `out` (at least 32 chars): `digits` significant digits,
+// or with 0 the shortest text that reads back exactly.
+char* FormatNumber(double value, int digits, char* out) {
+  return digits > 0 ? FormatSignificant(value, digits, out) : std::to_chars(out, out + 32, value).ptr;
+}
+
 void AppendNumber(std::string& row, double value, int digits) {
   char buffer[32];
-  const auto [end, error] =
-      digits > 0 ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits)
-                 : std::to_chars(buffer, buffer + sizeof buffer, value);
-  row.append(buffer, end);
+  row.append(buffer, FormatNumber(value, digits, buffer));
 }
 
 // The shortest text that reads back as the cell's value; empty for null.
@@ -118,8 +121,7 @@ class PendingText {
   }
   void Number(double value) {
     Room(32);
-    end_ =
-        table_.digits > 0 ? FormatSignificant(value, table_.digits, end_) : std::to_chars(end_, end_ + 32, value).ptr;
+    end_ = FormatNumber(value, table_.digits, end_);
   }
   // An array's entry i, or an empty cell past its end.
   void NumberAt(const std::vector<double>& values, std::size_t i) {
@@ -223,19 +225,14 @@ std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::jso
   auto table = [&](const std::string& suffix) {
     return tables.emplace_back(std::make_unique<Table>(folder / (stem + suffix), significant_digits)).get();
   };
-  const bool tracking = track || (body.contains("fps") && !arm);
-  if (tracking && (track || (body.contains("frames") && body["frames"].is_array()))) {
+  if (track) {
     Table* centerline = table("_centerline.csv");
     Table* marks = table("_marks.csv");
     TrackingHeaders(centerline, marks);
-    if (track) {
-      // A frame at a time: a long recording's frames never exist as one JSON tree.
-      for (const TrackedFrame& frame : track->frames) TrackingRows(TrackedFrameToJson(frame), centerline, marks);
-    } else {
-      for (const nlohmann::json& frame : body["frames"]) TrackingRows(frame, centerline, marks);
-    }
+    // A frame at a time: a long recording's frames never exist as one JSON tree.
+    for (const TrackedFrame& frame : track->frames) TrackingRows(TrackedFrameToJson(frame), centerline, marks);
   }
-  if (!tracking && body.contains("bend") && HasBendSeries(body["bend"])) BendTable(body["bend"], table("_bend.csv"));
+  if (body.contains("bend") && HasBendSeries(body["bend"])) BendTable(body["bend"], table("_bend.csv"));
   if (arm) ArmTables(*arm, frame_index, table("_kappa.csv"), table("_centerline.csv"));
   std::vector<fs::path> written;
   for (const std::unique_ptr<Table>& t : tables) {

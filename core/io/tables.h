@@ -26,7 +26,7 @@ namespace octoarm::io {
 // there is data for, written atomically beside `json_path`; returns their
 // paths. Undefined values are empty cells; numbers as io::WriteJsonOutput
 // writes them with `significant_digits`.
-// `track`: tracking.json's frames (its tables, instead of body's).
+// `track`: tracking.json's frames, for its two tables.
 std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body,
                                                int significant_digits = 0, const ArmTrajectory* arm = nullptr,
                                                const std::vector<int>* frame_index = nullptr,

@@ -76,17 +76,21 @@ TEST(Tables, AReconstructionsTablesStartWithItsFrameIndex) {
 
 TEST(Tables, TrackingTablesHoldCenterlinePointsAndMarks) {
   testing::TempDir dir;
-  const nlohmann::json body = {{"fps", 30.0},
-                               {"frames",
-                                {{{"index", 4},
-                                  {"t", 0.125},
-                                  {"ok", true},
-                                  {"centerline_px", {{10.0, 20.0}, {12.5, 21.0}}},
-                                  {"centerline", {{0.0, 0.0}, {0.00125, 0.0005}}},
-                                  {"markers_px", {{{"marker", 0}, {"x", 11.0}, {"y", 20.5}, {"likelihood", 0.9}}}},
-                                  {"markers", {{{"marker", 0}, {"x", 0.0005}, {"y", 0.00025}, {"likelihood", 0.9}}}}},
-                                 {{"index", 5}, {"t", 0.15}, {"ok", false}, {"reason", "no arm"}}}}};
-  WriteTables(dir.path() / "tracking.json", body);
+  CenterlineTrack track;
+  track.fps = 30.0;
+  TrackedFrame seen;
+  seen.index = 4;
+  seen.t_s = 0.125;
+  seen.ok = true;
+  seen.centerline_px = {{10.0, 20.0}, {12.5, 21.0}};
+  seen.centerline_m = {{0.0, 0.0}, {0.00125, 0.0005}};
+  seen.marks = {{0, {11.0, 20.5}, {0.0005, 0.00025}, 0.9}};
+  TrackedFrame lost;
+  lost.index = 5;
+  lost.t_s = 0.15;
+  lost.reason = "no arm";
+  track.frames = {seen, lost};
+  WriteTables(dir.path() / "tracking.json", {{"fps", track.fps}}, 0, nullptr, nullptr, &track);
   EXPECT_EQ(Read(dir.path() / "tracking_centerline.csv"),
             "frame,t,ok,point,x_px,y_px,x,y\n4,0.125,1,0,10,20,0,0\n4,0.125,1,1,12.5,21,0.00125,5e-04\n");
   EXPECT_EQ(Read(dir.path() / "tracking_marks.csv"),
