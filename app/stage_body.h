@@ -5,9 +5,11 @@
 // JSON tree.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "core/centerline.h"
+#include "core/frame_sequence.h"
 #include "core/io/trajectory_io.h"
 #include "core/trajectory.h"
 
@@ -19,10 +21,10 @@ struct StageBody {
   StageBody(nlohmann::json body) : fields(std::move(body)) {}  // NOLINT(google-explicit-constructor)
 
   nlohmann::json fields = nlohmann::json::object();
-  const ArmTrajectory* arm = nullptr;             // unset: no `s` and `frames`.
-  std::vector<io::FrameMember> frame_members;     // beside each frame's own members.
-  const std::vector<int>* frame_index = nullptr;  // the tables' `frame` column.
-  const CenterlineTrack* track = nullptr;         // tracking.json's `frames`.
+  std::optional<ArmFrames> arm;                      // unset: no `frames` of the arm.
+  std::vector<io::FrameMember> frame_members;        // beside each frame's own members.
+  const std::vector<int>* frame_index = nullptr;     // the tables' `frame` column.
+  std::optional<FrameSequence<TrackedFrame>> track;  // tracking.json's `frames`.
 };
 
 }  // namespace octoarm::app

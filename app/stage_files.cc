@@ -100,7 +100,7 @@ void RecordSkipped(nlohmann::json& body, const std::string& stage, const std::st
 StageBody SimulationBody(const Scenario& scenario, const simulation::SimulationOptions& options,
                          const simulation::SimulationResult& result) {
   StageBody stage_body;
-  stage_body.arm = &result.trajectory;
+  stage_body.arm = ArmFrames::Of(result.trajectory);
   nlohmann::json& body = stage_body.fields;
   body["s"] = result.trajectory.s_m;
   body["skipped"] = nlohmann::json::array();
@@ -178,12 +178,13 @@ void WriteStageOutput(const std::filesystem::path& path, const std::string& kind
   // default) on arms of decimetres: 9 significant digits (1e-10 m there)
   // carry all of it; the shortest exact form takes up to 17.
   const int digits = kind == "simulation" ? 9 : 0;
-  io::WriteTables(path, body.fields, digits, body.arm, body.frame_index, body.track);
+  io::WriteTables(path, body.fields, digits, body.arm ? &*body.arm : nullptr, body.frame_index,
+                  body.track ? &*body.track : nullptr);
   std::vector<io::JsonText> texts;
   if (body.track) texts.push_back({"frames", [&](io::TextSink& out) { io::WriteTrackFramesJson(*body.track, out); }});
   if (body.arm) {
     texts.push_back(
-        {"frames", [&](io::TextSink& out) { io::WriteFramesJson(*body.arm, digits, body.frame_members, out); }});
+        {"frames", [&](io::TextSink& out) { io::WriteFramesJson(body.arm->frames, digits, body.frame_members, out); }});
   }
   io::WriteJsonOutput(path, kind, std::move(body.fields), inputs, digits, texts);
 }

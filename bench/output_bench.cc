@@ -42,11 +42,12 @@ constexpr int kDigits = 9;
 void BM_WriteSimulationJson(benchmark::State& state) {
   const octoarm::ArmTrajectory& trajectory = FiveSecondRun();
   const nlohmann::json bend = octoarm::io::BendToJson(octoarm::TrackBend(trajectory));
+  const auto frames = octoarm::FrameSequence<octoarm::ArmFrame>::Of(trajectory.frames);
   for (auto _ : state) {
     nlohmann::json body = {{"s", trajectory.s_m}, {"bend", bend}};
     octoarm::io::WriteJsonOutput(
         Scratch() / "simulation.json", "simulation", std::move(body), {}, kDigits,
-        {{"frames", [&](octoarm::io::TextSink& out) { octoarm::io::WriteFramesJson(trajectory, kDigits, {}, out); }}});
+        {{"frames", [&](octoarm::io::TextSink& out) { octoarm::io::WriteFramesJson(frames, kDigits, {}, out); }}});
   }
   state.counters["bytes"] = static_cast<double>(fs::file_size(Scratch() / "simulation.json"));
 }
@@ -55,7 +56,8 @@ BENCHMARK(BM_WriteSimulationJson)->Unit(benchmark::kMillisecond);
 void BM_WriteSimulationTables(benchmark::State& state) {
   const octoarm::ArmTrajectory& trajectory = FiveSecondRun();
   const nlohmann::json body = {{"bend", octoarm::io::BendToJson(octoarm::TrackBend(trajectory))}};
-  for (auto _ : state) octoarm::io::WriteTables(Scratch() / "simulation.json", body, kDigits, &trajectory);
+  const octoarm::ArmFrames frames = octoarm::ArmFrames::Of(trajectory);
+  for (auto _ : state) octoarm::io::WriteTables(Scratch() / "simulation.json", body, kDigits, &frames);
 }
 BENCHMARK(BM_WriteSimulationTables)->Unit(benchmark::kMillisecond);
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/frame_sequence.h"
+
 namespace octoarm {
 
 // One output frame. Every array has one entry per arc length of the owning
@@ -26,6 +28,17 @@ struct ArmFrame {
 struct ArmTrajectory {
   std::vector<double> s_m;  // arc lengths of every per-frame array, base to tip.
   std::vector<ArmFrame> frames;
+};
+
+// An arm over time whose frames need not be in memory: what the writers take.
+struct ArmFrames {
+  std::vector<double> s_m;
+  FrameSequence<ArmFrame> frames;
+
+  // The frames of `trajectory`, which must outlive the result.
+  static ArmFrames Of(const ArmTrajectory& trajectory) {
+    return {trajectory.s_m, FrameSequence<ArmFrame>::Of(trajectory.frames)};
+  }
 };
 
 // Remark 1: the couple u splits into the top and bottom longitudinal muscles,

@@ -143,16 +143,20 @@ class PendingText {
 };
 
 // Per node of every frame: the curvature, and the centerline.
-void ArmTables(const ArmTrajectory& arm, const std::vector<int>* frame_index, Table* kappa, Table* centerline) {
-  const bool controlled = !arm.frames.empty() && !arm.frames.front().u.empty();
-  std::vector<std::string> key =
-      frame_index ? std::vector<std::string>{"frame", "t", "s"} : std::vector<std::string>{"t", "s"};
-  std::vector<std::string> kappa_columns = key, centerline_columns = key;
-  kappa_columns.push_back("kappa");
-  for (const char* c : {"x", "y", "theta"}) centerline_columns.push_back(c);
-  if (controlled) centerline_columns.push_back("u");
-  kappa->Header(kappa_columns);
-  centerline->Header(centerline_columns);
+void ArmTables(const ArmFrames& arm, const std::vector<int>* frame_index, Table* kappa, Table* centerline) {
+  // The first frame says whether there is a control couple: a `u` column.
+  bool controlled = false, headed = false;
+  auto header = [&] {
+    std::vector<std::string> key =
+        frame_index ? std::vector<std::string>{"frame", "t", "s"} : std::vector<std::string>{"t", "s"};
+    std::vector<std::string> kappa_columns = key, centerline_columns = key;
+    kappa_columns.push_back("kappa");
+    for (const char* c : {"x", "y", "theta"}) centerline_columns.push_back(c);
+    if (controlled) centerline_columns.push_back("u");
+    kappa->Header(kappa_columns);
+    centerline->Header(centerline_columns);
+    headed = true;
+  };
   // The key columns repeat on every row of a frame: their text is made once.
   std::vector<std::string> s_text;
   for (double s : arm.s_m) {
@@ -160,9 +164,13 @@ void ArmTables(const ArmTrajectory& arm, const std::vector<int>* frame_index, Ta
     AppendNumber(text, s, kappa->digits);
     s_text.push_back(text + ',');
   }
+  // Rows wait on the stack until flushed, so the header made at the first frame comes first.
   PendingText kappa_rows(*kappa), centerline_rows(*centerline);
-  for (std::size_t k = 0; k < arm.frames.size(); ++k) {
-    const ArmFrame& frame = arm.frames[k];
+  arm.frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
+    if (!headed) {
+      controlled = !frame.u.empty();
+      header();
+    }
     std::string frame_key;
     if (frame_index) frame_key = std::to_string((*frame_index)[k]) + ',';
     AppendNumber(frame_key, frame.t_s, kappa->digits);
@@ -185,7 +193,8 @@ void ArmTables(const ArmTrajectory& arm, const std::vector<int>* frame_index, Ta
       }
       centerline_rows.Char('\n');
     }
-  }
+  });
+  if (!headed) header();
 }
 
 // tracking.json: each frame's centerline points and marks, pixels and metres.
@@ -216,8 +225,8 @@ void TrackingRows(const nlohmann::json& frame, Table* centerline, Table* marks) 
 }  // namespace
 
 std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::json& body, int significant_digits,
-                                  const ArmTrajectory* arm, const std::vector<int>* frame_index,
-                                  const CenterlineTrack* track) {
+                                  const ArmFrames* arm, const std::vector<int>* frame_index,
+                                  const FrameSequence<TrackedFrame>* track) {
   const fs::path folder = json_path.parent_path();
   const std::string stem = json_path.stem().string();
   // Committed together once all are made, so a failure leaves none new.
@@ -230,7 +239,8 @@ std::vector<fs::path> WriteTables(const fs::path& json_path, const nlohmann::jso
     Table* marks = table("_marks.csv");
     TrackingHeaders(centerline, marks);
     // A frame at a time: a long recording's frames never exist as one JSON tree.
-    for (const TrackedFrame& frame : track->frames) TrackingRows(TrackedFrameToJson(frame), centerline, marks);
+    track->ForEach(
+        [&](std::size_t, const TrackedFrame& frame) { TrackingRows(TrackedFrameToJson(frame), centerline, marks); });
   }
   if (body.contains("bend") && HasBendSeries(body["bend"])) BendTable(body["bend"], table("_bend.csv"));
   if (arm) ArmTables(*arm, frame_index, table("_kappa.csv"), table("_centerline.csv"));

@@ -22,14 +22,14 @@ namespace octoarm::io {
 
 // The tables of the output `body` (the JSON written to `json_path`, before
 // its common fields) and of `arm` (its `s` and `frames`, written without a
-// JSON tree; `frame_index`: the `frame` column, a reconstruction's) that
+// JSON tree, a frame at a time; `frame_index`: the `frame` column, a reconstruction's) that
 // there is data for, written atomically beside `json_path`; returns their
 // paths. Undefined values are empty cells; numbers as io::WriteJsonOutput
 // writes them with `significant_digits`.
 // `track`: tracking.json's frames, for its two tables.
 std::vector<std::filesystem::path> WriteTables(const std::filesystem::path& json_path, const nlohmann::json& body,
-                                               int significant_digits = 0, const ArmTrajectory* arm = nullptr,
+                                               int significant_digits = 0, const ArmFrames* arm = nullptr,
                                                const std::vector<int>* frame_index = nullptr,
-                                               const CenterlineTrack* track = nullptr);
+                                               const FrameSequence<TrackedFrame>* track = nullptr);
 
 }  // namespace octoarm::io

@@ -45,7 +45,8 @@ TEST(Tables, ArmAndBendTablesHaveOneRowPerNodeAndPerBendSample) {
                                  {"segment", {0, 1}},
                                  {"main_segment", 1},
                                  {"speed", {0.25, nullptr}}}}};
-  const auto written = WriteTables(dir.path() / "simulation.json", body, 0, &arm);
+  const ArmFrames frames = ArmFrames::Of(arm);
+  const auto written = WriteTables(dir.path() / "simulation.json", body, 0, &frames);
   ASSERT_EQ(written.size(), 3u);
   EXPECT_EQ(Read(dir.path() / "simulation_bend.csv"),
             "t,s,x,y,s_peak,kappa,segment,main,speed\n"
@@ -68,7 +69,8 @@ TEST(Tables, AReconstructionsTablesStartWithItsFrameIndex) {
   frame.kappa_per_m = {0.5, 0.0};
   arm.frames = {frame};
   const std::vector<int> index = {7};
-  WriteTables(dir.path() / "reconstruction.json", nlohmann::json::object(), 0, &arm, &index);
+  const ArmFrames frames = ArmFrames::Of(arm);
+  WriteTables(dir.path() / "reconstruction.json", nlohmann::json::object(), 0, &frames, &index);
   EXPECT_EQ(Read(dir.path() / "reconstruction_kappa.csv"), "frame,t,s,kappa\n7,0.25,0,0.5\n7,0.25,0.125,0\n");
   EXPECT_EQ(Read(dir.path() / "reconstruction_centerline.csv"),
             "frame,t,s,x,y,theta\n7,0.25,0,0,0,0\n7,0.25,0.125,0.125,0,0\n");
@@ -90,7 +92,8 @@ TEST(Tables, TrackingTablesHoldCenterlinePointsAndMarks) {
   lost.t_s = 0.15;
   lost.reason = "no arm";
   track.frames = {seen, lost};
-  WriteTables(dir.path() / "tracking.json", {{"fps", track.fps}}, 0, nullptr, nullptr, &track);
+  const FrameSequence<TrackedFrame> frames = FrameSequence<TrackedFrame>::Of(track.frames);
+  WriteTables(dir.path() / "tracking.json", {{"fps", track.fps}}, 0, nullptr, nullptr, &frames);
   EXPECT_EQ(Read(dir.path() / "tracking_centerline.csv"),
             "frame,t,ok,point,x_px,y_px,x,y\n4,0.125,1,0,10,20,0,0\n4,0.125,1,1,12.5,21,0.00125,5e-04\n");
   EXPECT_EQ(Read(dir.path() / "tracking_marks.csv"),

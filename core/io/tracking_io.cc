@@ -49,15 +49,15 @@ nlohmann::json TrackToJson(const CenterlineTrack& track) {
   return {{"fps", track.fps}, {"frames", std::move(frames)}};
 }
 
-void WriteTrackFramesJson(const CenterlineTrack& track, TextSink& out) {
+void WriteTrackFramesJson(const FrameSequence<TrackedFrame>& frames, TextSink& out) {
   out.text += '[';
-  for (std::size_t k = 0; k < track.frames.size(); ++k) {
+  frames.ForEach([&](std::size_t k, const TrackedFrame& tracked) {
     if (k) out.text += ',';
-    const nlohmann::json frame = TrackedFrameToJson(track.frames[k]);
+    const nlohmann::json frame = TrackedFrameToJson(tracked);
     CheckAllFinite(frame, IndexPath("frames", k));
     out.text += DumpJson(frame);
     out.Spill();
-  }
+  });
   out.text += ']';
 }
 

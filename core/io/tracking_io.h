@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/centerline.h"
+#include "core/frame_sequence.h"
 #include "core/io/output_writer.h"
 
 namespace octoarm::io {
@@ -19,7 +20,7 @@ nlohmann::json TrackToJson(const CenterlineTrack& track);
 nlohmann::json TrackedFrameToJson(const TrackedFrame& frame);
 // Appends the `frames` array to `out` a frame at a time (a long recording's
 // frames never exist as one JSON tree or text), as WriteJsonOutput writes it.
-void WriteTrackFramesJson(const CenterlineTrack& track, TextSink& out);
+void WriteTrackFramesJson(const FrameSequence<TrackedFrame>& frames, TextSink& out);
 
 // Reads a tracking.json back; throws InputError naming the file and JSON path.
 CenterlineTrack LoadTrack(const std::string& path);

@@ -36,15 +36,14 @@ void AppendArray(const std::vector<double>& values, int digits, std::size_t fram
 
 }  // namespace
 
-void WriteFramesJson(const ArmTrajectory& trajectory, int significant_digits, const std::vector<FrameMember>& extra,
-                     TextSink& sink) {
+void WriteFramesJson(const FrameSequence<ArmFrame>& frames, int significant_digits,
+                     const std::vector<FrameMember>& extra, TextSink& sink) {
   const int digits = significant_digits;
   std::string& out = sink.text;
   out += '[';
   using Append = std::function<void(std::string&)>;
   std::vector<std::pair<std::string_view, Append>> members;
-  for (std::size_t k = 0; k < trajectory.frames.size(); ++k) {
-    const ArmFrame& frame = trajectory.frames[k];
+  frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
     members.clear();
     auto array = [&](const char* key, const std::vector<double>& values) {
       members.emplace_back(key, [&values, digits, k, key](std::string& o) { AppendArray(values, digits, k, key, o); });
@@ -87,7 +86,7 @@ void WriteFramesJson(const ArmTrajectory& trajectory, int significant_digits, co
     }
     out += '}';
     sink.Spill();
-  }
+  });
   out += ']';
 }
 

@@ -23,15 +23,15 @@ struct FrameMember {
 };
 
 // Appends the `frames` array as JSON text to `out`, straight from the
-// trajectory and a frame at a time (a long recording's frames never exist as
+// frames as they are replayed, one at a time (a long recording's frames never exist as
 // a JSON tree, nor as one text): each frame's t, x, y,
 // theta, kappa; u, muscle_top, muscle_bottom when a control couple is
 // present; s_bar and target when a target is present; and `extra`; keys in
 // order and numbers as io::WriteJsonOutput writes them with
 // `significant_digits`. Throws std::runtime_error naming frames[k].field[i]
 // at a non-finite number.
-void WriteFramesJson(const ArmTrajectory& trajectory, int significant_digits, const std::vector<FrameMember>& extra,
-                     TextSink& out);
+void WriteFramesJson(const FrameSequence<ArmFrame>& frames, int significant_digits,
+                     const std::vector<FrameMember>& extra, TextSink& out);
 
 // `bend`: t, s, x, y, kappa, segment, speed, speed_filtered,
 // arclength_speed, material_speed, material_speed_filtered, and the main

@@ -55,8 +55,9 @@ TEST(TrajectoryIo, FramesAreWrittenWithTheirKeysInOrderAndReadBackExactly) {
   const ArmTrajectory arm = ControlledArmWithTarget();
   const std::vector<FrameMember> extra = {
       {"index", [](std::size_t k, int, std::string& out) { out += std::to_string(10 + k); }}};
-  WriteJsonOutput(file, "simulation", {{"s", arm.s_m}}, {}, 0,
-                  {{"frames", [&](TextSink& out) { WriteFramesJson(arm, 0, extra, out); }}});
+  WriteJsonOutput(
+      file, "simulation", {{"s", arm.s_m}}, {}, 0,
+      {{"frames", [&](TextSink& out) { WriteFramesJson(FrameSequence<ArmFrame>::Of(arm.frames), 0, extra, out); }}});
   std::ifstream in(file);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // Every member in key order, as a JSON tree (std::map) writes it.
@@ -91,14 +92,14 @@ TEST(TrajectoryIo, FramesWithFewerDigitsHoldThatManyAndANonFiniteNumberIsNamed) 
   octoarm::testing::TempDir dir;
   ArmTrajectory arm = ControlledArmWithTarget();
   TextSink text;
-  WriteFramesJson(arm, 4, {}, text);
+  WriteFramesJson(FrameSequence<ArmFrame>::Of(arm.frames), 4, {}, text);
   const nlohmann::json frames = nlohmann::json::parse(text.text);
   EXPECT_EQ(frames[0]["kappa"][1].get<double>(), 0.1429);
   EXPECT_NE(text.text.find("\"t\":0.0,"), std::string::npos);  // a float stays a float
   arm.frames[2].theta_rad[1] = std::nan("");
   TextSink failed;
   try {
-    WriteFramesJson(arm, 4, {}, failed);
+    WriteFramesJson(FrameSequence<ArmFrame>::Of(arm.frames), 4, {}, failed);
     FAIL() << "no error";
   } catch (const std::runtime_error& error) {
     EXPECT_STREQ(error.what(), "refusing to write a non-finite number at frames[2].theta[1]");
