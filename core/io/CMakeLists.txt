@@ -4,7 +4,6 @@
 # OpenSSL is private.
 octoarm_add_library(NAME io
   SRCS
-    frame_spool.cc
     interrupt.cc
     json_reader.cc
     overrides.cc
@@ -24,6 +23,5 @@ octoarm_add_test(NAME core/io/session_io_test SRCS session_io_test.cc LINK_LIBS 
 octoarm_add_test(NAME core/io/output_writer_test SRCS output_writer_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/tracking_io_test SRCS tracking_io_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/trajectory_io_test SRCS trajectory_io_test.cc LINK_LIBS octoarm::io)
-octoarm_add_test(NAME core/io/frame_spool_test SRCS frame_spool_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/tables_test SRCS tables_test.cc LINK_LIBS octoarm::io)
 octoarm_add_test(NAME core/io/number_text_test SRCS number_text_test.cc LINK_LIBS octoarm::io)

@@ -12,7 +12,7 @@
 #include "core/centerline.h"
 #include "core/frame_sequence.h"
 
-namespace octoarm::io {
+namespace octoarm {
 
 class TrackedFrameSpool {
  public:
@@ -34,4 +34,4 @@ class TrackedFrameSpool {
   std::size_t size_ = 0;
 };
 
-}  // namespace octoarm::io
+}  // namespace octoarm

@@ -1,4 +1,4 @@
-#include "core/io/frame_spool.h"
+#include "core/frame_spool.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -8,7 +8,7 @@
 
 #include "tests/testing/temp_dir.h"
 
-namespace octoarm::io {
+namespace octoarm {
 namespace {
 
 TrackedFrame Frame(int index) {
@@ -85,4 +85,4 @@ TEST(TrackedFrameSpool, LeavesNoFileInTheTemporaryDirectory) {
 }
 
 }  // namespace
-}  // namespace octoarm::io
+}  // namespace octoarm

@@ -1,4 +1,4 @@
-#include "core/io/frame_spool.h"
+#include "core/frame_spool.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace octoarm::io {
+namespace octoarm {
 
 struct TrackedFrameSpool::File {
   std::FILE* stream = nullptr;
@@ -132,4 +132,4 @@ FrameSequence<TrackedFrame> TrackedFrameSpool::Frames() const {
   });
 }
 
-}  // namespace octoarm::io
+}  // namespace octoarm
