@@ -64,7 +64,7 @@ StageKey ReconstructionKey(const SessionInputs& inputs, const fs::path& tracking
 
 }  // namespace
 
-CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, bool overlay, bool quiet) {
+void TrackSession(const SessionInputs& inputs, const fs::path& out, bool overlay, bool quiet) {
   tracking::TrackingOptions options;
   ProgressLine progress(!quiet);
   const auto start = std::chrono::steady_clock::now();
@@ -83,10 +83,10 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
   // like every output: an interrupted or failed run leaves no half video.
   if (overlay) fs::create_directories(out);
   const io::PendingFile overlay_file(out, "overlay.mp4");
-  tracking::TrackingResult result;
+  tracking::TrackedVideo result;
   try {
-    result = tracking::TrackArm(inputs.session, inputs.marks ? &*inputs.marks : nullptr, options,
-                                overlay ? overlay_file.path() : "");
+    result = tracking::TrackArmFrames(inputs.session, inputs.marks ? &*inputs.marks : nullptr, options,
+                                      overlay ? overlay_file.path() : "");
   } catch (...) {
     std::error_code ignored;
     fs::remove(overlay_file.path(), ignored);
@@ -98,7 +98,6 @@ CenterlineTrack TrackSession(const SessionInputs& inputs, const fs::path& out, b
   const StageKey key = TrackingKey(inputs);
   WriteStageOutput(out / "tracking.json", "tracking", WithStageOptions(TrackingBody(result), key), key.inputs);
   if (summary.ok_frames == 0) log::Warning("no frame of {} could be tracked", inputs.session.folder);
-  return result.track;
 }
 
 RodParameters SessionRod(const Session& session) {

@@ -32,8 +32,8 @@ struct SessionInputs {
 SessionInputs LoadSessionInputs(const std::string& folder);
 
 // Tracks the session, writes `out/tracking.json` (and `out/overlay.mp4`
-// unless `overlay` is false) and returns the track.
-CenterlineTrack TrackSession(const SessionInputs& inputs, const std::filesystem::path& out, bool overlay, bool quiet);
+// unless `overlay` is false).
+void TrackSession(const SessionInputs& inputs, const std::filesystem::path& out, bool overlay, bool quiet);
 
 // out/tracking.json, tracked first (with overlay) unless `reuse` keeps the
 // one there (kIfCurrent also wants its overlay.mp4).

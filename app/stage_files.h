@@ -27,7 +27,7 @@ nlohmann::json NumbersOrNull(const std::vector<std::optional<double>>& values);
 
 // The video side's (video_files.cc).
 // tracking.json: frames, summary, stage.
-StageBody TrackingBody(const tracking::TrackingResult& result);
+StageBody TrackingBody(const tracking::TrackedVideo& result);
 // reconstruction.json: s, frames (with index, bridged, fit_rms), bend, summary, stage.
 StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result);
 // comparison.json: quantity, both profiles, metrics.

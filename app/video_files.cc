@@ -36,12 +36,12 @@ nlohmann::json ProfileToJson(const compare::SpeedProfile& p) {
 
 }  // namespace
 
-StageBody TrackingBody(const tracking::TrackingResult& result) {
+StageBody TrackingBody(const tracking::TrackedVideo& result) {
   const tracking::TrackingSummary& summary = result.summary;
   StageBody stage_body;
-  stage_body.track = FrameSequence<TrackedFrame>::Of(result.track.frames);
+  stage_body.track = result.frames;
   nlohmann::json& body = stage_body.fields;
-  body["fps"] = result.track.fps;
+  body["fps"] = result.fps;
   nlohmann::json reasons = nlohmann::json::object();
   for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
   nlohmann::json base_sources = nlohmann::json::object();

@@ -17,6 +17,7 @@
 
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/frame_spool.h"
 #include "core/limits.h"
 #include "core/log/logging.h"
 #include "core/polyline.h"
@@ -92,11 +93,32 @@ OpenedVideo OpenVideo(const Session& session) {
   return video;
 }
 
-// What tracking `video` implies in memory, refused before the first frame
-// is read: the images of the video's size held at once (the background
+// What a pass keeps of each frame in memory: the frame itself goes to the
+// pass's spool, these few numbers decide the base passes and fill the bases.
+struct FrameFacts {
+  int index = 0;
+  bool ok = false;
+  bool arm_lost = false;  // not ok: no arm at the base.
+  std::optional<Eigen::Vector2d> tracked_base_px;
+  double tracked_base_radius_px = 0;
+  Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
+  std::string base_source;
+};
+
+// One pass over the video: its frames (pixels) on disk, their facts, and
+// the summary's counts.
+struct Pass {
+  std::shared_ptr<TrackedFrameSpool> frames = std::make_shared<TrackedFrameSpool>();
+  std::vector<FrameFacts> facts;
+  TrackingSummary summary;
+};
+
+// What tracking `video` implies, refused before the first frame is read:
+// in memory, the images of the video's size held at once (the background
 // sample, the frames queued and in flight, each with its grey, mask and
-// distance images) and the track of every frame (the centerline's points,
-// their widths and curvature, the marks).
+// distance images) and a few numbers per frame (FrameFacts); on disk, the
+// spools of two passes (each frame's centerline in pixels and metres, and
+// its marks) in the temporary directory.
 void CheckMemory(const Session& session, const OpenedVideo& video, const TrackingOptions& options) {
   const cv::Size size = video.info.size;
   const double pixels = static_cast<double>(size.width) * size.height;
@@ -109,10 +131,22 @@ void CheckMemory(const Session& session, const OpenedVideo& video, const Trackin
   }
   if (!video.info.last) return;
   const double frames = *video.info.last - video.info.first + 1.0;
-  const double track_bytes = frames * options.centerline.points * 16.0 * sizeof(double);
-  if (const auto excess = MemoryExcess(track_bytes, fmt::format("the tracks of {} frames", frames),
+  if (const auto excess = MemoryExcess(image_bytes + frames * 2 * (sizeof(FrameFacts) + 32),
+                                       fmt::format("the facts of {} frames", frames),
                                        "track a shorter range (session.json frames.first, frames.last)")) {
     throw InputError(session.video, *excess);
+  }
+  const double spool_bytes = 2 * frames * (options.centerline.points * 2 * sizeof(Eigen::Vector2d) + 256.0);
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::temp_directory_path(error);
+  const std::filesystem::space_info space = std::filesystem::space(folder, error);
+  if (!error && spool_bytes > static_cast<double>(space.available)) {
+    throw InputError(session.video,
+                     fmt::format("tracking {} frames spools about {:.0f} MiB in {}, which has {:.0f} MiB free: set "
+                                 "TMPDIR to a larger disk, or track a shorter range (session.json frames.first, "
+                                 "frames.last)",
+                                 frames, spool_bytes / (1 << 20), folder.string(),
+                                 static_cast<double>(space.available) / (1 << 20)));
   }
 }
 
@@ -153,16 +187,11 @@ std::vector<Mark> MarksOf(const MarkerTable* marks, int frame) {
 
 // The in-order end of the per-frame work: a frame waits for the tip
 // check's look-ahead, then is final (its tip possibly cut back) and goes to
-// the overlay and the track.
+// the overlay and the pass.
 class InOrderFrames {
  public:
-  InOrderFrames(const TipFilterOptions& options, OverlayWriter* overlay, TrackingResult& result,
-                std::vector<std::optional<Eigen::Vector2d>>& tracked_bases, std::vector<double>& tracked_radii)
-      : tip_filter_(options),
-        overlay_(overlay),
-        result_(result),
-        tracked_bases_(tracked_bases),
-        tracked_radii_(tracked_radii) {}
+  InOrderFrames(const TipFilterOptions& options, OverlayWriter* overlay, Pass& pass)
+      : tip_filter_(options), overlay_(overlay), pass_(pass) {}
 
   void Add(FrameOutput output) {
     std::optional<double> tracked_px;
@@ -175,8 +204,8 @@ class InOrderFrames {
   // After the last frame: decides the frames still waiting for look-ahead.
   void Finish() {
     Decide(true);
-    result_.summary.tips_cut = tip_filter_.trimmed();
-    result_.summary.mean_threshold = threshold_count_ ? threshold_sum_ / threshold_count_ : 0.0;
+    pass_.summary.tips_cut = tip_filter_.trimmed();
+    pass_.summary.mean_threshold = threshold_count_ ? threshold_sum_ / threshold_count_ : 0.0;
   }
 
  private:
@@ -193,36 +222,39 @@ class InOrderFrames {
   }
 
   void Emit(FrameOutput& output) {
-    if (overlay_) overlay_->Write(output.image, output.frame, output.outline);
+    const TrackedFrame& frame = output.frame;
+    if (overlay_) overlay_->Write(output.image, frame, output.outline);
     if (output.threshold) {
       threshold_sum_ += *output.threshold;
       ++threshold_count_;
     }
-    if (!output.frame.ok && output.frame.reason.rfind("frame failed to decode", 0) == 0) {
-      ++result_.summary.decode_errors;
+    TrackingSummary& summary = pass_.summary;
+    ++summary.frames;
+    if (frame.ok) {
+      ++summary.ok_frames;
+    } else {
+      ++summary.reasons[ReasonKey(frame.reason)];
+      if (frame.reason.rfind("frame failed to decode", 0) == 0) ++summary.decode_errors;
     }
-    result_.track.frames.push_back(std::move(output.frame));
-    tracked_bases_.push_back(output.tracked_base_px);
-    tracked_radii_.push_back(output.tracked_base_radius_px);
+    pass_.facts.push_back({frame.index, frame.ok, !frame.ok && frame.reason.rfind("arm not found", 0) == 0,
+                           output.tracked_base_px, output.tracked_base_radius_px, frame.base_px, frame.base_source});
+    pass_.frames->Add(frame);
   }
 
   TipFilter tip_filter_;
   std::deque<std::pair<FrameOutput, std::optional<double>>> pending_;  // with the tracked length of ok frames.
   OverlayWriter* overlay_;
-  TrackingResult& result_;
-  std::vector<std::optional<Eigen::Vector2d>>& tracked_bases_;
-  std::vector<double>& tracked_radii_;
+  Pass& pass_;
   double threshold_sum_ = 0;
   int threshold_count_ = 0;
 };
 
-// Every frame of the range through `tracker` into `result`: one thread
+// Every frame of the range through `tracker` into `pass`: one thread
 // decodes, `options.threads` track, this thread checks the tips in order
 // and writes the overlay.
 void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTable* marks,
                  const std::function<BaseSeed(int)>& seed_of, const TrackingOptions& options,
-                 const std::string& overlay_path, TrackingResult& result,
-                 std::vector<std::optional<Eigen::Vector2d>>& tracked_bases, std::vector<double>& tracked_radii) {
+                 const std::string& overlay_path, Pass& pass) {
   std::unique_ptr<OverlayWriter> overlay;
   if (!overlay_path.empty()) {
     overlay = std::make_unique<OverlayWriter>(overlay_path, video.fps, video.info.size, options.overlay_codec);
@@ -231,7 +263,7 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
   const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   const int total = video.info.last ? *video.info.last - video.info.first + 1 : 0;
   ScopedOpenCvThreads opencv_threads(1);
-  InOrderFrames in_order(options.tip_filter, overlay.get(), result, tracked_bases, tracked_radii);
+  InOrderFrames in_order(options.tip_filter, overlay.get(), pass);
   int done = 0;
   OrderedParallelMap(
       workers, options.queue_frames,
@@ -308,42 +340,17 @@ std::map<int, Eigen::Vector2d> BaseMarks(const MarkerTable* marks, const std::se
   return bases;
 }
 
-void ToLabMetres(const Camera& camera, CenterlineTrack& track) {
-  for (TrackedFrame& frame : track.frames) {
-    frame.centerline_m.clear();
-    for (const Eigen::Vector2d& p : frame.centerline_px) frame.centerline_m.push_back(camera.LabFromPixel(p));
-    for (FrameMark& mark : frame.marks) mark.position_m = camera.LabFromPixel(mark.position_px);
-  }
+void ToLabMetres(const Camera& camera, TrackedFrame& frame) {
+  frame.centerline_m.clear();
+  for (const Eigen::Vector2d& p : frame.centerline_px) frame.centerline_m.push_back(camera.LabFromPixel(p));
+  for (FrameMark& mark : frame.marks) mark.position_m = camera.LabFromPixel(mark.position_px);
 }
-
-// The frame counts and rates of the summary.
-void Summarize(const CenterlineTrack& track, std::chrono::steady_clock::time_point start, TrackingSummary& summary) {
-  for (const TrackedFrame& frame : track.frames) {
-    if (frame.ok) {
-      ++summary.ok_frames;
-    } else {
-      ++summary.reasons[ReasonKey(frame.reason)];
-    }
-  }
-  summary.frames = static_cast<int>(track.frames.size());
-  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
-}
-
-// One pass's track and the tracked base end of each of its frames.
-struct Pass {
-  TrackingResult result;
-  std::vector<std::optional<Eigen::Vector2d>> tracked_bases;
-  std::vector<double> tracked_radii;
-  int ok = 0;
-};
 
 // The tracked base ends of the ok frames.
 BaseTrack MeasuredBases(const Pass& pass) {
   BaseTrack track;
-  for (std::size_t k = 0; k < pass.result.track.frames.size(); ++k) {
-    const TrackedFrame& frame = pass.result.track.frames[k];
-    if (frame.ok && pass.tracked_bases[k]) track.Add(frame.index, *pass.tracked_bases[k]);
+  for (const FrameFacts& frame : pass.facts) {
+    if (frame.ok && frame.tracked_base_px) track.Add(frame.index, *frame.tracked_base_px);
   }
   return track;
 }
@@ -357,12 +364,11 @@ enum class BaseMotion { kNone, kFramesLost, kMoves };
 BaseMotion BaseMotionOf(const Pass& pass, const Eigen::Vector2d& base_px, double radii) {
   std::vector<double> offsets, radius;
   bool lost = false;
-  for (std::size_t k = 0; k < pass.result.track.frames.size(); ++k) {
-    const TrackedFrame& frame = pass.result.track.frames[k];
-    if (!frame.ok && frame.reason.rfind("arm not found", 0) == 0) lost = true;
-    if (!frame.ok || !pass.tracked_bases[k]) continue;
-    offsets.push_back((*pass.tracked_bases[k] - base_px).norm());
-    radius.push_back(pass.tracked_radii[k]);
+  for (const FrameFacts& frame : pass.facts) {
+    lost = lost || frame.arm_lost;
+    if (!frame.ok || !frame.tracked_base_px) continue;
+    offsets.push_back((*frame.tracked_base_px - base_px).norm());
+    radius.push_back(frame.tracked_base_radius_px);
   }
   double largest = 0;
   constexpr std::size_t kRun = 5;
@@ -385,18 +391,41 @@ std::string PassOverlayPath(const std::string& overlay_path, int pass) {
 }
 
 // Frames whose base was not measured (no mark, and not ok with a tracked
-// base end) get it from the measured frames: linear in time between them, held at the ends.
-void FillBases(CenterlineTrack& track) {
+// base end) get it from the measured frames: linear in time between them,
+// held at the ends. Relabels the facts; returns the measured bases.
+BaseTrack FillBases(std::vector<FrameFacts>& facts) {
   BaseTrack measured;
-  for (std::size_t k = 0; k < track.frames.size(); ++k) {
-    TrackedFrame& frame = track.frames[k];
+  for (FrameFacts& frame : facts) {
     if (frame.base_source == "tracked" && !frame.ok) frame.base_source = "filled";
     if (frame.base_source == "mark" || frame.base_source == "tracked") measured.Add(frame.index, frame.base_px);
   }
-  if (measured.empty()) return;
-  for (TrackedFrame& frame : track.frames) {
-    if (frame.base_source == "filled") frame.base_px = measured.At(frame.index);
-  }
+  return measured;
+}
+
+// The chosen pass's frames as they are written: from its spool, each with
+// its filled base (when the base moves: FillBases relabelled the facts) and in lab metres.
+FrameSequence<TrackedFrame> FinalFrames(Pass pass, bool moving, BaseTrack measured, const Camera& camera) {
+  struct Final {
+    std::shared_ptr<TrackedFrameSpool> spool;
+    std::vector<FrameFacts> facts;
+    BaseTrack measured;
+    bool moving;
+    Camera camera;
+  };
+  auto final = std::make_shared<Final>(
+      Final{std::move(pass.frames), std::move(pass.facts), std::move(measured), moving, camera});
+  const std::size_t size = final->spool->size();
+  return FrameSequence<TrackedFrame>(size, [final](const FrameSequence<TrackedFrame>::Visit& visit) {
+    final->spool->Frames().ForEach([&](std::size_t k, const TrackedFrame& spooled) {
+      TrackedFrame frame = spooled;
+      if (final->moving) {
+        frame.base_source = final->facts[k].base_source;
+        if (frame.base_source == "filled" && !final->measured.empty()) frame.base_px = final->measured.At(frame.index);
+      }
+      ToLabMetres(final->camera, frame);
+      visit(k, frame);
+    });
+  });
 }
 
 }  // namespace
@@ -480,8 +509,8 @@ std::string TrackingSummary::BriefReport() const {
   return text;
 }
 
-TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
-                        const std::string& overlay_path) {
+TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
+                            const std::string& overlay_path) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
   OpenedVideo video = OpenVideo(session);
@@ -497,12 +526,10 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   auto run_pass = [&](const std::function<BaseSeed(int)>& seed_of, const std::string& overlay) {
     if (passes++ > 0) video = OpenVideo(session);
     Pass pass;
-    pass.result.summary.video_kind = video.info.kind;
-    pass.result.summary.background = background_description;
-    pass.result.track.fps = video.fps;
-    TrackFrames(video, tracker, marks, seed_of, options, overlay, pass.result, pass.tracked_bases, pass.tracked_radii);
-    if (pass.result.track.frames.empty()) throw InputError(session.video, "no frame in the range could be read");
-    for (const TrackedFrame& frame : pass.result.track.frames) pass.ok += frame.ok;
+    pass.summary.video_kind = video.info.kind;
+    pass.summary.background = background_description;
+    TrackFrames(video, tracker, marks, seed_of, options, overlay, pass);
+    if (pass.facts.empty()) throw InputError(session.video, "no frame in the range could be read");
     return pass;
   };
 
@@ -534,9 +561,10 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
       if (measured.empty()) break;
       const std::string overlay = PassOverlayPath(overlay_path, pass);
       Pass next = run_pass([&](int index) { return BaseSeed{measured.At(index), true, ""}; }, overlay);
-      const bool better = (pass == 2 && motion == BaseMotion::kMoves) || next.ok > chosen.ok;
+      const bool better =
+          (pass == 2 && motion == BaseMotion::kMoves) || next.summary.ok_frames > chosen.summary.ok_frames;
       moving = moving || better;
-      const bool grew = next.ok > chosen.ok;
+      const bool grew = next.summary.ok_frames > chosen.summary.ok_frames;
       if (!overlay.empty()) {
         std::error_code ignored;
         if (better) {
@@ -549,15 +577,32 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
       if (!grew) break;
     }
   }
-  TrackingResult result = std::move(chosen.result);
-  result.summary.passes = passes;
-  result.summary.base_moves = moving;
-  if (moving) FillBases(result.track);
-  for (const TrackedFrame& frame : result.track.frames) ++result.summary.base_sources[frame.base_source];
-  ChooseBaseDirection(session, result.summary);
-  ToLabMetres(Camera(session.meters_per_pixel, session.base_px, result.summary.base_direction_px), result.track);
-  Summarize(result.track, start, result.summary);
-  log::Info("{}", result.summary.BriefReport());
+  TrackedVideo result;
+  result.fps = video.fps;
+  result.summary = std::move(chosen.summary);
+  TrackingSummary& summary = result.summary;
+  summary.passes = passes;
+  summary.base_moves = moving;
+  BaseTrack measured;
+  if (moving) measured = FillBases(chosen.facts);
+  for (const FrameFacts& frame : chosen.facts) ++summary.base_sources[frame.base_source];
+  ChooseBaseDirection(session, summary);
+  result.frames = FinalFrames(std::move(chosen), moving, std::move(measured),
+                              Camera(session.meters_per_pixel, session.base_px, summary.base_direction_px));
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
+  log::Info("{}", summary.BriefReport());
+  return result;
+}
+
+TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
+                        const std::string& overlay_path) {
+  TrackedVideo video = TrackArmFrames(session, marks, options, overlay_path);
+  TrackingResult result;
+  result.summary = std::move(video.summary);
+  result.track.fps = video.fps;
+  result.track.frames.reserve(video.frames.size());
+  video.frames.ForEach([&](std::size_t, const TrackedFrame& frame) { result.track.frames.push_back(frame); });
   return result;
 }
 

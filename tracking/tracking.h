@@ -18,6 +18,7 @@
 
 #include "core/centerline.h"
 #include "core/check.h"
+#include "core/frame_sequence.h"
 #include "core/session.h"
 
 namespace octoarm::tracking {
@@ -144,12 +145,24 @@ struct TrackingResult {
   TrackingSummary summary;
 };
 
+// The tracked frames as they are written out, one at a time (with lab
+// metres and filled bases), replayed from a temporary file: memory stays
+// flat in the number of frames. The sequence owns its storage.
+struct TrackedVideo {
+  double fps = 0.0;
+  FrameSequence<TrackedFrame> frames;
+  TrackingSummary summary;
+};
+
 // Tracks the arm through `session.video` over `session.frames`. `marks`
 // (nullable) are the session's marks (io::LoadMarkers). `overlay_path`
 // non-empty: also writes the overlay video there. Throws InputError for bad
 // input (unreadable video or background, base outside the image, no fps for
 // an image sequence, bad options); a frame that cannot be tracked or
 // decoded is a frame with ok = false and a reason, not an exception.
+TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
+                            const std::string& overlay_path);
+// The same, with the frames in memory.
 TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
                         const std::string& overlay_path);
 
