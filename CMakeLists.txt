@@ -23,6 +23,10 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 if(OCTOARM_SANITIZE)
+  # -O1, the level the sanitizers are meant to run at, and line tables
+  # only (-g1), which is all their reports print: half the compile time of
+  # -O2 -g on the Eigen, Ceres and nlohmann-json translation units.
+  add_compile_options(-O1 -g1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   # Eigen stops trusting glibc's 16-byte malloc alignment under ASan and then
