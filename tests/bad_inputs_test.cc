@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/testing/temp_dir.h"
+
 namespace octoarm {
 namespace {
 
@@ -68,9 +70,8 @@ TEST_P(BadInput, ExitsWithItsStatusAndItsOneLine) {
   // (below, the limit is half the memory).
   const double memory_gib = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * sysconf(_SC_PAGE_SIZE) / (1 << 30);
   if (memory_gib < spec.value("min_memory_gib", 0.0)) GTEST_SKIP() << "needs " << spec["min_memory_gib"] << " GiB";
-  const fs::path work =
-      fs::temp_directory_path() / ("octoarm_bad_input_" + GetParam() + "_" + std::to_string(getpid()));
-  fs::remove_all(work);
+  const octoarm::testing::TempDir scratch;  // removed however the test ends
+  const fs::path work = scratch.path() / GetParam();
   fs::copy(source, work, fs::copy_options::recursive);
   fs::remove(work / "case.json");
   const nlohmann::json copy = spec.value("copy", nlohmann::json::object());
@@ -92,7 +93,6 @@ TEST_P(BadInput, ExitsWithItsStatusAndItsOneLine) {
   // One line, or nothing for an input that is accepted.
   const std::string expected = spec.at("stderr").get<std::string>();
   EXPECT_EQ(err, expected.empty() ? "" : expected + "\n") << spec.value("what", std::string());
-  fs::remove_all(work);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(CaseNames()),

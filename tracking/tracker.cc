@@ -170,6 +170,7 @@ cv::Mat Background(const Session& session, OpenedVideo& video, const SegmenterOp
     images.push_back(std::move(frame.image));
   }
   if (images.empty()) throw InputError(session.video, "no frame could be decoded to estimate the background");
+  log::Debug("{} background samples decoded", images.size());
   cv::Mat background = EstimateBackground(images, session.base_px, options);
   description = background.empty() ? kPerFrameColourModel : fmt::format("estimated from {} frames", images.size());
   return background;
@@ -517,6 +518,8 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
   CheckMemory(session, video, options);
   std::string background_description;
   const cv::Mat background = Background(session, video, options.segmenter, background_description);
+  log::Debug("background {} after {:.3f} s", background_description,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const Segmenter segmenter(background, session.base_px, options.segmenter);
   const std::set<int> base_markers = BaseMarkers(session);
   const FrameTracker tracker(segmenter, options.segmenter, session.base_px, options.centerline, base_markers);
