@@ -46,8 +46,12 @@ compare::TablePage RunEquilibriumSweep(const std::string& scenario_path, const s
                                        const SweepAxis& axis, bool sharp, int confirm, double confirm_duration_s,
                                        const std::string& out_dir) {
   for (const nlohmann::json& value : axis.values) {
-    if (!value.is_number())
-      throw InputError("--sweep " + axis.field, "not a number: '" + value.get<std::string>() + "'");
+    if (!value.is_number()) {
+      // The one-number plots and sweep.csv column of an equilibrium sweep hold no vector or text.
+      throw InputError("--sweep " + axis.field, "equilibrium sweeps a numeric field; not a number: '" +
+                                                    (value.is_string() ? value.get<std::string>() : value.dump()) +
+                                                    "'");
+    }
   }
   std::vector<double> values;
   for (std::size_t i = 0; i < axis.values.size(); ++i) values.push_back(axis.Number(i));

@@ -462,7 +462,7 @@ TEST(CliEquilibrium, SweepsProposition1) {
   }
   const auto bad = RunShell(kOctoarm + " equilibrium data/scenarios/bend_formation.json --sweep control.mu_tilde=5,x");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_EQ(bad.output, "error: --sweep control.mu_tilde: not a number: 'x'\n");
+  EXPECT_EQ(bad.output, "error: --sweep control.mu_tilde: equilibrium sweeps a numeric field; not a number: 'x'\n");
 }
 
 // The flutter boundary of bend formation along mu_tilde for both damping
