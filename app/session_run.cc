@@ -42,6 +42,9 @@ SessionInputs LoadSessionInputs(const std::string& folder) {
   if (s.markers) {
     inputs.marks = io::LoadMarkers(*s.markers);
     inputs.records.push_back(io::DescribeInput(*s.markers));
+    if (const std::string warning = io::MarkersWithoutArclength(s, *inputs.marks); !warning.empty()) {
+      log::Warning("{}", warning);
+    }
   }
   if (s.background) inputs.records.push_back(io::DescribeInput(*s.background));
   return inputs;

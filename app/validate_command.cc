@@ -36,6 +36,9 @@ int ValidateMain(int argc, char** argv) {
       if (session.markers) {
         const MarkerTable markers = io::LoadMarkers(*session.markers);
         log::Info("{}: {} marks of {} markers", *session.markers, markers.marks.size(), markers.marker_count);
+        if (const std::string warning = io::MarkersWithoutArclength(session, markers); !warning.empty()) {
+          log::Warning("{}", warning);
+        }
       }
       if (session.simulation && std::filesystem::is_regular_file(*session.simulation)) {
         LoadScenarioFile(*session.simulation);

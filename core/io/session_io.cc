@@ -240,6 +240,15 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
 
 }  // namespace
 
+std::string MarkersWithoutArclength(const Session& session, const MarkerTable& marks) {
+  const int with_arclength = static_cast<int>(session.marker_arclengths_m.size());
+  if (with_arclength == 0 || marks.marker_count <= with_arclength) return "";
+  const std::string file = session.folder.empty() ? "session.json" : session.folder + "/session.json";
+  return session.markers.value_or("markers") + ": marker ids " + std::to_string(with_arclength) + " to " +
+         std::to_string(marks.marker_count - 1) + " have no entry in " + file + " marker_arclengths (" +
+         std::to_string(with_arclength) + " given): the reconstruction leaves their marks out";
+}
+
 MarkerTable LoadMarkers(const std::string& path) {
   const std::vector<std::string> lines = ReadLines(path);
   const std::vector<std::string> first = SplitCsv(lines[0]);

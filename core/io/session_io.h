@@ -23,6 +23,11 @@ Session LoadSession(const std::string& folder);
 // Reads a marker file in either layout. Throws InputError naming the file and line.
 MarkerTable LoadMarkers(const std::string& path);
 
+// The warning for marker ids of `marks` beyond the session's
+// marker_arclengths (when it lists any): their marks guide the tracking but
+// stay out of the reconstruction. Empty when every id has its arc length.
+std::string MarkersWithoutArclength(const Session& session, const MarkerTable& marks);
+
 // The resolved session, in the file layout; unset fields are null.
 nlohmann::json SessionToJson(const Session& session);
 
