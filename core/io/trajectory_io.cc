@@ -119,7 +119,9 @@ nlohmann::json BendToJson(const BendTrack& bend) {
 }
 
 BendTrack LoadBend(const std::string& path) {
-  const nlohmann::json document = ReadJsonFile(path, path);
+  // The frames are parsed past, never held: a long recording's file is mostly frames.
+  const nlohmann::json document =
+      ReadJsonFileStreaming(path, path, "frames", [](const nlohmann::json&, std::size_t) {});
   const JsonSource source{path, {}};
   const JsonValue root(document, source, "");
   if (!document.is_object() || !document.contains("bend")) root.Fail("has no bend track (field bend)");
@@ -179,11 +181,9 @@ BendTrack LoadBend(const std::string& path) {
   return track;
 }
 
-ArmTrajectory LoadTrajectory(const std::string& path) {
-  const nlohmann::json document = ReadJsonFile(path, path);
+std::vector<double> ReadTrajectoryFrames(const std::string& path,
+                                         const std::function<void(ArmFrame&&, std::size_t)>& visit) {
   const JsonSource source{path, {}};
-  const JsonValue root(document, source, "");
-  if (!document.is_object()) root.Fail("expected an object");
   auto numbers = [](const JsonValue& value) {
     std::vector<double> out;
     for (const JsonValue& item : value.Array()) out.push_back(item.Number());
@@ -195,29 +195,51 @@ ArmTrajectory LoadTrajectory(const std::string& path) {
       JsonValue(nlohmann::json(), source, ChildPath(object.path(), key)).Fail("required field is missing");
     return JsonValue(*it, source, ChildPath(object.path(), key));
   };
-  ArmTrajectory trajectory;
-  trajectory.s_m = numbers(field(root, "s"));
-  for (const JsonValue& frame_value : field(root, "frames").Array()) {
-    ArmFrame frame;
-    frame.t_s = field(frame_value, "t").Number();
-    frame.x_m = numbers(field(frame_value, "x"));
-    frame.y_m = numbers(field(frame_value, "y"));
-    frame.theta_rad = numbers(field(frame_value, "theta"));
-    frame.kappa_per_m = numbers(field(frame_value, "kappa"));
-    for (const auto* array : {&frame.x_m, &frame.y_m, &frame.theta_rad, &frame.kappa_per_m}) {
-      if (array->size() != trajectory.s_m.size()) {
-        frame_value.Fail("arrays must have one value per arc length of s (" + std::to_string(trajectory.s_m.size()) +
-                         ")");
-      }
-    }
-    if (frame_value.raw().contains("u")) frame.u = numbers(field(frame_value, "u"));
-    if (frame_value.raw().contains("s_bar")) {
-      frame.has_target = true;
-      frame.s_bar_m = field(frame_value, "s_bar").Number();
-      frame.target_m = field(frame_value, "target").Vector2();
-    }
-    trajectory.frames.push_back(std::move(frame));
+  // `s` follows `frames` in the file (keys in order): the frames' arrays are
+  // checked against each other as they come, and against `s` at the end.
+  std::size_t nodes = 0;
+  std::size_t frames = 0;
+  const nlohmann::json document =
+      ReadJsonFileStreaming(path, path, "frames", [&](const nlohmann::json& value, std::size_t k) {
+        const JsonValue frame_value(value, source, IndexPath("frames", k));
+        ArmFrame frame;
+        frame.t_s = field(frame_value, "t").Number();
+        frame.x_m = numbers(field(frame_value, "x"));
+        frame.y_m = numbers(field(frame_value, "y"));
+        frame.theta_rad = numbers(field(frame_value, "theta"));
+        frame.kappa_per_m = numbers(field(frame_value, "kappa"));
+        if (k == 0) nodes = frame.x_m.size();
+        for (const auto* array : {&frame.x_m, &frame.y_m, &frame.theta_rad, &frame.kappa_per_m}) {
+          if (array->size() != nodes) {
+            frame_value.Fail("arrays must have one value per arc length of s (" + std::to_string(nodes) +
+                             " in frames[0])");
+          }
+        }
+        if (frame_value.raw().contains("u")) frame.u = numbers(field(frame_value, "u"));
+        if (frame_value.raw().contains("s_bar")) {
+          frame.has_target = true;
+          frame.s_bar_m = field(frame_value, "s_bar").Number();
+          frame.target_m = field(frame_value, "target").Vector2();
+        }
+        visit(std::move(frame), k);
+        ++frames;
+      });
+  const JsonValue root(document, source, "");
+  if (!document.is_object()) root.Fail("expected an object");
+  field(root, "frames").Array();
+  std::vector<double> s_m = numbers(field(root, "s"));
+  if (frames > 0 && s_m.size() != nodes) {
+    JsonValue(document.at("frames"), source, "frames")
+        .Fail("arrays must have one value per arc length of s (" + std::to_string(s_m.size()) + "), got " +
+              std::to_string(nodes));
   }
+  return s_m;
+}
+
+ArmTrajectory LoadTrajectory(const std::string& path) {
+  ArmTrajectory trajectory;
+  trajectory.s_m =
+      ReadTrajectoryFrames(path, [&](ArmFrame&& frame, std::size_t) { trajectory.frames.push_back(std::move(frame)); });
   return trajectory;
 }
 

@@ -45,5 +45,9 @@ BendTrack LoadBend(const std::string& path);
 // Reads `s` and `frames` back from a simulation.json or reconstruction.json.
 // Throws InputError naming the file and JSON path.
 ArmTrajectory LoadTrajectory(const std::string& path);
+// The same, handing each frame and its position to `visit` as soon as it is
+// parsed (a long recording's frames are never held whole); returns `s`.
+std::vector<double> ReadTrajectoryFrames(const std::string& path,
+                                         const std::function<void(ArmFrame&&, std::size_t)>& visit);
 
 }  // namespace octoarm::io

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/error.h"
 #include "core/io/output_writer.h"
 #include "tests/testing/temp_dir.h"
 
@@ -85,6 +86,31 @@ TEST(TrajectoryIo, FramesAreWrittenWithTheirKeysInOrderAndReadBackExactly) {
     EXPECT_EQ(back.frames[k].kappa_per_m, arm.frames[k].kappa_per_m);
     EXPECT_EQ(back.frames[k].u, arm.frames[k].u);
     EXPECT_EQ(back.frames[k].s_bar_m, arm.frames[k].s_bar_m);
+  }
+}
+
+TEST(TrajectoryIo, FramesWhoseArraysDoNotMatchSAreNamed) {
+  octoarm::testing::TempDir dir;
+  const std::string frame = R"("t":0,"x":[0,1],"y":[0,0],"theta":[0,0],"kappa":[0,0])";
+  const std::string other = R"("t":1,"x":[0,1,2],"y":[0,0,0],"theta":[0,0,0],"kappa":[0,0,0])";
+  const std::string mixed = dir.Write("mixed.json", "{\"frames\":[{" + frame + "},{" + other + "}],\"s\":[0,1]}");
+  try {
+    LoadTrajectory(mixed);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(
+        std::string(error.what()).find("frames[1]: arrays must have one value per arc length of s (2 in frames[0])"),
+        std::string::npos)
+        << error.what();
+  }
+  const std::string short_s = dir.Write("short_s.json", "{\"frames\":[{" + frame + "}],\"s\":[0,0.5,1]}");
+  try {
+    LoadTrajectory(short_s);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("frames: arrays must have one value per arc length of s (3), got 2"),
+              std::string::npos)
+        << error.what();
   }
 }
 
