@@ -17,6 +17,7 @@
 #include "app/stage_files.h"
 #include "compare/report.h"
 #include "core/error.h"
+#include "core/io/frame_spool.h"
 #include "core/io/interrupt.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
@@ -126,11 +127,15 @@ namespace {
 // recorded under `key` (ReconstructionKey of that tracking file).
 void ReconstructFromTracking(const SessionInputs& inputs, const fs::path& out, const fs::path& tracking_file,
                              const reconstruction::ReconstructionOptions& options, const StageKey& key) {
-  const CenterlineTrack track = io::LoadTrack(tracking_file.string());
+  // The tracked frames are read once and kept in a temporary file: the
+  // reconstruction passes over them a few times, and an hour's recording
+  // does not fit in memory as a track.
+  io::TrackedFrameSpool track;
+  io::ReadTrackFrames(tracking_file.string(), [&track](TrackedFrame&& frame) { track.Add(frame); });
   const Session& session = inputs.session;
   // The base tangent is measured in every frame: a real arm's base turns.
   const reconstruction::ReconstructionResult result = reconstruction::Reconstruct(
-      track, SessionRod(session), session.marker_arclengths_m, /*base_angle_rad=*/std::nullopt, options);
+      track.Frames(), SessionRod(session), session.marker_arclengths_m, /*base_angle_rad=*/std::nullopt, options);
   const reconstruction::ReconstructionSummary& summary = result.summary;
   if (result.arm.frames.empty()) {
     throw std::runtime_error(inputs.session.folder + ": nothing could be reconstructed (" + summary.message + ")");

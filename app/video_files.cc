@@ -74,7 +74,7 @@ StageBody TrackingBody(const tracking::TrackingResult& result) {
 StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result) {
   const reconstruction::ReconstructionSummary& summary = result.summary;
   StageBody stage_body;
-  stage_body.arm = ArmFrames::Of(result.arm);
+  stage_body.arm = result.arm;
   stage_body.frame_index = &result.frame_index;
   stage_body.frame_members = {
       {"index", [&result](std::size_t k, int, std::string& out) { out += std::to_string(result.frame_index[k]); }},

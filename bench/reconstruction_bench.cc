@@ -37,7 +37,9 @@ void Run(benchmark::State& state, bool choose_weights) {
   double pilot_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     const ReconstructionResult result = Reconstruct(synth.track, rod, arclengths, bend.base_angle_rad, options);
-    benchmark::DoNotOptimize(result.arm.frames.data());
+    // The output frames as a writer reads them (once).
+    result.arm.frames.ForEach(
+        [](std::size_t, const octoarm::ArmFrame& frame) { benchmark::DoNotOptimize(frame.x_m.data()); });
     frames += result.arm.frames.size();
     pilot_s += result.summary.pilot_seconds;
     wall_s += result.summary.wall_seconds;

@@ -2,6 +2,13 @@
 
 namespace octoarm {
 
+ArmTrajectory ArmFrames::Trajectory() const {
+  ArmTrajectory trajectory{s_m, {}};
+  trajectory.frames.reserve(frames.size());
+  frames.ForEach([&](std::size_t, const ArmFrame& frame) { trajectory.frames.push_back(frame); });
+  return trajectory;
+}
+
 MuscleSplit SplitLongitudinalMuscles(const std::vector<double>& u) {
   MuscleSplit split;
   split.top.reserve(u.size());

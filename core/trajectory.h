@@ -39,6 +39,8 @@ struct ArmFrames {
   static ArmFrames Of(const ArmTrajectory& trajectory) {
     return {trajectory.s_m, FrameSequence<ArmFrame>::Of(trajectory.frames)};
   }
+  // Every frame in memory at once (tests, short runs).
+  ArmTrajectory Trajectory() const;
 };
 
 // Remark 1: the couple u splits into the top and bottom longitudinal muscles,

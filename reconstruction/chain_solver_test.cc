@@ -185,12 +185,13 @@ TEST(ChainSolver, TheStageChoosesTheSameWeightsAndArmAsWithCeres) {
   for (std::size_t id = 0; id < ceres.summary.marker_arclengths_m.size(); ++id) {
     EXPECT_NEAR(*chain.summary.marker_arclengths_m[id], *ceres.summary.marker_arclengths_m[id], 1e-5) << id;
   }
-  ASSERT_EQ(chain.arm.frames.size(), ceres.arm.frames.size());
+  const ArmTrajectory chain_arm = chain.arm.Trajectory(), ceres_arm = ceres.arm.Trajectory();
+  ASSERT_EQ(chain_arm.frames.size(), ceres_arm.frames.size());
   double worst_m = 0.0;
-  for (std::size_t f = 0; f < ceres.arm.frames.size(); ++f) {
-    for (std::size_t k = 0; k < ceres.arm.s_m.size(); ++k) {
-      worst_m = std::max(worst_m, std::hypot(chain.arm.frames[f].x_m[k] - ceres.arm.frames[f].x_m[k],
-                                             chain.arm.frames[f].y_m[k] - ceres.arm.frames[f].y_m[k]));
+  for (std::size_t f = 0; f < ceres_arm.frames.size(); ++f) {
+    for (std::size_t k = 0; k < ceres_arm.s_m.size(); ++k) {
+      worst_m = std::max(worst_m, std::hypot(chain_arm.frames[f].x_m[k] - ceres_arm.frames[f].x_m[k],
+                                             chain_arm.frames[f].y_m[k] - ceres_arm.frames[f].y_m[k]));
     }
   }
   EXPECT_LT(worst_m, 2.5e-5);  // 0.05 sigma_c

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "core/error.h"
@@ -18,76 +19,79 @@
 namespace octoarm::reconstruction {
 namespace {
 
-// What the steps share: the track relative to each frame's base, the
-// options, the rod and each usable frame's centerline data.
+bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
+
+// `frame` with its points and marks relative to `base`, in `relative`
+// (whose storage is reused from frame to frame).
+void MoveToBase(const TrackedFrame& frame, const Eigen::Vector2d& base, TrackedFrame& relative) {
+  relative = frame;
+  for (Eigen::Vector2d& p : relative.centerline_m) p -= base;
+  for (FrameMark& mark : relative.marks) mark.position_m -= base;
+}
+
+// What the steps share: the frames (the fit reads them again), the
+// options, the rod, a few numbers per frame, and the pilot frames the
+// weights are chosen on, in memory.
 struct Problem {
-  CenterlineTrack track;                // each frame's points and marks relative to base_m.
-  std::vector<Eigen::Vector2d> base_m;  // per input frame: the tracked centerline's first point (lab).
+  const FrameSequence<TrackedFrame>& frames;
   const ReconstructionOptions& options;
   RodGrid grid;
   std::optional<double> base_angle_rad;  // unset: fitted per frame.
+  std::vector<int> index;                // per input frame: TrackedFrame::index.
+  std::vector<double> t_s;               // per input frame.
+  std::vector<Eigen::Vector2d> base_m;   // per input frame: the tracked centerline's first point, smoothed (lab).
   std::vector<int> usable;               // frames ok with a tracked centerline.
-  std::vector<FrameData> data;           // per input frame, without marks.
+  int marker_count = 0;                  // 1 + the largest marker id of any frame (0: no marks).
+  // The frames of WeightPilot and Pilot, ascending, and the same frames
+  // relative to their base.
+  std::vector<int> pilot_frames;
+  CenterlineTrack pilot;
+  double meters_per_pixel = 0.0;  // PixelScale of the frames relative to their base.
 
+  // Positions in `pilot` of pilot frames.
+  std::vector<int> PilotSlots(const std::vector<int>& frames) const {
+    std::vector<int> slots;
+    for (int f : frames) {
+      slots.push_back(
+          static_cast<int>(std::lower_bound(pilot_frames.begin(), pilot_frames.end(), f) - pilot_frames.begin()));
+    }
+    return slots;
+  }
   // The tracked centerline's own angles, with the given base angle.
-  FrameState InitialState(int f) const {
-    FrameState state = StateFromPolyline(grid, track.frames[f].centerline_m);
+  FrameState InitialState(const TrackedFrame& relative) const {
+    FrameState state = StateFromPolyline(grid, relative.centerline_m);
     if (base_angle_rad) state.base_angle_rad = *base_angle_rad;
     return state;
   }
   std::vector<FrameState> InitialStates(const std::vector<int>& frames) const {
     std::vector<FrameState> states;
-    for (int f : frames) states.push_back(InitialState(f));
+    for (int slot : PilotSlots(frames)) states.push_back(InitialState(pilot.frames[slot]));
     return states;
   }
+  // Pilot frames' centerline data, without marks.
   std::vector<FrameData> DataOf(const std::vector<int>& frames) const {
     std::vector<FrameData> subset;
-    for (int f : frames) subset.push_back(data[f]);
+    for (int slot : PilotSlots(frames)) {
+      subset.push_back(CenterlineData(pilot.frames[slot], options.max_centerline_points));
+    }
     return subset;
   }
 };
 
-bool Usable(const TrackedFrame& frame) { return frame.ok && frame.centerline_m.size() >= 3; }
-
 // The tracker measures the base in every frame (the centerline starts
-// there), so a base that moves is followed. The measured points are
-// smoothed over the frames first, by GCV on the two coordinate series (a
-// tracked base is one point's worth of noise, and a base that stays put is
-// best held nearly constant; unusable frames are interpolated). Each
-// frame's data are then moved to its base: the rod is fitted there and
-// placed back in the lab frame on output.
-std::vector<Eigen::Vector2d> MoveToBase(CenterlineTrack& track) {
-  const std::size_t frames = track.frames.size();
-  std::vector<std::vector<double>> series(2, std::vector<double>(frames, 0.0));
-  std::vector<double> w(frames, 0.0);
-  for (std::size_t f = 0; f < frames; ++f) {
-    if (!Usable(track.frames[f])) continue;
-    w[f] = 1.0;
-    for (int axis = 0; axis < 2; ++axis) series[axis][f] = track.frames[f].centerline_m.front()[axis];
-  }
+// there), so a base that moves is followed. The measured points (series:
+// x and y per frame, weight w 1 where the frame is usable) are smoothed over
+// the frames first, by GCV on the two coordinate series (a tracked base is
+// one point's worth of noise, and a base that stays put is best held nearly
+// constant; unusable frames are interpolated). Each frame's data are then
+// moved to its base: the rod is fitted there and placed back in the lab
+// frame on output.
+std::vector<Eigen::Vector2d> SmoothBase(std::vector<std::vector<double>> series, const std::vector<double>& w) {
   const double lambda = ChooseSmoothingByGcv(series, w);
   for (auto& coordinate : series) coordinate = WhittakerSmooth(coordinate, w, lambda);
-  std::vector<Eigen::Vector2d> base(frames, Eigen::Vector2d::Zero());
-  for (std::size_t f = 0; f < frames; ++f) {
-    base[f] = Eigen::Vector2d(series[0][f], series[1][f]);
-    TrackedFrame& frame = track.frames[f];
-    for (Eigen::Vector2d& p : frame.centerline_m) p -= base[f];
-    for (FrameMark& mark : frame.marks) mark.position_m -= base[f];
-  }
+  std::vector<Eigen::Vector2d> base(w.size(), Eigen::Vector2d::Zero());
+  for (std::size_t f = 0; f < w.size(); ++f) base[f] = Eigen::Vector2d(series[0][f], series[1][f]);
   return base;
-}
-
-Problem MakeProblem(const CenterlineTrack& track, const RodParameters& rod, std::optional<double> base_angle_rad,
-                    const ReconstructionOptions& options) {
-  Problem problem{track, {}, options, RodGrid::Make(rod, options.elements), base_angle_rad, {}, {}};
-  problem.base_m = MoveToBase(problem.track);
-  problem.data.resize(track.frames.size());
-  for (std::size_t f = 0; f < track.frames.size(); ++f) {
-    if (!Usable(track.frames[f])) continue;
-    problem.usable.push_back(static_cast<int>(f));
-    problem.data[f] = CenterlineData(problem.track.frames[f], options.max_centerline_points);
-  }
-  return problem;
 }
 
 // Frames spread evenly over `usable`.
@@ -102,6 +106,59 @@ std::vector<int> Spread(const std::vector<int>& usable, int count) {
 // The frames chi_c is chosen on: a few, spread over the whole video, for
 // one scalar.
 std::vector<int> WeightPilot(const Problem& p) { return Spread(p.usable, std::min(p.options.pilot_frames, 4)); }
+
+// The frames the pilot fits at the chosen chi_c run on, for the marker arc
+// lengths (as many as they need when not given) and the mark noise.
+std::vector<int> Pilot(const Problem& p, bool arclengths_given) {
+  const ReconstructionOptions& options = p.options;
+  return Spread(p.usable,
+                arclengths_given ? options.pilot_frames : std::max(options.pilot_frames, options.arclength_frames));
+}
+
+// Two passes over the frames: the first keeps a few numbers of each (time,
+// usability, marker ids, the first centerline point for the base); the
+// second, with the bases smoothed, the pilot frames and the pixel scale.
+Problem MakeProblem(const FrameSequence<TrackedFrame>& frames, const RodParameters& rod,
+                    std::optional<double> base_angle_rad, bool arclengths_given, const ReconstructionOptions& options) {
+  Problem problem{frames, options, RodGrid::Make(rod, options.elements), base_angle_rad, {}, {}, {}, {}, 0, {},
+                  {},     0.0};
+  const std::size_t count = frames.size();
+  std::vector<std::vector<double>> first_point(2, std::vector<double>(count, 0.0));
+  std::vector<double> w(count, 0.0);
+  problem.index.resize(count);
+  problem.t_s.resize(count);
+  frames.ForEach([&](std::size_t f, const TrackedFrame& frame) {
+    problem.index[f] = frame.index;
+    problem.t_s[f] = frame.t_s;
+    for (const FrameMark& mark : frame.marks) problem.marker_count = std::max(problem.marker_count, mark.marker + 1);
+    if (!Usable(frame)) return;
+    problem.usable.push_back(static_cast<int>(f));
+    w[f] = 1.0;
+    for (int axis = 0; axis < 2; ++axis) first_point[axis][f] = frame.centerline_m.front()[axis];
+  });
+  problem.base_m = SmoothBase(std::move(first_point), w);
+
+  std::vector<int>& pilot = problem.pilot_frames;
+  pilot = WeightPilot(problem);
+  const std::vector<int> more = Pilot(problem, arclengths_given);
+  pilot.insert(pilot.end(), more.begin(), more.end());
+  std::sort(pilot.begin(), pilot.end());
+  pilot.erase(std::unique(pilot.begin(), pilot.end()), pilot.end());
+  PixelScale scale;
+  TrackedFrame relative;
+  std::size_t next = 0;  // the next pilot frame.
+  frames.ForEach([&](std::size_t f, const TrackedFrame& frame) {
+    const bool is_pilot = next < pilot.size() && pilot[next] == static_cast<int>(f);
+    if (scale.full() && !is_pilot) return;
+    MoveToBase(frame, problem.base_m[f], relative);
+    scale.Add(relative);
+    if (!is_pilot) return;
+    problem.pilot.frames.push_back(relative);
+    ++next;
+  });
+  problem.meters_per_pixel = scale.MetersPerPixel();
+  return problem;
+}
 
 // The solver's weights, with loss scales from the noise levels; the marks'
 // loss scale is never below the centerline's.
@@ -132,7 +189,8 @@ double UserOrData(std::optional<double> user, WeightSource& source, FromData fro
 std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vector<int>& pilot,
                                                 ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
-  const double sigma_c = EstimateCenterlineNoise(p.track, pilot, options.min_centerline_noise_px, p.grid.length_m);
+  const double sigma_c = EstimateCenterlineNoise(p.pilot, p.PilotSlots(pilot), options.min_centerline_noise_px,
+                                                 p.meters_per_pixel, p.grid.length_m);
   summary.centerline_noise_m = sigma_c;
   const double chi_u = UserOrData(options.chi_u_n_m4, summary.chi_u_source, [&] {
     const double length = options.smoothness_length_fraction * p.grid.length_m;
@@ -161,13 +219,11 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
                                                     const std::vector<FrameState>& pilot_states,
                                                     ReconstructionSummary& summary) {
   std::vector<std::optional<double>> arclengths(given_arclengths_m.begin(), given_arclengths_m.end());
-  int marker_count = static_cast<int>(arclengths.size());
-  for (const TrackedFrame& frame : p.track.frames) {
-    for (const FrameMark& mark : frame.marks) marker_count = std::max(marker_count, mark.marker + 1);
-  }
+  const int marker_count = std::max(static_cast<int>(arclengths.size()), p.marker_count);
   summary.marker_arclength_samples.assign(marker_count, 0);
   if (arclengths.empty() && marker_count > 0) {
-    MarkerArclengths estimate = EstimateMarkerArclengths(p.grid, p.track, pilot, pilot_states, marker_count);
+    MarkerArclengths estimate =
+        EstimateMarkerArclengths(p.grid, p.pilot, p.PilotSlots(pilot), pilot_states, marker_count);
     summary.marker_arclengths_estimated = true;
     summary.marker_arclength_samples = std::move(estimate.samples);
     arclengths = std::move(estimate.arclengths_m);
@@ -175,7 +231,7 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
   summary.marker_arclengths_m = arclengths;
 
   const double sigma_c = summary.centerline_noise_m.value();
-  const double sigma_m = MarkNoise(p.grid, p.track, pilot, pilot_states, arclengths, sigma_c);
+  const double sigma_m = MarkNoise(p.grid, p.pilot, p.PilotSlots(pilot), pilot_states, arclengths, sigma_c);
   summary.mark_noise_m = sigma_m;
   summary.chi_r_n_per_m = UserOrData(p.options.chi_r_n_per_m, summary.chi_r_source, [&] {
     return summary.chi_c_n_per_m.value() * (sigma_c * sigma_c) / (sigma_m * sigma_m);
@@ -190,9 +246,7 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
 std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::vector<double>& given_arclengths_m,
                                                  ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
-  const int pilot_count =
-      given_arclengths_m.empty() ? std::max(options.pilot_frames, options.arclength_frames) : options.pilot_frames;
-  const std::vector<int> pilot = Spread(p.usable, pilot_count);
+  const std::vector<int> pilot = Pilot(p, !given_arclengths_m.empty());
   const std::vector<FrameState> pilot_states = ChooseCenterlineWeights(p, pilot, summary);
   std::vector<std::optional<double>> arclengths = ChooseMarkWeight(p, given_arclengths_m, pilot, pilot_states, summary);
   summary.weight_rule = fmt::format(
@@ -231,17 +285,20 @@ struct FrameFits {
 };
 
 // Every usable frame fitted to its centerline and marks, in order, each
-// started from the previous fit (warm start) or from its own centerline.
+// started from the previous fit (warm start) or from its own centerline:
+// one pass over the frames.
 FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& arclengths_m,
                     const FrameWeights& weights, ReconstructionSummary& summary) {
-  const std::size_t frames = p.track.frames.size();
+  const std::size_t frames = p.t_s.size();
   FrameFits fits{std::vector<FrameState>(frames), std::vector<bool>(frames, false)};
   const FrameState* previous = nullptr;
-  for (int f : p.usable) {
-    const TrackedFrame& frame = p.track.frames[f];
-    FrameData data = p.data[f];
+  TrackedFrame frame;  // the frame relative to its base.
+  p.frames.ForEach([&](std::size_t f, const TrackedFrame& tracked) {
+    if (!Usable(tracked)) return;
+    MoveToBase(tracked, p.base_m[f], frame);
+    FrameData data = CenterlineData(frame, p.options.max_centerline_points);
     data.marks = MarkObservations(frame, arclengths_m);
-    FrameState start = p.options.warm_start && previous != nullptr ? *previous : p.InitialState(f);
+    FrameState start = p.options.warm_start && previous != nullptr ? *previous : p.InitialState(frame);
     if (p.base_angle_rad) start.base_angle_rad = *p.base_angle_rad;
     const FrameSolve solve = SolveFrame(p.grid, data, weights, start, !p.base_angle_rad, p.options.solver);
     fits.states[f] = solve.state;
@@ -249,7 +306,7 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
     fits.fitted[f] = true;
     previous = &fits.states[f];
     RecordFit(p.grid, frame, data, solve, f, summary);
-  }
+  });
   return fits;
 }
 
@@ -257,28 +314,26 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
 // interpolated; the summary marks and counts them.
 OutputFrames BridgeFrames(const Problem& p, FrameFits& fits, ReconstructionSummary& summary) {
   const OutputFrames output = SelectOutputFrames(fits.fitted, p.options.bridge_invalid_frames);
-  std::vector<double> t_s;
-  for (const TrackedFrame& frame : p.track.frames) t_s.push_back(frame.t_s);
-  BridgeStates(output, t_s, fits.states);
+  BridgeStates(output, p.t_s, fits.states);
   for (std::size_t i = 0; i < output.frames.size(); ++i) {
     if (output.bridged[i]) summary.termination[output.frames[i]] = "bridged";
   }
   summary.frames_bridged = static_cast<int>(std::count(output.bridged.begin(), output.bridged.end(), true));
-  summary.frames_skipped = static_cast<int>(p.track.frames.size()) - summary.frames_fitted - summary.frames_bridged;
+  summary.frames_skipped = static_cast<int>(p.t_s.size()) - summary.frames_fitted - summary.frames_bridged;
   return output;
 }
 
-// The angle series over the output frames: base angle (index 0), then the
-// element angles.
-std::vector<std::vector<double>> AngleSeries(const std::vector<FrameState>& states, const std::vector<int>& frames,
-                                             int elements) {
-  std::vector<std::vector<double>> series(elements + 1, std::vector<double>(frames.size()));
-  for (int k = -1; k < elements; ++k) {
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      series[k + 1][i] = k < 0 ? states[frames[i]].base_angle_rad : states[frames[i]].theta_rad[k];
-    }
-  }
-  return series;
+// Angle series k of the output frames (0: the base angle, then the
+// element angles): read into y, written back from it. One series at a time,
+// so the angles are never held twice.
+double& Angle(std::vector<FrameState>& states, int frame, std::size_t series) {
+  FrameState& state = states[frame];
+  return series == 0 ? state.base_angle_rad : state.theta_rad[series - 1];
+}
+void ReadSeries(std::vector<FrameState>& states, const std::vector<int>& frames, std::size_t series,
+                std::vector<double>& y) {
+  y.resize(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) y[i] = Angle(states, frames[i], series);
 }
 
 // Temporal smoothing of the output frames' angles: the time constant given,
@@ -291,33 +346,32 @@ void SmoothOverTime(const Problem& p, const OutputFrames& output, std::vector<Fr
   const std::vector<int>& frames = output.frames;
   if (frames.size() <= 2) return;
   std::vector<double> steps;
-  for (std::size_t i = 1; i < frames.size(); ++i) {
-    steps.push_back(p.track.frames[frames[i]].t_s - p.track.frames[frames[i - 1]].t_s);
-  }
+  for (std::size_t i = 1; i < frames.size(); ++i) steps.push_back(p.t_s[frames[i]] - p.t_s[frames[i - 1]]);
   const double dt = Median(steps);
   std::vector<double> w(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) w[i] = output.bridged[i] ? 0.0 : 1.0;
-  const std::vector<std::vector<double>> series = AngleSeries(states, frames, p.grid.elements);
+  const std::size_t series = static_cast<std::size_t>(p.grid.elements) + 1;
   double lambda = 0.0;
   if (given) {
     lambda = dt > 0 ? std::pow(*given / dt, 2) : 0.0;
   } else if (dt > 0) {
-    lambda = ChooseSmoothingByGcv(series, w);
+    lambda = ChooseSmoothingByGcv(
+        series, [&](std::size_t k, std::vector<double>& y) { ReadSeries(states, frames, k, y); }, w);
   }
   summary.temporal_smoothing_s = std::sqrt(lambda) * dt;
   if (!(lambda > 0)) return;
-  for (int k = -1; k < p.grid.elements; ++k) {
-    const std::vector<double> z = WhittakerSmooth(series[k + 1], w, lambda);
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      (k < 0 ? states[frames[i]].base_angle_rad : states[frames[i]].theta_rad[k]) = z[i];
-    }
+  std::vector<double> y;
+  for (std::size_t k = 0; k < series; ++k) {
+    ReadSeries(states, frames, k, y);
+    const std::vector<double> z = WhittakerSmooth(y, w, lambda);
+    for (std::size_t i = 0; i < frames.size(); ++i) Angle(states, frames[i], k) = z[i];
   }
 }
 
-ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s, bool free_tip) {
+// The arm of one output frame, into `frame` (whose storage is reused).
+void ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s, bool free_tip, ArmFrame& frame) {
   const int n = grid.elements;
   const double h = grid.element_length_m;
-  ArmFrame frame;
   frame.t_s = t_s;
   NodePositions(grid, state, frame.x_m, frame.y_m);
   for (int k = 0; k <= n; ++k) {
@@ -334,24 +388,51 @@ ArmFrame ToArmFrame(const RodGrid& grid, const FrameState& state, double t_s, bo
   frame.kappa_per_m[0] = (state.theta_rad[0] - state.base_angle_rad) / (0.5 * h);
   for (int k = 1; k < n; ++k) frame.kappa_per_m[k] = (state.theta_rad[k] - state.theta_rad[k - 1]) / h;
   frame.kappa_per_m[n] = free_tip ? 0.0 : frame.kappa_per_m[n - 1];
-  return frame;
 }
 
+// What the output arm is made from: the output frames' states, turned into
+// frames on each replay (an ArmFrame holds four times a state's numbers).
+struct OutputStates {
+  RodGrid grid;
+  bool free_tip = true;
+  std::vector<FrameState> states;  // per output frame.
+  std::vector<double> t_s;         // per output frame.
+};
+
 // The output frames as the arm, and its bend track (a frame rate too low
-// for the bend filter is reported in the summary, not thrown).
-void WriteOutput(const Problem& p, const OutputFrames& output, const std::vector<FrameState>& states,
+// for the bend filter is reported in the summary, not thrown). The states
+// of the output frames move from `states` into the result; the rest go.
+void WriteOutput(const Problem& p, const OutputFrames& output, std::vector<FrameState> states,
                  ReconstructionResult& result) {
-  const RodGrid& grid = p.grid;
-  result.arm.s_m.resize(grid.elements + 1);
-  for (int k = 0; k <= grid.elements; ++k) result.arm.s_m[k] = k * grid.element_length_m;
+  auto arm = std::make_shared<OutputStates>();
+  arm->grid = p.grid;
+  arm->free_tip = p.options.free_tip;
+  arm->states.reserve(output.frames.size());
+  arm->t_s.reserve(output.frames.size());
+  result.frame_index.reserve(output.frames.size());
+  result.bridged.reserve(output.frames.size());
+  result.fit_rms_m.reserve(output.frames.size());
   for (std::size_t i = 0; i < output.frames.size(); ++i) {
     const int f = output.frames[i];
-    result.arm.frames.push_back(ToArmFrame(grid, states[f], p.track.frames[f].t_s, p.options.free_tip));
-    result.frame_index.push_back(p.track.frames[f].index);
+    arm->states.push_back(std::move(states[f]));
+    arm->t_s.push_back(p.t_s[f]);
+    result.frame_index.push_back(p.index[f]);
     result.bridged.push_back(output.bridged[i]);
     result.fit_rms_m.push_back(result.summary.fit_rms_m[f]);
   }
-  if (result.arm.frames.size() < 2) {
+  states = {};
+  result.arm.s_m.resize(p.grid.elements + 1);
+  for (int k = 0; k <= p.grid.elements; ++k) result.arm.s_m[k] = k * p.grid.element_length_m;
+  const std::size_t frames = arm->states.size();
+  result.arm.frames = FrameSequence<ArmFrame>(
+      frames, [arm = std::shared_ptr<const OutputStates>(std::move(arm))](const FrameSequence<ArmFrame>::Visit& visit) {
+        ArmFrame frame;
+        for (std::size_t i = 0; i < arm->states.size(); ++i) {
+          ToArmFrame(arm->grid, arm->states[i], arm->t_s[i], arm->free_tip, frame);
+          visit(i, frame);
+        }
+      });
+  if (frames < 2) {
     result.bend.reason = "fewer than two frames were reconstructed";
     return;
   }
@@ -398,7 +479,7 @@ std::string ReconstructionSummary::BriefReport() const {
       wall_seconds, pilot_seconds);
 }
 
-ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
+ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
                                  const ReconstructionOptions& options) {
   options.Check();
@@ -414,12 +495,12 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
 
   ReconstructionResult result;
   ReconstructionSummary& summary = result.summary;
-  const std::size_t frames = track.frames.size();
+  const std::size_t frames = track.size();
   summary.fit_rms_m.assign(frames, std::nullopt);
   summary.mark_rms_m.assign(frames, std::nullopt);
   summary.iterations.assign(frames, 0);
   summary.termination.assign(frames, "skipped");
-  const Problem problem = MakeProblem(track, rod, base_angle_rad, options);
+  const Problem problem = MakeProblem(track, rod, base_angle_rad, !marker_arclengths_m.empty(), options);
   if (problem.usable.empty()) {
     summary.message = "no usable frame (ok with a tracked centerline)";
     summary.frames_skipped = static_cast<int>(frames);
@@ -443,10 +524,16 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
           ? "user"
           : "GCV of a first-difference Whittaker smoother over all element angles, tau from dt/10 to 10 dt, "
             "0 when the minimum is at dt/10");
-  WriteOutput(problem, output, fits.states, result);
+  WriteOutput(problem, output, std::move(fits.states), result);
   summary.wall_seconds = seconds_since_start();
   log::Info("{}", summary.BriefReport());
   return result;
+}
+
+ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
+                                 const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
+                                 const ReconstructionOptions& options) {
+  return Reconstruct(FrameSequence<TrackedFrame>::Of(track.frames), rod, marker_arclengths_m, base_angle_rad, options);
 }
 
 }  // namespace octoarm::reconstruction

@@ -1,7 +1,7 @@
 #pragma once
-// The reconstruction stage: tracked centerlines and marks (CenterlineTrack)
-// in, the arm's curvature, angle and centerline over time (ArmTrajectory)
-// and its bend point and speed (BendTrack) out.
+// The reconstruction stage: tracked centerlines and marks (tracked frames)
+// in, the arm's curvature, angle and centerline over time (ArmFrames) and
+// its bend point and speed (BendTrack) out.
 //
 // Each frame is smoothed as in Kim et al. 2022 (ICRA), restricted to the
 // plane: an inextensible rod of N elements whose base sits at the frame's
@@ -13,6 +13,11 @@
 // with the rod's tapered EI(s), solved per frame (FrameSolver) and
 // warm-started from the previous frame. Ceres is an implementation detail:
 // it does not appear in this header.
+//
+// Memory is flat in the number of frames but for the fitted angles (the
+// temporal smoothing needs their whole series) and a few numbers per frame:
+// the input frames are read in passes, a few dozen pilot frames are kept,
+// and the output frames are made from the fitted angles as they are read.
 
 #include <optional>
 #include <string>
@@ -21,6 +26,7 @@
 #include "core/analysis/bend.h"
 #include "core/centerline.h"
 #include "core/check.h"
+#include "core/frame_sequence.h"
 #include "core/scenario.h"
 #include "core/trajectory.h"
 
@@ -154,7 +160,10 @@ struct ReconstructionSummary {
 };
 
 struct ReconstructionResult {
-  ArmTrajectory arm;                             // one frame per fitted or bridged input frame.
+  // One frame per fitted or bridged input frame, made on each replay from
+  // the fitted states the result holds (copies of it share them);
+  // arm.Trajectory() has them all in memory.
+  ArmFrames arm;
   std::vector<int> frame_index;                  // TrackedFrame::index of each output frame.
   std::vector<bool> bridged;                     // per output frame.
   std::vector<std::optional<double>> fit_rms_m;  // per output frame (unset for bridged frames).
@@ -162,12 +171,18 @@ struct ReconstructionResult {
   ReconstructionSummary summary;
 };
 
-// Reconstructs the arm over `track`. rod.length_m is the arm length.
+// Reconstructs the arm over `track`, whose frames are read in order a few
+// times (three passes; they may come from a file, io::TrackedFrameSpool).
+// rod.length_m is the arm length.
 // marker_arclengths_m: per marker id (empty: estimated, see the summary);
 // base_angle_rad: the base tangent in the lab frame when it is known (an
 // arm clamped in a rig); unset: fitted per frame, as `octoarm` does.
 // Throws InputError when the options fail Check(), the rod length is not
 // positive or a given marker arc length lies outside [0, rod.length_m].
+ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const RodParameters& rod,
+                                 const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
+                                 const ReconstructionOptions& options = {});
+// The same over a track in memory.
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
                                  const ReconstructionOptions& options = {});

@@ -49,7 +49,8 @@ TEST(Reconstruct, TravellingBendCurvatureBendPointAndSpeedWithinTolerance) {
   ReconstructionOptions options;
   const ReconstructionResult result = Reconstruct(synth.track, Rod(), {}, o.base_angle_rad, options);
   ASSERT_EQ(result.arm.frames.size(), synth.truth.frames.size());
-  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  const Accuracy a =
+      CompareToTruth(synth.truth, result.arm.Trajectory(), o.rest_before_s, o.rest_before_s + o.travel_s);
   Print("travelling bend", a, result.summary);
   EXPECT_NEAR(a.peak_abs_kappa_per_m, 80.0, 0.5);
   EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
@@ -104,7 +105,7 @@ TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
   robust.temporal_smoothing_s = 0.0;
   const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, robust);
   const ArmFrame& truth = synth.truth.frames[75];
-  const ArmFrame& arm = result.arm.frames[75];
+  const ArmFrame arm = result.arm.Trajectory().frames[75];
   double worst = 0;
   for (std::size_t k = 0; k < truth.x_m.size(); ++k) {
     worst = std::max(worst, std::hypot(truth.x_m[k] - arm.x_m[k], truth.y_m[k] - arm.y_m[k]));
@@ -116,8 +117,9 @@ TEST(Reconstruct, MarkThirtyPixelsOffDoesNotBendTheArm) {
   const ReconstructionResult dragged = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, plain);
   const int node = 60;  // s = 0.12
   const double robust_error = std::hypot(truth.x_m[node] - arm.x_m[node], truth.y_m[node] - arm.y_m[node]);
-  const double plain_error = std::hypot(truth.x_m[node] - dragged.arm.frames[75].x_m[node],
-                                        truth.y_m[node] - dragged.arm.frames[75].y_m[node]);
+  const ArmFrame dragged_arm = dragged.arm.Trajectory().frames[75];
+  const double plain_error =
+      std::hypot(truth.x_m[node] - dragged_arm.x_m[node], truth.y_m[node] - dragged_arm.y_m[node]);
   EXPECT_LT(robust_error, 0.5 * plain_error);
 }
 
@@ -129,6 +131,7 @@ TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
   ASSERT_EQ(result.arm.frames.size(), 151u);
   EXPECT_EQ(result.summary.frames_bridged, 3);
   EXPECT_EQ(result.summary.frames_fitted, 148);
+  const ArmTrajectory fitted = result.arm.Trajectory();
   for (int f : o.invalid_frames) {
     EXPECT_TRUE(result.bridged[f]);
     EXPECT_EQ(result.summary.termination[f], "bridged");
@@ -136,7 +139,7 @@ TEST(Reconstruct, FramesNotOkAreBridgedNeverFitted) {
     EXPECT_FALSE(result.fit_rms_m[f].has_value());
     EXPECT_FALSE(result.summary.fit_rms_m[f].has_value());
     const ArmFrame& truth = synth.truth.frames[f];
-    const ArmFrame& arm = result.arm.frames[f];
+    const ArmFrame& arm = fitted.frames[f];
     // Interpolated over 80 ms of a moving bend: a few mm, not 9 cm.
     EXPECT_LT(std::hypot(truth.x_m.back() - arm.x_m.back(), truth.y_m.back() - arm.y_m.back()), 0.005) << f;
   }
@@ -174,9 +177,11 @@ TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
   const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, std::nullopt, {});
   double worst = 0;
-  for (const ArmFrame& frame : result.arm.frames) worst = std::max(worst, std::abs(frame.theta_rad[0] - 0.3));
+  const ArmTrajectory fitted = result.arm.Trajectory();
+  for (const ArmFrame& frame : fitted.frames) worst = std::max(worst, std::abs(frame.theta_rad[0] - 0.3));
   EXPECT_LT(worst, 0.15);
-  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  const Accuracy a =
+      CompareToTruth(synth.truth, result.arm.Trajectory(), o.rest_before_s, o.rest_before_s + o.travel_s);
   EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
   EXPECT_LE(a.centerline_rms_error_m, 0.0005);
 }
@@ -186,7 +191,8 @@ TEST(Reconstruct, ShortTrackedCenterlineFitsTheWholeArm) {
   o.centerline_length_fraction = 0.9;  // the last 2 cm not segmented
   const SyntheticTrack synth = MakeTravellingBendTrack(o);
   const ReconstructionResult result = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
-  const Accuracy a = CompareToTruth(synth.truth, result.arm, o.rest_before_s, o.rest_before_s + o.travel_s);
+  const Accuracy a =
+      CompareToTruth(synth.truth, result.arm.Trajectory(), o.rest_before_s, o.rest_before_s + o.travel_s);
   EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
   EXPECT_LE(a.centerline_rms_error_m, 0.001);
 }
@@ -202,15 +208,16 @@ TEST(Reconstruct, MomentFreeTipKeepsTheTipOnTheArm) {
   natural.free_tip = false;
   const ReconstructionResult free = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, {});
   const ReconstructionResult held = Reconstruct(synth.track, Rod(), o.marker_arclengths_m, o.base_angle_rad, natural);
+  const ArmTrajectory free_arm = free.arm.Trajectory(), held_arm = held.arm.Trajectory();
   double free_worst = 0, held_worst = 0;
   for (std::size_t f = 125; f < synth.truth.frames.size(); ++f) {
     const ArmFrame& t = synth.truth.frames[f];
-    free_worst = std::max(free_worst, std::hypot(t.x_m.back() - free.arm.frames[f].x_m.back(),
-                                                 t.y_m.back() - free.arm.frames[f].y_m.back()));
-    held_worst = std::max(held_worst, std::hypot(t.x_m.back() - held.arm.frames[f].x_m.back(),
-                                                 t.y_m.back() - held.arm.frames[f].y_m.back()));
-    EXPECT_EQ(free.arm.frames[f].kappa_per_m.back(), 0.0);
-    EXPECT_EQ(held.arm.frames[f].kappa_per_m.back(), held.arm.frames[f].kappa_per_m[99]);
+    free_worst = std::max(free_worst, std::hypot(t.x_m.back() - free_arm.frames[f].x_m.back(),
+                                                 t.y_m.back() - free_arm.frames[f].y_m.back()));
+    held_worst = std::max(held_worst, std::hypot(t.x_m.back() - held_arm.frames[f].x_m.back(),
+                                                 t.y_m.back() - held_arm.frames[f].y_m.back()));
+    EXPECT_EQ(free_arm.frames[f].kappa_per_m.back(), 0.0);
+    EXPECT_EQ(held_arm.frames[f].kappa_per_m.back(), held_arm.frames[f].kappa_per_m[99]);
   }
   EXPECT_LT(free_worst, 0.001);
   EXPECT_GT(held_worst, free_worst);
@@ -247,7 +254,7 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "");
   options.elements = 3;
   EXPECT_EQ(InputErrorOf([&] { options.Check(); }), "reconstruction options: elements: must be in [4, 10000], got 3");
-  EXPECT_EQ(InputErrorOf([&] { Reconstruct({}, Rod(), {}, 0.0, options); }),
+  EXPECT_EQ(InputErrorOf([&] { Reconstruct(CenterlineTrack{}, Rod(), {}, 0.0, options); }),
             "reconstruction options: elements: must be in [4, 10000], got 3");
   options = {};
   options.temporal_smoothing_s = -1;
@@ -259,10 +266,10 @@ TEST(ReconstructionOptions, CheckNamesTheFieldTheValueAndTheRule) {
 }
 
 TEST(Reconstruct, RejectsARodWithoutLengthAndArclengthsOffTheArm) {
-  EXPECT_EQ(InputErrorOf([] { Reconstruct({}, Rod(0.0), {}, 0.0, {}); }),
+  EXPECT_EQ(InputErrorOf([] { Reconstruct(CenterlineTrack{}, Rod(0.0), {}, 0.0, {}); }),
             "reconstruction: rod.length_m: must be > 0, got 0");
   EXPECT_EQ(InputErrorOf([] {
-              Reconstruct({}, Rod(0.2), {0.1, 0.3}, 0.0, {});
+              Reconstruct(CenterlineTrack{}, Rod(0.2), {0.1, 0.3}, 0.0, {});
             }),
             "reconstruction: marker_arclengths_m[1]: must be in [0, 0.2], got 0.3");
 }

@@ -35,19 +35,30 @@ double WhittakerHatTrace(int n, double lambda) {
 }
 
 double ChooseSmoothingByGcv(const std::vector<std::vector<double>>& series, const std::vector<double>& w) {
+  return ChooseSmoothingByGcv(
+      series.size(), [&series](std::size_t k, std::vector<double>& y) { y = series[k]; }, w);
+}
+
+double ChooseSmoothingByGcv(std::size_t count, const std::function<void(std::size_t, std::vector<double>&)>& series,
+                            const std::vector<double>& w) {
   const int n = static_cast<int>(std::count_if(w.begin(), w.end(), [](double weight) { return weight > 0; }));
   constexpr int kSteps = 40;  // lambda from 10^-2 to 10^2: tau from dt/10 to 10 dt.
+  if (n <= 2) return 0.0;
+  // Each series is fetched once and smoothed at every candidate; the sums
+  // run over the series in order for each candidate.
+  std::vector<double> rss(kSteps + 1, 0.0), y;
+  for (std::size_t k = 0; k < count; ++k) {
+    series(k, y);
+    for (int step = 0; step <= kSteps; ++step) {
+      const std::vector<double> z = WhittakerSmooth(y, w, std::pow(10.0, -2.0 + 4.0 * step / kSteps));
+      for (std::size_t i = 0; i < y.size(); ++i) rss[step] += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
+    }
+  }
   double best = std::numeric_limits<double>::infinity(), lambda = 0.0;
   int best_step = -1;
-  for (int step = 0; step <= kSteps && n > 2; ++step) {
+  for (int step = 0; step <= kSteps; ++step) {
     const double candidate = std::pow(10.0, -2.0 + 4.0 * step / kSteps);
-    const double trace = WhittakerHatTrace(n, candidate);
-    double rss = 0.0;
-    for (const std::vector<double>& y : series) {
-      const std::vector<double> z = WhittakerSmooth(y, w, candidate);
-      for (std::size_t i = 0; i < y.size(); ++i) rss += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
-    }
-    const double gcv = n * rss / std::pow(n - trace, 2);
+    const double gcv = n * rss[step] / std::pow(n - WhittakerHatTrace(n, candidate), 2);
     if (gcv < best) {
       best = gcv;
       lambda = candidate;

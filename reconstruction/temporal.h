@@ -4,6 +4,8 @@
 // all angle series, given as a time constant or chosen by generalised
 // cross-validation.
 
+#include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace octoarm::reconstruction {
@@ -25,5 +27,9 @@ double WhittakerHatTrace(int n, double lambda);
 // the minimum is at the grid's lower edge (the data ask for no smoothing)
 // or fewer than three samples have weight.
 double ChooseSmoothingByGcv(const std::vector<std::vector<double>>& series, const std::vector<double>& w);
+// The same over `count` series that `series(k, y)` writes into y one at a
+// time, so that they need not all be in memory at once.
+double ChooseSmoothingByGcv(std::size_t count, const std::function<void(std::size_t, std::vector<double>&)>& series,
+                            const std::vector<double>& w);
 
 }  // namespace octoarm::reconstruction

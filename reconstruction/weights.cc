@@ -8,20 +8,6 @@
 namespace octoarm::reconstruction {
 namespace {
 
-// Metres per pixel from the two copies of the centerline (0 when unknown).
-double MetersPerPixel(const CenterlineTrack& track) {
-  std::vector<double> ratios;
-  for (const TrackedFrame& frame : track.frames) {
-    if (frame.centerline_px.size() != frame.centerline_m.size()) continue;
-    for (std::size_t j = 1; j < frame.centerline_m.size(); ++j) {
-      const double px = (frame.centerline_px[j] - frame.centerline_px[j - 1]).norm();
-      if (px > 0) ratios.push_back((frame.centerline_m[j] - frame.centerline_m[j - 1]).norm() / px);
-    }
-    if (ratios.size() > 1000) break;
-  }
-  return ratios.empty() ? 0.0 : Median(ratios);
-}
-
 // The difference-based estimate itself (0 without interior points).
 double SecondDifferenceNoise(const CenterlineTrack& track, const std::vector<int>& frames) {
   std::vector<double> d;
@@ -40,9 +26,25 @@ double SecondDifferenceNoise(const CenterlineTrack& track, const std::vector<int
 
 }  // namespace
 
+void PixelScale::Add(const TrackedFrame& frame) {
+  if (full() || frame.centerline_px.size() != frame.centerline_m.size()) return;
+  for (std::size_t j = 1; j < frame.centerline_m.size(); ++j) {
+    const double px = (frame.centerline_px[j] - frame.centerline_px[j - 1]).norm();
+    if (px > 0) ratios_.push_back((frame.centerline_m[j] - frame.centerline_m[j - 1]).norm() / px);
+  }
+}
+
+double PixelScale::MetersPerPixel() const { return ratios_.empty() ? 0.0 : Median(ratios_); }
+
+double MetersPerPixel(const CenterlineTrack& track) {
+  PixelScale scale;
+  for (const TrackedFrame& frame : track.frames) scale.Add(frame);
+  return scale.MetersPerPixel();
+}
+
 double EstimateCenterlineNoise(const CenterlineTrack& track, const std::vector<int>& frames, double floor_px,
-                               double arm_length_m) {
-  const double sigma = std::max(SecondDifferenceNoise(track, frames), floor_px * MetersPerPixel(track));
+                               double meters_per_pixel, double arm_length_m) {
+  const double sigma = std::max(SecondDifferenceNoise(track, frames), floor_px * meters_per_pixel);
   return sigma > 0 ? sigma : 1e-4 * arm_length_m;
 }
 

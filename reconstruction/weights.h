@@ -15,15 +15,31 @@
 
 namespace octoarm::reconstruction {
 
+// A track's own metres per pixel, known from the two copies of its
+// centerline: the median ratio of their segment lengths over its first
+// frames (a thousand segments are plenty). Frames are added in order; the
+// ones after that are ignored.
+class PixelScale {
+ public:
+  void Add(const TrackedFrame& frame);
+  bool full() const { return ratios_.size() > 1000; }
+  double MetersPerPixel() const;  // 0 when unknown.
+
+ private:
+  std::vector<double> ratios_;
+};
+// The PixelScale of a whole track.
+double MetersPerPixel(const CenterlineTrack& track);
+
 // sigma_c [m]: a difference-based estimate over `frames` (Gasser, Sroka
 // and Jennen-Steinmetz 1986: the second difference of a densely sampled
 // smooth curve is almost zero along the normal, that of white noise has
 // variance 6 sigma^2; MAD instead of RMS so outlying points do not count).
-// Not below floor_px pixels (at the track's own metres per pixel, known
-// from the two copies of its centerline); 1e-4 of the arm length when
-// neither gives a positive value.
+// Not below floor_px pixels (at the track's own metres per pixel, e.g.
+// MetersPerPixel(track)); 1e-4 of the arm length when neither gives a
+// positive value.
 double EstimateCenterlineNoise(const CenterlineTrack& track, const std::vector<int>& frames, double floor_px,
-                               double arm_length_m);
+                               double meters_per_pixel, double arm_length_m);
 
 // Robust RMS of the centerline residuals of `states` over `data`, each in
 // units of its noise (an average of m points has sigma_c / sqrt(m)): 1 when

@@ -41,15 +41,19 @@ CenterlineTrack NoisyArcs(double noise_m, int frames, bool with_pixels = true, d
 
 TEST(EstimateCenterlineNoise, RecoversAKnownWhiteNoise) {
   const CenterlineTrack track = NoisyArcs(0.0005, 8);
-  const double sigma = EstimateCenterlineNoise(track, {0, 2, 4, 6}, 0.2, 0.2);
+  const double sigma = EstimateCenterlineNoise(track, {0, 2, 4, 6}, 0.2, MetersPerPixel(track), 0.2);
   EXPECT_NEAR(sigma, 0.0005, 0.05 * 0.0005);
 }
 
 TEST(EstimateCenterlineNoise, NoiseFreeDataGetTheFloor) {
   // 0.2 px at 0.5 mm per pixel.
-  EXPECT_NEAR(EstimateCenterlineNoise(NoisyArcs(0.0, 2, true, 0.0), {0, 1}, 0.2, 0.2), 0.0001, 1e-12);
+  const CenterlineTrack with_pixels = NoisyArcs(0.0, 2, true, 0.0);
+  EXPECT_NEAR(MetersPerPixel(with_pixels), 0.0005, 1e-15);
+  EXPECT_NEAR(EstimateCenterlineNoise(with_pixels, {0, 1}, 0.2, MetersPerPixel(with_pixels), 0.2), 0.0001, 1e-12);
   // Without pixel copies the floor is unknown: 1e-4 of the arm.
-  EXPECT_DOUBLE_EQ(EstimateCenterlineNoise(NoisyArcs(0.0, 2, false, 0.0), {0, 1}, 0.2, 0.2), 2e-5);
+  const CenterlineTrack without_pixels = NoisyArcs(0.0, 2, false, 0.0);
+  EXPECT_EQ(MetersPerPixel(without_pixels), 0.0);
+  EXPECT_DOUBLE_EQ(EstimateCenterlineNoise(without_pixels, {0, 1}, 0.2, 0.0, 0.2), 2e-5);
 }
 
 RodParameters Rod() {

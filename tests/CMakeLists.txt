@@ -39,6 +39,9 @@ target_compile_definitions(tests_interrupt_test PRIVATE OCTOARM_BINARY="$<TARGET
 add_dependencies(tests_interrupt_test octoarm octoarm-video)
 octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::io octoarm::log ${OpenCV_LIBS})
+# Reconstruction over frames read back from a spool file, as the command reads them.
+octoarm_add_test(NAME tests/reconstruction_stream_test SRCS reconstruction_stream_test.cc
+  LINK_LIBS octoarm::reconstruction octoarm::io)
 # Tracking against rendered ground truth: the renderer is the tracker's oracle.
 octoarm_add_test(NAME tests/tracking_accuracy_test SRCS tracking_accuracy_test.cc
   LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})

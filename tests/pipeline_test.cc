@@ -193,8 +193,9 @@ void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json
   const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
   double sum_k = 0, sum_p = 0;
   long n_k = 0, n_p = 0;
-  for (std::size_t i = 0; i < result.arm.frames.size(); ++i) {
-    const ArmFrame& r = result.arm.frames[i];
+  const ArmTrajectory arm = result.arm.Trajectory();
+  for (std::size_t i = 0; i < arm.frames.size(); ++i) {
+    const ArmFrame& r = arm.frames[i];
     const auto it = truth_by_index.find(result.frame_index[i]);
     if (it == truth_by_index.end()) {
       ADD_FAILURE() << name << ": no truth for frame " << result.frame_index[i];
@@ -231,8 +232,9 @@ void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json
 void PrintTipErrors(const nlohmann::json& truth, const CenterlineTrack& track,
                     const reconstruction::ReconstructionResult& result) {
   const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
-  for (std::size_t i = 0; i < result.arm.frames.size(); ++i) {
-    const ArmFrame& r = result.arm.frames[i];
+  const ArmTrajectory arm = result.arm.Trajectory();
+  for (std::size_t i = 0; i < arm.frames.size(); ++i) {
+    const ArmFrame& r = arm.frames[i];
     const nlohmann::json& t = *truth_by_index.at(result.frame_index[i]);
     const std::vector<double> tx = t.at("x"), ty = t.at("y");
     std::printf("  frame %d tip err (mm):", result.frame_index[i]);
@@ -382,7 +384,7 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
   MeasureCenterlineAndCurvature(name, truth, true_bend, result, a);
   if (Verbose()) PrintTipErrors(truth, track, result);
   MeasureBendPoint(true_bend, result.bend, fps, a);
-  MeasureSpeed(true_bend, result.arm, fps, speed, a);
+  MeasureSpeed(true_bend, result.arm.Trajectory(), fps, speed, a);
   PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
   PrintFigures(name, a);
   return a;

@@ -1,6 +1,7 @@
 #include "core/analysis/bend.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -113,22 +114,42 @@ std::optional<std::vector<double>> FilterSeries(const std::vector<double>& t, co
   return LowPassZeroPhase(v, rate, filter);
 }
 
-// Material velocity at arc length s in frame k.
-Eigen::Vector2d MaterialVelocity(const ArmTrajectory& trajectory, std::size_t k, double s) {
-  const ArmFrame& frame = trajectory.frames[k];
-  const std::vector<double>& grid = trajectory.s_m;
+// Material velocity at arc length s in `frame`, one of `frames`: its own
+// vx/vy when present, else the central difference between the frames
+// before and after it (the frame itself at either end of the series).
+Eigen::Vector2d MaterialVelocity(const std::vector<double>& grid, const ArmFrame& before, const ArmFrame& frame,
+                                 const ArmFrame& after, std::size_t frames, double s) {
   if (!frame.vx_m_per_s.empty()) {
     return {InterpolateLinear(grid, frame.vx_m_per_s, s), InterpolateLinear(grid, frame.vy_m_per_s, s)};
   }
-  const std::size_t n = trajectory.frames.size();
-  if (n < 2) return Eigen::Vector2d::Zero();
-  const std::size_t a = k == 0 ? 0 : k - 1;
-  const std::size_t b = k + 1 == n ? n - 1 : k + 1;
-  const ArmFrame& fa = trajectory.frames[a];
-  const ArmFrame& fb = trajectory.frames[b];
-  const double dt = fb.t_s - fa.t_s;
-  return {(InterpolateLinear(grid, fb.x_m, s) - InterpolateLinear(grid, fa.x_m, s)) / dt,
-          (InterpolateLinear(grid, fb.y_m, s) - InterpolateLinear(grid, fa.y_m, s)) / dt};
+  if (frames < 2) return Eigen::Vector2d::Zero();
+  const double dt = after.t_s - before.t_s;
+  return {(InterpolateLinear(grid, after.x_m, s) - InterpolateLinear(grid, before.x_m, s)) / dt,
+          (InterpolateLinear(grid, after.y_m, s) - InterpolateLinear(grid, before.y_m, s)) / dt};
+}
+
+// Replays `arm` calling visit(k, before, frame, after) with each frame and
+// its neighbours as MaterialVelocity takes them. The two frames kept hold
+// what MaterialVelocity reads only.
+template <typename Visit>
+void ForEachWithNeighbours(const ArmFrames& arm, const Visit& visit) {
+  const std::size_t n = arm.frames.size();
+  std::array<ArmFrame, 2> kept;  // frame j in kept[j % 2].
+  arm.frames.ForEach([&](std::size_t m, const ArmFrame& frame) {
+    if (m >= 1) {
+      const ArmFrame& previous = kept[(m - 1) % 2];
+      visit(m - 1, m >= 2 ? kept[m % 2] : previous, previous, frame);
+    }
+    ArmFrame& slot = kept[m % 2];
+    slot.t_s = frame.t_s;
+    slot.x_m = frame.x_m;
+    slot.y_m = frame.y_m;
+    slot.vx_m_per_s = frame.vx_m_per_s;
+    slot.vy_m_per_s = frame.vy_m_per_s;
+  });
+  if (n == 0) return;
+  const ArmFrame& last = kept[(n - 1) % 2];
+  visit(n - 1, n >= 2 ? kept[n % 2] : last, last, last);
 }
 
 }  // namespace
@@ -216,58 +237,69 @@ struct FramePeaks {
   std::vector<double> s, kappa;
   double largest = 0.0;
 };
-FramePeaks FindFramePeaks(const ArmTrajectory& trajectory, const BendOptions& options) {
-  const std::vector<double>& grid = trajectory.s_m;
-  const std::size_t frames = trajectory.frames.size();
+FramePeaks FindFramePeaks(const ArmFrames& arm, const BendOptions& options) {
+  const std::vector<double>& grid = arm.s_m;
+  const std::size_t frames = arm.frames.size();
   // Each frame's core maximum, and the scale of a real bend: the largest of them.
   std::vector<std::optional<std::size_t>> core(frames);
   double largest_core = 0.0;
-  for (std::size_t k = 0; k < frames; ++k) {
-    const std::vector<double>& kappa = trajectory.frames[k].kappa_per_m;
-    if (kappa.size() < 3) continue;
+  arm.frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
+    const std::vector<double>& kappa = frame.kappa_per_m;
+    if (kappa.size() < 3) return;
     core[k] = HighestCoreMaximum(grid, kappa, options.edge_fraction);
     if (core[k]) largest_core = std::max(largest_core, std::abs(kappa[*core[k]]));
-  }
+  });
   FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
-  for (std::size_t k = 0; k < frames; ++k) {
-    const std::vector<double>& kappa = trajectory.frames[k].kappa_per_m;
-    if (kappa.size() < 3) continue;
+  arm.frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
+    const std::vector<double>& kappa = frame.kappa_per_m;
+    if (kappa.size() < 3) return;
     const std::optional<CurvaturePeak> peak =
         BendPeakGivenCore(grid, kappa, core[k], options.min_peak_fraction * largest_core);
-    if (!peak) continue;
+    if (!peak) return;
     peaks.has_peak[k] = 1;
     peaks.s[k] = peak->s_m;
     peaks.kappa[k] = peak->kappa_per_m;
     peaks.largest = std::max(peaks.largest, std::abs(peak->kappa_per_m));
-  }
+  });
   return peaks;
 }
 
+// Where a frame's bend sits: what its segment's line fits take.
+struct PeakPlace {
+  double t_s = 0.0;
+  double x_m = 0.0, y_m = 0.0;            // the peak's lab position.
+  double base_x_m = 0.0, base_y_m = 0.0;  // the frame's base (s = 0).
+};
+
 // The segment of every frame (-1: no bend): frame k+1 continues frame k when
 // each peak is the other frame's local maximum nearest to it (mutual nearest
-// neighbours). Returns the number of segments.
-int AssignSegments(const ArmTrajectory& trajectory, const FramePeaks& peaks, const BendOptions& options,
-                   std::vector<int>& segment_of) {
-  const std::vector<double>& grid = trajectory.s_m;
-  const std::size_t frames = trajectory.frames.size();
+// neighbours); and where the bend of each frame in a segment sits. Returns
+// the number of segments.
+int AssignSegments(const ArmFrames& arm, const FramePeaks& peaks, const BendOptions& options,
+                   std::vector<int>& segment_of, std::vector<PeakPlace>& places) {
+  const std::vector<double>& grid = arm.s_m;
+  const std::size_t frames = arm.frames.size();
   const double floor = options.min_peak_fraction * peaks.largest;
-  std::vector<std::vector<double>> bends(frames);  // each frame's bends (LocalPeaks).
-  for (std::size_t k = 0; k < frames; ++k) {
-    bends[k] = LocalPeaks(grid, trajectory.frames[k].kappa_per_m, floor, options.min_peak_fraction);
-  }
   segment_of.assign(frames, -1);
+  places.assign(frames, {});
   int segments = 0;
   const double tolerance = 1.0001 * (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
-  for (std::size_t k = 0; k < frames; ++k) {
-    if (!peaks.has_peak[k] || std::abs(peaks.kappa[k]) < floor) continue;
-    bool continues = false;
-    if (k > 0 && segment_of[k - 1] >= 0 && !bends[k].empty() && !bends[k - 1].empty()) {
-      const double forward = Nearest(bends[k], peaks.s[k - 1]);
-      const double backward = Nearest(bends[k - 1], peaks.s[k]);
-      continues = std::abs(forward - peaks.s[k]) <= tolerance && std::abs(backward - peaks.s[k - 1]) <= tolerance;
+  std::vector<double> bends, previous_bends;  // this frame's and the previous frame's bends (LocalPeaks).
+  arm.frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
+    bends = LocalPeaks(grid, frame.kappa_per_m, floor, options.min_peak_fraction);
+    if (peaks.has_peak[k] && std::abs(peaks.kappa[k]) >= floor) {
+      bool continues = false;
+      if (k > 0 && segment_of[k - 1] >= 0 && !bends.empty() && !previous_bends.empty()) {
+        const double forward = Nearest(bends, peaks.s[k - 1]);
+        const double backward = Nearest(previous_bends, peaks.s[k]);
+        continues = std::abs(forward - peaks.s[k]) <= tolerance && std::abs(backward - peaks.s[k - 1]) <= tolerance;
+      }
+      segment_of[k] = continues ? segment_of[k - 1] : segments++;
+      places[k] = {frame.t_s, InterpolateLinear(grid, frame.x_m, peaks.s[k]),
+                   InterpolateLinear(grid, frame.y_m, peaks.s[k]), frame.x_m.front(), frame.y_m.front()};
     }
-    segment_of[k] = continues ? segment_of[k - 1] : segments++;
-  }
+    std::swap(bends, previous_bends);
+  });
   return segments;
 }
 
@@ -277,20 +309,21 @@ struct SegmentTrack {
   LineFit s, x, y;
   std::vector<double> filtered, material_filtered, relative_filtered, relative_material_filtered;
 };
-std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const FramePeaks& peaks,
-                                         const std::vector<std::size_t>& members, const BendOptions& options,
-                                         std::string* reason) {
-  const std::vector<double>& grid = trajectory.s_m;
+
+// A segment's line fits and bend point speeds; the material speeds are
+// left for SetMaterialSpeeds (sized, zero).
+SegmentTrack FitSegment(const FramePeaks& peaks, const std::vector<PeakPlace>& places,
+                        const std::vector<std::size_t>& members, const BendOptions& options) {
   SegmentTrack track;
   std::vector<double> x_peak, y_peak, x_relative, y_relative;
   for (std::size_t k : members) {
-    const ArmFrame& frame = trajectory.frames[k];
-    track.t.push_back(frame.t_s);
+    const PeakPlace& place = places[k];
+    track.t.push_back(place.t_s);
     track.s_peak.push_back(peaks.s[k]);
-    x_peak.push_back(InterpolateLinear(grid, frame.x_m, peaks.s[k]));
-    y_peak.push_back(InterpolateLinear(grid, frame.y_m, peaks.s[k]));
-    x_relative.push_back(x_peak.back() - frame.x_m.front());
-    y_relative.push_back(y_peak.back() - frame.y_m.front());
+    x_peak.push_back(place.x_m);
+    y_peak.push_back(place.y_m);
+    x_relative.push_back(x_peak.back() - place.base_x_m);
+    y_relative.push_back(y_peak.back() - place.base_y_m);
     track.kappa.push_back(peaks.kappa[k]);
   }
   // The window in frames: the nearest whole number to the half-width over
@@ -304,20 +337,42 @@ std::optional<SegmentTrack> TrackSegment(const ArmTrajectory& trajectory, const 
   for (std::size_t j = 0; j < track.t.size(); ++j) {
     track.speed.push_back(std::hypot(track.x.slope[j], track.y.slope[j]));
     track.relative_speed.push_back(std::hypot(x_base.slope[j], y_base.slope[j]));
-    const Eigen::Vector2d material = MaterialVelocity(trajectory, members[j], track.s.value[j]);
-    track.material.push_back(material.norm());
-    track.relative_material.push_back((material - MaterialVelocity(trajectory, members[j], grid.front())).norm());
   }
+  track.material.assign(track.t.size(), 0.0);
+  track.relative_material.assign(track.t.size(), 0.0);
+  return track;
+}
+
+// The material speed at each segment frame's bend point, lab and base-relative:
+// one pass over the frames for all segments. position[k]: frame k's place
+// in its segment; segments[id] unset for a segment too short to track.
+void SetMaterialSpeeds(const ArmFrames& arm, const std::vector<int>& segment_of,
+                       const std::vector<std::size_t>& position, std::vector<std::optional<SegmentTrack>>& segments) {
+  const std::vector<double>& grid = arm.s_m;
+  const std::size_t n = arm.frames.size();
+  ForEachWithNeighbours(arm, [&](std::size_t k, const ArmFrame& before, const ArmFrame& frame, const ArmFrame& after) {
+    if (segment_of[k] < 0 || !segments[segment_of[k]]) return;
+    SegmentTrack& track = *segments[segment_of[k]];
+    const std::size_t j = position[k];
+    const Eigen::Vector2d material = MaterialVelocity(grid, before, frame, after, n, track.s.value[j]);
+    track.material[j] = material.norm();
+    track.relative_material[j] = (material - MaterialVelocity(grid, before, frame, after, n, grid.front())).norm();
+  });
+}
+
+// The segment's speeds low-passed; false (with the reason) when the frame
+// rate is too low for the filter.
+bool FilterSegment(const BendOptions& options, SegmentTrack& track, std::string* reason) {
   // Every series filtered alike; one that cannot be means none can (the frame rate).
   for (auto [series, filtered] : {std::pair{&track.speed, &track.filtered},
                                   {&track.material, &track.material_filtered},
                                   {&track.relative_speed, &track.relative_filtered},
                                   {&track.relative_material, &track.relative_material_filtered}}) {
     std::optional<std::vector<double>> low_pass = FilterSeries(track.t, *series, options.filter, reason);
-    if (!low_pass) return std::nullopt;
+    if (!low_pass) return false;
     *filtered = std::move(*low_pass);
   }
-  return track;
+  return true;
 }
 
 // The main segment's peak of the filtered speed, and the movement's onset
@@ -360,49 +415,65 @@ void AppendSegment(const SegmentTrack& segment, int id, BendTrack& track) {
 
 }  // namespace
 
-BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
+BendTrack TrackBend(const ArmFrames& arm, const BendOptions& options) {
   options.Check();
   BendTrack track;
-  const FramePeaks peaks = FindFramePeaks(trajectory, options);
+  const FramePeaks peaks = FindFramePeaks(arm, options);
   if (peaks.largest == 0.0) {
     track.reason = "no frame has an interior curvature peak";
     return track;
   }
   std::vector<int> segment_of;
-  const int segments = AssignSegments(trajectory, peaks, options, segment_of);
+  std::vector<PeakPlace> places;
+  const int segments = AssignSegments(arm, peaks, options, segment_of, places);
+  std::vector<std::vector<std::size_t>> members(segments);
+  std::vector<std::size_t> position(segment_of.size(), 0);
+  for (std::size_t k = 0; k < segment_of.size(); ++k) {
+    if (segment_of[k] < 0) continue;
+    position[k] = members[segment_of[k]].size();
+    members[segment_of[k]].push_back(k);
+  }
   // Speeds within each segment of at least two frames; the main segment has the most.
+  std::vector<std::optional<SegmentTrack>> fitted(segments);
+  for (int id = 0; id < segments; ++id) {
+    if (members[id].size() >= 2) fitted[id] = FitSegment(peaks, places, members[id], options);
+  }
+  SetMaterialSpeeds(arm, segment_of, position, fitted);
   int next_id = 0;
   std::size_t main_length = 0;
   for (int id = 0; id < segments; ++id) {
-    std::vector<std::size_t> members;
-    for (std::size_t k = 0; k < segment_of.size(); ++k) {
-      if (segment_of[k] == id) members.push_back(k);
-    }
-    if (members.size() < 2) continue;
-    const std::optional<SegmentTrack> segment = TrackSegment(trajectory, peaks, members, options, &track.reason);
-    if (!segment) {
+    if (!fitted[id]) continue;
+    SegmentTrack& segment = *fitted[id];
+    if (!FilterSegment(options, segment, &track.reason)) {
       BendTrack unfiltered;
       unfiltered.reason = track.reason;
       unfiltered.skipped = true;
       return unfiltered;
     }
-    if (members.size() > main_length) {
-      main_length = members.size();
-      SetMainSegment(*segment, next_id, options.onset_fraction, track);
+    if (members[id].size() > main_length) {
+      main_length = members[id].size();
+      SetMainSegment(segment, next_id, options.onset_fraction, track);
     }
-    AppendSegment(*segment, next_id++, track);
+    AppendSegment(segment, next_id++, track);
   }
   if (track.main_segment < 0) track.reason = "no bend lasts two frames";
   return track;
 }
 
+BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options) {
+  return TrackBend(ArmFrames::Of(trajectory), options);
+}
+
 PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
                                  const LowPassOptions& filter) {
   PointSpeedSeries series;
-  for (std::size_t k = 0; k < trajectory.frames.size(); ++k) {
+  const std::vector<ArmFrame>& frames = trajectory.frames;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
     series.t_s.push_back(trajectory.frames[k].t_s);
     series.s_m.push_back(s_m[k]);
-    series.speed_m_per_s.push_back(MaterialVelocity(trajectory, k, s_m[k]).norm());
+    const std::size_t before = k == 0 ? 0 : k - 1, after = k + 1 == frames.size() ? frames.size() - 1 : k + 1;
+    series.speed_m_per_s.push_back(
+        MaterialVelocity(trajectory.s_m, frames[before], frames[k], frames[after], frames.size(), s_m[k]).norm());
   }
   std::optional<std::vector<double>> filtered = FilterSeries(series.t_s, series.speed_m_per_s, filter, &series.reason);
   if (filtered) series.speed_filtered_m_per_s = std::move(*filtered);

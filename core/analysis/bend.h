@@ -95,6 +95,9 @@ struct BendTrack {
 // frames' vx/vy when present, else from central differences in time. No
 // bend, or a frame rate too low for the filter, is an outcome: an empty
 // track with its `reason`. Throws InputError for bad options only.
+// The frames are replayed a few times, one alive at a time (memory: a few
+// numbers per frame).
+BendTrack TrackBend(const ArmFrames& arm, const BendOptions& options = {});
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
 
 // The speed of the material point at arc length `s_m[k]` in frame k (for

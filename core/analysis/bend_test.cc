@@ -334,6 +334,57 @@ TEST(TrackBend, BaseRelativeSpeedsRemoveTheBasesTranslation) {
   EXPECT_GT(largest_lab_difference, 0.05);
 }
 
+TEST(TrackBend, FramesMadeOnEachReplayGiveTheTrackOfTheFramesInMemory) {
+  // Two bends, the second taking over, on a drifting base: two segments, the
+  // material speeds from central differences of neighbouring frames. Made
+  // one at a time into one buffer that is spoiled after each visit, the
+  // frames give the same track as held in memory: nothing is kept but copies.
+  const std::vector<double> s = Grid(101);
+  auto frame_at = [&s](int k) {
+    const double t = k * 0.01, fade = 1.0 - k / 40.0;
+    ArmFrame frame =
+        MakeFrame(t, s, {{10.0 * fade + 1.0, 0.05 + 0.05 * t, 0.01}, {10.0 * (1 - fade) + 1.0, 0.15 + 0.05 * t, 0.01}});
+    for (double& x : frame.x_m) x += 0.1 * t;
+    return frame;
+  };
+  ArmTrajectory trajectory{s, {}};
+  for (int k = 0; k <= 40; ++k) trajectory.frames.push_back(frame_at(k));
+  int replays = 0;
+  const ArmFrames made{s, FrameSequence<ArmFrame>(41, [&](const FrameSequence<ArmFrame>::Visit& visit) {
+                         ++replays;
+                         ArmFrame buffer;
+                         for (int k = 0; k <= 40; ++k) {
+                           buffer = frame_at(k);
+                           visit(k, buffer);
+                           for (auto* values : {&buffer.x_m, &buffer.y_m, &buffer.kappa_per_m}) {
+                             values->assign(values->size(), std::nan(""));
+                           }
+                         }
+                       })};
+  const BendTrack in_memory = TrackBend(trajectory), replayed = TrackBend(made);
+  EXPECT_GE(replays, 2);
+  ASSERT_EQ(in_memory.segment.back(), 1);
+  EXPECT_EQ(replayed.t_s, in_memory.t_s);
+  EXPECT_EQ(replayed.s_m, in_memory.s_m);
+  EXPECT_EQ(replayed.s_peak_m, in_memory.s_peak_m);
+  EXPECT_EQ(replayed.x_m, in_memory.x_m);
+  EXPECT_EQ(replayed.y_m, in_memory.y_m);
+  EXPECT_EQ(replayed.kappa_per_m, in_memory.kappa_per_m);
+  EXPECT_EQ(replayed.segment, in_memory.segment);
+  EXPECT_EQ(replayed.speed_filtered_m_per_s, in_memory.speed_filtered_m_per_s);
+  EXPECT_EQ(replayed.material_speed_m_per_s, in_memory.material_speed_m_per_s);
+  EXPECT_EQ(replayed.base_relative_material_speed_filtered_m_per_s,
+            in_memory.base_relative_material_speed_filtered_m_per_s);
+  EXPECT_EQ(replayed.peak_speed_m_per_s, in_memory.peak_speed_m_per_s);
+  EXPECT_EQ(replayed.onset_time_s, in_memory.onset_time_s);
+  EXPECT_EQ(replayed.end_time_s, in_memory.end_time_s);
+  // The material speed at the base is the drift's 0.1 m/s (central differences).
+  for (std::size_t j = 0; j < replayed.t_s.size(); ++j) {
+    const double relative = replayed.base_relative_material_speed_m_per_s[j], lab = replayed.material_speed_m_per_s[j];
+    EXPECT_LE(std::abs(lab - relative), 0.1 + 1e-9) << j;
+  }
+}
+
 TEST(MaterialSpeedAt, RigidRotationGivesOmegaTimesS) {
   // A straight arm turning about its base at 2 rad/s: |r_t(s)| = 2 s. No vx/vy
   // given, so the speed comes from central differences of positions.

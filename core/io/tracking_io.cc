@@ -100,13 +100,12 @@ TrackedFrame ReadFrame(const JsonValue& frame_value) {
 
 }  // namespace
 
-CenterlineTrack LoadTrack(const std::string& path) {
+double ReadTrackFrames(const std::string& path, const std::function<void(TrackedFrame&&)>& frame) {
   const JsonSource source{path, {}};
-  CenterlineTrack track;
   // Frame by frame: a long recording's tracking.json is never held whole.
   const nlohmann::json document =
       ReadJsonFileStreaming(path, path, "frames", [&](const nlohmann::json& value, std::size_t k) {
-        track.frames.push_back(ReadFrame(JsonValue(value, source, IndexPath("frames", k))));
+        frame(ReadFrame(JsonValue(value, source, IndexPath("frames", k))));
       });
   JsonObject root(JsonValue(document, source, ""));
   const JsonValue schema = root.Required("schema");
@@ -115,9 +114,15 @@ CenterlineTrack LoadTrack(const std::string& path) {
   }
   // Provenance and the tracker's summary are for people; the track is below.
   for (const char* key : {"octoarm_version", "inputs", "summary", "stage", "stage_options"}) root.Optional(key);
-  track.fps = root.Required("fps").Number();
+  const double fps = root.Required("fps").Number();
   root.Required("frames").Array();
   root.Finish();
+  return fps;
+}
+
+CenterlineTrack LoadTrack(const std::string& path) {
+  CenterlineTrack track;
+  track.fps = ReadTrackFrames(path, [&](TrackedFrame&& frame) { track.frames.push_back(std::move(frame)); });
   return track;
 }
 

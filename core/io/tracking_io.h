@@ -2,6 +2,7 @@
 // tracking.json (SPEC.md): the tracked centerlines written by `octoarm
 // track` and read back by `octoarm reconstruct`.
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -24,5 +25,10 @@ void WriteTrackFramesJson(const FrameSequence<TrackedFrame>& frames, TextSink& o
 
 // Reads a tracking.json back; throws InputError naming the file and JSON path.
 CenterlineTrack LoadTrack(const std::string& path);
+// The same, handing each frame to `frame` as soon as it is parsed (a long
+// recording's track is never held whole, e.g. kept in a TrackedFrameSpool);
+// returns the track's fps. The file's other fields are checked after its
+// last frame.
+double ReadTrackFrames(const std::string& path, const std::function<void(TrackedFrame&&)>& frame);
 
 }  // namespace octoarm::io
