@@ -210,11 +210,14 @@ void AppendJsonNumber(double number, int significant_digits, std::string& out) {
 
 namespace {
 
-void AppendJson(const nlohmann::json& value, int digits, std::string& out);
+// `sink`, when given, is the sink whose text `out` is: spilled between the
+// items of arrays, so that a long series (a bend track's) is not held whole
+// as text.
+void AppendJson(const nlohmann::json& value, int digits, std::string& out, TextSink* sink = nullptr);
 
 // An object, each member with the digits `digits_of` gives its key.
 template <typename DigitsOf>
-void AppendObject(const nlohmann::json& value, const DigitsOf& digits_of, std::string& out) {
+void AppendObject(const nlohmann::json& value, const DigitsOf& digits_of, std::string& out, TextSink* sink = nullptr) {
   out += '{';
   bool first = true;
   for (const auto& [key, item] : value.items()) {
@@ -222,16 +225,16 @@ void AppendObject(const nlohmann::json& value, const DigitsOf& digits_of, std::s
     first = false;
     out += nlohmann::json(key).dump();
     out += ':';
-    AppendJson(item, digits_of(key), out);
+    AppendJson(item, digits_of(key), out, sink);
   }
   out += '}';
 }
 
-void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
+void AppendJson(const nlohmann::json& value, int digits, std::string& out, TextSink* sink) {
   switch (value.type()) {
     case nlohmann::json::value_t::object:
       AppendObject(
-          value, [digits](const std::string&) { return digits; }, out);
+          value, [digits](const std::string&) { return digits; }, out, sink);
       break;
     case nlohmann::json::value_t::array: {
       out += '[';
@@ -239,7 +242,8 @@ void AppendJson(const nlohmann::json& value, int digits, std::string& out) {
       for (const nlohmann::json& item : value) {
         if (!first) out += ',';
         first = false;
-        AppendJson(item, digits, out);
+        AppendJson(item, digits, out, sink);
+        if (sink) sink->Spill();
       }
       out += ']';
       break;
@@ -318,7 +322,7 @@ void WriteJsonOutput(const fs::path& path, const std::string& kind, nlohmann::js
   for (const auto& [key, item] : document.items()) {
     for (; next != sorted.end() && (*next)->key < key; ++next) write_text(**next);
     key_of(key);
-    AppendJson(item, DigitsOfMember(key, significant_digits), out);
+    AppendJson(item, DigitsOfMember(key, significant_digits), out, &file);
     file.Spill();
   }
   for (; next != sorted.end(); ++next) write_text(**next);
