@@ -7,10 +7,26 @@
 
 namespace octoarm::reconstruction {
 
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w, double lambda) {
+namespace {
+
+// The work arrays of the tridiagonal solve, kept between solves: a long
+// recording's series are megabytes each, and allocating them anew for every
+// candidate lambda costs more than the solve (fresh pages, zeroed by the
+// kernel).
+struct WhittakerWork {
+  std::vector<double> a, b, c, r;
+};
+
+// WhittakerSmooth into z.
+void WhittakerSmoothInto(const std::vector<double>& y, const std::vector<double>& w, double lambda, WhittakerWork& work,
+                         std::vector<double>& z) {
   const std::size_t n = y.size();
-  if (n < 2 || lambda <= 0) return y;
-  std::vector<double> a(n, 0.0), b(n, 0.0), c(n, 0.0), r(n, 0.0);
+  if (n < 2 || lambda <= 0) {
+    z = y;
+    return;
+  }
+  std::vector<double>&a = work.a, &b = work.b, &c = work.c, &r = work.r;
+  for (std::vector<double>* v : {&a, &b, &c, &r}) v->assign(n, 0.0);
   for (std::size_t t = 0; t < n; ++t) {
     b[t] = w[t] + lambda * ((t > 0) + (t + 1 < n));
     if (t > 0) a[t] = -lambda;
@@ -22,9 +38,17 @@ std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vec
     b[t] -= m * c[t - 1];
     r[t] -= m * r[t - 1];
   }
-  std::vector<double> z(n);
+  z.resize(n);
   z[n - 1] = r[n - 1] / b[n - 1];
   for (std::size_t t = n - 1; t-- > 0;) z[t] = (r[t] - c[t] * z[t + 1]) / b[t];
+}
+
+}  // namespace
+
+std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w, double lambda) {
+  WhittakerWork work;
+  std::vector<double> z;
+  WhittakerSmoothInto(y, w, lambda, work, z);
   return z;
 }
 
@@ -46,11 +70,12 @@ double ChooseSmoothingByGcv(std::size_t count, const std::function<void(std::siz
   if (n <= 2) return 0.0;
   // Each series is fetched once and smoothed at every candidate; the sums
   // run over the series in order for each candidate.
-  std::vector<double> rss(kSteps + 1, 0.0), y;
+  std::vector<double> rss(kSteps + 1, 0.0), y, z;
+  WhittakerWork work;
   for (std::size_t k = 0; k < count; ++k) {
     series(k, y);
     for (int step = 0; step <= kSteps; ++step) {
-      const std::vector<double> z = WhittakerSmooth(y, w, std::pow(10.0, -2.0 + 4.0 * step / kSteps));
+      WhittakerSmoothInto(y, w, std::pow(10.0, -2.0 + 4.0 * step / kSteps), work, z);
       for (std::size_t i = 0; i < y.size(); ++i) rss[step] += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
     }
   }
