@@ -1,4 +1,4 @@
-# The reconstruction stage: CenterlineTrack in, ArmTrajectory and BendTrack
+# The reconstruction stage: tracked frames in, ArmFrames and BendTrack
 # out; Ceres stays private (not in reconstruction.h).
 octoarm_add_library(NAME reconstruction
   SRCS
