@@ -33,6 +33,10 @@ void MoveToBase(const TrackedFrame& frame, const Eigen::Vector2d& base, TrackedF
 // options, the rod, a few numbers per frame, and the pilot frames the
 // weights are chosen on, in memory.
 struct Problem {
+  Problem(const FrameSequence<TrackedFrame>& frames, const ReconstructionOptions& options, RodGrid grid,
+          std::optional<double> base_angle_rad)
+      : frames(frames), options(options), grid(std::move(grid)), base_angle_rad(base_angle_rad) {}
+
   const FrameSequence<TrackedFrame>& frames;
   const ReconstructionOptions& options;
   RodGrid grid;
@@ -120,8 +124,7 @@ std::vector<int> Pilot(const Problem& p, bool arclengths_given) {
 // second, with the bases smoothed, the pilot frames and the pixel scale.
 Problem MakeProblem(const FrameSequence<TrackedFrame>& frames, const RodParameters& rod,
                     std::optional<double> base_angle_rad, bool arclengths_given, const ReconstructionOptions& options) {
-  Problem problem{frames, options, RodGrid::Make(rod, options.elements), base_angle_rad, {}, {}, {}, {}, 0, {},
-                  {},     0.0};
+  Problem problem(frames, options, RodGrid::Make(rod, options.elements), base_angle_rad);
   const std::size_t count = frames.size();
   std::vector<std::vector<double>> first_point(2, std::vector<double>(count, 0.0));
   std::vector<double> w(count, 0.0);
