@@ -7,10 +7,26 @@
 
 namespace octoarm::reconstruction {
 
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w, double lambda) {
+namespace {
+
+// The work arrays of the tridiagonal solve, kept between solves: a long
+// recording's series are megabytes each, and allocating them anew for every
+// candidate lambda costs more than the solve (fresh pages, zeroed by the
+// kernel).
+struct WhittakerWork {
+  std::vector<double> a, b, c, r;
+};
+
+// WhittakerSmooth into z.
+void WhittakerSmoothInto(const std::vector<double>& y, const std::vector<double>& w, double lambda, WhittakerWork& work,
+                         std::vector<double>& z) {
   const std::size_t n = y.size();
-  if (n < 2 || lambda <= 0) return y;
-  std::vector<double> a(n, 0.0), b(n, 0.0), c(n, 0.0), r(n, 0.0);
+  if (n < 2 || lambda <= 0) {
+    z = y;
+    return;
+  }
+  std::vector<double>&a = work.a, &b = work.b, &c = work.c, &r = work.r;
+  for (std::vector<double>* v : {&a, &b, &c, &r}) v->assign(n, 0.0);
   for (std::size_t t = 0; t < n; ++t) {
     b[t] = w[t] + lambda * ((t > 0) + (t + 1 < n));
     if (t > 0) a[t] = -lambda;
@@ -22,9 +38,17 @@ std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vec
     b[t] -= m * c[t - 1];
     r[t] -= m * r[t - 1];
   }
-  std::vector<double> z(n);
+  z.resize(n);
   z[n - 1] = r[n - 1] / b[n - 1];
   for (std::size_t t = n - 1; t-- > 0;) z[t] = (r[t] - c[t] * z[t + 1]) / b[t];
+}
+
+}  // namespace
+
+std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w, double lambda) {
+  WhittakerWork work;
+  std::vector<double> z;
+  WhittakerSmoothInto(y, w, lambda, work, z);
   return z;
 }
 
@@ -35,19 +59,31 @@ double WhittakerHatTrace(int n, double lambda) {
 }
 
 double ChooseSmoothingByGcv(const std::vector<std::vector<double>>& series, const std::vector<double>& w) {
+  return ChooseSmoothingByGcv(
+      series.size(), [&series](std::size_t k, std::vector<double>& y) { y = series[k]; }, w);
+}
+
+double ChooseSmoothingByGcv(std::size_t count, const std::function<void(std::size_t, std::vector<double>&)>& series,
+                            const std::vector<double>& w) {
   const int n = static_cast<int>(std::count_if(w.begin(), w.end(), [](double weight) { return weight > 0; }));
   constexpr int kSteps = 40;  // lambda from 10^-2 to 10^2: tau from dt/10 to 10 dt.
+  if (n <= 2) return 0.0;
+  // Each series is fetched once and smoothed at every candidate; the sums
+  // run over the series in order for each candidate.
+  std::vector<double> rss(kSteps + 1, 0.0), y, z;
+  WhittakerWork work;
+  for (std::size_t k = 0; k < count; ++k) {
+    series(k, y);
+    for (int step = 0; step <= kSteps; ++step) {
+      WhittakerSmoothInto(y, w, std::pow(10.0, -2.0 + 4.0 * step / kSteps), work, z);
+      for (std::size_t i = 0; i < y.size(); ++i) rss[step] += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
+    }
+  }
   double best = std::numeric_limits<double>::infinity(), lambda = 0.0;
   int best_step = -1;
-  for (int step = 0; step <= kSteps && n > 2; ++step) {
+  for (int step = 0; step <= kSteps; ++step) {
     const double candidate = std::pow(10.0, -2.0 + 4.0 * step / kSteps);
-    const double trace = WhittakerHatTrace(n, candidate);
-    double rss = 0.0;
-    for (const std::vector<double>& y : series) {
-      const std::vector<double> z = WhittakerSmooth(y, w, candidate);
-      for (std::size_t i = 0; i < y.size(); ++i) rss += w[i] * (z[i] - y[i]) * (z[i] - y[i]);
-    }
-    const double gcv = n * rss / std::pow(n - trace, 2);
+    const double gcv = n * rss[step] / std::pow(n - WhittakerHatTrace(n, candidate), 2);
     if (gcv < best) {
       best = gcv;
       lambda = candidate;
