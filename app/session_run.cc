@@ -17,7 +17,7 @@
 #include "app/stage_files.h"
 #include "compare/report.h"
 #include "core/error.h"
-#include "core/io/frame_spool.h"
+#include "core/frame_spool.h"
 #include "core/io/interrupt.h"
 #include "core/io/scenario_io.h"
 #include "core/io/session_io.h"
@@ -132,7 +132,7 @@ void ReconstructFromTracking(const SessionInputs& inputs, const fs::path& out, c
   // The tracked frames are read once and kept in a temporary file: the
   // reconstruction passes over them a few times, and an hour's recording
   // does not fit in memory as a track.
-  io::TrackedFrameSpool track;
+  TrackedFrameSpool track;
   io::ReadTrackFrames(tracking_file.string(), [&track](TrackedFrame&& frame) { track.Add(frame); });
   const Session& session = inputs.session;
   // The base tangent is measured in every frame: a real arm's base turns.

@@ -172,7 +172,7 @@ struct ReconstructionResult {
 };
 
 // Reconstructs the arm over `track`, whose frames are read in order a few
-// times (three passes; they may come from a file, io::TrackedFrameSpool).
+// times (three passes; they may come from a file, TrackedFrameSpool).
 // rod.length_m is the arm length.
 // marker_arclengths_m: per marker id (empty: estimated, see the summary);
 // base_angle_rad: the base tangent in the lab frame when it is known (an

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/io/frame_spool.h"
+#include "core/frame_spool.h"
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/testing/synthetic_track.h"
 
@@ -42,7 +42,7 @@ TEST(ReconstructionStream, FramesFromASpoolFileGiveTheResultOfTheTrackInMemory) 
   const ReconstructionResult in_memory = reconstruction::Reconstruct(synth.track, Rod(), {}, std::nullopt);
   std::optional<ReconstructionResult> spooled;
   {
-    io::TrackedFrameSpool spool;
+    TrackedFrameSpool spool;
     for (const TrackedFrame& frame : synth.track.frames) spool.Add(frame);
     spooled = reconstruction::Reconstruct(spool.Frames(), Rod(), {}, std::nullopt);
   }  // the spool is gone: the result holds what its frames are made of.
