@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/core/version.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -46,11 +47,11 @@ std::string Base64(const std::vector<unsigned char>& bytes) {
   return out;
 }
 
-template <typename Frames>
-std::size_t Nearest(const Frames& frames, double t_s) {
+// The position in `times` (ascending) nearest to `t_s`; the first of a tie.
+std::size_t Nearest(const std::vector<double>& times, double t_s) {
   std::size_t best = 0;
-  for (std::size_t i = 1; i < frames.size(); ++i) {
-    if (std::abs(frames[i].t_s - t_s) < std::abs(frames[best].t_s - t_s)) best = i;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    if (std::abs(times[i] - t_s) < std::abs(times[best] - t_s)) best = i;
   }
   return best;
 }
@@ -61,33 +62,83 @@ void Polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::
   if (pixels.size() >= 2) cv::polylines(image, pixels, false, color, thickness, cv::LINE_AA, 2);
 }
 
-// Frames at up to kMaxFrames video times evenly over the span both the video
-// and the simulation cover (the video's alone when they do not overlap),
-// with the tracked centerline, the reconstructed arm (its outline, of the
-// radii of `rod`) and the marks drawn on.
-std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const fs::path& out,
-                                              const ArmTrajectory& experiment, const ArmTrajectory& simulation,
-                                              const RodParameters& rod, double simulation_start_s) {
+// What the report draws of the video side, read from tracking.json and
+// reconstruction.json in two passes each (times first, then the frames
+// needed), so that a long recording's frames are never held whole: the
+// reconstruction's kymograph frames, and up to kMaxFrames video frames
+// evenly over the span both the video and the simulation cover (the video's
+// alone when they do not overlap) with the reconstructed frame nearest each.
+struct VideoSide {
+  ArmTrajectory kymograph;  // every compare::KymographStride-th reconstructed frame.
+  double kappa_max = 0;     // the largest |kappa| of all reconstructed frames.
+  std::vector<TrackedFrame> tracked;
+  std::vector<ArmFrame> reconstructed;  // nearest each tracked frame in time.
+  std::string no_frames;                // why there are no video frames, when tracking.json cannot be read.
+};
+
+VideoSide ReadVideoSide(const fs::path& tracking_file, const fs::path& reconstruction_file,
+                        const ArmTrajectory& simulation, double simulation_start_s) {
+  VideoSide side;
+  std::vector<double> arm_times;
+  io::ReadTrajectoryFrames(reconstruction_file.string(),
+                           [&](ArmFrame&& frame, std::size_t) { arm_times.push_back(frame.t_s); });
+  std::vector<double> track_times;
+  if (!fs::exists(tracking_file)) side.no_frames = "no " + tracking_file.string();
+  try {
+    if (!arm_times.empty() && side.no_frames.empty()) {
+      io::ReadTrackFrames(tracking_file.string(), [&](TrackedFrame&& frame) { track_times.push_back(frame.t_s); });
+    }
+  } catch (const std::exception& e) {
+    // The frames illustrate; a track that cannot be read costs them, not the report.
+    side.no_frames = e.what();
+    track_times.clear();
+  }
+  // The tracked frames at evenly spaced times, each once, and the reconstructed frame nearest each.
+  std::vector<std::size_t> tracked, reconstructed;
+  if (!track_times.empty()) {
+    double t0 = arm_times.front(), t1 = arm_times.back();
+    if (!simulation.frames.empty()) {
+      const double s0 = std::max(t0, simulation.frames.front().t_s + simulation_start_s);
+      const double s1 = std::min(t1, simulation.frames.back().t_s + simulation_start_s);
+      if (s1 > s0) t0 = s0, t1 = s1;
+    }
+    for (int k = 0; k < kMaxFrames; ++k) {
+      const std::size_t i = Nearest(track_times, t0 + (t1 - t0) * k / (kMaxFrames - 1));
+      if (tracked.empty() || tracked.back() != i) tracked.push_back(i);
+    }
+    for (std::size_t i : tracked) reconstructed.push_back(Nearest(arm_times, track_times[i]));
+  }
+  const std::size_t stride = compare::KymographStride(arm_times.size());
+  std::map<std::size_t, ArmFrame> nearest;
+  side.kymograph.s_m = io::ReadTrajectoryFrames(reconstruction_file.string(), [&](ArmFrame&& frame, std::size_t k) {
+    for (double kappa : frame.kappa_per_m) {
+      if (std::isfinite(kappa)) side.kappa_max = std::max(side.kappa_max, std::abs(kappa));
+    }
+    if (std::find(reconstructed.begin(), reconstructed.end(), k) != reconstructed.end()) nearest[k] = frame;
+    if (k % stride == 0) side.kymograph.frames.push_back(std::move(frame));
+  });
+  for (std::size_t k : reconstructed) side.reconstructed.push_back(nearest.at(k));
+  if (!tracked.empty()) {
+    std::map<std::size_t, TrackedFrame> chosen;
+    std::size_t position = 0;
+    io::ReadTrackFrames(tracking_file.string(), [&](TrackedFrame&& frame) {
+      if (std::find(tracked.begin(), tracked.end(), position) != tracked.end()) chosen[position] = std::move(frame);
+      ++position;
+    });
+    for (std::size_t i : tracked) side.tracked.push_back(chosen.at(i));
+  }
+  return side;
+}
+
+// The video frames of `side`, with the tracked centerline, the
+// reconstructed arm (its outline, of the radii of `rod`) and the marks
+// drawn on.
+std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const VideoSide& side,
+                                              const std::vector<double>& s_m, const RodParameters& rod) {
   std::vector<compare::ReportFrame> frames;
-  const fs::path tracking_file = out / "tracking.json";
-  if (!fs::exists(tracking_file)) throw std::runtime_error("no " + tracking_file.string());
-  if (experiment.frames.empty()) return frames;
-  const CenterlineTrack track = io::LoadTrack(tracking_file.string());
-  if (track.frames.empty()) return frames;
-  double t0 = experiment.frames.front().t_s, t1 = experiment.frames.back().t_s;
-  if (!simulation.frames.empty()) {
-    const double s0 = std::max(t0, simulation.frames.front().t_s + simulation_start_s);
-    const double s1 = std::min(t1, simulation.frames.back().t_s + simulation_start_s);
-    if (s1 > s0) t0 = s0, t1 = s1;
-  }
-  // Video frame numbers at evenly spaced times, each once.
-  std::vector<std::size_t> tracked;
-  for (int k = 0; k < kMaxFrames; ++k) {
-    const std::size_t i = Nearest(track.frames, t0 + (t1 - t0) * k / (kMaxFrames - 1));
-    if (tracked.empty() || tracked.back() != i) tracked.push_back(i);
-  }
+  if (side.tracked.empty()) return frames;
   std::vector<int> indices;
-  for (std::size_t i : tracked) indices.push_back(track.frames[i].index);
+  for (const TrackedFrame& t : side.tracked) indices.push_back(t.index);
   const std::unique_ptr<tracking::VideoSource> video =
       tracking::VideoSource::Open(inputs.session.video, inputs.session.frames);
   const std::vector<tracking::VideoFrame> images = video->ReadSample(indices);
@@ -95,10 +146,10 @@ std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const
   const Camera camera(session.meters_per_pixel, session.base_px,
                       session.base_direction_px.value_or(Eigen::Vector2d(1, 0)));
   for (const tracking::VideoFrame& image : images) {
-    const auto it = std::find_if(tracked.begin(), tracked.end(),
-                                 [&](std::size_t i) { return track.frames[i].index == image.index; });
-    if (it == tracked.end() || image.image.empty()) continue;
-    const TrackedFrame& t = track.frames[*it];
+    const auto it = std::find(indices.begin(), indices.end(), image.index);
+    if (it == indices.end() || image.image.empty()) continue;
+    const TrackedFrame& t = side.tracked[static_cast<std::size_t>(it - indices.begin())];
+    const ArmFrame& reconstructed = side.reconstructed[static_cast<std::size_t>(it - indices.begin())];
     cv::Mat bgr = tracking::ToWorkingImage(image.image);
     if (bgr.channels() == 1) cv::cvtColor(bgr, bgr, cv::COLOR_GRAY2BGR);
     const double zoom = static_cast<double>(kFrameWidthPx) / bgr.cols;
@@ -107,11 +158,10 @@ std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const
     for (const Eigen::Vector2d& p : t.centerline_px) centerline.emplace_back(p.x() * zoom, p.y() * zoom);
     // The reconstruction as the arm's outline r +- radius n: its centerline
     // lies on the tracked one, the outline shows both.
-    const ArmFrame& reconstructed = experiment.frames[Nearest(experiment.frames, t.t_s)];
     for (std::size_t i = 0; i < reconstructed.x_m.size() && i < reconstructed.theta_rad.size(); ++i) {
       const Eigen::Vector2d r(reconstructed.x_m[i], reconstructed.y_m[i]);
       const Eigen::Vector2d n(-std::sin(reconstructed.theta_rad[i]), std::cos(reconstructed.theta_rad[i]));
-      const double radius = rod.RadiusAt(experiment.s_m[i]);
+      const double radius = rod.RadiusAt(s_m[i]);
       for (auto [side, sign] : {std::pair{&left, 1.0}, std::pair{&right, -1.0}}) {
         const Eigen::Vector2d p = camera.PixelFromLab(r + sign * radius * n);
         side->emplace_back(p.x() * zoom, p.y() * zoom);
@@ -139,15 +189,17 @@ void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const 
                         const fs::path& simulation_file, const compare::ComparisonResult& result,
                         const SimulationSource& source) {
   const auto start = std::chrono::steady_clock::now();
-  const ArmTrajectory experiment_arm = io::LoadTrajectory(reconstruction_file.string());
   const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());
+  const VideoSide video_side =
+      ReadVideoSide(out / "tracking.json", reconstruction_file, simulation_arm, source.simulation_start_s);
   const BendTrack experiment_bend = io::LoadBend(reconstruction_file.string());
   const BendTrack simulation_bend = io::LoadBend(simulation_file.string());
   compare::ReportInputs report;
   report.title = fs::path(inputs.session.folder).filename().string();
   if (report.title.empty()) report.title = inputs.session.folder;
   report.comparison = &result;
-  report.experiment_arm = &experiment_arm;
+  report.experiment_arm = &video_side.kymograph;
+  report.experiment_kappa_max = video_side.kappa_max;
   report.simulation_arm = &simulation_arm;
   report.experiment_bend = &experiment_bend;
   report.simulation_bend = &simulation_bend;
@@ -169,8 +221,8 @@ void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const 
     log::Warning("report.html of {} draws the simulated arm without its scenario: {}", report.title, e.what());
   }
   try {
-    report.frames =
-        VideoFrames(inputs, out, experiment_arm, simulation_arm, SessionRod(inputs.session), source.simulation_start_s);
+    if (!video_side.no_frames.empty()) throw std::runtime_error(video_side.no_frames);
+    report.frames = VideoFrames(inputs, video_side, video_side.kymograph.s_m, SessionRod(inputs.session));
   } catch (const std::exception& e) {
     // The frames illustrate; a video that cannot be read again costs them, not the report.
     log::Warning("report.html of {} shows no video frames: {}", report.title, e.what());

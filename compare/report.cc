@@ -11,6 +11,8 @@
 #include "core/version.h"
 
 namespace octoarm::compare {
+
+std::size_t KymographStride(std::size_t frames) { return std::max<std::size_t>(1, (frames + 119) / 120); }
 std::string EscapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -107,9 +109,11 @@ std::string LinePlotSpec(const std::string& title, const std::string& x_label, c
 // kappa(s, t) as a diverging colour map (blue negative, red positive, scaled
 // to the arm's largest |kappa|), times shifted by `t_shift_s`, with the bend
 // point's arc length over time drawn on it, one line per bend segment.
-std::string Kymograph(const std::string& title, const ArmTrajectory& arm, const BendTrack* bend, double t_shift_s) {
+// `kappa_max` > 0: the colour scale (the frames are a long recording's strided ones).
+std::string Kymograph(const std::string& title, const ArmTrajectory& arm, const BendTrack* bend, double t_shift_s,
+                      double kappa_max = 0) {
   if (arm.frames.size() < 2 || arm.s_m.size() < 2) return "";
-  double scale = 0;
+  double scale = kappa_max;
   for (const ArmFrame& f : arm.frames) {
     for (double k : f.kappa_per_m)
       if (std::isfinite(k)) scale = std::max(scale, std::abs(k));
@@ -117,8 +121,7 @@ std::string Kymograph(const std::string& title, const ArmTrajectory& arm, const 
   if (scale == 0) scale = 1;
   const std::size_t n_t = arm.frames.size(), n_s = arm.s_m.size();
   // At most ~120 x 60 cells: the page stays light and the map fine enough to read.
-  const std::size_t step_t = std::max<std::size_t>(1, (n_t + 119) / 120),
-                    step_s = std::max<std::size_t>(1, (n_s + 59) / 60);
+  const std::size_t step_t = KymographStride(n_t), step_s = std::max<std::size_t>(1, (n_s + 59) / 60);
   const double dt = (arm.frames.back().t_s - arm.frames.front().t_s) / (n_t - 1) * step_t;
   const double ds = (arm.s_m.back() - arm.s_m.front()) / (n_s - 1) * step_s;
   std::vector<double> t, s, k;
@@ -387,7 +390,8 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
       "negative, red positive, each arm to its own largest |kappa|; black: the bend point's arc length. Both in "
       "video time.</p><div class=\"plots\">";
   if (inputs.experiment_arm)
-    html += Kymograph("video (reconstruction)", *inputs.experiment_arm, inputs.experiment_bend, 0);
+    html += Kymograph("video (reconstruction)", *inputs.experiment_arm, inputs.experiment_bend, 0,
+                      inputs.experiment_kappa_max);
   if (inputs.simulation_arm)
     html += Kymograph("simulation", *inputs.simulation_arm, inputs.simulation_bend, inputs.simulation_start_s);
   html += "</div>";

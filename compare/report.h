@@ -45,10 +45,17 @@ struct ReportFrame {
   std::string jpeg_base64;  // the frame as JPEG, base64.
 };
 
+// The kymograph draws every this-many-th of `frames` frames: at most about 120 columns.
+std::size_t KymographStride(std::size_t frames);
+
 struct ReportInputs {
   std::string title;  // e.g. the session's name.
   const ComparisonResult* comparison = nullptr;
-  const ArmTrajectory* experiment_arm = nullptr;  // the reconstruction (may be null).
+  // The reconstruction (may be null): every frame, or of a long recording
+  // the frames its kymograph draws (every KymographStride(frames)-th) with
+  // the largest |kappa| of all frames in experiment_kappa_max (0: from the frames given).
+  const ArmTrajectory* experiment_arm = nullptr;
+  double experiment_kappa_max = 0;
   const ArmTrajectory* simulation_arm = nullptr;  // the simulation (may be null).
   // Both bend tracks (may be null): the bend's path on the kymographs and in the lab frame.
   const BendTrack* experiment_bend = nullptr;
