@@ -77,12 +77,25 @@ void PrintUsage(std::FILE* stream) {
                "Example:\n  octoarm run data/sessions --out runs/all\n");
 }
 
+// glibc's allocator for the video commands, read when the process starts:
+// image-sized buffers (a frame is about a megabyte) come from a heap that is
+// kept (no mmap per buffer, no trimming), grows 64 MiB at a time and is
+// backed by transparent huge pages, so the background estimate's and the
+// frames' buffers do not fault their pages in 4 KiB at a time, again and
+// again. 1.3-1.6x the frames/s of a short clip's tracking (docs/benchmarks.md)
+// for 15-40 MiB more at the peak.
+constexpr const char* kVideoMallocTunables =
+    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=268435456:glibc.malloc.trim_threshold=2147483647:"
+    "glibc.malloc.top_pad=67108864";
+
 // Replaces this process with octoarm-video (beside this executable) on the
-// same arguments; returns only when that fails.
+// same arguments; returns only when that fails. A GLIBC_TUNABLES of the
+// user's is left as it is.
 int RunVideoCommand(char** argv) {
   std::error_code error;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
   const std::filesystem::path video = (error ? std::filesystem::path(argv[0]) : self).parent_path() / "octoarm-video";
+  setenv("GLIBC_TUNABLES", kVideoMallocTunables, /*overwrite=*/0);
   execv(video.c_str(), argv);
   std::fprintf(stderr, "error: octoarm %s runs %s, which cannot be started (%s); build it beside octoarm\n", argv[1],
                video.c_str(), std::strerror(errno));
