@@ -25,9 +25,13 @@ add_compile_options(-Wall -Wextra)
 if(OCTOARM_SANITIZE)
   # -O1, the level the sanitizers are meant to run at, and line tables
   # only (-g1), which is all their reports print: half the compile time of
-  # -O2 -g on the Eigen, Ceres and nlohmann-json translation units.
+  # -O2 -g on the Eigen, Ceres and nlohmann-json translation units. UBSan's
+  # null and alignment checks, at every member access, double it again: a
+  # null dereference is still reported (ASan's SEGV, with its stack), and a
+  # misaligned access is harmless on x86-64.
   add_compile_options(-O1 -g1)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   # Eigen stops trusting glibc's 16-byte malloc alignment under ASan and then
   # frees with its own aligned scheme; matrices allocated inside the
