@@ -117,8 +117,9 @@ struct Pass {
 // in memory, the images of the video's size held at once (the background
 // sample, the frames queued and in flight, each with its grey, mask and
 // distance images) and a few numbers per frame (FrameFacts); on disk, the
-// spools of two passes (each frame's centerline in pixels and metres, and
-// its marks) in the temporary directory.
+// spools of two passes (each frame's centerline in pixels and its marks;
+// counted with room for the metres too, which are made on replay) in the
+// temporary directory.
 void CheckMemory(const Session& session, const OpenedVideo& video, const TrackingOptions& options) {
   const cv::Size size = video.info.size;
   const double pixels = static_cast<double>(size.width) * size.height;
