@@ -186,14 +186,13 @@ std::string Vector(const Eigen::Vector2d& v) { return fmt::format("({:.4g}, {:.4
 }  // namespace
 
 void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const fs::path& reconstruction_file,
-                        const fs::path& simulation_file, const compare::ComparisonResult& result,
+                        const fs::path& simulation_file, const BendTrack& experiment_bend,
+                        const BendTrack& simulation_bend, const compare::ComparisonResult& result,
                         const SimulationSource& source) {
   const auto start = std::chrono::steady_clock::now();
   const ArmTrajectory simulation_arm = io::LoadTrajectory(simulation_file.string());
   const VideoSide video_side =
       ReadVideoSide(out / "tracking.json", reconstruction_file, simulation_arm, source.simulation_start_s);
-  const BendTrack experiment_bend = io::LoadBend(reconstruction_file.string());
-  const BendTrack simulation_bend = io::LoadBend(simulation_file.string());
   compare::ReportInputs report;
   report.title = fs::path(inputs.session.folder).filename().string();
   if (report.title.empty()) report.title = inputs.session.folder;

@@ -16,8 +16,10 @@ namespace octoarm::app {
 // `out`/tracking.json (which frame is which, the tracked centerlines and
 // marks): without it, or when the video cannot be read again, the page has
 // no frames and says so in a warning.
+// `experiment_bend` and `simulation_bend` are the two files' bend tracks (io::LoadBend), as compared.
 void WriteSessionReport(const SessionInputs& inputs, const std::filesystem::path& out,
                         const std::filesystem::path& reconstruction_file, const std::filesystem::path& simulation_file,
+                        const BendTrack& experiment_bend, const BendTrack& simulation_bend,
                         const compare::ComparisonResult& result, const SimulationSource& source);
 
 }  // namespace octoarm::app

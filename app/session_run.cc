@@ -207,7 +207,7 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   io::WriteJsonOutput(out / "comparison.json", "comparison", WithStageOptions(ComparisonBody(result), key).fields,
                       key.inputs);
 
-  WriteSessionReport(inputs, out, reconstruction_file, simulation_file, result, source);
+  WriteSessionReport(inputs, out, reconstruction_file, simulation_file, experiment, simulated, result, source);
   std::string name = fs::path(inputs.session.folder).filename().string();
   if (name.empty()) name = inputs.session.folder;
   log::Info("compare {}: correlation {:.3f}, NRMSE {:.3f}, peak speed video {:.3f} m/s, simulation {:.3f} m/s", name,
