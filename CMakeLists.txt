@@ -22,6 +22,11 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # A false positive of GCC 12 (its bug 105329): an overlapping memcpy in
+  # `"literal" + std::string` once enough is inlined, as in the unity build.
+  add_compile_options(-Wno-restrict)
+endif()
 if(OCTOARM_SANITIZE)
   # -O1, the level the sanitizers are meant to run at, and line tables
   # only (-g1), which is all their reports print: half the compile time of

@@ -27,6 +27,9 @@ octoarm_add_library(NAME compare
   SRCS compare.cc figures.cc fit.cc report.cc vega.cc ${web_assets_cc}
   PUBLIC_LINK_LIBS octoarm::core octoarm::analysis
   PRIVATE_LINK_LIBS Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json)
+# Out of the unity build's batches: `octoarm` links the other objects, and
+# a batch holding the fit would load Ceres into it.
+set_source_files_properties(fit.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The versions the page names, as the lockfile pins them.
 file(READ ${web}/package-lock.json lock)

@@ -128,7 +128,9 @@ void ExpectSameTightOptimum(const Case& c) {
     const FrameSolve chain =
         SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kChain));
     ExpectSameOptimum(frames, f, ceres, chain, 1e-9);
-    if (!c.fit_base_angle) EXPECT_EQ(chain.state.base_angle_rad, frames.options.base_angle_rad);
+    if (!c.fit_base_angle) {
+      EXPECT_EQ(chain.state.base_angle_rad, frames.options.base_angle_rad);
+    }
     start = ceres.state;
   }
 }

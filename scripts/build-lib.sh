@@ -6,6 +6,14 @@ octoarm_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ccache hashes paths relative to the checkout, so clones share the cache.
 export CCACHE_BASEDIR="$octoarm_root"
 
+# The release tree that scripts/demo and scripts/test share. Its targets are
+# compiled in batches of their sources (CMake's unity build): the headers
+# every file includes (CLI11, nlohmann/json, Eigen, OpenCV) take 2-6 s to
+# parse, so a fresh clone parses them a few times per library instead of
+# once per file. The sanitizer tree compiles file by file, which keeps every
+# source compiling on its own.
+octoarm_release_tree=(build -DCMAKE_UNITY_BUILD=ON)
+
 octoarm_build() {
   local dir="$1"
   shift
