@@ -3,6 +3,7 @@
 
 function(octoarm_add_bench name)
   add_executable(${name} ${name}.cc)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)  # one source (as the tests, octoarm_add_test)
   target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark)
 endfunction()
 

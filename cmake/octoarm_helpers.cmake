@@ -24,6 +24,10 @@ function(octoarm_add_test)
   endif()
   string(REPLACE "/" "_" target ${ARG_NAME})
   add_executable(${target} ${ARG_SRCS})
+  # File by file: a test has one to three sources, and a unity batch would
+  # wrap them in a file that names the checkout's absolute path, which
+  # ccache cannot share between clones.
+  set_target_properties(${target} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${target} PRIVATE ${ARG_LINK_LIBS} octoarm_gtest_main GTest::gtest GTest::gmock)
   set(props "")
   if(ARG_LABELS)
