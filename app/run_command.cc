@@ -19,6 +19,7 @@
 #include "compare/report.h"
 #include "core/error.h"
 #include "core/io/output_writer.h"
+#include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
 
 namespace fs = std::filesystem;
@@ -120,7 +121,10 @@ int RunMain(int argc, char** argv) {
         const fs::path folder = out / name;
         std::optional<SessionFit> fit;
         SimulationSource session_source = source;
-        if (fit_plan) {
+        // A video without a bend speed has nothing to fit to: it is not
+        // compared, as without --fit.
+        if (fit_plan &&
+            NotComparedReason(io::LoadBend(EnsureReconstruction(inputs, folder, quiet, reuse).string())).empty()) {
           fit = FitSession(inputs, folder, *fit_plan, quiet);
           session_source.sim_dir = folder.string();
           session_source.fit = &fit->report;

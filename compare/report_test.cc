@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -101,6 +102,38 @@ TEST(Report, FramesGiveSixInstantsAndASliderOverAllOfThem) {
   ASSERT_EQ(frames.size(), 10u);
   EXPECT_DOUBLE_EQ(frames[3]["t"], 0.3);
   EXPECT_NE(frames[3]["sim"].get<std::string>().find("<svg"), std::string::npos);
+}
+
+TEST(Report, ALongRecordingsStridedFramesDrawTheKymographOfAllItsFrames) {
+  // 300 frames: the kymograph draws every third. Given only those (as the
+  // app reads a long recording) and the largest |kappa| of all frames, the
+  // page draws the same map; that largest |kappa| is in frame 299, which is
+  // not among them.
+  const BendTrack video = Track(30, 1.0, 0.4);
+  const ComparisonResult result = CompareProfiles(video, video).result.value();
+  const ArmTrajectory whole = Arm(300);
+  const std::size_t stride = KymographStride(whole.frames.size());
+  ASSERT_EQ(stride, 3u);
+  ArmTrajectory strided;
+  strided.s_m = whole.s_m;
+  double kappa_max = 0;
+  for (std::size_t k = 0; k < whole.frames.size(); ++k) {
+    for (double kappa : whole.frames[k].kappa_per_m) kappa_max = std::max(kappa_max, std::abs(kappa));
+    if (k % stride == 0) strided.frames.push_back(whole.frames[k]);
+  }
+  ReportInputs inputs;
+  inputs.comparison = &result;
+  inputs.experiment_arm = &whole;
+  const std::vector<nlohmann::json> from_whole = Specs(RenderReportHtml(inputs));
+  inputs.experiment_arm = &strided;
+  inputs.experiment_kappa_max = kappa_max;
+  const std::vector<nlohmann::json> from_strided = Specs(RenderReportHtml(inputs));
+  ASSERT_EQ(from_whole.size(), from_strided.size());
+  ASSERT_EQ(from_whole.size(), 3u);  // two speed plots and the video's kymograph
+  EXPECT_EQ(from_whole[2], from_strided[2]);
+  EXPECT_EQ(from_whole[2]["layer"][0]["encoding"]["color"]["scale"]["domain"][1].get<double>(), 59.8);
+  inputs.experiment_kappa_max = 0;  // without it, the scale would be the strided frames' own
+  EXPECT_NE(Specs(RenderReportHtml(inputs))[2], from_whole[2]);
 }
 
 TEST(LinePlot, EqualAxesGiveOneUnitTheSameLength) {

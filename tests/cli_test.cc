@@ -581,6 +581,16 @@ TEST(CliPipeline, ASinglePhotographIsReconstructedAndNotCompared) {
   std::stringstream index;
   index << std::ifstream(out + "/index.html").rdbuf();
   EXPECT_NE(index.str().find("not compared: the video has no bend speed"), std::string::npos);
+  // With --fit there is no bend to fit to: the same, and no fit.
+  const std::string fitted = (dir.path() / "fitted").string();
+  const auto run_fit = RunShell(kOctoarm + " run --quiet " + (dir.path() / "sessions").string() +
+                                " --fit control.mu_tilde --out " + fitted);
+  EXPECT_EQ(run_fit.exit_code, 0) << run_fit.output;
+  EXPECT_EQ(run_fit.output, "warning: " + session.string() +
+                                ": not compared: the video has no bend speed (fewer than two frames were "
+                                "reconstructed)\n" +
+                                fitted + "/index.html\n");
+  EXPECT_FALSE(std::filesystem::exists(fitted + "/photo/fit.json"));
 }
 
 }  // namespace
