@@ -134,7 +134,8 @@ VideoSide ReadVideoSide(const fs::path& tracking_file, const fs::path& reconstru
 // reconstructed arm (its outline, of the radii of `rod`) and the marks
 // drawn on.
 std::vector<compare::ReportFrame> VideoFrames(const SessionInputs& inputs, const VideoSide& side,
-                                              const std::vector<double>& s_m, const RodParameters& rod) {
+                                              const RodParameters& rod) {
+  const std::vector<double>& s_m = side.kymograph.s_m;
   std::vector<compare::ReportFrame> frames;
   if (side.tracked.empty()) return frames;
   std::vector<int> indices;
@@ -221,7 +222,7 @@ void WriteSessionReport(const SessionInputs& inputs, const fs::path& out, const 
   }
   try {
     if (!video_side.no_frames.empty()) throw std::runtime_error(video_side.no_frames);
-    report.frames = VideoFrames(inputs, video_side, video_side.kymograph.s_m, SessionRod(inputs.session));
+    report.frames = VideoFrames(inputs, video_side, SessionRod(inputs.session));
   } catch (const std::exception& e) {
     // The frames illustrate; a video that cannot be read again costs them, not the report.
     log::Warning("report.html of {} shows no video frames: {}", report.title, e.what());

@@ -180,8 +180,7 @@ TEST(Reconstruct, FitsTheBaseAngleWhenNotGiven) {
   const ArmTrajectory fitted = result.arm.Trajectory();
   for (const ArmFrame& frame : fitted.frames) worst = std::max(worst, std::abs(frame.theta_rad[0] - 0.3));
   EXPECT_LT(worst, 0.15);
-  const Accuracy a =
-      CompareToTruth(synth.truth, result.arm.Trajectory(), o.rest_before_s, o.rest_before_s + o.travel_s);
+  const Accuracy a = CompareToTruth(synth.truth, fitted, o.rest_before_s, o.rest_before_s + o.travel_s);
   EXPECT_LE(a.curvature_rmse_per_m, 0.10 * 80.0);
   EXPECT_LE(a.centerline_rms_error_m, 0.0005);
 }

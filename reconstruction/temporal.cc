@@ -12,9 +12,10 @@ namespace {
 // The work arrays of the tridiagonal solve, kept between solves: a long
 // recording's series are megabytes each, and allocating them anew for every
 // candidate lambda costs more than the solve (fresh pages, zeroed by the
-// kernel).
+// kernel). The off-diagonals are all -lambda, so only the eliminated
+// diagonal and right-hand side are stored.
 struct WhittakerWork {
-  std::vector<double> a, b, c, r;
+  std::vector<double> b, r;
 };
 
 // WhittakerSmooth into z.
@@ -25,22 +26,21 @@ void WhittakerSmoothInto(const std::vector<double>& y, const std::vector<double>
     z = y;
     return;
   }
-  std::vector<double>&a = work.a, &b = work.b, &c = work.c, &r = work.r;
-  for (std::vector<double>* v : {&a, &b, &c, &r}) v->assign(n, 0.0);
+  std::vector<double>&b = work.b, &r = work.r;
+  b.resize(n);
+  r.resize(n);
   for (std::size_t t = 0; t < n; ++t) {
     b[t] = w[t] + lambda * ((t > 0) + (t + 1 < n));
-    if (t > 0) a[t] = -lambda;
-    if (t + 1 < n) c[t] = -lambda;
     r[t] = w[t] * y[t];
   }
   for (std::size_t t = 1; t < n; ++t) {
-    const double m = a[t] / b[t - 1];
-    b[t] -= m * c[t - 1];
+    const double m = -lambda / b[t - 1];
+    b[t] -= m * -lambda;
     r[t] -= m * r[t - 1];
   }
   z.resize(n);
   z[n - 1] = r[n - 1] / b[n - 1];
-  for (std::size_t t = n - 1; t-- > 0;) z[t] = (r[t] - c[t] * z[t + 1]) / b[t];
+  for (std::size_t t = n - 1; t-- > 0;) z[t] = (r[t] + lambda * z[t + 1]) / b[t];
 }
 
 }  // namespace

@@ -188,12 +188,13 @@ reconstruction::ReconstructionResult ReconstructTrack(const std::string& name, c
 
 // Node by node against the truth frame of the same index: the centerline
 // over every frame, the curvature over the frames during the motion.
+// `arm` is result.arm in memory.
 void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json& truth, const TrueBend& true_bend,
-                                   const reconstruction::ReconstructionResult& result, Figures& a) {
+                                   const reconstruction::ReconstructionResult& result, const ArmTrajectory& arm,
+                                   Figures& a) {
   const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
   double sum_k = 0, sum_p = 0;
   long n_k = 0, n_p = 0;
-  const ArmTrajectory arm = result.arm.Trajectory();
   for (std::size_t i = 0; i < arm.frames.size(); ++i) {
     const ArmFrame& r = arm.frames[i];
     const auto it = truth_by_index.find(result.frame_index[i]);
@@ -230,9 +231,8 @@ void MeasureCenterlineAndCurvature(const std::string& name, const nlohmann::json
 // OCTOARM_PIPELINE_VERBOSE: per frame, the reconstruction's error near the
 // tip, and the tracked and reconstructed tips along and across the true tangent.
 void PrintTipErrors(const nlohmann::json& truth, const CenterlineTrack& track,
-                    const reconstruction::ReconstructionResult& result) {
+                    const reconstruction::ReconstructionResult& result, const ArmTrajectory& arm) {
   const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
-  const ArmTrajectory arm = result.arm.Trajectory();
   for (std::size_t i = 0; i < arm.frames.size(); ++i) {
     const ArmFrame& r = arm.frames[i];
     const nlohmann::json& t = *truth_by_index.at(result.frame_index[i]);
@@ -381,10 +381,11 @@ Figures Measure(const std::string& name, const std::string& folder, double true_
   a.frames = tracked.frames;
   a.ok_frames = tracked.ok_frames;
   a.tracked_mean_px = tracked.ok_frames > 0 ? tracked.mean_px : NAN;
-  MeasureCenterlineAndCurvature(name, truth, true_bend, result, a);
-  if (Verbose()) PrintTipErrors(truth, track, result);
+  const ArmTrajectory arm = result.arm.Trajectory();
+  MeasureCenterlineAndCurvature(name, truth, true_bend, result, arm, a);
+  if (Verbose()) PrintTipErrors(truth, track, result, arm);
   MeasureBendPoint(true_bend, result.bend, fps, a);
-  MeasureSpeed(true_bend, result.arm.Trajectory(), fps, speed, a);
+  MeasureSpeed(true_bend, arm, fps, speed, a);
   PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
   PrintFigures(name, a);
   return a;
