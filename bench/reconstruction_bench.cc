@@ -6,6 +6,9 @@
 // as the stage fits them) with either frame solver.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <optional>
+
 #include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/smoother.h"
@@ -17,12 +20,21 @@ using octoarm::reconstruction::Reconstruct;
 using octoarm::reconstruction::ReconstructionOptions;
 using octoarm::reconstruction::ReconstructionResult;
 
-void Run(benchmark::State& state, bool choose_weights) {
-  octoarm::log::SetLevel(octoarm::log::Level::kWarning);
-  const octoarm::reconstruction::testing::TravellingBendOptions bend;
-  const auto synth = octoarm::reconstruction::testing::MakeTravellingBendTrack(bend);
+// The synthetic travelling bend every benchmark here runs on, and its rod
+// (logging quiet).
+struct BenchTrack {
+  octoarm::reconstruction::testing::TravellingBendOptions bend;
+  octoarm::reconstruction::testing::SyntheticTrack synth;
   octoarm::RodParameters rod;
-  rod.length_m = bend.arm_length_m;
+  BenchTrack() : synth(octoarm::reconstruction::testing::MakeTravellingBendTrack(bend)) {
+    octoarm::log::SetLevel(octoarm::log::Level::kWarning);
+    rod.length_m = bend.arm_length_m;
+  }
+};
+
+void Run(benchmark::State& state, bool choose_weights) {
+  const BenchTrack track;
+  const auto& [bend, synth, rod] = track;
   ReconstructionOptions options;
   options.elements = static_cast<int>(state.range(0));
   if (!choose_weights) {
@@ -52,11 +64,8 @@ void Run(benchmark::State& state, bool choose_weights) {
 // FitFrames does, without the weight choice, smoothing and output.
 void BM_FitFrames(benchmark::State& state) {
   namespace rc = octoarm::reconstruction;
-  octoarm::log::SetLevel(octoarm::log::Level::kWarning);
-  const rc::testing::TravellingBendOptions bend;
-  const auto synth = rc::testing::MakeTravellingBendTrack(bend);
-  octoarm::RodParameters rod;
-  rod.length_m = bend.arm_length_m;
+  const BenchTrack track;
+  const auto& [bend, synth, rod] = track;
   const ReconstructionOptions options;
   const ReconstructionResult first =
       Reconstruct(synth.track, rod, synth.marker_arclengths_m, bend.base_angle_rad, options);
@@ -93,11 +102,44 @@ void BM_FitFrames(benchmark::State& state) {
   state.counters["iterations_per_frame"] = static_cast<double>(iterations) / static_cast<double>(frames);
 }
 
+// The stage at a given chi_c (N/m, the argument; marker arc lengths given,
+// no temporal smoothing): the arm's RMS node error against the truth over
+// every frame, and the pilot fits' discrepancy ratio, which the weight rule
+// sets to 1 (docs/reconstruction.md, chi_c).
+void BM_ReconstructAtChiC(benchmark::State& state) {
+  const BenchTrack track;
+  const auto& [bend, synth, rod] = track;
+  ReconstructionOptions options;
+  options.chi_c_n_per_m = static_cast<double>(state.range(0));
+  options.temporal_smoothing_s = 0.0;
+  std::optional<ReconstructionResult> result;
+  for (auto _ : state) result = Reconstruct(synth.track, rod, synth.marker_arclengths_m, bend.base_angle_rad, options);
+  double sum = 0.0;
+  std::size_t nodes = 0;
+  result->arm.frames.ForEach([&](std::size_t k, const octoarm::ArmFrame& frame) {
+    const octoarm::ArmFrame& truth = synth.truth.frames[k];
+    for (std::size_t i = 0; i < frame.x_m.size(); ++i, ++nodes) {
+      sum += std::pow(frame.x_m[i] - truth.x_m[i], 2) + std::pow(frame.y_m[i] - truth.y_m[i], 2);
+    }
+  });
+  state.counters["rms_error_mm"] = 1e3 * std::sqrt(sum / static_cast<double>(nodes));
+  state.counters["discrepancy_ratio"] = *result->summary.discrepancy_ratio;
+}
+
 void BM_ReconstructChoosingWeights(benchmark::State& state) { Run(state, true); }
 void BM_ReconstructGivenWeights(benchmark::State& state) { Run(state, false); }
 
 BENCHMARK(BM_ReconstructChoosingWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_ReconstructGivenWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_ReconstructAtChiC)
+    ->Arg(15)
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(120)
+    ->Arg(240)
+    ->Arg(480)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 BENCHMARK(BM_FitFrames)->Args({100, 0})->Args({100, 1})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace

@@ -203,14 +203,24 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
   // Each Fit sets chi_c; the marks stay out (chi_r 0).
   const CenterlineFit fit{p.grid, MakeFrameWeights(options, 0.0, 0.0, chi_u, sigma_c, sigma_c), !p.base_angle_rad,
                           options.solver, sigma_c};
+  // Where the weight choice's time goes, for --log-level debug.
+  using Clock = std::chrono::steady_clock;
+  const auto milliseconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  const Clock::time_point search_started = Clock::now();
   const double chi_c = UserOrData(options.chi_c_n_per_m, summary.chi_c_source, [&] {
     const std::vector<int> weight_pilot = WeightPilot(p);
     std::vector<FrameState> states = p.InitialStates(weight_pilot);
     return ChooseCenterlineWeight(fit, p.DataOf(weight_pilot), states);
   });
   summary.chi_c_n_per_m = chi_c;
+  const double search_ms = milliseconds_since(search_started);
+  const Clock::time_point pilot_started = Clock::now();
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
   summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c, true);
+  log::Debug("reconstruction: chi_c search on {} frames {:.2f} ms; centerline fits of {} pilot frames {:.2f} ms",
+             WeightPilot(p).size(), search_ms, pilot.size(), milliseconds_since(pilot_started));
   return pilot_states;
 }
 
