@@ -38,4 +38,10 @@ double PearsonCorrelation(const std::vector<double>& x, const std::vector<double
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
+double GeneralisedCrossValidation(double n, double rss, double hat_trace) {
+  const double residual_dof = n - hat_trace;
+  if (!(residual_dof > 0)) return std::numeric_limits<double>::infinity();
+  return n * rss / (residual_dof * residual_dof);
+}
+
 }  // namespace octoarm

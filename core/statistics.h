@@ -22,4 +22,9 @@ double MadSigma(const std::vector<double>& values);
 // spread or there are fewer than 3 pairs (undefined, and no evidence either way).
 double PearsonCorrelation(const std::vector<double>& x, const std::vector<double>& y);
 
+// Generalised cross-validation of a linear smoother of n data (Craven and
+// Wahba 1979): n RSS / (n - tr H)^2, H its hat matrix; infinite when
+// tr H >= n (nothing is left to cross-validate).
+double GeneralisedCrossValidation(double n, double rss, double hat_trace);
+
 }  // namespace octoarm

@@ -31,5 +31,23 @@ TEST(PearsonCorrelation, LinearTiesAreOneAndMinusOneAndUndefinedIsZero) {
   EXPECT_EQ(PearsonCorrelation({1, 2}, {1, 2}), 0.0);        // too few pairs
 }
 
+TEST(GeneralisedCrossValidation, IsLeaveOneOutForAProjectionOntoTheMean) {
+  // The mean of n data is a projection with tr H = 1 and equal leverages
+  // 1/n, where GCV equals leave-one-out cross-validation: each datum
+  // predicted by the mean of the others misses by n/(n-1) times its
+  // residual, so the mean squared miss is n RSS / (n-1)^2.
+  const std::vector<double> y = {1.0, 4.0, 2.0, 7.0, 6.0};
+  const double n = 5.0, mean = 4.0;
+  double rss = 0.0, leave_one_out = 0.0;
+  for (double v : y) {
+    rss += (v - mean) * (v - mean);
+    const double others = (n * mean - v) / (n - 1);
+    leave_one_out += (v - others) * (v - others) / n;
+  }
+  EXPECT_NEAR(GeneralisedCrossValidation(n, rss, 1.0), leave_one_out, 1e-12);
+  // An interpolating smoother leaves nothing to cross-validate.
+  EXPECT_TRUE(std::isinf(GeneralisedCrossValidation(n, 0.0, n)));
+}
+
 }  // namespace
 }  // namespace octoarm

@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -92,12 +93,14 @@ class ChainProblem {
     stage_g_.resize(n_);
     gain_.resize(n_);
     offset_.resize(n_);
+    pivot_.resize(n_);
     step_.resize(n_ + 1);
     normal_.resize(n_);
   }
 
   // J at `state`; with `linearise`, also the residuals' linearisation, the
-  // gradient, diag(J^T J) and each element's quadratic model.
+  // gradient, diag(J^T J) and each element's quadratic model. Without, the
+  // model stays that of the state last linearised (the residuals do not).
   double Evaluate(const FrameState& state, bool linearise) {
     x_[0] = state.base_angle_rad;
     std::copy(state.theta_rad.begin(), state.theta_rad.end(), x_.begin() + 1);
@@ -166,25 +169,17 @@ class ChainProblem {
       Vector5 b = stage_g_[m];
       a(4, 4) += mu * Damping(m + 1);
       if (m == 0 && fit_base_) a(3, 3) += mu * Damping(0);
-      const Eigen::Vector2d nh = h * normal_[m];
-      // F^T P F and F^T q with F rows: dx + h n u, theta_{m-1}, u.
-      Eigen::Matrix<double, 4, 5> f = Eigen::Matrix<double, 4, 5>::Zero();
-      f(0, 0) = 1;
-      f(1, 1) = 1;
-      f(0, 4) = nh.x();
-      f(1, 4) = nh.y();
-      f(2, 3) = 1;
-      f(3, 4) = 1;
-      a.noalias() += f.transpose() * p * f;
-      b.noalias() += f.transpose() * q;
+      AddPropagated(p, q, h * normal_[m], a, b);
       const double pivot = a(4, 4);
       if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+      pivot_[m] = pivot;
       gain_[m] = -a.block<1, 4>(4, 0).transpose() / pivot;
       offset_[m] = -b(4) / pivot;
       p = a.topLeftCorner<4, 4>() + a.block<4, 1>(0, 4) * gain_[m].transpose();
       q = b.head<4>() + a.block<4, 1>(0, 4) * offset_[m];
     }
     Vector4 s = Vector4::Zero();
+    base_precision_ = p(3, 3);
     if (fit_base_) {
       if (!(p(3, 3) > 0) || !std::isfinite(p(3, 3))) return false;
       s(3) = -q(3) / p(3, 3);
@@ -202,6 +197,80 @@ class ChainProblem {
       s = Vector4(s(0) + nh.x() * u, s(1) + nh.y() * u, s(3), u);
     }
     return std::isfinite(slope) && std::isfinite(curvature);
+  }
+
+  // s_{m+1} = F z_m: dx + h n dtheta_m, dtheta_{m-1}, dtheta_m.
+  static Eigen::Matrix<double, 4, 5> Transition(const Eigen::Vector2d& nh) {
+    Eigen::Matrix<double, 4, 5> f = Eigen::Matrix<double, 4, 5>::Zero();
+    f(0, 0) = 1;
+    f(1, 1) = 1;
+    f(0, 4) = nh.x();
+    f(1, 4) = nh.y();
+    f(2, 3) = 1;
+    f(3, 4) = 1;
+    return f;
+  }
+
+  // a += F^T P F and b += F^T q (F = Transition(nh)) without forming F: it
+  // takes z's entries 0, 1 and 3 to s's 0, 1 and 2 and its control to
+  // w = (h n, 0, 1), so the products reduce to P's entries and P w.
+  static void AddPropagated(const Matrix4& p, const Vector4& q, const Eigen::Vector2d& nh, Matrix5& a, Vector5& b) {
+    constexpr int kFrom[3] = {0, 1, 3};  // z index of s's entries 0, 1, 2.
+    const Vector4 w(nh.x(), nh.y(), 0.0, 1.0);
+    const Vector4 pw = p * w;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) a(kFrom[i], kFrom[j]) += p(i, j);
+      a(kFrom[i], 4) += pw(i);
+      a(4, kFrom[i]) += pw(i);
+      b(kFrom[i]) += q(i);
+    }
+    a(4, 4) += w.dot(pw);
+    b(4) += w.dot(q);
+  }
+
+  // Each data residual's leverage at the linearised state, in the order
+  // Evaluate adds them: rho' g^T A^-1 g for its Jacobian row(s) g, A the
+  // undamped Gauss-Newton matrix. A^-1 is the covariance of the Gaussian
+  // exp(-model), which the Riccati recursion factors along the rod: u_m
+  // given s_m has mean gain . s_m + offset and variance 1 / pivot, so the
+  // covariance of z_m follows forward from the base in 5 x 5 work per
+  // element. False when the model is not positive definite.
+  bool Leverages(std::vector<double>& leverage) {
+    double slope = 0.0, curvature = 0.0;
+    if (!Step(std::numeric_limits<double>::infinity(), slope, curvature)) return false;
+    const double h = grid_.element_length_m;
+    std::vector<Matrix5> covariance(n_);
+    Matrix4 cs = Matrix4::Zero();
+    if (fit_base_) cs(3, 3) = 1.0 / base_precision_;
+    for (int m = 0; m < n_; ++m) {
+      Matrix5& cz = covariance[m];
+      const Vector4 sg = cs * gain_[m];
+      cz.topLeftCorner<4, 4>() = cs;
+      cz.block<4, 1>(0, 4) = sg;
+      cz.block<1, 4>(4, 0) = sg.transpose();
+      cz(4, 4) = gain_[m].dot(sg) + 1.0 / pivot_[m];
+      const Eigen::Matrix<double, 4, 5> f = Transition(h * normal_[m]);
+      cs.noalias() = f * cz * f.transpose();
+    }
+    leverage.clear();
+    for (const Linearised& r : residuals_) {
+      Eigen::Matrix<double, 2, 5> jz = Eigen::Matrix<double, 2, 5>::Zero();
+      jz.leftCols<2>() = r.jx;
+      jz.col(4) = r.jt;
+      leverage.push_back(r.weight * (jz * covariance[r.element] * jz.transpose()).trace());
+    }
+    return true;
+  }
+
+  // The signed distance of each centerline point to the rod at the state
+  // last evaluated.
+  std::vector<double> CenterlineResiduals() const {
+    std::vector<double> distance;
+    if (!use_centerline_) return distance;
+    for (std::size_t j = 0; j < data_.points_m.size(); ++j) {
+      distance.push_back(residuals_[j].r(0) / CenterlineSqrtWeight(weights_, data_.point_counts[j]));
+    }
+    return distance;
   }
 
   // `from` plus `scale` times the last step.
@@ -277,17 +346,23 @@ class ChainProblem {
       gradient_[i] = ax_[i];
       diagonal_[i] = band_[0][i];
     }
+    // A data residual depends on z's entries 0, 1 (dx) and 4 (dtheta_m)
+    // only: its Gauss-Newton block is 3 x 3.
+    constexpr int kData[3] = {0, 1, 4};
     for (const Linearised& r : residuals_) {
       const int k = r.element;
-      Eigen::Matrix<double, 2, 5> jz = Eigen::Matrix<double, 2, 5>::Zero();
-      jz.leftCols<2>() = r.jx;
-      jz.col(4) = r.jt;
-      stage_q_[k].noalias() += r.weight * jz.transpose() * jz;
-      stage_g_[k].noalias() += r.weight * jz.transpose() * r.r;
-      suffix_g[k].noalias() += r.weight * r.jx.transpose() * r.r;
-      suffix_h[k].noalias() += r.weight * r.jx.transpose() * r.jx;
-      gradient_[k + 1] += r.weight * r.jt.dot(r.r);
-      diagonal_[k + 1] += r.weight * r.jt.squaredNorm();
+      Eigen::Matrix<double, 2, 3> j;
+      j << r.jx, r.jt;
+      const Eigen::Matrix3d q = r.weight * j.transpose() * j;
+      const Eigen::Vector3d g = r.weight * j.transpose() * r.r;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) stage_q_[k](kData[a], kData[b]) += q(a, b);
+        stage_g_[k](kData[a]) += g(a);
+      }
+      suffix_g[k] += g.head<2>();
+      suffix_h[k] += q.topLeftCorner<2, 2>();
+      gradient_[k + 1] += g(2);
+      diagonal_[k + 1] += q(2, 2);
     }
     // suffix[j] := sum over elements k > j.
     Eigen::Vector2d g = Eigen::Vector2d::Zero();
@@ -325,6 +400,8 @@ class ChainProblem {
   std::vector<Vector5> stage_g_;  // and gradient.
   std::vector<Vector4> gain_;     // dtheta_m = gain . s_m + offset.
   std::vector<double> offset_;
+  std::vector<double> pivot_;    // the model's curvature in dtheta_m given s_m.
+  double base_precision_ = 0.0;  // and in the base angle.
 };
 
 }  // namespace
@@ -333,12 +410,23 @@ double FrameCost(const RodGrid& grid, const FrameData& data, const FrameWeights&
   return ChainProblem(grid, data, weights, false).Evaluate(state, false);
 }
 
-FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
-                           const FrameState& initial, bool fit_base_angle, const SolverOptions& options) {
-  ChainProblem problem(grid, data, weights, fit_base_angle);
+std::vector<double> CenterlineLeverages(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                                        const FrameState& state, bool fit_base_angle) {
+  FrameWeights centerline_only = weights;
+  centerline_only.chi_r_n_per_m = 0.0;
+  ChainProblem problem(grid, data, centerline_only, fit_base_angle);
+  std::vector<double> leverage;
+  if (!std::isfinite(problem.Evaluate(state, true)) || !problem.Leverages(leverage)) leverage.clear();
+  return leverage;
+}
+
+namespace {
+
+// Levenberg-Marquardt from `start`, whose J `cost` the problem has just
+// been linearised at.
+FrameSolve Iterate(ChainProblem& problem, const FrameState& start, double cost, const SolverOptions& options) {
   FrameSolve solve;
-  solve.state = initial;
-  double cost = problem.Evaluate(solve.state, true);
+  solve.state = start;
   if (!std::isfinite(cost)) {
     solve.cost = cost;
     solve.termination = "FAILURE";
@@ -368,7 +456,10 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
     const double model_change = slope + 0.5 * curvature;
     const double x_norm = problem.ParameterNorm();
     problem.Advance(solve.state, 1.0, candidate);
-    double candidate_cost = problem.Evaluate(candidate, false);
+    // Linearised at once: most steps are accepted, and then this is the
+    // next step's model. A rejected step linearises the state again.
+    double candidate_cost = problem.Evaluate(candidate, true);
+    bool model_at_candidate = true;
     const bool decreased = candidate_cost < cost;
     const bool small_step = problem.StepNorm() <= options.parameter_tolerance * (x_norm + options.parameter_tolerance);
     const bool small_change = std::abs(cost - candidate_cost) <= options.function_tolerance * cost;
@@ -396,13 +487,15 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
         if (extrapolated_cost < candidate_cost) {
           std::swap(candidate, extrapolated);
           candidate_cost = extrapolated_cost;
+          model_at_candidate = false;
         }
       }
       solve.state = candidate;
-      cost = problem.Evaluate(solve.state, true);
+      cost = model_at_candidate ? candidate_cost : problem.Evaluate(solve.state, true);
       radius = std::min(kMaxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * quality - 1.0, 3)));
       decrease = 2.0;
     } else {
+      problem.Evaluate(solve.state, true);
       radius /= decrease;
       decrease *= 2;
       if (radius < kMinRadius) {
@@ -414,6 +507,35 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
   solve.cost = cost;
   solve.converged = solve.termination == "CONVERGENCE";
   return solve;
+}
+
+}  // namespace
+
+FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, bool fit_base_angle, const SolverOptions& options) {
+  ChainProblem problem(grid, data, weights, fit_base_angle);
+  return Iterate(problem, initial, problem.Evaluate(initial, true), options);
+}
+
+PilotSolve SolvePilotFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                                const FrameState& initial, const FrameState* alternative, bool fit_base_angle,
+                                const SolverOptions& options, bool influence) {
+  FrameWeights centerline_only = weights;
+  centerline_only.chi_r_n_per_m = 0.0;
+  ChainProblem problem(grid, data, centerline_only, fit_base_angle);
+  const double alternative_cost =
+      alternative != nullptr ? problem.Evaluate(*alternative, false) : std::numeric_limits<double>::infinity();
+  double cost = problem.Evaluate(initial, true);
+  const bool from_alternative = alternative_cost < cost;
+  if (from_alternative) cost = problem.Evaluate(*alternative, true);
+  PilotSolve pilot;
+  pilot.solve = Iterate(problem, from_alternative ? *alternative : initial, cost, options);
+  if (influence && std::isfinite(problem.Evaluate(pilot.solve.state, true)) && problem.Leverages(pilot.leverage)) {
+    pilot.residual_m = problem.CenterlineResiduals();
+  } else {
+    pilot.leverage.clear();
+  }
+  return pilot;
 }
 
 }  // namespace octoarm::reconstruction

@@ -46,9 +46,10 @@ struct Problem {
   std::vector<Eigen::Vector2d> base_m;   // per input frame: the tracked centerline's first point, smoothed (lab).
   std::vector<int> usable;               // frames ok with a tracked centerline.
   int marker_count = 0;                  // 1 + the largest marker id of any frame (0: no marks).
-  // The frames of WeightPilot and Pilot, ascending, and the same frames
-  // relative to their base.
+  // The frames of Pilot, ascending, and the same frames relative to their
+  // base; the ones of them chi_c is chosen on (WeightPilot).
   std::vector<int> pilot_frames;
+  std::vector<int> weight_pilot;
   CenterlineTrack pilot;
   double meters_per_pixel = 0.0;  // PixelScale of the frames relative to their base.
 
@@ -107,9 +108,10 @@ std::vector<int> Spread(const std::vector<int>& usable, int count) {
   return chosen;
 }
 
-// The frames chi_c is chosen on: a few, spread over the whole video, for
-// one scalar.
-std::vector<int> WeightPilot(const Problem& p) { return Spread(p.usable, std::min(p.options.pilot_frames, 4)); }
+// The frames chi_c is chosen on: a few of the pilot frames, spread over the
+// whole video, for one scalar. Their fits at the last weight tried start
+// the pilot fits of these frames.
+std::vector<int> WeightPilot(const Problem& p) { return Spread(p.pilot_frames, std::min(p.options.pilot_frames, 4)); }
 
 // The frames the pilot fits at the chosen chi_c run on, for the marker arc
 // lengths (as many as they need when not given) and the mark noise.
@@ -141,12 +143,8 @@ Problem MakeProblem(const FrameSequence<TrackedFrame>& frames, const RodParamete
   });
   problem.base_m = SmoothBase(std::move(first_point), w);
 
-  std::vector<int>& pilot = problem.pilot_frames;
-  pilot = WeightPilot(problem);
-  const std::vector<int> more = Pilot(problem, arclengths_given);
-  pilot.insert(pilot.end(), more.begin(), more.end());
-  std::sort(pilot.begin(), pilot.end());
-  pilot.erase(std::unique(pilot.begin(), pilot.end()), pilot.end());
+  const std::vector<int>& pilot = problem.pilot_frames = Pilot(problem, arclengths_given);
+  problem.weight_pilot = WeightPilot(problem);
   PixelScale scale;
   TrackedFrame relative;
   std::size_t next = 0;  // the next pilot frame.
@@ -186,12 +184,22 @@ double UserOrData(std::optional<double> user, WeightSource& source, FromData fro
   return user ? *user : from_data();
 }
 
-// sigma_c, chi_u and chi_c (the discrepancy principle); the pilot frames
+// The weight choice's fits stop at a relative change of J of 1e-5 unless
+// the options stop sooner: what they give (the minimum of a flat score,
+// medians of arc lengths, a robust spread) does not move with the digits a
+// tighter stop would add.
+SolverOptions PilotSolverOptions(const SolverOptions& solver) {
+  SolverOptions pilot = solver;
+  pilot.function_tolerance = std::max(solver.function_tolerance, 1e-5);
+  return pilot;
+}
+
+// sigma_c, chi_u and chi_c (generalised cross-validation); the pilot frames
 // fitted at the chosen chi_c and their discrepancy ratio. chi_u is tied to
 // the elastic term by a length scale.
-std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vector<int>& pilot,
-                                                ReconstructionSummary& summary) {
+std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
+  const std::vector<int>& pilot = p.pilot_frames;
   const double sigma_c = EstimateCenterlineNoise(p.pilot, p.PilotSlots(pilot), options.min_centerline_noise_px,
                                                  p.meters_per_pixel, p.grid.length_m);
   summary.centerline_noise_m = sigma_c;
@@ -202,25 +210,27 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, const std::vec
   summary.chi_u_n_m4 = chi_u;
   // Each Fit sets chi_c; the marks stay out (chi_r 0).
   const CenterlineFit fit{p.grid, MakeFrameWeights(options, 0.0, 0.0, chi_u, sigma_c, sigma_c), !p.base_angle_rad,
-                          options.solver, sigma_c};
+                          PilotSolverOptions(options.solver), sigma_c};
   // Where the weight choice's time goes, for --log-level debug.
   using Clock = std::chrono::steady_clock;
   const auto milliseconds_since = [](Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   };
   const Clock::time_point search_started = Clock::now();
+  std::vector<FrameState> pilot_states = p.InitialStates(pilot);
   const double chi_c = UserOrData(options.chi_c_n_per_m, summary.chi_c_source, [&] {
-    const std::vector<int> weight_pilot = WeightPilot(p);
-    std::vector<FrameState> states = p.InitialStates(weight_pilot);
-    return ChooseCenterlineWeight(fit, p.DataOf(weight_pilot), states);
+    std::vector<FrameState> states = p.InitialStates(p.weight_pilot);
+    const double chosen = ChooseCenterlineWeight(fit, p.DataOf(p.weight_pilot), states);
+    const std::vector<int> slots = p.PilotSlots(p.weight_pilot);
+    for (std::size_t i = 0; i < slots.size(); ++i) pilot_states[slots[i]] = std::move(states[i]);
+    return chosen;
   });
   summary.chi_c_n_per_m = chi_c;
   const double search_ms = milliseconds_since(search_started);
   const Clock::time_point pilot_started = Clock::now();
-  std::vector<FrameState> pilot_states = p.InitialStates(pilot);
   summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c, true);
   log::Debug("reconstruction: chi_c search on {} frames {:.2f} ms; centerline fits of {} pilot frames {:.2f} ms",
-             WeightPilot(p).size(), search_ms, pilot.size(), milliseconds_since(pilot_started));
+             p.weight_pilot.size(), search_ms, pilot.size(), milliseconds_since(pilot_started));
   return pilot_states;
 }
 
@@ -259,14 +269,15 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
 std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::vector<double>& given_arclengths_m,
                                                  ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
-  const std::vector<int> pilot = Pilot(p, !given_arclengths_m.empty());
-  const std::vector<FrameState> pilot_states = ChooseCenterlineWeights(p, pilot, summary);
+  const std::vector<int>& pilot = p.pilot_frames;
+  const std::vector<FrameState> pilot_states = ChooseCenterlineWeights(p, summary);
   std::vector<std::optional<double>> arclengths = ChooseMarkWeight(p, given_arclengths_m, pilot, pilot_states, summary);
   summary.weight_rule = fmt::format(
-      "sigma_c by second differences of the tracked centerlines; chi_c by the discrepancy principle (robust RMS of "
-      "centerline residuals = sigma_c on {} pilot frames; ratio {:.3f} on {} frames); chi_r = chi_c "
+      "sigma_c by second differences of the tracked centerlines; chi_c by generalised cross-validation of "
+      "centerline-only fits on {} pilot frames (robust RMS of centerline residuals {:.3f} sigma_c on {} frames); "
+      "chi_r = chi_c "
       "(sigma_c/sigma_m)^2 with sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
-      WeightPilot(p).size(), summary.discrepancy_ratio.value(), pilot.size(), options.smoothness_length_fraction);
+      p.weight_pilot.size(), summary.discrepancy_ratio.value(), pilot.size(), options.smoothness_length_fraction);
   return arclengths;
 }
 
@@ -521,8 +532,9 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
     return result;
   }
 
+  const double choice_started = seconds_since_start();
   const std::vector<std::optional<double>> arclengths = ChooseWeights(problem, marker_arclengths_m, summary);
-  summary.pilot_seconds = seconds_since_start();
+  summary.pilot_seconds = seconds_since_start() - choice_started;
   const FrameWeights weights =
       MakeFrameWeights(options, summary.chi_c_n_per_m.value(), summary.chi_r_n_per_m.value(),
                        summary.chi_u_n_m4.value(), summary.centerline_noise_m.value(), summary.mark_noise_m.value());

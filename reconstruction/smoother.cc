@@ -63,6 +63,28 @@ FrameSolve SolveFrame(const RodGrid& grid, const FrameData& data, const FrameWei
                                                : SolveFrameChain(grid, data, weights, initial, fit_base_angle, options);
 }
 
+PilotSolve SolvePilotFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, const FrameState* alternative, bool fit_base_angle,
+                           const SolverOptions& options, bool influence) {
+  if (options.method == FrameSolver::kChain) {
+    return SolvePilotFrameChain(grid, data, weights, initial, alternative, fit_base_angle, options, influence);
+  }
+  FrameWeights centerline_only = weights;
+  centerline_only.chi_r_n_per_m = 0.0;
+  const bool from_alternative = alternative != nullptr && FrameCost(grid, data, centerline_only, *alternative) <
+                                                              FrameCost(grid, data, centerline_only, initial);
+  PilotSolve pilot;
+  pilot.solve =
+      SolveFrameCeres(grid, data, centerline_only, from_alternative ? *alternative : initial, fit_base_angle, options);
+  if (!influence) return pilot;
+  pilot.leverage = CenterlineLeverages(grid, data, centerline_only, pilot.solve.state, fit_base_angle);
+  if (pilot.leverage.empty()) return pilot;
+  const RodShape shape(grid, pilot.solve.state.theta_rad);
+  int hint = -1;
+  for (const Eigen::Vector2d& point : data.points_m) pilot.residual_m.push_back(shape.CenterlineResidual(point, &hint));
+  return pilot;
+}
+
 FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& limits) {
   const int n = grid.elements;
@@ -170,14 +192,19 @@ int RodShape::NearestElement(const Eigen::Vector2d& point_m, int hint) const {
   if (hint >= 0 && hint < n) {
     for (int j = std::max(1, hint - 1); j <= std::min(n - 2, hint + 1); ++j) consider(j);
   }
+  // Blocks farther than reach = sqrt(best (1 + 1e-9)) plus their radius
+  // are skipped, compared in squares: only when every element of the block
+  // is farther than the best by far more than rounding.
+  double reach_of = -1.0, reach = 0.0;
   for (int first = 1; first < n - 1; first += kBlock) {
     const int last = std::min(n - 1, first + kBlock);  // elements [first, last)
     const int middle = (first + last + 1) / 2;
     const double radius = element_length_m * (0.5 * (last - first) + 1.0);
-    const double lower = (point_m - node_m[middle]).norm() - radius;
-    // Skipped only when every element of the block is farther than the
-    // best by far more than rounding.
-    if (lower > 0 && lower * lower > best * (1 + 1e-9)) continue;
+    if (best != reach_of) {
+      reach_of = best;
+      reach = std::sqrt(best * (1 + 1e-9));
+    }
+    if ((point_m - node_m[middle]).squaredNorm() > (radius + reach) * (radius + reach)) continue;
     for (int j = first; j < last; ++j) consider(j);
   }
   return nearest;
@@ -217,12 +244,21 @@ double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Ei
   return RodShape(grid, state.theta_rad).CenterlineResidual(point_m);
 }
 
-double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
-                        double* distance_m) {
+Eigen::Matrix2Xd NodeMatrix(const RodGrid& grid, const FrameState& state) {
   std::vector<double> x, y;
   NodePositions(grid, state, x, y);
   Eigen::Matrix2Xd nodes(2, x.size());
   for (std::size_t k = 0; k < x.size(); ++k) nodes.col(static_cast<Eigen::Index>(k)) << x[k], y[k];
+  return nodes;
+}
+
+double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
+                        double* distance_m) {
+  return NearestArclength(grid, NodeMatrix(grid, state), point_m, distance_m);
+}
+
+double NearestArclength(const RodGrid& grid, const Eigen::Matrix2Xd& nodes, const Eigen::Vector2d& point_m,
+                        double* distance_m) {
   const PolylineProjection nearest = ProjectOntoPolyline(point_m, nodes);
   if (distance_m != nullptr) *distance_m = nearest.distance;
   return nearest.segment * grid.element_length_m + nearest.fraction * grid.element_length_m;
@@ -233,8 +269,19 @@ FrameState StateFromPolyline(const RodGrid& grid, const std::vector<Eigen::Vecto
   state.theta_rad.assign(grid.elements, 0.0);
   const std::size_t m = polyline_m.size();
   if (m < 2) return state;
+  // Arc length along the polyline averaged over runs of 7 points: pixel
+  // noise lengthens a raw polyline (each segment by about sigma^2 / spacing),
+  // which would place every bend too far out along the arm.
+  constexpr std::size_t kRun = 3;  // points on each side.
+  std::vector<Eigen::Vector2d> averaged(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t first = j >= kRun ? j - kRun : 0, last = std::min(m - 1, j + kRun);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t i = first; i <= last; ++i) sum += polyline_m[i];
+    averaged[j] = sum / static_cast<double>(last - first + 1);
+  }
   std::vector<double> arclength(m, 0.0);
-  for (std::size_t j = 1; j < m; ++j) arclength[j] = arclength[j - 1] + (polyline_m[j] - polyline_m[j - 1]).norm();
+  for (std::size_t j = 1; j < m; ++j) arclength[j] = arclength[j - 1] + (averaged[j] - averaged[j - 1]).norm();
   const double total = arclength.back();
   auto at = [&](double s) -> Eigen::Vector2d {
     s = std::clamp(s, 0.0, total);

@@ -85,6 +85,31 @@ FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const Fra
 FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
 
+// The leverage of each centerline point of `data` (in its order) on the
+// fit `state`, the marks left out: the diagonal of the hat matrix of the
+// model linearised there, so their sum is the fit's degrees of freedom.
+// Empty when the model is not positive definite.
+std::vector<double> CenterlineLeverages(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                                        const FrameState& state, bool fit_base_angle);
+
+// A centerline-only solve for the weight choice (the marks left out): the
+// fit, and with `influence` each centerline point's signed distance to it
+// and leverage there (CenterlineLeverages; both empty where the leverages
+// are not defined).
+struct PilotSolve {
+  FrameSolve solve;
+  std::vector<double> residual_m;
+  std::vector<double> leverage;
+};
+// As SolveFrame from `initial`, or from `alternative` (when given) where J
+// is lower there.
+PilotSolve SolvePilotFrame(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                           const FrameState& initial, const FrameState* alternative, bool fit_base_angle,
+                           const SolverOptions& options, bool influence);
+PilotSolve SolvePilotFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
+                                const FrameState& initial, const FrameState* alternative, bool fit_base_angle,
+                                const SolverOptions& options, bool influence);
+
 // J at `state` (as FrameSolve::cost).
 double FrameCost(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, const FrameState& state);
 
@@ -120,6 +145,10 @@ Eigen::Vector2d PositionAt(const RodGrid& grid, const FrameState& state, double 
 double CenterlineResidual(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m);
 // Arc length of the point of the arm nearest to `point_m`, and that distance.
 double NearestArclength(const RodGrid& grid, const FrameState& state, const Eigen::Vector2d& point_m,
+                        double* distance_m = nullptr);
+// The same on the arm's nodes as NodeMatrix gives them, for many points.
+Eigen::Matrix2Xd NodeMatrix(const RodGrid& grid, const FrameState& state);
+double NearestArclength(const RodGrid& grid, const Eigen::Matrix2Xd& nodes, const Eigen::Vector2d& point_m,
                         double* distance_m = nullptr);
 
 // Element angles from a tracked polyline (base to tip): the direction of

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "reconstruction/testing/synthetic_track.h"
@@ -63,6 +64,30 @@ TEST(MarkObservations, KeepsTheMarksOfMarkersWithAnArclength) {
   EXPECT_EQ(marks[0].marker, 0);
   EXPECT_EQ(marks[0].arclength_m, 0.05);
   EXPECT_EQ(marks[0].position_m, Eigen::Vector2d(1, 0));
+}
+
+TEST(StateFromPolyline, PutsBendsWhereTheyAreOnANoisyCenterline) {
+  // An arc of curvature 10 1/m, 0.2 m long, tracked as 150 points with
+  // 0.5 mm of white noise per coordinate (1 px at 0.5 mm/px). The noise
+  // makes the raw polyline about 14 % longer than the arc; angles read at
+  // its arc lengths would lag the arc's by up to 0.25 rad at the tip. The
+  // mean angle error over the last quarter of the arm shows that bias (the
+  // noise of single angles, about 0.1 rad, averages out over 25).
+  RodParameters rod;
+  rod.length_m = 0.2;
+  const RodGrid grid = RodGrid::Make(rod, 100);
+  const double kappa = 10.0;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> gauss(0.0, 0.0005);
+  std::vector<Eigen::Vector2d> polyline;
+  for (int j = 0; j < 150; ++j) {
+    const double s = 0.2 * j / 149;
+    polyline.emplace_back(std::sin(kappa * s) / kappa + gauss(rng), (1 - std::cos(kappa * s)) / kappa + gauss(rng));
+  }
+  const FrameState start = StateFromPolyline(grid, polyline);
+  double bias = 0.0;
+  for (int k = 75; k < 100; ++k) bias += (start.theta_rad[k] - kappa * (k + 0.5) * grid.element_length_m) / 25;
+  EXPECT_LT(std::abs(bias), 0.03);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/statistics.h"
+
 namespace octoarm::reconstruction {
 
 namespace {
@@ -83,7 +85,7 @@ double ChooseSmoothingByGcv(std::size_t count, const std::function<void(std::siz
   int best_step = -1;
   for (int step = 0; step <= kSteps; ++step) {
     const double candidate = std::pow(10.0, -2.0 + 4.0 * step / kSteps);
-    const double gcv = n * rss[step] / std::pow(n - WhittakerHatTrace(n, candidate), 2);
+    const double gcv = GeneralisedCrossValidation(n, rss[step], WhittakerHatTrace(n, candidate));
     if (gcv < best) {
       best = gcv;
       lambda = candidate;

@@ -1,7 +1,9 @@
 #include "reconstruction/weights.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/statistics.h"
 
@@ -22,6 +24,17 @@ double SecondDifferenceNoise(const CenterlineTrack& track, const std::vector<int
   }
   if (d.empty()) return 0.0;
   return MadSigma(d) / std::sqrt(6.0);
+}
+
+// The vertex of the parabola through three points, x[1] the lowest, kept
+// between x[0] and x[2]; x[1] when an end is infinite or they are collinear.
+double ParabolaVertex(std::array<double, 3> x, std::array<double, 3> f) {
+  if (!std::isfinite(f[0]) || !std::isfinite(f[2])) return x[1];
+  const double a = x[1] - x[0], b = x[1] - x[2];
+  const double denominator = a * (f[1] - f[2]) - b * (f[1] - f[0]);
+  if (denominator == 0 || !std::isfinite(denominator)) return x[1];
+  const double vertex = x[1] - 0.5 * (a * a * (f[1] - f[2]) - b * b * (f[1] - f[0])) / denominator;
+  return std::clamp(vertex, std::min(x[0], x[2]), std::max(x[0], x[2]));
 }
 
 }  // namespace
@@ -61,36 +74,85 @@ double DiscrepancyRatio(const RodGrid& grid, const std::vector<FrameData>& data,
   return kMadToSigma * Median(z);
 }
 
-double WeightByDiscrepancy(const std::function<double(double weight)>& ratio, double log10_low, double log10_high,
-                           int halvings) {
-  double lo = log10_low, hi = log10_high;
-  for (int step = 0; step < halvings; ++step) {
-    const double mid = 0.5 * (lo + hi);
-    // Ratio above 1: the fit is too smooth for the noise, so more weight.
-    (ratio(std::pow(10.0, mid)) > 1.0 ? lo : hi) = mid;
+double MinimizeInLog10(const std::function<double(double log10_weight)>& score, double start, double step, double low,
+                       double high) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();  // the score beyond a bound.
+  start = std::clamp(start, low, high);
+  const double f_start = score(start);
+  const double up = std::min(high, start + step);
+  const double f_up = up > start ? score(up) : kNone;
+  double direction = 1.0, lowest = up, f_lowest = f_up;
+  if (!(f_up < f_start)) {
+    const double down = std::max(low, start - step);
+    const double f_down = down < start ? score(down) : kNone;
+    if (!(f_down < f_start)) return ParabolaVertex({down, start, up}, {f_down, f_start, f_up});
+    direction = -1.0, lowest = down, f_lowest = f_down;
   }
-  return std::pow(10.0, 0.5 * (lo + hi));
+  double behind = start, f_behind = f_start;
+  for (;;) {
+    const double next = std::clamp(lowest + direction * step, low, high);
+    if (next == lowest) return lowest;
+    const double f_next = score(next);
+    if (!(f_next < f_lowest)) return ParabolaVertex({behind, lowest, next}, {f_behind, f_lowest, f_next});
+    behind = lowest, f_behind = f_lowest;
+    lowest = next, f_lowest = f_next;
+  }
+}
+
+FrameWeights CenterlineFit::At(double chi_c) const {
+  FrameWeights w = weights;
+  w.chi_c_n_per_m = chi_c;
+  w.chi_r_n_per_m = 0.0;
+  return w;
 }
 
 double CenterlineFit::Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c,
                           bool in_sequence) const {
-  FrameWeights w = weights;
-  w.chi_c_n_per_m = chi_c;
-  w.chi_r_n_per_m = 0.0;
+  const FrameWeights w = At(chi_c);
   for (std::size_t i = 0; i < data.size(); ++i) {
-    if (in_sequence && i > 0 && FrameCost(grid, data[i], w, states[i - 1]) < FrameCost(grid, data[i], w, states[i])) {
-      states[i] = states[i - 1];
-    }
-    states[i] = SolveFrame(grid, data[i], w, states[i], fit_base_angle, limits).state;
+    const FrameState* previous = in_sequence && i > 0 ? &states[i - 1] : nullptr;
+    states[i] = SolvePilotFrame(grid, data[i], w, states[i], previous, fit_base_angle, limits, false).solve.state;
   }
   return DiscrepancyRatio(grid, data, states, sigma_c_m);
 }
 
+double CenterlineFit::CrossValidate(const std::vector<FrameData>& data, const std::vector<FrameState>& starts,
+                                    std::vector<FrameState>& states, double chi_c) const {
+  const FrameWeights w = At(chi_c);
+  std::vector<double> z;  // residuals of the points, each as one tracked point's.
+  double hat_trace = 0.0;
+  bool defined = true;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    PilotSolve pilot = SolvePilotFrame(grid, data[i], w, states[i], &starts[i], fit_base_angle, limits, true);
+    states[i] = std::move(pilot.solve.state);
+    if (pilot.leverage.size() != data[i].points_m.size()) defined = false;
+    if (!defined) continue;
+    for (std::size_t j = 0; j < pilot.leverage.size(); ++j) {
+      z.push_back(pilot.residual_m[j] * std::sqrt(static_cast<double>(data[i].point_counts[j])));
+      hat_trace += pilot.leverage[j];
+    }
+  }
+  if (!defined) return std::numeric_limits<double>::infinity();
+  // Winsorised at kWinsor robust standard deviations of these residuals
+  // (not of sigma_c, which a floor or smooth tracking errors can put well
+  // below them): an outlier counts as a point there.
+  constexpr double kWinsor = 3.0;
+  std::vector<double> magnitude(z.size());
+  for (std::size_t j = 0; j < z.size(); ++j) magnitude[j] = std::abs(z[j]);
+  const double clip = kWinsor * kMadToSigma * Median(magnitude);
+  double squares = 0.0;
+  for (double v : magnitude) squares += std::min(v * v, clip * clip);
+  return GeneralisedCrossValidation(static_cast<double>(z.size()), squares, hat_trace);
+}
+
 double ChooseCenterlineWeight(const CenterlineFit& fit, const std::vector<FrameData>& data,
                               std::vector<FrameState>& states) {
-  const double reference = fit.grid.mean_bending_stiffness_n_m2 / std::pow(fit.grid.length_m, 3);
-  const double center = std::log10(reference);
-  return WeightByDiscrepancy([&](double chi_c) { return fit.Fit(data, states, chi_c); }, center - 2, center + 12, 7);
+  const std::vector<FrameState> starts = states;
+  const double reference = std::log10(fit.grid.mean_bending_stiffness_n_m2 / std::pow(fit.grid.length_m, 3));
+  const auto score = [&](double log10_chi_c) {
+    return fit.CrossValidate(data, starts, states, std::pow(10.0, log10_chi_c));
+  };
+  return std::pow(10.0, MinimizeInLog10(score, reference + 5, 0.5, reference - 2, reference + 12));
 }
 
 MarkerArclengths EstimateMarkerArclengths(const RodGrid& grid, const CenterlineTrack& track,
@@ -98,9 +160,10 @@ MarkerArclengths EstimateMarkerArclengths(const RodGrid& grid, const CenterlineT
                                           int marker_count) {
   std::vector<std::vector<double>> samples(marker_count);
   for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::Matrix2Xd nodes = NodeMatrix(grid, states[i]);
     for (const FrameMark& mark : track.frames[frames[i]].marks) {
       if (mark.marker >= 0 && mark.marker < marker_count) {
-        samples[mark.marker].push_back(NearestArclength(grid, states[i], mark.position_m));
+        samples[mark.marker].push_back(NearestArclength(grid, nodes, mark.position_m));
       }
     }
   }

@@ -1,8 +1,8 @@
 #pragma once
 // Choosing the weights of the smoothing cost from the data (private to the
 // stage). sigma_c comes from the tracked centerlines themselves; chi_c by
-// the discrepancy principle on pilot frames fitted to the centerline alone:
-// the largest regularisation whose residuals are no larger than the noise.
+// generalised cross-validation of pilot frames fitted to the centerline
+// alone: the weight whose fits are expected nearest to the arm itself.
 // The marker arc lengths and the mark noise sigma_m come from the same
 // centerline-only fits.
 
@@ -47,12 +47,12 @@ double EstimateCenterlineNoise(const CenterlineTrack& track, const std::vector<i
 double DiscrepancyRatio(const RodGrid& grid, const std::vector<FrameData>& data, const std::vector<FrameState>& states,
                         double sigma_c_m);
 
-// The discrepancy principle (Morozov): the weight at which `ratio(weight)`,
-// residual over noise and falling as the weight grows, crosses 1. Bisection
-// in log10(weight) over [log10_low, log10_high], `halvings` steps; the
-// bracket's midpoint.
-double WeightByDiscrepancy(const std::function<double(double weight)>& ratio, double log10_low, double log10_high,
-                           int halvings);
+// The minimum of `score` over x = log10(weight) in [low, high]: from
+// `start`, steps of `step` downhill until the score rises, then the vertex
+// of the parabola through the lowest point and its neighbours (within
+// them). A bound is the answer when the score falls all the way to it.
+double MinimizeInLog10(const std::function<double(double log10_weight)>& score, double start, double step, double low,
+                       double high);
 
 // Frames fitted to their tracked centerline alone (no marks), as the weight
 // choice fits them.
@@ -63,18 +63,34 @@ struct CenterlineFit {
   SolverOptions limits;
   double sigma_c_m = 0.0;
 
+  // `weights` with chi_c set and the marks out.
+  FrameWeights At(double chi_c) const;
   // Fits data[i] from states[i] (replaced by the fit) at centerline weight
   // chi_c; returns the fits' DiscrepancyRatio. `in_sequence` (frames in
   // time order): each frame starts from the previous frame's fit where J
   // is lower there than at states[i].
   double Fit(const std::vector<FrameData>& data, std::vector<FrameState>& states, double chi_c,
              bool in_sequence = false) const;
+  // Fits data[i] from states[i] or starts[i], whichever has the lower J at
+  // chi_c (states[i] replaced by the fit); returns the fits' generalised
+  // cross-validation (Craven and Wahba 1979): n sum psi(z_j) /
+  // (n - sum H_jj)^2 over their n centerline points, z_j a point's residual
+  // as one tracked point's (an average of m points times sqrt(m)),
+  // psi(z) = min(z^2, c^2) with c three robust standard deviations of these
+  // z (an outlier counts as a point there), H_jj its leverage
+  // (CenterlineLeverages). Up to a factor, an estimate of the fits' mean
+  // squared error against the arm itself; sigma_c does not enter it.
+  // Infinite where a leverage is not defined.
+  double CrossValidate(const std::vector<FrameData>& data, const std::vector<FrameState>& starts,
+                       std::vector<FrameState>& states, double chi_c) const;
 };
 
-// chi_c [N/m] by the discrepancy principle on `data`: each bisection step
-// refits `states` from the previous step's fits. The bracket is the beam
-// stiffness EI/L^3 times 1e-2 to 1e12; 7 halvings of its 14 decades leave
-// chi_c within 13 %.
+// chi_c [N/m] minimising CrossValidate of fits to `data` (from `states`,
+// replaced by the fits at the last weight tried). Each weight tried starts
+// every frame from the lower J of its fit at the previous weight and its
+// start in `states`, so a fit caught in a worse local minimum at one weight
+// is not carried to the next. The search runs in steps of half a decade from
+// 1e5 EI/L^3 within 1e-2 to 1e12 EI/L^3 (EI the mean bending stiffness).
 double ChooseCenterlineWeight(const CenterlineFit& fit, const std::vector<FrameData>& data,
                               std::vector<FrameState>& states);
 

@@ -82,30 +82,50 @@ TEST(DiscrepancyRatio, IsOneWhenTheResidualsAreExactlyTheNoise) {
   EXPECT_NEAR(DiscrepancyRatio(grid, {single}, {straight}, 2 * sigma), 0.5, 1e-9);
 }
 
-TEST(WeightByDiscrepancy, PicksTheWeightWhoseResidualMatchesTheNoise) {
-  // Shrinkage of data y toward 0 with data weight chi against a unit prior:
-  // x = chi / (1 + chi) y leaves the residual y / (1 + chi), whose RMS equals
-  // the noise sigma at chi = RMS(y) / sigma - 1.
-  const std::vector<double> y = {0.3, -1.2, 0.8, 2.0, -0.5, 1.1};
-  double rms = 0.0;
-  for (double v : y) rms += v * v / y.size();
-  rms = std::sqrt(rms);
-  const double sigma = 0.01;
-  auto ratio = [&](double chi) {
-    double sum = 0.0;
-    for (double v : y) sum += std::pow(v - chi / (1 + chi) * v, 2) / y.size();
-    return std::sqrt(sum) / sigma;
+TEST(MinimizeInLog10, FindsTheMinimumOfAParabolaExactly) {
+  // From either side of the minimum, however far: the walk brackets it and
+  // the parabola through the bracket is the score itself.
+  int evaluations = 0;
+  const auto score = [&](double x) {
+    ++evaluations;
+    return 3.0 + std::pow(x - 2.3, 2);
   };
-  const double expected = rms / sigma - 1;
-  // 7 halvings of 14 decades: within half the last bracket, 14 / 2^8 decades.
-  EXPECT_NEAR(std::log10(WeightByDiscrepancy(ratio, -2, 12, 7)), std::log10(expected), 14.0 / 256);
-  EXPECT_NEAR(WeightByDiscrepancy(ratio, -2, 12, 40), expected, 1e-6 * expected);
+  EXPECT_NEAR(MinimizeInLog10(score, 0.0, 0.5, -2, 12), 2.3, 1e-12);
+  // 0, 0.5, ..., 3.0: seven scores, the last one above the one before.
+  EXPECT_EQ(evaluations, 7);
+  EXPECT_NEAR(MinimizeInLog10(score, 9.0, 0.5, -2, 12), 2.3, 1e-12);
+  EXPECT_NEAR(MinimizeInLog10(score, 2.4, 0.5, -2, 12), 2.3, 1e-12);
 }
 
-TEST(ChooseCenterlineWeight, LeavesResidualsAtTheKnownNoise) {
-  // Arcs of curvature 10 1/m with 0.5 mm of white noise: too little weight
-  // keeps the arm straighter than the data (ratio above 1), too much fits
-  // the noise (below 1). At the chosen chi_c the fits leave that noise.
+TEST(MinimizeInLog10, StaysWithinTheBracketOfAnyMinimum) {
+  // Not a parabola: the vertex lies within the three points around the
+  // lowest score, so within a step of the minimum.
+  const auto score = [](double x) { return std::pow(std::abs(x - 1.7), 1.5); };
+  EXPECT_NEAR(MinimizeInLog10(score, 5.0, 0.5, -2, 12), 1.7, 0.5);
+}
+
+TEST(MinimizeInLog10, AScoreFallingToABoundGivesTheBound) {
+  EXPECT_EQ(MinimizeInLog10([](double x) { return -x; }, 5.0, 0.5, -2, 12), 12.0);
+  EXPECT_EQ(MinimizeInLog10([](double x) { return x; }, 5.0, 0.5, -2, 12), -2.0);
+}
+
+// The RMS distance of the arm's nodes to the circle of radius 0.1 m
+// through the origin tangent to x, the arcs of NoisyArcs.
+double RmsErrorToTheArc(const RodGrid& grid, const std::vector<FrameState>& states) {
+  double sum = 0.0;
+  int nodes = 0;
+  for (const FrameState& state : states) {
+    std::vector<double> x, y;
+    NodePositions(grid, state, x, y);
+    for (std::size_t i = 0; i < x.size(); ++i, ++nodes) sum += std::pow(std::hypot(x[i], y[i] - 0.1) - 0.1, 2);
+  }
+  return std::sqrt(sum / nodes);
+}
+
+TEST(ChooseCenterlineWeight, FitsNearerTheTrueArmThanAWeightTenTimesOff) {
+  // Arcs of curvature 10 1/m with 0.5 mm of white noise: a tenth of the
+  // chosen weight keeps the arm straighter than the arc, ten times the
+  // weight bends it after the noise. Both fit the true arc worse.
   const CenterlineTrack track = NoisyArcs(0.0005, 4);
   const RodGrid grid = RodGrid::Make(Rod(), 100);
   const double sigma_c = 0.0005;
@@ -124,10 +144,15 @@ TEST(ChooseCenterlineWeight, LeavesResidualsAtTheKnownNoise) {
   }
   const std::vector<FrameState> initial = states;
   const double chi_c = ChooseCenterlineWeight(fit, data, states);
-  std::vector<FrameState> refit = initial, lower = initial, higher = initial;
-  EXPECT_NEAR(fit.Fit(data, refit, chi_c), 1.0, 0.05);
-  EXPECT_GT(fit.Fit(data, lower, chi_c / 10), 1.0);
-  EXPECT_LT(fit.Fit(data, higher, chi_c * 10), 1.0);
+  std::vector<FrameState> chosen = initial, lower = initial, higher = initial;
+  fit.Fit(data, chosen, chi_c);
+  fit.Fit(data, lower, chi_c / 10);
+  fit.Fit(data, higher, chi_c * 10);
+  const double error = RmsErrorToTheArc(grid, chosen);
+  EXPECT_LT(error, RmsErrorToTheArc(grid, lower));
+  EXPECT_LT(error, RmsErrorToTheArc(grid, higher));
+  // Well below the noise: 50 averages of 6 points each per frame.
+  EXPECT_LT(error, 0.5 * sigma_c);
 }
 
 // A bent arm: element angles rising from 0.3 rad by 0.05 per element.
