@@ -104,8 +104,9 @@ void BM_FitFrames(benchmark::State& state) {
 
 // The stage at a given chi_c (N/m, the argument; marker arc lengths given,
 // no temporal smoothing): the arm's RMS node error against the truth over
-// every frame, and the pilot fits' discrepancy ratio, which the weight rule
-// sets to 1 (docs/reconstruction.md, chi_c).
+// every frame, which the weight choice's cross-validation should find near
+// its least, and the pilot fits' discrepancy ratio (docs/reconstruction.md,
+// chi_c).
 void BM_ReconstructAtChiC(benchmark::State& state) {
   const BenchTrack track;
   const auto& [bend, synth, rod] = track;

@@ -65,6 +65,16 @@ struct Linearised {
   double weight = 1.0;
 };
 
+// A data residual depends on its element's z = (dx_k, dtheta_{k-2},
+// dtheta_{k-1}, dtheta_k) through these entries only (dx and dtheta_k): its
+// Gauss-Newton block and its share of the covariance are 3 x 3.
+constexpr int kDataEntries[3] = {0, 1, 4};
+Eigen::Matrix<double, 2, 3> DataJacobian(const Linearised& r) {
+  Eigen::Matrix<double, 2, 3> j;
+  j << r.jx, r.jt;
+  return j;
+}
+
 class ChainProblem {
  public:
   ChainProblem(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, bool fit_base_angle)
@@ -159,31 +169,10 @@ class ChainProblem {
   // the model's change of J is slope + curvature / 2 (g . step and
   // step^T H step). False when a pivot is not positive (the step is invalid).
   bool Step(double radius, double& slope, double& curvature) {
-    const double mu = 1.0 / radius;
+    if (!Factor(1.0 / radius)) return false;
     const double h = grid_.element_length_m;
-    Matrix4 p = Matrix4::Zero();
-    Vector4 q = Vector4::Zero();
-    for (int m = n_ - 1; m >= 0; --m) {
-      // z = (dx_m, dtheta_{m-2}, dtheta_{m-1}, dtheta_m); s_{m+1} = F z.
-      Matrix5 a = stage_q_[m];
-      Vector5 b = stage_g_[m];
-      a(4, 4) += mu * Damping(m + 1);
-      if (m == 0 && fit_base_) a(3, 3) += mu * Damping(0);
-      AddPropagated(p, q, h * normal_[m], a, b);
-      const double pivot = a(4, 4);
-      if (!(pivot > 0) || !std::isfinite(pivot)) return false;
-      pivot_[m] = pivot;
-      gain_[m] = -a.block<1, 4>(4, 0).transpose() / pivot;
-      offset_[m] = -b(4) / pivot;
-      p = a.topLeftCorner<4, 4>() + a.block<4, 1>(0, 4) * gain_[m].transpose();
-      q = b.head<4>() + a.block<4, 1>(0, 4) * offset_[m];
-    }
     Vector4 s = Vector4::Zero();
-    base_precision_ = p(3, 3);
-    if (fit_base_) {
-      if (!(p(3, 3) > 0) || !std::isfinite(p(3, 3))) return false;
-      s(3) = -q(3) / p(3, 3);
-    }
+    if (fit_base_) s(3) = -base_gradient_ / base_precision_;
     step_[0] = s(3);
     slope = curvature = 0.0;
     for (int m = 0; m < n_; ++m) {
@@ -228,6 +217,34 @@ class ChainProblem {
     b(4) += w.dot(q);
   }
 
+  // The backward Riccati recursion of the model plus mu diag(J^T J): each
+  // element's gain, offset and pivot, and the base angle's curvature and
+  // gradient. False when a pivot (or, with the base angle fitted, the base
+  // angle's curvature) is not positive.
+  bool Factor(double mu) {
+    const double h = grid_.element_length_m;
+    Matrix4 p = Matrix4::Zero();
+    Vector4 q = Vector4::Zero();
+    for (int m = n_ - 1; m >= 0; --m) {
+      // z = (dx_m, dtheta_{m-2}, dtheta_{m-1}, dtheta_m); s_{m+1} = F z.
+      Matrix5 a = stage_q_[m];
+      Vector5 b = stage_g_[m];
+      a(4, 4) += mu * Damping(m + 1);
+      if (m == 0 && fit_base_) a(3, 3) += mu * Damping(0);
+      AddPropagated(p, q, h * normal_[m], a, b);
+      const double pivot = a(4, 4);
+      if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+      pivot_[m] = pivot;
+      gain_[m] = -a.block<1, 4>(4, 0).transpose() / pivot;
+      offset_[m] = -b(4) / pivot;
+      p = a.topLeftCorner<4, 4>() + a.block<4, 1>(0, 4) * gain_[m].transpose();
+      q = b.head<4>() + a.block<4, 1>(0, 4) * offset_[m];
+    }
+    base_precision_ = p(3, 3);
+    base_gradient_ = q(3);
+    return !fit_base_ || (base_precision_ > 0 && std::isfinite(base_precision_));
+  }
+
   // Each data residual's leverage at the linearised state, in the order
   // Evaluate adds them: rho' g^T A^-1 g for its Jacobian row(s) g, A the
   // undamped Gauss-Newton matrix. A^-1 is the covariance of the Gaussian
@@ -236,8 +253,7 @@ class ChainProblem {
   // covariance of z_m follows forward from the base in 5 x 5 work per
   // element. False when the model is not positive definite.
   bool Leverages(std::vector<double>& leverage) {
-    double slope = 0.0, curvature = 0.0;
-    if (!Step(std::numeric_limits<double>::infinity(), slope, curvature)) return false;
+    if (!Factor(0.0)) return false;
     const double h = grid_.element_length_m;
     std::vector<Matrix5> covariance(n_);
     Matrix4 cs = Matrix4::Zero();
@@ -254,10 +270,12 @@ class ChainProblem {
     }
     leverage.clear();
     for (const Linearised& r : residuals_) {
-      Eigen::Matrix<double, 2, 5> jz = Eigen::Matrix<double, 2, 5>::Zero();
-      jz.leftCols<2>() = r.jx;
-      jz.col(4) = r.jt;
-      leverage.push_back(r.weight * (jz * covariance[r.element] * jz.transpose()).trace());
+      const Eigen::Matrix<double, 2, 3> j = DataJacobian(r);
+      Eigen::Matrix3d c;
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) c(a, b) = covariance[r.element](kDataEntries[a], kDataEntries[b]);
+      }
+      leverage.push_back(r.weight * (j * c * j.transpose()).trace());
     }
     return true;
   }
@@ -346,18 +364,14 @@ class ChainProblem {
       gradient_[i] = ax_[i];
       diagonal_[i] = band_[0][i];
     }
-    // A data residual depends on z's entries 0, 1 (dx) and 4 (dtheta_m)
-    // only: its Gauss-Newton block is 3 x 3.
-    constexpr int kData[3] = {0, 1, 4};
     for (const Linearised& r : residuals_) {
       const int k = r.element;
-      Eigen::Matrix<double, 2, 3> j;
-      j << r.jx, r.jt;
+      const Eigen::Matrix<double, 2, 3> j = DataJacobian(r);
       const Eigen::Matrix3d q = r.weight * j.transpose() * j;
       const Eigen::Vector3d g = r.weight * j.transpose() * r.r;
       for (int a = 0; a < 3; ++a) {
-        for (int b = 0; b < 3; ++b) stage_q_[k](kData[a], kData[b]) += q(a, b);
-        stage_g_[k](kData[a]) += g(a);
+        for (int b = 0; b < 3; ++b) stage_q_[k](kDataEntries[a], kDataEntries[b]) += q(a, b);
+        stage_g_[k](kDataEntries[a]) += g(a);
       }
       suffix_g[k] += g.head<2>();
       suffix_h[k] += q.topLeftCorner<2, 2>();
@@ -401,7 +415,8 @@ class ChainProblem {
   std::vector<Vector4> gain_;     // dtheta_m = gain . s_m + offset.
   std::vector<double> offset_;
   std::vector<double> pivot_;    // the model's curvature in dtheta_m given s_m.
-  double base_precision_ = 0.0;  // and in the base angle.
+  double base_precision_ = 0.0;  // and in the base angle, with its gradient.
+  double base_gradient_ = 0.0;
 };
 
 }  // namespace
@@ -412,8 +427,7 @@ double FrameCost(const RodGrid& grid, const FrameData& data, const FrameWeights&
 
 std::vector<double> CenterlineLeverages(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                                         const FrameState& state, bool fit_base_angle) {
-  FrameWeights centerline_only = weights;
-  centerline_only.chi_r_n_per_m = 0.0;
+  const FrameWeights centerline_only = CenterlineOnly(weights);
   ChainProblem problem(grid, data, centerline_only, fit_base_angle);
   std::vector<double> leverage;
   if (!std::isfinite(problem.Evaluate(state, true)) || !problem.Leverages(leverage)) leverage.clear();
@@ -520,8 +534,7 @@ FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const Fra
 PilotSolve SolvePilotFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                                 const FrameState& initial, const FrameState* alternative, bool fit_base_angle,
                                 const SolverOptions& options, bool influence) {
-  FrameWeights centerline_only = weights;
-  centerline_only.chi_r_n_per_m = 0.0;
+  const FrameWeights centerline_only = CenterlineOnly(weights);
   ChainProblem problem(grid, data, centerline_only, fit_base_angle);
   const double alternative_cost =
       alternative != nullptr ? problem.Evaluate(*alternative, false) : std::numeric_limits<double>::infinity();

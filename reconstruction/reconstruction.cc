@@ -219,9 +219,10 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, Reconstruction
   const Clock::time_point search_started = Clock::now();
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
   const double chi_c = UserOrData(options.chi_c_n_per_m, summary.chi_c_source, [&] {
-    std::vector<FrameState> states = p.InitialStates(p.weight_pilot);
-    const double chosen = ChooseCenterlineWeight(fit, p.DataOf(p.weight_pilot), states);
     const std::vector<int> slots = p.PilotSlots(p.weight_pilot);
+    std::vector<FrameState> states;
+    for (int slot : slots) states.push_back(pilot_states[slot]);
+    const double chosen = ChooseCenterlineWeight(fit, p.DataOf(p.weight_pilot), states);
     for (std::size_t i = 0; i < slots.size(); ++i) pilot_states[slots[i]] = std::move(states[i]);
     return chosen;
   });

@@ -69,8 +69,7 @@ PilotSolve SolvePilotFrame(const RodGrid& grid, const FrameData& data, const Fra
   if (options.method == FrameSolver::kChain) {
     return SolvePilotFrameChain(grid, data, weights, initial, alternative, fit_base_angle, options, influence);
   }
-  FrameWeights centerline_only = weights;
-  centerline_only.chi_r_n_per_m = 0.0;
+  const FrameWeights centerline_only = CenterlineOnly(weights);
   const bool from_alternative = alternative != nullptr && FrameCost(grid, data, centerline_only, *alternative) <
                                                               FrameCost(grid, data, centerline_only, initial);
   PilotSolve pilot;

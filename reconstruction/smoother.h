@@ -85,6 +85,12 @@ FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const Fra
 FrameSolve SolveFrameChain(const RodGrid& grid, const FrameData& data, const FrameWeights& weights,
                            const FrameState& initial, bool fit_base_angle, const SolverOptions& options);
 
+// `weights` with the marks left out (chi_r 0), as the weight choice fits.
+inline FrameWeights CenterlineOnly(FrameWeights weights) {
+  weights.chi_r_n_per_m = 0.0;
+  return weights;
+}
+
 // The leverage of each centerline point of `data` (in its order) on the
 // fit `state`, the marks left out: the diagonal of the hat matrix of the
 // model linearised there, so their sum is the fit's degrees of freedom.

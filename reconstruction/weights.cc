@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/log/logging.h"
 #include "core/statistics.h"
 
 namespace octoarm::reconstruction {
@@ -100,9 +101,8 @@ double MinimizeInLog10(const std::function<double(double log10_weight)>& score, 
 }
 
 FrameWeights CenterlineFit::At(double chi_c) const {
-  FrameWeights w = weights;
+  FrameWeights w = CenterlineOnly(weights);
   w.chi_c_n_per_m = chi_c;
-  w.chi_r_n_per_m = 0.0;
   return w;
 }
 
@@ -142,7 +142,10 @@ double CenterlineFit::CrossValidate(const std::vector<FrameData>& data, const st
   const double clip = kWinsor * kMadToSigma * Median(magnitude);
   double squares = 0.0;
   for (double v : magnitude) squares += std::min(v * v, clip * clip);
-  return GeneralisedCrossValidation(static_cast<double>(z.size()), squares, hat_trace);
+  const double score = GeneralisedCrossValidation(static_cast<double>(z.size()), squares, hat_trace);
+  log::Debug("reconstruction: chi_c {:.4g} N/m: GCV {:.5g}, {:.1f} degrees of freedom for {} centerline points", chi_c,
+             score, hat_trace, z.size());
+  return score;
 }
 
 double ChooseCenterlineWeight(const CenterlineFit& fit, const std::vector<FrameData>& data,

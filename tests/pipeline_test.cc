@@ -20,8 +20,11 @@
 //   segment's filtered profile).
 //
 // Set OCTOARM_PIPELINE_TRACK_CACHE=DIR to keep the tracked centerlines in
-// DIR/<session>.tracking.json between runs (reconstruction work only), and
-// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors and both bend tracks.
+// DIR/<session>.tracking.json between runs (reconstruction work only),
+// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors and both bend tracks,
+// and OCTOARM_PIPELINE_CHI_C=X to reconstruct at chi_c = X N/m instead of
+// choosing it (a sweep of the figures by hand; the goldens are then not
+// compared).
 
 #include <gtest/gtest.h>
 
@@ -34,6 +37,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -175,13 +179,22 @@ std::map<long, std::size_t> ByFrame(const BendTrack& track, double fps) {
 
 bool Verbose() { return std::getenv("OCTOARM_PIPELINE_VERBOSE") != nullptr; }
 
+// OCTOARM_PIPELINE_CHI_C, when set.
+std::optional<double> GivenChiC() {
+  const char* chi_c = std::getenv("OCTOARM_PIPELINE_CHI_C");
+  if (chi_c == nullptr) return std::nullopt;
+  return std::stod(chi_c);
+}
+
 reconstruction::ReconstructionResult ReconstructTrack(const std::string& name, const Session& session,
                                                       const CenterlineTrack& track) {
   RodParameters rod;  // Table I, the sample scenario's rod.
   rod.length_m = session.arm_length_m;
   // As `octoarm reconstruct`: the base angle is fitted in every frame.
+  reconstruction::ReconstructionOptions options;
+  options.chi_c_n_per_m = GivenChiC();
   reconstruction::ReconstructionResult result =
-      reconstruction::Reconstruct(track, rod, session.marker_arclengths_m, std::nullopt, {});
+      reconstruction::Reconstruct(track, rod, session.marker_arclengths_m, std::nullopt, options);
   std::printf("[%s] %s\n", name.c_str(), result.summary.BriefReport().c_str());
   return result;
 }
@@ -435,7 +448,7 @@ void ExpectNoWorseThanGolden(const std::string& golden, const Figures& a) {
 Figures MeasureSample(const std::string& name, double true_centerline_noise_m = -1,
                       MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
   const Figures a = Measure(name, "data/sessions/" + name, true_centerline_noise_m, speed);
-  ExpectNoWorseThanGolden(true_centerline_noise_m >= 0 ? name + "_true_centerline" : name, a);
+  if (!GivenChiC()) ExpectNoWorseThanGolden(true_centerline_noise_m >= 0 ? name + "_true_centerline" : name, a);
   return a;
 }
 
