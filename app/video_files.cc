@@ -46,6 +46,14 @@ StageBody TrackingBody(const tracking::TrackedVideo& result) {
   for (const auto& [reason, count] : summary.reasons) reasons[reason] = count;
   nlohmann::json base_sources = nlohmann::json::object();
   for (const auto& [source, count] : summary.base_sources) base_sources[source] = count;
+  const tracking::BaseDecision& decision = summary.base_decision;
+  // An undefined displacement is null: the writer refuses NaN.
+  auto finite_or_null = [](double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); };
+  const nlohmann::json base_decision = {{"mode", BaseModeName(decision.mode)},
+                                        {"moves", decision.moves},
+                                        {"test", decision.test},
+                                        {"displacement_px", finite_or_null(decision.displacement_px)},
+                                        {"displacement_radii", finite_or_null(decision.displacement_radii)}};
   body["summary"] = {{"frames", summary.frames},
                      {"ok_frames", summary.ok_frames},
                      {"reasons", reasons},
@@ -58,6 +66,7 @@ StageBody TrackingBody(const tracking::TrackedVideo& result) {
                      {"base_direction_source", summary.base_direction_source},
                      {"base_moves", summary.base_moves},
                      {"base_sources", base_sources},
+                     {"base_decision", base_decision},
                      {"passes", summary.passes},
                      {"wall_seconds", summary.wall_seconds},
                      {"frames_per_second", summary.frames_per_second}};

@@ -15,12 +15,22 @@ struct FrameRange {
   int last = -1;  // -1: the last frame of the video.
 };
 
+// What the user says of the arm's base (session.json `base`): decide from
+// the video, a base that holds still, or one that moves.
+enum class BaseMode { kAuto, kFixed, kMoves };
+
+// As session.json writes it: "auto", "fixed" or "moves".
+constexpr const char* BaseModeName(BaseMode mode) {
+  return mode == BaseMode::kFixed ? "fixed" : mode == BaseMode::kMoves ? "moves" : "auto";
+}
+
 struct Session {
   std::string folder;         // the session folder.
   std::string video;          // a video file, an image folder, a printf pattern or a multi-page TIFF.
   std::optional<double> fps;  // unset: the video's own frame rate.
   double meters_per_pixel = 0.0;
   Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
+  BaseMode base = BaseMode::kAuto;
   // Unit vector: the lab x axis (SPEC.md "Lab frame"); unset: the image's +x.
   std::optional<Eigen::Vector2d> base_direction_px;
   double arm_length_m = 0.0;

@@ -57,6 +57,11 @@ FrameRenderer::FrameRenderer(const RodParameters& rod, const RenderParameters& r
     background_f32_.convertTo(background_, CV_8UC3);
     background_.convertTo(background_f32_, CV_32FC3);
   }
+  if (render_.base_end == "body") {
+    // A generator of its own, so the mantle leaves every other random choice unchanged.
+    std::mt19937_64 mantle_rng(SplitMix64(render_.seed ^ 0x6d616e746c65ull));  // "mantle"
+    mantle_.emplace(render_, mantle_rng);
+  }
   flicker_phase_rad_ = std::uniform_real_distribution<double>(0.0, 2 * std::numbers::pi)(rng);
   // Sensor noise: a pool of standard normal values drawn once, read by each
   // frame stripe at a random offset. Drawing ~1M fresh normals per frame
@@ -74,9 +79,9 @@ double FrameRenderer::GainAt(double t_s) const {
                    std::sin(2 * std::numbers::pi * render_.flicker_frequency_hz * t_s + flicker_phase_rad_);
 }
 
-cv::Rect FrameRenderer::ArmBounds(const ArmPose& pose) const {
-  return ProjectArm(pose, rod_, camera_).Bounds(background_.size());
-}
+cv::Rect FrameRenderer::ArmBounds(const ArmPose& pose) const { return Outline(pose).Bounds(background_.size()); }
+
+ArmOutline FrameRenderer::Outline(const ArmPose& pose) const { return ProjectArm(pose, rod_, camera_, render_); }
 
 cv::Rect FrameRenderer::DistractorBounds(const Eigen::Vector2d& center_px) const {
   const double radius = render_.distractor_radius_px;
@@ -87,7 +92,7 @@ cv::Rect FrameRenderer::DistractorBounds(const Eigen::Vector2d& center_px) const
 }
 
 void FrameRenderer::DrawArm(const ArmPose& pose, cv::Mat& canvas, cv::Point origin) const {
-  const ArmOutline outline = ProjectArm(pose, rod_, camera_);
+  const ArmOutline outline = Outline(pose);
   const cv::Rect roi = outline.Bounds(background_.size()) & CanvasRect(canvas, origin);
   if (roi.empty()) return;
   const cv::Mat coverage = RasterizeArmCoverage(outline, roi, render_.supersample);
@@ -101,7 +106,28 @@ void FrameRenderer::DrawArm(const ArmPose& pose, cv::Mat& canvas, cv::Point orig
     for (int x = 0; x < roi.width; ++x) {
       if (alpha[x] == 0) continue;
       const float a = alpha[x] * (1.0f / 255.0f);
-      out[x] = (1.0f - a) * out[x] + a * skin_.Sample(s_row[x], w_row[x]);
+      // Behind the base (s < 0) the skin is mirrored, so it stays continuous across s = 0.
+      out[x] = (1.0f - a) * out[x] + a * skin_.Sample(std::abs(s_row[x]), w_row[x]);
+    }
+  }
+  if (outline.mantle && mantle_) DrawMantle(*outline.mantle, canvas, origin);
+}
+
+void FrameRenderer::DrawMantle(const EllipsePx& mantle, cv::Mat& canvas, cv::Point origin) const {
+  const cv::Rect roi = mantle.Bounds(background_.size()) & CanvasRect(canvas, origin);
+  if (roi.empty()) return;
+  const cv::Mat coverage = RasterizeEllipseCoverage(mantle, roi, render_.supersample);
+  const Eigen::Vector2d across(-mantle.axis_px.y(), mantle.axis_px.x());
+  for (int y = 0; y < roi.height; ++y) {
+    const unsigned char* alpha = coverage.ptr<unsigned char>(y);
+    cv::Vec3f* out = canvas.ptr<cv::Vec3f>(roi.y - origin.y + y) + (roi.x - origin.x);
+    for (int x = 0; x < roi.width; ++x) {
+      if (alpha[x] == 0) continue;
+      const float a = alpha[x] * (1.0f / 255.0f);
+      const Eigen::Vector2d d = Eigen::Vector2d(roi.x + x, roi.y + y) - mantle.center_px;
+      const cv::Vec3f colour =
+          mantle_->Sample(d.dot(mantle.axis_px) / mantle.radii_px.x(), d.dot(across) / mantle.radii_px.y());
+      out[x] = (1.0f - a) * out[x] + a * colour;
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -46,16 +47,21 @@ class FrameRenderer {
   void Render(const std::vector<ArmPose>& exposure, const std::vector<Eigen::Vector2d>& distractor_px, double gain,
               std::uint64_t noise_seed, cv::Mat& out) const;
 
-  // Composite the arm (coverage-weighted skin) or the distractor into a
+  // Composite the arm (coverage-weighted skin, its base end shaped as
+  // render.base_end says, the mantle over it) or the distractor into a
   // CV_32FC3 canvas whose pixel (0, 0) is image pixel `origin`.
   void DrawArm(const ArmPose& pose, cv::Mat& canvas, cv::Point origin = {0, 0}) const;
   void DrawDistractor(const Eigen::Vector2d& center_px, cv::Mat& canvas, cv::Point origin = {0, 0}) const;
   void DrawObstacles(cv::Mat& canvas, cv::Point origin = {0, 0}) const;
   // Image pixels each can touch (clipped to the image).
   cv::Rect ArmBounds(const ArmPose& pose) const;
+  // The arm as drawn: ProjectArm through this camera with render.base_end.
+  ArmOutline Outline(const ArmPose& pose) const;
   cv::Rect DistractorBounds(const Eigen::Vector2d& center_px) const;
 
  private:
+  void DrawMantle(const EllipsePx& mantle, cv::Mat& canvas, cv::Point origin) const;
+
   RodParameters rod_;
   RenderParameters render_;
   Camera camera_;
@@ -64,6 +70,7 @@ class FrameRenderer {
   std::vector<ObstacleImage> obstacles_;  // those in view.
   cv::Mat scene_f32_;                     // the scene without obstacles, when they are drawn over the arm.
   SkinTexture skin_;
+  std::optional<MantleTexture> mantle_;  // base_end "body" only.
   double flicker_phase_rad_ = 0.0;
   cv::Mat noise_pool_;  // 1 x n CV_32F standard normal values.
 };

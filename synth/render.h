@@ -69,7 +69,26 @@ struct RenderParameters {
   double distractor_clearance_px = 10;  // least gap [px] between the distractor and the arm in every frame.
   bool write_background = true;         // background.png (the empty scene) in the session.
   bool obstacles_above_arm = false;     // the scene's obstacle discs drawn over the arm; false: under it.
+  // The arm's proximal end; the truth's s = 0 is the rod's base in every case.
+  //   "cut":   the body cut flat across the base.
+  //   "round": a half disc of radius r(0) behind the base.
+  //   "body":  a mantle ellipse over the arm's root, moving and turning with
+  //            the base; with the default offset the arm leaves it at the base.
+  //   "edge":  the arm continues straight behind the base until it leaves the image.
+  std::string base_end = "cut";
+  // The mantle's semi-axes [m]: along the base's tangent and across it.
+  Eigen::Vector2d body_radii_m = {0.02, 0.014};
+  // The mantle's centre relative to the base [m], along the base's tangent and
+  // to its left; unset: BodyOffset().
+  std::optional<Eigen::Vector2d> body_offset_m;
   MarkingParameters marks;
+
+  // The mantle's centre offset; unset: one semi-axis behind the base, so the
+  // base lies on the ellipse at the end of its major axis.
+  Eigen::Vector2d BodyOffset() const { return body_offset_m.value_or(Eigen::Vector2d(-body_radii_m.x(), 0.0)); }
 };
+
+// The values render.base_end takes.
+inline constexpr const char* kBaseEnds[] = {"cut", "round", "body", "edge"};
 
 }  // namespace octoarm::synth

@@ -1,5 +1,9 @@
 #include "synth/render_io.h"
 
+#include <algorithm>
+#include <span>
+#include <string>
+
 namespace octoarm::synth {
 
 using io::CheckNonNegative;
@@ -29,15 +33,48 @@ bool Flag(JsonObject& object, const char* key, bool fallback) {
   return value ? value->Boolean() : fallback;
 }
 
-std::string OneOf(JsonObject& object, const char* key, const std::string& fallback, const char* first,
-                  const char* second) {
+// The value at `key`, one of `allowed`; anything else fails with
+// 'expected "a", "b" or "c", got "d"'.
+std::string OneOf(JsonObject& object, const char* key, const std::string& fallback,
+                  std::span<const char* const> allowed) {
   const auto value = object.Optional(key);
   if (!value) return fallback;
   const std::string text = value->String();
-  if (text != first && text != second) {
-    value->Fail("expected \"" + std::string(first) + "\" or \"" + second + "\", got \"" + text + "\"");
+  if (std::find(allowed.begin(), allowed.end(), text) != allowed.end()) return text;
+  std::string expected;
+  for (std::size_t i = 0; i < allowed.size(); ++i) {
+    expected += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + ("\"" + std::string(allowed[i]) + "\"");
   }
-  return text;
+  value->Fail("expected " + expected + ", got \"" + text + "\"");
+}
+
+constexpr const char* kFormats[] = {"mp4", "png"};
+constexpr const char* kLayouts[] = {"simple", "deeplabcut"};
+
+// The mantle's semi-axes: the first > 0, the second wider than the arm's
+// base. Checked when given, and for "body" (which uses them) when defaulted:
+// `radii` is the field when given, the default is named by its path.
+void CheckBodyRadii(const RenderParameters& p, const std::optional<JsonValue>& radii, const JsonObject& render,
+                    double base_radius_m) {
+  if (p.base_end != "body" && !radii) return;
+  const Eigen::Vector2d& r = p.body_radii_m;
+  if (r.x() > 0 && r.y() > base_radius_m) return;
+  const std::string message = "must be [a > 0, b > rod.base_radius = " + FormatNumber(base_radius_m) +
+                              "] (the mantle wider than the arm), got [" + FormatNumber(r.x()) + ", " +
+                              FormatNumber(r.y()) + "]";
+  if (radii) radii->Fail(message);
+  const nlohmann::json absent;
+  JsonValue(absent, render.value().source(), io::ChildPath(render.value().path(), "body_radii_m"))
+      .Fail(message + " (the default)");
+}
+
+// The rod's base radius as the scenario document gives it (io::ParseScenario
+// validates it), else the default rod's.
+double DocumentBaseRadius(const nlohmann::json& document) {
+  const auto rod = document.find("rod");
+  if (rod == document.end() || !rod->is_object()) return RodParameters{}.base_radius_m;
+  const auto radius = rod->find("base_radius");
+  return radius != rod->end() && radius->is_number() ? radius->get<double>() : RodParameters{}.base_radius_m;
 }
 
 MarkingParameters ParseMarks(JsonObject marks, double arm_length_m) {
@@ -67,14 +104,14 @@ MarkingParameters ParseMarks(JsonObject marks, double arm_length_m) {
       drop->Fail("must lie in [0, 1), got " + FormatNumber(p.drop_probability));
     }
   }
-  p.layout = OneOf(marks, "layout", p.layout, "simple", "deeplabcut");
+  p.layout = OneOf(marks, "layout", p.layout, kLayouts);
   marks.Finish();
   return p;
 }
 
 }  // namespace
 
-RenderParameters ParseRender(JsonObject render, double arm_length_m) {
+RenderParameters ParseRender(JsonObject render, double arm_length_m, double base_radius_m) {
   RenderParameters p;
   p.width_px = PositiveInteger(render, "width", p.width_px);
   p.height_px = PositiveInteger(render, "height", p.height_px);
@@ -97,7 +134,7 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
     if (value < 0) seed->Fail("must be >= 0, got " + std::to_string(value));
     p.seed = static_cast<std::uint64_t>(value);
   }
-  p.format = OneOf(render, "format", p.format, "mp4", "png");
+  p.format = OneOf(render, "format", p.format, kFormats);
   if (const auto supersample = render.Optional("supersample")) {
     p.supersample = supersample->Integer();
     // 16 x 16 samples per pixel already resolve coverage to 1/256.
@@ -134,6 +171,11 @@ RenderParameters ParseRender(JsonObject render, double arm_length_m) {
   p.distractor_clearance_px = NonNegative(render, "distractor_clearance_px", p.distractor_clearance_px);
   p.write_background = Flag(render, "write_background", p.write_background);
   p.obstacles_above_arm = Flag(render, "obstacles_above_arm", p.obstacles_above_arm);
+  p.base_end = OneOf(render, "base_end", p.base_end, kBaseEnds);
+  const auto radii = render.Optional("body_radii_m");
+  if (radii) p.body_radii_m = radii->Vector2();
+  if (const auto offset = render.Optional("body_offset_m")) p.body_offset_m = offset->Vector2();
+  CheckBodyRadii(p, radii, render, base_radius_m);
   if (const auto marks = render.Optional("marks")) p.marks = ParseMarks(JsonObject(*marks), arm_length_m);
   render.Finish();
   return p;
@@ -172,13 +214,19 @@ nlohmann::json RenderToJson(const RenderParameters& p) {
   if (p.meters_per_pixel) out["meters_per_pixel"] = *p.meters_per_pixel;
   if (p.base_px) out["base_px"] = {p.base_px->x(), p.base_px->y()};
   if (p.obstacles_above_arm) out["obstacles_above_arm"] = true;
+  // The base end's fields only when not their defaults: the echo of a "cut" arm holds none of them.
+  const RenderParameters defaults;
+  if (p.base_end != defaults.base_end) out["base_end"] = p.base_end;
+  if (p.body_radii_m != defaults.body_radii_m) out["body_radii_m"] = {p.body_radii_m.x(), p.body_radii_m.y()};
+  if (p.body_offset_m) out["body_offset_m"] = {p.body_offset_m->x(), p.body_offset_m->y()};
   return out;
 }
 
 std::optional<RenderParameters> ParseRenderSection(const io::ScenarioDocument& scenario, double arm_length_m) {
   const auto render = scenario.document.find("render");
   if (render == scenario.document.end() || render->is_null()) return std::nullopt;
-  return ParseRender(JsonObject(JsonValue(*render, scenario.source, "render")), arm_length_m);
+  return ParseRender(JsonObject(JsonValue(*render, scenario.source, "render")), arm_length_m,
+                     DocumentBaseRadius(scenario.document));
 }
 
 }  // namespace octoarm::synth

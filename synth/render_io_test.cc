@@ -8,15 +8,15 @@
 namespace octoarm::synth {
 namespace {
 
-RenderParameters Parse(const std::string& text, double arm_length_m = 0.2) {
+RenderParameters Parse(const std::string& text, double arm_length_m = 0.2, double base_radius_m = 0.01) {
   const nlohmann::json document = nlohmann::json::parse(text);
   const io::JsonSource source{"s.json", {}};
-  return ParseRender(JsonObject(io::JsonValue(document, source, "render")), arm_length_m);
+  return ParseRender(JsonObject(io::JsonValue(document, source, "render")), arm_length_m, base_radius_m);
 }
 
 // The error text of parsing `text`, or "" when it parses.
-std::string ErrorOf(const std::string& text) {
-  return octoarm::testing::InputErrorOf([&] { Parse(text); });
+std::string ErrorOf(const std::string& text, double base_radius_m = 0.01) {
+  return octoarm::testing::InputErrorOf([&] { Parse(text, 0.2, base_radius_m); });
 }
 
 TEST(RenderIo, EmptySectionGivesTheDefaults) {
@@ -33,6 +33,24 @@ TEST(RenderIo, EmptySectionGivesTheDefaults) {
   EXPECT_FALSE(p.distractor);
   EXPECT_TRUE(p.marks.arclengths_m.empty());
   EXPECT_EQ(p.marks.layout, "simple");
+  EXPECT_EQ(p.base_end, "cut");
+  EXPECT_EQ(p.body_radii_m, Eigen::Vector2d(0.02, 0.014));
+  EXPECT_FALSE(p.body_offset_m);
+  EXPECT_EQ(p.BodyOffset(), Eigen::Vector2d(-0.02, 0));  // the base at the end of the major axis.
+}
+
+TEST(RenderIo, ParsesTheBaseEnd) {
+  for (const char* end : {"cut", "round", "body", "edge"}) {
+    EXPECT_EQ(Parse(std::string(R"({"base_end": ")") + end + "\"}").base_end, end);
+  }
+  // Without an offset, the mantle's centre follows its radii: one semi-axis behind the base.
+  const RenderParameters wide = Parse(R"({"base_end": "body", "body_radii_m": [0.03, 0.02]})");
+  EXPECT_EQ(wide.body_radii_m, Eigen::Vector2d(0.03, 0.02));
+  EXPECT_FALSE(wide.body_offset_m);
+  EXPECT_EQ(wide.BodyOffset(), Eigen::Vector2d(-0.03, 0));
+  const RenderParameters offset = Parse(R"({"base_end": "body", "body_offset_m": [-0.01, 0.004]})");
+  EXPECT_EQ(offset.body_offset_m, Eigen::Vector2d(-0.01, 0.004));
+  EXPECT_EQ(offset.BodyOffset(), Eigen::Vector2d(-0.01, 0.004));
 }
 
 TEST(RenderIo, ParsesEveryField) {
@@ -88,11 +106,36 @@ TEST(RenderIo, RoundTripsThroughJson) {
   EXPECT_EQ(RenderToJson(q), RenderToJson(p));
 }
 
+TEST(RenderIo, RoundTripsTheBaseEnd) {
+  RenderParameters p;
+  p.base_end = "body";
+  p.body_radii_m = {0.025, 0.015};
+  p.body_offset_m = Eigen::Vector2d(-0.02, 0.003);
+  const nlohmann::json echo = RenderToJson(p);
+  EXPECT_EQ(echo["base_end"], "body");
+  EXPECT_EQ(echo["body_radii_m"], nlohmann::json::parse("[0.025, 0.015]"));
+  EXPECT_EQ(echo["body_offset_m"], nlohmann::json::parse("[-0.02, 0.003]"));
+  const RenderParameters q = Parse(echo.dump());
+  EXPECT_EQ(q.base_end, "body");
+  EXPECT_EQ(q.body_radii_m, p.body_radii_m);
+  EXPECT_EQ(q.body_offset_m, p.body_offset_m);
+  EXPECT_EQ(RenderToJson(q), echo);
+  // An unset offset stays unset, so it keeps following the radii when read back.
+  p.body_offset_m.reset();
+  EXPECT_FALSE(RenderToJson(p).contains("body_offset_m"));
+  EXPECT_FALSE(Parse(RenderToJson(p).dump()).body_offset_m);
+  p.base_end = "edge";
+  EXPECT_EQ(Parse(RenderToJson(p).dump()).base_end, "edge");
+}
+
 TEST(RenderIo, TheEchoKeepsAnUnsetCameraUnset) {
   const nlohmann::json chosen = RenderToJson(Parse("{}"));
   EXPECT_FALSE(chosen.contains("meters_per_pixel"));
   EXPECT_FALSE(chosen.contains("base_px"));
   EXPECT_FALSE(chosen.contains("obstacles_above_arm"));  // false, the default.
+  for (const char* key : {"base_end", "body_radii_m", "body_offset_m"}) {
+    EXPECT_FALSE(chosen.contains(key)) << key;  // their defaults: left out.
+  }
   EXPECT_EQ(RenderToJson(Parse(chosen.dump())), chosen);
   const std::string given = R"({"meters_per_pixel": 0.0005, "base_px": [80, 300], "obstacles_above_arm": true})";
   const nlohmann::json echo = RenderToJson(Parse(given));
@@ -126,6 +169,41 @@ TEST(RenderIo, ErrorsNameTheField) {
                 .find("render.marks.arclengths[0]: must lie in [0, rod.length = 0.2]"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"marks": {"layout": "sleap"}})").find("render.marks.layout"), std::string::npos);
+}
+
+TEST(RenderIo, BaseEndErrorsNameTheField) {
+  EXPECT_EQ(ErrorOf(R"({"base_end": "flat"})"),
+            "s.json: render.base_end: expected \"cut\", \"round\", \"body\" or \"edge\", got \"flat\"");
+  EXPECT_EQ(ErrorOf(R"({"base_end": 1})"), "s.json: render.base_end: expected a string, got a number");
+  // The mantle must be wider than the arm (rod.base_radius 0.01 here) and have a length.
+  EXPECT_EQ(ErrorOf(R"({"base_end": "body", "body_radii_m": [0.02, 0.008]})"),
+            "s.json: render.body_radii_m: must be [a > 0, b > rod.base_radius = 0.01] (the mantle wider than the arm), "
+            "got [0.02, 0.008]");
+  EXPECT_NE(ErrorOf(R"({"base_end": "body", "body_radii_m": [0, 0.02]})").find("render.body_radii_m: must be [a > 0"),
+            std::string::npos);
+  // Checked whenever given, and the default when "body" uses it.
+  EXPECT_NE(ErrorOf(R"({"body_radii_m": [-0.01, 0.02]})").find("render.body_radii_m"), std::string::npos);
+  EXPECT_EQ(ErrorOf(R"({"base_end": "body"})", 0.015),
+            "s.json: render.body_radii_m: must be [a > 0, b > rod.base_radius = 0.015] (the mantle wider than the "
+            "arm), got [0.02, 0.014] (the default)");
+  EXPECT_EQ(ErrorOf(R"({"base_end": "round"})", 0.015), "");  // the radii are not used.
+  EXPECT_NE(ErrorOf(R"({"body_offset_m": [1]})").find("render.body_offset_m: expected an array of two numbers"),
+            std::string::npos);
+}
+
+TEST(RenderIo, TheScenarioSectionChecksTheMantleAgainstItsRod) {
+  io::ScenarioDocument scenario;
+  scenario.source = {"s.json", {}};
+  scenario.document = nlohmann::json::parse(R"({"rod": {"base_radius": 0.016}, "render": {"base_end": "body"}})");
+  EXPECT_NE(octoarm::testing::InputErrorOf([&] {
+              ParseRenderSection(scenario, 0.2);
+            }).find("render.body_radii_m: must be [a > 0, b > rod.base_radius = 0.016]"),
+            std::string::npos);
+  scenario.document["render"]["body_radii_m"] = {0.03, 0.02};
+  EXPECT_EQ(ParseRenderSection(scenario, 0.2)->body_radii_m, Eigen::Vector2d(0.03, 0.02));
+  scenario.document.erase("rod");  // the default rod: r(0) = 0.01 m.
+  scenario.document["render"].erase("body_radii_m");
+  EXPECT_EQ(ParseRenderSection(scenario, 0.2)->base_end, "body");
 }
 
 TEST(RenderIo, DefaultMarkersEndHalfASpacingBeforeTheTip) {

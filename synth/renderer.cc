@@ -51,6 +51,15 @@ void CheckInputs(const ArmTrajectory& trajectory, const RodParameters& rod, cons
       .AtLeast("supersample", render.supersample, 1)
       .AtLeast("motion_blur_samples", render.motion_blur_samples, 1);
   if (render.meters_per_pixel) OptionsCheck("render").Positive("meters_per_pixel", *render.meters_per_pixel);
+  const bool known_end = std::find(std::begin(kBaseEnds), std::end(kBaseEnds), render.base_end) != std::end(kBaseEnds);
+  OptionsCheck("render").Require(known_end, "base_end", render.base_end, "cut, round, body or edge");
+  if (render.base_end == "body") {
+    // The mantle must be wider than the arm it hides the root of.
+    OptionsCheck("render")
+        .Positive("body_radii_m[0]", render.body_radii_m.x())
+        .Require(render.body_radii_m.y() > rod.base_radius_m, "body_radii_m[1]", render.body_radii_m.y(),
+                 "> rod.base_radius = " + FormatNumber(rod.base_radius_m));
+  }
 }
 
 // Where the distractor is: a straight drift at constant speed, reflected at
@@ -74,9 +83,13 @@ struct DistractorPath {
 };
 
 // The least gap [px] between a disc and the arm's body (the body taken as a
-// chain of capsules of the larger end radius: never closer than the truth).
+// chain of capsules of the larger end radius, the mantle as its
+// circumscribed disc: never closer than the truth).
 double GapToArm(const Eigen::Vector2d& center_px, double radius_px, const ArmOutline& outline) {
   double gap = std::numeric_limits<double>::infinity();
+  if (outline.mantle) {
+    gap = (center_px - outline.mantle->center_px).norm() - outline.mantle->radii_px.maxCoeff() - radius_px;
+  }
   for (std::size_t i = 0; i + 1 < outline.center_px.size(); ++i) {
     const double r = std::max(outline.radius_px[i], outline.radius_px[i + 1]);
     const SegmentProjection nearest = ProjectOntoSegment(center_px, outline.center_px[i], outline.center_px[i + 1]);
@@ -349,7 +362,7 @@ Exposures SampleExposures(const ArmTrajectory& trajectory, const std::vector<dou
   exposures.times_s = ExposureTimes(times, render);
   for (double t : exposures.times_s) {
     exposures.poses.push_back(InterpolatePose(trajectory, t));
-    exposures.outlines.push_back(ProjectArm(exposures.poses.back(), rod, camera));
+    exposures.outlines.push_back(ProjectArm(exposures.poses.back(), rod, camera, render));
   }
   return exposures;
 }

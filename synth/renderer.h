@@ -88,7 +88,12 @@ struct SynthSummary {
 // meters_per_pixel set: the box centred at that scale. Only base_px set: the
 // largest scale (fewest metres per pixel) that fits the box with the lab
 // origin at base_px, as far as a base_px on or beyond the border allows.
-// base_direction_px and the image size are kept.
+// base_direction_px and the image size are kept. With render.base_end
+// "body" the box also holds every frame's mantle (its circumscribed disc).
+// With "edge" and base_px unset, the lab origin goes on the border behind
+// base_direction_px (x = 0 or width - 1 when the direction is nearer the
+// image x axis, else y = 0 or height - 1), centred along it as the box allows;
+// the scale, unless set, is the one that fits the box's part in front of that border.
 RenderParameters FrameMotion(const RenderParameters& render, const ArmTrajectory& trajectory, const RodParameters& rod,
                              const std::vector<Obstacle>& obstacles = {});
 

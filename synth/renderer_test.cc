@@ -469,6 +469,14 @@ TEST(Renderer, NamesTheParameterOutOfRange) {
   render = SmallRender();
   render.motion_blur_samples = 0;
   EXPECT_EQ(error_of(rod, render), "render: motion_blur_samples: must be >= 1, got 0");
+  render = SmallRender();
+  render.base_end = "flat";
+  EXPECT_EQ(error_of(rod, render), "render: base_end: must be cut, round, body or edge, got flat");
+  render.base_end = "body";
+  render.body_radii_m = {0.02, 0.009};
+  EXPECT_EQ(error_of(rod, render), "render: body_radii_m[1]: must be > rod.base_radius = 0.01, got 0.009");
+  render.body_radii_m = {0, 0.02};
+  EXPECT_EQ(error_of(rod, render), "render: body_radii_m[0]: must be > 0, got 0");
   rod.length_m = -0.2;
   EXPECT_EQ(error_of(rod, SmallRender()), "rod: length: must be > 0, got -0.2");
 }

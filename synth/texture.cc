@@ -198,4 +198,48 @@ cv::Vec3f SkinTexture::Sample(float s_m, float w) const {
   return (1 - a) * ((1 - b) * row0[c0] + b * row0[c0 + 1]) + a * ((1 - b) * row1[c0] + b * row1[c0 + 1]);
 }
 
+MantleTexture::MantleTexture(const RenderParameters& render, std::mt19937_64& rng) {
+  // Texels square in metres, at most 257 per axis; mottle at the skin's scales (3 mm blobs, 1 mm spots).
+  const double a = render.body_radii_m.x(), b = render.body_radii_m.y();
+  const double texel_m = std::max(2 * std::max(a, b) / 256, 1e-9);
+  // Clamped, so unusable radii (RenderSession refuses them) still give 2 to 257 texels.
+  auto texels = [&](double extent_m) {
+    return static_cast<int>(std::clamp(std::ceil(extent_m / texel_m), 1.0, 256.0)) + 1;
+  };
+  const cv::Size size(texels(2 * a), texels(2 * b));
+  cv::Mat mottle = cv::Mat::zeros(size, CV_32F), spots = mottle.clone();
+  if (render.skin_texture) {
+    mottle = SmoothNoise(size, std::max(2.0, 0.003 / texel_m), rng);
+    spots = SmoothNoise(size, std::max(2.0, 0.001 / texel_m), rng);
+  }
+  const cv::Vec3f mantle = cv::Vec3f(78, 98, 158) * 0.85f;  // the skin's BGR, darker.
+  bgr_.create(size, CV_32FC3);
+  for (int r = 0; r < size.height; ++r) {
+    const double v = -1.0 + 2.0 * r / (size.height - 1);
+    cv::Vec3f* row = bgr_.ptr<cv::Vec3f>(r);
+    for (int c = 0; c < size.width; ++c) {
+      const double u = -1.0 + 2.0 * c / (size.width - 1);
+      const float shade = static_cast<float>(0.55 + 0.45 * std::sqrt(std::max(0.0, 1.0 - u * u - v * v)));
+      const float texture = 1.0f + 0.22f * mottle.at<float>(r, c) + 0.10f * std::max(0.0f, spots.at<float>(r, c));
+      row[c] = mantle * (texture * shade);
+    }
+  }
+}
+
+cv::Vec3f MantleTexture::Sample(double u, double v) const {
+  const double rho = std::hypot(u, v);
+  if (rho > 1) {
+    u /= rho;
+    v /= rho;
+  }
+  const float fc = static_cast<float>((u + 1) * 0.5 * (bgr_.cols - 1));
+  const float fr = static_cast<float>((v + 1) * 0.5 * (bgr_.rows - 1));
+  const int c0 = std::clamp(static_cast<int>(fc), 0, bgr_.cols - 2);
+  const int r0 = std::clamp(static_cast<int>(fr), 0, bgr_.rows - 2);
+  const float a = fr - r0, b = fc - c0;
+  const cv::Vec3f* row0 = bgr_.ptr<cv::Vec3f>(r0);
+  const cv::Vec3f* row1 = bgr_.ptr<cv::Vec3f>(r0 + 1);
+  return (1 - a) * ((1 - b) * row0[c0] + b * row0[c0 + 1]) + a * ((1 - b) * row1[c0] + b * row1[c0 + 1]);
+}
+
 }  // namespace octoarm::synth

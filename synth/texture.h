@@ -60,4 +60,19 @@ class SkinTexture {
   float cols_scale_;  // (cols - 1) / 2
 };
 
+// The mantle of render.base_end = "body", BGR CV_32F (grey levels), over
+// normalised ellipse coordinates (u, v) = (along, across) / semi-axis, so it
+// moves and turns with the base: the skin's colour a little darker, mottled
+// like the skin (flat with skin_texture false), shaded as a lit dome.
+class MantleTexture {
+ public:
+  MantleTexture(const RenderParameters& render, std::mt19937_64& rng);
+
+  // Bilinear lookup; (u, v) outside the unit disc take the rim's colour.
+  cv::Vec3f Sample(double u, double v) const;
+
+ private:
+  cv::Mat bgr_;  // column j: u = -1 + 2 j / (cols - 1); row k: v likewise.
+};
+
 }  // namespace octoarm::synth

@@ -158,7 +158,11 @@ TEST(CliSynth, WritesASessionThatLoadsAndFailsCleanlyOnBadInput) {
   for (const char* file : {"session.json", "video.mp4", "markers.csv", "truth.json", "scenario.json"}) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(session) / file)) << file;
   }
-  EXPECT_EQ(RunShell(kOctoarm + " validate --quiet " + session).exit_code, 0);
+  // validate prints the resolved session: `base`, absent from the file, is "auto".
+  const auto validated = RunShell(kOctoarm + " validate --quiet " + session);
+  ASSERT_EQ(validated.exit_code, 0) << validated.output;
+  EXPECT_EQ(nlohmann::json::parse(validated.output).at("base"), "auto") << validated.output;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(std::filesystem::path(session) / "session.json")).contains("base"));
   const auto truth = nlohmann::json::parse(std::ifstream(std::filesystem::path(session) / "truth.json"));
   EXPECT_EQ(truth["schema"], "octoarm.truth/1");
   EXPECT_EQ(truth["frames"].size(), 3u);  // 0, 0.1, 0.2 s at 10 fps
@@ -574,6 +578,14 @@ TEST(CliPipeline, ASinglePhotographIsReconstructedAndNotCompared) {
   const auto tracking = nlohmann::json::parse(std::ifstream(out + "/photo/tracking.json"));
   EXPECT_EQ(tracking.at("summary").at("video_kind"), "image");
   EXPECT_EQ(tracking.at("summary").at("background"), "none: per-frame colour model (GrabCut)");
+  // The session leaves `base` out: the tracker decides, and says how.
+  const nlohmann::json& decision = tracking.at("summary").at("base_decision");
+  EXPECT_EQ(decision.at("mode"), "auto");
+  EXPECT_TRUE(decision.at("moves").is_boolean());
+  EXPECT_TRUE(decision.at("test").is_string());
+  for (const char* field : {"displacement_px", "displacement_radii"}) {
+    EXPECT_TRUE(decision.at(field).is_number() || decision.at(field).is_null()) << field;
+  }
   EXPECT_TRUE(tracking.at("frames").at(0).at("ok").get<bool>());
   const auto reconstruction = nlohmann::json::parse(std::ifstream(out + "/photo/reconstruction.json"));
   EXPECT_EQ(reconstruction.at("frames").size(), 1u);

@@ -2,16 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "core/polyline.h"
+#include "core/statistics.h"
 
 namespace octoarm::tracking {
 namespace {
@@ -150,6 +153,56 @@ SkeletonGraph PrunedSkeleton(const ArmRegion& arm, const CenterlineOptions& opti
   SkeletonGraph graph = SkeletonGraph::FromMask(arm.component.mask, options.thinning);
   graph.PruneSpurs([&](const cv::Point& junction) { return options.spur_radii * arm.distance.at<float>(junction); }, 3);
   return graph;
+}
+
+// The arm without the mantle it leaves (a body drawn with the arm, or a
+// real animal's web): a region near the base much wider than the arm. The
+// arm's radius is the distance to the outline along the skeleton between 8
+// and 15 % of its longest path from the base (past any cap, short of the
+// taper); a mantle is there when the mask within 3 such radii of the base
+// holds a point 1.5 radii deep. It is the mask's opening by a disc of 1.35
+// radii (wider than the arm's own base, narrower than the mantle: the arm
+// drops out, the mantle's outline stays), and the arm is the rest of the
+// mask connected to the tip's side. nullopt: no mantle.
+std::optional<cv::Mat> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGraph& graph) {
+  const int source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
+  if (source < 0) return std::nullopt;
+  std::vector<double> geodesic;
+  std::vector<int> previous;
+  graph.ShortestPaths(source, geodesic, previous);
+  int far_end = source;
+  for (int v = 0; v < graph.size(); ++v) {
+    if (!graph.removed(v) && std::isfinite(geodesic[v]) && geodesic[v] > geodesic[far_end]) far_end = v;
+  }
+  const double length = geodesic[far_end];
+  std::vector<double> radii;
+  for (int v : SkeletonGraph::PathTo(far_end, previous)) {
+    if (geodesic[v] >= 0.08 * length && geodesic[v] <= 0.15 * length) {
+      radii.push_back(arm.distance.at<float>(graph.pixel(v)));
+    }
+  }
+  if (radii.size() < 3) return std::nullopt;
+  const double radius = Median(radii);
+  const cv::Rect near =
+      cv::Rect(static_cast<int>(arm.base.x() - 3 * radius), static_cast<int>(arm.base.y() - 3 * radius),
+               static_cast<int>(6 * radius) + 1, static_cast<int>(6 * radius) + 1) &
+      cv::Rect(0, 0, arm.distance.cols, arm.distance.rows);
+  double deepest = 0;
+  if (!near.empty()) cv::minMaxLoc(arm.distance(near), nullptr, &deepest);
+  if (deepest < 1.5 * radius) return std::nullopt;
+  // The opening by distances: the points deeper than the disc's radius,
+  // grown by it again.
+  const double disc = 1.35 * radius;
+  const cv::Mat outside_core = arm.distance <= disc;
+  cv::Mat to_core;
+  cv::distanceTransform(outside_core, to_core, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const cv::Mat mantle = (to_core <= disc + 1.0) & arm.component.mask;
+  cv::Mat rest = arm.component.mask & ~mantle;
+  cv::Mat labels;
+  cv::connectedComponents(rest, labels, 8, CV_32S);
+  const int tip_label = labels.at<int>(graph.pixel(far_end));
+  if (tip_label == 0) return std::nullopt;
+  return cv::Mat(labels == tip_label);
 }
 
 // The path of `graph` from the base to the tip; nullopt when the skeleton
@@ -408,26 +461,137 @@ void FitAxisOverTheLastRadius(const std::vector<Vec>& middles, double radius, Ve
   direction = (direction + c1 * normal).normalized();
 }
 
-// The tracked base end (region pixels). From the skeleton end nearest to
-// `arm.base`, the skeleton between 2 and 3 local radii inwards (past the
-// fork that thinning makes towards the corners of a cut base) gives a point
-// on the arm's axis and its direction; from there the arm is followed
-// outwards in 1-px steps, each re-centred between the mask's edges across
-// it (as the centerline's sub-pixel step), to where the mask ends; the end
-// is the crossing of half the arm's contrast on the difference image (a
-// cut base; an image edge the arm enters from ends the mask there).
-// Returns it with the arm's radius there; nullopt: no skeleton.
-std::optional<std::pair<Vec, double>> TrackedBaseEnd(const ArmRegion& arm, const SkeletonGraph& graph) {
-  int end = -1;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (int v : graph.Endpoints()) {
-    const double d = (Vec(graph.pixel(v).x, graph.pixel(v).y) - arm.base).norm();
-    if (d < nearest) {
-      nearest = d;
-      end = v;
+// A point of the arm's axis and its tangent there.
+struct AxisPoint {
+  Vec point, tangent;
+};
+
+// The axis where the arm's sides stop running parallel: the line through
+// the walk's chords' middles (`middles`, base-wards in order; the walk
+// heading `heading`) within 1.5 radii of the last one, at the last one. The
+// chords past it are a cap's, or a cut's at an angle to them. nullopt:
+// fewer than 6 middles there.
+std::optional<AxisPoint> AxisBeforeTheEnd(const std::vector<Vec>& middles, const Vec& heading, double radius) {
+  if (middles.empty()) return std::nullopt;
+  const Vec end = middles.back();
+  const Vec normal(-heading.y(), heading.x());
+  Eigen::Matrix2d normal_matrix = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (const Vec& m : middles) {
+    const double a = (m - end).dot(heading) / radius, o = (m - end).dot(normal);
+    if (a < -1.5) continue;
+    const Eigen::Vector2d basis(1, a);
+    normal_matrix += basis * basis.transpose();
+    rhs += basis * o;
+    ++count;
+  }
+  if (count < 6) return std::nullopt;
+  const Eigen::Vector2d c = normal_matrix.ldlt().solve(rhs);
+  return AxisPoint{end + c(0) * normal, (heading + c(1) / radius * normal).normalized()};
+}
+
+// A round cap at the arm's end: its circle's centre lies `length` inside the
+// end, on the axis, with radius `radius`.
+struct RoundCap {
+  double length = 0, radius = 0;
+};
+
+// The outline within 1.1 radii of the end `end` (heading out along
+// `heading`), as the edges of chords at the end's level every quarter pixel,
+// fitted with a circle (Kasa's algebraic fit). A round cap is a circle about
+// as wide as the arm (0.6 to 1.5 radii) centred on the axis (within 0.3
+// radii) inside the end (0.4 to 1.5 radii), fitting to 6 % of the radius
+// RMS; a flat cut (also an oblique one, whose chords fall along a line), a
+// mantle's concave outline or an image edge is none. nullopt: not round.
+std::optional<RoundCap> FitRoundCap(const RidgeLevel& ridge, const Vec& end, const Vec& heading, double radius,
+                                    double reach) {
+  const Vec normal(-heading.y(), heading.x());
+  std::vector<Vec> points;  // (along, across) in the end's frame.
+  for (double x = -1.1 * radius; x <= 0; x += 0.25) {
+    if (const auto chord = ridge.Across(end + x * heading, heading, reach); chord && chord->half > 0.25) {
+      points.emplace_back(x, chord->half + chord->shift);
+      points.emplace_back(x, -(chord->half - chord->shift));
     }
   }
-  if (end < 0) end = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));  // a skeleton without ends.
+  points.emplace_back(0.0, 0.0);
+  if (points.size() < 12) return std::nullopt;
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (const Vec& p : points) {
+    const Eigen::Vector3d basis(p.x(), p.y(), 1);
+    normal_matrix += basis * basis.transpose();
+    rhs -= basis * p.squaredNorm();
+  }
+  const Eigen::Vector3d d = normal_matrix.ldlt().solve(rhs);
+  const Vec centre(-d(0) / 2, -d(1) / 2);
+  const double squared = centre.squaredNorm() - d(2);
+  if (!(squared > 0)) return std::nullopt;
+  const double circle_radius = std::sqrt(squared);
+  double residuals = 0;
+  for (const Vec& p : points) residuals += std::pow((p - centre).norm() - circle_radius, 2);
+  const double rms = std::sqrt(residuals / points.size());
+  const bool round = circle_radius >= 0.6 * radius && circle_radius <= 1.5 * radius &&
+                     std::abs(centre.y()) <= 0.3 * radius && -centre.x() >= 0.4 * radius &&
+                     -centre.x() <= 1.5 * radius && rms <= 0.06 * radius;
+  if (!round) return std::nullopt;
+  return RoundCap{-centre.x(), circle_radius};
+}
+
+// The proximal end of the arm (region pixels). From the skeleton end
+// nearest to `arm.base`, the skeleton between 2 and 3 local radii inwards
+// (past the fork that thinning makes towards the corners of a cut base)
+// gives a point on the arm's axis and its direction; from there the arm is
+// followed outwards in 1-px steps, each re-centred between the mask's edges
+// across it (as the centerline's sub-pixel step), to where the mask ends;
+// the end is the crossing of half the arm's contrast on the difference
+// image (a cut base; an image edge the arm enters from ends the mask
+// there). The base lies a cap's length inside that end: at the end for a
+// cut or an image edge, one radius inside it for a round cap.
+// nullopt: no skeleton.
+struct ProximalEnd {
+  Vec base;               // where the arm's axis starts.
+  Vec mask_end;           // where the mask ends along the axis.
+  std::vector<Vec> axis;  // the walk from inside the arm to mask_end.
+  double radius = 0;      // the arm's radius over its parallel sides there.
+  double cap_px = 0;      // from mask_end back to base.
+};
+
+// The skeleton's vertex farthest along it from `from`, with the distances.
+int Farthest(const SkeletonGraph& graph, int from, std::vector<double>& geodesic, std::vector<int>& previous) {
+  graph.ShortestPaths(from, geodesic, previous);
+  int farthest = from;
+  for (int v = 0; v < graph.size(); ++v) {
+    if (!graph.removed(v) && std::isfinite(geodesic[v]) && geodesic[v] > geodesic[farthest]) farthest = v;
+  }
+  return farthest;
+}
+
+// The proximal end of the skeleton: of the two ends of its longest path (the
+// arm from its base to its tip), the thicker one over the path's first
+// fifth, as an arm tapers towards its tip. Independent of where the base
+// was looked for: a seed off the arm's end (a base that moved) does not
+// move it. -1: no skeleton.
+int ProximalSkeletonEnd(const SkeletonGraph& graph, const cv::Mat& distance, const Vec& seed) {
+  const int start = graph.Nearest(cv::Point2d(seed.x(), seed.y()));
+  if (start < 0) return -1;
+  std::vector<double> geodesic;
+  std::vector<int> previous;
+  const int one = Farthest(graph, start, geodesic, previous);
+  const int other = Farthest(graph, one, geodesic, previous);
+  const std::vector<int> path = SkeletonGraph::PathTo(other, previous);
+  if (path.size() < 10) return one;
+  const std::size_t fifth = path.size() / 5;
+  double near_one = 0, near_other = 0;
+  for (std::size_t k = 0; k < fifth; ++k) {
+    near_one += distance.at<float>(graph.pixel(path[k]));
+    near_other += distance.at<float>(graph.pixel(path[path.size() - 1 - k]));
+  }
+  return near_one >= near_other ? one : other;
+}
+
+std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const SkeletonGraph& graph) {
+  const int end = ProximalSkeletonEnd(graph, arm.distance, arm.base);
   if (end < 0) return std::nullopt;
   const Vec end_px(graph.pixel(end).x, graph.pixel(end).y);
   std::vector<double> geodesic;
@@ -456,17 +620,19 @@ std::optional<std::pair<Vec, double>> TrackedBaseEnd(const ArmRegion& arm, const
     }
     return Vec(graph.pixel(best).x, graph.pixel(best).y);
   };
-  const Vec start = at_depth(2 * radius), inner = at_depth(3 * radius);
+  const Vec start = at_depth(4 * radius), inner = at_depth(5 * radius);
   Vec direction = start - inner;
   if (direction.norm() == 0) direction = end_px - inner;
-  if (direction.norm() == 0) return std::make_pair(end_px, radius);
+  ProximalEnd result{end_px, end_px, {inner, end_px}, radius, 0};
+  if (direction.norm() == 0) return result;
   direction.normalize();
   const ArmComponent& component = arm.component;
   const double reach = 2 * radius + 4;
   Vec walker = start;
-  std::vector<Vec> axis = {walker};
+  std::vector<Vec> axis = {inner, walker};
   std::vector<Vec> middles;  // of the chords across the mask, one per step.
-  for (double marched = 0; marched < 4 * radius + 6; marched += 1.0) {
+  bool narrowed = false;
+  for (double marched = 0; marched < 6 * radius + 6; marched += 1.0) {
     Vec q = walker + direction;
     if (Sample(component.mask, q) < 127.5) break;
     const Vec normal(-direction.y(), direction.x());
@@ -474,21 +640,64 @@ std::optional<std::pair<Vec, double>> TrackedBaseEnd(const ArmRegion& arm, const
         EdgeDistance(component.mask, component.difference, arm.threshold, q, normal, reach);
     const std::optional<double> minus =
         EdgeDistance(component.mask, component.difference, arm.threshold, q, -normal, reach);
-    if (plus && minus) {
+    // Where the chord narrows to under 0.8 of the arm's width, the sides no
+    // longer run parallel (a cap, or a cut at an angle to the chords): the
+    // walk goes on straight there, so that the end cannot turn it.
+    if (plus && minus && 0.5 * (*plus + *minus) >= 0.8 * radius && !narrowed) {
       middles.push_back(q + 0.5 * (*plus - *minus) * normal);
       q += std::clamp(0.5 * (*plus - *minus), -0.5, 0.5) * normal;
+    } else if (plus && minus) {
+      narrowed = true;
     }
     const Vec step = q - walker;
     if (step.norm() == 0) break;
-    direction = (direction + step.normalized()).normalized();
+    if (!narrowed) direction = (direction + step.normalized()).normalized();
     walker = q;
     axis.push_back(walker);
   }
-  const double level = std::max(arm.threshold, 0.5 * MedianRidge(component.difference, axis, 0, axis.size()));
-  FitAxisOverTheLastRadius(middles, radius, walker, direction);
-  const std::optional<double> end_t =
-      EdgeDistance(component.mask, component.difference, level, walker, direction, reach);
-  return std::make_pair(end_t ? Vec(walker + *end_t * direction) : walker, radius);
+  const double level = std::max(arm.threshold, 0.5 * MedianRidge(component.difference, axis, 1, axis.size()));
+  // The axis one radius before the walk's end, from the parallel sides;
+  // else (a short arm) the line through the chords' middles over the last radius.
+  Vec from = walker, along = direction;
+  if (const std::optional<AxisPoint> axis_point = AxisBeforeTheEnd(middles, direction, radius)) {
+    from = axis_point->point;
+    along = axis_point->tangent;
+  } else {
+    FitAxisOverTheLastRadius(middles, radius, from, along);
+  }
+  const std::optional<double> end_t = EdgeDistance(component.mask, component.difference, level, from, along, reach);
+  result.mask_end = end_t ? Vec(from + *end_t * along) : from;
+  result.axis = std::move(axis);
+  result.axis.push_back(result.mask_end);
+  result.radius = radius;
+  const bool at_image_edge = result.mask_end.x() < 1.5 || result.mask_end.y() < 1.5 ||
+                             result.mask_end.x() > component.mask.cols - 2.5 ||
+                             result.mask_end.y() > component.mask.rows - 2.5;
+  if (!at_image_edge) {
+    const RidgeLevel ridge(component.difference, level);
+    if (const std::optional<RoundCap> cap = FitRoundCap(ridge, result.mask_end, along, radius, reach)) {
+      result.radius = cap->radius;
+      result.cap_px = cap->length;
+    }
+  }
+  result.base = result.mask_end - result.cap_px * along;
+  return result;
+}
+
+// How far `base` lies from the arm's proximal axis: the walk of
+// MeasureProximalEnd from inside the arm to the mask's end, continued 2 radii
+// past that end (a mask that ends short of the base, as an estimated
+// background can leave it). Independent of the end's shape: a base on a cut,
+// inside a round cap, or where the arm leaves the mantle or the image lies
+// on it.
+double AxisOffset(const ProximalEnd& end, const Vec& base) {
+  std::vector<Vec> axis = end.axis;
+  const std::size_t n = axis.size();
+  if (n >= 2) {
+    Vec out = axis[n - 1] - axis[std::max<std::size_t>(0, n - 4)];
+    if (out.norm() > 0) axis.push_back(axis.back() + 2 * end.radius * out.normalized());
+  }
+  return ProjectOntoPolyline(base, axis).distance;
 }
 
 // Back from the end by `inset` [px], along the line.
@@ -589,21 +798,35 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     result.reason = "arm not found";
     return result;
   }
-  const ArmComponent& component = *segmentation.arm;
-  ArmRegion arm{component, segmentation.threshold, Vec(component.roi.x, component.roi.y), Vec::Zero(), cv::Mat()};
-  arm.base = base_frame_px - arm.offset;
-  cv::distanceTransform(component.mask, arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const ArmComponent& whole = *segmentation.arm;
+  const Vec offset(whole.roi.x, whole.roi.y);
+  ArmRegion whole_arm{whole, segmentation.threshold, offset, base_frame_px - offset, cv::Mat()};
+  cv::distanceTransform(whole.mask, whole_arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  SkeletonGraph graph = PrunedSkeleton(whole_arm, options);
+  std::optional<cv::Mat> arm_mask = ArmWithoutMantle(whole_arm, graph);
+  ArmComponent without_mantle;
+  if (arm_mask) {
+    without_mantle = whole;
+    without_mantle.mask = std::move(*arm_mask);
+    result.mantle = true;
+  }
+  const ArmComponent& component = arm_mask ? without_mantle : whole;
+  ArmRegion arm{component, segmentation.threshold, offset, whole_arm.base, whole_arm.distance};
+  if (arm_mask) {
+    cv::distanceTransform(component.mask, arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    graph = PrunedSkeleton(arm, options);
+  }
   std::vector<Vec> marks;
   for (const Mark& mark : frame_marks) {
     if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - arm.offset);
   }
 
-  SkeletonGraph graph = PrunedSkeleton(arm, options);
-  if (const auto tracked = TrackedBaseEnd(arm, graph)) {
-    result.tracked_base_px = tracked->first + arm.offset;
-    result.tracked_base_radius_px = tracked->second;
+  if (const std::optional<ProximalEnd> proximal = MeasureProximalEnd(arm, graph)) {
+    result.tracked_base_px = proximal->base + arm.offset;
+    result.tracked_base_radius_px = proximal->radius;
+    result.base_axis_offset_px = AxisOffset(*proximal, arm.base);
     if (start_at_tracked_base) {
-      arm.base = tracked->first;
+      arm.base = proximal->base;
       result.base_px = *result.tracked_base_px;
     }
   }

@@ -26,6 +26,11 @@ struct CenterlineResult {
   // image edge it enters from); nullopt when the mask has no skeleton.
   std::optional<Eigen::Vector2d> tracked_base_px;
   double tracked_base_radius_px = 0;  // the arm's radius there.
+  // The given base's distance from the arm's proximal axis (the arm followed
+  // to the mask's end near it): small for a base on the arm's root whatever
+  // the end's shape; nullopt with tracked_base_px.
+  std::optional<double> base_axis_offset_px;
+  bool mantle = false;  // the arm leaves a mantle, left out of its mask.
 };
 
 // `marks` are the frame's marks (any likelihood; filtered here). The

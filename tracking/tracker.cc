@@ -101,8 +101,12 @@ struct FrameFacts {
   bool arm_lost = false;  // not ok: no arm at the base.
   std::optional<Eigen::Vector2d> tracked_base_px;
   double tracked_base_radius_px = 0;
+  std::optional<double> base_axis_offset_px;  // the seed's distance from the arm's proximal axis.
   Eigen::Vector2d base_px = Eigen::Vector2d::Zero();
   std::string base_source;
+  std::string reason_key;  // ReasonKey of a frame not ok.
+  bool tip_cut = false;
+  bool decode_error = false;
 };
 
 // One pass over the video: its frames (pixels) on disk, their facts, and
@@ -239,7 +243,9 @@ class InOrderFrames {
       if (frame.reason.rfind("frame failed to decode", 0) == 0) ++summary.decode_errors;
     }
     pass_.facts.push_back({frame.index, frame.ok, !frame.ok && frame.reason.rfind("arm not found", 0) == 0,
-                           output.tracked_base_px, output.tracked_base_radius_px, frame.base_px, frame.base_source});
+                           output.tracked_base_px, output.tracked_base_radius_px, output.base_axis_offset_px,
+                           frame.base_px, frame.base_source, frame.ok ? "" : ReasonKey(frame.reason),
+                           frame.tip_cut_px > 0, frame.reason.rfind("frame failed to decode", 0) == 0});
     pass_.frames->Add(frame);
   }
 
@@ -357,31 +363,47 @@ BaseTrack MeasuredBases(const Pass& pass) {
   return track;
 }
 
-// Whether pass 1 (every frame at the session's base) shows a moving base.
-enum class BaseMotion { kNone, kFramesLost, kMoves };
-
-// kMoves when the tracked base end, as the median over 5 ok frames in a
-// row, lies farther than `radii` arm radii (their median) from `base_px`;
-// else kFramesLost when a frame found no arm there; else kNone.
-BaseMotion BaseMotionOf(const Pass& pass, const Eigen::Vector2d& base_px, double radii) {
-  std::vector<double> offsets, radius;
+// What the pass at the session's base (every frame seeded at base_px) says
+// of the base: how far base_px lies from the arm's proximal axis, as the
+// largest median over 5 ok frames in a row, against the arm's radius there
+// (the median over the ok frames); whether some frame found no arm there.
+struct AxisEvidence {
+  int frames = 0;  // ok frames with a measured axis.
+  double displacement_px = 0;
+  double radius_px = 0;
   bool lost = false;
+};
+
+AxisEvidence AxisEvidenceOf(const Pass& pass) {
+  AxisEvidence evidence;
+  std::vector<double> offsets, radius;
   for (const FrameFacts& frame : pass.facts) {
-    lost = lost || frame.arm_lost;
-    if (!frame.ok || !frame.tracked_base_px) continue;
-    offsets.push_back((*frame.tracked_base_px - base_px).norm());
+    evidence.lost = evidence.lost || frame.arm_lost;
+    if (!frame.ok || !frame.base_axis_offset_px) continue;
+    offsets.push_back(*frame.base_axis_offset_px);
     radius.push_back(frame.tracked_base_radius_px);
   }
-  double largest = 0;
+  evidence.frames = static_cast<int>(offsets.size());
+  if (offsets.empty()) return evidence;
   constexpr std::size_t kRun = 5;
   for (std::size_t k = 0; k + kRun <= offsets.size(); ++k) {
-    largest = std::max(largest, Median(std::vector<double>(offsets.begin() + k, offsets.begin() + k + kRun)));
+    evidence.displacement_px = std::max(evidence.displacement_px,
+                                        Median(std::vector<double>(offsets.begin() + k, offsets.begin() + k + kRun)));
   }
-  if (offsets.size() < kRun && !offsets.empty()) largest = Median(offsets);
-  const double limit = radius.empty() ? 0.0 : radii * Median(radius);
-  log::Debug("the tracked base end lies up to {:.2f} px from base_px (limit {:.2f} px)", largest, limit);
-  if (!radius.empty() && largest > limit) return BaseMotion::kMoves;
-  return lost ? BaseMotion::kFramesLost : BaseMotion::kNone;
+  if (offsets.size() < kRun) evidence.displacement_px = Median(offsets);
+  evidence.radius_px = Median(radius);
+  return evidence;
+}
+
+// The base moves beyond doubt when base_px lies farther than `radii` arm
+// radii from the arm's axis in 5 ok frames in a row, or when some frames
+// find no arm at base_px and the others already show it more than one
+// radius off: a base on the arm's root lies on that axis whatever the
+// shape of its end.
+bool AxisShowsMotion(const AxisEvidence& evidence, double radii) {
+  if (evidence.frames == 0) return evidence.lost;
+  const double radii_off = evidence.displacement_px / std::max(1e-9, evidence.radius_px);
+  return radii_off > radii || (evidence.lost && radii_off > 1.0);
 }
 
 // The overlay of pass `pass` beside the final one, renamed over it when chosen.
@@ -399,27 +421,62 @@ BaseTrack FillBases(std::vector<FrameFacts>& facts) {
   BaseTrack measured;
   for (FrameFacts& frame : facts) {
     if (frame.base_source == "tracked" && !frame.ok) frame.base_source = "filled";
-    if (frame.base_source == "mark" || frame.base_source == "tracked") measured.Add(frame.index, frame.base_px);
+    if (frame.base_source == "mark" || frame.base_source == "tracked" || frame.base_source == "session") {
+      measured.Add(frame.index, frame.base_px);
+    }
   }
   return measured;
 }
 
-// The chosen pass's frames as they are written: from its spool, each with
-// its filled base (when the base moves: FillBases relabelled the facts) and in lab metres.
-FrameSequence<TrackedFrame> FinalFrames(Pass pass, bool moving, BaseTrack measured, const Camera& camera) {
+// A later pass's frames with the first pass's in their place where the first
+// tracked a frame ok at base_px, its arm's axis within one radius of it, and
+// the later pass did not: a decision that the base moves never costs such a
+// frame. Returns the replacements by position; updates `later`'s facts and counts.
+std::map<std::size_t, TrackedFrame> KeepFramesOfTheFirstPass(const Pass& first, Pass& later) {
+  std::map<std::size_t, TrackedFrame> kept;
+  if (first.facts.size() != later.facts.size()) return kept;
+  std::set<std::size_t> positions;
+  for (std::size_t k = 0; k < first.facts.size(); ++k) {
+    const FrameFacts& a = first.facts[k];
+    if (later.facts[k].ok || !a.ok || !a.base_axis_offset_px) continue;
+    if (*a.base_axis_offset_px <= a.tracked_base_radius_px) positions.insert(k);
+  }
+  if (positions.empty()) return kept;
+  first.frames->Frames().ForEach([&](std::size_t k, const TrackedFrame& frame) {
+    if (positions.count(k)) kept.emplace(k, frame);
+  });
+  TrackingSummary& summary = later.summary;
+  for (std::size_t k : positions) {
+    FrameFacts& replaced = later.facts[k];
+    if (--summary.reasons[replaced.reason_key] == 0) summary.reasons.erase(replaced.reason_key);
+    if (replaced.decode_error) --summary.decode_errors;
+    replaced = first.facts[k];
+    ++summary.ok_frames;
+    if (replaced.tip_cut) ++summary.tips_cut;
+  }
+  return kept;
+}
+
+// The chosen pass's frames as they are written: from its spool (or the
+// first pass's frames kept in their place), each with its filled base (when
+// the base moves: FillBases relabelled the facts) and in lab metres.
+FrameSequence<TrackedFrame> FinalFrames(Pass pass, std::map<std::size_t, TrackedFrame> kept, bool moving,
+                                        BaseTrack measured, const Camera& camera) {
   struct Final {
     std::shared_ptr<TrackedFrameSpool> spool;
     std::vector<FrameFacts> facts;
+    std::map<std::size_t, TrackedFrame> kept;
     BaseTrack measured;
     bool moving;
     Camera camera;
   };
   auto final = std::make_shared<Final>(
-      Final{std::move(pass.frames), std::move(pass.facts), std::move(measured), moving, camera});
+      Final{std::move(pass.frames), std::move(pass.facts), std::move(kept), std::move(measured), moving, camera});
   const std::size_t size = final->spool->size();
   return FrameSequence<TrackedFrame>(size, [final](const FrameSequence<TrackedFrame>::Visit& visit) {
     final->spool->Frames().ForEach([&](std::size_t k, const TrackedFrame& spooled) {
-      TrackedFrame frame = spooled;
+      const auto kept = final->kept.find(k);
+      TrackedFrame frame = kept != final->kept.end() ? kept->second : spooled;
       if (final->moving) {
         frame.base_source = final->facts[k].base_source;
         if (frame.base_source == "filled" && !final->measured.empty()) frame.base_px = final->measured.At(frame.index);
@@ -475,6 +532,14 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
     out.frame.centerline_px = std::move(centerline.centerline_px);
     out.tracked_base_px = centerline.tracked_base_px;
     out.tracked_base_radius_px = centerline.tracked_base_radius_px;
+    out.base_axis_offset_px = centerline.base_axis_offset_px;
+    if (fixed_base_radii_ > 0 && out.frame.ok && centerline.base_axis_offset_px &&
+        *centerline.base_axis_offset_px > fixed_base_radii_ * centerline.tracked_base_radius_px) {
+      out.frame.ok = false;
+      out.frame.reason =
+          fmt::format("{}: the arm's proximal axis passes {:.1f} px from it (limit {:.1f} px)", kBaseAwayReason,
+                      *centerline.base_axis_offset_px, fixed_base_radii_ * centerline.tracked_base_radius_px);
+    }
     if (base.track && centerline.tracked_base_px) {
       out.frame.base_px = centerline.base_px;
       out.frame.base_source = "tracked";
@@ -523,7 +588,9 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const Segmenter segmenter(background, session.base_px, options.segmenter);
   const std::set<int> base_markers = BaseMarkers(session);
-  const FrameTracker tracker(segmenter, options.segmenter, session.base_px, options.centerline, base_markers);
+  const bool fixed = session.base == BaseMode::kFixed;
+  const FrameTracker tracker(segmenter, options.segmenter, session.base_px, options.centerline, base_markers,
+                             fixed ? options.base_motion_radii : 0.0);
 
   // One pass over the video with the bases `seed_of` gives; `overlay` empty: none.
   int passes = 0;
@@ -538,14 +605,17 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
   };
 
   Pass chosen;
-  bool moving = false;
+  std::map<std::size_t, TrackedFrame> kept;
+  BaseDecision decision;
+  decision.mode = session.base;
   const std::map<int, Eigen::Vector2d> base_marks =
       BaseMarks(marks, base_markers, options.centerline.min_mark_likelihood, video.info.size);
-  if (!base_marks.empty()) {
+  if (!base_marks.empty() && !fixed) {
     // The base mark where the frame has one, else the marks' track in time
     // (interpolated, held at the ends): a base moves smoothly, and the tracked
     // base end of a thick, cut base wanders by pixels.
-    moving = true;
+    decision.moves = true;
+    decision.test = "marks";
     BaseTrack mark_track;
     for (const auto& [index, base] : base_marks) mark_track.Add(index, base);
     chosen = run_pass(
@@ -557,41 +627,66 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
         overlay_path);
   } else {
     chosen = run_pass([&](int) { return BaseSeed{session.base_px, false, "session"}; }, overlay_path);
-    const BaseMotion motion = BaseMotionOf(chosen, session.base_px, options.base_motion_radii);
-    // A moving base: every frame again from the bases the last pass measured
-    // (frames lost at base_px alone: only when that tracks more frames).
-    for (int pass = 2; motion != BaseMotion::kNone && pass <= options.base_passes; ++pass) {
+    const AxisEvidence evidence = AxisEvidenceOf(chosen);
+    decision.displacement_px = evidence.displacement_px;
+    decision.displacement_radii = evidence.displacement_px / std::max(1e-9, evidence.radius_px);
+    const bool user = session.base != BaseMode::kAuto;
+    decision.test = user ? "user" : evidence.frames > 0 ? "axis" : "none";
+    const bool track_base =
+        session.base == BaseMode::kMoves || (!user && AxisShowsMotion(evidence, options.base_motion_radii));
+    log::Debug("base_px lies up to {:.2f} px ({:.2f} radii) from the arm's proximal axis over {} ok frames{}",
+               evidence.displacement_px, decision.displacement_radii, evidence.frames,
+               evidence.lost ? "; some frames find no arm there" : "");
+    // A moving base: every frame again from the bases the last pass measured,
+    // while each pass tracks more frames. Each writes its own overlay; the
+    // chosen one's takes the overlay's name at the end.
+    std::optional<Pass> first;
+    std::vector<std::string> overlays = {overlay_path};
+    std::size_t chosen_overlay = 0;
+    for (int pass = 2; track_base && pass <= options.base_passes; ++pass) {
       const BaseTrack measured = MeasuredBases(chosen);
       if (measured.empty()) break;
-      const std::string overlay = PassOverlayPath(overlay_path, pass);
-      Pass next = run_pass([&](int index) { return BaseSeed{measured.At(index), true, ""}; }, overlay);
-      const bool better =
-          (pass == 2 && motion == BaseMotion::kMoves) || next.summary.ok_frames > chosen.summary.ok_frames;
-      moving = moving || better;
-      const bool grew = next.summary.ok_frames > chosen.summary.ok_frames;
-      if (!overlay.empty()) {
-        std::error_code ignored;
-        if (better) {
-          std::filesystem::rename(overlay, overlay_path);
+      overlays.push_back(PassOverlayPath(overlay_path, pass));
+      Pass next = run_pass([&](int index) { return BaseSeed{measured.At(index), true, ""}; }, overlays.back());
+      if (pass > 2 && next.summary.ok_frames <= chosen.summary.ok_frames) break;
+      if (pass == 2) first = std::move(chosen);
+      chosen = std::move(next);
+      chosen_overlay = overlays.size() - 1;
+    }
+    if (first) {
+      kept = KeepFramesOfTheFirstPass(*first, chosen);
+      // Under auto a moving base must track at least what the still one did.
+      decision.moves = user || chosen.summary.ok_frames >= first->summary.ok_frames;
+      if (!decision.moves) {
+        chosen = std::move(*first);
+        kept.clear();
+        chosen_overlay = 0;
+      }
+    }
+    if (!overlay_path.empty()) {
+      std::error_code ignored;
+      for (std::size_t k = 1; k < overlays.size(); ++k) {
+        if (k == chosen_overlay) {
+          std::filesystem::rename(overlays[k], overlay_path);
         } else {
-          std::filesystem::remove(overlay, ignored);
+          std::filesystem::remove(overlays[k], ignored);
         }
       }
-      if (better) chosen = std::move(next);
-      if (!grew) break;
     }
   }
+  const bool moving = decision.moves;
   TrackedVideo result;
   result.fps = video.fps;
   result.summary = std::move(chosen.summary);
   TrackingSummary& summary = result.summary;
   summary.passes = passes;
   summary.base_moves = moving;
+  summary.base_decision = decision;
   BaseTrack measured;
   if (moving) measured = FillBases(chosen.facts);
   for (const FrameFacts& frame : chosen.facts) ++summary.base_sources[frame.base_source];
   ChooseBaseDirection(session, summary);
-  result.frames = FinalFrames(std::move(chosen), moving, std::move(measured),
+  result.frames = FinalFrames(std::move(chosen), std::move(kept), moving, std::move(measured),
                               Camera(session.meters_per_pixel, session.base_px, summary.base_direction_px));
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);

@@ -115,6 +115,20 @@ struct TrackingOptions {
   void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
 };
 
+// How the tracker decided whether the base moves, with its evidence.
+struct BaseDecision {
+  BaseMode mode = BaseMode::kAuto;  // what session.json asked.
+  bool moves = false;
+  // The evidence that decided: "user" (session.json base), "marks" (a base
+  // mark), "axis" (the proximal axis against base_px), "outline" (the
+  // proximal outline's motion), "none" (no frame measured).
+  std::string test = "none";
+  // The measured base's largest offset from base_px (median over 5 ok frames
+  // in a row), and the same in arm radii at the base.
+  double displacement_px = 0;
+  double displacement_radii = 0;
+};
+
 struct TrackingSummary {
   int frames = 0;     // frames in the track (the range, as decoded).
   int ok_frames = 0;  // frames with ok = true.
@@ -133,6 +147,7 @@ struct TrackingSummary {
   std::map<std::string, int> base_sources;
   bool base_moves = false;  // the base was measured in every frame (a base mark, or a base seen to move).
   int passes = 1;           // passes over the video.
+  BaseDecision base_decision;
   double wall_seconds = 0.0;
   double frames_per_second = 0.0;  // frames / wall_seconds, decode and overlay included.
 

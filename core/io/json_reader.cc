@@ -130,6 +130,19 @@ std::string JsonValue::String() const {
   return value_->get<std::string>();
 }
 
+std::string JsonValue::OneOf(const std::vector<std::string>& choices) const {
+  std::string expected;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    expected += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("\"" + choices[i] + "\"");
+  }
+  if (!value_->is_string()) Fail("expected " + expected + ", got " + TypeName(*value_));
+  const std::string text = value_->get<std::string>();
+  if (std::find(choices.begin(), choices.end(), text) == choices.end()) {
+    Fail("expected " + expected + ", got \"" + text + "\"");
+  }
+  return text;
+}
+
 Eigen::Vector2d JsonValue::Vector2() const {
   if (!value_->is_array() || value_->size() != 2) {
     Fail("expected an array of two numbers [x, y], got " +

@@ -59,6 +59,9 @@ class JsonValue {
   std::string String() const;
   Eigen::Vector2d Vector2() const;  // [x, y]
   std::vector<JsonValue> Array() const;
+  // A string that must be one of `choices`; anything else fails with
+  // 'expected "a", "b" or "c", got "d"' (a non-string: 'got a number').
+  std::string OneOf(const std::vector<std::string>& choices) const;
 
   // Throws InputError("where: message").
   [[noreturn]] void Fail(const std::string& message) const;

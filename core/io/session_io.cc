@@ -280,6 +280,11 @@ Session LoadSession(const std::string& folder) {
     if (d.norm() == 0) direction->Fail("must not be the zero vector");
     session.base_direction_px = d.normalized();
   }
+  const std::optional<JsonValue> base_mode = root.Optional("base");
+  if (base_mode) {
+    const std::string mode = base_mode->OneOf({"auto", "fixed", "moves"});
+    session.base = mode == "fixed" ? BaseMode::kFixed : mode == "moves" ? BaseMode::kMoves : BaseMode::kAuto;
+  }
   session.arm_length_m = PositiveNumber(root.Required("arm_length"));
   if (const auto frames = root.Optional("frames")) {
     JsonObject range(*frames);
@@ -315,6 +320,12 @@ Session LoadSession(const std::string& folder) {
       session.marker_arclengths_m.push_back(s);
     }
   }
+  // "fixed" takes the base from base_px in every frame, a base mark from the mark: one source too many.
+  if (session.base == BaseMode::kFixed && !session.marker_arclengths_m.empty() &&
+      session.marker_arclengths_m.front() == 0) {
+    base_mode->Fail(
+        "\"fixed\" contradicts the base mark (marker 0 has arc length 0 in marker_arclengths); remove one of them");
+  }
   if (const auto background = root.Optional("background"); background && !background->IsNull()) {
     session.background = ResolveExisting(*background, base);
   }
@@ -336,6 +347,7 @@ nlohmann::json SessionToJson(const Session& session) {
   out["meters_per_pixel"] = session.meters_per_pixel;
   out["base_px"] = vec(session.base_px);
   out["base_direction_px"] = session.base_direction_px ? vec(*session.base_direction_px) : json(nullptr);
+  out["base"] = BaseModeName(session.base);
   out["arm_length"] = session.arm_length_m;
   out["frames"] = {{"first", session.frames.first}, {"last", session.frames.last}};
   out["markers"] = optional_string(session.markers);
@@ -348,6 +360,8 @@ nlohmann::json SessionToJson(const Session& session) {
 void WriteSessionFile(const std::filesystem::path& folder, const Session& session) {
   nlohmann::json file = SessionToJson(session);
   for (auto it = file.begin(); it != file.end();) it = it->is_null() ? file.erase(it) : std::next(it);
+  // An absent base is "auto": written only when the session says otherwise.
+  if (session.base == BaseMode::kAuto) file.erase("base");
   CheckAllFinite(file);
   WriteFileAtomic(folder / "session.json", file.dump(2) + "\n");
 }

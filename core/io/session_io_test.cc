@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <utility>
+
 #include "core/error.h"
 #include "tests/testing/temp_dir.h"
 
@@ -114,7 +117,59 @@ TEST_F(SessionFolder, MalformedFieldsNameFileAndPath) {
             f + ": background: file not found: " + (dir_.path() / "bg.png").string());
   EXPECT_EQ(ErrorWith("fsp", "30"),
             f + ": fsp: unknown key (known here: schema, video, fps, meters_per_pixel, base_px, base_direction_px, "
-                "arm_length, frames, markers, marker_arclengths, background, simulation)");
+                "base, arm_length, frames, markers, marker_arclengths, background, simulation)");
+}
+
+TEST_F(SessionFolder, BaseDefaultsToAuto) {
+  WriteSession(nlohmann::json::parse(kSpecSession));
+  const Session s = LoadSession(Folder());
+  EXPECT_EQ(s.base, BaseMode::kAuto);
+  EXPECT_EQ(SessionToJson(s)["base"], "auto");
+}
+
+TEST_F(SessionFolder, BaseModesParseAndWriteBack) {
+  for (const auto& [name, mode] : {std::pair{"auto", BaseMode::kAuto}, std::pair{"fixed", BaseMode::kFixed},
+                                   std::pair{"moves", BaseMode::kMoves}}) {
+    nlohmann::json document = nlohmann::json::parse(kSpecSession);
+    document["base"] = name;
+    // The SPEC example marks the base (arc length 0), which "fixed" contradicts.
+    document["marker_arclengths"] = {0.02, 0.04};
+    WriteSession(document);
+    const Session s = LoadSession(Folder());
+    EXPECT_EQ(s.base, mode) << name;
+    EXPECT_EQ(SessionToJson(s)["base"], name);
+  }
+}
+
+TEST(Session, WrittenFileHoldsBaseOnlyWhenNotAuto) {
+  TempDir dir;
+  Session session;
+  session.video = "video.mp4";
+  session.meters_per_pixel = 0.001;
+  session.arm_length_m = 0.1;
+  auto written = [&] {
+    WriteSessionFile(dir.path(), session);
+    return nlohmann::json::parse(std::ifstream(dir.path() / "session.json"));
+  };
+  EXPECT_FALSE(written().contains("base"));
+  session.base = BaseMode::kMoves;
+  EXPECT_EQ(written()["base"], "moves");
+}
+
+TEST_F(SessionFolder, BadBaseNamesTheChoices) {
+  const std::string f = File();
+  EXPECT_EQ(ErrorWith("base", R"("moving")"), f + R"(: base: expected "auto", "fixed" or "moves", got "moving")");
+  EXPECT_EQ(ErrorWith("base", "true"), f + R"(: base: expected "auto", "fixed" or "moves", got a boolean)");
+  EXPECT_EQ(ErrorWith("base", "0"), f + R"(: base: expected "auto", "fixed" or "moves", got a number)");
+}
+
+TEST_F(SessionFolder, FixedBaseContradictsABaseMark) {
+  // kSpecSession's marker_arclengths start at 0: marker 0 marks the base.
+  EXPECT_EQ(ErrorWith("base", R"("fixed")"),
+            File() + R"(: base: "fixed" contradicts the base mark (marker 0 has arc length 0 in marker_arclengths); )"
+                     "remove one of them");
+  // "moves" agrees with a base mark.
+  EXPECT_EQ(ErrorWith("base", R"("moves")"), "");
 }
 
 TEST(Session, MissingFolderOrFile) {
