@@ -45,6 +45,11 @@ octoarm_add_test(NAME tests/reconstruction_stream_test SRCS reconstruction_strea
 # Tracking against rendered ground truth: the renderer is the tracker's oracle.
 octoarm_add_test(NAME tests/tracking_accuracy_test SRCS tracking_accuracy_test.cc
   LINK_LIBS octoarm::tracking octoarm::synth octoarm::io ${OpenCV_LIBS})
+# The base decision on the end shapes users film, filmed, tracked and
+# reconstructed against their truth (about 2 minutes).
+octoarm_add_test(NAME tests/base_end_test SRCS base_end_test.cc
+  LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::synth octoarm::io octoarm::log ${OpenCV_LIBS}
+  LABELS long)
 # Tracking without background or motion: still photographs and still clips,
 # rendered (synth) and drawn, against their true centerlines.
 octoarm_add_test(NAME tests/still_frame_test SRCS still_frame_test.cc

@@ -16,6 +16,7 @@
 #include "core/scenario.h"
 #include "core/trajectory.h"
 #include "synth/renderer.h"
+#include "tests/testing/bending_arm.h"
 #include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 
@@ -52,45 +53,8 @@ Accuracy MeasureSession(const std::string& folder, const std::string& label) {
   return a;
 }
 
-// The base's motion over the clip: it translates by `shift_m` (lab frame)
-// and its tangent turns by `turn_rad`, both linear in time.
-struct BaseMotion {
-  Eigen::Vector2d shift_m = Eigen::Vector2d::Zero();
-  double turn_rad = 0;
-};
-
-// An arm whose curvature grows in time and propagates from base to tip (a
-// bend), in the style of the paper's bend formation; lab frame, base at 0
-// unless `base` moves it.
-ArmTrajectory BendingArm(double length_m, double duration_s, double dt_s, const BaseMotion& base = {}) {
-  ArmTrajectory trajectory;
-  const int nodes = 101;
-  for (int i = 0; i < nodes; ++i) trajectory.s_m.push_back(length_m * i / (nodes - 1));
-  for (double t = 0; t <= duration_s + 1e-9; t += dt_s) {
-    ArmFrame frame;
-    frame.t_s = t;
-    const double progress = t / duration_s;
-    double theta = base.turn_rad * progress, x = base.shift_m.x() * progress, y = base.shift_m.y() * progress;
-    const double ds = length_m / (nodes - 1);
-    for (int i = 0; i < nodes; ++i) {
-      const double s = trajectory.s_m[i];
-      // kappa(s, t): a bump of 14 1/m travelling from s = 0.2 L to 0.8 L, plus a mild uniform bend.
-      const double centre = length_m * (0.2 + 0.6 * t / duration_s);
-      const double kappa = 14.0 * std::exp(-std::pow((s - centre) / (0.15 * length_m), 2)) + 2.0 * t / duration_s;
-      frame.x_m.push_back(x);
-      frame.y_m.push_back(y);
-      frame.theta_rad.push_back(theta);
-      frame.kappa_per_m.push_back(kappa);
-      // Midpoint rule: the next node from the tangent half a step on.
-      const double theta_mid = theta + 0.5 * kappa * ds;
-      x += ds * std::cos(theta_mid);
-      y += ds * std::sin(theta_mid);
-      theta += kappa * ds;
-    }
-    trajectory.frames.push_back(std::move(frame));
-  }
-  return trajectory;
-}
+using testing::BaseMotion;
+using testing::BendingArm;
 
 class TrackingAccuracy : public ::testing::Test {
  protected:

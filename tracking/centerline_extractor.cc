@@ -163,8 +163,20 @@ SkeletonGraph PrunedSkeleton(const ArmRegion& arm, const CenterlineOptions& opti
 // holds a point 1.5 radii deep. It is the mask's opening by a disc of 1.35
 // radii (wider than the arm's own base, narrower than the mantle: the arm
 // drops out, the mantle's outline stays), and the arm is the rest of the
-// mask connected to the tip's side. nullopt: no mantle.
-std::optional<cv::Mat> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGraph& graph) {
+// mask connected to the tip's side, less a margin along the mantle's
+// outline of half the arm's radius and a pixel: where the arm meets a convex
+// outline its mask ends in two horns, as deep as the outline's sagitta
+// across the arm (a third of the radius for an outline as round as 1.5 arm
+// radii), and slivers of an outline rougher than the disc remain; past the
+// margin the arm ends as if cut. The margin is how much of the arm this
+// hides behind its mask's end. nullopt: no mantle.
+struct ArmPart {
+  cv::Mat mask;
+  cv::Mat mantle;  // the opening: the mantle without the margin.
+  double margin_px = 0;
+};
+
+std::optional<ArmPart> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGraph& graph) {
   const int source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
   if (source < 0) return std::nullopt;
   std::vector<double> geodesic;
@@ -196,13 +208,15 @@ std::optional<cv::Mat> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGrap
   const cv::Mat outside_core = arm.distance <= disc;
   cv::Mat to_core;
   cv::distanceTransform(outside_core, to_core, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  const cv::Mat mantle = (to_core <= disc + 1.0) & arm.component.mask;
+  const double margin = 0.5 * radius + 1;
+  const cv::Mat mantle = (to_core <= disc + margin) & arm.component.mask;
+  const cv::Mat opened = (to_core <= disc) & arm.component.mask;
   cv::Mat rest = arm.component.mask & ~mantle;
   cv::Mat labels;
   cv::connectedComponents(rest, labels, 8, CV_32S);
   const int tip_label = labels.at<int>(graph.pixel(far_end));
   if (tip_label == 0) return std::nullopt;
-  return cv::Mat(labels == tip_label);
+  return ArmPart{cv::Mat(labels == tip_label), opened, margin};
 }
 
 // The path of `graph` from the base to the tip; nullopt when the skeleton
@@ -590,7 +604,9 @@ int ProximalSkeletonEnd(const SkeletonGraph& graph, const cv::Mat& distance, con
   return near_one >= near_other ? one : other;
 }
 
-std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const SkeletonGraph& graph) {
+// `mantle` (nullable): the mantle the arm leaves, left out of its mask; the
+// base is then where the arm's axis, continued past the mask's end, enters it.
+std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const SkeletonGraph& graph, const cv::Mat* mantle) {
   const int end = ProximalSkeletonEnd(graph, arm.distance, arm.base);
   if (end < 0) return std::nullopt;
   const Vec end_px(graph.pixel(end).x, graph.pixel(end).y);
@@ -599,15 +615,18 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
   graph.ShortestPaths(end, geodesic, previous);
   // The arm's radius there: the largest distance to the outline along the
   // skeleton within 3 radii + 3 px of the end (the end of a fork lies near
-  // the outline), grown three times.
+  // the outline), grown until it holds (at most 10 times: from the tip of a
+  // fork or of a horn where the arm meets a mantle, the first few rounds
+  // see only the fork).
   double radius = std::max(1.0, DistanceAt(arm.distance, end_px));
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < 10; ++round) {
     double grown = radius;
     for (int v = 0; v < graph.size(); ++v) {
       if (!graph.removed(v) && geodesic[v] <= 3 * radius + 3) {
         grown = std::max(grown, DistanceAt(arm.distance, Vec(graph.pixel(v).x, graph.pixel(v).y)));
       }
     }
+    if (grown == radius) break;
     radius = grown;
   }
   // The vertices nearest to 2 and 3 radii inwards.
@@ -620,7 +639,7 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
     }
     return Vec(graph.pixel(best).x, graph.pixel(best).y);
   };
-  const Vec start = at_depth(4 * radius), inner = at_depth(5 * radius);
+  const Vec start = at_depth(2 * radius), inner = at_depth(3 * radius);
   Vec direction = start - inner;
   if (direction.norm() == 0) direction = end_px - inner;
   ProximalEnd result{end_px, end_px, {inner, end_px}, radius, 0};
@@ -673,7 +692,15 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
   const bool at_image_edge = result.mask_end.x() < 1.5 || result.mask_end.y() < 1.5 ||
                              result.mask_end.x() > component.mask.cols - 2.5 ||
                              result.mask_end.y() > component.mask.rows - 2.5;
-  if (!at_image_edge) {
+  if (mantle) {
+    for (double t = 0; t <= 4 * radius; t += 0.25) {
+      if (Sample(*mantle, result.mask_end + t * along) >= 127.5) {
+        result.mask_end += std::max(0.0, t - 0.125) * along;
+        break;
+      }
+    }
+    result.axis.back() = result.mask_end;
+  } else if (!at_image_edge) {
     const RidgeLevel ridge(component.difference, level);
     if (const std::optional<RoundCap> cap = FitRoundCap(ridge, result.mask_end, along, radius, reach)) {
       result.radius = cap->radius;
@@ -803,11 +830,11 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   ArmRegion whole_arm{whole, segmentation.threshold, offset, base_frame_px - offset, cv::Mat()};
   cv::distanceTransform(whole.mask, whole_arm.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   SkeletonGraph graph = PrunedSkeleton(whole_arm, options);
-  std::optional<cv::Mat> arm_mask = ArmWithoutMantle(whole_arm, graph);
+  const std::optional<ArmPart> arm_mask = ArmWithoutMantle(whole_arm, graph);
   ArmComponent without_mantle;
   if (arm_mask) {
     without_mantle = whole;
-    without_mantle.mask = std::move(*arm_mask);
+    without_mantle.mask = arm_mask->mask;
     result.mantle = true;
   }
   const ArmComponent& component = arm_mask ? without_mantle : whole;
@@ -821,7 +848,8 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     if (mark.likelihood >= options.min_mark_likelihood) marks.push_back(mark.position_px - arm.offset);
   }
 
-  if (const std::optional<ProximalEnd> proximal = MeasureProximalEnd(arm, graph)) {
+  if (const std::optional<ProximalEnd> proximal =
+          MeasureProximalEnd(arm, graph, arm_mask ? &arm_mask->mantle : nullptr)) {
     result.tracked_base_px = proximal->base + arm.offset;
     result.tracked_base_radius_px = proximal->radius;
     result.base_axis_offset_px = AxisOffset(*proximal, arm.base);
@@ -835,6 +863,8 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     result.reason = "arm not found";
     return result;
   }
+  // At least the arm's radius at its proximal end: a path that starts on a
+  // fork or a horn of the end starts where the arm is thin.
   const double base_radius = BaseRadius(arm, skeleton->path);
   if (std::optional<std::string> problem = SkeletonProblem(arm, *skeleton, base_radius)) {
     result.reason = std::move(*problem);

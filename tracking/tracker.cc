@@ -379,7 +379,7 @@ AxisEvidence AxisEvidenceOf(const Pass& pass) {
   std::vector<double> offsets, radius;
   for (const FrameFacts& frame : pass.facts) {
     evidence.lost = evidence.lost || frame.arm_lost;
-    if (!frame.ok || !frame.base_axis_offset_px) continue;
+    if (!(frame.ok || frame.reason_key == ReasonKey(kBaseAwayReason)) || !frame.base_axis_offset_px) continue;
     offsets.push_back(*frame.base_axis_offset_px);
     radius.push_back(frame.tracked_base_radius_px);
   }
@@ -395,15 +395,14 @@ AxisEvidence AxisEvidenceOf(const Pass& pass) {
   return evidence;
 }
 
-// The base moves beyond doubt when base_px lies farther than `radii` arm
-// radii from the arm's axis in 5 ok frames in a row, or when some frames
-// find no arm at base_px and the others already show it more than one
-// radius off: a base on the arm's root lies on that axis whatever the
-// shape of its end.
-bool AxisShowsMotion(const AxisEvidence& evidence, double radii) {
+// The base moves beyond doubt when base_px lies farther than one arm radius
+// from the arm's axis in 5 ok frames in a row: then it lies off the arm. A
+// base on the arm's root lies on that axis whatever the shape of its end
+// (within a pixel or two on the rendered cut, round, mantle and image-edge
+// ends), and a frame that finds no arm at base_px says nothing by itself.
+bool AxisShowsMotion(const AxisEvidence& evidence) {
   if (evidence.frames == 0) return evidence.lost;
-  const double radii_off = evidence.displacement_px / std::max(1e-9, evidence.radius_px);
-  return radii_off > radii || (evidence.lost && radii_off > 1.0);
+  return evidence.displacement_px > evidence.radius_px;
 }
 
 // The overlay of pass `pass` beside the final one, renamed over it when chosen.
@@ -533,7 +532,9 @@ FrameOutput FrameTracker::Track(const VideoFrame& frame, double t_s, const std::
     out.tracked_base_px = centerline.tracked_base_px;
     out.tracked_base_radius_px = centerline.tracked_base_radius_px;
     out.base_axis_offset_px = centerline.base_axis_offset_px;
-    if (fixed_base_radii_ > 0 && out.frame.ok && centerline.base_axis_offset_px &&
+    // The arm left a base held fixed: that is why the frame is not ok, also
+    // when the arm continuing behind base_px looks like a branch of it.
+    if (fixed_base_radii_ > 0 && centerline.base_axis_offset_px &&
         *centerline.base_axis_offset_px > fixed_base_radii_ * centerline.tracked_base_radius_px) {
       out.frame.ok = false;
       out.frame.reason =
@@ -632,8 +633,7 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
     decision.displacement_radii = evidence.displacement_px / std::max(1e-9, evidence.radius_px);
     const bool user = session.base != BaseMode::kAuto;
     decision.test = user ? "user" : evidence.frames > 0 ? "axis" : "none";
-    const bool track_base =
-        session.base == BaseMode::kMoves || (!user && AxisShowsMotion(evidence, options.base_motion_radii));
+    const bool track_base = session.base == BaseMode::kMoves || (!user && AxisShowsMotion(evidence));
     log::Debug("base_px lies up to {:.2f} px ({:.2f} radii) from the arm's proximal axis over {} ok frames{}",
                evidence.displacement_px, decision.displacement_radii, evidence.frames,
                evidence.lost ? "; some frames find no arm there" : "");

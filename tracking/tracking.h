@@ -101,11 +101,10 @@ struct TrackingOptions {
   std::function<void(int done, int total)> progress;
   // FourCC of overlay.mp4: "mp4v" (MPEG-4 Part 2, fast) or "avc1" (H.264).
   std::string overlay_codec = "mp4v";
-  // Without a mark at arc length 0, the base is taken to move when the
-  // tracked base end (median over 5 ok frames in a row) lies farther than
-  // this many arm radii there from the session's base_px, or when a frame
-  // finds no arm at base_px; then the frames are tracked again from the
-  // bases measured in the others.
+  // Under session.json "base": "fixed", a frame whose arm's proximal axis
+  // passes farther than this many arm radii from base_px is not ok ("base
+  // away from base_px"). (Under "auto" one radius, in 5 ok frames in a row,
+  // decides that the base moves: docs/tracking.md.)
   double base_motion_radii = 3.0;
   // At most this many passes over the video for a moving base (the first
   // included): each seeds every frame with the bases the previous measured.

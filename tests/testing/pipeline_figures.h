@@ -375,15 +375,11 @@ inline void PrintFigures(const std::string& name, const Figures& a) {
   std::fflush(stdout);
 }
 
-// The session `name` in `folder` (with a truth.json, as synth writes it).
-// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
-// the tracked video.
-inline Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1,
-                       MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
+// The figures of `track`, a track of the session in `folder`.
+inline Figures MeasureTrack(const std::string& name, const std::string& folder, const CenterlineTrack& track,
+                            MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
   const Session session = io::LoadSession(folder);
   const nlohmann::json truth = LoadTruth(folder);
-  const CenterlineTrack track =
-      true_centerline_noise_m >= 0 ? TrueTrack(truth, session, true_centerline_noise_m) : Track(name, session);
   const reconstruction::ReconstructionResult result = ReconstructTrack(name, session, track);
   EXPECT_EQ(truth.at("s").size(), result.arm.s_m.size());
   const TrueBend true_bend = LoadTrueBend(truth, speed);
@@ -403,6 +399,18 @@ inline Figures Measure(const std::string& name, const std::string& folder, doubl
   PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
   PrintFigures(name, a);
   return a;
+}
+
+// The session `name` in `folder` (with a truth.json, as synth writes it).
+// `true_centerline_noise_m` >= 0: reconstruct TrueTrack(noise) instead of
+// the tracked video.
+inline Figures Measure(const std::string& name, const std::string& folder, double true_centerline_noise_m = -1,
+                       MeasuredSpeed speed = MeasuredSpeed::kBendPointLab) {
+  const Session session = io::LoadSession(folder);
+  const CenterlineTrack track = true_centerline_noise_m >= 0
+                                    ? TrueTrack(LoadTruth(folder), session, true_centerline_noise_m)
+                                    : Track(name, session);
+  return MeasureTrack(name, folder, track, speed);
 }
 
 }  // namespace octoarm::testing
