@@ -191,11 +191,9 @@ TEST_F(BaseEnd, AFixedRoundBaseStaysFixed) { ExpectAFixedBaseStaysFixed("round")
 TEST_F(BaseEnd, AnArmLeavingAStillMantleKeepsItsBase) { ExpectAFixedBaseStaysFixed("body", 1.1); }
 TEST_F(BaseEnd, AnArmEnteringThroughTheImageEdgeKeepsItsBase) { ExpectAFixedBaseStaysFixed("edge"); }
 
-// The bound docs/tracking.md ("Limits") says the detector does not reach:
-// measured, the round cap's base is off by up to 43 px in some frames and
-// the mantle's by 8.5 px (56 px in one frame of one seed); run them with
-// --gtest_also_run_disabled_tests.
-TEST_F(BaseEnd, DISABLED_AnUnmarkedMovingRoundBaseIsFound) { ExpectAnUnmarkedMovingBaseIsFound("round"); }
+TEST_F(BaseEnd, AnUnmarkedMovingRoundBaseIsFound) { ExpectAnUnmarkedMovingBaseIsFound("round"); }
+// The bound docs/tracking.md ("Limits") says the mantle's detector does not
+// reach: run it with --gtest_also_run_disabled_tests.
 TEST_F(BaseEnd, DISABLED_AnUnmarkedMovingMantleIsFollowed) { ExpectAnUnmarkedMovingBaseIsFound("body"); }
 
 // session.json says the base is fixed, but it slides 8 cm back along the

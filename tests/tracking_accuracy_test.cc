@@ -172,8 +172,11 @@ synth::RenderParameters UnmarkedBaseRender() {
   return render;
 }
 
+// The base found from the arm's cut end alone: within 3 px in every ok frame.
 TEST_F(TrackingAccuracy, AMovingTurningBaseWithoutABaseMarkIsTrackedFromTheArm) {
-  ExpectMovingBaseTracked(FilmMovingBase(folder_ / "moving_base", UnmarkedBaseRender()), "tracked");
+  const MovingBaseAccuracy a = FilmMovingBase(folder_ / "moving_base", UnmarkedBaseRender());
+  ExpectMovingBaseTracked(a, "tracked");
+  EXPECT_LE(a.max_base_px, 3.0);
 }
 
 TEST_F(TrackingAccuracy, AMovingTurningBaseIsTheMarkAtArcLengthZero) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -168,13 +169,47 @@ SkeletonGraph PrunedSkeleton(const ArmRegion& arm, const CenterlineOptions& opti
 // outline its mask ends in two horns, as deep as the outline's sagitta
 // across the arm (a third of the radius for an outline as round as 1.5 arm
 // radii), and slivers of an outline rougher than the disc remain; past the
-// margin the arm ends as if cut. The margin is how much of the arm this
-// hides behind its mask's end. nullopt: no mantle.
+// margin the arm ends as if cut. The mantle's outline where the arm leaves
+// it is hidden under the arm, and the opening's runs forward into the arm's
+// root (the arm widens the mask there, so discs reach past the outline):
+// the outline is the ellipse fitted to the opening's outline away from the
+// arm (farther than 1.5 arm radii from its mask). nullopt: no mantle.
 struct ArmPart {
   cv::Mat mask;
-  cv::Mat mantle;  // the opening: the mantle without the margin.
-  double margin_px = 0;
+  std::optional<cv::RotatedRect> mantle;  // the fitted outline, region pixels; nullopt: too little of it seen.
 };
+
+// The ellipse through the opening's outline points farther than `clearance`
+// from the arm's mask `arm`; nullopt with fewer than 20 such points.
+std::optional<cv::RotatedRect> MantleOutline(const cv::Mat& opened, const cv::Mat& arm, double clearance) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(opened.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return std::nullopt;
+  cv::Mat to_arm;
+  cv::distanceTransform(~arm, to_arm, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const auto largest = std::max_element(contours.begin(), contours.end(),
+                                        [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  std::vector<cv::Point2f> free;
+  for (const cv::Point& p : *largest) {
+    if (to_arm.at<float>(p) > clearance) free.emplace_back(p);
+  }
+  if (free.size() < 20) return std::nullopt;
+  return cv::fitEllipse(free);
+}
+
+// Where the ray from `from` along `direction` first enters `ellipse`; nullopt: it misses.
+std::optional<double> EnterEllipse(const cv::RotatedRect& ellipse, const Vec& from, const Vec& direction) {
+  const double angle = ellipse.angle * std::numbers::pi / 180;
+  const Vec u(std::cos(angle), std::sin(angle)), v(-std::sin(angle), std::cos(angle));
+  const double a = 0.5 * ellipse.size.width, b = 0.5 * ellipse.size.height;
+  const Vec p = from - Vec(ellipse.center.x, ellipse.center.y);
+  const double px = p.dot(u) / a, py = p.dot(v) / b, dx = direction.dot(u) / a, dy = direction.dot(v) / b;
+  const double qa = dx * dx + dy * dy, qb = 2 * (px * dx + py * dy), qc = px * px + py * py - 1;
+  const double discriminant = qb * qb - 4 * qa * qc;
+  if (!(discriminant >= 0) || qa == 0) return std::nullopt;
+  const double t = (-qb - std::sqrt(discriminant)) / (2 * qa);
+  return t >= 0 ? std::optional<double>(t) : std::nullopt;
+}
 
 std::optional<ArmPart> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGraph& graph) {
   const int source = graph.Nearest(cv::Point2d(arm.base.x(), arm.base.y()));
@@ -216,7 +251,9 @@ std::optional<ArmPart> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGrap
   cv::connectedComponents(rest, labels, 8, CV_32S);
   const int tip_label = labels.at<int>(graph.pixel(far_end));
   if (tip_label == 0) return std::nullopt;
-  return ArmPart{cv::Mat(labels == tip_label), opened, margin};
+  cv::Mat arm_mask = labels == tip_label;
+  std::optional<cv::RotatedRect> outline = MantleOutline(opened, arm_mask, 1.5 * radius);
+  return ArmPart{std::move(arm_mask), outline};
 }
 
 // The path of `graph` from the base to the tip; nullopt when the skeleton
@@ -512,20 +549,27 @@ struct RoundCap {
 };
 
 // The outline within 1.1 radii of the end `end` (heading out along
-// `heading`), as the edges of chords at the end's level every quarter pixel,
+// `heading`), as the edges of chords at the end's level every quarter pixel
+// (found on the mask first, so pale suckers and texture inside do not end them),
 // fitted with a circle (Kasa's algebraic fit). A round cap is a circle about
 // as wide as the arm (0.6 to 1.5 radii) centred on the axis (within 0.3
-// radii) inside the end (0.4 to 1.5 radii), fitting to 6 % of the radius
-// RMS; a flat cut (also an oblique one, whose chords fall along a line), a
-// mantle's concave outline or an image edge is none. nullopt: not round.
-std::optional<RoundCap> FitRoundCap(const RidgeLevel& ridge, const Vec& end, const Vec& heading, double radius,
-                                    double reach) {
+// radii) and passing through the end (its centre 0.75 to 1.25 of its radius
+// inside it), fitting to 5 % of the radius RMS (at least 0.25 px); a flat
+// cut (also an oblique one, whose chords fall along a line: a circle through
+// its corners lies half a radius off the end), a mantle's concave outline or
+// an image edge is none. nullopt: not round.
+std::optional<RoundCap> FitRoundCap(const ArmComponent& component, double level, const Vec& end, const Vec& heading,
+                                    double radius, double reach) {
   const Vec normal(-heading.y(), heading.x());
   std::vector<Vec> points;  // (along, across) in the end's frame.
   for (double x = -1.1 * radius; x <= 0; x += 0.25) {
-    if (const auto chord = ridge.Across(end + x * heading, heading, reach); chord && chord->half > 0.25) {
-      points.emplace_back(x, chord->half + chord->shift);
-      points.emplace_back(x, -(chord->half - chord->shift));
+    const Vec p = end + x * heading;
+    if (Sample(component.mask, p) < 127.5) continue;
+    const std::optional<double> plus = EdgeDistance(component.mask, component.difference, level, p, normal, reach);
+    const std::optional<double> minus = EdgeDistance(component.mask, component.difference, level, p, -normal, reach);
+    if (plus && minus && *plus + *minus > 0.5) {
+      points.emplace_back(x, *plus);
+      points.emplace_back(x, -*minus);
     }
   }
   points.emplace_back(0.0, 0.0);
@@ -546,8 +590,8 @@ std::optional<RoundCap> FitRoundCap(const RidgeLevel& ridge, const Vec& end, con
   for (const Vec& p : points) residuals += std::pow((p - centre).norm() - circle_radius, 2);
   const double rms = std::sqrt(residuals / points.size());
   const bool round = circle_radius >= 0.6 * radius && circle_radius <= 1.5 * radius &&
-                     std::abs(centre.y()) <= 0.3 * radius && -centre.x() >= 0.4 * radius &&
-                     -centre.x() <= 1.5 * radius && rms <= 0.06 * radius;
+                     std::abs(centre.y()) <= 0.3 * radius && -centre.x() >= 0.75 * circle_radius &&
+                     -centre.x() <= 1.25 * circle_radius && rms <= std::max(0.25, 0.05 * radius);
   if (!round) return std::nullopt;
   return RoundCap{-centre.x(), circle_radius};
 }
@@ -604,9 +648,11 @@ int ProximalSkeletonEnd(const SkeletonGraph& graph, const cv::Mat& distance, con
   return near_one >= near_other ? one : other;
 }
 
-// `mantle` (nullable): the mantle the arm leaves, left out of its mask; the
-// base is then where the arm's axis, continued past the mask's end, enters it.
-std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const SkeletonGraph& graph, const cv::Mat* mantle) {
+// `mantle` (nullable): the outline of the mantle the arm leaves, left out of
+// its mask; the base is then where the arm's axis, continued past the
+// mask's end, crosses it.
+std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const SkeletonGraph& graph,
+                                              const cv::RotatedRect* mantle) {
   const int end = ProximalSkeletonEnd(graph, arm.distance, arm.base);
   if (end < 0) return std::nullopt;
   const Vec end_px(graph.pixel(end).x, graph.pixel(end).y);
@@ -629,7 +675,7 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
     if (grown == radius) break;
     radius = grown;
   }
-  // The vertices nearest to 2 and 3 radii inwards.
+  // The vertices nearest to 3 and 4 radii inwards.
   auto at_depth = [&](double depth) {
     int best = end;
     for (int v = 0; v < graph.size(); ++v) {
@@ -639,7 +685,7 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
     }
     return Vec(graph.pixel(best).x, graph.pixel(best).y);
   };
-  const Vec start = at_depth(2 * radius), inner = at_depth(3 * radius);
+  const Vec start = at_depth(3 * radius), inner = at_depth(4 * radius);
   Vec direction = start - inner;
   if (direction.norm() == 0) direction = end_px - inner;
   ProximalEnd result{end_px, end_px, {inner, end_px}, radius, 0};
@@ -651,6 +697,7 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
   std::vector<Vec> axis = {inner, walker};
   std::vector<Vec> middles;  // of the chords across the mask, one per step.
   bool narrowed = false;
+  std::deque<double> recent;  // the half-widths of the last radius of steps.
   for (double marched = 0; marched < 6 * radius + 6; marched += 1.0) {
     Vec q = walker + direction;
     if (Sample(component.mask, q) < 127.5) break;
@@ -659,14 +706,30 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
         EdgeDistance(component.mask, component.difference, arm.threshold, q, normal, reach);
     const std::optional<double> minus =
         EdgeDistance(component.mask, component.difference, arm.threshold, q, -normal, reach);
-    // Where the chord narrows to under 0.8 of the arm's width, the sides no
-    // longer run parallel (a cap, or a cut at an angle to the chords): the
-    // walk goes on straight there, so that the end cannot turn it.
-    if (plus && minus && 0.5 * (*plus + *minus) >= 0.8 * radius && !narrowed) {
+    // Where the chord half a radius ahead narrows below the sides' recent
+    // width (by 5 %, and at least a pixel), the sides stop running parallel
+    // there (a cap, or a cut at an angle to the chords): the walk goes on
+    // straight from here, as re-centring in a cap would circle its centre.
+    const bool chord = plus && minus;
+    // (Tested once the walk has re-centred over half a radius: its first
+    // chords, across the skeleton's heading, are longer where that heading
+    // is off the axis.)
+    if (chord && !narrowed && recent.size() >= std::max<std::size_t>(3, static_cast<std::size_t>(radius / 2))) {
+      const double width = Median(std::vector<double>(recent.begin(), recent.end()));
+      const Vec ahead = q + 0.5 * radius * direction;
+      const std::optional<double> ahead_plus =
+          EdgeDistance(component.mask, component.difference, arm.threshold, ahead, normal, reach);
+      const std::optional<double> ahead_minus =
+          EdgeDistance(component.mask, component.difference, arm.threshold, ahead, -normal, reach);
+      const double narrower = width - std::max(1.0, 0.05 * width);
+      narrowed = 0.5 * (*plus + *minus) < narrower || !ahead_plus || !ahead_minus ||
+                 0.5 * (*ahead_plus + *ahead_minus) < narrower;
+    }
+    if (chord && !narrowed) {
       middles.push_back(q + 0.5 * (*plus - *minus) * normal);
       q += std::clamp(0.5 * (*plus - *minus), -0.5, 0.5) * normal;
-    } else if (plus && minus) {
-      narrowed = true;
+      recent.push_back(0.5 * (*plus + *minus));
+      if (recent.size() > static_cast<std::size_t>(radius) + 1) recent.pop_front();
     }
     const Vec step = q - walker;
     if (step.norm() == 0) break;
@@ -693,16 +756,12 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
                              result.mask_end.x() > component.mask.cols - 2.5 ||
                              result.mask_end.y() > component.mask.rows - 2.5;
   if (mantle) {
-    for (double t = 0; t <= 4 * radius; t += 0.25) {
-      if (Sample(*mantle, result.mask_end + t * along) >= 127.5) {
-        result.mask_end += std::max(0.0, t - 0.125) * along;
-        break;
-      }
+    if (const std::optional<double> t = EnterEllipse(*mantle, result.mask_end, along); t && *t <= 4 * radius) {
+      result.mask_end += *t * along;
     }
     result.axis.back() = result.mask_end;
   } else if (!at_image_edge) {
-    const RidgeLevel ridge(component.difference, level);
-    if (const std::optional<RoundCap> cap = FitRoundCap(ridge, result.mask_end, along, radius, reach)) {
+    if (const std::optional<RoundCap> cap = FitRoundCap(component, level, result.mask_end, along, radius, reach)) {
       result.radius = cap->radius;
       result.cap_px = cap->length;
     }
@@ -849,7 +908,7 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   }
 
   if (const std::optional<ProximalEnd> proximal =
-          MeasureProximalEnd(arm, graph, arm_mask ? &arm_mask->mantle : nullptr)) {
+          MeasureProximalEnd(arm, graph, arm_mask && arm_mask->mantle ? &*arm_mask->mantle : nullptr)) {
     result.tracked_base_px = proximal->base + arm.offset;
     result.tracked_base_radius_px = proximal->radius;
     result.base_axis_offset_px = AxisOffset(*proximal, arm.base);
