@@ -139,8 +139,7 @@ class BaseEnd : public ::testing::Test {
   // (base_moves false, from the axis), at least 98 % of the frames are ok,
   // the centerline lies within 0.6 px of the truth on average, and the bend
   // point's speed has r >= 0.99 and its peak within 5 % of the truth.
-  // `mean_px`: the centerline's bound, 0.6 px but for the mantle (below).
-  void ExpectAFixedBaseStaysFixed(const std::string& base_end, double mean_px = 0.6) const {
+  void ExpectAFixedBaseStaysFixed(const std::string& base_end) const {
     BaseMotion motion;
     motion.turn_rad = 0.4;
     for (const bool background : {true, false}) {
@@ -152,7 +151,7 @@ class BaseEnd : public ::testing::Test {
         EXPECT_EQ(o.summary.base_decision.test, "axis");
         EXPECT_EQ(o.summary.passes, 1);
         EXPECT_GE(o.track.ok_frames, 0.98 * o.track.frames);
-        EXPECT_LE(o.track.mean_px, mean_px);
+        EXPECT_LE(o.track.mean_px, 0.6);
         EXPECT_GE(o.figures.speed_r, 0.99);
         EXPECT_LE(o.figures.peak_speed_error, 0.05);
       }
@@ -185,15 +184,13 @@ class BaseEnd : public ::testing::Test {
 
 TEST_F(BaseEnd, AFixedCutBaseStaysFixed) { ExpectAFixedBaseStaysFixed("cut"); }
 TEST_F(BaseEnd, AFixedRoundBaseStaysFixed) { ExpectAFixedBaseStaysFixed("round"); }
-// The arm's mask stops half a radius short of the mantle (ArmWithoutMantle's
-// margin), and the centerline joins base_px to it straight: 0.73 to 1.05 px
-// on average over these sessions, against 0.15 to 0.42 px for the other ends.
-TEST_F(BaseEnd, AnArmLeavingAStillMantleKeepsItsBase) { ExpectAFixedBaseStaysFixed("body", 1.1); }
+TEST_F(BaseEnd, AnArmLeavingAStillMantleKeepsItsBase) { ExpectAFixedBaseStaysFixed("body"); }
 TEST_F(BaseEnd, AnArmEnteringThroughTheImageEdgeKeepsItsBase) { ExpectAFixedBaseStaysFixed("edge"); }
 
 TEST_F(BaseEnd, AnUnmarkedMovingRoundBaseIsFound) { ExpectAnUnmarkedMovingBaseIsFound("round"); }
 // The bound docs/tracking.md ("Limits") says the mantle's detector does not
-// reach: run it with --gtest_also_run_disabled_tests.
+// reach in every frame (one of the 183 is 4.9 px off): run it with
+// --gtest_also_run_disabled_tests.
 TEST_F(BaseEnd, DISABLED_AnUnmarkedMovingMantleIsFollowed) { ExpectAnUnmarkedMovingBaseIsFound("body"); }
 
 // session.json says the base is fixed, but it slides 8 cm back along the

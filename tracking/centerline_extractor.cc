@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -177,6 +176,7 @@ SkeletonGraph PrunedSkeleton(const ArmRegion& arm, const CenterlineOptions& opti
 struct ArmPart {
   cv::Mat mask;
   std::optional<cv::RotatedRect> mantle;  // the fitted outline, region pixels; nullopt: too little of it seen.
+  double margin_px = 0;
 };
 
 // The ellipse through the opening's outline points farther than `clearance`
@@ -253,7 +253,7 @@ std::optional<ArmPart> ArmWithoutMantle(const ArmRegion& arm, const SkeletonGrap
   if (tip_label == 0) return std::nullopt;
   cv::Mat arm_mask = labels == tip_label;
   std::optional<cv::RotatedRect> outline = MantleOutline(opened, arm_mask, 1.5 * radius);
-  return ArmPart{std::move(arm_mask), outline};
+  return ArmPart{std::move(arm_mask), outline, margin};
 }
 
 // The path of `graph` from the base to the tip; nullopt when the skeleton
@@ -526,19 +526,20 @@ std::optional<AxisPoint> AxisBeforeTheEnd(const std::vector<Vec>& middles, const
   if (middles.empty()) return std::nullopt;
   const Vec end = middles.back();
   const Vec normal(-heading.y(), heading.x());
-  Eigen::Matrix2d normal_matrix = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   int count = 0;
   for (const Vec& m : middles) {
     const double a = (m - end).dot(heading) / radius, o = (m - end).dot(normal);
     if (a < -1.5) continue;
-    const Eigen::Vector2d basis(1, a);
+    const Eigen::Vector3d basis(1, a, 0.0);
     normal_matrix += basis * basis.transpose();
     rhs += basis * o;
     ++count;
   }
   if (count < 6) return std::nullopt;
-  const Eigen::Vector2d c = normal_matrix.ldlt().solve(rhs);
+  normal_matrix(2, 2) = 1;  // the line's two coefficients alone.
+  const Eigen::Vector3d c = normal_matrix.ldlt().solve(rhs);
   return AxisPoint{end + c(0) * normal, (heading + c(1) / radius * normal).normalized()};
 }
 
@@ -627,9 +628,9 @@ int Farthest(const SkeletonGraph& graph, int from, std::vector<double>& geodesic
 
 // The proximal end of the skeleton: of the two ends of its longest path (the
 // arm from its base to its tip), the thicker one over the path's first
-// fifth, as an arm tapers towards its tip. Independent of where the base
-// was looked for: a seed off the arm's end (a base that moved) does not
-// move it. -1: no skeleton.
+// fifth, as an arm tapers towards its tip; then the vertex farthest along
+// the skeleton from the tip. Independent of where the base was looked for: a
+// seed off the arm's end (a base that moved) does not move it. -1: no skeleton.
 int ProximalSkeletonEnd(const SkeletonGraph& graph, const cv::Mat& distance, const Vec& seed) {
   const int start = graph.Nearest(cv::Point2d(seed.x(), seed.y()));
   if (start < 0) return -1;
@@ -645,7 +646,10 @@ int ProximalSkeletonEnd(const SkeletonGraph& graph, const cv::Mat& distance, con
     near_one += distance.at<float>(graph.pixel(path[k]));
     near_other += distance.at<float>(graph.pixel(path[path.size() - 1 - k]));
   }
-  return near_one >= near_other ? one : other;
+  // The end farthest from the tip: of the forks a cut or a mantle leaves at
+  // the base, the same one whichever vertex the search started from.
+  const int tip = near_one >= near_other ? other : one;
+  return Farthest(graph, tip, geodesic, previous);
 }
 
 // `mantle` (nullable): the outline of the mantle the arm leaves, left out of
@@ -697,7 +701,6 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
   std::vector<Vec> axis = {inner, walker};
   std::vector<Vec> middles;  // of the chords across the mask, one per step.
   bool narrowed = false;
-  std::deque<double> recent;  // the half-widths of the last radius of steps.
   for (double marched = 0; marched < 6 * radius + 6; marched += 1.0) {
     Vec q = walker + direction;
     if (Sample(component.mask, q) < 127.5) break;
@@ -706,30 +709,25 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
         EdgeDistance(component.mask, component.difference, arm.threshold, q, normal, reach);
     const std::optional<double> minus =
         EdgeDistance(component.mask, component.difference, arm.threshold, q, -normal, reach);
-    // Where the chord half a radius ahead narrows below the sides' recent
-    // width (by 5 %, and at least a pixel), the sides stop running parallel
-    // there (a cap, or a cut at an angle to the chords): the walk goes on
-    // straight from here, as re-centring in a cap would circle its centre.
+    // Where the chord half a radius ahead is narrower than this one (by 5 %,
+    // and at least a pixel), the sides stop running parallel there (a cap,
+    // or a cut at an angle to the chords; proximally an arm only widens):
+    // the walk goes on straight from here, as re-centring in a cap would
+    // circle its centre. Both chords lie across one heading, so a heading
+    // off the axis lengthens both alike.
     const bool chord = plus && minus;
-    // (Tested once the walk has re-centred over half a radius: its first
-    // chords, across the skeleton's heading, are longer where that heading
-    // is off the axis.)
-    if (chord && !narrowed && recent.size() >= std::max<std::size_t>(3, static_cast<std::size_t>(radius / 2))) {
-      const double width = Median(std::vector<double>(recent.begin(), recent.end()));
+    if (chord && !narrowed) {
       const Vec ahead = q + 0.5 * radius * direction;
       const std::optional<double> ahead_plus =
           EdgeDistance(component.mask, component.difference, arm.threshold, ahead, normal, reach);
       const std::optional<double> ahead_minus =
           EdgeDistance(component.mask, component.difference, arm.threshold, ahead, -normal, reach);
-      const double narrower = width - std::max(1.0, 0.05 * width);
-      narrowed = 0.5 * (*plus + *minus) < narrower || !ahead_plus || !ahead_minus ||
-                 0.5 * (*ahead_plus + *ahead_minus) < narrower;
+      const double half = 0.5 * (*plus + *minus);
+      narrowed = !ahead_plus || !ahead_minus || 0.5 * (*ahead_plus + *ahead_minus) < half - std::max(1.0, 0.05 * half);
     }
     if (chord && !narrowed) {
       middles.push_back(q + 0.5 * (*plus - *minus) * normal);
       q += std::clamp(0.5 * (*plus - *minus), -0.5, 0.5) * normal;
-      recent.push_back(0.5 * (*plus + *minus));
-      if (recent.size() > static_cast<std::size_t>(radius) + 1) recent.pop_front();
     }
     const Vec step = q - walker;
     if (step.norm() == 0) break;
@@ -922,9 +920,11 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
     result.reason = "arm not found";
     return result;
   }
-  // At least the arm's radius at its proximal end: a path that starts on a
-  // fork or a horn of the end starts where the arm is thin.
-  const double base_radius = BaseRadius(arm, skeleton->path);
+  // Past a mantle the path starts on a horn of the arm's end, up to a radius
+  // beside the base and the margin beyond it: all of that is the base fork.
+  const double path_base_radius = BaseRadius(arm, skeleton->path);
+  const double base_radius =
+      arm_mask ? std::max(path_base_radius, result.tracked_base_radius_px + arm_mask->margin_px) : path_base_radius;
   if (std::optional<std::string> problem = SkeletonProblem(arm, *skeleton, base_radius)) {
     result.reason = std::move(*problem);
     return result;
