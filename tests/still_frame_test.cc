@@ -21,6 +21,7 @@
 #include "core/scenario.h"
 #include "core/trajectory.h"
 #include "synth/renderer.h"
+#include "tests/testing/bending_arm.h"
 #include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 
@@ -38,24 +39,13 @@ constexpr double kTipBoundPx = 6.0;
 // uniform bend), lab frame, base at 0: a one-frame trajectory.
 ArmTrajectory BentArm(double length_m, double bend, double bump_per_m, double uniform_per_m) {
   ArmTrajectory trajectory;
-  const int nodes = 101;
-  for (int i = 0; i < nodes; ++i) trajectory.s_m.push_back(length_m * i / (nodes - 1));
-  ArmFrame frame;
-  double theta = 0, x = 0, y = 0;
-  const double ds = length_m / (nodes - 1);
-  for (int i = 0; i < nodes; ++i) {
-    const double s = trajectory.s_m[i];
-    const double kappa = bump_per_m * std::exp(-std::pow((s - bend * length_m) / (0.15 * length_m), 2)) + uniform_per_m;
-    frame.x_m.push_back(x);
-    frame.y_m.push_back(y);
-    frame.theta_rad.push_back(theta);
-    frame.kappa_per_m.push_back(kappa);
-    const double theta_mid = theta + 0.5 * kappa * ds;
-    x += ds * std::cos(theta_mid);
-    y += ds * std::sin(theta_mid);
-    theta += kappa * ds;
-  }
-  trajectory.frames.push_back(std::move(frame));
+  trajectory.s_m = testing::ArcLengthGrid(length_m);
+  trajectory.frames.push_back(testing::ArmFromCurvature(
+      trajectory.s_m,
+      [&](double s) {
+        return bump_per_m * std::exp(-std::pow((s - bend * length_m) / (0.15 * length_m), 2)) + uniform_per_m;
+      },
+      0, 0, 0));
   return trajectory;
 }
 

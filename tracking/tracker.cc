@@ -320,6 +320,29 @@ class BaseTrack {
     return (1 - w) * b0 + w * b1;
   }
 
+  // As At, but past the first and last measured frames the base goes on at
+  // the velocity of the line through the 5 measured nearest the end: a pass
+  // seeded so reaches the frames a moving base has carried out of the
+  // component search radius, where a held base would not.
+  Eigen::Vector2d Extrapolated(int index) const {
+    const bool before = index<points_.front().first, after = index> points_.back().first;
+    if (!before && !after) return At(index);
+    const std::size_t n = std::min<std::size_t>(5, points_.size());
+    if (n < 2) return At(index);
+    const auto first = before ? points_.begin() : points_.end() - n;
+    double st = 0, stt = 0;
+    Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
+    for (auto it = first; it != first + n; ++it) {
+      st += it->first, stt += static_cast<double>(it->first) * it->first;
+      sp += it->second, stp += it->first * it->second;
+    }
+    const double denominator = n * stt - st * st;
+    if (denominator == 0) return At(index);
+    const Eigen::Vector2d velocity = (n * stp - st * sp) / denominator;
+    const Eigen::Vector2d at_mean = sp / n;
+    return at_mean + velocity * (index - st / n);
+  }
+
  private:
   std::vector<std::pair<int, Eigen::Vector2d>> points_;
 };
@@ -647,7 +670,11 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
       const BaseTrack measured = MeasuredBases(chosen);
       if (measured.empty()) break;
       overlays.push_back(PassOverlayPath(overlay_path, pass));
-      Pass next = run_pass([&](int index) { return BaseSeed{measured.At(index), true, ""}; }, overlays.back());
+      Pass next = run_pass(
+          [&](int index) {
+            return BaseSeed{measured.Extrapolated(index), true, ""};
+          },
+          overlays.back());
       if (pass > 2 && next.summary.ok_frames <= chosen.summary.ok_frames) break;
       if (pass == 2) first = std::move(chosen);
       chosen = std::move(next);

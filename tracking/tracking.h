@@ -107,8 +107,9 @@ struct TrackingOptions {
   // decides that the base moves: docs/tracking.md.)
   double base_motion_radii = 3.0;
   // At most this many passes over the video for a moving base (the first
-  // included): each seeds every frame with the bases the previous measured.
-  int base_passes = 4;
+  // included): each seeds every frame with the bases the previous measured,
+  // carried on at their velocity past the first and last measured frames.
+  int base_passes = 2;
 
   // Throws InputError naming the first field out of its range.
   void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
