@@ -51,7 +51,7 @@ StageBody TrackingBody(const tracking::TrackedVideo& result) {
   auto finite_or_null = [](double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); };
   const nlohmann::json base_decision = {{"mode", BaseModeName(decision.mode)},
                                         {"moves", decision.moves},
-                                        {"test", decision.test},
+                                        {"test", tracking::BaseEvidenceName(decision.test)},
                                         {"displacement_px", finite_or_null(decision.displacement_px)},
                                         {"displacement_radii", finite_or_null(decision.displacement_radii)}};
   body["summary"] = {{"frames", summary.frames},

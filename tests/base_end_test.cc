@@ -126,8 +126,8 @@ class BaseEnd : public ::testing::Test {
         "[%s] %s\n[%s] base: %s, moves %d by %s, %.2f px (%.2f radii) | frames ok %d/%d | mean %.3f px | "
         "base max %.2f px\n",
         name.c_str(), result.summary.BriefReport().c_str(), name.c_str(), BaseModeName(decision.mode), decision.moves,
-        decision.test.c_str(), decision.displacement_px, decision.displacement_radii, outcome.track.ok_frames,
-        outcome.track.frames, outcome.track.mean_px, outcome.max_base_px);
+        tracking::BaseEvidenceName(decision.test), decision.displacement_px, decision.displacement_radii,
+        outcome.track.ok_frames, outcome.track.frames, outcome.track.mean_px, outcome.max_base_px);
     if (outcome.track.ok_frames > 0) {
       outcome.figures = testing::MeasureTrack(name, folder.string(), result.track, speed);
     }
@@ -148,7 +148,7 @@ class BaseEnd : public ::testing::Test {
         SCOPED_TRACE(name);
         const Outcome o = Measure(Film(name, motion, Render(base_end, background, seed)), MeasuredSpeed::kBendPointLab);
         EXPECT_FALSE(o.summary.base_moves);
-        EXPECT_EQ(o.summary.base_decision.test, "axis");
+        EXPECT_EQ(o.summary.base_decision.test, tracking::BaseEvidence::kAxis);
         EXPECT_EQ(o.summary.passes, 1);
         EXPECT_GE(o.track.ok_frames, 0.98 * o.track.frames);
         EXPECT_LE(o.track.mean_px, 0.6);
@@ -207,7 +207,7 @@ TEST_F(BaseEnd, ABaseSaidToBeFixedThatMovesLosesTheFramesItLeaves) {
   const Outcome o = Measure(folder, MeasuredSpeed::kBendPointLab);
   EXPECT_FALSE(o.summary.base_moves);
   EXPECT_EQ(o.summary.base_decision.mode, BaseMode::kFixed);
-  EXPECT_EQ(o.summary.base_decision.test, "user");
+  EXPECT_EQ(o.summary.base_decision.test, tracking::BaseEvidence::kUser);
   EXPECT_GT(o.summary.base_decision.displacement_radii, 3.0);
   ASSERT_TRUE(o.summary.reasons.count("base away from base_px"));
   EXPECT_GE(o.summary.reasons.at("base away from base_px"), 5);  // the last frames, 3.6 to 4.5 radii off.

@@ -558,6 +558,34 @@ TEST(CliFit, BadRequestsNameTheOption) {
 
 // One photograph of an arm: tracked and reconstructed, and `run` says why
 // it does not compare (one frame has no bend speed) without failing.
+// session.json's `base`: "fixed" keeps base_px in every frame and says the
+// user decided it.
+TEST(CliTrack, ABaseTheSessionHoldsFixedIsTheSessionsInEveryFrame) {
+  testing::TempDir dir;
+  const auto session = dir.path() / "clean";
+  std::filesystem::create_directories(session);
+  auto document = nlohmann::json::parse(std::ifstream("data/sessions/clean/session.json"));
+  document["video"] = std::filesystem::absolute("data/sessions/clean/video.mp4").string();
+  document["markers"] = std::filesystem::absolute("data/sessions/clean/markers.csv").string();
+  document["background"] = std::filesystem::absolute("data/sessions/clean/background.png").string();
+  document["simulation"] = nullptr;
+  document.erase("marker_arclengths");
+  document["base"] = "fixed";
+  std::ofstream(session / "session.json") << document.dump();
+  const std::string out = (dir.path() / "out").string();
+  const auto run = RunShell(kOctoarm + " track --quiet --no-overlay " + session.string() + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto tracking = nlohmann::json::parse(std::ifstream(out + "/tracking.json"));
+  const nlohmann::json& summary = tracking.at("summary");
+  EXPECT_EQ(summary.at("base_decision").at("mode"), "fixed");
+  EXPECT_EQ(summary.at("base_decision").at("test"), "user");
+  EXPECT_EQ(summary.at("base_decision").at("moves"), false);
+  EXPECT_EQ(summary.at("base_moves"), false);
+  EXPECT_EQ(summary.at("passes"), 1);
+  EXPECT_EQ(summary.at("ok_frames"), summary.at("frames"));
+  EXPECT_EQ(summary.at("base_sources").at("session"), summary.at("frames"));
+}
+
 TEST(CliPipeline, ASinglePhotographIsReconstructedAndNotCompared) {
   testing::TempDir dir;
   const auto session = dir.path() / "sessions" / "photo";
@@ -578,14 +606,14 @@ TEST(CliPipeline, ASinglePhotographIsReconstructedAndNotCompared) {
   const auto tracking = nlohmann::json::parse(std::ifstream(out + "/photo/tracking.json"));
   EXPECT_EQ(tracking.at("summary").at("video_kind"), "image");
   EXPECT_EQ(tracking.at("summary").at("background"), "none: per-frame colour model (GrabCut)");
-  // The session leaves `base` out: the tracker decides, and says how.
+  // The session leaves `base` out: the tracker decides on the arm's axis,
+  // which passes through base_px, and says how.
   const nlohmann::json& decision = tracking.at("summary").at("base_decision");
   EXPECT_EQ(decision.at("mode"), "auto");
-  EXPECT_TRUE(decision.at("moves").is_boolean());
-  EXPECT_TRUE(decision.at("test").is_string());
-  for (const char* field : {"displacement_px", "displacement_radii"}) {
-    EXPECT_TRUE(decision.at(field).is_number() || decision.at(field).is_null()) << field;
-  }
+  EXPECT_EQ(decision.at("moves"), false);
+  EXPECT_EQ(decision.at("test"), "axis");
+  EXPECT_LT(decision.at("displacement_radii").get<double>(), 1.0);
+  EXPECT_LT(decision.at("displacement_px").get<double>(), 5.0);
   EXPECT_TRUE(tracking.at("frames").at(0).at("ok").get<bool>());
   const auto reconstruction = nlohmann::json::parse(std::ifstream(out + "/photo/reconstruction.json"));
   EXPECT_EQ(reconstruction.at("frames").size(), 1u);

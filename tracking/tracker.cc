@@ -639,7 +639,7 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
     // (interpolated, held at the ends): a base moves smoothly, and the tracked
     // base end of a thick, cut base wanders by pixels.
     decision.moves = true;
-    decision.test = "marks";
+    decision.test = BaseEvidence::kMarks;
     BaseTrack mark_track;
     for (const auto& [index, base] : base_marks) mark_track.Add(index, base);
     chosen = run_pass(
@@ -655,7 +655,7 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
     decision.displacement_px = evidence.displacement_px;
     decision.displacement_radii = evidence.displacement_px / std::max(1e-9, evidence.radius_px);
     const bool user = session.base != BaseMode::kAuto;
-    decision.test = user ? "user" : evidence.frames > 0 ? "axis" : "none";
+    decision.test = user ? BaseEvidence::kUser : evidence.frames > 0 ? BaseEvidence::kAxis : BaseEvidence::kNone;
     const bool track_base = session.base == BaseMode::kMoves || (!user && AxisShowsMotion(evidence));
     log::Debug("base_px lies up to {:.2f} px ({:.2f} radii) from the arm's proximal axis over {} ok frames{}",
                evidence.displacement_px, decision.displacement_radii, evidence.frames,

@@ -115,16 +115,26 @@ struct TrackingOptions {
   void Check(const OptionsCheck& check = OptionsCheck("tracking options")) const;
 };
 
+// The evidence that decided whether the base moves: session.json's `base`
+// ("user"), a base mark ("marks"), the arm's proximal axis against base_px
+// ("axis"), or none (no frame measured).
+enum class BaseEvidence { kNone, kUser, kMarks, kAxis };
+
+// As tracking.json writes it: "none", "user", "marks" or "axis".
+constexpr const char* BaseEvidenceName(BaseEvidence evidence) {
+  return evidence == BaseEvidence::kUser    ? "user"
+         : evidence == BaseEvidence::kMarks ? "marks"
+         : evidence == BaseEvidence::kAxis  ? "axis"
+                                            : "none";
+}
+
 // How the tracker decided whether the base moves, with its evidence.
 struct BaseDecision {
   BaseMode mode = BaseMode::kAuto;  // what session.json asked.
   bool moves = false;
-  // The evidence that decided: "user" (session.json base), "marks" (a base
-  // mark), "axis" (the proximal axis against base_px), "outline" (the
-  // proximal outline's motion), "none" (no frame measured).
-  std::string test = "none";
-  // The measured base's largest offset from base_px (median over 5 ok frames
-  // in a row), and the same in arm radii at the base.
+  BaseEvidence test = BaseEvidence::kNone;
+  // How far base_px lies from the arm's proximal axis (the largest median
+  // over 5 ok frames in a row), and the same in arm radii there.
   double displacement_px = 0;
   double displacement_radii = 0;
 };
