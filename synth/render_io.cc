@@ -33,19 +33,11 @@ bool Flag(JsonObject& object, const char* key, bool fallback) {
   return value ? value->Boolean() : fallback;
 }
 
-// The value at `key`, one of `allowed`; anything else fails with
-// 'expected "a", "b" or "c", got "d"'.
+// The value at `key`, one of `allowed` (JsonValue::OneOf), else `fallback`.
 std::string OneOf(JsonObject& object, const char* key, const std::string& fallback,
                   std::span<const char* const> allowed) {
   const auto value = object.Optional(key);
-  if (!value) return fallback;
-  const std::string text = value->String();
-  if (std::find(allowed.begin(), allowed.end(), text) != allowed.end()) return text;
-  std::string expected;
-  for (std::size_t i = 0; i < allowed.size(); ++i) {
-    expected += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + ("\"" + std::string(allowed[i]) + "\"");
-  }
-  value->Fail("expected " + expected + ", got \"" + text + "\"");
+  return value ? value->OneOf(std::vector<std::string>(allowed.begin(), allowed.end())) : fallback;
 }
 
 constexpr const char* kFormats[] = {"mp4", "png"};

@@ -174,7 +174,8 @@ TEST(RenderIo, ErrorsNameTheField) {
 TEST(RenderIo, BaseEndErrorsNameTheField) {
   EXPECT_EQ(ErrorOf(R"({"base_end": "flat"})"),
             "s.json: render.base_end: expected \"cut\", \"round\", \"body\" or \"edge\", got \"flat\"");
-  EXPECT_EQ(ErrorOf(R"({"base_end": 1})"), "s.json: render.base_end: expected a string, got a number");
+  EXPECT_EQ(ErrorOf(R"({"base_end": 1})"),
+            "s.json: render.base_end: expected \"cut\", \"round\", \"body\" or \"edge\", got a number");
   // The mantle must be wider than the arm (rod.base_radius 0.01 here) and have a length.
   EXPECT_EQ(ErrorOf(R"({"base_end": "body", "body_radii_m": [0.02, 0.008]})"),
             "s.json: render.body_radii_m: must be [a > 0, b > rod.base_radius = 0.01] (the mantle wider than the arm), "
