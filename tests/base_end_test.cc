@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -54,21 +55,12 @@ synth::RenderParameters Render(const std::string& base_end, bool background, uns
   return render;
 }
 
-// session.json without marker_arclengths (marks along the arm, none known to be the base's).
-void ForgetMarkerArclengths(const fs::path& folder) {
+// session.json changed by `edit`.
+void EditSession(const fs::path& folder, const std::function<void(nlohmann::json&)>& edit) {
   const fs::path file = folder / "session.json";
   nlohmann::json session;
   std::ifstream(file) >> session;
-  session.erase("marker_arclengths");
-  std::ofstream(file) << session.dump(2);
-}
-
-// session.json with `"base": mode`.
-void SetBase(const fs::path& folder, const std::string& mode) {
-  const fs::path file = folder / "session.json";
-  nlohmann::json session;
-  std::ifstream(file) >> session;
-  session["base"] = mode;
+  edit(session);
   std::ofstream(file) << session.dump(2);
 }
 
@@ -100,7 +92,8 @@ class BaseEnd : public ::testing::Test {
     const testing::BendBump bump{30.0, 0.1};
     RenderSession(BendingArm(rod.length_m, 2.0, 1.0 / 30.0, motion, testing::BendTravel::kBellShaped, bump), rod,
                   render, folder.string());
-    ForgetMarkerArclengths(folder);
+    // Marks along the arm, none known to be the base's.
+    EditSession(folder, [](nlohmann::json& session) { session.erase("marker_arclengths"); });
     return folder;
   }
 
@@ -203,7 +196,7 @@ TEST_F(BaseEnd, ABaseSaidToBeFixedThatMovesLosesTheFramesItLeaves) {
   synth::RenderParameters render = Render("round", true, 1);
   render.base_px = Eigen::Vector2d(240, 330);
   const fs::path folder = Film("fixed_but_moving", motion, render);
-  SetBase(folder, "fixed");
+  EditSession(folder, [](nlohmann::json& session) { session["base"] = "fixed"; });
   const Outcome o = Measure(folder, MeasuredSpeed::kBendPointLab);
   EXPECT_FALSE(o.summary.base_moves);
   EXPECT_EQ(o.summary.base_decision.mode, BaseMode::kFixed);

@@ -70,6 +70,22 @@ std::optional<double> EdgeDistance(const cv::Mat& mask, const cv::Mat& differenc
   return std::max(0.0, outside - kStep / 2);
 }
 
+// The chord across the arm through `p` along `normal`: EdgeDistance to each
+// side. nullopt when either edge is not within `reach`.
+struct MaskChord {
+  double plus = 0, minus = 0;  // to the edge along +normal and -normal.
+  double half() const { return 0.5 * (plus + minus); }
+  double shift() const { return 0.5 * (plus - minus); }  // of its middle from p along normal.
+};
+std::optional<MaskChord> ChordAcross(const ArmComponent& component, double threshold, const Vec& p, const Vec& normal,
+                                     double reach) {
+  const std::optional<double> plus = EdgeDistance(component.mask, component.difference, threshold, p, normal, reach);
+  if (!plus) return std::nullopt;
+  const std::optional<double> minus = EdgeDistance(component.mask, component.difference, threshold, p, -normal, reach);
+  if (!minus) return std::nullopt;
+  return MaskChord{*plus, *minus};
+}
+
 std::vector<Vec> MovingAverage(const std::vector<Vec>& points, int half_window, std::size_t keep_first) {
   std::vector<Vec> out = points;
   const int n = static_cast<int>(points.size());
@@ -347,17 +363,13 @@ Line RefineAcrossTheMask(const ArmRegion& arm, const std::vector<Vec>& polyline,
     const Vec normal(-tangent.y(), tangent.x());
     const double guess = DistanceAt(arm.distance, points[i]);
     const double reach = 2 * guess + 4;
-    const std::optional<double> plus =
-        EdgeDistance(component.mask, component.difference, arm.threshold, points[i], normal, reach);
-    const std::optional<double> minus =
-        EdgeDistance(component.mask, component.difference, arm.threshold, points[i], -normal, reach);
-    if (!plus || !minus) {
+    const std::optional<MaskChord> chord = ChordAcross(component, arm.threshold, points[i], normal, reach);
+    if (!chord) {
       half_width[i] = guess;
       continue;
     }
-    const double shift = 0.5 * (*plus - *minus);
-    if (std::abs(shift) <= 0.5 * guess + 1.0) points[i] += shift * normal;
-    half_width[i] = 0.5 * (*plus + *minus);
+    if (std::abs(chord->shift()) <= 0.5 * guess + 1.0) points[i] += chord->shift() * normal;
+    half_width[i] = chord->half();
   }
   half_width[0] = base_radius;
   points = MovingAverage(points, 2, 1);
@@ -566,11 +578,10 @@ std::optional<RoundCap> FitRoundCap(const ArmComponent& component, double level,
   for (double x = -1.1 * radius; x <= 0; x += 0.25) {
     const Vec p = end + x * heading;
     if (Sample(component.mask, p) < 127.5) continue;
-    const std::optional<double> plus = EdgeDistance(component.mask, component.difference, level, p, normal, reach);
-    const std::optional<double> minus = EdgeDistance(component.mask, component.difference, level, p, -normal, reach);
-    if (plus && minus && *plus + *minus > 0.5) {
-      points.emplace_back(x, *plus);
-      points.emplace_back(x, -*minus);
+    if (const std::optional<MaskChord> chord = ChordAcross(component, level, p, normal, reach);
+        chord && chord->half() > 0.25) {
+      points.emplace_back(x, chord->plus);
+      points.emplace_back(x, -chord->minus);
     }
   }
   points.emplace_back(0.0, 0.0);
@@ -705,29 +716,21 @@ std::optional<ProximalEnd> MeasureProximalEnd(const ArmRegion& arm, const Skelet
     Vec q = walker + direction;
     if (Sample(component.mask, q) < 127.5) break;
     const Vec normal(-direction.y(), direction.x());
-    const std::optional<double> plus =
-        EdgeDistance(component.mask, component.difference, arm.threshold, q, normal, reach);
-    const std::optional<double> minus =
-        EdgeDistance(component.mask, component.difference, arm.threshold, q, -normal, reach);
+    const std::optional<MaskChord> chord = ChordAcross(component, arm.threshold, q, normal, reach);
     // Where the chord half a radius ahead is narrower than this one (by 5 %,
     // and at least a pixel), the sides stop running parallel there (a cap,
     // or a cut at an angle to the chords; proximally an arm only widens):
     // the walk goes on straight from here, as re-centring in a cap would
     // circle its centre. Both chords lie across one heading, so a heading
     // off the axis lengthens both alike.
-    const bool chord = plus && minus;
     if (chord && !narrowed) {
-      const Vec ahead = q + 0.5 * radius * direction;
-      const std::optional<double> ahead_plus =
-          EdgeDistance(component.mask, component.difference, arm.threshold, ahead, normal, reach);
-      const std::optional<double> ahead_minus =
-          EdgeDistance(component.mask, component.difference, arm.threshold, ahead, -normal, reach);
-      const double half = 0.5 * (*plus + *minus);
-      narrowed = !ahead_plus || !ahead_minus || 0.5 * (*ahead_plus + *ahead_minus) < half - std::max(1.0, 0.05 * half);
+      const std::optional<MaskChord> ahead =
+          ChordAcross(component, arm.threshold, q + 0.5 * radius * direction, normal, reach);
+      narrowed = !ahead || ahead->half() < chord->half() - std::max(1.0, 0.05 * chord->half());
     }
     if (chord && !narrowed) {
-      middles.push_back(q + 0.5 * (*plus - *minus) * normal);
-      q += std::clamp(0.5 * (*plus - *minus), -0.5, 0.5) * normal;
+      middles.push_back(q + chord->shift() * normal);
+      q += std::clamp(chord->shift(), -0.5, 0.5) * normal;
     }
     const Vec step = q - walker;
     if (step.norm() == 0) break;
@@ -778,7 +781,7 @@ double AxisOffset(const ProximalEnd& end, const Vec& base) {
   std::vector<Vec> axis = end.axis;
   const std::size_t n = axis.size();
   if (n >= 2) {
-    Vec out = axis[n - 1] - axis[std::max<std::size_t>(0, n - 4)];
+    Vec out = axis[n - 1] - axis[n >= 4 ? n - 4 : 0];
     if (out.norm() > 0) axis.push_back(axis.back() + 2 * end.radius * out.normalized());
   }
   return ProjectOntoPolyline(base, axis).distance;
@@ -892,7 +895,6 @@ CenterlineResult ExtractCenterline(const Segmentation& segmentation, const Eigen
   if (arm_mask) {
     without_mantle = whole;
     without_mantle.mask = arm_mask->mask;
-    result.mantle = true;
   }
   const ArmComponent& component = arm_mask ? without_mantle : whole;
   ArmRegion arm{component, segmentation.threshold, offset, whole_arm.base, whole_arm.distance};

@@ -30,7 +30,6 @@ struct CenterlineResult {
   // to the mask's end near it): small for a base on the arm's root whatever
   // the end's shape; nullopt with tracked_base_px.
   std::optional<double> base_axis_offset_px;
-  bool mantle = false;  // the arm leaves a mantle, left out of its mask.
 };
 
 // `marks` are the frame's marks (any likelihood; filtered here). The
