@@ -181,10 +181,7 @@ TEST_F(BaseEnd, AnArmLeavingAStillMantleKeepsItsBase) { ExpectAFixedBaseStaysFix
 TEST_F(BaseEnd, AnArmEnteringThroughTheImageEdgeKeepsItsBase) { ExpectAFixedBaseStaysFixed("edge"); }
 
 TEST_F(BaseEnd, AnUnmarkedMovingRoundBaseIsFound) { ExpectAnUnmarkedMovingBaseIsFound("round"); }
-// The bound docs/tracking.md ("Limits") says the mantle's detector does not
-// reach in every frame (one of the 183 is 4.9 px off): run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(BaseEnd, DISABLED_AnUnmarkedMovingMantleIsFollowed) { ExpectAnUnmarkedMovingBaseIsFound("body"); }
+TEST_F(BaseEnd, AnUnmarkedMovingMantleIsFollowed) { ExpectAnUnmarkedMovingBaseIsFound("body"); }
 
 // session.json says the base is fixed, but it slides 8 cm back along the
 // arm (8 base radii): the frames whose arm's axis ends more than 3 radii

@@ -300,6 +300,21 @@ void ChooseBaseDirection(const Session& session, TrackingSummary& summary) {
   summary.base_direction_source = session.base_direction_px ? "session" : "image +x";
 }
 
+// The least-squares line in time through (frame index, position) points,
+// at `index`; none when the points span a single frame.
+std::optional<Eigen::Vector2d> LineInTime(const std::vector<std::pair<int, Eigen::Vector2d>>& points, int index) {
+  double st = 0, stt = 0;
+  Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
+  for (const auto& [frame, position] : points) {
+    const double t = frame - index;
+    st += t, stt += t * t, sp += position, stp += t * position;
+  }
+  const double n = static_cast<double>(points.size()), denominator = n * stt - st * st;
+  if (denominator == 0) return std::nullopt;
+  const Eigen::Vector2d velocity = (n * stp - st * sp) / denominator;
+  return Eigen::Vector2d(sp / n - velocity * (st / n));
+}
+
 // Bases measured in some frames, by frame index; At() fills the others:
 // linear in time between the measured frames around, held at the ends.
 class BaseTrack {
@@ -330,17 +345,7 @@ class BaseTrack {
     const std::size_t n = std::min<std::size_t>(5, points_.size());
     if (n < 2) return At(index);
     const auto first = before ? points_.begin() : points_.end() - n;
-    double st = 0, stt = 0;
-    Eigen::Vector2d sp = Eigen::Vector2d::Zero(), stp = Eigen::Vector2d::Zero();
-    for (auto it = first; it != first + n; ++it) {
-      st += it->first, stt += static_cast<double>(it->first) * it->first;
-      sp += it->second, stp += it->first * it->second;
-    }
-    const double denominator = n * stt - st * st;
-    if (denominator == 0) return At(index);
-    const Eigen::Vector2d velocity = (n * stp - st * sp) / denominator;
-    const Eigen::Vector2d at_mean = sp / n;
-    return at_mean + velocity * (index - st / n);
+    return LineInTime({first, first + n}, index).value_or(At(index));
   }
 
  private:
@@ -479,26 +484,84 @@ std::map<std::size_t, TrackedFrame> KeepFramesOfTheFirstPass(const Pass& first, 
   return kept;
 }
 
+// A tracked base end that leaves the path of its neighbours' ends: farther
+// than 6 of their scatters (and a pixel) from the line in time through the 3
+// measured frames on each side, the scatter being the video's median such
+// distance (a Rayleigh median, 1.18 scatters). A base carried by a body moves
+// smoothly at frame rates; a measured end that jumps off that path is the
+// detector's miss (a root that curves where it leaves a mantle), and its
+// frame is not ok rather than measured from the wrong point. Returns the
+// reasons by position.
+std::map<std::size_t, std::string> BaseJumps(const std::vector<FrameFacts>& facts) {
+  constexpr int kSide = 3;
+  std::vector<std::size_t> positions;
+  for (std::size_t k = 0; k < facts.size(); ++k) {
+    if (facts[k].ok && facts[k].base_source == "tracked") positions.push_back(k);
+  }
+  const int n = static_cast<int>(positions.size());
+  std::vector<std::pair<std::size_t, double>> distances;
+  for (int m = kSide; m + kSide < n; ++m) {
+    std::vector<std::pair<int, Eigen::Vector2d>> around;
+    for (int j = m - kSide; j <= m + kSide; ++j) {
+      if (j != m) around.emplace_back(facts[positions[j]].index, facts[positions[j]].base_px);
+    }
+    const FrameFacts& frame = facts[positions[m]];
+    distances.emplace_back(positions[m], (frame.base_px - *LineInTime(around, frame.index)).norm());
+  }
+  std::map<std::size_t, std::string> jumps;
+  if (distances.empty()) return jumps;
+  std::vector<double> values;
+  for (const auto& [position, distance] : distances) values.push_back(distance);
+  const double scatter = Median(values) / 1.1774;
+  const double limit = std::max(1.0, 6 * scatter);
+  for (const auto& [position, distance] : distances) {
+    if (distance > limit) {
+      jumps.emplace(position, fmt::format("{}: {:.1f} px from the line through the {} frames around (limit {:.1f} px, "
+                                          "6 times their scatter)",
+                                          kBaseJumpReason, distance, 2 * kSide, limit));
+    }
+  }
+  return jumps;
+}
+
+// `jumps`' frames not ok in the facts and the counts.
+void MarkBaseJumps(const std::map<std::size_t, std::string>& jumps, Pass& pass) {
+  for (const auto& [position, reason] : jumps) {
+    FrameFacts& frame = pass.facts[position];
+    frame.ok = false;
+    frame.reason_key = ReasonKey(reason);
+    --pass.summary.ok_frames;
+    ++pass.summary.reasons[frame.reason_key];
+    if (frame.tip_cut) --pass.summary.tips_cut;
+  }
+}
+
 // The chosen pass's frames as they are written: from its spool (or the
 // first pass's frames kept in their place), each with its filled base (when
 // the base moves: FillBases relabelled the facts) and in lab metres.
-FrameSequence<TrackedFrame> FinalFrames(Pass pass, std::map<std::size_t, TrackedFrame> kept, bool moving,
-                                        BaseTrack measured, const Camera& camera) {
+FrameSequence<TrackedFrame> FinalFrames(Pass pass, std::map<std::size_t, TrackedFrame> kept,
+                                        std::map<std::size_t, std::string> jumps, bool moving, BaseTrack measured,
+                                        const Camera& camera) {
   struct Final {
     std::shared_ptr<TrackedFrameSpool> spool;
     std::vector<FrameFacts> facts;
     std::map<std::size_t, TrackedFrame> kept;
+    std::map<std::size_t, std::string> jumps;
     BaseTrack measured;
     bool moving;
     Camera camera;
   };
-  auto final = std::make_shared<Final>(
-      Final{std::move(pass.frames), std::move(pass.facts), std::move(kept), std::move(measured), moving, camera});
+  auto final = std::make_shared<Final>(Final{std::move(pass.frames), std::move(pass.facts), std::move(kept),
+                                             std::move(jumps), std::move(measured), moving, camera});
   const std::size_t size = final->spool->size();
   return FrameSequence<TrackedFrame>(size, [final](const FrameSequence<TrackedFrame>::Visit& visit) {
     final->spool->Frames().ForEach([&](std::size_t k, const TrackedFrame& spooled) {
       const auto kept = final->kept.find(k);
       TrackedFrame frame = kept != final->kept.end() ? kept->second : spooled;
+      if (const auto jump = final->jumps.find(k); jump != final->jumps.end()) {
+        frame.ok = false;
+        frame.reason = jump->second;
+      }
       if (final->moving) {
         frame.base_source = final->facts[k].base_source;
         if (frame.base_source == "filled" && !final->measured.empty()) frame.base_px = final->measured.At(frame.index);
@@ -702,6 +765,13 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
     }
   }
   const bool moving = decision.moves;
+  std::map<std::size_t, std::string> jumps;
+  BaseTrack measured;
+  if (moving) {
+    jumps = BaseJumps(chosen.facts);
+    MarkBaseJumps(jumps, chosen);
+    measured = FillBases(chosen.facts);
+  }
   TrackedVideo result;
   result.fps = video.fps;
   result.summary = std::move(chosen.summary);
@@ -709,11 +779,9 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
   summary.passes = passes;
   summary.base_moves = moving;
   summary.base_decision = decision;
-  BaseTrack measured;
-  if (moving) measured = FillBases(chosen.facts);
   for (const FrameFacts& frame : chosen.facts) ++summary.base_sources[frame.base_source];
   ChooseBaseDirection(session, summary);
-  result.frames = FinalFrames(std::move(chosen), std::move(kept), moving, std::move(measured),
+  result.frames = FinalFrames(std::move(chosen), std::move(kept), std::move(jumps), moving, std::move(measured),
                               Camera(session.meters_per_pixel, session.base_px, summary.base_direction_px));
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.frames_per_second = summary.frames / std::max(1e-9, summary.wall_seconds);
