@@ -168,15 +168,24 @@ fs::path EnsureReconstruction(const SessionInputs& inputs, const fs::path& out, 
 
 namespace {
 
-// The simulation.json to compare with, simulating the session's scenario when needed.
+// The simulation.json to compare with, simulating the session's scenario
+// when needed, with its output at the video's frame interval.
 fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source, bool quiet,
-                        Reuse reuse) {
+                        Reuse reuse, double frame_interval_s) {
   if (source.sim_dir) {
     const fs::path file = fs::path(*source.sim_dir) / "simulation.json";
     if (!fs::exists(file)) throw InputError("--sim " + *source.sim_dir, "no simulation.json in this folder");
     return file;
   }
-  return EnsureSessionSimulation(inputs.session, out, source.overrides, quiet, reuse);
+  return EnsureSessionSimulation(inputs.session, out, source.overrides, quiet, reuse, frame_interval_s);
+}
+
+// The times of the reconstruction's frames: the video's frame times.
+std::vector<double> FrameTimes(const fs::path& reconstruction_file) {
+  std::vector<double> times;
+  io::ReadTrajectoryFrames(reconstruction_file.string(),
+                           [&](ArmFrame&& frame, std::size_t) { times.push_back(frame.t_s); });
+  return times;
 }
 
 }  // namespace
@@ -186,8 +195,13 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet, reuse.upstream);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   if (const std::string reason = NotComparedReason(experiment); !reason.empty()) return {std::nullopt, reason};
-  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream);
-  const BendTrack simulated = io::LoadBend(simulation_file.string());
+  const std::vector<double> frame_times = FrameTimes(reconstruction_file);
+  // The track's frame rate (the session's fps, else the video's) sets the
+  // interval exactly, as `simulate --session` sets it from the session's.
+  const double fps = io::ReadTrackFrames((out / "tracking.json").string(), [](TrackedFrame&&) {});
+  const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream, 1 / fps);
+  const BendTrack simulated = compare::MeasureSimulation(io::LoadTrajectory(simulation_file.string()), frame_times,
+                                                         source.simulation_start_s, simulation_file.string());
   const compare::ComparisonOptions options;
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated, options);
   if (!comparison.result) {
@@ -199,6 +213,7 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   const StageKey key{{io::DescribeInput(reconstruction_file), io::DescribeInput(simulation_file)},
                      {{"comparison", ComparisonOptionsJson(options)},
                       {"simulation_start", source.simulation_start_s},
+                      {"simulation_measured", "at the video's frame times"},
                       {"fit", source.fit != nullptr}}};
   if (IsCurrent(out / "comparison.json", key, reuse.own) && fs::exists(out / "report.html")) {
     log::Info("{} is up to date", (out / "comparison.json").string());

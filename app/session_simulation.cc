@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 namespace octoarm::app {
 
 fs::path EnsureSessionSimulation(const Session& session, const fs::path& out,
-                                 const std::vector<io::Override>& overrides, bool quiet, Reuse reuse) {
+                                 const std::vector<io::Override>& overrides, bool quiet, Reuse reuse,
+                                 std::optional<double> frame_interval_s) {
   const std::string where = (fs::path(session.folder) / "session.json").string() + ": simulation";
   if (!session.simulation) throw InputError(where, kNoSimulationRemedy);
   if (fs::is_directory(*session.simulation)) {
@@ -23,7 +24,8 @@ fs::path EnsureSessionSimulation(const Session& session, const fs::path& out,
     if (!fs::exists(file)) throw InputError(where, "no simulation.json in " + *session.simulation);
     return file;
   }
-  const Scenario scenario = LoadScenarioFile(*session.simulation, overrides).scenario;
+  Scenario scenario = LoadScenarioFile(*session.simulation, overrides).scenario;
+  if (frame_interval_s) scenario.time.output_interval_s = *frame_interval_s;
   const fs::path file = out / "simulation.json";
   const StageKey key{{io::DescribeInput(*session.simulation)}, {{"scenario", io::ScenarioToJson(scenario)}}};
   if (IsCurrent(file, key, reuse)) {

@@ -5,6 +5,7 @@
 // by `simulate --session`, `compare` and `run`.
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "app/stage_cache.h"
@@ -22,9 +23,12 @@ inline constexpr char kNoSimulationRemedy[] =
 // The simulation.json of the session's `simulation` field: that folder's
 // when it names a simulation folder, else its scenario (with `overrides`,
 // --set) simulated into out/simulation.json unless `reuse` keeps the one
-// there. Throws InputError naming session.json's field; a diverged
-// simulation throws after reporting it.
+// there; with `frame_interval_s`, its output every video frame interval
+// (what compare measures it at), else at the scenario's own. Throws
+// InputError naming session.json's field; a diverged simulation throws
+// after reporting it.
 std::filesystem::path EnsureSessionSimulation(const Session& session, const std::filesystem::path& out,
-                                              const std::vector<io::Override>& overrides, bool quiet, Reuse reuse);
+                                              const std::vector<io::Override>& overrides, bool quiet, Reuse reuse,
+                                              std::optional<double> frame_interval_s = std::nullopt);
 
 }  // namespace octoarm::app

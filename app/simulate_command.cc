@@ -41,7 +41,8 @@ int SimulateMain(int argc, char** argv) {
                          "names a simulation folder (" + *session.simulation + "), not a scenario to simulate");
       }
       const std::filesystem::path out =
-          EnsureSessionSimulation(session, common.out, ParseOverrides(overrides), common.quiet, Reuse::kNever);
+          EnsureSessionSimulation(session, common.out, ParseOverrides(overrides), common.quiet, Reuse::kNever,
+                                  session.fps ? std::optional(1 / *session.fps) : std::nullopt);
       std::printf("%s\n", out.string().c_str());
       return kExitSuccess;
     }

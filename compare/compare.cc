@@ -1,9 +1,12 @@
 #include "compare/compare.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "core/polyline.h"
 #include "core/statistics.h"
 
@@ -24,6 +27,37 @@ const std::vector<double>& FilteredSpeed(const BendTrack& bend, const Comparison
 }
 
 }  // namespace
+
+BendTrack MeasureSimulation(const ArmTrajectory& simulation, const std::vector<double>& video_times_s,
+                            double simulation_start_s, const std::string& simulation_file, const BendOptions& options) {
+  std::vector<double> simulated_t;
+  for (const ArmFrame& frame : simulation.frames) simulated_t.push_back(frame.t_s);
+  const double video_interval = MedianStep(video_times_s);
+  const double simulated_interval = MedianStep(simulated_t);
+  // Output steps land on the integrator's steps: a frame interval matched to
+  // a few parts in a million is the same.
+  if (simulated_interval > video_interval * (1 + 1e-6) + 1e-12) {
+    throw InputError(simulation_file,
+                     fmt::format("output interval {:.4g} s is coarser than the video's frame interval {:.4g} s: "
+                                 "simulate with time.output_interval_s at most {:.4g}",
+                                 simulated_interval, video_interval, video_interval));
+  }
+  std::vector<double> times;
+  if (!simulated_t.empty()) {
+    // The slack keeps a frame that lands on the simulation's end up to rounding.
+    const double slack = 1e-9 * std::max(1.0, std::abs(simulated_t.back()));
+    for (double t : video_times_s) {
+      const double at = t - simulation_start_s;
+      if (at >= simulated_t.front() - slack && at <= simulated_t.back() + slack) times.push_back(at);
+    }
+  }
+  if (times.size() < 2) {
+    throw InputError(simulation_file,
+                     fmt::format("spans {} of the video's frame times (simulation t = video t - {:.4g} s)",
+                                 times.size(), simulation_start_s));
+  }
+  return TrackFilmedBend(simulation, times, options);
+}
 
 void ComparisonOptions::Check(const OptionsCheck& check) const {
   check.AtLeast("grid_points", grid_points, 3).Between("onset_fraction", onset_fraction, 0, 1);

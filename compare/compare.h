@@ -99,6 +99,17 @@ struct Comparison {
   std::string reason;  // set when result is not.
 };
 
+// The simulation measured as the video is: its arm at the video's frame
+// times (simulation time = video time - `simulation_start_s`; the times the
+// simulation spans), through the bend rule of TrackFilmedBend, so its speeds
+// come from positions at the frame rate, as the video's and truth.json's
+// do. Throws InputError naming `simulation_file` when its output interval
+// is coarser than the video's frame interval (no frame rate can be measured
+// from fewer frames), or when it spans fewer than two of the video's frames.
+BendTrack MeasureSimulation(const ArmTrajectory& simulation, const std::vector<double>& video_times_s,
+                            double simulation_start_s, const std::string& simulation_file,
+                            const BendOptions& options = {});
+
 // The main segment's profile; nullopt when the track has no main segment
 // of at least three samples (no bend).
 std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const ComparisonOptions& options = {});

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "tests/testing/bending_arm.h"
 #include "tests/testing/input_error.h"
 
 namespace octoarm::compare {
@@ -120,6 +121,60 @@ TEST(CompareProfiles, BadOptionsAreBadInput) {
   bad.onset_fraction = 1;
   EXPECT_EQ(testing::InputErrorOf([&] { CompareProfiles(Track(100, 1.0, Gaussian), Track(100, 1.0, Gaussian), bad); }),
             "compare options: onset_fraction: must be in (0, 1), got 1");
+}
+
+// Video frame times k / fps over [0, duration_s].
+std::vector<double> FrameTimes(double fps, double duration_s) {
+  std::vector<double> times;
+  for (int k = 0; k <= static_cast<int>(duration_s * fps + 1e-9); ++k) times.push_back(k / fps);
+  return times;
+}
+
+// A bend travelling with a bell-shaped speed over 2 s, simulated at `dt_s`.
+ArmTrajectory Simulated(double dt_s) {
+  return testing::BendingArm(0.2, 2.0, dt_s, {}, testing::BendTravel::kBellShaped);
+}
+
+// The simulation's output at 500 frames/s, measured for a 30 frames/s
+// video, is the same arm filmed at 30 frames/s: the speeds of an arm output
+// at the frame times, to the interpolation's error. Its exact velocities,
+// here deliberately wrong, are not what is measured: the video's speeds come
+// from positions, and so do the simulation's.
+TEST(MeasureSimulation, IsTheArmAtTheVideosFrameTimesMeasuredFromPositions) {
+  ArmTrajectory simulation = Simulated(0.002);
+  for (ArmFrame& frame : simulation.frames) {
+    frame.vx_m_per_s.assign(simulation.s_m.size(), 10.0);
+    frame.vy_m_per_s.assign(simulation.s_m.size(), 0.0);
+  }
+  const BendTrack measured = MeasureSimulation(simulation, FrameTimes(30, 2.0), 0.0, "simulation.json");
+  const BendTrack filmed = TrackBend(Simulated(1.0 / 30));
+  ASSERT_EQ(measured.t_s.size(), filmed.t_s.size());
+  ASSERT_GT(filmed.peak_speed_m_per_s, 0.05);
+  for (std::size_t k = 0; k < filmed.t_s.size(); ++k) {
+    EXPECT_NEAR(measured.t_s[k], filmed.t_s[k], 1e-12);
+    EXPECT_NEAR(measured.material_speed_filtered_m_per_s[k], filmed.material_speed_filtered_m_per_s[k],
+                1e-3 * filmed.peak_speed_m_per_s);
+  }
+  EXPECT_NEAR(measured.peak_speed_m_per_s, filmed.peak_speed_m_per_s, 1e-3 * filmed.peak_speed_m_per_s);
+}
+
+// A simulation whose t = 0 is the video's 0.5 s is measured at the video's
+// frames from 0.5 s to its end, 2.5 s, each at its own time.
+TEST(MeasureSimulation, TakesTheVideosFramesTheSimulationSpans) {
+  const BendTrack measured = MeasureSimulation(Simulated(0.01), FrameTimes(30, 4.0), 0.5, "simulation.json");
+  const BendTrack filmed = TrackBend(Simulated(1.0 / 30));
+  ASSERT_FALSE(measured.t_s.empty());
+  EXPECT_EQ(measured.t_s.size(), filmed.t_s.size());
+  EXPECT_NEAR(measured.t_s.front(), filmed.t_s.front(), 1e-9);
+  EXPECT_NEAR(measured.t_s.back(), filmed.t_s.back(), 1e-9);
+}
+
+TEST(MeasureSimulation, RefusesAnOutputCoarserThanTheVideo) {
+  EXPECT_EQ(testing::InputErrorOf([] { MeasureSimulation(Simulated(0.05), FrameTimes(30, 2.0), 0.0, "sim.json"); }),
+            "sim.json: output interval 0.05 s is coarser than the video's frame interval 0.03333 s: simulate with "
+            "time.output_interval_s at most 0.03333");
+  EXPECT_EQ(testing::InputErrorOf([] { MeasureSimulation(Simulated(0.01), FrameTimes(30, 2.0), 5.0, "sim.json"); }),
+            "sim.json: spans 0 of the video's frame times (simulation t = video t - 5 s)");
 }
 
 }  // namespace

@@ -296,16 +296,15 @@ Scenario ScenarioFromVideo(const ArmTrajectory& video, double start_s, Scenario 
   // frames would otherwise whip the clamp at radians per second. The
   // smoothed increments are added to the start frame's own values, so the
   // simulation starts from the video's arm as it is.
-  std::vector<double> t, angle, x, y, intervals;
+  std::vector<double> t, angle, x, y;
   for (std::size_t k = k0; k < video.frames.size(); ++k) {
     const ArmFrame& frame = video.frames[k];
     t.push_back(frame.t_s - first.t_s);
     angle.push_back(frame.theta_rad.front());
     x.push_back(frame.x_m.front() - first.x_m.front());
     y.push_back(frame.y_m.front() - first.y_m.front());
-    if (k > k0) intervals.push_back(frame.t_s - video.frames[k - 1].t_s);
   }
-  const double interval_s = Median(intervals);
+  const double interval_s = MedianStep(t);
   for (std::vector<double>* series : {&angle, &x, &y}) {
     try {
       const std::vector<double> smooth = LowPassZeroPhase(*series, 1 / interval_s, base_filter);

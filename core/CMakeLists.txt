@@ -21,6 +21,7 @@ octoarm_add_test(NAME core/statistics_test SRCS statistics_test.cc LINK_LIBS oct
 octoarm_add_test(NAME core/polyline_test SRCS polyline_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/frame_spool_test SRCS frame_spool_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/check_test SRCS check_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/trajectory_test SRCS trajectory_test.cc LINK_LIBS octoarm::core)
 
 add_subdirectory(log)
 add_subdirectory(analysis)

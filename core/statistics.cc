@@ -14,6 +14,12 @@ double Median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
+double MedianStep(const std::vector<double>& values) {
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < values.size(); ++k) steps.push_back(values[k] - values[k - 1]);
+  return steps.empty() ? 0.0 : Median(std::move(steps));
+}
+
 double MadSigma(const std::vector<double>& values) {
   const double center = Median(values);
   std::vector<double> deviations;

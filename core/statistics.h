@@ -14,6 +14,10 @@ inline constexpr double kMadToSigma = 1.4826;
 // for an empty sample.
 double Median(std::vector<double> values);
 
+// The median of the steps between successive values (a series' sampling
+// interval, robust to a few gaps); 0 for fewer than two values.
+double MedianStep(const std::vector<double>& values);
+
 // kMadToSigma x the median absolute deviation about the median: a standard
 // deviation that a minority of outliers does not move. NaN when empty.
 double MadSigma(const std::vector<double>& values);

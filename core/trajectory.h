@@ -43,6 +43,15 @@ struct ArmFrames {
   ArmTrajectory Trajectory() const;
 };
 
+// The arm as a camera filming it at `times_s` records it: each frame's
+// centerline, tangent angle and curvature linear in time, node by node,
+// between the two frames around it (exact at the trajectory's own times,
+// held at its first and last outside them), without velocities, so that
+// whatever is measured of it comes from positions as a video's does. The
+// rest of a frame (target, s_bar) is the earlier frame's. Requires frames.
+ArmFrame FrameAt(const ArmTrajectory& trajectory, double t_s);
+ArmTrajectory FilmedAt(const ArmTrajectory& trajectory, const std::vector<double>& times_s);
+
 // Remark 1: the couple u splits into the top and bottom longitudinal muscles,
 // u_top = u 1{u >= 0}, u_bottom = u 1{u < 0}.
 struct MuscleSplit {

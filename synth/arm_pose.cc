@@ -33,24 +33,7 @@ std::vector<double> VideoFrameTimes(const ArmTrajectory& trajectory, double fps)
 }
 
 ArmPose InterpolatePose(const ArmTrajectory& trajectory, double t_s) {
-  const std::vector<ArmFrame>& frames = trajectory.frames;
-  if (t_s <= frames.front().t_s) return PoseOf(frames.front(), trajectory.s_m);
-  if (t_s >= frames.back().t_s) return PoseOf(frames.back(), trajectory.s_m);
-  const auto after = std::upper_bound(frames.begin(), frames.end(), t_s,
-                                      [](double t, const ArmFrame& frame) { return t < frame.t_s; });
-  const ArmFrame& b = *after;
-  const ArmFrame& a = *(after - 1);
-  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
-  ArmPose pose = PoseOf(a, trajectory.s_m);
-  pose.t_s = t_s;
-  if (w == 0) return pose;
-  auto blend = [w](std::vector<double>& into, const std::vector<double>& other) {
-    for (std::size_t i = 0; i < into.size() && i < other.size(); ++i) into[i] = (1 - w) * into[i] + w * other[i];
-  };
-  blend(pose.x_m, b.x_m);
-  blend(pose.y_m, b.y_m);
-  blend(pose.kappa_per_m, b.kappa_per_m);
-  return pose;
+  return PoseOf(FrameAt(trajectory, t_s), trajectory.s_m);
 }
 
 Eigen::Vector2d PointAt(const ArmPose& pose, double s_m) {

@@ -288,20 +288,12 @@ nlohmann::json TruthJson(const ArmTrajectory& trajectory, const std::vector<doub
                          const Camera& camera, const std::vector<double>& marker_s, const DrawnMarks& marks,
                          const std::optional<DistractorPath>& distractor, const std::vector<Obstacle>& obstacles) {
   nlohmann::json frames = nlohmann::json::array();
-  ArmTrajectory filmed;
-  filmed.s_m = trajectory.s_m;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     frames.push_back(TruthFrame(static_cast<int>(k), times[k], poses[k], camera, marks.truth_px[k], distractor));
-    ArmFrame arm;
-    arm.t_s = poses[k].t_s;
-    arm.x_m = poses[k].x_m;
-    arm.y_m = poses[k].y_m;
-    arm.kappa_per_m = poses[k].kappa_per_m;
-    filmed.frames.push_back(std::move(arm));
   }
   // Without a bend (or with too few frames for the low-pass) the track is
   // empty and bend_note says why.
-  const BendTrack bend = TrackBend(filmed);
+  const BendTrack bend = TrackFilmedBend(trajectory, times);
   std::vector<double> radius_m;
   for (double s : trajectory.s_m) radius_m.push_back(rod.RadiusAt(s));
   nlohmann::json truth = {

@@ -464,6 +464,11 @@ BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options)
   return TrackBend(ArmFrames::Of(trajectory), options);
 }
 
+BendTrack TrackFilmedBend(const ArmTrajectory& trajectory, const std::vector<double>& times_s,
+                          const BendOptions& options) {
+  return TrackBend(FilmedAt(trajectory, times_s), options);
+}
+
 PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
                                  const LowPassOptions& filter) {
   PointSpeedSeries series;

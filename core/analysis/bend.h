@@ -100,6 +100,14 @@ struct BendTrack {
 BendTrack TrackBend(const ArmFrames& arm, const BendOptions& options = {});
 BendTrack TrackBend(const ArmTrajectory& trajectory, const BendOptions& options = {});
 
+// The bend as a video of `trajectory` filmed at `times_s` measures it: the
+// frames FilmedAt those times (positions only), then TrackBend. synth
+// measures truth.json so, and compare measures a simulation so, at the
+// video's frame times: one measurement for the video, its truth and the
+// model.
+BendTrack TrackFilmedBend(const ArmTrajectory& trajectory, const std::vector<double>& times_s,
+                          const BendOptions& options = {});
+
 // The speed of the material point at arc length `s_m[k]` in frame k (for
 // the simulation: s_bar, the authors' "bend velocity"), and its low-pass.
 struct PointSpeedSeries {
