@@ -44,6 +44,7 @@ set(octoarm_video_sources
   session_run.cc
   synth_command.cc
   track_command.cc
+  video_band.cc
   video_files.cc)
 
 # Compiled once for both executables; only main.cc differs between them.

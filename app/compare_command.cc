@@ -20,11 +20,13 @@ int CompareMain(int argc, char** argv) {
   std::string folder, sim_dir;
   app.add_option("session", folder, "session folder")->required();
   app.add_option("--sim", sim_dir, "a folder with simulation.json (default: the session's simulation field)");
-  SetUpCommand(app, common, "octoarm compare data/sessions/clean --out runs/clean");
+  double band = kDefaultBandLevel;
+  AddBandOption(app, band);
+  SetUpCommand(app, common, "octoarm compare data/sessions/clean --out runs/clean --band 0.9");
   return RunCommand(app, common, argc, argv, [&] {
     const SessionInputs inputs = LoadSessionInputs(folder);
-    const SessionComparison comparison =
-        CompareSession(inputs, common.out, {sim_dir.empty() ? std::nullopt : std::optional(sim_dir), {}}, common.quiet);
+    const SessionComparison comparison = CompareSession(
+        inputs, common.out, {sim_dir.empty() ? std::nullopt : std::optional(sim_dir), {}}, common.quiet, {}, band);
     if (!comparison.result) {
       throw InputError(inputs.session.folder,
                        "nothing to compare: " + comparison.not_compared +

@@ -72,6 +72,8 @@ int RunMain(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   bool force = false;
+  double band = kDefaultBandLevel;
+  AddBandOption(app, band);
   app.add_flag("--force", force,
                "redo every stage; without it a stage whose output records the same inputs (SHA-256), options and "
                "octoarm version is skipped and its files left as they are");
@@ -130,7 +132,8 @@ int RunMain(int argc, char** argv) {
           session_source.fit = &fit->report;
           session_source.simulation_start_s = fit->start_s;
         }
-        const SessionComparison comparison = CompareSession(inputs, folder, session_source, quiet, {reuse, reuse});
+        const SessionComparison comparison =
+            CompareSession(inputs, folder, session_source, quiet, {reuse, reuse}, band);
         if (!comparison.result) log::Warning("{}: not compared: {}", sessions[i].string(), comparison.not_compared);
         // The row as `index` reads it back from the files.
         row = ReadIndexRow(folder, name, name);

@@ -191,7 +191,7 @@ std::vector<double> FrameTimes(const fs::path& reconstruction_file) {
 }  // namespace
 
 SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source,
-                                 bool quiet, const StageReuse& reuse) {
+                                 bool quiet, const StageReuse& reuse, double band_level) {
   const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet, reuse.upstream);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   if (const std::string reason = NotComparedReason(experiment); !reason.empty()) return {std::nullopt, reason};
@@ -209,15 +209,23 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
                                                 " (video: " + reconstruction_file.string() +
                                                 ", simulation: " + simulation_file.string() + ")");
   }
-  const compare::ComparisonResult& result = *comparison.result;
+  compare::ComparisonResult result = *comparison.result;
   const StageKey key{{io::DescribeInput(reconstruction_file), io::DescribeInput(simulation_file)},
                      {{"comparison", ComparisonOptionsJson(options)},
                       {"simulation_start", source.simulation_start_s},
                       {"simulation_measured", "at the video's frame times"},
+                      {"band", band_level},
+                      {"band_replicates", kBandReplicates},
                       {"fit", source.fit != nullptr}}};
   if (IsCurrent(out / "comparison.json", key, reuse.own) && fs::exists(out / "report.html")) {
     log::Info("{} is up to date", (out / "comparison.json").string());
     return {result, ""};
+  }
+  if (band_level > 0) {
+    result.band = VideoBand(inputs.session, out / "tracking.json", reconstruction_file, result.experiment, band_level,
+                            options, quiet);
+    result.metrics.inside_band_fraction =
+        compare::InsideBandFraction(*result.band, result.experiment, result.simulation, source.simulation_start_s);
   }
   io::WriteJsonOutput(out / "comparison.json", "comparison", WithStageOptions(ComparisonBody(result), key).fields,
                       key.inputs);

@@ -11,6 +11,7 @@
 
 #include "app/session_simulation.h"
 #include "app/stage_cache.h"
+#include "app/video_band.h"
 #include "compare/compare.h"
 #include "compare/report.h"
 #include "core/centerline.h"
@@ -81,8 +82,11 @@ struct StageReuse {
   Reuse upstream = Reuse::kIfInputsCurrent;
   Reuse own = Reuse::kNever;
 };
+// `band_level` in (0, 1) draws the video profile's band at that level
+// (app/video_band.h) and the simulation's share inside it; 0 draws none.
 SessionComparison CompareSession(const SessionInputs& inputs, const std::filesystem::path& out,
-                                 const SimulationSource& source, bool quiet, const StageReuse& reuse = {});
+                                 const SimulationSource& source, bool quiet, const StageReuse& reuse = {},
+                                 double band_level = kDefaultBandLevel);
 
 // The arm model for reconstruction: the rod of the session's scenario when
 // `simulation` names a scenario file, else Table I; its length is the

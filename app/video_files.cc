@@ -115,6 +115,7 @@ StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result)
                      {"mark_noise", NumberOrNull(summary.mark_noise_m)},
                      {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
                      {"weight_rule", summary.weight_rule},
+                     {"temporal_smoothing", summary.temporal_smoothing_s},
                      {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
                      {"marker_arclengths_estimated", summary.marker_arclengths_estimated},
                      {"frames_fitted", summary.frames_fitted},
@@ -166,17 +167,36 @@ nlohmann::json ComparisonOptionsJson(const compare::ComparisonOptions& options) 
           {"onset_fraction", options.onset_fraction}};
 }
 
+namespace {
+
+// The video's profile with its band (null without one).
+nlohmann::json ExperimentToJson(const compare::ComparisonResult& result) {
+  nlohmann::json experiment = ProfileToJson(result.experiment);
+  experiment["band"] = nullptr;
+  if (const std::optional<compare::SpeedBand>& band = result.band) {
+    experiment["band"] = {{"level", band->level},
+                          {"replicates", band->replicates},
+                          {"t", band->t_s},
+                          {"low", band->low_m_per_s},
+                          {"high", band->high_m_per_s}};
+  }
+  return experiment;
+}
+
+}  // namespace
+
 nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
   return {{"quantity", QuantityName(result.quantity)},
           {"speed_frame", FrameName(result.frame)},
-          {"experiment", ProfileToJson(result.experiment)},
+          {"experiment", ExperimentToJson(result)},
           {"simulation", ProfileToJson(result.simulation)},
           {"metrics",
            {{"correlation", result.metrics.correlation},
             {"nrmse", result.metrics.nrmse},
             {"peak_time_shift", result.metrics.peak_time_shift},
             {"peak_time_shift_s", result.metrics.peak_time_shift_s},
-            {"peak_speed_ratio", result.metrics.peak_speed_ratio}}}};
+            {"peak_speed_ratio", result.metrics.peak_speed_ratio},
+            {"inside_band_fraction", Optional(result.metrics.inside_band_fraction)}}}};
 }
 
 nlohmann::json FitBody(const FitFileInputs& fit) {

@@ -39,7 +39,7 @@ BendTrack MeasureSimulation(const ArmTrajectory& simulation, const std::vector<d
   if (simulated_interval > video_interval * (1 + 1e-6) + 1e-12) {
     throw InputError(simulation_file,
                      fmt::format("output interval {:.4g} s is coarser than the video's frame interval {:.4g} s: "
-                                 "simulate with time.output_interval_s at most {:.4g}",
+                                 "simulate with time.output_interval at most {:.4g}",
                                  simulated_interval, video_interval, video_interval));
   }
   std::vector<double> times;
@@ -141,6 +141,50 @@ std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const Comparis
   if (falls) add_normalised(end_s, threshold);
   profile.bell_fit = FitBell(span_t, span_v);
   return profile;
+}
+
+SpeedBand BandOf(const SpeedProfile& video, const std::vector<BendTrack>& replicates, double level,
+                 const ComparisonOptions& options) {
+  SpeedBand band;
+  band.level = level;
+  band.replicates = static_cast<int>(replicates.size());
+  std::vector<std::optional<SpeedProfile>> profiles;
+  for (const BendTrack& replicate : replicates) profiles.push_back(ExtractProfile(replicate, options));
+  for (std::size_t k = 0; k < video.t_s.size(); ++k) {
+    const double t = video.t_s[k];
+    std::vector<double> values;
+    for (const std::optional<SpeedProfile>& p : profiles) {
+      if (!p) continue;
+      const auto it = std::lower_bound(p->t_s.begin(), p->t_s.end(), t - 1e-9);
+      if (it != p->t_s.end() && std::abs(*it - t) <= 1e-9) {
+        values.push_back(p->speed_filtered_m_per_s[static_cast<std::size_t>(it - p->t_s.begin())]);
+      }
+    }
+    if (values.empty() || 2 * values.size() < replicates.size()) continue;
+    const double median = Quantile(values, 0.5);
+    const double v = video.speed_filtered_m_per_s[k];
+    band.t_s.push_back(t);
+    band.low_m_per_s.push_back(std::max(0.0, v + Quantile(values, (1 - level) / 2) - median));
+    band.high_m_per_s.push_back(v + Quantile(values, (1 + level) / 2) - median);
+  }
+  return band;
+}
+
+std::optional<double> InsideBandFraction(const SpeedBand& band, const SpeedProfile& video,
+                                         const SpeedProfile& simulation, double simulation_start_s) {
+  int inside = 0, count = 0;
+  const std::vector<double>& ts = simulation.t_s;
+  for (std::size_t k = 0; k < band.t_s.size(); ++k) {
+    const double t = band.t_s[k];
+    if (t < video.onset_s - 1e-9 || t > video.onset_s + video.duration_s + 1e-9) continue;
+    ++count;
+    const double at = t - simulation_start_s;
+    if (ts.empty() || at < ts.front() - 1e-9 || at > ts.back() + 1e-9) continue;
+    const double v = InterpolateLinear(ts, simulation.speed_filtered_m_per_s, at);
+    if (v >= band.low_m_per_s[k] && v <= band.high_m_per_s[k]) ++inside;
+  }
+  if (count == 0) return std::nullopt;
+  return static_cast<double>(inside) / count;
 }
 
 std::vector<double> NormalisedOnGrid(const SpeedProfile& profile, int grid_points) {

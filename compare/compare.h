@@ -77,18 +77,32 @@ struct SpeedProfile {
   BellFit bell_fit;
 };
 
+// The video's profile's uncertainty: at each time of its main segment, the
+// band that holds the true profile with probability `level` (each side's
+// quantile of a bootstrap's replicate profiles, as a deviation from their
+// median, laid around the video's own value).
+struct SpeedBand {
+  double level = 0.0;
+  int replicates = 0;  // bootstrap replicates the band was drawn from.
+  std::vector<double> t_s, low_m_per_s, high_m_per_s;
+};
+
 struct ComparisonMetrics {
   double correlation = 0.0;        // Pearson r of the normalised profiles on the common grid.
   double nrmse = 0.0;              // RMS difference of the normalised profiles (speeds are in [0, 1]).
   double peak_time_shift = 0.0;    // simulation minus experiment, in normalised time.
   double peak_time_shift_s = 0.0;  // the same from each onset, in seconds.
   double peak_speed_ratio = 0.0;   // simulation peak / experiment peak.
+  // The fraction of the video's movement (onset to end) over which the
+  // simulation's speed lies inside the video's band; unset without a band.
+  std::optional<double> inside_band_fraction;
 };
 
 struct ComparisonResult {
   BendSpeed quantity = BendSpeed::kMaterial;  // what was compared
   SpeedFrame frame = SpeedFrame::kBaseRelative;
   SpeedProfile experiment, simulation;
+  std::optional<SpeedBand> band;  // around the experiment's profile.
   ComparisonMetrics metrics;
 };
 
@@ -118,6 +132,21 @@ std::optional<SpeedProfile> ExtractProfile(const BendTrack& bend, const Comparis
 std::vector<double> NormalisedOnGrid(const SpeedProfile& profile, int grid_points);
 
 BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed);
+
+// The band at `level` (in (0, 1)) around `video` from the bend tracks of
+// the video's bootstrap replicates: at each of the profile's times, the
+// replicates whose main segment holds that frame (at least half of them,
+// else the time is left out) give their speed there; the band is the
+// video's value plus each side's quantile's deviation from their median.
+SpeedBand BandOf(const SpeedProfile& video, const std::vector<BendTrack>& replicates, double level,
+                 const ComparisonOptions& options = {});
+// The fraction of the band's times inside the video's movement (onset to
+// onset + duration) at which the simulation's speed (its profile linear
+// between samples, at video time - `simulation_start_s`) lies inside the
+// band; times outside the simulation's profile count as outside. Unset
+// when no band time falls in the movement.
+std::optional<double> InsideBandFraction(const SpeedBand& band, const SpeedProfile& video,
+                                         const SpeedProfile& simulation, double simulation_start_s);
 // Throws InputError for bad options only.
 Comparison CompareProfiles(const BendTrack& experiment, const BendTrack& simulation,
                            const ComparisonOptions& options = {});

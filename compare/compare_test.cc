@@ -123,6 +123,57 @@ TEST(CompareProfiles, BadOptionsAreBadInput) {
             "compare options: onset_fraction: must be in (0, 1), got 1");
 }
 
+// The Gaussian bell scaled by `scale`, over `duration_s`.
+BendTrack Scaled(double scale, double duration_s = 1.0) {
+  BendTrack track = Track(100, duration_s, Gaussian);
+  for (auto* series :
+       {&track.speed_filtered_m_per_s, &track.material_speed_filtered_m_per_s,
+        &track.base_relative_speed_filtered_m_per_s, &track.base_relative_material_speed_filtered_m_per_s}) {
+    for (double& v : *series) v *= scale;
+  }
+  return track;
+}
+
+// 101 replicates whose speeds are the video's times 0.9 ... 1.1 evenly: the
+// 0.9 band is the quantiles 0.05 and 0.95 of the scales, 0.91 and 1.09,
+// about the median 1, at every time.
+TEST(BandOf, IsTheReplicatesQuantilesAboutTheirMedianAroundTheVideo) {
+  std::vector<BendTrack> replicates;
+  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(0.9 + 0.2 * i / 100));
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  const SpeedBand band = BandOf(video, replicates, 0.9);
+  EXPECT_EQ(band.replicates, 101);
+  EXPECT_DOUBLE_EQ(band.level, 0.9);
+  ASSERT_EQ(band.t_s.size(), video.t_s.size());
+  for (std::size_t k = 0; k < band.t_s.size(); ++k) {
+    const double v = video.speed_filtered_m_per_s[k];
+    EXPECT_NEAR(band.low_m_per_s[k], 0.91 * v, 1e-12);
+    EXPECT_NEAR(band.high_m_per_s[k], 1.09 * v, 1e-12);
+  }
+}
+
+// A time that fewer than half the replicates' main segments hold has no band.
+TEST(BandOf, LeavesOutTimesMostReplicatesDoNotHold) {
+  std::vector<BendTrack> replicates;
+  for (int i = 0; i < 10; ++i) replicates.push_back(Scaled(1.0, i < 6 ? 0.5 : 1.0));
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  const SpeedBand band = BandOf(video, replicates, 0.9);
+  ASSERT_FALSE(band.t_s.empty());
+  EXPECT_NEAR(band.t_s.back(), 0.5, 1e-9);
+}
+
+TEST(InsideBandFraction, CountsTheMovementsTimesWhereTheSimulationLiesInTheBand) {
+  std::vector<BendTrack> replicates;
+  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(0.9 + 0.2 * i / 100));
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  const SpeedBand band = BandOf(video, replicates, 0.9);
+  EXPECT_DOUBLE_EQ(*InsideBandFraction(band, video, *ExtractProfile(Scaled(1.05)), 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(*InsideBandFraction(band, video, *ExtractProfile(Scaled(1.2)), 0.0), 0.0);
+  // Started 2 s into the video, the simulation covers none of the movement.
+  EXPECT_DOUBLE_EQ(*InsideBandFraction(band, video, *ExtractProfile(Scaled(1.0)), 2.0), 0.0);
+  EXPECT_FALSE(InsideBandFraction(SpeedBand{}, video, video, 0.0));
+}
+
 // Video frame times k / fps over [0, duration_s].
 std::vector<double> FrameTimes(double fps, double duration_s) {
   std::vector<double> times;
@@ -172,7 +223,7 @@ TEST(MeasureSimulation, TakesTheVideosFramesTheSimulationSpans) {
 TEST(MeasureSimulation, RefusesAnOutputCoarserThanTheVideo) {
   EXPECT_EQ(testing::InputErrorOf([] { MeasureSimulation(Simulated(0.05), FrameTimes(30, 2.0), 0.0, "sim.json"); }),
             "sim.json: output interval 0.05 s is coarser than the video's frame interval 0.03333 s: simulate with "
-            "time.output_interval_s at most 0.03333");
+            "time.output_interval at most 0.03333");
   EXPECT_EQ(testing::InputErrorOf([] { MeasureSimulation(Simulated(0.01), FrameTimes(30, 2.0), 5.0, "sim.json"); }),
             "sim.json: spans 0 of the video's frame times (simulation t = video t - 5 s)");
 }

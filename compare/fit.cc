@@ -15,6 +15,7 @@
 #include "core/analysis/signal.h"
 #include "core/error.h"
 #include "core/polyline.h"
+#include "core/random.h"
 #include "core/statistics.h"
 
 namespace octoarm::compare {
@@ -249,10 +250,6 @@ class SimulatedResiduals : public ceres::CostFunction {
   mutable std::optional<Eigen::VectorXd> last_residuals_;
   mutable std::optional<Eigen::MatrixXd> last_jacobian_;  // at last_z_
 };
-
-// A portable uniform draw in [0, 1) (the standard distributions differ
-// between libraries; a fixed seed must give the same starts everywhere).
-double UnitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // The video's bend-speed profile, or the reason it has none.
 SpeedProfile VideoProfile(const BendTrack& bend, const ComparisonOptions& options) {

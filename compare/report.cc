@@ -48,9 +48,28 @@ std::string CursorLayer(const std::string& field) {
 }
 constexpr char kCursorParam[] = R"j("params":[{"name":"cursor_t","value":null}],)j";
 
-// LinePlot's spec; with `time_cursor` the slider's time is drawn on it (x is video time).
+// A shaded band between two curves over x, under a plot's lines.
+struct PlotBand {
+  std::string color;
+  std::vector<double> x, low, high;
+};
+
+// The band's Vega-Lite layer.
+std::string BandLayer(const PlotBand& band, const std::string& x_label, const std::string& y_label) {
+  return fmt::format(
+      R"j({{"data":{{"values":[{{"x":{},"lo":{},"hi":{}}}]}},"transform":[{{"flatten":["x","lo","hi"]}}],)j"
+      R"j("mark":{{"type":"area","opacity":0.22,"color":{},"clip":true}},"encoding":{{)j"
+      R"j("x":{{"field":"x","type":"quantitative","title":{}}},"y":{{"field":"lo","type":"quantitative","title":{}}},)j"
+      R"j("y2":{{"field":"hi"}}}}}})j",
+      JsonNumbers(band.x), JsonNumbers(band.low), JsonNumbers(band.high), JsonString(band.color), JsonString(x_label),
+      JsonString(y_label));
+}
+
+// LinePlot's spec; with `time_cursor` the slider's time is drawn on it (x is
+// video time); a `band` is shaded under the lines.
 std::string LinePlotSpec(const std::string& title, const std::string& x_label, const std::string& y_label,
-                         const std::vector<PlotSeries>& series, bool equal_axes, bool time_cursor) {
+                         const std::vector<PlotSeries>& series, bool equal_axes, bool time_cursor,
+                         const std::optional<PlotBand>& band = std::nullopt) {
   const double width = 440, height = 260;
   std::string values, labels, colors, dashes;
   for (const PlotSeries& s : series) {
@@ -102,8 +121,10 @@ std::string LinePlotSpec(const std::string& title, const std::string& x_label, c
       R"j("order":{{"field":"i","type":"quantitative"}}}}}})j",
       values, JsonString(x_label), x_scale, JsonString(y_label), y_scale, labels, colors, labels, dashes);
   const std::string view = fmt::format(R"j("title":{},"width":{},"height":{},)j", JsonString(title), width, height);
-  if (time_cursor) return "{" + view + kCursorParam + R"j("layer":[)j" + lines + "," + CursorLayer("x") + "]}";
-  return "{" + view + lines.substr(1);
+  if (!time_cursor && !band) return "{" + view + lines.substr(1);
+  std::string layers = (band ? BandLayer(*band, x_label, y_label) + "," : "") + lines;
+  if (time_cursor) layers += "," + CursorLayer("x");
+  return "{" + view + (time_cursor ? kCursorParam : "") + R"j("layer":[)j" + layers + "]}";
 }
 
 // kappa(s, t) as a diverging colour map (blue negative, red positive, scaled
@@ -226,10 +247,15 @@ std::string MetricsRows(const ComparisonResult& c) {
               "RMS difference, speeds scaled to their peaks");
   rows += row("peak time shift", fmt::format("{:+.3f} (normalised), {:+.3f} s", m.peak_time_shift, m.peak_time_shift_s),
               "simulation minus video, from each onset");
-  rows += row("peak speed, video / simulation",
-              fmt::format("{:.4f} / {:.4f} m/s (ratio {:.2f})", c.experiment.peak_speed_m_per_s,
-                          c.simulation.peak_speed_m_per_s, m.peak_speed_ratio),
+  rows += row("peak speed, simulation / video",
+              fmt::format("{:.4f} / {:.4f} m/s (ratio {:.3f})", c.simulation.peak_speed_m_per_s,
+                          c.experiment.peak_speed_m_per_s, m.peak_speed_ratio),
               "the compared speed, 1 Hz zero-phase low-pass");
+  if (c.band && m.inside_band_fraction) {
+    rows += row(fmt::format("simulation inside the video's {:.0f} % band", 100 * c.band->level),
+                fmt::format("{:.0f} % of the movement", 100 * *m.inside_band_fraction),
+                "the band: a bootstrap of the reconstruction over its measured centerline and mark noise");
+  }
   rows += row("movement duration, video / simulation",
               fmt::format("{:.2f} / {:.2f} s", c.experiment.duration_s, c.simulation.duration_s),
               "filtered speed above 10 % of its peak");
@@ -380,10 +406,16 @@ std::string RenderReportHtml(const ReportInputs& inputs) {
   add_side("simulation", simulation_color, c.simulation, inputs.simulation_bend, inputs.simulation_start_s);
   html +=
       "<h2>Bend speed</h2><p>The compared speed before (dotted) and after the 1 Hz low-pass, and the bell "
-      "fit (dashed); the simulation is drawn in video time. Right: the same over the movement, normalised by "
-      "its peak and duration.</p><div class=\"plots\">";
+      "fit (dashed); the simulation is drawn in video time" +
+      (c.band ? fmt::format(", the shade around the video's filtered speed its {:.0f} % band (a bootstrap of the "
+                            "reconstruction over its measured noise, {} replicates)",
+                            100 * c.band->level, c.band->replicates)
+              : std::string()) +
+      ". Right: the same over the movement, normalised by its peak and duration.</p><div class=\"plots\">";
+  std::optional<PlotBand> band;
+  if (c.band) band = PlotBand{video_color, c.band->t_s, c.band->low_m_per_s, c.band->high_m_per_s};
   html += VegaLiteDiv(LinePlotSpec("bend speed", "video time (s)", "speed (m/s)", speeds, /*equal_axes=*/false,
-                                   /*time_cursor=*/!inputs.frames.empty()));
+                                   /*time_cursor=*/!inputs.frames.empty(), band));
   html += LinePlot("normalised profiles and bell fits", "normalised time", "speed / peak", normalised);
   html +=
       "</div><h2>Curvature kappa(s, t)</h2><p>Colour: curvature along the arm (vertical) over time, blue "

@@ -14,6 +14,15 @@ double Median(std::vector<double> values) {
   return 0.5 * (*mid + *std::max_element(values.begin(), mid));
 }
 
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const double at = q * static_cast<double>(values.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(at));
+  const std::size_t j = std::min(i + 1, values.size() - 1);
+  return values[i] + (at - static_cast<double>(i)) * (values[j] - values[i]);
+}
+
 double MedianStep(const std::vector<double>& values) {
   std::vector<double> steps;
   for (std::size_t k = 1; k < values.size(); ++k) steps.push_back(values[k] - values[k - 1]);

@@ -14,6 +14,10 @@ inline constexpr double kMadToSigma = 1.4826;
 // for an empty sample.
 double Median(std::vector<double> values);
 
+// The q-quantile (q in [0, 1]), linear between order statistics; NaN for
+// an empty sample.
+double Quantile(std::vector<double> values, double q);
+
 // The median of the steps between successive values (a series' sampling
 // interval, robust to a few gaps); 0 for fewer than two values.
 double MedianStep(const std::vector<double>& values);

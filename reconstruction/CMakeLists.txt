@@ -2,6 +2,7 @@
 # out; Ceres stays private (not in reconstruction.h).
 octoarm_add_library(NAME reconstruction
   SRCS
+    bootstrap.cc
     bridging.cc
     chain_solver.cc
     reconstruction.cc
@@ -24,6 +25,7 @@ octoarm_add_test(NAME reconstruction/centerline_distance_cost_test
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
 octoarm_add_test(NAME reconstruction/reconstruction_test SRCS reconstruction_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/bootstrap_test SRCS bootstrap_test.cc LINK_LIBS octoarm::reconstruction)
 octoarm_add_test(NAME reconstruction/rod_prior_cost_test SRCS cost_functions/rod_prior_cost_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
 octoarm_add_test(NAME reconstruction/smoother_test SRCS smoother_test.cc

@@ -552,7 +552,7 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
             "0 when the minimum is at dt/10");
   WriteOutput(problem, output, std::move(fits.states), result);
   summary.wall_seconds = seconds_since_start();
-  log::Info("{}", summary.BriefReport());
+  if (options.log_summary) log::Info("{}", summary.BriefReport());
   return result;
 }
 

@@ -19,6 +19,8 @@
 // the input frames are read in passes, a few dozen pilot frames are kept,
 // and the output frames are made from the fitted angles as they are read.
 
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -115,6 +117,8 @@ struct ReconstructionOptions {
 
   SolverOptions solver;
   BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
+  // The summary's line in the log (false for a bootstrap's replicates).
+  bool log_summary = true;
 
   // Throws InputError "reconstruction options: field: must be ..., got value"
   // for the first option out of range.
@@ -186,5 +190,24 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
 ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParameters& rod,
                                  const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
                                  const ReconstructionOptions& options = {});
+
+// The reconstruction's uncertainty by a parametric bootstrap: `track`
+// reconstructed `replicates` times, every tracked centerline point and mark
+// moved by independent Gaussian noise of the measured sigma (per
+// coordinate), with `options` as given. Pass the weights, temporal
+// smoothing and marker arc lengths the reconstruction chose, so that each
+// replicate is the same estimator on data noisier by the noise it
+// measured: the replicates' spread is the estimate's. Replicate r draws from
+// its own generator seeded `seed + r`. Returns each replicate's bend track;
+// `progress` (optional) hears (done, replicates).
+struct BootstrapNoise {
+  double centerline_m = 0.0;  // sigma_c
+  double mark_m = 0.0;        // sigma_m
+};
+std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const RodParameters& rod,
+                                           const std::vector<double>& marker_arclengths_m,
+                                           const ReconstructionOptions& options, const BootstrapNoise& noise,
+                                           int replicates, std::uint64_t seed,
+                                           const std::function<void(int, int)>& progress = {});
 
 }  // namespace octoarm::reconstruction

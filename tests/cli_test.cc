@@ -264,6 +264,60 @@ TEST(CliPipeline, CompareWithoutASimulationNamesTheField) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "short" / "tracking.json"));
 }
 
+// The band around the video's profile: by default at 0.9, holding the
+// video's own filtered speed at each of its times; --band 0 draws none and
+// a level outside [0, 1) is a bad command line. A simulation coarser than
+// the video is refused in one line that says what to do.
+TEST(CliCompare, TheBandAndTheSimulationsInterval) {
+  testing::TempDir dir;
+  const std::string scenario = dir.Write("short.json", kShortPropagation);
+  const std::string session = (dir.path() / "short").string();
+  ASSERT_EQ(RunShell(kOctoarm + " synth --quiet " + scenario + " --out " + session).exit_code, 0);
+  const std::filesystem::path out = dir.path() / "out";
+  const auto compared = RunShell(kOctoarm + " compare --quiet " + session + " --out " + out.string());
+  ASSERT_EQ(compared.exit_code, 0) << compared.output;
+  const auto comparison = nlohmann::json::parse(std::ifstream(out / "comparison.json"));
+  const auto& band = comparison["experiment"]["band"];
+  ASSERT_TRUE(band.is_object()) << comparison["experiment"].dump();
+  EXPECT_EQ(band["level"], 0.9);
+  EXPECT_EQ(band["replicates"], 100);
+  const auto& t = comparison["experiment"]["t"];
+  const auto& v = comparison["experiment"]["speed_filtered"];
+  ASSERT_GE(band["t"].size(), 3u);
+  for (std::size_t k = 0; k < band["t"].size(); ++k) {
+    const double at = band["t"][k];
+    for (std::size_t j = 0; j < t.size(); ++j) {
+      if (std::abs(t[j].get<double>() - at) > 1e-9) continue;
+      EXPECT_LE(band["low"][k].get<double>(), v[j].get<double>()) << at;
+      EXPECT_GE(band["high"][k].get<double>(), v[j].get<double>()) << at;
+      EXPECT_LT(band["low"][k].get<double>(), band["high"][k].get<double>()) << at;
+    }
+  }
+  const double inside = comparison["metrics"]["inside_band_fraction"];
+  EXPECT_GE(inside, 0.0);
+  EXPECT_LE(inside, 1.0);
+
+  ASSERT_EQ(RunShell(kOctoarm + " compare --quiet --band 0 " + session + " --out " + out.string()).exit_code, 0);
+  const auto without = nlohmann::json::parse(std::ifstream(out / "comparison.json"));
+  EXPECT_TRUE(without["experiment"]["band"].is_null());
+  EXPECT_TRUE(without["metrics"]["inside_band_fraction"].is_null());
+  const auto bad = RunShell(kOctoarm + " compare --quiet --band 1.5 " + session + " --out " + out.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--band: must be in [0, 1), got 1.5"), std::string::npos) << bad.output;
+
+  // The video is at 20 frames/s; a simulation output every 0.1 s is coarser.
+  const std::string coarse = (dir.path() / "coarse").string();
+  ASSERT_EQ(RunShell(kOctoarm + " simulate --quiet " + scenario + " --set time.output_interval=0.1 --out " + coarse)
+                .exit_code,
+            0);
+  const auto refused =
+      RunShell(kOctoarm + " compare --quiet " + session + " --sim " + coarse + " --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.output, "error: " + (std::filesystem::path(coarse) / "simulation.json").string() +
+                                ": output interval 0.1 s is coarser than the video's frame interval 0.05 s: simulate "
+                                "with time.output_interval at most 0.05\n");
+}
+
 // `run --fit` on a video alone: the fit's files, the fitted scenario
 // holding the best value, every evaluation recorded, the report's section.
 // A rerun keeps every current output; a changed input redoes exactly the

@@ -1,0 +1,91 @@
+// The bootstrap's replicates spread as the reconstruction's estimate does
+// over independent noise: the band it draws is the estimate's uncertainty.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "reconstruction/reconstruction.h"
+#include "reconstruction/testing/synthetic_track.h"
+
+namespace octoarm::reconstruction {
+namespace {
+
+using testing::MakeTravellingBendTrack;
+using testing::TravellingBendOptions;
+
+// A short travelling bend at 30 frames/s with 1 px of centerline noise,
+// no marks: the noise the bootstrap is told is the noise there is.
+TravellingBendOptions Movement(std::uint32_t seed) {
+  TravellingBendOptions o;
+  o.fps = 30;
+  o.rest_before_s = 0.2, o.travel_s = 1.2, o.rest_after_s = 0.2;
+  o.marker_arclengths_m.clear();
+  o.centerline_noise_px = 1.0;
+  o.seed = seed;
+  return o;
+}
+
+double StandardDeviation(const std::vector<double>& values) {
+  double mean = 0, squares = 0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / static_cast<double>(values.size() - 1));
+}
+
+ReconstructionOptions Fixed(const ReconstructionSummary& summary) {
+  ReconstructionOptions options;
+  options.chi_c_n_per_m = summary.chi_c_n_per_m;
+  options.chi_r_n_per_m = summary.chi_r_n_per_m;
+  options.chi_u_n_m4 = summary.chi_u_n_m4;
+  options.temporal_smoothing_s = summary.temporal_smoothing_s;
+  return options;
+}
+
+// The peak bend speed's spread over 24 replicates of one noisy track is the
+// spread of the estimate over 24 independent noisy tracks of the same arm,
+// within the sampling error of two 24-sample standard deviations (a ratio
+// in [0.6, 1.6] holds with probability above 0.99 for equal spreads).
+TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
+  constexpr int kSamples = 24;
+  const RodParameters rod;
+  const testing::SyntheticTrack observed = MakeTravellingBendTrack(Movement(1));
+  const ReconstructionResult estimate = Reconstruct(observed.track, rod, {}, std::nullopt);
+  ASSERT_TRUE(estimate.summary.centerline_noise_m);
+  const ReconstructionOptions fixed = Fixed(estimate.summary);
+  std::vector<double> independent, bootstrap;
+  for (int k = 0; k < kSamples; ++k) {
+    const testing::SyntheticTrack again = MakeTravellingBendTrack(Movement(100 + k));
+    independent.push_back(Reconstruct(again.track, rod, {}, std::nullopt, fixed).bend.peak_speed_m_per_s);
+  }
+  const BootstrapNoise noise{*estimate.summary.centerline_noise_m, 0.0};
+  for (const BendTrack& bend : BootstrapBendTracks(observed.track, rod, {}, fixed, noise, kSamples, 7)) {
+    bootstrap.push_back(bend.peak_speed_m_per_s);
+  }
+  const double ratio = StandardDeviation(bootstrap) / StandardDeviation(independent);
+  std::printf("peak bend speed spread: bootstrap %.3g m/s, independent noise %.3g m/s (ratio %.2f)\n",
+              StandardDeviation(bootstrap), StandardDeviation(independent), ratio);
+  EXPECT_GT(StandardDeviation(independent), 0.0);
+  EXPECT_GE(ratio, 0.6);
+  EXPECT_LE(ratio, 1.6);
+}
+
+// Replicate r is drawn from seed + r alone: the same seed gives the same
+// replicates, and replicate 1 of seed 7 is replicate 0 of seed 8.
+TEST(BootstrapBendTracks, IsDeterministicPerReplicate) {
+  const RodParameters rod;
+  const testing::SyntheticTrack observed = MakeTravellingBendTrack(Movement(1));
+  const ReconstructionOptions fixed = Fixed(Reconstruct(observed.track, rod, {}, std::nullopt).summary);
+  const BootstrapNoise noise{0.0005, 0.0};
+  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, rod, {}, fixed, noise, 2, 7);
+  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, rod, {}, fixed, noise, 1, 8);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[1].base_relative_material_speed_filtered_m_per_s, b[0].base_relative_material_speed_filtered_m_per_s);
+  EXPECT_NE(a[0].base_relative_material_speed_filtered_m_per_s, a[1].base_relative_material_speed_filtered_m_per_s);
+}
+
+}  // namespace
+}  // namespace octoarm::reconstruction
