@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/analysis/bend.h"
 #include "synth/renderer.h"
@@ -64,8 +65,11 @@ Eigen::Vector2d PointAt(const ArmPose& pose, double s_m) {
 
 BendPoint FindBendPoint(const ArmPose& pose) {
   BendPoint bend;
-  // core/analysis/bend's peak finder, so truth and the pipeline locate a bend alike.
-  if (!InteriorCurvaturePeak(pose.s_m, pose.kappa_per_m, bend.s_m, bend.kappa_per_m)) {
+  // core/analysis/bend's peak, so truth and the pipeline locate a bend alike.
+  if (const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(pose.s_m, pose.kappa_per_m)) {
+    bend.s_m = peak->s_m;
+    bend.kappa_per_m = peak->kappa_per_m;
+  } else {
     // The largest |kappa| sits at an end node: report that node.
     std::size_t best = 0;
     for (std::size_t i = 1; i < pose.kappa_per_m.size(); ++i) {

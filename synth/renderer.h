@@ -36,13 +36,13 @@ ArmPose InterpolatePose(const ArmTrajectory& trajectory, double t_s);
 // The centerline point at arc length `s_m` (linear between nodes).
 Eigen::Vector2d PointAt(const ArmPose& pose, double s_m);
 
-// Where the arm bends most: the arc length of max |kappa|, refined between
-// grid nodes by a parabola through the three nodes around the maximum
-// (core/analysis/bend.h's InteriorCurvaturePeak); an end node when the maximum is there.
+// Where the arm bends most: the curvature peak of the largest |kappa|, placed
+// at the centroid of its top (core/analysis/bend.h's InteriorCurvaturePeak,
+// default BendOptions); an end node when the maximum is there.
 struct BendPoint {
   double s_m = 0.0;
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
-  double kappa_per_m = 0.0;  // signed peak curvature (parabola value).
+  double kappa_per_m = 0.0;  // signed peak curvature (CurvaturePeak::kappa_per_m; the end node's kappa there).
 };
 BendPoint FindBendPoint(const ArmPose& pose);
 

@@ -156,17 +156,63 @@ void ForEachWithNeighbours(const ArmFrames& arm, const Visit& visit) {
 
 namespace {
 
-// The parabola through node `best` and its neighbours: its vertex (clamped
-// to half a spacing either side) and value.
-CurvaturePeak SubGridPeak(const std::vector<double>& s_m, const std::vector<double>& kappa, std::size_t best) {
+// The peak's height: the value of the parabola through node `best` and its
+// neighbours at its vertex (clamped to half a spacing either side).
+double PeakHeight(const std::vector<double>& kappa, std::size_t best) {
   const double left = std::abs(kappa[best - 1]), mid = std::abs(kappa[best]), right = std::abs(kappa[best + 1]);
   const double curvature = left - 2 * mid + right;
   // Vertex of the parabola through the three samples, in units of the local spacing.
-  double offset = curvature < 0 ? 0.5 * (left - right) / curvature : 0.0;
-  offset = std::clamp(offset, -0.5, 0.5);
-  const double spacing = offset < 0 ? s_m[best] - s_m[best - 1] : s_m[best + 1] - s_m[best];
-  const double magnitude = mid - 0.25 * (left - right) * offset;
-  return {s_m[best] + offset * spacing, std::copysign(magnitude, kappa[best])};
+  const double offset = std::clamp(curvature < 0 ? 0.5 * (left - right) / curvature : 0.0, -0.5, 0.5);
+  return mid - 0.25 * (left - right) * offset;
+}
+
+// One end of a peak's region, walking from its maximum by `step` nodes.
+struct RegionEnd {
+  std::size_t node;
+  bool crossing;  // the region ends between `node` and the next one out, where the threshold is crossed.
+};
+
+// The bend point of the peak whose maximum is node `best`: the centroid of
+// the cap of sign(kappa[best]) * kappa above `region_fraction` of
+// |kappa[best]|, over the contiguous region around `best` where it stands at
+// or above that threshold, kappa linear between nodes. The region ends where
+// kappa falls below the threshold (at the linear crossing), at an end node
+// of the arm, or at the col (the lowest node) before a node higher than the
+// maximum (a higher peak the core rule passed over).
+CurvaturePeak PeakAt(const std::vector<double>& s_m, const std::vector<double>& kappa, std::size_t best,
+                     double region_fraction) {
+  const double sign = kappa[best] < 0 ? -1.0 : 1.0;
+  const double threshold = region_fraction * std::abs(kappa[best]);
+  const auto above = [&](std::size_t i) { return sign * kappa[i] - threshold; };
+  const auto end_towards = [&](int step) {
+    std::size_t end = best, col = best;
+    for (std::size_t j = best + step; j < kappa.size(); j += step) {  // wraps past 0 to a huge j.
+      if (above(j) < 0) return RegionEnd{end, true};
+      if (above(j) > above(best)) return RegionEnd{col, false};
+      end = j;
+      if (above(j) < above(col)) col = j;
+    }
+    return RegionEnd{end, false};
+  };
+  const RegionEnd lo = end_towards(-1), hi = end_towards(+1);
+  // The cap's corners: the crossings and the nodes between them.
+  std::vector<std::pair<double, double>> cap;  // (s, height above the threshold)
+  const auto crossing = [&](std::size_t inside, std::size_t outside) {
+    const double w = above(inside) / (above(inside) - above(outside));
+    return std::pair{s_m[inside] + w * (s_m[outside] - s_m[inside]), 0.0};
+  };
+  if (lo.crossing) cap.push_back(crossing(lo.node, lo.node - 1));
+  for (std::size_t i = lo.node; i <= hi.node; ++i) cap.push_back({s_m[i], above(i)});
+  if (hi.crossing) cap.push_back(crossing(hi.node, hi.node + 1));
+  // Area and first moment of the piecewise linear cap, exact per piece.
+  double area = 0.0, moment = 0.0;
+  for (std::size_t j = 1; j < cap.size(); ++j) {
+    const auto [u, a] = cap[j - 1];
+    const auto [v, b] = cap[j];
+    area += 0.5 * (v - u) * (a + b);
+    moment += (v - u) / 6 * (u * (2 * a + b) + v * (a + 2 * b));
+  }
+  return {area > 0 ? moment / area : s_m[best], sign * PeakHeight(kappa, best), best};
 }
 
 // The highest interior local maximum of |kappa| at least `edge_fraction` of
@@ -185,47 +231,51 @@ std::optional<std::size_t> HighestCoreMaximum(const std::vector<double>& s_m, co
   return best;
 }
 
-}  // namespace
-
-bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa, double& peak_s_m,
-                           double& peak_kappa) {
+// The largest |kappa| among interior nodes; nullopt when it sits at an end node.
+std::optional<std::size_t> InteriorMaximum(const std::vector<double>& kappa) {
   const std::size_t n = kappa.size();
-  if (n < 3) return false;
+  if (n < 3) return std::nullopt;
   std::size_t best = 0;
   for (std::size_t i = 1; i < n; ++i) {
     if (std::abs(kappa[i]) > std::abs(kappa[best])) best = i;
   }
-  if (best == 0 || best == n - 1) return false;
-  const CurvaturePeak peak = SubGridPeak(s_m, kappa, best);
-  peak_s_m = peak.s_m;
-  peak_kappa = peak.kappa_per_m;
-  return true;
+  if (best == 0 || best == n - 1) return std::nullopt;
+  return best;
 }
-
-namespace {
 
 // FrameBendPeak with the frame's core maximum already found.
 std::optional<CurvaturePeak> BendPeakGivenCore(const std::vector<double>& s_m, const std::vector<double>& kappa,
-                                               std::optional<std::size_t> core, double min_core_kappa_per_m) {
-  if (core && std::abs(kappa[*core]) >= min_core_kappa_per_m) return SubGridPeak(s_m, kappa, *core);
-  CurvaturePeak anywhere;
-  if (!InteriorCurvaturePeak(s_m, kappa, anywhere.s_m, anywhere.kappa_per_m)) return std::nullopt;
-  return anywhere;
+                                               std::optional<std::size_t> core, double min_core_kappa_per_m,
+                                               double region_fraction) {
+  if (!core || std::abs(kappa[*core]) < min_core_kappa_per_m) core = InteriorMaximum(kappa);
+  if (!core) return std::nullopt;
+  return PeakAt(s_m, kappa, *core, region_fraction);
 }
 
 }  // namespace
 
+std::optional<CurvaturePeak> InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                                   const BendOptions& options) {
+  options.Check();
+  const std::optional<std::size_t> best = InteriorMaximum(kappa);
+  if (!best) return std::nullopt;
+  return PeakAt(s_m, kappa, *best, options.peak_region_fraction);
+}
+
 std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
-                                           double edge_fraction, double min_core_kappa_per_m) {
+                                           double min_core_kappa_per_m, const BendOptions& options) {
+  options.Check();
   if (kappa.size() < 3) return std::nullopt;
-  return BendPeakGivenCore(s_m, kappa, HighestCoreMaximum(s_m, kappa, edge_fraction), min_core_kappa_per_m);
+  return BendPeakGivenCore(s_m, kappa, HighestCoreMaximum(s_m, kappa, options.edge_fraction), min_core_kappa_per_m,
+                           options.peak_region_fraction);
 }
 
 void BendOptions::Check(const OptionsCheck& check) const {
   check.NonNegative("line_fit_half_window_periods", line_fit_half_window_periods)
       .Within("min_peak_fraction", min_peak_fraction, 0, 1)
       .Require(edge_fraction >= 0 && edge_fraction < 0.5, "edge_fraction", edge_fraction, "in [0, 0.5)")
-      .Between("onset_fraction", onset_fraction, 0, 1);
+      .Between("onset_fraction", onset_fraction, 0, 1)
+      .Between("peak_region_fraction", peak_region_fraction, 0, 1);
 }
 
 namespace {
@@ -235,6 +285,7 @@ namespace {
 struct FramePeaks {
   std::vector<char> has_peak;
   std::vector<double> s, kappa;
+  std::vector<double> node_s;  // the grid node of the peak's maximum: what the local maxima are matched to.
   double largest = 0.0;
 };
 FramePeaks FindFramePeaks(const ArmFrames& arm, const BendOptions& options) {
@@ -249,16 +300,18 @@ FramePeaks FindFramePeaks(const ArmFrames& arm, const BendOptions& options) {
     core[k] = HighestCoreMaximum(grid, kappa, options.edge_fraction);
     if (core[k]) largest_core = std::max(largest_core, std::abs(kappa[*core[k]]));
   });
-  FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0)};
+  FramePeaks peaks{std::vector<char>(frames, 0), std::vector<double>(frames, 0.0), std::vector<double>(frames, 0.0),
+                   std::vector<double>(frames, 0.0)};
   arm.frames.ForEach([&](std::size_t k, const ArmFrame& frame) {
     const std::vector<double>& kappa = frame.kappa_per_m;
     if (kappa.size() < 3) return;
     const std::optional<CurvaturePeak> peak =
-        BendPeakGivenCore(grid, kappa, core[k], options.min_peak_fraction * largest_core);
+        BendPeakGivenCore(grid, kappa, core[k], options.min_peak_fraction * largest_core, options.peak_region_fraction);
     if (!peak) return;
     peaks.has_peak[k] = 1;
     peaks.s[k] = peak->s_m;
     peaks.kappa[k] = peak->kappa_per_m;
+    peaks.node_s[k] = grid[peak->node];
     peaks.largest = std::max(peaks.largest, std::abs(peak->kappa_per_m));
   });
   return peaks;
@@ -290,9 +343,10 @@ int AssignSegments(const ArmFrames& arm, const FramePeaks& peaks, const BendOpti
     if (peaks.has_peak[k] && std::abs(peaks.kappa[k]) >= floor) {
       bool continues = false;
       if (k > 0 && segment_of[k - 1] >= 0 && !bends.empty() && !previous_bends.empty()) {
-        const double forward = Nearest(bends, peaks.s[k - 1]);
-        const double backward = Nearest(previous_bends, peaks.s[k]);
-        continues = std::abs(forward - peaks.s[k]) <= tolerance && std::abs(backward - peaks.s[k - 1]) <= tolerance;
+        const double forward = Nearest(bends, peaks.node_s[k - 1]);
+        const double backward = Nearest(previous_bends, peaks.node_s[k]);
+        continues =
+            std::abs(forward - peaks.node_s[k]) <= tolerance && std::abs(backward - peaks.node_s[k - 1]) <= tolerance;
       }
       segment_of[k] = continues ? segment_of[k - 1] : segments++;
       places[k] = {frame.t_s, InterpolateLinear(grid, frame.x_m, peaks.s[k]),

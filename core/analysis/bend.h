@@ -1,8 +1,8 @@
 #pragma once
 // The bend point of an arm over time (paper Sec. VI-B): per frame the
-// curvature peak (sub-grid), the bend point as a short line fit of those
-// peaks in time, its position and lab-frame speed, and the 1 Hz zero-phase
-// low-pass of that speed. Shared by simulation (simulation.json)
+// curvature peak (the centroid of its top, CurvaturePeak), the bend point
+// as a short line fit of those peaks in time, its position and lab-frame
+// speed, and the 1 Hz zero-phase low-pass of that speed. Shared by simulation (simulation.json)
 // and reconstruction (reconstruction.json) so both sides are measured alike.
 //
 // The bend point is a geometric point: it can move faster than any material
@@ -10,6 +10,7 @@
 // bend takes over. A jump is never differentiated into a speed: the track
 // splits into segments there, and speeds are computed within segments only.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,19 @@ struct BendOptions {
   // Below half a frame: the frames' own peaks and differences to the
   // neighbours.
   double line_fit_half_window_periods = 0.1;
+  // Where a frame's curvature peak sits: the centroid of the peak's cap,
+  // sign(kappa) kappa less this fraction of the largest |kappa|, over the
+  // contiguous region around the maximum where that is >= 0 (kappa linear
+  // between nodes; CurvaturePeak). A bend's curvature is flat-topped (about
+  // 30 1/m over 2 cm, widened by a reconstruction's smoothing): its maximum,
+  // and a parabola through it, sit wherever noise and the smoothing's skew
+  // put them on the top, while the centroid of a whole peak does not move
+  // under a symmetric smoothing, and the weight, zero at the region's ends,
+  // lets a node enter or leave it without a step. Half the height keeps the
+  // top and the shoulders, not the clamp's curvature or a neighbouring bend,
+  // which lower fractions reach; higher ones approach the maximum and its
+  // bias (docs/reconstruction.md, "The bend track"). In (0, 1).
+  double peak_region_fraction = 0.5;
 
   // Throws InputError naming the field.
   void Check(const OptionsCheck& check = OptionsCheck("bend options")) const;
@@ -59,11 +73,11 @@ struct BendOptions {
 struct BendTrack {
   std::vector<double> t_s;
   std::vector<double> s_m;       // arc length of the bend point (line fit, see BendOptions).
-  std::vector<double> s_peak_m;  // the frame's own curvature peak (sub-grid).
+  std::vector<double> s_peak_m;  // the frame's own curvature peak (CurvaturePeak::s_m).
   // The bend point's lab position: the line fit of the peaks' lab positions,
   // so it may lie off the frame's centerline by the fit's residual.
   std::vector<double> x_m, y_m;
-  std::vector<double> kappa_per_m;              // the curvature at the frame's own peak (signed).
+  std::vector<double> kappa_per_m;              // the frame's peak curvature (CurvaturePeak::kappa_per_m).
   std::vector<int> segment;                     // 0, 1, ...: a new id wherever the peak jumps.
   std::vector<double> speed_m_per_s;            // |d(x, y)/dt| of the bend point.
   std::vector<double> speed_filtered_m_per_s;   // zero-phase low-pass, per segment.
@@ -110,22 +124,31 @@ struct PointSpeedSeries {
 PointSpeedSeries MaterialSpeedAt(const ArmTrajectory& trajectory, const std::vector<double>& s_m,
                                  const LowPassOptions& filter = {});
 
+// A frame's curvature peak. Its place is the centroid of its cap (the
+// region and weights of BendOptions::peak_region_fraction): on a symmetric
+// peak its centre, on a skewed one the cap's centroid, which lies off the
+// maximum towards the longer flank. A region cut by an end of the arm (a
+// bend leaving the tip) is the part on the arm, so its centroid trails
+// the maximum there.
 struct CurvaturePeak {
-  double s_m = 0.0;
-  double kappa_per_m = 0.0;  // signed.
+  double s_m = 0.0;  // the centroid [m].
+  // The peak's curvature, signed: the parabola through the maximum node and
+  // its neighbours at its vertex (the height, not kappa at s_m).
+  double kappa_per_m = 0.0;
+  std::size_t node = 0;  // the grid node of the largest |kappa|.
 };
 
-// A frame's bend by the rule of BendOptions::edge_fraction: the highest
-// interior local maximum of |kappa| in the arm's core, when it reaches
-// `min_core_kappa`; else the largest |kappa| among interior nodes; nullopt
-// when that sits at an end node. Sub-grid, as InteriorCurvaturePeak.
+// A frame's bend by the rule of BendOptions::edge_fraction: the peak of the
+// highest interior local maximum of |kappa| in the arm's core, when it
+// reaches `min_core_kappa_per_m`; else of the largest |kappa| among interior
+// nodes; nullopt when that sits at an end node. Throws InputError for bad
+// options.
 std::optional<CurvaturePeak> FrameBendPeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
-                                           double edge_fraction, double min_core_kappa_per_m);
+                                           double min_core_kappa_per_m, const BendOptions& options = {});
 
-// Sub-grid location of the largest |kappa| among interior nodes by a
-// parabola through the peak and its neighbours; false when the largest
-// |kappa| sits at an end node (no interior peak).
-bool InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa, double& peak_s_m,
-                           double& peak_kappa);
+// The peak of the largest |kappa| among interior nodes (no edge rule);
+// nullopt when the largest |kappa| sits at an end node (no interior peak).
+std::optional<CurvaturePeak> InteriorCurvaturePeak(const std::vector<double>& s_m, const std::vector<double>& kappa,
+                                                   const BendOptions& options = {});
 
 }  // namespace octoarm

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <random>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/testing/input_error.h"
@@ -47,17 +49,167 @@ std::vector<double> Grid(int nodes) {
   return s;
 }
 
-TEST(InteriorCurvaturePeak, SubGridLocationOfASampledParabola) {
-  const std::vector<double> s = Grid(11);  // spacing 0.02
-  std::vector<double> kappa(11);
-  for (int i = 0; i < 11; ++i) kappa[i] = -(30.0 - 1e3 * std::pow(s[i] - 0.113, 2));  // peak |kappa| 30 at 0.113
-  double peak_s = 0, peak_kappa = 0;
-  ASSERT_TRUE(InteriorCurvaturePeak(s, kappa, peak_s, peak_kappa));
-  EXPECT_NEAR(peak_s, 0.113, 1e-12);
-  EXPECT_NEAR(peak_kappa, -30.0, 1e-9);
+// The rule the centroid replaced, to show what it would make of a peak: the
+// vertex of the parabola through the largest |kappa| and its neighbours.
+double ParabolaVertex(const std::vector<double>& s, const std::vector<double>& kappa, std::size_t best) {
+  const double left = std::abs(kappa[best - 1]), mid = std::abs(kappa[best]), right = std::abs(kappa[best + 1]);
+  return s[best] + 0.5 * (left - right) / (left - 2 * mid + right) * (s[best + 1] - s[best]);
+}
+
+TEST(InteriorCurvaturePeak, TheKappaReportedIsTheParabolasVertexValue) {
+  // A parabolic cap of -30 1/m at 0.113 m, zero beyond +-3.2 cm, on a 2 mm
+  // grid: the peak's curvature is the vertex of the parabola through the
+  // three nodes around the maximum, exact for a parabola; its place is the
+  // centroid of the (symmetric) cap, linear between nodes.
+  const std::vector<double> s = Grid(101);
+  std::vector<double> kappa(101);
+  for (int i = 0; i < 101; ++i) kappa[i] = -std::max(0.0, 30.0 - 3e4 * std::pow(s[i] - 0.113, 2));
+  const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(s, kappa);
+  ASSERT_TRUE(peak);
+  EXPECT_NEAR(peak->kappa_per_m, -30.0, 1e-9);
+  EXPECT_NEAR(peak->s_m, 0.113, 5e-5);
+  EXPECT_EQ(peak->node, 56u);  // s = 0.112, the node nearest 0.113.
   // A peak at an end node is no interior bend.
-  std::vector<double> ramp = {0, 1, 2, 3, 4};
-  EXPECT_FALSE(InteriorCurvaturePeak(Grid(5), ramp, peak_s, peak_kappa));
+  const std::vector<double> ramp = {0, 1, 2, 3, 4};
+  EXPECT_FALSE(InteriorCurvaturePeak(Grid(5), ramp));
+}
+
+TEST(InteriorCurvaturePeak, AFlatToppedPeakOffTheNodesIsFoundAtItsCentre) {
+  // A super-Gaussian bend, 30 exp(-((s - c) / 1 cm)^4 / 2) 1/m (2.2 cm
+  // above half its height), on a 5 mm grid, its centre moved across one
+  // spacing: the centroid stays within 0.1 mm of c; the parabola through
+  // the three top nodes, nearly level on the flat top, strays 0.5 mm and
+  // more (0.67 mm at a quarter spacing).
+  const std::vector<double> s = Grid(41);
+  double worst_centroid = 0, worst_parabola = 0;
+  for (int step = 0; step <= 20; ++step) {
+    const double c = 0.1 + 0.005 * step / 20.0;
+    std::vector<double> kappa;
+    for (double si : s) kappa.push_back(30.0 * std::exp(-0.5 * std::pow((si - c) / 0.01, 4)));
+    const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(s, kappa);
+    ASSERT_TRUE(peak);
+    worst_centroid = std::max(worst_centroid, std::abs(peak->s_m - c));
+    worst_parabola = std::max(worst_parabola, std::abs(ParabolaVertex(s, kappa, peak->node) - c));
+  }
+  EXPECT_LT(worst_centroid, 1e-4);
+  EXPECT_GT(worst_parabola, 5e-4);
+  // A sampled sech^2 of 30 1/m, 8 mm wide, likewise.
+  std::vector<double> kappa;
+  for (double si : s) kappa.push_back(-30.0 / std::pow(std::cosh((si - 0.10125) / 0.008), 2));
+  const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(s, kappa);
+  ASSERT_TRUE(peak);
+  EXPECT_NEAR(peak->s_m, 0.10125, 1e-4);
+  EXPECT_GT(std::abs(ParabolaVertex(s, kappa, peak->node) - 0.10125), 2e-4);
+  EXPECT_LT(peak->kappa_per_m, -29.0);  // signed.
+}
+
+TEST(InteriorCurvaturePeak, NoiseOnAFlatTopMovesTheCentroidLessThanTheMaximum) {
+  // The super-Gaussian bend on a 2 mm grid with 0.6 1/m (2 %) of white noise
+  // at every node, 200 draws: the largest node hops along the flat top (RMS
+  // about 2.4 mm), the centroid moves a few hundredths of that.
+  const std::vector<double> s = Grid(101);
+  const double c = 0.1013;
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 0.6);
+  double centroid_sq = 0, maximum_sq = 0;
+  const int draws = 200;
+  for (int draw = 0; draw < draws; ++draw) {
+    std::vector<double> kappa;
+    for (double si : s) kappa.push_back(30.0 * std::exp(-0.5 * std::pow((si - c) / 0.01, 4)) + noise(random));
+    const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(s, kappa);
+    ASSERT_TRUE(peak);
+    centroid_sq += std::pow(peak->s_m - c, 2) / draws;
+    maximum_sq += std::pow(s[peak->node] - c, 2) / draws;
+  }
+  EXPECT_GT(std::sqrt(maximum_sq), 1.5e-3);
+  EXPECT_LT(std::sqrt(centroid_sq), 2e-4);
+  EXPECT_LT(std::sqrt(centroid_sq), 0.1 * std::sqrt(maximum_sq));
+}
+
+TEST(InteriorCurvaturePeak, ASkewedPeakIsPlacedAtTheCentroidOfItsTop) {
+  // A plateau of -30 1/m over 0.090-0.100 m, rising from 0 over 3 cm on the
+  // proximal side and falling over 6 mm on the distal side, its corners on
+  // the 1 mm grid (so linear between nodes is exact). Half the height is
+  // crossed at 0.075 and 0.103 m; the cap above it (a 15 1/m triangle over
+  // 0.075-0.090, a 15 1/m block to 0.100, a triangle to 0.103) has its
+  // centroid at 0.026085 / 0.285 = 0.091526 m: 3.5 mm proximal of the
+  // plateau's middle, towards the longer flank.
+  const std::vector<double> s = Grid(201);
+  std::vector<double> kappa;
+  for (double si : s) {
+    const double rise = (si - 0.060) / 0.030, fall = (0.106 - si) / 0.006;
+    kappa.push_back(-30.0 * std::clamp(std::min(rise, fall), 0.0, 1.0));
+  }
+  const std::optional<CurvaturePeak> peak = InteriorCurvaturePeak(s, kappa);
+  ASSERT_TRUE(peak);
+  EXPECT_NEAR(peak->s_m, 0.026085 / 0.285, 1e-9);
+  // The kappa: the vertex of the parabola through the maximum node and its
+  // neighbours (at a corner of the plateau, 29-30-30: 30.125), signed.
+  EXPECT_LE(peak->kappa_per_m, -30.0);
+  EXPECT_GE(peak->kappa_per_m, -30.125 - 1e-9);
+  // A lower fraction takes in more of the long flank.
+  BendOptions low;
+  low.peak_region_fraction = 0.25;
+  const std::optional<CurvaturePeak> wider = InteriorCurvaturePeak(s, kappa, low);
+  ASSERT_TRUE(wider);
+  EXPECT_LT(wider->s_m, peak->s_m - 1e-3);
+}
+
+TEST(FrameBendPeak, APeakNearTheEdgesKeepsItsRegionUpToTheArmsEnd) {
+  // A bend of 40 1/m at 0.015 m (a core maximum, 5 mm past the 1 cm edge
+  // margin) whose half-height region, +-9.4 mm, reaches into the edge zone:
+  // the region is not cut at the margin, so the centroid is the centre.
+  const std::vector<double> s = Grid(201);
+  const ArmFrame inside = MakeFrame(0.0, s, {{40.0, 0.015, 0.008}});
+  const std::optional<CurvaturePeak> near_edge = FrameBendPeak(s, inside.kappa_per_m, 0.0);
+  ASSERT_TRUE(near_edge);
+  EXPECT_NEAR(near_edge->s_m, 0.015, 5e-5);
+  // A tent of 40 1/m at 4 mm, 1 cm to either foot: its region above 20 1/m,
+  // -1 to 9 mm, is cut at the base; the cap on the arm, 4 to 20 1/m at
+  // 0-4 mm and 20 to 0 at 4-9 mm, has its centroid 0.088 mm distal of the
+  // maximum (8.6667e-6 / 0.098 m from it).
+  std::vector<double> tent;
+  for (double si : s) tent.push_back(40.0 * std::max(0.0, 1.0 - std::abs(si - 0.004) / 0.010));
+  const std::optional<CurvaturePeak> cut = FrameBendPeak(s, tent, 0.0);
+  ASSERT_TRUE(cut);
+  EXPECT_NEAR(cut->s_m, 0.004 + 8.6667e-6 / 0.098, 1e-8);
+}
+
+TEST(FrameBendPeak, TheRegionStopsAtTheColBeforeAHigherPeak) {
+  // A clamp's curvature of 100 1/m at 3 mm (in the edge zone) and a bend of
+  // 60 1/m at 2 cm, joined by a col of 40 1/m at 1 cm, above half the
+  // bend's height: the bend's region runs from the col to the distal
+  // crossing at 2.6 cm, not up the clamp's spike. Its cap, 10 to 30 1/m
+  // over 1-2 cm and 30 to 0 over 2-2.6 cm, has its centroid at
+  // 0.0051467 / 0.29 m.
+  const std::vector<double> s = Grid(201);
+  std::vector<double> kappa;
+  for (double si : s) {
+    double k;
+    if (si <= 0.003)
+      k = 90.0 + 10.0 * si / 0.003;
+    else if (si <= 0.010)
+      k = 100.0 - 60.0 * (si - 0.003) / 0.007;
+    else if (si <= 0.020)
+      k = 40.0 + 20.0 * (si - 0.010) / 0.010;
+    else
+      k = std::max(0.0, 60.0 * (1.0 - (si - 0.020) / 0.012));
+    kappa.push_back(k);
+  }
+  const std::optional<CurvaturePeak> bend = FrameBendPeak(s, kappa, 0.0);
+  ASSERT_TRUE(bend);
+  EXPECT_NEAR(s[bend->node], 0.020, 1e-12);
+  EXPECT_NEAR(bend->s_m, (0.01 / 6 * (0.010 * 50 + 0.020 * 70) + 0.001 * (0.020 * 60 + 0.026 * 30)) / 0.29, 1e-9);
+}
+
+TEST(BendOptions, ThePeakRegionFractionIsAFractionOfTheHeight) {
+  const std::vector<double> s = Grid(11), kappa = {0, 1, 2, 3, 2, 1, 0, 0, 0, 0, 0};
+  for (double bad : {0.0, 1.0, -0.5}) {
+    BendOptions options;
+    options.peak_region_fraction = bad;
+    EXPECT_EQ(testing::InputErrorOf([&] { InteriorCurvaturePeak(s, kappa, options); }),
+              "bend options: peak_region_fraction: must be in (0, 1), got " + FormatNumber(bad));
+  }
 }
 
 TEST(TrackBend, ConstantSpeedBendIsMeasuredAtThatSpeed) {
@@ -197,8 +349,9 @@ TEST(TrackBend, AWiggleOnTheTopOfOneBendIsNoSecondBend) {
   const BendTrack track = TrackBend(trajectory);
   ASSERT_EQ(track.t_s.size(), 31u);
   for (int id : track.segment) EXPECT_EQ(id, 0);
-  // The peak itself still alternates: s_peak keeps the frames' own maxima.
-  EXPECT_GT(std::abs(track.s_peak_m[1] - track.s_peak_m[0]), 0.01);
+  // The maximum alternates by 13 mm; the frames' peaks, the centroid of the
+  // top both maxima share, by 1.5 mm.
+  EXPECT_LT(std::abs(track.s_peak_m[1] - track.s_peak_m[0]), 0.002);
 }
 
 TEST(TrackBend, AWeakBendTakingOverEarlySplitsTheTrack) {
@@ -258,11 +411,11 @@ TEST(FrameBendPeak, TheArmsCoreOutranksItsEnds) {
   // the bend is the core's peak; with a core floor above it, the spike.
   const std::vector<double> s = Grid(101);
   const ArmFrame frame = MakeFrame(0.0, s, {{100.0, 0.002, 0.002}, {80.0, 0.08, 0.012}});
-  const std::optional<CurvaturePeak> bend = FrameBendPeak(s, frame.kappa_per_m, 0.05, 0.0);
+  const std::optional<CurvaturePeak> bend = FrameBendPeak(s, frame.kappa_per_m, 0.0);
   ASSERT_TRUE(bend);
   EXPECT_NEAR(bend->s_m, 0.08, 1e-3);
   EXPECT_NEAR(bend->kappa_per_m, 80.0, 0.5);
-  const std::optional<CurvaturePeak> floor_too_high = FrameBendPeak(s, frame.kappa_per_m, 0.05, 90.0);
+  const std::optional<CurvaturePeak> floor_too_high = FrameBendPeak(s, frame.kappa_per_m, 90.0);
   ASSERT_TRUE(floor_too_high);
   EXPECT_NEAR(floor_too_high->s_m, 0.002, 1e-3);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/error.h"
 #include "core/statistics.h"
@@ -33,10 +34,10 @@ Accuracy CompareToTruth(const ArmTrajectory& truth, const ArmTrajectory& reconst
       }
     }
     if (moving) {
-      double st = 0, kt = 0, sr = 0, kr = 0;
-      if (InteriorCurvaturePeak(truth.s_m, t.kappa_per_m, st, kt) &&
-          InteriorCurvaturePeak(reconstructed.s_m, r.kappa_per_m, sr, kr)) {
-        a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(st - sr));
+      const std::optional<CurvaturePeak> st = InteriorCurvaturePeak(truth.s_m, t.kappa_per_m, bend);
+      const std::optional<CurvaturePeak> sr = InteriorCurvaturePeak(reconstructed.s_m, r.kappa_per_m, bend);
+      if (st && sr) {
+        a.bend_point_max_error_m = std::max(a.bend_point_max_error_m, std::abs(st->s_m - sr->s_m));
         ++a.bend_point_frames;
       }
     }
