@@ -39,6 +39,10 @@ target_compile_definitions(tests_interrupt_test PRIVATE OCTOARM_BINARY="$<TARGET
 add_dependencies(tests_interrupt_test octoarm octoarm-video)
 octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::tracking octoarm::io octoarm::log ${OpenCV_LIBS})
+# Each sample compared with the simulation it was filmed from, and with its truth (about 10 s).
+octoarm_add_test(NAME tests/comparison_test SRCS comparison_test.cc LINK_LIBS octoarm::core nlohmann_json::nlohmann_json)
+target_compile_definitions(tests_comparison_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+add_dependencies(tests_comparison_test octoarm octoarm-video)
 # Reconstruction over frames read back from a spool file, as the command reads them.
 octoarm_add_test(NAME tests/reconstruction_stream_test SRCS reconstruction_stream_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::io)
