@@ -32,7 +32,10 @@ struct BenchTrack {
   }
 };
 
-void Run(benchmark::State& state, bool choose_weights) {
+// choose_weights: the weights from the data (else the ones a first run
+// chose); base_given: the base angle given, as for an arm clamped in a rig
+// (else decided from the data, as `octoarm` runs).
+void Run(benchmark::State& state, bool choose_weights, bool base_given = true) {
   const BenchTrack track;
   const auto& [bend, synth, rod] = track;
   ReconstructionOptions options;
@@ -45,19 +48,22 @@ void Run(benchmark::State& state, bool choose_weights) {
     options.chi_u_n_m4 = first.summary.chi_u_n_m4;
   }
   const std::vector<double> arclengths = choose_weights ? std::vector<double>{} : synth.marker_arclengths_m;
-  std::size_t frames = 0;
+  const std::optional<double> base_angle = base_given ? std::optional<double>(bend.base_angle_rad) : std::nullopt;
+  std::size_t frames = 0, runs = 0;
   double pilot_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
-    const ReconstructionResult result = Reconstruct(synth.track, rod, arclengths, bend.base_angle_rad, options);
+    const ReconstructionResult result = Reconstruct(synth.track, rod, arclengths, base_angle, options);
     // The output frames as a writer reads them (once).
     result.arm.frames.ForEach(
         [](std::size_t, const octoarm::ArmFrame& frame) { benchmark::DoNotOptimize(frame.x_m.data()); });
     frames += result.arm.frames.size();
     pilot_s += result.summary.pilot_seconds;
     wall_s += result.summary.wall_seconds;
+    ++runs;
   }
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
   state.counters["weights_share"] = pilot_s / wall_s;
+  state.counters["weights_ms"] = 1e3 * pilot_s / static_cast<double>(runs);
 }
 
 // The per-frame fits of the stage with the weights it chooses: what
@@ -129,9 +135,11 @@ void BM_ReconstructAtChiC(benchmark::State& state) {
 
 void BM_ReconstructChoosingWeights(benchmark::State& state) { Run(state, true); }
 void BM_ReconstructGivenWeights(benchmark::State& state) { Run(state, false); }
+void BM_ReconstructChoosingWeightsAndBaseAngle(benchmark::State& state) { Run(state, true, false); }
 
 BENCHMARK(BM_ReconstructChoosingWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_ReconstructGivenWeights)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_ReconstructChoosingWeightsAndBaseAngle)->Arg(100)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_ReconstructAtChiC)
     ->Arg(15)
     ->Arg(30)
