@@ -13,6 +13,41 @@
 namespace octoarm::app {
 namespace {
 
+const char* BaseAngleName(reconstruction::BaseAngleSource source) {
+  switch (source) {
+    case reconstruction::BaseAngleSource::kUser:
+      return "user";
+    case reconstruction::BaseAngleSource::kHeld:
+      return "held";
+    case reconstruction::BaseAngleSource::kFitted:
+      break;
+  }
+  return "fitted";
+}
+
+// chi_c's degrees of freedom and their floor (null when nothing was fitted).
+nlohmann::json ChiCDofToJson(const reconstruction::ReconstructionSummary& summary) {
+  if (!summary.chi_c_points) return nullptr;
+  return {{"points", *summary.chi_c_points},
+          {"degrees_of_freedom", NumberOrNull(summary.chi_c_hat_trace)},
+          {"residual_floor", NumberOrNull(summary.residual_dof_floor)},
+          {"gcv_chi_c", NumberOrNull(summary.gcv_chi_c_n_per_m)},
+          {"gcv_noise", NumberOrNull(summary.gcv_noise_m)},
+          {"floor_applies", summary.residual_dof_floor_applies},
+          {"floor_bound", summary.residual_dof_floor_bound}};
+}
+
+// The base angle's test (null when the angle was given or not tested).
+nlohmann::json BaseTurnTestToJson(const reconstruction::ReconstructionSummary& summary) {
+  if (!summary.base_turn_statistic) return nullptr;
+  return {{"frames", summary.base_turn_frames},
+          {"free_base_angle_min", NumberOrNull(summary.base_angle_min_rad)},
+          {"free_base_angle_max", NumberOrNull(summary.base_angle_max_rad)},
+          {"statistic", *summary.base_turn_statistic},
+          {"threshold", NumberOrNull(summary.base_turn_threshold)},
+          {"dof", NumberOrNull(summary.base_turn_dof)}};
+}
+
 const char* SourceName(reconstruction::WeightSource source) {
   return source == reconstruction::WeightSource::kUser ? "user" : "data";
 }
@@ -114,6 +149,9 @@ StageBody ReconstructionBody(const reconstruction::ReconstructionResult& result)
                      {"centerline_noise", NumberOrNull(summary.centerline_noise_m)},
                      {"mark_noise", NumberOrNull(summary.mark_noise_m)},
                      {"discrepancy_ratio", NumberOrNull(summary.discrepancy_ratio)},
+                     {"chi_c_dof", ChiCDofToJson(summary)},
+                     {"base_angle", BaseAngleName(summary.base_angle_source)},
+                     {"base_turn_test", BaseTurnTestToJson(summary)},
                      {"weight_rule", summary.weight_rule},
                      {"marker_arclengths", NumbersOrNull(summary.marker_arclengths_m)},
                      {"marker_arclengths_estimated", summary.marker_arclengths_estimated},

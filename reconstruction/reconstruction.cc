@@ -194,9 +194,54 @@ SolverOptions PilotSolverOptions(const SolverOptions& solver) {
   return pilot;
 }
 
-// sigma_c, chi_u and chi_c (generalised cross-validation); the pilot frames
-// fitted at the chosen chi_c and their discrepancy ratio. chi_u is tied to
-// the elastic term by a length scale.
+// The held base angle's test (BaseTurnTest) on the frames chi_c is chosen
+// on (`slots` among the pilot frames), fitted at chi_c with the angle free
+// (`free`; the pilot frames' states in `states`): the same frames fitted
+// with it held at the lab x axis, from the free fits. Where the base does
+// not turn, `states` become held fits (the other pilot frames refitted
+// too). Sets the summary's base angle evidence and source.
+void DecideBaseAngle(const Problem& p, const CenterlineFit& fit, double chi_c, const std::vector<int>& slots,
+                     const CrossValidation& free, std::vector<FrameState>& states, ReconstructionSummary& summary) {
+  std::vector<FrameData> data;
+  std::vector<FrameState> held;
+  for (int slot : slots) {
+    data.push_back(CenterlineData(p.pilot.frames[slot], p.options.max_centerline_points));
+    held.push_back(states[slot]);
+    held.back().base_angle_rad = 0.0;
+  }
+  const auto [lowest, highest] = std::minmax_element(held.begin(), held.end(), [&](const auto& a, const auto& b) {
+    return states[slots[&a - held.data()]].base_angle_rad < states[slots[&b - held.data()]].base_angle_rad;
+  });
+  summary.base_angle_min_rad = states[slots[lowest - held.begin()]].base_angle_rad;
+  summary.base_angle_max_rad = states[slots[highest - held.begin()]].base_angle_rad;
+  CenterlineFit held_fit = fit;
+  held_fit.fit_base_angle = false;
+  std::vector<int> all(slots.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const CrossValidation held_cv = CrossValidationOf(held_fit.Fit(data, held, chi_c, false, all), free.clip_m);
+  const BaseTurnTest test = TestBaseTurn(free, held_cv, p.options.test_level);
+  summary.base_turn_statistic = test.statistic;
+  summary.base_turn_threshold = test.threshold;
+  summary.base_turn_dof = test.dof;
+  summary.base_turn_frames = static_cast<int>(slots.size());
+  summary.base_angle_source = test.turns ? BaseAngleSource::kFitted : BaseAngleSource::kHeld;
+  log::Debug(
+      "reconstruction: base angle held at 0 against free ({:.3f} to {:.3f} rad) on {} frames: excess {:.3g} against "
+      "{:.3g} (chi-square, {:.2f} degrees of freedom, level {:.3g}): {}",
+      *summary.base_angle_min_rad, *summary.base_angle_max_rad, slots.size(), test.statistic, test.threshold, test.dof,
+      p.options.test_level, test.turns ? "the base turns" : "held");
+  if (test.turns) return;
+  for (FrameState& state : states) state.base_angle_rad = 0.0;
+  for (std::size_t i = 0; i < slots.size(); ++i) states[slots[i]] = std::move(held[i]);
+  if (slots.size() == states.size()) return;
+  held_fit.Fit(p.DataOf(p.pilot_frames), states, chi_c);
+}
+
+// sigma_c, chi_u and chi_c (generalised cross-validation, under the floor
+// on the residual degrees of freedom); the pilot frames fitted at the
+// chosen chi_c, their discrepancy ratio, and the base angle's decision
+// (DecideBaseAngle) when it is not given. chi_u is tied to the elastic term
+// by a length scale.
 std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, ReconstructionSummary& summary) {
   const ReconstructionOptions& options = p.options;
   const std::vector<int>& pilot = p.pilot_frames;
@@ -218,20 +263,40 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, Reconstruction
   };
   const Clock::time_point search_started = Clock::now();
   std::vector<FrameState> pilot_states = p.InitialStates(pilot);
+  const std::vector<int> slots = p.PilotSlots(p.weight_pilot);
   const double chi_c = UserOrData(options.chi_c_n_per_m, summary.chi_c_source, [&] {
-    const std::vector<int> slots = p.PilotSlots(p.weight_pilot);
     std::vector<FrameState> states;
     for (int slot : slots) states.push_back(pilot_states[slot]);
-    const double chosen = ChooseCenterlineWeight(fit, p.DataOf(p.weight_pilot), states);
+    const CenterlineWeight chosen = ChooseCenterlineWeight(fit, p.DataOf(p.weight_pilot), states,
+                                                           options.min_residual_dof_fraction, options.test_level);
     for (std::size_t i = 0; i < slots.size(); ++i) pilot_states[slots[i]] = std::move(states[i]);
-    return chosen;
+    summary.gcv_chi_c_n_per_m = chosen.gcv_chi_c_n_per_m;
+    summary.gcv_noise_m = chosen.gcv_noise_m;
+    summary.residual_dof_floor_applies = chosen.floor_applies;
+    summary.residual_dof_floor_bound = chosen.floor_bound;
+    return chosen.chi_c_n_per_m;
   });
   summary.chi_c_n_per_m = chi_c;
   const double search_ms = milliseconds_since(search_started);
   const Clock::time_point pilot_started = Clock::now();
-  summary.discrepancy_ratio = fit.Fit(p.DataOf(pilot), pilot_states, chi_c, true);
-  log::Debug("reconstruction: chi_c search on {} frames {:.2f} ms; centerline fits of {} pilot frames {:.2f} ms",
-             p.weight_pilot.size(), search_ms, pilot.size(), milliseconds_since(pilot_started));
+  const std::vector<FrameData> data = p.DataOf(pilot);
+  // The degrees of freedom at chi_c on the frames it is chosen on.
+  const CrossValidation at_chi_c = CrossValidationOf(fit.Fit(data, pilot_states, chi_c, true, slots));
+  summary.discrepancy_ratio = DiscrepancyRatio(p.grid, data, pilot_states, sigma_c);
+  summary.chi_c_points = at_chi_c.points;
+  summary.chi_c_hat_trace = at_chi_c.hat_trace;
+  summary.residual_dof_floor = options.min_residual_dof_fraction * at_chi_c.points;
+  const double pilot_ms = milliseconds_since(pilot_started);
+  const Clock::time_point base_started = Clock::now();
+  if (p.base_angle_rad) {
+    summary.base_angle_source = BaseAngleSource::kUser;
+  } else if (options.base_turn_test) {
+    DecideBaseAngle(p, fit, chi_c, slots, at_chi_c, pilot_states, summary);
+  }
+  log::Debug(
+      "reconstruction: chi_c search on {} frames {:.2f} ms; centerline fits of {} pilot frames {:.2f} ms; base angle "
+      "test {:.2f} ms",
+      p.weight_pilot.size(), search_ms, pilot.size(), pilot_ms, milliseconds_since(base_started));
   return pilot_states;
 }
 
@@ -263,6 +328,21 @@ std::vector<std::optional<double>> ChooseMarkWeight(const Problem& p, const std:
   return arclengths;
 }
 
+// How the base angle was set, with the test's figures.
+std::string BaseAngleRule(const ReconstructionSummary& summary, double level) {
+  if (summary.base_angle_source == BaseAngleSource::kUser) return "given";
+  if (!summary.base_turn_statistic) return "fitted in every frame (not tested)";
+  return fmt::format(
+      "{} (centerline-only fits of {} pilot frames at chi_c with the angle free, {:.3f} to {:.3f} rad, and held at "
+      "the lab x axis: excess of the held fits {:.3g} against {:.3g}, the chi-square quantile at level {:.3g} for "
+      "{:.2f} degrees of freedom)",
+      summary.base_angle_source == BaseAngleSource::kHeld
+          ? "held along the lab x axis, the data agreeing"
+          : "fitted in every frame, the data rejecting the held angle (the base turns or leaves off the lab x axis)",
+      summary.base_turn_frames, summary.base_angle_min_rad.value(), summary.base_angle_max_rad.value(),
+      summary.base_turn_statistic.value(), summary.base_turn_threshold.value(), level, summary.base_turn_dof.value());
+}
+
 // All weights, from the data where the options leave them unset; returns
 // the marker arc lengths the fits use. Two pilot sets, both spread over the
 // whole video: a few frames for chi_c, more for the marker arc lengths and
@@ -273,12 +353,26 @@ std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::ve
   const std::vector<int>& pilot = p.pilot_frames;
   const std::vector<FrameState> pilot_states = ChooseCenterlineWeights(p, summary);
   std::vector<std::optional<double>> arclengths = ChooseMarkWeight(p, given_arclengths_m, pilot, pilot_states, summary);
+  const std::string chi_c_rule =
+      summary.chi_c_source == WeightSource::kUser
+          ? std::string("chi_c given")
+          : fmt::format(
+                "chi_c by generalised cross-validation of centerline-only fits on {} pilot frames ({:.4g} N/m, its "
+                "noise estimate {:.3g} sigma_c), residual degrees of freedom n - tr H held at least {:.3g} n where "
+                "that estimate is significantly below sigma_c (chi-square, level {:.3g}; {})",
+                p.weight_pilot.size(), summary.gcv_chi_c_n_per_m.value(),
+                summary.gcv_noise_m.value() / summary.centerline_noise_m.value(), options.min_residual_dof_fraction,
+                options.test_level,
+                !summary.residual_dof_floor_applies ? "not applied"
+                : summary.residual_dof_floor_bound  ? "applied, bound"
+                                                    : "applied, not bound");
   summary.weight_rule = fmt::format(
-      "sigma_c by second differences of the tracked centerlines; chi_c by generalised cross-validation of "
-      "centerline-only fits on {} pilot frames (robust RMS of centerline residuals {:.3f} sigma_c on {} frames); "
-      "chi_r = chi_c "
-      "(sigma_c/sigma_m)^2 with sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2",
-      p.weight_pilot.size(), summary.discrepancy_ratio.value(), pilot.size(), options.smoothness_length_fraction);
+      "sigma_c by second differences of the tracked centerlines; {}; at chi_c {:.1f} of {:.0f} points' degrees of "
+      "freedom, floor on n - tr H {:.1f} (robust RMS of centerline residuals {:.3f} sigma_c on {} frames); chi_r = "
+      "chi_c (sigma_c/sigma_m)^2 with sigma_m from pilot mark residuals; chi_u = mean(EI) ({} L)^2; base angle {}",
+      chi_c_rule, summary.chi_c_hat_trace.value(), summary.chi_c_points.value(), summary.residual_dof_floor.value(),
+      summary.discrepancy_ratio.value(), pilot.size(), options.smoothness_length_fraction,
+      BaseAngleRule(summary, options.test_level));
   return arclengths;
 }
 
@@ -479,6 +573,8 @@ void ReconstructionOptions::Check(const OptionsCheck& check) const {
       .Positive("centerline_loss_scale_sigma", centerline_loss_scale_sigma)
       .AtLeast("max_centerline_points", max_centerline_points, 3)
       .NonNegative("min_centerline_noise_px", min_centerline_noise_px)
+      .Within("min_residual_dof_fraction", min_residual_dof_fraction, 0.0, 0.99)
+      .Within("test_level", test_level, 1e-6, 0.5)
       .AtLeast("pilot_frames", pilot_frames, 1)
       .AtLeast("arclength_frames", arclength_frames, 1);
   if (temporal_smoothing_s) check.NonNegative("temporal_smoothing", *temporal_smoothing_s);
@@ -493,13 +589,23 @@ std::string ReconstructionSummary::BriefReport() const {
   auto figure = [](std::optional<double> value, double scale = 1.0) {
     return value ? fmt::format("{:.3g}", scale * *value) : std::string("none");
   };
+  // chi_c's degrees of freedom, and whether their floor set it.
+  const std::string dof = chi_c_hat_trace
+                              ? fmt::format(", {:.1f} of {:.0f} points' degrees of freedom{}", *chi_c_hat_trace,
+                                            chi_c_points.value(), residual_dof_floor_bound ? " at their floor" : "")
+                              : std::string();
+  const char* base = base_angle_source == BaseAngleSource::kUser ? "given"
+                     : base_angle_source == BaseAngleSource::kHeld
+                         ? "held along the lab x axis (the data agree)"
+                         : (base_turn_statistic ? "fitted per frame (the data reject the held angle)"
+                                                : "fitted per frame (not tested)");
   return fmt::format(
-      "reconstruction: {} fitted, {} bridged, {} skipped, {} unconverged; chi_c {} N/m ({}), chi_r {} N/m ({}), "
-      "chi_u {} N m^4 ({}); noise centerline {} mm, marks {} mm; marker arc lengths {}; temporal smoothing "
-      "{:.3g} s ({}); {:.3f} s ({:.3f} s choosing weights)",
+      "reconstruction: {} fitted, {} bridged, {} skipped, {} unconverged; chi_c {} N/m ({}{}), chi_r {} N/m ({}), "
+      "chi_u {} N m^4 ({}); base angle {}; noise centerline {} mm, marks {} mm; marker arc lengths {}; temporal "
+      "smoothing {:.3g} s ({}); {:.3f} s ({:.3f} s choosing weights)",
       frames_fitted, frames_bridged, frames_skipped, frames_unconverged, figure(chi_c_n_per_m),
-      SourceName(chi_c_source), figure(chi_r_n_per_m), SourceName(chi_r_source), figure(chi_u_n_m4),
-      SourceName(chi_u_source), figure(centerline_noise_m, 1e3), figure(mark_noise_m, 1e3),
+      SourceName(chi_c_source), dof, figure(chi_r_n_per_m), SourceName(chi_r_source), figure(chi_u_n_m4),
+      SourceName(chi_u_source), base, figure(centerline_noise_m, 1e3), figure(mark_noise_m, 1e3),
       marker_arclengths_estimated ? "estimated" : "given", temporal_smoothing_s, SourceName(temporal_smoothing_source),
       wall_seconds, pilot_seconds);
 }
@@ -525,7 +631,7 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
   summary.mark_rms_m.assign(frames, std::nullopt);
   summary.iterations.assign(frames, 0);
   summary.termination.assign(frames, "skipped");
-  const Problem problem = MakeProblem(track, rod, base_angle_rad, !marker_arclengths_m.empty(), options);
+  Problem problem = MakeProblem(track, rod, base_angle_rad, !marker_arclengths_m.empty(), options);
   if (problem.usable.empty()) {
     summary.message = "no usable frame (ok with a tracked centerline)";
     summary.frames_skipped = static_cast<int>(frames);
@@ -536,6 +642,7 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
   const double choice_started = seconds_since_start();
   const std::vector<std::optional<double>> arclengths = ChooseWeights(problem, marker_arclengths_m, summary);
   summary.pilot_seconds = seconds_since_start() - choice_started;
+  if (summary.base_angle_source == BaseAngleSource::kHeld) problem.base_angle_rad = 0.0;
   const FrameWeights weights =
       MakeFrameWeights(options, summary.chi_c_n_per_m.value(), summary.chi_r_n_per_m.value(),
                        summary.chi_u_n_m4.value(), summary.centerline_noise_m.value(), summary.mark_noise_m.value());

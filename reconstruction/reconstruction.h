@@ -91,6 +91,31 @@ struct ReconstructionOptions {
   // Noise floor of the centerline [px]: the difference-based noise estimate
   // of a very smooth tracker output is not trusted below this.
   double min_centerline_noise_px = 0.2;
+  // The floor on the residual degrees of freedom of the fits chi_c is
+  // chosen on, n - tr H >= fraction n over their n centerline points, held
+  // where GCV's weight implies less noise than the points are trusted to
+  // (sum psi / (n - tr H) significantly below sigma_c^2, at test_level;
+  // ChooseCenterlineWeight): GCV has
+  // then taken smooth tracking errors for the arm (a mask's centerline
+  // wobbles; few points and little white noise leave it nothing else to go
+  // by), and its weight is lowered to where the floor binds. A point's
+  // leverage H_jj is the weight of its own measurement in its fitted value;
+  // a mean leverage above 1/2 makes the average fitted point more its own
+  // measurement than the rest of the data and the prior together: the fits
+  // interpolate rather than smooth. 0: GCV's weight as it is.
+  double min_residual_dof_fraction = 0.5;
+  // When the base angle is not given: it is held at the lab x axis (the
+  // session's base_direction_px) unless the pilot frames' centerline-only
+  // fits show the base turning, a likelihood-ratio test of the held against
+  // the per-frame angle (BaseTurnTest in weights.h); then it is fitted in
+  // every frame. The data near the base decide a frame's base angle only
+  // weakly against its curvature there (the elastic term is stiffest at the
+  // base), so a per-frame angle reads part of a clamped base's curvature as
+  // a turn. false: fitted in every frame.
+  bool base_turn_test = true;
+  // Significance level of the weight choice's two tests: GCV's noise
+  // estimate below sigma_c (the floor above) and the base turning.
+  double test_level = 0.01;
   // Frames used to choose the weights and estimate marker arc lengths
   // (spread evenly over the usable frames).
   int pilot_frames = 8;
@@ -124,6 +149,10 @@ struct ReconstructionOptions {
 // Where a weight comes from.
 enum class WeightSource { kUser, kData };
 
+// How the base angle was set: given by the caller, held at the lab x axis
+// (the pilot fits show no turn), or fitted in every frame.
+enum class BaseAngleSource { kUser, kHeld, kFitted };
+
 struct ReconstructionSummary {
   // Weights used and where they come from; the weights, noise levels and
   // discrepancy ratio are unset when no frame could be fitted (`message`).
@@ -133,8 +162,26 @@ struct ReconstructionSummary {
   std::optional<double> centerline_noise_m;  // sigma_c, difference-based estimate (or floor).
   std::optional<double> mark_noise_m;        // sigma_m, from the pilot fits' mark residuals.
   std::optional<double>
-      discrepancy_ratio;              // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
-  std::string weight_rule;            // how the weights were chosen.
+      discrepancy_ratio;    // pilot residual RMS / expected noise at the chosen chi_c (1 = discrepancy met).
+  std::string weight_rule;  // how the weights were chosen.
+  // The degrees of freedom of the centerline-only fits of the frames chi_c
+  // is chosen on, at the chosen chi_c: their centerline points n and tr H
+  // (unset when nothing was fitted); the floor on n - tr H
+  // (ReconstructionOptions::min_residual_dof_fraction n). When chi_c is
+  // chosen from the data: GCV's own weight and its noise estimate there
+  // (sqrt(sum psi / (n - tr H)), per tracked point), whether the floor
+  // applies (that estimate significantly below sigma_c) and whether it
+  // lowered GCV's weight.
+  std::optional<double> chi_c_points, chi_c_hat_trace, residual_dof_floor;
+  std::optional<double> gcv_chi_c_n_per_m, gcv_noise_m;
+  bool residual_dof_floor_applies = false, residual_dof_floor_bound = false;
+  // The base angle, and the test that decided it when it was not given:
+  // unset then.
+  BaseAngleSource base_angle_source = BaseAngleSource::kFitted;
+  std::optional<double> base_turn_statistic, base_turn_threshold, base_turn_dof;
+  int base_turn_frames = 0;
+  // The pilot fits' base angles with the angle free, lowest and highest [rad].
+  std::optional<double> base_angle_min_rad, base_angle_max_rad;
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 

@@ -285,5 +285,103 @@ TEST(Reconstruct, NothingUsableIsReportedNotThrown) {
   EXPECT_FALSE(result.summary.centerline_noise_m.has_value());
 }
 
+// A reconstruction of `synth` and its accuracy over the motion (from 0 to
+// travel_s), printed under `name`.
+struct Measured {
+  ReconstructionResult result;
+  Accuracy accuracy;
+};
+Measured ReconstructAndCompare(const char* name, const SyntheticTrack& synth, double travel_s,
+                               std::optional<double> base_angle_rad, const ReconstructionOptions& options = {}) {
+  Measured m{Reconstruct(synth.track, Rod(), {}, base_angle_rad, options), {}};
+  m.accuracy = CompareToTruth(synth.truth, m.result.arm.Trajectory(), 0.0, travel_s);
+  Print(name, m.accuracy, m.result.summary);
+  return m;
+}
+
+// A short clip: the bend travels for 2 s, filmed at 10 frames/s (21 frames).
+TravellingBendOptions ShortClip() {
+  TravellingBendOptions o;
+  o.fps = 10.0;
+  o.rest_before_s = 0.0, o.travel_s = 2.0, o.rest_after_s = 0.0;
+  return o;
+}
+
+// A short clip of sparse points: 21 frames at 10 frames/s, 34 centerline
+// points per frame at 1 mm per pixel, 0.05 px of white noise and tracking
+// errors that are smooth along the arm (0.5 px RMS, correlated over 6 mm, as
+// a mask's centerline wobbles). GCV takes the wobble for the arm and spends
+// nearly every point's degree of freedom on it; its noise estimate then lies
+// far below sigma_c, so the floor holds n - tr H at half the points.
+TEST(Reconstruct, ShortSparseClipKeepsHalfThePointsDegreesOfFreedomForTheResiduals) {
+  TravellingBendOptions o = ShortClip();
+  o.meters_per_pixel = 0.001;
+  o.centerline_points = 34;
+  o.centerline_noise_px = 0.05;
+  o.centerline_wobble_px = 0.5;
+  o.centerline_wobble_length_m = 0.006;
+  const SyntheticTrack synth = MakeTravellingBendTrack(o);
+  ReconstructionOptions gcv_alone;
+  gcv_alone.min_residual_dof_fraction = 0.0;
+  const auto [floored, a] = ReconstructAndCompare("short sparse clip, residual degrees of freedom floored", synth,
+                                                  o.travel_s, o.base_angle_rad);
+  const auto [interpolating, b] =
+      ReconstructAndCompare("short sparse clip, GCV alone", synth, o.travel_s, o.base_angle_rad, gcv_alone);
+
+  const ReconstructionSummary& s = floored.summary;
+  const double n = s.chi_c_points.value();
+  EXPECT_EQ(n, 4 * 34);
+  EXPECT_TRUE(s.residual_dof_floor_applies);
+  EXPECT_TRUE(s.residual_dof_floor_bound);
+  EXPECT_LT(s.gcv_noise_m.value(), 0.1 * s.centerline_noise_m.value());
+  EXPECT_LT(s.chi_c_n_per_m.value(), s.gcv_chi_c_n_per_m.value());
+  EXPECT_DOUBLE_EQ(s.residual_dof_floor.value(), 0.5 * n);
+  EXPECT_GE(n - s.chi_c_hat_trace.value(), 0.49 * n);
+  // GCV alone spends more than 90 % of the points' degrees of freedom.
+  EXPECT_GT(interpolating.summary.chi_c_hat_trace.value(), 0.9 * n);
+
+  EXPECT_LE(a.curvature_rmse_per_m, 0.12 * a.peak_abs_kappa_per_m);
+  EXPECT_LT(a.curvature_rmse_per_m, 0.2 * b.curvature_rmse_per_m);
+  EXPECT_LE(a.bend_point_max_error_m, 0.012);
+  EXPECT_GE(a.speed_correlation, 0.99);
+  EXPECT_LT(b.speed_correlation, 0.9);
+  EXPECT_LE(a.peak_speed_relative_error, 0.05);
+  EXPECT_LT(a.peak_speed_relative_error, b.peak_speed_relative_error);
+}
+
+// The base angle when it is not given: an arm clamped along the lab x axis
+// is held there (the held fits explain the pilot frames as well as the
+// per-frame angle does), which reads its curvature at the base better than
+// a per-frame angle; a base that turns by 0.4 rad is fitted in every frame.
+TEST(Reconstruct, HoldsAClampedBaseAndFitsATurningBaseInEveryFrame) {
+  TravellingBendOptions o = ShortClip();
+  o.centerline_points = 101;
+  o.centerline_noise_px = 0.5;
+  o.base_angle_rad = 0.0;
+  const SyntheticTrack clamped = MakeTravellingBendTrack(o);
+  ReconstructionOptions untested;
+  untested.base_turn_test = false;
+  const auto [held, a] = ReconstructAndCompare("clamped base", clamped, o.travel_s, std::nullopt);
+  const auto [per_frame, b] =
+      ReconstructAndCompare("clamped base, angle fitted per frame", clamped, o.travel_s, std::nullopt, untested);
+  EXPECT_EQ(held.summary.base_angle_source, BaseAngleSource::kHeld);
+  EXPECT_LT(held.summary.base_turn_statistic.value(), held.summary.base_turn_threshold.value());
+  EXPECT_EQ(held.summary.base_turn_frames, 4);
+  EXPECT_EQ(per_frame.summary.base_angle_source, BaseAngleSource::kFitted);
+  EXPECT_FALSE(per_frame.summary.base_turn_statistic.has_value());
+  for (const ArmFrame& frame : held.arm.Trajectory().frames) EXPECT_EQ(frame.theta_rad[0], 0.0);
+  EXPECT_LT(a.curvature_rmse_per_m, 0.95 * b.curvature_rmse_per_m);
+
+  o.base_turn_rad = 0.4;
+  const SyntheticTrack turning = MakeTravellingBendTrack(o);
+  const auto [fitted, c] = ReconstructAndCompare("turning base", turning, o.travel_s, std::nullopt);
+  const auto [held_wrongly, d] = ReconstructAndCompare("turning base, held at 0", turning, o.travel_s, 0.0);
+  EXPECT_EQ(fitted.summary.base_angle_source, BaseAngleSource::kFitted);
+  EXPECT_GT(fitted.summary.base_turn_statistic.value(), fitted.summary.base_turn_threshold.value());
+  EXPECT_NEAR(fitted.summary.base_angle_max_rad.value() - fitted.summary.base_angle_min_rad.value(), 0.4, 0.1);
+  EXPECT_LE(c.curvature_rmse_per_m, 0.05 * c.peak_abs_kappa_per_m);
+  EXPECT_LT(c.curvature_rmse_per_m, 0.5 * d.curvature_rmse_per_m);
+}
+
 }  // namespace
 }  // namespace octoarm::reconstruction

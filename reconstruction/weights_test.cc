@@ -143,7 +143,11 @@ TEST(ChooseCenterlineWeight, FitsNearerTheTrueArmThanAWeightTenTimesOff) {
     states.push_back(start);
   }
   const std::vector<FrameState> initial = states;
-  const double chi_c = ChooseCenterlineWeight(fit, data, states);
+  const CenterlineWeight weight = ChooseCenterlineWeight(fit, data, states, 0.5, 0.01);
+  // Dense points with white noise: GCV's weight leaves more than half the
+  // points' degrees of freedom to the residuals.
+  EXPECT_FALSE(weight.floor_bound);
+  const double chi_c = weight.chi_c_n_per_m;
   std::vector<FrameState> chosen = initial, lower = initial, higher = initial;
   fit.Fit(data, chosen, chi_c);
   fit.Fit(data, lower, chi_c / 10);
@@ -207,6 +211,35 @@ TEST(MarkNoise, RecoversAKnownMarkNoiseAboveTheCenterlineNoise) {
   // Not below sigma_c, and sigma_c without marks.
   EXPECT_EQ(MarkNoise(grid, track, frames, states, arclengths, 0.005), 0.005);
   EXPECT_EQ(MarkNoise(grid, track, frames, states, {}, 0.0002), 0.0002);
+}
+
+TEST(ChiSquareQuantile, MatchesTabulatedQuantilesWithinOnePercent) {
+  // Abramowitz and Stegun, Table 26.8.
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 1.0), 6.635, 0.01 * 6.635);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 3.0), 11.345, 0.01 * 11.345);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 10.0), 23.209, 0.01 * 23.209);
+  EXPECT_NEAR(ChiSquareQuantile(0.01, 60.0), 37.485, 0.01 * 37.485);
+  EXPECT_NEAR(ChiSquareQuantile(0.5, 100.0), 99.334, 0.01 * 99.334);
+}
+
+TEST(TestBaseTurn, ComparesTheHeldFitsExcessWithTheChiSquareQuantile) {
+  CrossValidation free;
+  free.points = 100;
+  free.hat_trace = 40;
+  free.squares_m2 = 60e-8;  // sigma^2 = 1e-8 per residual degree of freedom.
+  CrossValidation held = free;
+  held.hat_trace = 37;
+  held.squares_m2 = free.squares_m2 + 10e-8;  // an excess of 10 sigma^2 for 3 degrees of freedom.
+  BaseTurnTest test = TestBaseTurn(free, held, 0.01);
+  EXPECT_NEAR(test.statistic, 10.0, 1e-9);
+  EXPECT_DOUBLE_EQ(test.dof, 3.0);
+  EXPECT_NEAR(test.threshold, 11.345, 0.1);
+  EXPECT_FALSE(test.turns);
+  held.squares_m2 = free.squares_m2 + 12e-8;
+  EXPECT_TRUE(TestBaseTurn(free, held, 0.01).turns);
+  // At least one degree of freedom apart.
+  held.hat_trace = free.hat_trace;
+  EXPECT_DOUBLE_EQ(TestBaseTurn(free, held, 0.01).dof, 1.0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace octoarm::reconstruction::testing {
 namespace {
@@ -12,7 +13,8 @@ namespace {
 // Gaussian), x(s) by Simpson's rule on a fine grid.
 class ExactArm {
  public:
-  ExactArm(const TravellingBendOptions& o, double center_m) : o_(o), center_m_(center_m) {
+  ExactArm(const TravellingBendOptions& o, double center_m, double base_angle_rad)
+      : o_(o), center_m_(center_m), base_angle_rad_(base_angle_rad) {
     const int fine = 4096;
     ds_ = o.arm_length_m / fine;
     x_.assign(fine + 1, 0.0);
@@ -29,8 +31,8 @@ class ExactArm {
   }
   double Theta(double s) const {
     const double a = o_.bend_width_m * std::sqrt(2.0);
-    return o_.base_angle_rad + o_.peak_kappa_per_m * o_.bend_width_m * std::sqrt(std::numbers::pi / 2) *
-                                   (std::erf((s - center_m_) / a) - std::erf(-center_m_ / a));
+    return base_angle_rad_ + o_.peak_kappa_per_m * o_.bend_width_m * std::sqrt(std::numbers::pi / 2) *
+                                 (std::erf((s - center_m_) / a) - std::erf(-center_m_ / a));
   }
   // Position at s: the fine grid's Simpson nodes plus a short exact step.
   Eigen::Vector2d Position(double s) const {
@@ -44,16 +46,44 @@ class ExactArm {
  private:
   const TravellingBendOptions& o_;
   double center_m_;
+  double base_angle_rad_;
   double ds_;
   std::vector<double> x_, y_;
 };
 
+// The minimum-jerk progress of the motion at t, 0 before it, 1 after it.
+double MotionProgress(const TravellingBendOptions& o, double t_s) {
+  const double tau = std::clamp((t_s - o.rest_before_s) / o.travel_s, 0.0, 1.0);
+  return tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+}
+
+// The normal displacement of each tracked point [px] (TravellingBendOptions::
+// centerline_wobble_px); empty without a wobble, which then draws nothing
+// from `rng`.
+std::vector<double> Wobble(const TravellingBendOptions& o, double tracked_m, std::mt19937& rng) {
+  if (!(o.centerline_wobble_px > 0) || o.centerline_points < 2) return {};
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const int n = o.centerline_points;
+  std::vector<double> white(n), smooth(n, 0.0);
+  for (double& w : white) w = gauss(rng);
+  const double spacing = tracked_m / (n - 1);
+  double squares = 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < n; ++k) {
+      const double u = (j - k) * spacing / o.centerline_wobble_length_m;
+      smooth[j] += std::exp(-0.5 * u * u) * white[k];
+    }
+    squares += smooth[j] * smooth[j];
+  }
+  const double scale = squares > 0 ? o.centerline_wobble_px / std::sqrt(squares / n) : 0.0;
+  for (double& d : smooth) d *= scale;
+  return smooth;
+}
+
 }  // namespace
 
 double TravellingBendCenter(const TravellingBendOptions& o, double t_s) {
-  const double tau = std::clamp((t_s - o.rest_before_s) / o.travel_s, 0.0, 1.0);
-  const double shape = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
-  return o.start_center_m + (o.end_center_m - o.start_center_m) * shape;
+  return o.start_center_m + (o.end_center_m - o.start_center_m) * MotionProgress(o, t_s);
 }
 
 SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& o) {
@@ -73,7 +103,7 @@ SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& o) {
 
   for (int f = 0; f < frames; ++f) {
     const double t = f / o.fps;
-    const ExactArm arm(o, TravellingBendCenter(o, t));
+    const ExactArm arm(o, TravellingBendCenter(o, t), o.base_angle_rad + o.base_turn_rad * MotionProgress(o, t));
 
     ArmFrame truth;
     truth.t_s = t;
@@ -92,9 +122,12 @@ SyntheticTrack MakeTravellingBendTrack(const TravellingBendOptions& o) {
     frame.ok = true;
     const bool invalid = std::find(o.invalid_frames.begin(), o.invalid_frames.end(), f) != o.invalid_frames.end();
     const double tracked_m = o.centerline_length_fraction * o.arm_length_m;
+    const std::vector<double> wobble_px = Wobble(o, tracked_m, rng);
     for (int j = 0; j < o.centerline_points; ++j) {
       const double s = tracked_m * j / (o.centerline_points - 1);
       Eigen::Vector2d p = arm.Position(s) + o.centerline_noise_px * mpp * Eigen::Vector2d(gauss(rng), gauss(rng));
+      if (!wobble_px.empty())
+        p += wobble_px[j] * mpp * Eigen::Vector2d(-std::sin(arm.Theta(s)), std::cos(arm.Theta(s)));
       // A frame flagged not ok carries garbage: fitting it would be wrong.
       if (invalid) p += Eigen::Vector2d(0.05, -0.08);
       frame.centerline_m.push_back(p);

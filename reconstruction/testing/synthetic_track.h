@@ -19,6 +19,9 @@ namespace octoarm::reconstruction::testing {
 struct TravellingBendOptions {
   double arm_length_m = 0.2;
   double base_angle_rad = 0.3;
+  // The base turns by this much during the motion, with the bend's
+  // minimum-jerk profile (0: a clamped base).
+  double base_turn_rad = 0.0;
   // kappa(s, t) = peak * exp(-(s - c(t))^2 / (2 width^2)).
   double peak_kappa_per_m = 80.0;
   double bend_width_m = 0.015;
@@ -32,6 +35,12 @@ struct TravellingBendOptions {
   // Tracked centerline as a fraction of the arm (< 1: tip lost).
   double centerline_length_fraction = 1.0;
   double centerline_noise_px = 1.0;  // per coordinate, Gaussian.
+  // Errors correlated along the arm, as a mask's centerline wobbles: each
+  // frame's points move along the arm's normal by white noise smoothed with
+  // a Gaussian of this standard deviation in arc length, scaled to an RMS
+  // of centerline_wobble_px. 0: none.
+  double centerline_wobble_px = 0.0;
+  double centerline_wobble_length_m = 0.005;
 
   // Marks at these arc lengths (ids 0, 1, ... base to tip).
   std::vector<double> marker_arclengths_m = {0.02, 0.04, 0.06, 0.08, 0.10, 0.12, 0.14, 0.16, 0.18, 0.195};
