@@ -51,10 +51,11 @@ using testing::MeasuredSpeed;
 // curvature RMSE within 10 % of the peak, bend point within 5 mm, every
 // centerline node within 1.25 mm, bend-speed correlation >= 0.95 and peak
 // speed within 10 % of the truth. The node bound is not 1 mm because the base
-// tangent is measured, not held: these arms are clamped with up to 30 1/m of
-// curvature at the base, which the fit, its elastic term stiffest there,
-// reads partly as a turn of the base (theta[0] up to 0.1 rad where the truth
-// holds 0), moving the first centimetres by up to 0.6 mm. Missing frames
+// tangent may be fitted in every frame (when the data reject it held along
+// the lab x axis): these arms are clamped with up to 30 1/m of curvature at
+// the base, which a per-frame fit, its elastic term stiffest there, reads
+// partly as a turn of the base (theta[0] up to 0.1 rad where the truth holds
+// 0), moving the first centimetres by up to 0.6 mm. Missing frames
 // (true bend-track frames without a reconstructed bend point in the same
 // frame) are counted apart: the reconstructed track may end a frame or two
 // apart from the true one as the bend reaches the tip.
