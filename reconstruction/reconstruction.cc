@@ -204,16 +204,15 @@ void DecideBaseAngle(const Problem& p, const CenterlineFit& fit, double chi_c, c
                      const CrossValidation& free, std::vector<FrameState>& states, ReconstructionSummary& summary) {
   std::vector<FrameData> data;
   std::vector<FrameState> held;
+  std::vector<double> free_angles;
   for (int slot : slots) {
     data.push_back(CenterlineData(p.pilot.frames[slot], p.options.max_centerline_points));
+    free_angles.push_back(states[slot].base_angle_rad);
     held.push_back(states[slot]);
     held.back().base_angle_rad = 0.0;
   }
-  const auto [lowest, highest] = std::minmax_element(held.begin(), held.end(), [&](const auto& a, const auto& b) {
-    return states[slots[&a - held.data()]].base_angle_rad < states[slots[&b - held.data()]].base_angle_rad;
-  });
-  summary.base_angle_min_rad = states[slots[lowest - held.begin()]].base_angle_rad;
-  summary.base_angle_max_rad = states[slots[highest - held.begin()]].base_angle_rad;
+  summary.base_angle_min_rad = *std::min_element(free_angles.begin(), free_angles.end());
+  summary.base_angle_max_rad = *std::max_element(free_angles.begin(), free_angles.end());
   CenterlineFit held_fit = fit;
   held_fit.fit_base_angle = false;
   std::vector<int> all(slots.size());

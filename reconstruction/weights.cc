@@ -227,7 +227,10 @@ CenterlineWeight ChooseCenterlineWeight(const CenterlineFit& fit, const std::vec
   const double hat_trace = TriedAt(tried, gcv_minimum, &Tried::hat_trace);
   chosen.gcv_noise_m = std::sqrt(TriedAt(tried, gcv_minimum, &Tried::variance_m2));
   chosen.gcv_residual_dof = points - hat_trace;
-  chosen.noise_threshold = ChiSquareQuantile(level, chosen.gcv_residual_dof) / chosen.gcv_residual_dof;
+  // (A fit that leaves less than one residual degree of freedom is tested
+  // as if it left one.)
+  const double residual_dof = std::max(1.0, chosen.gcv_residual_dof);
+  chosen.noise_threshold = ChiSquareQuantile(level, residual_dof) / residual_dof;
   chosen.floor_applies = std::pow(chosen.gcv_noise_m / fit.sigma_c_m, 2) < chosen.noise_threshold;
   log::Debug(
       "reconstruction: GCV's minimum at chi_c {:.4g} N/m: {:.1f} degrees of freedom for {} centerline points, noise "
