@@ -14,7 +14,7 @@ octoarm_add_library(NAME simulation
 
 # One test executable per file: simulation/<name>.
 foreach(test_name base_motion_test bend_shape_test cantilever_test cases_test chain_solver_test convergence_test divergence_test
-                  equilibrium_test pursuit_test rod_model_test settling_test stability_test step_control_test)
+                  equilibrium_test pursuit_test rod_model_test rod_terms_test settling_test stability_test step_control_test)
   octoarm_add_test(NAME simulation/${test_name} SRCS ${test_name}.cc LINK_LIBS octoarm::simulation octoarm::analysis)
 endforeach()
 # The limit-cycle study is in the `long` verification group (scripts/test
