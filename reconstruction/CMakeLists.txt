@@ -36,3 +36,4 @@ octoarm_add_test(NAME reconstruction/temporal_test SRCS temporal_test.cc LINK_LI
 octoarm_add_test(NAME reconstruction/bridging_test SRCS bridging_test.cc LINK_LIBS octoarm::reconstruction)
 octoarm_add_test(NAME reconstruction/chain_solver_test SRCS chain_solver_test.cc
   LINK_LIBS octoarm::reconstruction Ceres::ceres)
+octoarm_add_test(NAME reconstruction/marks_test SRCS marks_test.cc LINK_LIBS octoarm::reconstruction)
