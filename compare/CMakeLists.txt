@@ -44,4 +44,5 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${web}/package-lo
 
 octoarm_add_test(NAME compare/compare_test SRCS compare_test.cc LINK_LIBS octoarm::compare)
 octoarm_add_test(NAME compare/fit_test SRCS fit_test.cc LINK_LIBS octoarm::compare)
+octoarm_add_test(NAME compare/metrics_test SRCS metrics_test.cc LINK_LIBS octoarm::compare)
 octoarm_add_test(NAME compare/report_test SRCS report_test.cc LINK_LIBS octoarm::compare nlohmann_json::nlohmann_json)
