@@ -60,6 +60,10 @@ if(TARGET tests_reproduce_test)  # not in the sanitizer tree (long)
   target_compile_definitions(tests_reproduce_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
   add_dependencies(tests_reproduce_test octoarm octoarm-video)
 endif()
+# The fit recovers the gain of the committed reaching sample, one search (about 6 s).
+octoarm_add_test(NAME tests/fit_gain_test SRCS fit_gain_test.cc LINK_LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tests_fit_gain_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+add_dependencies(tests_fit_gain_test octoarm octoarm-video)
 # The fit recovers the gain and target a session was rendered with (about 2 minutes).
 octoarm_add_test(NAME tests/fit_recovery_test SRCS fit_recovery_test.cc LINK_LIBS nlohmann_json::nlohmann_json LABELS long)
 if(TARGET tests_fit_recovery_test)  # not in the sanitizer tree (long)
