@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <vector>
 
 #include "simulation/control.h"
@@ -157,8 +158,11 @@ TEST(RodTerms, IntegratorConvergesInFewNewtonIterationsOnAStiffStep) {
   for (int j = 0; j < kElements; ++j) q[j] = 0.01 * std::sin(0.3 * j);
   TrBdf2Integrator integrator(model, {});
   ASSERT_TRUE(integrator.Initialize(0.0, q, Eigen::VectorXd::Zero(kElements)));
-  // The tip element's own bending period is about 2 pi sqrt(I h / (EI / h)), well below 1 ms.
-  ASSERT_EQ(integrator.Attempt(0.01, false), StepStatus::kAccepted);
+  // The shortest bending period, 2 pi / ((pi / h)^2 sqrt(EI / (rho A))) at
+  // the base, is about 4 ms.
+  ASSERT_TRUE(integrator.Attempt(0.01, false) == StepStatus::kAccepted)
+      << "the Newton iteration of a 10 ms step did not converge in " << IntegratorSettings{}.max_newton_iterations
+      << " iterations per stage";
   std::printf("Newton iterations of a 10 ms step: %d\n", integrator.last_newton_iterations());
   EXPECT_LE(integrator.last_newton_iterations(), 8) << "two stages of a 10 ms step";
 }
@@ -171,6 +175,7 @@ TEST(RodTerms, IntegratorConvergesInFewNewtonIterationsOnAStiffStep) {
 struct DampingCase {
   DampingModel model;
   const char* name;
+  friend std::ostream& operator<<(std::ostream& os, const DampingCase& c) { return os << c.name; }
 };
 
 class DampingTerms : public ::testing::TestWithParam<DampingCase> {};
@@ -449,7 +454,8 @@ TEST(RodTerms, PowerBalanceOverAFreeMotion) {
   std::printf("initial %.4g J, dissipated %.4g J over 50 ms, kinetic peak %.4g J, worst balance error %.3g J\n",
               initial.Total(), dissipated, kinetic_peak, max_error);
   EXPECT_GT(dissipated, 0.1 * initial.Total()) << "the motion is not one the dissipation can be seen in";
-  EXPECT_LT(max_error, 1e-6 * initial.Total());
+  EXPECT_LT(max_error, 1e-6 * initial.Total()) << "elastic + kinetic energy + dissipated work drifted by " << max_error
+                                               << " J from the initial " << initial.Total() << " J";
 }
 
 }  // namespace
