@@ -200,7 +200,13 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   // interval exactly, as `simulate --session` sets it from the session's.
   const double fps = io::ReadTrackFrames((out / "tracking.json").string(), [](TrackedFrame&&) {});
   const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream, 1 / fps);
-  const BendTrack simulated = compare::MeasureSimulation(io::LoadTrajectory(simulation_file.string()), frame_times,
+  // The simulation is measured over the frames of the video's main bend
+  // segment: the same frames, the same filter edges.
+  std::vector<double> main_times;
+  for (std::size_t k = 0; k < experiment.t_s.size(); ++k) {
+    if (experiment.segment[k] == experiment.main_segment) main_times.push_back(experiment.t_s[k]);
+  }
+  const BendTrack simulated = compare::MeasureSimulation(io::LoadTrajectory(simulation_file.string()), main_times,
                                                          source.simulation_start_s, simulation_file.string());
   const compare::ComparisonOptions options;
   const compare::Comparison comparison = compare::CompareProfiles(experiment, simulated, options);

@@ -114,8 +114,9 @@ struct Comparison {
 };
 
 // The simulation measured as the video is: its arm at the video's frame
-// times (simulation time = video time - `simulation_start_s`; the times the
-// simulation spans), through the bend rule of TrackFilmedBend, so its speeds
+// times (the caller passes those of the video's main bend segment, so that
+// both filters have their edges at the same frames; simulation time = video
+// time - `simulation_start_s`; the times the simulation spans), through the bend rule of TrackFilmedBend, so its speeds
 // come from positions at the frame rate, as the video's and truth.json's
 // do. Throws InputError naming `simulation_file` when its output interval
 // is coarser than the video's frame interval (no frame rate can be measured
