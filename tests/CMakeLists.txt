@@ -43,6 +43,13 @@ octoarm_add_test(NAME tests/pipeline_test SRCS pipeline_test.cc
 octoarm_add_test(NAME tests/comparison_test SRCS comparison_test.cc LINK_LIBS octoarm::core nlohmann_json::nlohmann_json)
 target_compile_definitions(tests_comparison_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
 add_dependencies(tests_comparison_test octoarm octoarm-video)
+# The compared profile against its truth at 25, 30 and 60 frames/s (about 20 s).
+octoarm_add_test(NAME tests/compared_profile_test SRCS compared_profile_test.cc
+  LINK_LIBS octoarm::core nlohmann_json::nlohmann_json LABELS long)
+if(TARGET tests_compared_profile_test)  # not in the sanitizer tree (long)
+  target_compile_definitions(tests_compared_profile_test PRIVATE OCTOARM_BINARY="$<TARGET_FILE:octoarm>")
+  add_dependencies(tests_compared_profile_test octoarm octoarm-video)
+endif()
 # Reconstruction over frames read back from a spool file, as the command reads them.
 octoarm_add_test(NAME tests/reconstruction_stream_test SRCS reconstruction_stream_test.cc
   LINK_LIBS octoarm::reconstruction octoarm::io)
