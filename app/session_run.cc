@@ -180,14 +180,6 @@ fs::path SimulationFile(const SessionInputs& inputs, const fs::path& out, const 
   return EnsureSessionSimulation(inputs.session, out, source.overrides, quiet, reuse, frame_interval_s);
 }
 
-// The times of the reconstruction's frames: the video's frame times.
-std::vector<double> FrameTimes(const fs::path& reconstruction_file) {
-  std::vector<double> times;
-  io::ReadTrajectoryFrames(reconstruction_file.string(),
-                           [&](ArmFrame&& frame, std::size_t) { times.push_back(frame.t_s); });
-  return times;
-}
-
 }  // namespace
 
 SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& out, const SimulationSource& source,
@@ -195,10 +187,13 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
   const fs::path reconstruction_file = EnsureReconstruction(inputs, out, quiet, reuse.upstream);
   const BendTrack experiment = io::LoadBend(reconstruction_file.string());
   if (const std::string reason = NotComparedReason(experiment); !reason.empty()) return {std::nullopt, reason};
-  const std::vector<double> frame_times = FrameTimes(reconstruction_file);
   // The track's frame rate (the session's fps, else the video's) sets the
-  // interval exactly, as `simulate --session` sets it from the session's.
-  const double fps = io::ReadTrackFrames((out / "tracking.json").string(), [](TrackedFrame&&) {});
+  // interval exactly, as `simulate --session` sets it from the session's;
+  // the band bootstraps the track itself.
+  const fs::path tracking_file = out / "tracking.json";
+  std::optional<CenterlineTrack> track;
+  if (band_level > 0) track = io::LoadTrack(tracking_file.string());
+  const double fps = track ? track->fps : io::ReadTrackFrames(tracking_file.string(), [](TrackedFrame&&) {});
   const fs::path simulation_file = SimulationFile(inputs, out, source, quiet, reuse.upstream, 1 / fps);
   // The simulation is measured over the frames of the video's main bend
   // segment: the same frames, the same filter edges.
@@ -228,8 +223,7 @@ SessionComparison CompareSession(const SessionInputs& inputs, const fs::path& ou
     return {result, ""};
   }
   if (band_level > 0) {
-    result.band = VideoBand(inputs.session, out / "tracking.json", reconstruction_file, result.experiment, band_level,
-                            options, quiet);
+    result.band = VideoBand(inputs.session, *track, reconstruction_file, result.experiment, band_level, options, quiet);
     result.metrics.inside_band_fraction =
         compare::InsideBandFraction(*result.band, result.experiment, result.simulation, source.simulation_start_s);
   }

@@ -1,30 +1,15 @@
 #include "app/video_band.h"
 
 #include <cstdlib>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "app/progress.h"
 #include "app/session_run.h"
 #include "core/error.h"
-#include "core/io/tracking_io.h"
+#include "core/io/json_reader.h"
 #include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
 
 namespace octoarm::app {
-namespace {
-
-// reconstruction.json's `summary.<field>` (or `stage_options.<field>`), a number.
-double NumberField(const nlohmann::json& doc, const std::string& object, const std::string& field,
-                   const std::string& file) {
-  const auto& o = doc.at(object);
-  if (!o.contains(field) || !o.at(field).is_number()) {
-    throw InputError(file + ": " + object + "." + field, "a number is needed to draw the band");
-  }
-  return o.at(field).get<double>();
-}
-
-}  // namespace
 
 void AddBandOption(CLI::App& app, double& level) {
   app.add_option("--band", level,
@@ -37,35 +22,30 @@ void AddBandOption(CLI::App& app, double& level) {
       });
 }
 
-compare::SpeedBand VideoBand(const Session& session, const std::filesystem::path& tracking_file,
+compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& track,
                              const std::filesystem::path& reconstruction_file, const compare::SpeedProfile& video,
                              double level, const compare::ComparisonOptions& options, bool quiet) {
   const std::string file = reconstruction_file.string();
-  nlohmann::json doc;
-  try {
-    std::ifstream(reconstruction_file) >> doc;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, std::string("cannot be read: ") + e.what());
-  }
-  for (const char* object : {"summary", "stage_options"}) {
-    if (!doc.contains(object) || !doc.at(object).is_object()) throw InputError(file + ": " + object, "missing");
-  }
+  const nlohmann::json doc = io::ReadJsonFile(file, file);
+  const io::JsonSource source{file, {}};
+  io::JsonObject top(io::JsonValue(doc, source, ""));
+  io::JsonObject summary(top.Required("summary"));
+  io::JsonObject stage_options(top.Required("stage_options"));
   reconstruction::ReconstructionOptions fixed;
-  fixed.elements = static_cast<int>(NumberField(doc, "stage_options", "elements", file));
-  fixed.chi_c_n_per_m = NumberField(doc, "summary", "chi_c", file);
-  fixed.chi_r_n_per_m = NumberField(doc, "summary", "chi_r", file);
-  fixed.chi_u_n_m4 = NumberField(doc, "summary", "chi_u", file);
-  fixed.temporal_smoothing_s = NumberField(doc, "summary", "temporal_smoothing", file);
+  fixed.elements = stage_options.Required("elements").Integer();
+  fixed.chi_c_n_per_m = summary.Required("chi_c").Number();
+  fixed.chi_r_n_per_m = summary.Required("chi_r").Number();
+  fixed.chi_u_n_m4 = summary.Required("chi_u").Number();
+  fixed.temporal_smoothing_s = summary.Required("temporal_smoothing").Number();
   reconstruction::BootstrapNoise noise;
-  noise.centerline_m = NumberField(doc, "summary", "centerline_noise", file);
-  const nlohmann::json& mark_noise = doc.at("summary").value("mark_noise", nlohmann::json());
-  noise.mark_m = mark_noise.is_number() ? mark_noise.get<double>() : 0.0;
+  noise.centerline_m = summary.Required("centerline_noise").Number();
+  const std::optional<io::JsonValue> mark_noise = summary.Optional("mark_noise");
+  noise.mark_m = mark_noise && !mark_noise->IsNull() ? mark_noise->Number() : 0.0;
   // A marker never seen has no arc length and no mark to move: any value in range serves.
   std::vector<double> arclengths;
-  for (const nlohmann::json& s : doc.at("summary").value("marker_arclengths", nlohmann::json::array())) {
-    arclengths.push_back(s.is_number() ? s.get<double>() : 0.0);
+  if (const std::optional<io::JsonValue> given = summary.Optional("marker_arclengths")) {
+    for (const io::JsonValue& s : given->Array()) arclengths.push_back(s.IsNull() ? 0.0 : s.Number());
   }
-  const CenterlineTrack track = io::LoadTrack(tracking_file.string());
   ProgressLine progress(!quiet);
   const std::vector<BendTrack> replicates = reconstruction::BootstrapBendTracks(
       track, SessionRod(session), arclengths, fixed, noise, kBandReplicates, /*seed=*/1, [&](int done, int total) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "compare/compare.h"
+#include "core/centerline.h"
 #include "core/session.h"
 
 namespace octoarm::app {
@@ -20,13 +21,13 @@ inline constexpr int kBandReplicates = 100;
 void AddBandOption(CLI::App& app, double& level);
 
 // The band at `level` around `video` (the compared profile of
-// `reconstruction_file`): the track of `tracking_file` reconstructed
+// `reconstruction_file`): `track` (its tracking.json) reconstructed
 // kBandReplicates times with the weights, temporal smoothing, marker arc
 // lengths and element count that reconstruction.json records, every
 // centerline point and mark moved by the sigma_c and sigma_m it measured.
 // Deterministic (fixed seeds). Throws InputError naming the file and field
 // when reconstruction.json lacks one.
-compare::SpeedBand VideoBand(const Session& session, const std::filesystem::path& tracking_file,
+compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& track,
                              const std::filesystem::path& reconstruction_file, const compare::SpeedProfile& video,
                              double level, const compare::ComparisonOptions& options, bool quiet);
 

@@ -14,6 +14,7 @@
 
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/truth.h"
 
 namespace octoarm {
 namespace {
@@ -47,7 +48,7 @@ void RunAll(const fs::path& sessions, const fs::path& out) {
 
 testing::AgainstTruth Measured(const fs::path& sessions, const fs::path& out, const std::string& name) {
   return testing::CompareWithTruth(testing::ReadJson(out / name / "comparison.json"),
-                                   testing::ReadJson(sessions / name / "truth.json"));
+                                   testing::LoadTruth((sessions / name).string()));
 }
 
 TEST(ComparedProfile, IsTheTruthsAtTwentyFiveThirtyAndSixtyFramesPerSecond) {

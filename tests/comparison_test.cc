@@ -15,6 +15,7 @@
 #include "tests/testing/compared_profile.h"
 #include "tests/testing/golden.h"
 #include "tests/testing/run_command.h"
+#include "tests/testing/truth.h"
 
 namespace octoarm {
 namespace {
@@ -38,7 +39,7 @@ class Comparison : public ::testing::Test {
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json comparison = testing::ReadJson(out / "comparison.json");
     fs::remove_all(out);
-    const nlohmann::json truth = testing::ReadJson(fs::path("data/sessions") / sample / "truth.json");
+    const nlohmann::json truth = testing::LoadTruth("data/sessions/" + sample);
     const nlohmann::json& m = comparison.at("metrics");
     const double r = m.at("correlation"), nrmse = m.at("nrmse"), ratio = m.at("peak_speed_ratio");
     const double shift_s = m.at("peak_time_shift_s");

@@ -94,12 +94,6 @@ LineFit LocalLineFit(const std::vector<double>& t, const std::vector<double>& v,
   return fit;
 }
 
-double MedianStep(const std::vector<double>& t) {
-  std::vector<double> steps;
-  for (std::size_t i = 1; i < t.size(); ++i) steps.push_back(t[i] - t[i - 1]);
-  return Median(std::move(steps));
-}
-
 // The zero-phase low-pass of a series sampled at the frames' median step;
 // nullopt (with the reason) when the frame rate is too low for the cutoff.
 std::optional<std::vector<double>> FilterSeries(const std::vector<double>& t, const std::vector<double>& v,
