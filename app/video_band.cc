@@ -1,11 +1,13 @@
 #include "app/video_band.h"
 
+#include <cmath>
 #include <cstdlib>
 
 #include "app/progress.h"
 #include "app/session_run.h"
 #include "core/error.h"
 #include "core/io/json_reader.h"
+#include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
 #include "reconstruction/reconstruction.h"
 
@@ -38,7 +40,9 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   fixed.chi_u_n_m4 = summary.Required("chi_u").Number();
   fixed.temporal_smoothing_s = summary.Required("temporal_smoothing").Number();
   reconstruction::BootstrapNoise noise;
-  noise.centerline_m = summary.Required("centerline_noise").Number();
+  io::JsonObject degrees(summary.Required("chi_c_dof"));
+  const double points = degrees.Required("points").Number();
+  noise.residual_inflation = std::sqrt(points / (points - degrees.Required("degrees_of_freedom").Number()));
   const std::optional<io::JsonValue> mark_noise = summary.Optional("mark_noise");
   noise.mark_m = mark_noise && !mark_noise->IsNull() ? mark_noise->Number() : 0.0;
   // A marker never seen has no arc length and no mark to move: any value in range serves.
@@ -48,7 +52,8 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   }
   ProgressLine progress(!quiet);
   const std::vector<BendTrack> replicates = reconstruction::BootstrapBendTracks(
-      track, SessionRod(session), arclengths, fixed, noise, kBandReplicates, /*seed=*/1, [&](int done, int total) {
+      track, io::LoadTrajectory(file), SessionRod(session), arclengths, fixed, noise, kBandReplicates, /*seed=*/1,
+      [&](int done, int total) {
         progress.Update("band: replicate " + std::to_string(done) + " / " + std::to_string(total));
       });
   progress.Finish();

@@ -1,8 +1,8 @@
 #pragma once
 // The error band of a video's bend-speed profile: the reconstruction's
-// uncertainty by a parametric bootstrap over the measured centerline and
-// mark noise (reconstruction::BootstrapBendTracks), drawn as
-// compare::BandOf draws it. Shared by `compare` and `run`.
+// uncertainty by a residual bootstrap from its fit
+// (reconstruction::BootstrapBendTracks), drawn as compare::BandOf draws
+// it. Shared by `compare` and `run`.
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -21,10 +21,11 @@ inline constexpr int kBandReplicates = 100;
 void AddBandOption(CLI::App& app, double& level);
 
 // The band at `level` around `video` (the compared profile of
-// `reconstruction_file`): `track` (its tracking.json) reconstructed
-// kBandReplicates times with the weights, temporal smoothing, marker arc
-// lengths and element count that reconstruction.json records, every
-// centerline point and mark moved by the sigma_c and sigma_m it measured.
+// `reconstruction_file`): the fitted arm it records measured again
+// kBandReplicates times, with `track`'s (its tracking.json) residuals to it
+// moved between frames and its sigma_m on the marks, and reconstructed with
+// the weights, temporal smoothing, marker arc lengths and element count that
+// reconstruction.json records.
 // Deterministic (fixed seeds). Throws InputError naming the file and field
 // when reconstruction.json lacks one.
 compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& track,

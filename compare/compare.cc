@@ -161,11 +161,13 @@ SpeedBand BandOf(const SpeedProfile& video, const std::vector<BendTrack>& replic
       }
     }
     if (values.empty() || 2 * values.size() < replicates.size()) continue;
-    const double median = Quantile(values, 0.5);
+    // The replicates' errors are their deviations from the video's profile
+    // (their truth); the truth's place about the video's is the mirror of
+    // theirs about it, bias included (the basic bootstrap interval).
     const double v = video.speed_filtered_m_per_s[k];
     band.t_s.push_back(t);
-    band.low_m_per_s.push_back(std::max(0.0, v + Quantile(values, (1 - level) / 2) - median));
-    band.high_m_per_s.push_back(v + Quantile(values, (1 + level) / 2) - median);
+    band.low_m_per_s.push_back(std::max(0.0, 2 * v - Quantile(values, (1 + level) / 2)));
+    band.high_m_per_s.push_back(2 * v - Quantile(values, (1 - level) / 2));
   }
   return band;
 }

@@ -134,10 +134,10 @@ BendTrack Scaled(double scale, double duration_s = 1.0) {
   return track;
 }
 
-// 101 replicates whose speeds are the video's times 0.9 ... 1.1 evenly: the
-// 0.9 band is the quantiles 0.05 and 0.95 of the scales, 0.91 and 1.09,
-// about the median 1, at every time.
-TEST(BandOf, IsTheReplicatesQuantilesAboutTheirMedianAroundTheVideo) {
+// 101 replicates whose speeds are the video's times 0.9 ... 1.1 evenly:
+// their errors' quantiles 0.05 and 0.95 are -0.09 and +0.09 of the video,
+// so the 0.9 band is 0.91 and 1.09 of it at every time.
+TEST(BandOf, IsTheVideoLessTheQuantilesOfTheReplicatesErrors) {
   std::vector<BendTrack> replicates;
   for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(0.9 + 0.2 * i / 100));
   const SpeedProfile video = *ExtractProfile(Scaled(1.0));
@@ -149,6 +149,22 @@ TEST(BandOf, IsTheReplicatesQuantilesAboutTheirMedianAroundTheVideo) {
     const double v = video.speed_filtered_m_per_s[k];
     EXPECT_NEAR(band.low_m_per_s[k], 0.91 * v, 1e-12);
     EXPECT_NEAR(band.high_m_per_s[k], 1.09 * v, 1e-12);
+  }
+}
+
+// Replicates that read 1.0 ... 1.2 of the video (measured from a world
+// whose truth is the video, they read 10 % high): the estimator's bias is
+// taken off the video, the band 0.81 ... 0.99 of it, below it.
+TEST(BandOf, TakesTheReplicatesBiasOffTheVideo) {
+  std::vector<BendTrack> replicates;
+  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(1.0 + 0.2 * i / 100));
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  const SpeedBand band = BandOf(video, replicates, 0.9);
+  ASSERT_EQ(band.t_s.size(), video.t_s.size());
+  for (std::size_t k = 0; k < band.t_s.size(); ++k) {
+    const double v = video.speed_filtered_m_per_s[k];
+    EXPECT_NEAR(band.low_m_per_s[k], 0.81 * v, 1e-12);
+    EXPECT_NEAR(band.high_m_per_s[k], 0.99 * v, 1e-12);
   }
 }
 

@@ -1,32 +1,108 @@
+#include <cmath>
+#include <map>
 #include <random>
 
+#include "core/polyline.h"
 #include "core/random.h"
 #include "reconstruction/reconstruction.h"
 
 namespace octoarm::reconstruction {
+namespace {
 
-std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const RodParameters& rod,
-                                           const std::vector<double>& marker_arclengths_m,
+// A tracked point as the fit sees it: its nearest point on the fitted arm,
+// the arm's tangent there, and the point's offset along tangent and normal.
+struct FittedPoint {
+  Eigen::Vector2d nearest, tangent;
+  double along = 0.0, across = 0.0;
+};
+
+// The fitted arm's point at arc length s (linear between nodes).
+Eigen::Vector2d ArmPointAt(const std::vector<double>& s_m, const ArmFrame& arm, double s) {
+  return {InterpolateLinear(s_m, arm.x_m, s), InterpolateLinear(s_m, arm.y_m, s)};
+}
+
+std::vector<FittedPoint> FittedPoints(const std::vector<Eigen::Vector2d>& points, const ArmFrame& arm) {
+  Eigen::Matrix2Xd nodes(2, static_cast<Eigen::Index>(arm.x_m.size()));
+  for (std::size_t i = 0; i < arm.x_m.size(); ++i) nodes.col(static_cast<Eigen::Index>(i)) << arm.x_m[i], arm.y_m[i];
+  std::vector<FittedPoint> fitted;
+  fitted.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) {
+    const PolylineProjection projection = ProjectOntoPolyline(p, nodes);
+    const Eigen::Index i = std::min<Eigen::Index>(projection.segment, nodes.cols() - 2);
+    const Eigen::Vector2d tangent = (nodes.col(i + 1) - nodes.col(i)).normalized();
+    const Eigen::Vector2d offset = p - projection.nearest;
+    fitted.push_back(
+        {projection.nearest, tangent, offset.dot(tangent), offset.y() * tangent.x() - offset.x() * tangent.y()});
+  }
+  return fitted;
+}
+
+}  // namespace
+
+std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
+                                           const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
                                            const ReconstructionOptions& options, const BootstrapNoise& noise,
                                            int replicates, std::uint64_t seed,
                                            const std::function<void(int, int)>& progress) {
   ReconstructionOptions replicate_options = options;
   replicate_options.log_summary = false;
+  std::map<long long, const ArmFrame*> fitted_at;
+  for (const ArmFrame& frame : fitted.frames) fitted_at[std::llround(frame.t_s * 1e6)] = &frame;
+  // The frames the fit used, each tracked point at its fitted place with
+  // its residual, and each mark's fitted place.
+  std::vector<std::size_t> used;
+  std::vector<std::vector<FittedPoint>> points;
+  std::vector<std::vector<Eigen::Vector2d>> mark_places;
+  for (std::size_t i = 0; i < track.frames.size(); ++i) {
+    const TrackedFrame& frame = track.frames[i];
+    const auto arm = fitted_at.find(std::llround(frame.t_s * 1e6));
+    if (!frame.ok || frame.centerline_m.size() < 2 || arm == fitted_at.end() || arm->second->x_m.size() < 2) continue;
+    used.push_back(i);
+    points.push_back(FittedPoints(frame.centerline_m, *arm->second));
+    std::vector<Eigen::Vector2d> places;
+    for (const FrameMark& mark : frame.marks) {
+      const bool known = mark.marker >= 0 && static_cast<std::size_t>(mark.marker) < marker_arclengths_m.size();
+      places.push_back(known ? ArmPointAt(fitted.s_m, *arm->second, marker_arclengths_m[mark.marker])
+                             : mark.position_m);
+    }
+    mark_places.push_back(std::move(places));
+  }
+  const std::size_t frames = used.size();
+  std::size_t longest = 0;
+  for (const std::vector<FittedPoint>& frame : points) longest = std::max(longest, frame.size());
   std::vector<BendTrack> bends;
   bends.reserve(static_cast<std::size_t>(std::max(0, replicates)));
   for (int r = 0; r < replicates; ++r) {
     // One generator per replicate: replicate r is the same whatever else is drawn.
     std::mt19937_64 rng(seed + static_cast<std::uint64_t>(r));
-    CenterlineTrack noisy = track;
-    for (TrackedFrame& frame : noisy.frames) {
-      for (Eigen::Vector2d& p : frame.centerline_m) {
-        p += noise.centerline_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
+    // The residuals of the frame `shift` later (circularly), point by point
+    // along the arm, each place's sign drawn once for all frames: the
+    // tracking error's change from frame to frame is kept, and the signs
+    // give the data the error's share along the fit's own shapes, which a
+    // fit's residuals lack (it took that share for the arm).
+    const std::size_t shift = frames > 1 ? 1 + static_cast<std::size_t>(UnitDraw(rng) * (frames - 1)) : 0;
+    std::vector<double> signs(longest);
+    for (double& sign : signs) sign = UnitDraw(rng) < 0.5 ? -1.0 : 1.0;
+    CenterlineTrack replicate = track;
+    for (std::size_t k = 0; k < frames; ++k) {
+      TrackedFrame& frame = replicate.frames[used[k]];
+      const std::vector<FittedPoint>& at = points[k];
+      const std::vector<FittedPoint>& from = points[(k + shift) % frames];
+      for (std::size_t j = 0; j < at.size(); ++j) {
+        const std::size_t source =
+            at.size() > 1 ? static_cast<std::size_t>(std::lround(static_cast<double>(j) * (from.size() - 1) /
+                                                                 static_cast<double>(at.size() - 1)))
+                          : 0;
+        const Eigen::Vector2d normal(-at[j].tangent.y(), at[j].tangent.x());
+        frame.centerline_m[j] = at[j].nearest + noise.residual_inflation * signs[j] *
+                                                    (from[source].along * at[j].tangent + from[source].across * normal);
       }
-      for (FrameMark& mark : frame.marks) {
-        mark.position_m += noise.mark_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
+      for (std::size_t m = 0; m < frame.marks.size(); ++m) {
+        frame.marks[m].position_m =
+            mark_places[k][m] + noise.mark_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
       }
     }
-    bends.push_back(Reconstruct(noisy, rod, marker_arclengths_m, std::nullopt, replicate_options).bend);
+    bends.push_back(Reconstruct(replicate, rod, marker_arclengths_m, std::nullopt, replicate_options).bend);
     if (progress) progress(r + 1, replicates);
   }
   return bends;

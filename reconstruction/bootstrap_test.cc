@@ -17,7 +17,7 @@ using testing::MakeTravellingBendTrack;
 using testing::TravellingBendOptions;
 
 // A short travelling bend at 30 frames/s with 1 px of centerline noise,
-// no marks: the noise the bootstrap is told is the noise there is.
+// no marks: independent noise, which the fit's residuals show.
 TravellingBendOptions Movement(std::uint32_t seed) {
   TravellingBendOptions o;
   o.fps = 30;
@@ -45,6 +45,12 @@ ReconstructionOptions Fixed(const ReconstructionSummary& summary) {
   return options;
 }
 
+// sqrt(n / (n - tr H)) of the weight choice's fits: what a fitted residual
+// lacks of the noise.
+double Inflation(const ReconstructionSummary& summary) {
+  return std::sqrt(*summary.chi_c_points / (*summary.chi_c_points - *summary.chi_c_hat_trace));
+}
+
 // The peak bend speed's spread over 24 replicates of one noisy track is the
 // spread of the estimate over 24 independent noisy tracks of the same arm,
 // within the sampling error of two 24-sample standard deviations (a ratio
@@ -61,8 +67,9 @@ TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
     const testing::SyntheticTrack again = MakeTravellingBendTrack(Movement(100 + k));
     independent.push_back(Reconstruct(again.track, rod, {}, std::nullopt, fixed).bend.peak_speed_m_per_s);
   }
-  const BootstrapNoise noise{*estimate.summary.centerline_noise_m, 0.0};
-  for (const BendTrack& bend : BootstrapBendTracks(observed.track, rod, {}, fixed, noise, kSamples, 7)) {
+  const BootstrapNoise noise{Inflation(estimate.summary), 0.0};
+  const ArmTrajectory fit = estimate.arm.Trajectory();
+  for (const BendTrack& bend : BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, kSamples, 7)) {
     bootstrap.push_back(bend.peak_speed_m_per_s);
   }
   const double ratio = StandardDeviation(bootstrap) / StandardDeviation(independent);
@@ -78,10 +85,12 @@ TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
 TEST(BootstrapBendTracks, IsDeterministicPerReplicate) {
   const RodParameters rod;
   const testing::SyntheticTrack observed = MakeTravellingBendTrack(Movement(1));
-  const ReconstructionOptions fixed = Fixed(Reconstruct(observed.track, rod, {}, std::nullopt).summary);
-  const BootstrapNoise noise{0.0005, 0.0};
-  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, rod, {}, fixed, noise, 2, 7);
-  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, rod, {}, fixed, noise, 1, 8);
+  const ReconstructionResult estimate = Reconstruct(observed.track, rod, {}, std::nullopt);
+  const ReconstructionOptions fixed = Fixed(estimate.summary);
+  const ArmTrajectory fit = estimate.arm.Trajectory();
+  const BootstrapNoise noise{1.0, 0.0};
+  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, 2, 7);
+  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, 1, 8);
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[1].base_relative_material_speed_filtered_m_per_s, b[0].base_relative_material_speed_filtered_m_per_s);
   EXPECT_NE(a[0].base_relative_material_speed_filtered_m_per_s, a[1].base_relative_material_speed_filtered_m_per_s);

@@ -242,21 +242,32 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
                                  const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
                                  const ReconstructionOptions& options = {});
 
-// The reconstruction's uncertainty by a parametric bootstrap: `track`
-// reconstructed `replicates` times, every tracked centerline point and mark
-// moved by independent Gaussian noise of the measured sigma (per
-// coordinate), with `options` as given. Pass the weights, temporal
-// smoothing and marker arc lengths the reconstruction chose, so that each
-// replicate is the same estimator on data noisier by the noise it
-// measured: the replicates' spread is the estimate's. Replicate r draws from
-// its own generator seeded `seed + r`. Returns each replicate's bend track;
-// `progress` (optional) hears (done, replicates).
+// The reconstruction's uncertainty by a residual bootstrap from its fit:
+// each replicate is the fitted arm `fitted` (the reconstruction of `track`)
+// measured again. Every tracked point of a used frame is put at its nearest
+// point on the fitted arm plus the residual (along the arm's tangent and
+// normal there) of the point at the same place along the arm in the frame
+// `shift` later, circularly over the used frames, times a sign drawn per
+// place along the arm; shift and signs are drawn per replicate and hold
+// for all its frames. The shifted residuals keep the tracking error's shape
+// from frame to frame; the signs give the data its share along the fit's
+// own shapes, which the residuals lack (the fit took it for the arm), so
+// that on independent noise the replicates spread as the estimate does.
+// `residual_inflation` undoes the fit's shrinking of the residuals
+// (sqrt(n / (n - tr H))). Marks sit at their fitted places plus Gaussian
+// noise of sigma_m per coordinate. Each replicate is reconstructed with
+// `options` as given: pass the weights, temporal smoothing and marker arc
+// lengths the reconstruction chose, so that the replicates are the same
+// estimator on data whose truth is known, the fit: their deviations from
+// it are the estimate's errors, bias included (compare::BandOf). Replicate
+// r draws from its own generator seeded `seed + r`. Returns each
+// replicate's bend track; `progress` (optional) hears (done, replicates).
 struct BootstrapNoise {
-  double centerline_m = 0.0;  // sigma_c
-  double mark_m = 0.0;        // sigma_m
+  double residual_inflation = 1.0;
+  double mark_m = 0.0;  // sigma_m
 };
-std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const RodParameters& rod,
-                                           const std::vector<double>& marker_arclengths_m,
+std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
+                                           const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
                                            const ReconstructionOptions& options, const BootstrapNoise& noise,
                                            int replicates, std::uint64_t seed,
                                            const std::function<void(int, int)>& progress = {});

@@ -1,6 +1,8 @@
 // The compared profile against the truth on sessions filmed for the
 // purpose (synth, one bend propagation, the samples' render settings): at
-// 25, 30 and 60 frames/s it is its truth's. About 20 s.
+// 25, 30 and 60 frames/s it is its truth's; over 20 seeds at 30 frames/s
+// the 0.9 band holds the truth at the rate docs/benchmarks.md records
+// ("The band"). About a minute.
 
 #include "tests/testing/compared_profile.h"
 
@@ -63,6 +65,33 @@ TEST(ComparedProfile, IsTheTruthsAtTwentyFiveThirtyAndSixtyFramesPerSecond) {
     EXPECT_GE(t.r, 0.995) << name;
     EXPECT_LE(std::abs(t.peak_ratio - 1), 0.03) << name;
   }
+}
+
+// The band's coverage of the truth, pooled over the movement's time points
+// of 20 seeds: at least the 0.46 measured (docs/benchmarks.md: the bias the
+// bootstrap does not reproduce, at the movement's start and near the tip,
+// keeps it below the level), and not the near-certainty of a band too wide
+// to tell a model from another.
+TEST(Band, HoldsTheTruthAtItsMeasuredRate) {
+  testing::TempDir dir;
+  constexpr int kSeeds = 20;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    Film(dir.path() / "sessions" / ("seed" + std::to_string(seed)), 100 + seed, 30);
+  }
+  RunAll(dir.path() / "sessions", dir.path() / "runs");
+  int points = 0, inside = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const std::string name = "seed" + std::to_string(seed);
+    const testing::AgainstTruth t = Measured(dir.path() / "sessions", dir.path() / "runs", name);
+    std::printf("[%s] the band holds the truth at %d of %d\n", name.c_str(), t.band_inside, t.band_points);
+    points += t.band_points;
+    inside += t.band_inside;
+  }
+  const double coverage = static_cast<double>(inside) / points;
+  std::printf("the 0.9 band holds the truth at %d of %d time points (%.3f)\n", inside, points, coverage);
+  EXPECT_GE(points, 20 * kSeeds);
+  EXPECT_GE(coverage, 0.43);
+  EXPECT_LE(coverage, 0.97);
 }
 
 }  // namespace
