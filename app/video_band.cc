@@ -1,6 +1,5 @@
 #include "app/video_band.h"
 
-#include <cmath>
 #include <cstdlib>
 
 #include "app/progress.h"
@@ -16,7 +15,7 @@ namespace octoarm::app {
 void AddBandOption(CLI::App& app, double& level) {
   app.add_option("--band", level,
                  "level of the error band around the video's bend-speed profile (a bootstrap of the "
-                 "reconstruction over its measured noise); 0: none")
+                 "reconstruction from its fit, its residuals and its frame-to-frame jitter); 0: none")
       ->default_val(kDefaultBandLevel)
       ->check([](const std::string& text) -> std::string {
         const double value = std::strtod(text.c_str(), nullptr);
@@ -39,12 +38,8 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   fixed.chi_r_n_per_m = summary.Required("chi_r").Number();
   fixed.chi_u_n_m4 = summary.Required("chi_u").Number();
   fixed.temporal_smoothing_s = summary.Required("temporal_smoothing").Number();
-  reconstruction::BootstrapNoise noise;
-  io::JsonObject degrees(summary.Required("chi_c_dof"));
-  const double points = degrees.Required("points").Number();
-  noise.residual_inflation = std::sqrt(points / (points - degrees.Required("degrees_of_freedom").Number()));
   const std::optional<io::JsonValue> mark_noise = summary.Optional("mark_noise");
-  noise.mark_m = mark_noise && !mark_noise->IsNull() ? mark_noise->Number() : 0.0;
+  const double mark_noise_m = mark_noise && !mark_noise->IsNull() ? mark_noise->Number() : 0.0;
   // A marker never seen has no arc length and no mark to move: any value in range serves.
   std::vector<double> arclengths;
   if (const std::optional<io::JsonValue> given = summary.Optional("marker_arclengths")) {
@@ -52,8 +47,8 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   }
   ProgressLine progress(!quiet);
   const std::vector<BendTrack> replicates = reconstruction::BootstrapBendTracks(
-      track, io::LoadTrajectory(file), SessionRod(session), arclengths, fixed, noise, kBandReplicates, /*seed=*/1,
-      [&](int done, int total) {
+      track, io::LoadTrajectory(file), SessionRod(session), arclengths, fixed, mark_noise_m, kBandReplicates,
+      /*seed=*/1, [&](int done, int total) {
         progress.Update("band: replicate " + std::to_string(done) + " / " + std::to_string(total));
       });
   progress.Finish();

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -37,13 +38,54 @@ std::vector<FittedPoint> FittedPoints(const std::vector<Eigen::Vector2d>& points
   return fitted;
 }
 
+// to += w from, element by element (equal sizes).
+void AddScaled(std::vector<double>& to, const std::vector<double>& from, double w) {
+  for (std::size_t i = 0; i < to.size(); ++i) to[i] += w * from[i];
+}
+
+// The fitted arm's frame-to-frame jitter: at each frame with two fitted
+// frames at equal steps on either side, the fourth difference in time of
+// every node's position, angle and curvature over sqrt(70), which has the
+// variance and the shape along the arm of an error independent from frame
+// to frame, while a smooth movement's share is (frame interval / its time
+// scale)^4.
+struct JitterField {
+  std::vector<double> x_m, y_m, theta_rad, kappa_per_m;
+};
+std::vector<JitterField> Jitter(const ArmTrajectory& fitted) {
+  static constexpr double kWeights[5] = {1, -4, 6, -4, 1};
+  std::vector<JitterField> fields;
+  const std::vector<ArmFrame>& f = fitted.frames;
+  for (std::size_t t = 2; t + 2 < f.size(); ++t) {
+    const double step = f[t].t_s - f[t - 1].t_s;
+    bool even = true;
+    for (std::size_t k = t - 2; k <= t + 2; ++k) {
+      even = even && f[k].x_m.size() == f[t].x_m.size() && f[k].theta_rad.size() == f[t].theta_rad.size() &&
+             f[k].kappa_per_m.size() == f[t].kappa_per_m.size();
+      if (k < t + 2) even = even && std::abs(f[k + 1].t_s - f[k].t_s - step) <= 1e-6 * step;
+    }
+    if (!even) continue;
+    JitterField field{std::vector<double>(f[t].x_m.size()), std::vector<double>(f[t].y_m.size()),
+                      std::vector<double>(f[t].theta_rad.size()), std::vector<double>(f[t].kappa_per_m.size())};
+    for (int d = 0; d < 5; ++d) {
+      const ArmFrame& frame = f[t - 2 + static_cast<std::size_t>(d)];
+      const double w = kWeights[d] / std::sqrt(70.0);
+      AddScaled(field.x_m, frame.x_m, w);
+      AddScaled(field.y_m, frame.y_m, w);
+      AddScaled(field.theta_rad, frame.theta_rad, w);
+      AddScaled(field.kappa_per_m, frame.kappa_per_m, w);
+    }
+    fields.push_back(std::move(field));
+  }
+  return fields;
+}
+
 }  // namespace
 
 std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
                                            const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
-                                           const ReconstructionOptions& options, const BootstrapNoise& noise,
-                                           int replicates, std::uint64_t seed,
-                                           const std::function<void(int, int)>& progress) {
+                                           const ReconstructionOptions& options, double mark_noise_m, int replicates,
+                                           std::uint64_t seed, const std::function<void(int, int)>& progress) {
   ReconstructionOptions replicate_options = options;
   replicate_options.log_summary = false;
   std::map<long long, const ArmFrame*> fitted_at;
@@ -68,21 +110,16 @@ std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const A
     mark_places.push_back(std::move(places));
   }
   const std::size_t frames = used.size();
-  std::size_t longest = 0;
-  for (const std::vector<FittedPoint>& frame : points) longest = std::max(longest, frame.size());
+  const std::vector<JitterField> jitter = Jitter(fitted);
   std::vector<BendTrack> bends;
   bends.reserve(static_cast<std::size_t>(std::max(0, replicates)));
   for (int r = 0; r < replicates; ++r) {
     // One generator per replicate: replicate r is the same whatever else is drawn.
     std::mt19937_64 rng(seed + static_cast<std::uint64_t>(r));
-    // The residuals of the frame `shift` later (circularly), point by point
-    // along the arm, each place's sign drawn once for all frames: the
-    // tracking error's change from frame to frame is kept, and the signs
-    // give the data the error's share along the fit's own shapes, which a
-    // fit's residuals lack (it took that share for the arm).
+    // The residuals of the frame `shift` later (circularly): the part of
+    // the tracking error the fit does not take for the arm, with its shape
+    // along the arm and from frame to frame.
     const std::size_t shift = frames > 1 ? 1 + static_cast<std::size_t>(UnitDraw(rng) * (frames - 1)) : 0;
-    std::vector<double> signs(longest);
-    for (double& sign : signs) sign = UnitDraw(rng) < 0.5 ? -1.0 : 1.0;
     CenterlineTrack replicate = track;
     for (std::size_t k = 0; k < frames; ++k) {
       TrackedFrame& frame = replicate.frames[used[k]];
@@ -94,15 +131,32 @@ std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const A
                                                                  static_cast<double>(at.size() - 1)))
                           : 0;
         const Eigen::Vector2d normal(-at[j].tangent.y(), at[j].tangent.x());
-        frame.centerline_m[j] = at[j].nearest + noise.residual_inflation * signs[j] *
-                                                    (from[source].along * at[j].tangent + from[source].across * normal);
+        frame.centerline_m[j] = at[j].nearest + from[source].along * at[j].tangent + from[source].across * normal;
       }
       for (std::size_t m = 0; m < frame.marks.size(); ++m) {
         frame.marks[m].position_m =
-            mark_places[k][m] + noise.mark_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
+            mark_places[k][m] + mark_noise_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
       }
     }
-    bends.push_back(Reconstruct(replicate, rod, marker_arclengths_m, std::nullopt, replicate_options).bend);
+    // The part the fit takes for the arm, on its output: each frame moved
+    // by the jitter of a frame drawn at random, signed at random.
+    ArmTrajectory arm =
+        Reconstruct(replicate, rod, marker_arclengths_m, std::nullopt, replicate_options).arm.Trajectory();
+    for (ArmFrame& frame : arm.frames) {
+      if (jitter.empty()) break;
+      const JitterField& field =
+          jitter[std::min(jitter.size() - 1, static_cast<std::size_t>(UnitDraw(rng) * jitter.size()))];
+      const double sign = UnitDraw(rng) < 0.5 ? -1.0 : 1.0;
+      if (field.x_m.size() != frame.x_m.size() || field.theta_rad.size() != frame.theta_rad.size() ||
+          field.kappa_per_m.size() != frame.kappa_per_m.size()) {
+        continue;
+      }
+      AddScaled(frame.x_m, field.x_m, sign);
+      AddScaled(frame.y_m, field.y_m, sign);
+      AddScaled(frame.theta_rad, field.theta_rad, sign);
+      AddScaled(frame.kappa_per_m, field.kappa_per_m, sign);
+    }
+    bends.push_back(TrackBend(arm, options.bend));
     if (progress) progress(r + 1, replicates);
   }
   return bends;

@@ -45,12 +45,6 @@ ReconstructionOptions Fixed(const ReconstructionSummary& summary) {
   return options;
 }
 
-// sqrt(n / (n - tr H)) of the weight choice's fits: what a fitted residual
-// lacks of the noise.
-double Inflation(const ReconstructionSummary& summary) {
-  return std::sqrt(*summary.chi_c_points / (*summary.chi_c_points - *summary.chi_c_hat_trace));
-}
-
 // The peak bend speed's spread over 24 replicates of one noisy track is the
 // spread of the estimate over 24 independent noisy tracks of the same arm,
 // within the sampling error of two 24-sample standard deviations (a ratio
@@ -67,9 +61,8 @@ TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
     const testing::SyntheticTrack again = MakeTravellingBendTrack(Movement(100 + k));
     independent.push_back(Reconstruct(again.track, rod, {}, std::nullopt, fixed).bend.peak_speed_m_per_s);
   }
-  const BootstrapNoise noise{Inflation(estimate.summary), 0.0};
   const ArmTrajectory fit = estimate.arm.Trajectory();
-  for (const BendTrack& bend : BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, kSamples, 7)) {
+  for (const BendTrack& bend : BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, kSamples, 7)) {
     bootstrap.push_back(bend.peak_speed_m_per_s);
   }
   const double ratio = StandardDeviation(bootstrap) / StandardDeviation(independent);
@@ -88,9 +81,8 @@ TEST(BootstrapBendTracks, IsDeterministicPerReplicate) {
   const ReconstructionResult estimate = Reconstruct(observed.track, rod, {}, std::nullopt);
   const ReconstructionOptions fixed = Fixed(estimate.summary);
   const ArmTrajectory fit = estimate.arm.Trajectory();
-  const BootstrapNoise noise{1.0, 0.0};
-  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, 2, 7);
-  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, noise, 1, 8);
+  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, 2, 7);
+  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, 1, 8);
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[1].base_relative_material_speed_filtered_m_per_s, b[0].base_relative_material_speed_filtered_m_per_s);
   EXPECT_NE(a[0].base_relative_material_speed_filtered_m_per_s, a[1].base_relative_material_speed_filtered_m_per_s);

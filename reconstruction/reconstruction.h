@@ -244,32 +244,29 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
 
 // The reconstruction's uncertainty by a residual bootstrap from its fit:
 // each replicate is the fitted arm `fitted` (the reconstruction of `track`)
-// measured again. Every tracked point of a used frame is put at its nearest
-// point on the fitted arm plus the residual (along the arm's tangent and
-// normal there) of the point at the same place along the arm in the frame
-// `shift` later, circularly over the used frames, times a sign drawn per
-// place along the arm; shift and signs are drawn per replicate and hold
-// for all its frames. The shifted residuals keep the tracking error's shape
-// from frame to frame; the signs give the data its share along the fit's
-// own shapes, which the residuals lack (the fit took it for the arm), so
-// that on independent noise the replicates spread as the estimate does.
-// `residual_inflation` undoes the fit's shrinking of the residuals
-// (sqrt(n / (n - tr H))). Marks sit at their fitted places plus Gaussian
-// noise of sigma_m per coordinate. Each replicate is reconstructed with
-// `options` as given: pass the weights, temporal smoothing and marker arc
-// lengths the reconstruction chose, so that the replicates are the same
-// estimator on data whose truth is known, the fit: their deviations from
-// it are the estimate's errors, bias included (compare::BandOf). Replicate
-// r draws from its own generator seeded `seed + r`. Returns each
-// replicate's bend track; `progress` (optional) hears (done, replicates).
-struct BootstrapNoise {
-  double residual_inflation = 1.0;
-  double mark_m = 0.0;  // sigma_m
-};
+// measured again, with the tracking error in its two parts.
+// - The part the fit does not take for the arm, its residuals: every
+//   tracked point of a used frame is put at its nearest point on the fitted
+//   arm plus the residual (along the arm's tangent and normal there) of the
+//   point at the same place along the arm in the frame `shift` later,
+//   circularly over the used frames (shift drawn per replicate), which
+//   keeps the error's shape along the arm and from frame to frame. Marks
+//   sit at their fitted places plus Gaussian noise of `mark_noise_m` per
+//   coordinate.
+// - The part it takes for the arm, which no residual shows: the fit's
+//   frame-to-frame jitter (the fourth difference in time of its nodes,
+//   over sqrt(70)), added to each reconstructed replicate frame from a
+//   frame drawn at random, with a random sign.
+// Each replicate is reconstructed with `options` as given: pass the
+// weights, temporal smoothing and marker arc lengths the reconstruction
+// chose, so that the replicates are the same estimator on data whose truth
+// is known, the fit: their deviations from it are the estimate's errors,
+// bias included (compare::BandOf). Replicate r draws from its own
+// generator seeded `seed + r`. Returns each replicate's bend track;
+// `progress` (optional) hears (done, replicates).
 std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
                                            const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
-                                           const ReconstructionOptions& options, const BootstrapNoise& noise,
-                                           int replicates, std::uint64_t seed,
-                                           const std::function<void(int, int)>& progress = {});
+                                           const ReconstructionOptions& options, double mark_noise_m, int replicates,
+                                           std::uint64_t seed, const std::function<void(int, int)>& progress = {});
 
 }  // namespace octoarm::reconstruction

@@ -68,7 +68,7 @@ TEST(ComparedProfile, IsTheTruthsAtTwentyFiveThirtyAndSixtyFramesPerSecond) {
 }
 
 // The band's coverage of the truth, pooled over the movement's time points
-// of 20 seeds: at least the 0.46 measured (docs/benchmarks.md: the bias the
+// of 20 seeds: at least the 0.58 measured, less its seeds' spread (docs/benchmarks.md: the bias the
 // bootstrap does not reproduce, at the movement's start and near the tip,
 // keeps it below the level), and not the near-certainty of a band too wide
 // to tell a model from another.
@@ -90,7 +90,7 @@ TEST(Band, HoldsTheTruthAtItsMeasuredRate) {
   const double coverage = static_cast<double>(inside) / points;
   std::printf("the 0.9 band holds the truth at %d of %d time points (%.3f)\n", inside, points, coverage);
   EXPECT_GE(points, 20 * kSeeds);
-  EXPECT_GE(coverage, 0.43);
+  EXPECT_GE(coverage, 0.55);
   EXPECT_LE(coverage, 0.97);
 }
 
