@@ -45,20 +45,21 @@ ReconstructionOptions Fixed(const ReconstructionSummary& summary) {
   return options;
 }
 
-// The peak bend speed's spread over 24 replicates of one noisy track is the
-// spread of the estimate over 24 independent noisy tracks of the same arm,
-// within the sampling error of two 24-sample standard deviations (a ratio
-// in [0.6, 1.6] holds with probability above 0.99 for equal spreads).
-TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
+// The peak bend speed's spread over 24 replicates of one track of
+// `movement` (seed 1) against the spread of the estimate over 24
+// independent tracks of the same arm (seeds 100-123).
+double SpreadRatio(TravellingBendOptions movement) {
   constexpr int kSamples = 24;
   const RodParameters rod;
-  const testing::SyntheticTrack observed = MakeTravellingBendTrack(Movement(1));
+  movement.seed = 1;
+  const testing::SyntheticTrack observed = MakeTravellingBendTrack(movement);
   const ReconstructionResult estimate = Reconstruct(observed.track, rod, {}, std::nullopt);
-  ASSERT_TRUE(estimate.summary.centerline_noise_m);
+  EXPECT_TRUE(estimate.summary.centerline_noise_m);
   const ReconstructionOptions fixed = Fixed(estimate.summary);
   std::vector<double> independent, bootstrap;
   for (int k = 0; k < kSamples; ++k) {
-    const testing::SyntheticTrack again = MakeTravellingBendTrack(Movement(100 + k));
+    movement.seed = 100 + static_cast<std::uint32_t>(k);
+    const testing::SyntheticTrack again = MakeTravellingBendTrack(movement);
     independent.push_back(Reconstruct(again.track, rod, {}, std::nullopt, fixed).bend.peak_speed_m_per_s);
   }
   const ArmTrajectory fit = estimate.arm.Trajectory();
@@ -69,8 +70,33 @@ TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
   std::printf("peak bend speed spread: bootstrap %.3g m/s, independent noise %.3g m/s (ratio %.2f)\n",
               StandardDeviation(bootstrap), StandardDeviation(independent), ratio);
   EXPECT_GT(StandardDeviation(independent), 0.0);
+  return ratio;
+}
+
+// On independent noise the replicates spread as the estimate does, within
+// the sampling error of two 24-sample standard deviations (a ratio in
+// [0.6, 1.6] holds with probability above 0.99 for equal spreads).
+TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
+  const double ratio = SpreadRatio(Movement(1));
   EXPECT_GE(ratio, 0.6);
   EXPECT_LE(ratio, 1.6);
+}
+
+// A centerline that wobbles along the arm's normal on the scale of the
+// bend itself (3 cm), 1 px RMS, afresh in every frame, over little white
+// noise: an error the fit takes for the arm, which its residuals do not
+// show (from them alone the ratio is 0.05); the fit's frame-to-frame
+// jitter brings it in. It errs wide (1.94 measured): the fit's errors two
+// frames apart correlate by about +0.2, which a central difference
+// partly cancels and the jitter's independent draws do not keep.
+TEST(BootstrapBendTracks, DoesNotMissAnErrorThatLooksLikeTheArm) {
+  TravellingBendOptions movement = Movement(1);
+  movement.centerline_noise_px = 0.1;
+  movement.centerline_wobble_px = 1.0;
+  movement.centerline_wobble_length_m = 0.03;
+  const double ratio = SpreadRatio(movement);
+  EXPECT_GE(ratio, 0.6);
+  EXPECT_LE(ratio, 2.5);
 }
 
 // Replicate r is drawn from seed + r alone: the same seed gives the same
