@@ -345,33 +345,55 @@ std::vector<Vec> TrimEnds(const std::vector<Vec>& path, const Vec& base, double 
 
 // Sub-pixel refinement: each point moves to the middle of the chord
 // across the mask along the local normal (edges at the difference
-// image's threshold crossing: an equal bias on both sides cancels).
+// image's threshold crossing: an equal bias on both sides cancels). Within
+// a radius of the base the distance to the outline is the distance to the
+// arm's end (a cut's edge), not to its sides, so the chord's reach and the
+// shift it may make are the base's radius there. The first normals come
+// from the skeleton path and its straight join to the base, which leans off
+// the axis by the skeleton's error over a radius (the base fork dropped), so
+// chords near the base cross the arm's end instead of its side: a second
+// pass measures every chord again along the normals of the first pass's
+// line. Chords closer to the base than a quarter of its radius would still
+// cross an end cut at an angle of more than a quarter radian to them; those
+// points lie on the line from the base to the first chord's middle (the
+// arm's curvature bends it less than a pixel's fraction over that length).
 Line RefineAcrossTheMask(const ArmRegion& arm, const std::vector<Vec>& polyline, double base_radius) {
   const ArmComponent& component = arm.component;
   const double length_px = PolylineLength(polyline);
   Line line;
   std::vector<Vec>& points = line.points;
   points = ResampleUniform(polyline, std::max(3, static_cast<int>(std::ceil(length_px)) + 1));
-  const std::vector<Vec> smooth = MovingAverage(points, 3, 0);
+  const std::size_t n = points.size();
+  std::size_t first = 1;
+  while (first + 1 < n && (points[first] - points.front()).norm() < 0.25 * base_radius) ++first;
   std::vector<double>& half_width = line.half_widths;
-  half_width.assign(points.size(), 0.0);
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    const std::size_t a = i - 1, b = std::min(points.size() - 1, i + 1);
-    Vec tangent = smooth[b] - smooth[a];
-    if (tangent.norm() == 0) continue;
-    tangent.normalize();
-    const Vec normal(-tangent.y(), tangent.x());
-    const double guess = DistanceAt(arm.distance, points[i]);
-    const double reach = 2 * guess + 4;
-    const std::optional<MaskChord> chord = ChordAcross(component, arm.threshold, points[i], normal, reach);
-    if (!chord) {
-      half_width[i] = guess;
-      continue;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::vector<Vec> smooth = MovingAverage(points, 3, 0);
+    std::vector<Vec> moved = points;
+    half_width.assign(n, base_radius);
+    for (std::size_t i = first; i < n; ++i) {
+      const std::size_t a = i - 1, b = std::min(n - 1, i + 1);
+      Vec tangent = smooth[b] - smooth[a];
+      if (tangent.norm() == 0) continue;
+      tangent.normalize();
+      const Vec normal(-tangent.y(), tangent.x());
+      const double to_outline = DistanceAt(arm.distance, points[i]);
+      const double guess = std::max(to_outline, (points[i] - points.front()).norm() < base_radius ? base_radius : 0.0);
+      const double reach = 2 * guess + 4;
+      const std::optional<MaskChord> chord = ChordAcross(component, arm.threshold, points[i], normal, reach);
+      if (!chord) {
+        half_width[i] = guess;
+        continue;
+      }
+      // A larger shift is a chord across another part of the mask.
+      if (std::abs(chord->shift()) <= 0.5 * to_outline + 1.0) moved[i] += chord->shift() * normal;
+      half_width[i] = chord->half();
     }
-    if (std::abs(chord->shift()) <= 0.5 * guess + 1.0) points[i] += chord->shift() * normal;
-    half_width[i] = chord->half();
+    for (std::size_t i = 1; i < first; ++i) {
+      moved[i] = points.front() + static_cast<double>(i) / first * (moved[first] - points.front());
+    }
+    points = std::move(moved);
   }
-  half_width[0] = base_radius;
   points = MovingAverage(points, 2, 1);
   return line;
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/io/session_io.h"
+#include "core/polyline.h"
 #include "tests/testing/truth.h"
 #include "tracking/tracking.h"
 #include "tracking/video_source.h"
@@ -116,6 +117,41 @@ TEST_F(SampleSessions, TheHalfResolutionImageSequenceIsTrackedWithinThePixelBoun
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_LE(f.max_base_px, 1.0);
   EXPECT_EQ(f.tips_cut, 0);
+}
+
+// The centerline's first points after the base, over the first 1.5 arm
+// radii (the arm, clamped, is curved there): on the arm's axis, each within
+// 0.25 px of the true centerline on average over the frames. The skeleton
+// forks towards the corners of the cut there and is dropped; a straight
+// join from the base to where it is kept leans off the axis by the
+// skeleton's error there (0.6 px on these samples).
+TEST_F(SampleSessions, TheFirstPointsAfterTheBaseLieOnTheArmsAxis) {
+  for (const std::string name : {"clean", "reaching"}) {
+    SCOPED_TRACE(name);
+    TrackingResult result;
+    Measure(name, &result);
+    const nlohmann::json truth = testing::LoadTruth("data/sessions/" + name);
+    const double radius_px = truth.at("radius").at(0).get<double>() / truth.at("meters_per_pixel").get<double>();
+    std::vector<double> sum;
+    int frames = 0;
+    for (const TrackedFrame& frame : result.track.frames) {
+      if (!frame.ok) continue;
+      const std::vector<Eigen::Vector2d> true_px = testing::TrueCenterlinePx(truth.at("frames").at(frame.index));
+      std::size_t k = 1;
+      for (; k < frame.centerline_px.size() && (frame.centerline_px[k] - true_px.front()).norm() < 1.5 * radius_px;
+           ++k) {
+        if (sum.size() < k) sum.push_back(0.0);
+        sum[k - 1] += ProjectOntoPolyline(frame.centerline_px[k], true_px).distance;
+      }
+      ++frames;
+    }
+    ASSERT_GE(sum.size(), 3U);
+    for (std::size_t k = 0; k < sum.size(); ++k) {
+      std::printf("[%s] point %zu after the base: %.3f px from the true centerline on average\n", name.c_str(), k + 1,
+                  sum[k] / frames);
+      EXPECT_LE(sum[k] / frames, 0.25) << "point " << k + 1;
+    }
+  }
 }
 
 // One overlay frame per input frame, and the centerline drawn in its
