@@ -75,6 +75,9 @@ TEST_F(Comparison, Noisy) { Expect("noisy", 0.99, 0.03, true, 0.995, 0.03); }
 TEST_F(Comparison, TurningBase) { Expect("turning_base", 0.99, 0.03, true, 0.995, 0.03); }
 TEST_F(Comparison, MovingBase) { Expect("moving_base", 0.99, 0.03, true, 0.995, 0.03); }
 TEST_F(Comparison, Reaching) { Expect("reaching", 0.99, 0.03, true, 0.995, 0.03); }
+// 10 frames/s, 21 frames at 1 mm/px: a short sparse clip, its background
+// estimated from the few frames it has (docs/tracking.md, step 5).
+TEST_F(Comparison, DeepLabCutSequence) { Expect("dlc_sequence", 0.98, 0.05, true, 0.99, 0.05); }
 
 }  // namespace
 }  // namespace octoarm

@@ -566,16 +566,22 @@ std::vector<cv::Mat> ArmInSamples(const std::vector<cv::Mat>& normalized, const 
 }
 
 // Per sample, the pixels to leave out of the background: where the arm was
-// seen, and regions of the arm's colour; `exclude_any` is their union.
+// seen, and regions of the arm's colour; `exclude_any` is their union. And
+// in `uncovered`, the pixels to leave out where the arm usually lies: all
+// but those that differ from the first median (seen) without the arm's
+// colour (regions not grown).
 std::vector<cv::Mat> SeenOrArmColoured(const std::vector<cv::Mat>& normalized, const std::vector<cv::Mat>& arm,
-                                       const ColourModels& models, cv::Mat& exclude_any) {
+                                       const ColourModels& models, cv::Mat& exclude_any,
+                                       std::vector<cv::Mat>& uncovered) {
   std::vector<cv::Mat> exclude(normalized.size());
+  uncovered.assign(normalized.size(), cv::Mat());
   exclude_any = cv::Mat::zeros(normalized.front().size(), CV_8U);
   cv::parallel_for_(cv::Range(0, static_cast<int>(normalized.size())), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
       cv::Mat armlike = ArmlikePixels(models, normalized[k]);
       // Colour alone is noisy pixel by pixel: an opening keeps arm-sized regions only.
       cv::morphologyEx(armlike, armlike, cv::MORPH_OPEN, GrowKernel());
+      uncovered[k] = armlike | ~arm[k];
       cv::dilate(armlike, armlike, GrowKernel());
       exclude[k] = arm[k] | armlike;
     }
@@ -801,19 +807,42 @@ cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vec
   cv::Mat known;
   cv::Mat background = PixelBackground(normalized, &arm, window, &known, &first, &seen);
   cv::Mat unknown = known == 0;
+  // Where the arm lies in most samples and the others show the scene just
+  // beside it (a short clip, its arm mostly in one place), those samples
+  // are left out too: they differ from the arm-coloured first median, and
+  // the growths over the arm's soft edges reach them. Their colour still
+  // tells the scene from the arm: where the estimate is unknown or
+  // arm-coloured, the median of the samples that differ from the first
+  // median without the arm's colour (regions not grown) is the scene
+  // uncovered. Filling from around instead leaves a ghost beside the arm in
+  // the frames that show the scene there. (Pale suckers of an arm that
+  // never leaves a pixel do not differ from the first median: left out.)
+  cv::Mat recovered = cv::Mat::zeros(first.size(), CV_8U);
   if (!arm_colours.empty()) {
+    const ColourModels models = FitColourModels(arm_colours, first, seen);
     cv::Mat exclude_any;
-    const std::vector<cv::Mat> exclude =
-        SeenOrArmColoured(normalized, arm, FitColourModels(arm_colours, first, seen), exclude_any);
+    std::vector<cv::Mat> uncovered;
+    const std::vector<cv::Mat> exclude = SeenOrArmColoured(normalized, arm, models, exclude_any, uncovered);
     cv::Mat known_by_colour;
     const cv::Mat by_colour = PixelBackground(normalized, &exclude, window, &known_by_colour, &first, &exclude_any);
     by_colour.copyTo(background, known_by_colour > 0);
     unknown &= known_by_colour == 0;
+    cv::Mat suspect = ArmlikePixels(models, background);
+    cv::morphologyEx(suspect, suspect, cv::MORPH_OPEN, GrowKernel());
+    suspect |= unknown;
+    cv::Mat known_by_colour_alone;
+    const cv::Mat by_colour_alone =
+        PixelBackground(normalized, &uncovered, window, &known_by_colour_alone, &background, &suspect);
+    recovered = suspect & (known_by_colour_alone > 0);
+    by_colour_alone.copyTo(background, recovered);
+    unknown &= ~recovered;
   }
 
-  // 4. Pixels covered in every sample show the arm itself.
+  // 4. Pixels covered in every sample show the arm itself; the fill grows
+  // over their soft edges, but not over the scene recovered beside them.
   if (!arm_colours.empty()) AddArmAtTheBase(background, arm_colours, base_px, options.base_search_fraction, unknown);
   cv::dilate(unknown, unknown, GrowKernel());
+  unknown &= ~recovered;
   FillUnknown(background, unknown);
   // 5. The arm held still at its base (something else moved): the estimate kept it.
   if (!BaseStandsOut(background, samples, base_px, options)) return cv::Mat();

@@ -153,6 +153,42 @@ TEST(EstimateBackground, TheSceneExactlyWhereMostSamplesShowIt) {
   }
 }
 
+// A short clip whose arm lies in one place in most samples and a few pixels
+// beside it in the rest (its still part, rows 60-80, in 16 of 21 samples;
+// rows 63-83 in 5): the strip it uncovers there (rows 60-62) shows the
+// scene only in samples where it lies within 3 px of the arm. The estimate
+// there is those samples' scene, not a fill from around (which leaves a
+// ghost beside the arm in the frames that show the scene).
+TEST(EstimateBackground, TheSceneBesideAnArmThatLiesThereInMostSamples) {
+  cv::Mat scene(120, 200, CV_8UC3);
+  cv::RNG texture(5);
+  texture.fill(scene, cv::RNG::UNIFORM, cv::Scalar(90, 120, 100), cv::Scalar(130, 160, 140));
+  constexpr int kCount = 21;
+  std::vector<cv::Mat> samples;
+  for (int k = 0; k < kCount; ++k) {
+    const int top = k % 4 == 1 && k < 20 ? 63 : 60;  // samples 1, 5, 9, 13, 17.
+    cv::Mat image = scene.clone();
+    cv::rectangle(image, cv::Point(0, top), cv::Point(110, top + 20), kArm, cv::FILLED);
+    const double angle = -0.5 + 1.0 * k / (kCount - 1);
+    const cv::Point2f joint(110, top + 10);
+    const cv::Point2f tip =
+        joint + 80.0f * cv::Point2f(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+    cv::line(image, joint, tip, kArm, 16, cv::LINE_8);
+    samples.push_back(image);
+  }
+  const cv::Mat background = EstimateBackground(samples, Eigen::Vector2d(2, 72), {});
+  ASSERT_FALSE(background.empty());
+  int checked = 0, scene_kept = 0;
+  for (int y = 60; y < 63; ++y) {
+    for (int x = 40; x < 95; ++x) {
+      ++checked;
+      const cv::Vec3b a = background.at<cv::Vec3b>(y, x), b = scene.at<cv::Vec3b>(y, x);
+      scene_kept += std::abs(a[0] - b[0]) <= 2 && std::abs(a[1] - b[1]) <= 2 && std::abs(a[2] - b[2]) <= 2;
+    }
+  }
+  EXPECT_GE(scene_kept, 0.95 * checked) << scene_kept << " of " << checked << " strip pixels are the scene";
+}
+
 // Samples in which the arm never moves: `count` copies of sample 0 of
 // Samples() with fresh noise; with `moving_pebble`, a dark pebble rolls
 // along the bottom of the scene, far from the arm.
