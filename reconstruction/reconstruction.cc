@@ -358,7 +358,9 @@ std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::ve
           : fmt::format(
                 "chi_c by generalised cross-validation of centerline-only fits on {} pilot frames ({:.4g} N/m, its "
                 "noise estimate {:.3g} sigma_c), residual degrees of freedom n - tr H held at least {:.3g} n where "
-                "that estimate is significantly below sigma_c (chi-square, level {:.3g}; {})",
+                "that estimate is significantly below sigma_c (chi-square at the larger of n - tr H and the floor, "
+                "level "
+                "{:.3g}; {})",
                 p.weight_pilot.size(), summary.gcv_chi_c_n_per_m.value(),
                 summary.gcv_noise_m.value() / summary.centerline_noise_m.value(), options.min_residual_dof_fraction,
                 options.test_level,

@@ -96,7 +96,8 @@ struct ReconstructionOptions {
   // The floor on the residual degrees of freedom of the fits chi_c is
   // chosen on, n - tr H >= fraction n over their n centerline points, held
   // where GCV's weight implies less noise than the points are trusted to
-  // (sum psi / (n - tr H) significantly below sigma_c^2, at test_level;
+  // (sum psi / (n - tr H) significantly below sigma_c^2, at test_level,
+  // tested with at least the floor's residual degrees of freedom;
   // ChooseCenterlineWeight): GCV has
   // then taken smooth tracking errors for the arm (a mask's centerline
   // wobbles; few points and little white noise leave it nothing else to go

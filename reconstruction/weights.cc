@@ -227,9 +227,11 @@ CenterlineWeight ChooseCenterlineWeight(const CenterlineFit& fit, const std::vec
   const double hat_trace = TriedAt(tried, gcv_minimum, &Tried::hat_trace);
   chosen.gcv_noise_m = std::sqrt(TriedAt(tried, gcv_minimum, &Tried::variance_m2));
   chosen.gcv_residual_dof = points - hat_trace;
-  // (A fit that leaves less than one residual degree of freedom is tested
-  // as if it left one.)
-  const double residual_dof = std::max(1.0, chosen.gcv_residual_dof);
+  // Tested with at least the residual degrees of freedom the floor leaves:
+  // a fit that interpolates leaves too few to tell any noise level from
+  // another, and it is then held to the floor unless even the floor's
+  // number makes its noise estimate no less than sigma_c.
+  const double residual_dof = std::max({1.0, chosen.gcv_residual_dof, min_residual_dof_fraction * points});
   chosen.noise_threshold = ChiSquareQuantile(level, residual_dof) / residual_dof;
   chosen.floor_applies = std::pow(chosen.gcv_noise_m / fit.sigma_c_m, 2) < chosen.noise_threshold;
   log::Debug(

@@ -113,7 +113,7 @@ struct CenterlineWeight {
   double gcv_chi_c_n_per_m = 0.0;  // GCV's own minimum.
   double gcv_noise_m = 0.0;        // GCV's noise estimate there, sqrt(sum psi / (n - tr H)).
   double gcv_residual_dof = 0.0;   // n - tr H there.
-  double noise_threshold = 0.0;    // ChiSquareQuantile(level, n - tr H) / (n - tr H).
+  double noise_threshold = 0.0;    // ChiSquareQuantile(level, d) / d, d = max(n - tr H, floor).
   bool floor_applies = false;      // (gcv_noise_m / sigma_c)^2 < noise_threshold.
   bool floor_bound = false;        // chi_c lowered to keep n - tr H at the floor.
 };
@@ -122,9 +122,10 @@ struct CenterlineWeight {
 // replaced by the fits at the last weight tried). GCV needs no noise level,
 // but its fits imply one, sum psi / (n - tr H) per residual degree of
 // freedom. Where that lies significantly below sigma_c^2 (fit.sigma_c_m, the
-// noise the tracked points are trusted to: (n - tr H) estimate / sigma_c^2
-// below the `level` quantile of chi-square with n - tr H degrees of
-// freedom), GCV has taken smooth tracking errors for the arm, or had no
+// noise the tracked points are trusted to: d estimate / sigma_c^2 below the
+// `level` quantile of chi-square with d degrees of freedom, d = n - tr H but
+// at least the floor's min_residual_dof_fraction n, since an interpolating
+// fit leaves too few to test anything), GCV has taken smooth tracking errors for the arm, or had no
 // noise to weigh, and the residual degrees of freedom n - tr H are then
 // held at least min_residual_dof_fraction n (tr H grows with chi_c: the
 // weight where n - tr H meets the floor, when GCV's lies above it). Each

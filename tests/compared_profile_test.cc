@@ -67,6 +67,27 @@ TEST(ComparedProfile, IsTheTruthsAtTwentyFiveThirtyAndSixtyFramesPerSecond) {
   }
 }
 
+// Seed 112's pilot frames have GCV's minimum at an interpolating weight
+// (135.8 of 136 points' degrees of freedom, its noise estimate 0.06
+// sigma_c): too few residual degrees of freedom to test its noise against
+// sigma_c at its own count, it is tested at the floor's, held to the floor,
+// and the bend track is one segment that is its truth's.
+TEST(ComparedProfile, AnInterpolatingWeightIsHeldToTheFloor) {
+  testing::TempDir dir;
+  Film(dir.path() / "sessions" / "seed12", 112, 30);
+  RunAll(dir.path() / "sessions", dir.path() / "runs");
+  const nlohmann::json reconstruction = testing::ReadJson(dir.path() / "runs" / "seed12" / "reconstruction.json");
+  const nlohmann::json& dof = reconstruction.at("summary").at("chi_c_dof");
+  EXPECT_TRUE(dof.at("floor_applies").get<bool>()) << dof.dump();
+  EXPECT_TRUE(dof.at("floor_bound").get<bool>()) << dof.dump();
+  EXPECT_LE(dof.at("degrees_of_freedom").get<double>(), 0.51 * dof.at("points").get<double>()) << dof.dump();
+  const testing::AgainstTruth t = Measured(dir.path() / "sessions", dir.path() / "runs", "seed12");
+  std::printf("[seed12] against truth: r %.4f, peak %.4f (%d pairs)\n", t.r, t.peak_ratio, t.pairs);
+  EXPECT_GE(t.pairs, 45);
+  EXPECT_GE(t.r, 0.995);
+  EXPECT_LE(std::abs(t.peak_ratio - 1), 0.03);
+}
+
 // The band's coverage of the truth, pooled over the movement's time points
 // of 20 seeds: at least the 0.58 measured, less its seeds' spread (docs/benchmarks.md: the bias the
 // bootstrap does not reproduce, at the movement's start and near the tip,
