@@ -89,7 +89,7 @@ TEST(ComparedProfile, AnInterpolatingWeightIsHeldToTheFloor) {
 }
 
 // The band's coverage of the truth, pooled over the movement's time points
-// of 20 seeds: at least the 0.58 measured, less its seeds' spread (docs/benchmarks.md: the bias the
+// of 20 seeds: at least the 0.575 measured, less its seeds' spread (docs/benchmarks.md: the bias the
 // bootstrap does not reproduce, at the movement's start and near the tip,
 // keeps it below the level), and not the near-certainty of a band too wide
 // to tell a model from another.
