@@ -134,38 +134,41 @@ BendTrack Scaled(double scale, double duration_s = 1.0) {
   return track;
 }
 
-// 101 replicates whose speeds are the video's times 0.9 ... 1.1 evenly:
-// their errors' quantiles 0.05 and 0.95 are -0.09 and +0.09 of the video,
-// so the 0.9 band is 0.91 and 1.09 of it at every time.
-TEST(BandOf, IsTheVideoLessTheQuantilesOfTheReplicatesErrors) {
+// 101 replicates whose speeds are the video's times `from` ... `from` +
+// 0.2 evenly.
+std::vector<BendTrack> ScaledReplicates(double from) {
   std::vector<BendTrack> replicates;
-  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(0.9 + 0.2 * i / 100));
-  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
-  const SpeedBand band = BandOf(video, replicates, 0.9);
-  EXPECT_EQ(band.replicates, 101);
-  EXPECT_DOUBLE_EQ(band.level, 0.9);
+  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(from + 0.2 * i / 100));
+  return replicates;
+}
+
+// The band is `low` ... `high` times the video at every one of its times.
+void ExpectBandIs(const SpeedBand& band, const SpeedProfile& video, double low, double high) {
   ASSERT_EQ(band.t_s.size(), video.t_s.size());
   for (std::size_t k = 0; k < band.t_s.size(); ++k) {
     const double v = video.speed_filtered_m_per_s[k];
-    EXPECT_NEAR(band.low_m_per_s[k], 0.91 * v, 1e-12);
-    EXPECT_NEAR(band.high_m_per_s[k], 1.09 * v, 1e-12);
+    EXPECT_NEAR(band.low_m_per_s[k], low * v, 1e-12);
+    EXPECT_NEAR(band.high_m_per_s[k], high * v, 1e-12);
   }
+}
+
+// Replicates at 0.9 ... 1.1 of the video: their errors' quantiles 0.05 and
+// 0.95 are -0.09 and +0.09 of the video, so the 0.9 band is 0.91 and 1.09
+// of it at every time.
+TEST(BandOf, IsTheVideoLessTheQuantilesOfTheReplicatesErrors) {
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  const SpeedBand band = BandOf(video, ScaledReplicates(0.9), 0.9);
+  EXPECT_EQ(band.replicates, 101);
+  EXPECT_DOUBLE_EQ(band.level, 0.9);
+  ExpectBandIs(band, video, 0.91, 1.09);
 }
 
 // Replicates that read 1.0 ... 1.2 of the video (measured from a world
 // whose truth is the video, they read 10 % high): the estimator's bias is
 // taken off the video, the band 0.81 ... 0.99 of it, below it.
 TEST(BandOf, TakesTheReplicatesBiasOffTheVideo) {
-  std::vector<BendTrack> replicates;
-  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(1.0 + 0.2 * i / 100));
   const SpeedProfile video = *ExtractProfile(Scaled(1.0));
-  const SpeedBand band = BandOf(video, replicates, 0.9);
-  ASSERT_EQ(band.t_s.size(), video.t_s.size());
-  for (std::size_t k = 0; k < band.t_s.size(); ++k) {
-    const double v = video.speed_filtered_m_per_s[k];
-    EXPECT_NEAR(band.low_m_per_s[k], 0.81 * v, 1e-12);
-    EXPECT_NEAR(band.high_m_per_s[k], 0.99 * v, 1e-12);
-  }
+  ExpectBandIs(BandOf(video, ScaledReplicates(1.0), 0.9), video, 0.81, 0.99);
 }
 
 // A time that fewer than half the replicates' main segments hold has no band.
@@ -179,10 +182,8 @@ TEST(BandOf, LeavesOutTimesMostReplicatesDoNotHold) {
 }
 
 TEST(InsideBandFraction, CountsTheMovementsTimesWhereTheSimulationLiesInTheBand) {
-  std::vector<BendTrack> replicates;
-  for (int i = 0; i <= 100; ++i) replicates.push_back(Scaled(0.9 + 0.2 * i / 100));
   const SpeedProfile video = *ExtractProfile(Scaled(1.0));
-  const SpeedBand band = BandOf(video, replicates, 0.9);
+  const SpeedBand band = BandOf(video, ScaledReplicates(0.9), 0.9);
   EXPECT_DOUBLE_EQ(*InsideBandFraction(band, video, *ExtractProfile(Scaled(1.05)), 0.0), 1.0);
   EXPECT_DOUBLE_EQ(*InsideBandFraction(band, video, *ExtractProfile(Scaled(1.2)), 0.0), 0.0);
   // Started 2 s into the video, the simulation covers none of the movement.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/polyline.h"
+
 namespace octoarm {
 
 ArmTrajectory ArmFrames::Trajectory() const {
@@ -51,6 +53,10 @@ MuscleSplit SplitLongitudinalMuscles(const std::vector<double>& u) {
     split.bottom.push_back(value < 0.0 ? value : 0.0);
   }
   return split;
+}
+
+Eigen::Vector2d PointAtArclength(const std::vector<double>& s_m, const ArmFrame& frame, double s) {
+  return {InterpolateLinear(s_m, frame.x_m, s), InterpolateLinear(s_m, frame.y_m, s)};
 }
 
 }  // namespace octoarm

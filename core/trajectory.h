@@ -50,6 +50,10 @@ struct ArmFrames {
 // whatever is measured of it comes from positions as a video's does. The
 // rest of a frame (target, s_bar) is the earlier frame's. Requires frames.
 ArmFrame FrameAt(const ArmTrajectory& trajectory, double t_s);
+
+// The centerline point of `frame` at arc length s, linear between the
+// nodes at arc lengths `s_m` (held at the ends).
+Eigen::Vector2d PointAtArclength(const std::vector<double>& s_m, const ArmFrame& frame, double s);
 ArmTrajectory FilmedAt(const ArmTrajectory& trajectory, const std::vector<double>& times_s);
 
 // Remark 1: the couple u splits into the top and bottom longitudinal muscles,

@@ -17,11 +17,6 @@ struct FittedPoint {
   double along = 0.0, across = 0.0;
 };
 
-// The fitted arm's point at arc length s (linear between nodes).
-Eigen::Vector2d ArmPointAt(const std::vector<double>& s_m, const ArmFrame& arm, double s) {
-  return {InterpolateLinear(s_m, arm.x_m, s), InterpolateLinear(s_m, arm.y_m, s)};
-}
-
 std::vector<FittedPoint> FittedPoints(const std::vector<Eigen::Vector2d>& points, const ArmFrame& arm) {
   Eigen::Matrix2Xd nodes(2, static_cast<Eigen::Index>(arm.x_m.size()));
   for (std::size_t i = 0; i < arm.x_m.size(); ++i) nodes.col(static_cast<Eigen::Index>(i)) << arm.x_m[i], arm.y_m[i];
@@ -104,7 +99,7 @@ std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const A
     std::vector<Eigen::Vector2d> places;
     for (const FrameMark& mark : frame.marks) {
       const bool known = mark.marker >= 0 && static_cast<std::size_t>(mark.marker) < marker_arclengths_m.size();
-      places.push_back(known ? ArmPointAt(fitted.s_m, *arm->second, marker_arclengths_m[mark.marker])
+      places.push_back(known ? PointAtArclength(fitted.s_m, *arm->second, marker_arclengths_m[mark.marker])
                              : mark.position_m);
     }
     mark_places.push_back(std::move(places));

@@ -116,8 +116,7 @@ PursuitAnalysis AnalysePursuit(const ArmTrajectory& trajectory, const PursuitOpt
   for (const ArmFrame& frame : trajectory.frames) {
     if (!frame.has_target) throw InputError("", "no point target in the frames (s_bar and target are missing)");
     analysis.s_bar.t_s.push_back(frame.t_s);
-    analysis.s_bar.position_m.emplace_back(InterpolateLinear(trajectory.s_m, frame.x_m, frame.s_bar_m),
-                                           InterpolateLinear(trajectory.s_m, frame.y_m, frame.s_bar_m));
+    analysis.s_bar.position_m.push_back(PointAtArclength(trajectory.s_m, frame, frame.s_bar_m));
     analysis.target.t_s.push_back(frame.t_s);
     analysis.target.position_m.push_back(frame.target_m);
   }

@@ -343,8 +343,8 @@ int AssignSegments(const ArmFrames& arm, const FramePeaks& peaks, const BendOpti
             std::abs(forward - peaks.node_s[k]) <= tolerance && std::abs(backward - peaks.node_s[k - 1]) <= tolerance;
       }
       segment_of[k] = continues ? segment_of[k - 1] : segments++;
-      places[k] = {frame.t_s, InterpolateLinear(grid, frame.x_m, peaks.s[k]),
-                   InterpolateLinear(grid, frame.y_m, peaks.s[k]), frame.x_m.front(), frame.y_m.front()};
+      const Eigen::Vector2d place = PointAtArclength(grid, frame, peaks.s[k]);
+      places[k] = {frame.t_s, place.x(), place.y(), frame.x_m.front(), frame.y_m.front()};
     }
     std::swap(bends, previous_bends);
   });
