@@ -15,7 +15,8 @@ namespace octoarm::app {
 void AddBandOption(CLI::App& app, double& level) {
   app.add_option("--band", level,
                  "level of the error band around the video's bend-speed profile (a bootstrap of the "
-                 "reconstruction from its fit, its residuals and its frame-to-frame jitter); 0: none")
+                 "reconstruction from its fit, its residuals and its frame-to-frame jitter, fitted as "
+                 "posterior draws); 0: none")
       ->default_val(kDefaultBandLevel)
       ->check([](const std::string& text) -> std::string {
         const double value = std::strtod(text.c_str(), nullptr);
@@ -38,8 +39,20 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   fixed.chi_r_n_per_m = summary.Required("chi_r").Number();
   fixed.chi_u_n_m4 = summary.Required("chi_u").Number();
   fixed.temporal_smoothing_s = summary.Required("temporal_smoothing").Number();
-  const std::optional<io::JsonValue> mark_noise = summary.Optional("mark_noise");
-  const double mark_noise_m = mark_noise && !mark_noise->IsNull() ? mark_noise->Number() : 0.0;
+  // The noise levels the reconstruction measured (null or absent: unknown).
+  auto number = [](io::JsonObject& object, const std::string& key) -> std::optional<double> {
+    const std::optional<io::JsonValue> value = object.Optional(key);
+    return value && !value->IsNull() ? std::optional<double>(value->Number()) : std::nullopt;
+  };
+  reconstruction::ReconstructionSummary measured;
+  measured.centerline_noise_m = number(summary, "centerline_noise");
+  measured.mark_noise_m = number(summary, "mark_noise");
+  if (const std::optional<io::JsonValue> dof = summary.Optional("chi_c_dof"); dof && !dof->IsNull()) {
+    io::JsonObject fits(*dof);
+    measured.chi_c_points = number(fits, "points");
+    measured.chi_c_hat_trace = number(fits, "degrees_of_freedom");
+    measured.fit_noise_m = number(fits, "noise");
+  }
   // A marker never seen has no arc length and no mark to move: any value in range serves.
   std::vector<double> arclengths;
   if (const std::optional<io::JsonValue> given = summary.Optional("marker_arclengths")) {
@@ -47,7 +60,8 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
   }
   ProgressLine progress(!quiet);
   const std::vector<BendTrack> replicates = reconstruction::BootstrapBendTracks(
-      track, io::LoadTrajectory(file), SessionRod(session), arclengths, fixed, mark_noise_m, kBandReplicates,
+      track, io::LoadTrajectory(file), SessionRod(session), arclengths, fixed,
+      reconstruction::BootstrapNoiseOf(measured), kBandReplicates,
       /*seed=*/1, [&](int done, int total) {
         progress.Update("band: replicate " + std::to_string(done) + " / " + std::to_string(total));
       });

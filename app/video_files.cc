@@ -33,6 +33,7 @@ nlohmann::json ChiCDofToJson(const reconstruction::ReconstructionSummary& summar
           {"residual_floor", NumberOrNull(summary.residual_dof_floor)},
           {"gcv_chi_c", NumberOrNull(summary.gcv_chi_c_n_per_m)},
           {"gcv_noise", NumberOrNull(summary.gcv_noise_m)},
+          {"noise", NumberOrNull(summary.fit_noise_m)},
           {"floor_applies", summary.residual_dof_floor_applies},
           {"floor_bound", summary.residual_dof_floor_bound}};
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "core/polyline.h"
@@ -148,17 +149,25 @@ SpeedBand BandOf(const SpeedProfile& video, const std::vector<BendTrack>& replic
   SpeedBand band;
   band.level = level;
   band.replicates = static_cast<int>(replicates.size());
-  std::vector<std::optional<SpeedProfile>> profiles;
-  for (const BendTrack& replicate : replicates) profiles.push_back(ExtractProfile(replicate, options));
+  // Each replicate's filtered speed by frame time, over its segments of 3
+  // or more frames: a replicate whose bend track splits where the video's
+  // does not still measures the bend on either side.
+  std::vector<std::map<long long, double>> speeds(replicates.size());
+  for (std::size_t r = 0; r < replicates.size(); ++r) {
+    const BendTrack& replicate = replicates[r];
+    const std::vector<double>& speed = FilteredSpeed(replicate, options);
+    std::map<int, int> frames_in;
+    for (int segment : replicate.segment) ++frames_in[segment];
+    for (std::size_t i = 0; i < replicate.t_s.size(); ++i) {
+      if (frames_in[replicate.segment[i]] >= 3) speeds[r][std::llround(replicate.t_s[i] * 1e6)] = speed[i];
+    }
+  }
   for (std::size_t k = 0; k < video.t_s.size(); ++k) {
     const double t = video.t_s[k];
     std::vector<double> values;
-    for (const std::optional<SpeedProfile>& p : profiles) {
-      if (!p) continue;
-      const auto it = std::lower_bound(p->t_s.begin(), p->t_s.end(), t - 1e-9);
-      if (it != p->t_s.end() && std::abs(*it - t) <= 1e-9) {
-        values.push_back(p->speed_filtered_m_per_s[static_cast<std::size_t>(it - p->t_s.begin())]);
-      }
+    for (const std::map<long long, double>& at : speeds) {
+      const auto it = at.find(std::llround(t * 1e6));
+      if (it != at.end()) values.push_back(it->second);
     }
     if (values.empty() || 2 * values.size() < replicates.size()) continue;
     // The replicates' errors are their deviations from the video's profile

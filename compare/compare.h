@@ -136,13 +136,15 @@ BellFit FitBell(const std::vector<double>& t_s, const std::vector<double>& speed
 
 // The band at `level` (in (0, 1)) around `video` from the bend tracks of
 // the video's bootstrap replicates: at each of the profile's times, the
-// replicates whose main segment holds that frame (at least half of them,
-// else the time is left out) give their speed there. The replicates are
-// measurements of a world whose truth is the video's profile (the fit), so
-// their deviations from it are the estimator's errors: the band is the
-// video's value less their quantiles, [2 v - q_(1+level)/2, 2 v -
-// q_(1-level)/2] (the basic bootstrap interval), which takes their mean
-// error, the bias, off the video as well as spanning their spread.
+// replicates that hold that frame in a segment of 3 or more frames (at
+// least half of them, else the time is left out; a replicate whose track
+// splits where the video's does not still measures the bend on either
+// side) give their filtered speed there. The replicates are measurements
+// of a world whose truth is the video's profile (the fit), so their
+// deviations from it are the estimator's errors: the band is the video's
+// value less their quantiles, [2 v - q_(1+level)/2, 2 v - q_(1-level)/2]
+// (the basic bootstrap interval), which takes their mean error, the bias,
+// off the video as well as spanning their spread.
 SpeedBand BandOf(const SpeedProfile& video, const std::vector<BendTrack>& replicates, double level,
                  const ComparisonOptions& options = {});
 // The fraction of the band's times inside the video's movement (onset to

@@ -171,7 +171,7 @@ TEST(BandOf, TakesTheReplicatesBiasOffTheVideo) {
   ExpectBandIs(BandOf(video, ScaledReplicates(1.0), 0.9), video, 0.81, 0.99);
 }
 
-// A time that fewer than half the replicates' main segments hold has no band.
+// A time that fewer than half the replicates hold has no band.
 TEST(BandOf, LeavesOutTimesMostReplicatesDoNotHold) {
   std::vector<BendTrack> replicates;
   for (int i = 0; i < 10; ++i) replicates.push_back(Scaled(1.0, i < 6 ? 0.5 : 1.0));
@@ -179,6 +179,31 @@ TEST(BandOf, LeavesOutTimesMostReplicatesDoNotHold) {
   const SpeedBand band = BandOf(video, replicates, 0.9);
   ASSERT_FALSE(band.t_s.empty());
   EXPECT_NEAR(band.t_s.back(), 0.5, 1e-9);
+}
+
+// Replicates whose bend track splits in two at different times (each part
+// 3 frames or more) still give their speed on both sides of the split: the
+// band spans the whole profile, as from unsplit replicates; a part of 2
+// frames gives none.
+TEST(BandOf, TakesAReplicatesSpeedOnEitherSideOfASplit) {
+  std::vector<BendTrack> replicates = ScaledReplicates(0.9);
+  for (std::size_t r = 0; r < replicates.size(); ++r) {
+    BendTrack& track = replicates[r];
+    const std::size_t split = 10 + r % 70;
+    for (std::size_t i = split; i < track.segment.size(); ++i) track.segment[i] = 1;
+    track.main_segment = split > track.segment.size() / 2 ? 0 : 1;
+  }
+  const SpeedProfile video = *ExtractProfile(Scaled(1.0));
+  ExpectBandIs(BandOf(video, replicates, 0.9), video, 0.91, 1.09);
+
+  for (BendTrack& track : replicates) {
+    track.segment.assign(track.segment.size(), 0);
+    track.segment[0] = 2;  // the first two frames: a part of 2 frames.
+    track.segment[1] = 2;
+  }
+  const SpeedBand band = BandOf(video, replicates, 0.9);
+  ASSERT_EQ(band.t_s.size(), video.t_s.size() - 2);
+  EXPECT_NEAR(band.t_s.front(), video.t_s[2], 1e-12);
 }
 
 TEST(InsideBandFraction, CountsTheMovementsTimesWhereTheSimulationLiesInTheBand) {

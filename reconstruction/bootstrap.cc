@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -43,8 +44,10 @@ void AddScaled(std::vector<double>& to, const std::vector<double>& from, double 
 // every node's position, angle and curvature over sqrt(70), which has the
 // variance and the shape along the arm of an error independent from frame
 // to frame, while a smooth movement's share is (frame interval / its time
-// scale)^4.
+// scale)^4. It holds for the five frames of its stencil, from
+// `first_s` to `last_s`.
 struct JitterField {
+  double first_s = 0.0, last_s = 0.0;
   std::vector<double> x_m, y_m, theta_rad, kappa_per_m;
 };
 std::vector<JitterField> Jitter(const ArmTrajectory& fitted) {
@@ -60,8 +63,12 @@ std::vector<JitterField> Jitter(const ArmTrajectory& fitted) {
       if (k < t + 2) even = even && std::abs(f[k + 1].t_s - f[k].t_s - step) <= 1e-6 * step;
     }
     if (!even) continue;
-    JitterField field{std::vector<double>(f[t].x_m.size()), std::vector<double>(f[t].y_m.size()),
-                      std::vector<double>(f[t].theta_rad.size()), std::vector<double>(f[t].kappa_per_m.size())};
+    JitterField field{f[t - 2].t_s,
+                      f[t + 2].t_s,
+                      std::vector<double>(f[t].x_m.size()),
+                      std::vector<double>(f[t].y_m.size()),
+                      std::vector<double>(f[t].theta_rad.size()),
+                      std::vector<double>(f[t].kappa_per_m.size())};
     for (int d = 0; d < 5; ++d) {
       const ArmFrame& frame = f[t - 2 + static_cast<std::size_t>(d)];
       const double w = kWeights[d] / std::sqrt(70.0);
@@ -75,12 +82,44 @@ std::vector<JitterField> Jitter(const ArmTrajectory& fitted) {
   return fields;
 }
 
+// A jitter field for the frame at t_s, drawn among those whose stencil
+// holds the frame (the tracking error grows and shrinks with the arm's
+// speed and shape), or the nearest when none does.
+const JitterField& JitterAt(const std::vector<JitterField>& fields, double t_s, std::mt19937_64& rng) {
+  const double slack = 1e-9 + 1e-6 * std::abs(t_s);
+  std::size_t first = fields.size(), count = 0, nearest = 0;
+  double nearest_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const double distance = std::max({0.0, fields[i].first_s - t_s, t_s - fields[i].last_s});
+    if (distance <= slack) {
+      if (count++ == 0) first = i;
+    } else if (distance < nearest_distance) {
+      nearest_distance = distance;
+      nearest = i;
+    }
+  }
+  // The fields are in time order: those holding t_s are consecutive.
+  if (count == 0) return fields[nearest];
+  return fields[first + std::min(count - 1, static_cast<std::size_t>(UnitDraw(rng) * static_cast<double>(count)))];
+}
+
 }  // namespace
+
+BootstrapNoise BootstrapNoiseOf(const ReconstructionSummary& summary) {
+  BootstrapNoise noise;
+  noise.centerline_m = std::max(summary.centerline_noise_m.value_or(0.0), summary.fit_noise_m.value_or(0.0));
+  if (summary.chi_c_points && summary.chi_c_hat_trace && *summary.chi_c_points > 0) {
+    noise.residual_dof_fraction = 1.0 - *summary.chi_c_hat_trace / *summary.chi_c_points;
+  }
+  noise.mark_m = summary.mark_noise_m.value_or(0.0);
+  return noise;
+}
 
 std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
                                            const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
-                                           const ReconstructionOptions& options, double mark_noise_m, int replicates,
-                                           std::uint64_t seed, const std::function<void(int, int)>& progress) {
+                                           const ReconstructionOptions& options, const BootstrapNoise& noise,
+                                           int replicates, std::uint64_t seed,
+                                           const std::function<void(int, int)>& progress) {
   ReconstructionOptions replicate_options = options;
   replicate_options.log_summary = false;
   std::map<long long, const ArmFrame*> fitted_at;
@@ -105,6 +144,7 @@ std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const A
     mark_places.push_back(std::move(places));
   }
   const std::size_t frames = used.size();
+  const double residual_spread = 1.0 / std::sqrt(std::clamp(noise.residual_dof_fraction, 1e-3, 1.0));
   const std::vector<JitterField> jitter = Jitter(fitted);
   std::vector<BendTrack> bends;
   bends.reserve(static_cast<std::size_t>(std::max(0, replicates)));
@@ -126,21 +166,22 @@ std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const A
                                                                  static_cast<double>(at.size() - 1)))
                           : 0;
         const Eigen::Vector2d normal(-at[j].tangent.y(), at[j].tangent.x());
-        frame.centerline_m[j] = at[j].nearest + from[source].along * at[j].tangent + from[source].across * normal;
+        frame.centerline_m[j] =
+            at[j].nearest + residual_spread * (from[source].along * at[j].tangent + from[source].across * normal);
       }
       for (std::size_t m = 0; m < frame.marks.size(); ++m) {
         frame.marks[m].position_m =
-            mark_places[k][m] + mark_noise_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
+            mark_places[k][m] + noise.mark_m * Eigen::Vector2d(GaussianDraw(rng), GaussianDraw(rng));
       }
     }
     // The part the fit takes for the arm, on its output: each frame moved
-    // by the jitter of a frame drawn at random, signed at random.
+    // by a jitter field that holds it, signed at random.
+    replicate_options.prior_draw = PriorDraw{rng(), noise.centerline_m};
     ArmTrajectory arm =
         Reconstruct(replicate, rod, marker_arclengths_m, std::nullopt, replicate_options).arm.Trajectory();
     for (ArmFrame& frame : arm.frames) {
       if (jitter.empty()) break;
-      const JitterField& field =
-          jitter[std::min(jitter.size() - 1, static_cast<std::size_t>(UnitDraw(rng) * jitter.size()))];
+      const JitterField& field = JitterAt(jitter, frame.t_s, rng);
       const double sign = UnitDraw(rng) < 0.5 ? -1.0 : 1.0;
       if (field.x_m.size() != frame.x_m.size() || field.theta_rad.size() != frame.theta_rad.size() ||
           field.kappa_per_m.size() != frame.kappa_per_m.size()) {

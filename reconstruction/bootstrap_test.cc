@@ -63,7 +63,8 @@ double SpreadRatio(TravellingBendOptions movement) {
     independent.push_back(Reconstruct(again.track, rod, {}, std::nullopt, fixed).bend.peak_speed_m_per_s);
   }
   const ArmTrajectory fit = estimate.arm.Trajectory();
-  for (const BendTrack& bend : BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, kSamples, 7)) {
+  for (const BendTrack& bend :
+       BootstrapBendTracks(observed.track, fit, rod, {}, fixed, BootstrapNoiseOf(estimate.summary), kSamples, 7)) {
     bootstrap.push_back(bend.peak_speed_m_per_s);
   }
   const double ratio = StandardDeviation(bootstrap) / StandardDeviation(independent);
@@ -107,8 +108,10 @@ TEST(BootstrapBendTracks, IsDeterministicPerReplicate) {
   const ReconstructionResult estimate = Reconstruct(observed.track, rod, {}, std::nullopt);
   const ReconstructionOptions fixed = Fixed(estimate.summary);
   const ArmTrajectory fit = estimate.arm.Trajectory();
-  const std::vector<BendTrack> a = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, 2, 7);
-  const std::vector<BendTrack> b = BootstrapBendTracks(observed.track, fit, rod, {}, fixed, 0.0, 1, 8);
+  const std::vector<BendTrack> a =
+      BootstrapBendTracks(observed.track, fit, rod, {}, fixed, BootstrapNoiseOf(estimate.summary), 2, 7);
+  const std::vector<BendTrack> b =
+      BootstrapBendTracks(observed.track, fit, rod, {}, fixed, BootstrapNoiseOf(estimate.summary), 1, 8);
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[1].base_relative_material_speed_filtered_m_per_s, b[0].base_relative_material_speed_filtered_m_per_s);
   EXPECT_NE(a[0].base_relative_material_speed_filtered_m_per_s, a[1].base_relative_material_speed_filtered_m_per_s);

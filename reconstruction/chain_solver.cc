@@ -88,6 +88,7 @@ class ChainProblem {
     });
     const double ridge = RodPriorCost::Ridge(*std::max_element(band_[0].begin(), band_[0].end()));
     for (double& d : band_[0]) d += ridge;
+    prior.SetRest(data.rest_angles_rad);  // checks its size.
     use_centerline_ = weights.chi_c_n_per_m > 0;
     use_marks_ = weights.chi_r_n_per_m > 0 && !data.marks.empty();
     if (use_centerline_) centerline_loss_ = CenterlineLoss(weights);
@@ -308,18 +309,24 @@ class ChainProblem {
  private:
   double Damping(int i) const { return std::clamp(diagonal_[i], kMinDiagonal, kMaxDiagonal); }
 
-  // 1/2 x^T A x; sets A x.
+  // 1/2 y^T A y of the departure y = x - rest; sets A y (the prior's gradient).
   double PriorCost() {
+    const std::vector<double>& rest = data_.rest_angles_rad;
+    departure_ = x_;
+    if (!rest.empty()) {
+      for (int i = 0; i <= n_; ++i) departure_[i] -= rest[i];
+    }
+    const std::vector<double>& y = departure_;
     for (int i = 0; i <= n_; ++i) {
-      double v = band_[0][i] * x_[i];
+      double v = band_[0][i] * y[i];
       for (int d = 1; d <= 2; ++d) {
-        if (i - d >= 0) v += band_[d][i] * x_[i - d];
-        if (i + d <= n_) v += band_[d][i + d] * x_[i + d];
+        if (i - d >= 0) v += band_[d][i] * y[i - d];
+        if (i + d <= n_) v += band_[d][i + d] * y[i + d];
       }
       ax_[i] = v;
     }
     double cost = 0.0;
-    for (int i = 0; i <= n_; ++i) cost += 0.5 * x_[i] * ax_[i];
+    for (int i = 0; i <= n_; ++i) cost += 0.5 * y[i] * ax_[i];
     return cost;
   }
 
@@ -409,7 +416,7 @@ class ChainProblem {
   double x_norm_ = 0.0;
   std::vector<Eigen::Vector2d> suffix_g_;
   std::vector<Eigen::Matrix2d> suffix_h_;
-  std::vector<double> x_, ax_, gradient_, diagonal_, step_;
+  std::vector<double> x_, departure_, ax_, gradient_, diagonal_, step_;
   std::vector<Matrix5> stage_q_;  // per element: the model's Hessian in z (undamped).
   std::vector<Vector5> stage_g_;  // and gradient.
   std::vector<Vector4> gain_;     // dtheta_m = gain . s_m + offset.

@@ -64,9 +64,19 @@ SolverOptions Method(FrameSolver method, int max_iterations = 50) {
   return options;
 }
 
+// A smooth curl of 0.3 rad over the arm as frame f's rest shape (a
+// bootstrap replicate's prior, PriorDraw).
+void CurlTheRestShape(Frames& frames, std::size_t f) {
+  std::vector<double>& rest = frames.data[f].rest_angles_rad;
+  rest.assign(frames.grid.elements + 1, 0.0);
+  for (int k = 0; k <= frames.grid.elements; ++k) rest[k] = 0.3 * std::sin(0.05 * k + 0.1 * static_cast<double>(f));
+}
+
 TEST(ChainSolver, CostIsCeresCostAtAnyState) {
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
-    const Frames frames(loss, true);
+    Frames frames(loss, true);
+    // Frame 30 on a rest shape.
+    CurlTheRestShape(frames, 30);
     for (int f : {0, 15, 30}) {
       // The tracked polyline's own angles, perturbed: far from the optimum,
       // with points beyond the loss scales.
@@ -116,6 +126,7 @@ struct Case {
   bool free_tip = true;
   bool fit_base_angle = true;
   bool marks = true;
+  bool rest_shape = false;  // CurlTheRestShape on every frame.
 };
 
 // Every frame solved to tight tolerances by both from the same start (the
@@ -126,6 +137,7 @@ void ExpectSameTightOptimum(const Case& c) {
   FrameState start = frames.Initial(0);
   if (!c.fit_base_angle) start.base_angle_rad = frames.options.base_angle_rad;
   for (std::size_t f = 0; f < frames.data.size(); ++f) {
+    if (c.rest_shape) CurlTheRestShape(frames, f);
     const FrameSolve ceres =
         SolveFrame(frames.grid, frames.data[f], frames.weights, start, c.fit_base_angle, Tight(FrameSolver::kCeres));
     const FrameSolve chain =
@@ -139,11 +151,13 @@ void ExpectSameTightOptimum(const Case& c) {
 }
 
 TEST(ChainSolver, ReachesCeresOptimumWithHuberLoss) { ExpectSameTightOptimum({}); }
+
 TEST(ChainSolver, ReachesCeresOptimumWithCauchyLoss) { ExpectSameTightOptimum({.loss = RobustLoss::kCauchy}); }
 TEST(ChainSolver, ReachesCeresOptimumWithoutLoss) { ExpectSameTightOptimum({.loss = RobustLoss::kNone}); }
 TEST(ChainSolver, ReachesCeresOptimumWithTheNaturalTip) { ExpectSameTightOptimum({.free_tip = false}); }
 TEST(ChainSolver, ReachesCeresOptimumWithTheBaseAngleHeld) { ExpectSameTightOptimum({.fit_base_angle = false}); }
 TEST(ChainSolver, ReachesCeresOptimumOnTheCenterlineAlone) { ExpectSameTightOptimum({.marks = false}); }
+TEST(ChainSolver, ReachesCeresOptimumOnARestShape) { ExpectSameTightOptimum({.rest_shape = true}); }
 
 // As the stage runs them: default tolerances, each solver warm-started
 // from its own previous frame: J within 1e-6.

@@ -6,12 +6,15 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <random>
 #include <stdexcept>
 
 #include "core/error.h"
 #include "core/log/logging.h"
+#include "core/random.h"
 #include "core/statistics.h"
 #include "reconstruction/bridging.h"
+#include "reconstruction/frame_terms.h"
 #include "reconstruction/smoother.h"
 #include "reconstruction/temporal.h"
 #include "reconstruction/weights.h"
@@ -282,6 +285,7 @@ std::vector<FrameState> ChooseCenterlineWeights(const Problem& p, Reconstruction
   // The degrees of freedom at chi_c on the frames it is chosen on.
   const CrossValidation at_chi_c = CrossValidationOf(fit.Fit(data, pilot_states, chi_c, true, slots));
   summary.discrepancy_ratio = DiscrepancyRatio(p.grid, data, pilot_states, sigma_c);
+  if (at_chi_c.ResidualDof() > 0) summary.fit_noise_m = std::sqrt(at_chi_c.squares_m2 / at_chi_c.ResidualDof());
   summary.chi_c_points = at_chi_c.points;
   summary.chi_c_hat_trace = at_chi_c.hat_trace;
   summary.residual_dof_floor = options.min_residual_dof_fraction * at_chi_c.points;
@@ -413,11 +417,27 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
   FrameFits fits{std::vector<FrameState>(frames), std::vector<bool>(frames, false)};
   const FrameState* previous = nullptr;
   TrackedFrame frame;  // the frame relative to its base.
+  RodPriorCost prior(p.grid.elements);
+  const std::optional<PriorDraw>& draw = p.options.prior_draw;
+  if (draw) {
+    AddRodPriorTerms(p.grid, weights, prior);
+    prior.Finalize();
+  }
   p.frames.ForEach([&](std::size_t f, const TrackedFrame& tracked) {
     if (!Usable(tracked)) return;
     MoveToBase(tracked, p.base_m[f], frame);
     FrameData data = CenterlineData(frame, p.options.max_centerline_points);
     data.marks = MarkObservations(frame, arclengths_m);
+    if (draw) {
+      // A residual of the data has variance chi_c sigma^2 (its weight
+      // times the noise of its distance): the temperature of J.
+      const double residual_sd = std::sqrt(weights.chi_c_n_per_m) * draw->noise_m;
+      std::mt19937_64 rng(draw->seed * 0x9E3779B97F4A7C15ULL + f);
+      Eigen::VectorXd white(p.grid.elements + 1);
+      for (Eigen::Index i = 0; i < white.size(); ++i) white(i) = residual_sd * GaussianDraw(rng);
+      const Eigen::VectorXd rest = prior.AnglesOfResiduals(white);
+      data.rest_angles_rad.assign(rest.data(), rest.data() + rest.size());
+    }
     FrameState start = p.options.warm_start && previous != nullptr ? *previous : p.InitialState(frame);
     if (p.base_angle_rad) start.base_angle_rad = *p.base_angle_rad;
     const FrameSolve solve = SolveFrame(p.grid, data, weights, start, !p.base_angle_rad, p.options.solver);

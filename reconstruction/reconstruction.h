@@ -55,6 +55,19 @@ struct SolverOptions {
   double parameter_tolerance = 1e-8;
 };
 
+// A rest shape drawn from the rod prior at the data's temperature: J is
+// chi_c sigma^2 times the negative log posterior of Gaussian centerline
+// noise sigma, so the rest shape's prior residuals are drawn with that
+// variance and the rest angles solved from them (less the rigid rotation
+// the prior does not see). A fit to data perturbed by their noise with the
+// prior so centred is a draw from the posterior (perturb-and-MAP, exact for
+// a Gaussian posterior): the spread of the curvature the data do not
+// resolve, where a smooth fit rounds a sharp feature, joins the noise's.
+struct PriorDraw {
+  std::uint64_t seed = 0;  // frame f draws from its own generator, seeded from (seed, f).
+  double noise_m = 0.0;    // sigma.
+};
+
 struct ReconstructionOptions {
   // Rod elements N (N + 1 output nodes from base to tip).
   int elements = 100;
@@ -147,6 +160,11 @@ struct ReconstructionOptions {
 
   SolverOptions solver;
   BendOptions bend;  // core/analysis/bend.h: peak, 1 Hz filter, onset/end.
+  // Set (a bootstrap's replicates, BootstrapBendTracks): each frame's rod
+  // prior is centred on a rest shape drawn from the prior itself
+  // (PriorDraw), so that the fit to data drawn about an estimate is a draw
+  // from the posterior about it. Unset: straight.
+  std::optional<PriorDraw> prior_draw;
   // The summary's line in the log (false for a bootstrap's replicates).
   bool log_summary = true;
 
@@ -183,6 +201,9 @@ struct ReconstructionSummary {
   // lowered GCV's weight.
   std::optional<double> chi_c_points, chi_c_hat_trace, residual_dof_floor;
   std::optional<double> gcv_chi_c_n_per_m, gcv_noise_m;
+  // The noise the fits at the chosen chi_c imply, sqrt(sum psi / (n - tr
+  // H)) per tracked point, on the same frames (unset when tr H >= n).
+  std::optional<double> fit_noise_m;
   bool residual_dof_floor_applies = false, residual_dof_floor_bound = false;
   // The base angle, and the test that decided it when it was not given:
   // unset then.
@@ -243,17 +264,35 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
                                  const std::vector<double>& marker_arclengths_m, std::optional<double> base_angle_rad,
                                  const ReconstructionOptions& options = {});
 
-// The reconstruction's uncertainty by a residual bootstrap from its fit:
-// each replicate is the fitted arm `fitted` (the reconstruction of `track`)
-// measured again, with the tracking error in its two parts.
+// The noise levels a bootstrap of the reconstruction draws with, from its
+// summary.
+struct BootstrapNoise {
+  // sigma per tracked point: the noise the fit implies (fit_noise_m, not
+  // below centerline_noise_m), the temperature of the prior's draws.
+  double centerline_m = 0.0;
+  // (n - tr H) / n of the fits at the chosen chi_c: a fit's residuals are
+  // smaller than the noise by its square root on average (the mean
+  // leverage), and are spread by its inverse.
+  double residual_dof_fraction = 1.0;
+  double mark_m = 0.0;  // sigma_m per coordinate.
+};
+// The noise of a reconstruction as its summary states it.
+BootstrapNoise BootstrapNoiseOf(const ReconstructionSummary& summary);
+
+// The reconstruction's uncertainty by a bootstrap from its fit: each
+// replicate is the fitted arm `fitted` (the reconstruction of `track`)
+// measured again, with the tracking error in its two parts, and fitted
+// with the rod prior centred on a draw from itself (PriorDraw at
+// noise.centerline_m), so that a replicate's error is the posterior's
+// spread, the curvature the data leave to the prior included.
 // - The part the fit does not take for the arm, its residuals: every
 //   tracked point of a used frame is put at its nearest point on the fitted
-//   arm plus the residual (along the arm's tangent and normal there) of the
-//   point at the same place along the arm in the frame `shift` later,
-//   circularly over the used frames (shift drawn per replicate), which
-//   keeps the error's shape along the arm and from frame to frame. Marks
-//   sit at their fitted places plus Gaussian noise of `mark_noise_m` per
-//   coordinate.
+//   arm plus the residual (along the arm's tangent and normal there, over
+//   sqrt(noise.residual_dof_fraction)) of the point at the same place along
+//   the arm in the frame `shift` later, circularly over the used frames
+//   (shift drawn per replicate), which keeps the error's shape along the arm
+//   and from frame to frame. Marks sit at their fitted places plus Gaussian
+//   noise of noise.mark_m per coordinate.
 // - The part it takes for the arm, which no residual shows: the fit's
 //   frame-to-frame jitter (the fourth difference in time of its nodes,
 //   over sqrt(70)), added to each reconstructed replicate frame from a
@@ -267,7 +306,8 @@ ReconstructionResult Reconstruct(const CenterlineTrack& track, const RodParamete
 // `progress` (optional) hears (done, replicates).
 std::vector<BendTrack> BootstrapBendTracks(const CenterlineTrack& track, const ArmTrajectory& fitted,
                                            const RodParameters& rod, const std::vector<double>& marker_arclengths_m,
-                                           const ReconstructionOptions& options, double mark_noise_m, int replicates,
-                                           std::uint64_t seed, const std::function<void(int, int)>& progress = {});
+                                           const ReconstructionOptions& options, const BootstrapNoise& noise,
+                                           int replicates, std::uint64_t seed,
+                                           const std::function<void(int, int)>& progress = {});
 
 }  // namespace octoarm::reconstruction

@@ -72,6 +72,12 @@ TEST(Reconstruct, TravellingBendCurvatureBendPointAndSpeedWithinTolerance) {
   // Noise estimates against the generator's 1 px = 0.5 mm (centerline) and 2 px = 1 mm (marks).
   EXPECT_NEAR(result.summary.centerline_noise_m.value(), 0.0005, 0.0001);
   EXPECT_NEAR(result.summary.mark_noise_m.value(), 0.001, 0.0003);
+  // The noise the fits at the chosen chi_c imply (their residuals over
+  // their residual degrees of freedom): the generator's, where their RMS
+  // alone reads low by sqrt((n - tr H) / n).
+  std::printf("fit noise %.4g m, centerline noise %.4g m\n", result.summary.fit_noise_m.value(),
+              result.summary.centerline_noise_m.value());
+  EXPECT_NEAR(result.summary.fit_noise_m.value(), 0.0005, 0.00005);
   for (const std::optional<double>& rms : result.fit_rms_m) {
     ASSERT_TRUE(rms.has_value());
     EXPECT_LT(*rms, 0.0007);

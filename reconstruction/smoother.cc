@@ -107,6 +107,7 @@ FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const Fra
   auto* prior = new RodPriorCost(n);
   AddRodPriorTerms(grid, weights, *prior);
   prior->Finalize();
+  prior->SetRest(data.rest_angles_rad);
   problem.AddResidualBlock(prior, nullptr, base, theta);
 
   if (weights.chi_c_n_per_m > 0) {

@@ -47,6 +47,10 @@ struct FrameData {
   std::vector<Eigen::Vector2d> points_m;  // centerline points averaged in runs.
   std::vector<int> point_counts;          // tracked points in each average.
   std::vector<MarkObservation> marks;
+  // The rod's rest shape as angles (the base's, then the N elements'):
+  // the prior's terms measure the departure of the angles from it, each
+  // curvature from the rest shape's. Empty: straight.
+  std::vector<double> rest_angles_rad;
 };
 
 // A tracked frame's centerline points averaged in runs of consecutive

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
@@ -283,18 +285,38 @@ TEST(CliCompare, TheBandAndTheSimulationsInterval) {
   ASSERT_TRUE(band.is_object()) << comparison["experiment"].dump();
   EXPECT_EQ(band["level"], 0.9);
   EXPECT_EQ(band["replicates"], 100);
+  // The band holds the truth the session was rendered from (truth.json's
+  // same quantity at the frame times) over the clip, and is narrow where
+  // the filter has samples on both sides: its median half-width is a few
+  // per cent of the profile (wider in the first frames, whose speed is a
+  // one-sided difference the filter's edge holds).
+  const auto truth = nlohmann::json::parse(std::ifstream(std::filesystem::path(session) / "truth.json"))["bend"];
+  std::map<long long, double> expected;
+  for (std::size_t j = 0; j < truth["t"].size(); ++j) {
+    const auto& speed = truth["material_speed_base_relative_filtered"][j];
+    if (speed.is_number()) expected[std::llround(truth["t"][j].get<double>() * 1e6)] = speed.get<double>();
+  }
   const auto& t = comparison["experiment"]["t"];
   const auto& v = comparison["experiment"]["speed_filtered"];
   ASSERT_GE(band["t"].size(), 3u);
+  int holds = 0, points = 0;
+  std::vector<double> half_widths;
   for (std::size_t k = 0; k < band["t"].size(); ++k) {
-    const double at = band["t"][k];
+    const double at = band["t"][k], low = band["low"][k], high = band["high"][k];
+    EXPECT_LT(low, high) << at;
     for (std::size_t j = 0; j < t.size(); ++j) {
-      if (std::abs(t[j].get<double>() - at) > 1e-9) continue;
-      EXPECT_GE(band["low"][k].get<double>(), 0.9 * v[j].get<double>()) << at;
-      EXPECT_LE(band["high"][k].get<double>(), 1.1 * v[j].get<double>()) << at;
-      EXPECT_LT(band["low"][k].get<double>(), band["high"][k].get<double>()) << at;
+      if (std::abs(t[j].get<double>() - at) <= 1e-9) half_widths.push_back(0.5 * (high - low) / v[j].get<double>());
     }
+    const auto it = expected.find(std::llround(at * 1e6));
+    if (it == expected.end()) continue;
+    ++points;
+    holds += low <= it->second && it->second <= high;
   }
+  ASSERT_EQ(half_widths.size(), band["t"].size());
+  std::nth_element(half_widths.begin(), half_widths.begin() + half_widths.size() / 2, half_widths.end());
+  EXPECT_LE(half_widths[half_widths.size() / 2], 0.05);
+  ASSERT_GE(points, 3);
+  EXPECT_GE(holds, 0.8 * points) << holds << " of " << points;
   const double inside = comparison["metrics"]["inside_band_fraction"];
   EXPECT_GE(inside, 0.0);
   EXPECT_LE(inside, 1.0);

@@ -1,8 +1,9 @@
 // The compared profile against the truth on sessions filmed for the
 // purpose (synth, one bend propagation, the samples' render settings): at
-// 25, 30 and 60 frames/s it is its truth's; over 20 seeds at 30 frames/s
-// the 0.9 band holds the truth at the rate docs/benchmarks.md records
-// ("The band"). About a minute.
+// 25, 30 and 60 frames/s it is its truth's; over 20 seeds at 30 frames/s,
+// with the clean and with the noisy samples' settings, the 0.9 band holds
+// the truth at 80-97 % of the movement's time points (docs/benchmarks.md,
+// "The band"). About two minutes.
 
 #include "tests/testing/compared_profile.h"
 
@@ -25,15 +26,22 @@ namespace fs = std::filesystem;
 
 const std::string kOctoarm = OCTOARM_BINARY;
 
-// scripts/make-samples' clean and turning-base settings: VGA at 0.5 mm/px,
-// light sensor noise, a background image, marks with 0.5 px of noise and
-// 5 % missing.
-void Film(const fs::path& session, unsigned seed, int fps) {
+// scripts/make-samples' clean and turning-base settings: light sensor
+// noise, a background image, marks with 0.5 px of noise and 5 % missing.
+const std::string kCleanRender =
+    "\"sensor_noise\":1.0,\"write_background\":true,\"marks\":{\"noise_px\":0.5,\"drop_probability\":0.05}";
+// Its noisy settings: sensor noise 4, flicker, no background image, marks
+// 2 px off and 20 % missing.
+const std::string kNoisyRender =
+    "\"sensor_noise\":4.0,\"flicker_amplitude\":0.08,\"flicker_frequency\":0.7,\"write_background\":false,"
+    "\"marks\":{\"noise_px\":2,\"drop_probability\":0.2}";
+
+// One bend propagation filmed in VGA at 0.5 mm/px with the samples' `render` settings.
+void Film(const fs::path& session, unsigned seed, int fps, const std::string& render_settings = kCleanRender) {
   const std::string render =
       "{\"width\":640,\"height\":480,\"meters_per_pixel\":0.0005,\"base_px\":[200,390],\"base_direction_px\":[1,0],"
       "\"seed\":" +
-      std::to_string(seed) + ",\"fps\":" + std::to_string(fps) +
-      ",\"sensor_noise\":1.0,\"write_background\":true,\"marks\":{\"noise_px\":0.5,\"drop_probability\":0.05}}";
+      std::to_string(seed) + ",\"fps\":" + std::to_string(fps) + "," + render_settings + "}";
   const testing::CommandResult synth =
       testing::RunShell(kOctoarm +
                         " synth --quiet data/scenarios/bend_propagation.json --set 'name=\"calibration\"' "
@@ -89,15 +97,14 @@ TEST(ComparedProfile, AnInterpolatingWeightIsHeldToTheFloor) {
 }
 
 // The band's coverage of the truth, pooled over the movement's time points
-// of 20 seeds: at least the 0.575 measured, less its seeds' spread (docs/benchmarks.md: the bias the
-// bootstrap does not reproduce, at the movement's start and near the tip,
-// keeps it below the level), and not the near-certainty of a band too wide
-// to tell a model from another.
-TEST(Band, HoldsTheTruthAtItsMeasuredRate) {
+// of 20 seeds filmed with `render_settings`: within the 80-97 % that a
+// calibrated 0.9 band holds (docs/benchmarks.md, "The band"), not the
+// near-certainty of a band too wide to tell a model from another.
+void ExpectCalibratedBand(const std::string& render_settings) {
   testing::TempDir dir;
   constexpr int kSeeds = 20;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    Film(dir.path() / "sessions" / ("seed" + std::to_string(seed)), 100 + seed, 30);
+    Film(dir.path() / "sessions" / ("seed" + std::to_string(seed)), 100 + seed, 30, render_settings);
   }
   RunAll(dir.path() / "sessions", dir.path() / "runs");
   int points = 0, inside = 0;
@@ -111,9 +118,12 @@ TEST(Band, HoldsTheTruthAtItsMeasuredRate) {
   const double coverage = static_cast<double>(inside) / points;
   std::printf("the 0.9 band holds the truth at %d of %d time points (%.3f)\n", inside, points, coverage);
   EXPECT_GE(points, 20 * kSeeds);
-  EXPECT_GE(coverage, 0.55);
+  EXPECT_GE(coverage, 0.80);
   EXPECT_LE(coverage, 0.97);
 }
+
+TEST(Band, HoldsTheTruthAtItsLevelWithTheCleanSamplesNoise) { ExpectCalibratedBand(kCleanRender); }
+TEST(Band, HoldsTheTruthAtItsLevelWithTheNoisySamplesNoise) { ExpectCalibratedBand(kNoisyRender); }
 
 }  // namespace
 }  // namespace octoarm

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -93,11 +94,32 @@ class RodPriorCost : public ceres::CostFunction {
     factor_ = llt.matrixU();
   }
 
+  // The residuals U x measure the departure from these angles (base, then
+  // the N elements; empty: zero), a rest shape.
+  void SetRest(const std::vector<double>& rest_angles_rad) {
+    if (!rest_angles_rad.empty() && static_cast<int>(rest_angles_rad.size()) != elements_ + 1) {
+      throw InputError("reconstruction", "the rest shape needs " + std::to_string(elements_ + 1) + " angles, got " +
+                                             std::to_string(rest_angles_rad.size()));
+    }
+    rest_ = rest_angles_rad;
+  }
+
+  // The angles whose residuals are `white` (N + 1 of them): U^-1 white,
+  // less the rigid rotation the prior does not see (the mean angle). With
+  // white drawn from N(0, tau^2 I) they are a draw from the prior at
+  // temperature tau^2 (density exp(-J_prior / tau^2)); call after Finalize.
+  Eigen::VectorXd AnglesOfResiduals(const Eigen::VectorXd& white) const {
+    Eigen::VectorXd x = factor_.triangularView<Eigen::Upper>().solve(white);
+    x.array() -= x.mean();
+    return x;
+  }
+
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int size = elements_ + 1;
     Eigen::VectorXd x(size);
     x(0) = parameters[0][0];
     x.tail(elements_) = Eigen::Map<const Eigen::VectorXd>(parameters[1], elements_);
+    if (!rest_.empty()) x -= Eigen::Map<const Eigen::VectorXd>(rest_.data(), size);
     Eigen::Map<Eigen::VectorXd>(residuals, size).noalias() = factor_.triangularView<Eigen::Upper>() * x;
     if (jacobians == nullptr) return true;
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -111,6 +133,7 @@ class RodPriorCost : public ceres::CostFunction {
   std::vector<std::pair<ElasticCost, std::array<int, 2>>> elastic_;
   std::vector<std::pair<SmoothnessCost, std::array<int, 3>>> smoothness_;
   Eigen::MatrixXd factor_;  // U, (N + 1) x (N + 1) upper triangular.
+  std::vector<double> rest_;
 };
 
 }  // namespace octoarm::reconstruction
