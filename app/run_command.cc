@@ -21,6 +21,7 @@
 #include "core/io/output_writer.h"
 #include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
+#include "tracking/tracking.h"
 
 namespace fs = std::filesystem;
 
@@ -148,7 +149,9 @@ int RunMain(int argc, char** argv) {
       for (std::size_t i = next++; i < sessions.size(); i = next++) run_session(i);
     };
     std::vector<std::thread> threads;
-    for (int t = 1; t < std::min<int>(jobs, static_cast<int>(sessions.size())); ++t) threads.emplace_back(worker);
+    const int workers = std::min<int>(jobs, static_cast<int>(sessions.size()));
+    if (workers > 1) tracking::TrackerThreadsForConcurrentSessions();
+    for (int t = 1; t < workers; ++t) threads.emplace_back(worker);
     worker();
     for (std::thread& thread : threads) thread.join();
     const int failures =

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/io/session_io.h"
@@ -117,6 +118,33 @@ TEST_F(SampleSessions, TheHalfResolutionImageSequenceIsTrackedWithinThePixelBoun
   EXPECT_LE(f.max_tip_px, kMaxTipPx);
   EXPECT_LE(f.max_base_px, 1.0);
   EXPECT_EQ(f.tips_cut, 0);
+}
+
+// Two sessions tracked side by side, as `octoarm run` does: OpenCV's thread
+// count is set to 1 once before the threads start
+// (TrackerThreadsForConcurrentSessions) and stays there, since changing it
+// rebuilds the process-wide arena another thread's parallel_for_ may be
+// running in (the session without a background image estimates one with
+// parallel_for_ outside the tracking pass); each session is tracked as it is
+// alone. Alone, tracking gives back the count it found.
+TEST_F(SampleSessions, TwoSessionsTrackedSideBySideAreEachTrackedAsAlone) {
+  const int found = cv::getNumThreads();
+  cv::setNumThreads(2);
+  TrackingResult noisy_alone;
+  Measure("noisy", &noisy_alone);
+  EXPECT_EQ(cv::getNumThreads(), 2);
+  TrackerThreadsForConcurrentSessions();
+  TrackingResult noisy, sequence;
+  std::thread other([&] { Measure("dlc_sequence", &sequence); });
+  Measure("noisy", &noisy);
+  other.join();
+  EXPECT_EQ(cv::getNumThreads(), 1);
+  ASSERT_EQ(noisy.track.frames.size(), noisy_alone.track.frames.size());
+  for (std::size_t i = 0; i < noisy.track.frames.size(); ++i) {
+    EXPECT_EQ(noisy.track.frames[i].centerline_px, noisy_alone.track.frames[i].centerline_px) << "frame " << i;
+  }
+  EXPECT_EQ(sequence.track.frames.size(), 21u);
+  cv::setNumThreads(found);
 }
 
 // The centerline's first points after the base, over the first 1.5 arm

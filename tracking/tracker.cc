@@ -38,15 +38,24 @@ std::string ReasonKey(const std::string& reason) {
   return key;
 }
 
-// Restores OpenCV's thread count: the stage runs its own threads over
-// frames, and nested parallel_for_ inside each would oversubscribe the cores.
+// OpenCV's thread count for the pass, restored after it: the stage runs its
+// own threads over frames, and nested parallel_for_ inside each would
+// oversubscribe the cores. cv::setNumThreads rebuilds OpenCV's process-wide
+// thread arena (TBB's: terminated and initialised again), which crashes a
+// parallel_for_ running meanwhile in another thread; so a count already at
+// the pass's is left alone, and a caller that runs trackers side by side
+// sets it once before they start (TrackerThreadsForConcurrentSessions).
 class ScopedOpenCvThreads {
  public:
-  explicit ScopedOpenCvThreads(int threads) : saved_(cv::getNumThreads()) { cv::setNumThreads(threads); }
-  ~ScopedOpenCvThreads() { cv::setNumThreads(saved_); }
+  explicit ScopedOpenCvThreads(int threads) : saved_(cv::getNumThreads()), threads_(threads) {
+    if (threads_ != saved_) cv::setNumThreads(threads_);
+  }
+  ~ScopedOpenCvThreads() {
+    if (threads_ != saved_) cv::setNumThreads(saved_);
+  }
 
  private:
-  int saved_;
+  int saved_, threads_;
 };
 
 // Up to `count` frame indices spread evenly over [first, last].
@@ -799,5 +808,7 @@ TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const 
   video.frames.ForEach([&](std::size_t, const TrackedFrame& frame) { result.track.frames.push_back(frame); });
   return result;
 }
+
+void TrackerThreadsForConcurrentSessions() { cv::setNumThreads(1); }
 
 }  // namespace octoarm::tracking

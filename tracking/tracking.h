@@ -191,4 +191,10 @@ TrackedVideo TrackArmFrames(const Session& session, const MarkerTable* marks, co
 TrackingResult TrackArm(const Session& session, const MarkerTable* marks, const TrackingOptions& options,
                         const std::string& overlay_path);
 
+// Call once, before starting threads that each track a session: OpenCV's
+// own threads off for the process (the sessions keep the cores busy). Its
+// thread count is process-wide and changing it crashes a parallel_for_
+// running in another thread, so tracking then leaves it as it is.
+void TrackerThreadsForConcurrentSessions();
+
 }  // namespace octoarm::tracking
