@@ -64,9 +64,10 @@ if(OCTOARM_FUZZ)
   add_subdirectory(fuzz)
   return()
 endif()
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio ximgproc calib3d)
 # What the libraries use; ximgproc (contrib) is only the reference thinning
-# that a tracking test compares against.
+# that a tracking test compares against, calib3d only the oracle of core's
+# perspective camera test.
 set(OCTOARM_OPENCV_LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 find_package(Ceres 2.1 REQUIRED)
 if(OCTOARM_BUILD_TESTS)

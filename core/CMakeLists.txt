@@ -1,5 +1,6 @@
 # The project's vocabulary: units, errors, the options check, the scenario,
-# session, centerline and trajectory types, the camera model, statistics and
+# session, centerline and trajectory types, the camera models (the planar view;
+# the perspective camera and triangulation of multi-view 3D), statistics and
 # polylines, the frame spool. Eigen only; what reads and writes files is core/io, the bend and
 # low-pass analysis core/analysis, the logging wrapper core/log.
 octoarm_add_library(NAME core
@@ -8,6 +9,7 @@ octoarm_add_library(NAME core
     check.cc
     frame_spool.cc
     limits.cc
+    perspective_camera.cc
     polyline.cc
     scenario.cc
     statistics.cc
@@ -17,6 +19,9 @@ octoarm_add_library(NAME core
 target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")
 
 octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::core)
+# OpenCV (projectPoints, undistortPoints, Rodrigues) is the test's oracle; the library does not use it.
+octoarm_add_test(NAME core/perspective_camera_test SRCS perspective_camera_test.cc
+  LINK_LIBS octoarm::core opencv_core opencv_calib3d)
 octoarm_add_test(NAME core/statistics_test SRCS statistics_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/polyline_test SRCS polyline_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/frame_spool_test SRCS frame_spool_test.cc LINK_LIBS octoarm::core)
