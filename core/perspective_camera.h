@@ -60,7 +60,8 @@ struct Undistorted {
 class PerspectiveCamera {
  public:
   // Throws InputError (named "camera <name>") unless fx, fy, width and height
-  // are positive and `rotation` is a rotation (orthonormal to 1e-9, det +1).
+  // are positive, the other fields finite and `rotation` a rotation
+  // (orthonormal to 1e-9, det +1).
   PerspectiveCamera(std::string name, const Intrinsics& intrinsics, const Distortion& distortion,
                     const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation_m);
   // The pose as anipose stores it: a Rodrigues vector and a translation.
@@ -128,7 +129,9 @@ struct TriangulationOptions {
 // One point triangulated from its pixels in several cameras, or why not.
 struct Triangulation {
   bool ok = false;
-  std::string reason;  // why not ok: "fewer than 2 views", "rays parallel", "view 1 does not undistort".
+  // Why not ok: "fewer than 2 views (got 1)", "rays parallel (widest angle ...)", "view 1 (camera
+  // B) does not undistort", "no finite point (degenerate views)".
+  std::string reason;
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  // world frame.
   std::vector<double> reprojection_error_px;          // per view, |Project(point) - pixel|.
   std::vector<bool> in_front;                         // per view, InFront(point).
