@@ -5,6 +5,7 @@
 octoarm_add_library(NAME io
   SRCS
     interrupt.cc
+    csv_fields.cc
     json_reader.cc
     overrides.cc
     scenario_io.cc
