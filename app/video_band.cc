@@ -28,7 +28,9 @@ compare::SpeedBand VideoBand(const Session& session, const CenterlineTrack& trac
                              const std::filesystem::path& reconstruction_file, const compare::SpeedProfile& video,
                              double level, const compare::ComparisonOptions& options, bool quiet) {
   const std::string file = reconstruction_file.string();
-  const nlohmann::json doc = io::ReadJsonFile(file, file);
+  // The summary and options only: the frames are parsed past, never held
+  // (io::LoadTrajectory reads them below).
+  const nlohmann::json doc = io::ReadJsonFileStreaming(file, file, "frames", [](const nlohmann::json&, std::size_t) {});
   const io::JsonSource source{file, {}};
   io::JsonObject top(io::JsonValue(doc, source, ""));
   io::JsonObject summary(top.Required("summary"));

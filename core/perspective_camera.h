@@ -30,6 +30,7 @@ struct Intrinsics {
   double fx = 0.0, fy = 0.0;
   double cx = 0.0, cy = 0.0;
   int width = 0, height = 0;  // image size [px]; anipose's `size` is [width, height].
+  bool operator==(const Intrinsics&) const = default;
 };
 
 // OpenCV's 5-coefficient radial-tangential model, in its order
@@ -38,6 +39,7 @@ struct Intrinsics {
 //   y_d = a y + p1 (r^2 + 2 y^2) + 2 p2 x y.
 struct Distortion {
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  bool operator==(const Distortion&) const = default;
 };
 
 // The rotation of a Rodrigues vector (axis times angle [rad]), as

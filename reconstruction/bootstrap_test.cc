@@ -87,9 +87,9 @@ TEST(BootstrapBendTracks, SpreadsAsTheEstimateDoesOverIndependentNoise) {
 // bend itself (3 cm), 1 px RMS, afresh in every frame, over little white
 // noise: an error the fit takes for the arm, which its residuals do not
 // show (from them alone the ratio is 0.05); the fit's frame-to-frame
-// jitter brings it in. It errs wide (1.94 measured): the fit's errors two
-// frames apart correlate by about +0.2, which a central difference
-// partly cancels and the jitter's independent draws do not keep.
+// jitter brings it in (1.28 measured; wide rather than narrow: the fit's
+// errors two frames apart correlate by about +0.2, which a central
+// difference partly cancels and the jitter's independent draws do not keep).
 TEST(BootstrapBendTracks, DoesNotMissAnErrorThatLooksLikeTheArm) {
   TravellingBendOptions movement = Movement(1);
   movement.centerline_noise_px = 0.1;

@@ -363,8 +363,7 @@ std::vector<std::optional<double>> ChooseWeights(const Problem& p, const std::ve
                 "chi_c by generalised cross-validation of centerline-only fits on {} pilot frames ({:.4g} N/m, its "
                 "noise estimate {:.3g} sigma_c), residual degrees of freedom n - tr H held at least {:.3g} n where "
                 "that estimate is significantly below sigma_c (chi-square at the larger of n - tr H and the floor, "
-                "level "
-                "{:.3g}; {})",
+                "level {:.3g}; {})",
                 p.weight_pilot.size(), summary.gcv_chi_c_n_per_m.value(),
                 summary.gcv_noise_m.value() / summary.centerline_noise_m.value(), options.min_residual_dof_fraction,
                 options.test_level,
@@ -419,6 +418,9 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
   TrackedFrame frame;  // the frame relative to its base.
   RodPriorCost prior(p.grid.elements);
   const std::optional<PriorDraw>& draw = p.options.prior_draw;
+  // A residual of the data has variance chi_c sigma^2 (its weight times
+  // the noise of its distance): the temperature of J.
+  const double residual_sd = draw ? std::sqrt(weights.chi_c_n_per_m) * draw->noise_m : 0.0;
   if (draw) {
     AddRodPriorTerms(p.grid, weights, prior);
     prior.Finalize();
@@ -429,9 +431,6 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
     FrameData data = CenterlineData(frame, p.options.max_centerline_points);
     data.marks = MarkObservations(frame, arclengths_m);
     if (draw) {
-      // A residual of the data has variance chi_c sigma^2 (its weight
-      // times the noise of its distance): the temperature of J.
-      const double residual_sd = std::sqrt(weights.chi_c_n_per_m) * draw->noise_m;
       std::mt19937_64 rng(draw->seed * 0x9E3779B97F4A7C15ULL + f);
       Eigen::VectorXd white(p.grid.elements + 1);
       for (Eigen::Index i = 0; i < white.size(); ++i) white(i) = residual_sd * GaussianDraw(rng);

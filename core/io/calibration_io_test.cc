@@ -63,27 +63,17 @@ TEST(AniposeCalibration, ReadsTheExactNumbersInMetres) {
   const std::vector<PerspectiveCamera> cameras =
       ReadAniposeCalibration(dir.Write("calibration.toml", kTwoCameras), 1000.0);
   ASSERT_EQ(cameras.size(), 2u);
+  // Every field of both cameras, the distortions included (A has none).
   const PerspectiveCamera& a = cameras[0];
   EXPECT_EQ(a.name(), "A");
-  EXPECT_EQ(a.intrinsics().width, 640);
-  EXPECT_EQ(a.intrinsics().height, 480);
-  EXPECT_EQ(a.intrinsics().fx, 600.0);
-  EXPECT_EQ(a.intrinsics().fy, 610.0);
-  EXPECT_EQ(a.intrinsics().cx, 320.0);
-  EXPECT_EQ(a.intrinsics().cy, 240.0);
+  EXPECT_EQ(a.intrinsics(), (Intrinsics{600.0, 610.0, 320.0, 240.0, 640, 480}));
+  EXPECT_EQ(a.distortion(), Distortion{});
   EXPECT_EQ(a.rotation(), Eigen::Matrix3d::Identity());
   EXPECT_EQ(a.translation_m(), Eigen::Vector3d(0.0, 0.0, 0.5));
   const PerspectiveCamera& b = cameras[1];
   EXPECT_EQ(b.name(), "B");
-  EXPECT_EQ(b.intrinsics().width, 600);
-  EXPECT_EQ(b.intrinsics().height, 400);
-  EXPECT_EQ(b.intrinsics().cx, 300.5);
-  EXPECT_EQ(b.intrinsics().cy, 200.25);
-  EXPECT_EQ(b.distortion().k1, -0.1);
-  EXPECT_EQ(b.distortion().k2, 0.0);
-  EXPECT_EQ(b.distortion().p1, 0.0);
-  EXPECT_EQ(b.distortion().p2, 0.0);
-  EXPECT_EQ(b.distortion().k3, 0.0);
+  EXPECT_EQ(b.intrinsics(), (Intrinsics{800.0, 800.0, 300.5, 200.25, 600, 400}));
+  EXPECT_EQ(b.distortion(), (Distortion{-0.1, 0.0, 0.0, 0.0, 0.0}));
   EXPECT_EQ(b.translation_m(), Eigen::Vector3d(0.0, 0.0, 0.4));
   Eigen::Matrix3d turned;
   turned << 0, 0, 1, 0, 1, 0, -1, 0, 0;
@@ -193,6 +183,10 @@ TEST_F(DltFile, MillimetreCoefficientsWithoutHeaderProjectMetres) {
   EXPECT_EQ(read[1].name, "cam_1");
   const Eigen::Vector3d world(0.01, -0.02, 0.03);
   for (std::size_t c = 0; c < 2; ++c) {
+    // Read in metres, the millimetre fit's coefficients are the metre fit's.
+    for (std::size_t i = 0; i < dlt_[c].size(); ++i) {
+      EXPECT_NEAR(read[c].coefficients[i], dlt_[c][i], 1e-12 * std::abs(dlt_[c][i]) + 1e-15) << c << ", L" << i + 1;
+    }
     EXPECT_LT((ProjectDlt(read[c].coefficients, world) - ProjectDlt(dlt_[c], world)).norm(), 1e-9);
   }
 }
