@@ -145,11 +145,13 @@ Eigen::Matrix3d PerspectiveCamera::CameraMatrix() const {
   return k;
 }
 
-Eigen::Matrix<double, 3, 4> PerspectiveCamera::ProjectionMatrix() const {
+Eigen::Matrix<double, 3, 4> PerspectiveCamera::PoseMatrix() const {
   Eigen::Matrix<double, 3, 4> pose;
   pose << rotation_, translation_m_;
-  return CameraMatrix() * pose;
+  return pose;
 }
+
+Eigen::Matrix<double, 3, 4> PerspectiveCamera::ProjectionMatrix() const { return CameraMatrix() * PoseMatrix(); }
 
 DltCoefficients DltFromProjection(const Eigen::Matrix<double, 3, 4>& projection) {
   const double scale = projection(2, 3);
@@ -203,8 +205,7 @@ Triangulation Triangulate(const std::vector<PerspectiveCamera>& cameras, const s
     }
     const Eigen::Vector2d& n = undistorted.normalized;
     rays[i] = (camera.rotation().transpose() * Eigen::Vector3d(n.x(), n.y(), 1.0)).normalized();
-    Eigen::Matrix<double, 3, 4> pose;
-    pose << camera.rotation(), camera.translation_m();
+    const Eigen::Matrix<double, 3, 4> pose = camera.PoseMatrix();
     system.row(2 * i) = n.x() * pose.row(2) - pose.row(0);
     system.row(2 * i + 1) = n.y() * pose.row(2) - pose.row(1);
   }

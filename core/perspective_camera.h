@@ -90,7 +90,8 @@ class PerspectiveCamera {
 
   // K [R | t]: the projection of the undistorted camera, pixel ~ P (X, 1).
   Eigen::Matrix<double, 3, 4> ProjectionMatrix() const;
-  Eigen::Matrix3d CameraMatrix() const;  // K
+  Eigen::Matrix3d CameraMatrix() const;            // K
+  Eigen::Matrix<double, 3, 4> PoseMatrix() const;  // [R | t]
   Eigen::Vector3d Center() const { return -rotation_.transpose() * translation_m_; }
 
   const std::string& name() const { return name_; }

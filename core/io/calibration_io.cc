@@ -267,7 +267,7 @@ std::vector<DltCamera> ReadDltCoefficients(const std::string& path, double units
       const Row& row = rows[l + (header ? 1 : 0)];
       const std::string& cell = row.cells[c];
       double& coefficient = cameras[c].coefficients[static_cast<Eigen::Index>(l)];
-      if (cell.empty() || !ParseDouble(cell, coefficient) || !std::isfinite(coefficient)) {
+      if (cell.empty() || !ParseFiniteNumber(cell, coefficient)) {
         throw InputError(path + ":" + std::to_string(row.line),
                          column + " (" + cameras[c].name + "), L" + std::to_string(l + 1) +
                              ": expected a number, got " + (cell.empty() ? "an empty cell" : "'" + cell + "'"));

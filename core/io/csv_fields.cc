@@ -1,6 +1,5 @@
 #include "core/io/csv_fields.h"
 
-#include <charconv>
 #include <fstream>
 
 #include "core/error.h"
@@ -37,11 +36,6 @@ std::vector<std::string> SplitCsv(const std::string& line) {
     field = begin == std::string::npos ? "" : field.substr(begin, end - begin + 1);
   }
   return fields;
-}
-
-bool ParseDouble(const std::string& text, double& value) {
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && ptr == text.data() + text.size();
 }
 
 }  // namespace octoarm::io

@@ -1,7 +1,6 @@
 #include "core/io/session_io.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -49,18 +48,13 @@ double PositiveAtMost(const JsonValue& value, double limit, const char* unit) {
   return number;
 }
 
-bool ParseInt(const std::string& text, int& value) {
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && ptr == text.data() + text.size();
-}
-
 // The last run of digits in an image path: "labeled-data/arm/img0012.png" -> 12.
 bool TrailingNumber(const std::string& text, int& value) {
   const auto last_digit = text.find_last_of("0123456789");
   if (last_digit == std::string::npos) return false;
   const auto before = text.find_last_not_of("0123456789", last_digit);
   const std::size_t first = before == std::string::npos ? 0 : before + 1;
-  return ParseInt(text.substr(first, last_digit - first + 1), value);
+  return ParseNumber(text.substr(first, last_digit - first + 1), value);
 }
 
 bool IsMissing(const std::string& text) { return text.empty() || text == "nan" || text == "NaN" || text == "NAN"; }
@@ -91,11 +85,11 @@ MarkerTable ParseSimpleMarkers(const std::vector<std::string>& lines, const std:
       throw InputError(where, "expected 4 fields (frame,marker,x_px,y_px), got " + std::to_string(fields.size()));
     }
     Mark mark;
-    if (!ParseInt(fields[0], mark.frame) || mark.frame < 0 || mark.frame > kMaxFrameIndex) {
+    if (!ParseNumber(fields[0], mark.frame) || mark.frame < 0 || mark.frame > kMaxFrameIndex) {
       throw InputError(
           where, "frame: expected an integer in [0, " + std::to_string(kMaxFrameIndex) + "], got '" + fields[0] + "'");
     }
-    if (!ParseInt(fields[1], mark.marker) || mark.marker < 0 || mark.marker >= kMaxMarkers) {
+    if (!ParseNumber(fields[1], mark.marker) || mark.marker < 0 || mark.marker >= kMaxMarkers) {
       throw InputError(where, "marker: expected an integer id in [0, " + std::to_string(kMaxMarkers - 1) + "], got '" +
                                   fields[1] + "'");
     }
@@ -104,7 +98,7 @@ MarkerTable ParseSimpleMarkers(const std::vector<std::string>& lines, const std:
     for (int axis = 0; axis < 2; ++axis) {
       const std::string& text = fields[2 + axis];
       double value = 0;
-      if (!ParseDouble(text, value) || !std::isfinite(value)) {
+      if (!ParseFiniteNumber(text, value)) {
         throw InputError(where, std::string(axis == 0 ? "x_px" : "y_px") + ": expected a number, got '" + text + "'");
       }
       mark.position_px[axis] = value;
@@ -163,7 +157,7 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
                        "expected " + std::to_string(coords.size()) + " fields, got " + std::to_string(fields.size()));
     }
     int frame = 0;
-    if (!ParseInt(fields[0], frame)) {
+    if (!ParseNumber(fields[0], frame)) {
       const std::string& index = fields[first_column - 1];
       if (!TrailingNumber(index, frame)) throw InputError(where, "cannot read a frame number from '" + index + "'");
     }
@@ -177,7 +171,7 @@ MarkerTable ParseDeepLabCutMarkers(const std::vector<std::string>& lines, const 
       const Column column = columns[c];
       if (IsMissing(fields[c])) continue;
       double value = 0;
-      if (!ParseDouble(fields[c], value) || !std::isfinite(value)) {
+      if (!ParseFiniteNumber(fields[c], value)) {
         throw InputError(where,
                          table.names[column.marker] + " " + coords[c] + ": expected a number, got '" + fields[c] + "'");
       }
