@@ -118,6 +118,13 @@ TEST(AniposeCalibration, MalformedFilesNameFileAndField) {
       {"name = \"A\"", "name = \"A\"\nnmae = \"A\"",
        "cam_0.nmae: unknown key (known here: name, fisheye, size, matrix, distortions, rotation, translation)"},
       {"name = \"B\"", "name = \"A\"", "cam_1.name: \"A\" names another camera too"},
+      {"translation = [ 0.0, 0.0, 500", "translation = [ nan, 0.0, 500.0,]",
+       "cam_0.translation[0]: must be finite, got nan"},
+      {"translation = [ 0.0, 0.0, 400", "translation = [ 0.0, 0.0, inf,]",
+       "cam_1.translation[2]: must be finite, got inf"},
+      {"matrix = [ [ 800", "matrix = [ [ \"800\", 0.0, 300.5,], [ 0.0, 800.0, 200.25,], [ 0.0, 0.0, 1.0,],]",
+       "cam_1.matrix[0][0]: expected a number, got a string"},
+      {"[cam_0]", "cam_9 = 4\n[cam_0]", "cam_9: expected a camera table, got a number"},
   };
   TempDir dir;
   for (const Case& c : cases) {
@@ -126,6 +133,21 @@ TEST(AniposeCalibration, MalformedFilesNameFileAndField) {
   }
   const std::string path = dir.Write("calib.toml", "[cam_0\n");
   EXPECT_EQ(ErrorOf(path).rfind(path + ":1: not TOML: ", 0), 0u) << ErrorOf(path);
+  const std::string metadata_only = dir.Write("metadata.toml", "[metadata]\nadjusted = false\n");
+  EXPECT_EQ(ErrorOf(metadata_only), metadata_only + ": no camera tables ([cam_0], [cam_1], ...)");
+}
+
+TEST(CameraCalibration, RefusesUnitsPerMeterThatAreNotPositive) {
+  TempDir dir;
+  const std::string toml = dir.Write("calibration.toml", kTwoCameras);
+  for (double units : {0.0, -1000.0, std::nan("")}) {
+    try {
+      LoadCameraCalibration(toml, units);
+      ADD_FAILURE() << "units_per_meter " << units << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("units_per_meter"), std::string::npos) << error.what();
+    }
+  }
 }
 
 // The coefficients of `cameras` as a CSV with a header of their names, 17 significant digits.
@@ -218,6 +240,18 @@ TEST_F(DltFile, MalformedFilesNameFileLineAndColumn) {
   }
   path = Write(empty_column);
   EXPECT_EQ(ErrorOf(path), path + ": column 3 is empty");
+  text = csv;
+  text.insert(text.find('\n', line4), ",7");
+  path = Write(text);
+  EXPECT_EQ(ErrorOf(path), path + ":4: expected 2 columns (as in line 1), got 3");
+  text = csv;
+  text.replace(text.find(',', line4) + 1, text.find('\n', line4) - text.find(',', line4) - 1, "inf");
+  path = Write(text);
+  EXPECT_EQ(ErrorOf(path), path + ":4: column 2 (B), L3: expected a number, got 'inf'");
+  path = Write(DltCsv({"A", "A"}, dlt_));
+  EXPECT_EQ(ErrorOf(path), path + ":1: column 2: camera name \"A\" is also column 1's");
+  path = Write(DltCsv({"A", ""}, dlt_));
+  EXPECT_EQ(ErrorOf(path), path + ":1: column 2: empty camera name");
   path = Write("A\n1,2\n");
   EXPECT_EQ(ErrorOf(path),
             path + ": expected 11 rows of coefficients (L1 to L11), after an optional header row, got 2 rows");
