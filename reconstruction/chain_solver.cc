@@ -80,7 +80,7 @@ class ChainProblem {
   ChainProblem(const RodGrid& grid, const FrameData& data, const FrameWeights& weights, bool fit_base_angle)
       : grid_(grid), data_(data), weights_(weights), fit_base_(fit_base_angle), n_(grid.elements) {
     RodPriorCost prior(n_);
-    AddRodPriorTerms(grid, weights, prior);
+    AddRodPriorTerms(grid, weights, fit_base_angle, prior);
     // band_[d][i] = A(i, i - d) over x = (base, theta_0..theta_{N-1}).
     for (auto& diagonal : band_) diagonal.assign(n_ + 1, 0.0);
     prior.ForEachProduct([&](int i, int j, double v) {

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "reconstruction/frame_terms.h"
 #include "reconstruction/reconstruction.h"
 #include "reconstruction/smoother.h"
 #include "reconstruction/testing/synthetic_track.h"
@@ -126,7 +127,8 @@ struct Case {
   bool free_tip = true;
   bool fit_base_angle = true;
   bool marks = true;
-  bool rest_shape = false;  // CurlTheRestShape on every frame.
+  bool rest_shape = false;       // CurlTheRestShape on every frame.
+  bool free_base_layer = false;  // the elastic term left out near the free base (FreeBaseLayerLength).
 };
 
 // Every frame solved to tight tolerances by both from the same start (the
@@ -134,6 +136,10 @@ struct Case {
 void ExpectSameTightOptimum(const Case& c) {
   Frames frames(c.loss, c.free_tip);
   if (!c.marks) frames.weights.chi_r_n_per_m = 0;
+  if (c.free_base_layer) {
+    frames.weights.centerline_points_per_m = 1.0 / (0.5 * frames.grid.element_length_m);
+    EXPECT_GT(FreeBaseLayerLength(frames.grid, frames.weights), 2 * frames.grid.element_length_m);
+  }
   FrameState start = frames.Initial(0);
   if (!c.fit_base_angle) start.base_angle_rad = frames.options.base_angle_rad;
   for (std::size_t f = 0; f < frames.data.size(); ++f) {
@@ -158,6 +164,9 @@ TEST(ChainSolver, ReachesCeresOptimumWithTheNaturalTip) { ExpectSameTightOptimum
 TEST(ChainSolver, ReachesCeresOptimumWithTheBaseAngleHeld) { ExpectSameTightOptimum({.fit_base_angle = false}); }
 TEST(ChainSolver, ReachesCeresOptimumOnTheCenterlineAlone) { ExpectSameTightOptimum({.marks = false}); }
 TEST(ChainSolver, ReachesCeresOptimumOnARestShape) { ExpectSameTightOptimum({.rest_shape = true}); }
+TEST(ChainSolver, ReachesCeresOptimumWithoutTheElasticTermAtAFreeBase) {
+  ExpectSameTightOptimum({.free_base_layer = true});
+}
 
 // As the stage runs them: default tolerances, each solver warm-started
 // from its own previous frame: J within 1e-6.

@@ -54,7 +54,8 @@ struct Problem {
   std::vector<int> pilot_frames;
   std::vector<int> weight_pilot;
   CenterlineTrack pilot;
-  double meters_per_pixel = 0.0;  // PixelScale of the frames relative to their base.
+  double meters_per_pixel = 0.0;         // PixelScale of the frames relative to their base.
+  double centerline_points_per_m = 0.0;  // the pilot frames' median (FrameWeights).
 
   // Positions in `pilot` of pilot frames.
   std::vector<int> PilotSlots(const std::vector<int>& frames) const {
@@ -124,6 +125,20 @@ std::vector<int> Pilot(const Problem& p, bool arclengths_given) {
                 arclengths_given ? options.pilot_frames : std::max(options.pilot_frames, options.arclength_frames));
 }
 
+// Tracked points per metre of centerline, the frames' median (0: none
+// with two points).
+double PointsPerMeter(const CenterlineTrack& track) {
+  std::vector<double> density;
+  for (const TrackedFrame& frame : track.frames) {
+    double length_m = 0.0;
+    for (std::size_t i = 1; i < frame.centerline_m.size(); ++i) {
+      length_m += (frame.centerline_m[i] - frame.centerline_m[i - 1]).norm();
+    }
+    if (length_m > 0.0) density.push_back(static_cast<double>(frame.centerline_m.size() - 1) / length_m);
+  }
+  return density.empty() ? 0.0 : Median(density);
+}
+
 // Two passes over the frames: the first keeps a few numbers of each (time,
 // usability, marker ids, the first centerline point for the base); the
 // second, with the bases smoothed, the pilot frames and the pixel scale.
@@ -161,6 +176,7 @@ Problem MakeProblem(const FrameSequence<TrackedFrame>& frames, const RodParamete
     ++next;
   });
   problem.meters_per_pixel = scale.MetersPerPixel();
+  problem.centerline_points_per_m = PointsPerMeter(problem.pilot);
   return problem;
 }
 
@@ -422,7 +438,7 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
   // the noise of its distance): the temperature of J.
   const double residual_sd = draw ? std::sqrt(weights.chi_c_n_per_m) * draw->noise_m : 0.0;
   if (draw) {
-    AddRodPriorTerms(p.grid, weights, prior);
+    AddRodPriorTerms(p.grid, weights, !p.base_angle_rad, prior);
     prior.Finalize();
   }
   p.frames.ForEach([&](std::size_t f, const TrackedFrame& tracked) {
@@ -437,9 +453,13 @@ FrameFits FitFrames(const Problem& p, const std::vector<std::optional<double>>& 
       const Eigen::VectorXd rest = prior.AnglesOfResiduals(white);
       data.rest_angles_rad.assign(rest.data(), rest.data() + rest.size());
     }
-    FrameState start = p.options.warm_start && previous != nullptr ? *previous : p.InitialState(frame);
+    FrameState start = p.InitialState(frame);
     if (p.base_angle_rad) start.base_angle_rad = *p.base_angle_rad;
-    const FrameSolve solve = SolveFrame(p.grid, data, weights, start, !p.base_angle_rad, p.options.solver);
+    FrameSolve solve = SolveFrame(p.grid, data, weights, start, !p.base_angle_rad, p.options.solver);
+    if (p.options.warm_start && previous != nullptr) {
+      FrameSolve warm = SolveFrame(p.grid, data, weights, *previous, !p.base_angle_rad, p.options.solver);
+      if (warm.cost < solve.cost) solve = std::move(warm);
+    }
     fits.states[f] = solve.state;
     fits.states[f].base_m = p.base_m[f];
     fits.fitted[f] = true;
@@ -663,9 +683,18 @@ ReconstructionResult Reconstruct(const FrameSequence<TrackedFrame>& track, const
   const std::vector<std::optional<double>> arclengths = ChooseWeights(problem, marker_arclengths_m, summary);
   summary.pilot_seconds = seconds_since_start() - choice_started;
   if (summary.base_angle_source == BaseAngleSource::kHeld) problem.base_angle_rad = 0.0;
-  const FrameWeights weights =
+  FrameWeights weights =
       MakeFrameWeights(options, summary.chi_c_n_per_m.value(), summary.chi_r_n_per_m.value(),
                        summary.chi_u_n_m4.value(), summary.centerline_noise_m.value(), summary.mark_noise_m.value());
+  // The weights are chosen with the elastic term everywhere (the smoothing
+  // level is the interior's: the layer's length follows chi_c, and GCV
+  // would trade the base's few degrees of freedom against it); the frame
+  // fits leave it out near a free base.
+  weights.centerline_points_per_m = problem.centerline_points_per_m;
+  if (!problem.base_angle_rad) {
+    summary.free_base_layer_m = FreeBaseLayerLength(problem.grid, weights);
+    summary.centerline_points_per_m = problem.centerline_points_per_m;
+  }
   FrameFits fits = FitFrames(problem, arclengths, weights, summary);
 
   const OutputFrames output = BridgeFrames(problem, fits, summary);

@@ -148,8 +148,10 @@ struct ReconstructionOptions {
   // lambda = (tau / frame interval)^2); 0 = off. Unset: chosen from the
   // data by generalised cross-validation (ReconstructionSummary reports it).
   std::optional<double> temporal_smoothing_s;
-  // Start each frame's solve from the previous frame's solution (else from
-  // the tracked centerline's own angles).
+  // Solve each frame from the previous frame's solution as well as from the
+  // tracked centerline's own angles, keeping the lower cost (else from its
+  // own angles only): a shape that changes fast between frames (a whipping
+  // tip) can leave the previous solution in another local minimum.
   bool warm_start = true;
   // Frames with ok == false (or without usable data): true = bridged by
   // linear interpolation in time of the angles (kappa and base angle) of
@@ -212,6 +214,10 @@ struct ReconstructionSummary {
   int base_turn_frames = 0;
   // The pilot fits' base angles with the angle free, lowest and highest [rad].
   std::optional<double> base_angle_min_rad, base_angle_max_rad;
+  // With the base angle fitted, how far from the base the frame fits leave
+  // the elastic term out (FreeBaseLayerLength, docs/reconstruction.md), and
+  // the tracked points per metre it is measured with; unset otherwise.
+  std::optional<double> free_base_layer_m, centerline_points_per_m;
   double temporal_smoothing_s = 0.0;  // time constant used (0: none).
   WeightSource temporal_smoothing_source = WeightSource::kData;
 

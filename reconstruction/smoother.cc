@@ -105,7 +105,7 @@ FrameSolve SolveFrameCeres(const RodGrid& grid, const FrameData& data, const Fra
   if (!fit_base_angle) problem.SetParameterBlockConstant(base);
 
   auto* prior = new RodPriorCost(n);
-  AddRodPriorTerms(grid, weights, *prior);
+  AddRodPriorTerms(grid, weights, fit_base_angle, *prior);
   prior->Finalize();
   prior->SetRest(data.rest_angles_rad);
   problem.AddResidualBlock(prior, nullptr, base, theta);

@@ -64,6 +64,8 @@ struct FrameWeights {
   double chi_c_n_per_m = 0.0;  // per tracked point.
   double chi_r_n_per_m = 0.0;  // per mark.
   double chi_u_n_m4 = 0.0;
+  // Tracked points per metre of centerline (FreeBaseLayerLength).
+  double centerline_points_per_m = 0.0;
   // Moment-free tip: kappa(L) = 0 closes the smoothness term at the tip
   // (one more difference, from the last curvature point to the tip).
   bool free_tip = false;

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "reconstruction/frame_terms.h"
 #include "reconstruction/testing/synthetic_track.h"
 
 namespace octoarm::reconstruction {
@@ -88,6 +90,111 @@ TEST(StateFromPolyline, PutsBendsWhereTheyAreOnANoisyCenterline) {
   double bias = 0.0;
   for (int k = 75; k < 100; ++k) bias += (start.theta_rad[k] - kappa * (k + 0.5) * grid.element_length_m) / 25;
   EXPECT_LT(std::abs(bias), 0.03);
+}
+
+// A clamped arm with a moment at its base: curvature 30 (1 - s / L) 1/m,
+// base tangent along x, tracked exactly at a point every 2 mm (the
+// samples' tracked centerline at 0.5 mm/px) and fitted at the samples'
+// weights.
+struct ClampedArc {
+  RodGrid grid;
+  FrameData data;
+  FrameState start;
+  FrameWeights weights;
+  static constexpr double kBaseKappa = 30.0;
+  ClampedArc() {
+    grid = RodGrid::Make(RodParameters{}, 100);
+    const double length = grid.length_m;
+    TrackedFrame frame;
+    double theta = 0.0;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+    constexpr int kPoints = 101, kSteps = 200;  // kSteps midpoint steps between points.
+    frame.centerline_m.push_back(point);
+    for (int j = 1; j < kPoints; ++j) {
+      for (int step = 0; step < kSteps; ++step) {
+        const double ds = length / ((kPoints - 1) * kSteps);
+        const double s = ((j - 1) * kSteps + step + 0.5) * ds;
+        const double mid = theta + 0.5 * ds * kBaseKappa * (1 - s / length);
+        point += ds * Eigen::Vector2d(std::cos(mid), std::sin(mid));
+        theta += ds * kBaseKappa * (1 - s / length);
+      }
+      frame.centerline_m.push_back(point);
+    }
+    data = CenterlineData(frame, 136);
+    start = StateFromPolyline(grid, frame.centerline_m);
+    weights.chi_c_n_per_m = 3e3;
+    weights.chi_u_n_m4 = grid.mean_bending_stiffness_n_m2 * std::pow(0.1 * length, 2);
+    weights.free_tip = true;
+    weights.centerline_points_per_m = (kPoints - 1) / length;
+  }
+  // Fitted curvature minus the truth at the nodes within `reach_m` of the base.
+  std::vector<double> BaseErrors(const FrameState& state, double reach_m) const {
+    const double h = grid.element_length_m;
+    std::vector<double> errors;
+    for (int k = 0; k * h <= reach_m; ++k) {
+      const double kappa = k == 0 ? (state.theta_rad[0] - state.base_angle_rad) / (0.5 * h)
+                                  : (state.theta_rad[k] - state.theta_rad[k - 1]) / h;
+      errors.push_back(kappa - kBaseKappa * (1 - k * h / grid.length_m));
+    }
+    return errors;
+  }
+  FrameSolve Fit(const FrameWeights& w) const {
+    SolverOptions tight;
+    tight.function_tolerance = 1e-12;
+    tight.gradient_tolerance = 1e-14;
+    tight.parameter_tolerance = 1e-12;
+    const FrameSolve solve = SolveFrame(grid, data, w, start, true, tight);
+    EXPECT_TRUE(solve.converged) << solve.termination;
+    return solve;
+  }
+};
+
+double Rms(const std::vector<double>& values) {
+  double sum = 0;
+  for (double v : values) sum += v * v;
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
+
+// With the base angle free, 1/2 int EI kappa^2 ds makes the fit's base
+// moment-free (its natural boundary condition) whatever the data: the
+// clamp's 30 1/m comes out 19 % low, the error fading over the kernel's
+// reach (nodes 0-4). Without the elastic term within FreeBaseLayerLength
+// (9 mm here) the smoothness term carries the curvature to the base: 0.6 %
+// off at the base, the first centimetre within 2 % RMS.
+TEST(FreeBaseLayer, KeepsAClampedArmsBaseCurvature) {
+  const ClampedArc arc;
+  const double layer = FreeBaseLayerLength(arc.grid, arc.weights);
+  const double kernel =
+      std::pow(arc.grid.bending_stiffness_n_m2[0] / (3e3 * arc.weights.centerline_points_per_m), 0.25);
+  EXPECT_NEAR(layer, 3 * std::numbers::pi / (2 * std::numbers::sqrt2) * kernel, 1e-12);
+  EXPECT_GT(layer, 4 * arc.grid.element_length_m);
+  EXPECT_LT(layer, 5 * arc.grid.element_length_m);
+  FrameWeights moment_free = arc.weights;
+  moment_free.centerline_points_per_m = 0.0;  // no layer: the elastic term everywhere.
+  EXPECT_EQ(FreeBaseLayerLength(arc.grid, moment_free), 0.0);
+
+  const std::vector<double> with_layer = arc.BaseErrors(arc.Fit(arc.weights).state, 0.01);
+  const std::vector<double> without = arc.BaseErrors(arc.Fit(moment_free).state, 0.01);
+  std::printf("base curvature error (1/m), nodes 0-5: with the layer");
+  for (std::size_t k = 0; k < 6; ++k) std::printf(" %+.2f", with_layer[k]);
+  std::printf("; the elastic term everywhere");
+  for (std::size_t k = 0; k < 6; ++k) std::printf(" %+.2f", without[k]);
+  std::printf("\n");
+  EXPECT_LE(std::abs(with_layer[0]), 0.03 * ClampedArc::kBaseKappa);
+  EXPECT_LE(Rms(with_layer), 0.05 * ClampedArc::kBaseKappa);
+  EXPECT_LT(without[0], -0.15 * ClampedArc::kBaseKappa);
+  EXPECT_LT(std::abs(with_layer[0]), 0.2 * std::abs(without[0]));
+}
+
+// The layer never reaches past the smoothness term's length sqrt(chi_u /
+// EI), and is none without it (nothing would hold the curvature there).
+TEST(FreeBaseLayer, StopsAtTheSmoothnessLength) {
+  const ClampedArc arc;
+  FrameWeights sparse = arc.weights;
+  sparse.chi_c_n_per_m = 1e-6;  // data that resolve nothing: the kernel is metres long.
+  EXPECT_NEAR(FreeBaseLayerLength(arc.grid, sparse), 0.1 * arc.grid.length_m, 1e-12);
+  sparse.chi_u_n_m4 = 0.0;
+  EXPECT_EQ(FreeBaseLayerLength(arc.grid, sparse), 0.0);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 //
 // Set OCTOARM_PIPELINE_TRACK_CACHE=DIR to keep the tracked centerlines in
 // DIR/<session>.tracking.json between runs (reconstruction work only),
-// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors and both bend tracks,
+// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors, the mean curvature
+// error of the first nodes and both bend tracks,
 // and OCTOARM_PIPELINE_CHI_C=X to reconstruct at chi_c = X N/m instead of
 // choosing it (a sweep of the figures by hand; the goldens are then not
 // compared).
@@ -96,7 +97,15 @@ Figures MeasureSample(const std::string& name, double true_centerline_noise_m = 
   return a;
 }
 
-TEST(Pipeline, CleanSession) { ExpectVideoSideAccuracy(MeasureSample("clean")); }
+// clean's arm is clamped with 16-30 1/m of curvature at its base, its
+// angle fitted in every frame: within 2.5 % of the peak the free base's
+// layer keeps the clamp's curvature (docs/reconstruction.md, "The base
+// angle"; 2.8 % with the elastic term to the base).
+TEST(Pipeline, CleanSession) {
+  const Figures a = MeasureSample("clean");
+  ExpectVideoSideAccuracy(a);
+  EXPECT_LE(a.kappa_rmse, 0.025 * a.peak_abs_kappa);
+}
 
 TEST(Pipeline, NoisySession) { ExpectVideoSideAccuracy(MeasureSample("noisy")); }
 

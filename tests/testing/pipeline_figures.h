@@ -22,7 +22,8 @@
 //
 // Set OCTOARM_PIPELINE_TRACK_CACHE=DIR to keep the tracked centerlines in
 // DIR/<session>.tracking.json between runs (reconstruction work only),
-// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors and both bend tracks,
+// OCTOARM_PIPELINE_VERBOSE=1 for per-frame tip errors, the mean curvature
+// error of the first nodes and both bend tracks,
 // and OCTOARM_PIPELINE_CHI_C=X to reconstruct at chi_c = X N/m instead of
 // choosing it (a sweep of the figures by hand; the goldens are then not
 // compared).
@@ -69,6 +70,9 @@ struct Figures {
   int speed_pairs = 0;
   double peak_speed = 0, true_peak_speed = 0, peak_speed_error = 0;
   double tracked_mean_px = 0;  // tracked centerline points to the true polyline (tracking's share).
+  // Per node, reconstructed minus true curvature over the frames during the
+  // motion: the sign and reach of a bias at the base (OCTOARM_PIPELINE_VERBOSE).
+  std::vector<double> kappa_mean_error_per_m;
 };
 
 inline CenterlineTrack Track(const std::string& name, const Session& session) {
@@ -206,7 +210,7 @@ inline void MeasureCenterlineAndCurvature(const std::string& name, const nlohman
                                           const ArmTrajectory& arm, Figures& a) {
   const std::map<long, const nlohmann::json*> truth_by_index = TruthByIndex(truth);
   double sum_k = 0, sum_p = 0;
-  long n_k = 0, n_p = 0;
+  long n_k = 0, n_p = 0, moving_frames = 0;
   for (std::size_t i = 0; i < arm.frames.size(); ++i) {
     const ArmFrame& r = arm.frames[i];
     const auto it = truth_by_index.find(result.frame_index[i]);
@@ -218,6 +222,8 @@ inline void MeasureCenterlineAndCurvature(const std::string& name, const nlohman
     const std::vector<double> tx = t.at("x"), ty = t.at("y"), tk = t.at("kappa");
     const double t_s = t.at("t").get<double>();
     const bool moving = t_s >= true_bend.onset_s - 1e-9 && t_s <= true_bend.end_s + 1e-9;
+    if (moving) ++moving_frames;
+    if (moving && a.kappa_mean_error_per_m.size() < tx.size()) a.kappa_mean_error_per_m.resize(tx.size(), 0.0);
     for (std::size_t k = 0; k < tx.size() && k < r.x_m.size(); ++k) {
       const double d = std::hypot(tx[k] - r.x_m[k], ty[k] - r.y_m[k]);
       if (d > a.centerline_max_m) {
@@ -231,11 +237,13 @@ inline void MeasureCenterlineAndCurvature(const std::string& name, const nlohman
       if (moving) {
         a.peak_abs_kappa = std::max(a.peak_abs_kappa, std::abs(tk[k]));
         sum_k += std::pow(tk[k] - r.kappa_per_m[k], 2);
+        a.kappa_mean_error_per_m[k] += r.kappa_per_m[k] - tk[k];
         ++n_k;
       }
     }
   }
   a.kappa_rmse = n_k ? std::sqrt(sum_k / n_k) : NAN;
+  for (double& e : a.kappa_mean_error_per_m) e /= static_cast<double>(moving_frames);
   a.centerline_rms_m = n_p ? std::sqrt(sum_p / n_p) : NAN;
   a.centerline_mean_m = n_p ? a.centerline_mean_m / n_p : NAN;
 }
@@ -393,7 +401,13 @@ inline Figures MeasureTrack(const std::string& name, const std::string& folder, 
   a.tracked_mean_px = tracked.ok_frames > 0 ? tracked.mean_px : NAN;
   const ArmTrajectory arm = result.arm.Trajectory();
   MeasureCenterlineAndCurvature(name, truth, true_bend, result, arm, a);
-  if (Verbose()) PrintTipErrors(truth, track, result, arm);
+  if (Verbose()) {
+    PrintTipErrors(truth, track, result, arm);
+    std::printf("[%s] mean curvature error (1/m), nodes 0-10:", name.c_str());
+    for (std::size_t k = 0; k <= 10 && k < a.kappa_mean_error_per_m.size(); ++k)
+      std::printf(" %+.2f", a.kappa_mean_error_per_m[k]);
+    std::printf("\n");
+  }
   MeasureBendPoint(true_bend, result.bend, fps, a);
   MeasureSpeed(true_bend, arm, fps, speed, a);
   PrintWholeVideoBendTrack(name, true_bend, result.bend, fps);
