@@ -91,7 +91,7 @@ if(OCTOARM_BUILD_TESTS)
   target_link_libraries(octoarm_gtest_main PUBLIC GTest::gtest)
 endif()
 
-foreach(dir core simulation tracking reconstruction compare synth app)
+foreach(dir core simulation tracking reconstruction compare fit synth app)
   add_subdirectory(${dir})
 endforeach()
 if(OCTOARM_BUILD_TESTS)

@@ -60,7 +60,7 @@ target_link_options(octoarm PRIVATE -Wl,--as-needed)
 add_executable(octoarm-video main.cc ${octoarm_video_sources})
 target_compile_definitions(octoarm-video PRIVATE OCTOARM_VIDEO_COMMANDS=1)
 target_link_libraries(octoarm-video PRIVATE octoarm_simulation_commands octoarm::tracking octoarm::reconstruction
-  Ceres::ceres ${OCTOARM_OPENCV_LIBS})
+  octoarm::fit Ceres::ceres ${OCTOARM_OPENCV_LIBS})
 # SPEC.md: the binary is build/octoarm; octoarm-video sits beside it.
 set_target_properties(octoarm octoarm-video PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `octoarm` is not complete without the executable it hands video commands to.

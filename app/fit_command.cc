@@ -1,5 +1,5 @@
 // `octoarm fit SESSION --params a,b`: the scenario fields that make the
-// simulated arm move like the video's (compare/fit.h), written as fit.json
+// simulated arm move like the video's (fit/fit.h), written as fit.json
 // with the fitted scenario.json and simulation.json, then compared with the
 // video like `compare` (comparison.json, report.html with the fit).
 

@@ -25,8 +25,8 @@ namespace octoarm::app {
 namespace {
 
 // --cost "path,profile=0.5,centerline": terms with optional weights.
-compare::FitCostWeights ParseCost(const std::string& text) {
-  compare::FitCostWeights weights{0, 0, 0, 0};
+fit::FitCostWeights ParseCost(const std::string& text) {
+  fit::FitCostWeights weights{0, 0, 0, 0};
   for (const std::string& part : SplitList(text)) {
     const std::size_t equals = part.find('=');
     const std::string name = Trim(part.substr(0, equals));
@@ -52,11 +52,11 @@ compare::FitCostWeights ParseCost(const std::string& text) {
   return weights;
 }
 
-std::string CostText(const compare::FitCostWeights& w) {
+std::string CostText(const fit::FitCostWeights& w) {
   std::vector<std::string> terms;
   const double weights[] = {w.path, w.profile, w.kappa, w.centerline};
-  for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
-    if (weights[term] > 0) terms.push_back(fmt::format("{} x {:g}", compare::FitCost::TermName(term), weights[term]));
+  for (int term = 0; term < fit::FitCost::kTermCount; ++term) {
+    if (weights[term] > 0) terms.push_back(fmt::format("{} x {:g}", fit::FitCost::TermName(term), weights[term]));
   }
   return fmt::format("{}", fmt::join(terms, " + "));
 }
@@ -237,7 +237,7 @@ FitPlan PlanFit(const FitRequest& request) {
   FitPlan plan;
   plan.request = request;
   plan.weights = ParseCost(request.cost);
-  compare::FitCostOptions cost;
+  fit::FitCostOptions cost;
   cost.weights = plan.weights;
   cost.Check(OptionsCheck("--cost"));
   request.options.Check(OptionsCheck("fit options"));
@@ -272,7 +272,7 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
   const BendTrack video_bend = io::LoadBend(reconstruction_file.string());
   const std::string where = reconstruction_file.string();
 
-  compare::FitCostOptions cost_options;
+  fit::FitCostOptions cost_options;
   cost_options.weights = plan.weights;
   // The start: --start, else the onset of the video's movement.
   double start_s = 0;
@@ -282,14 +282,14 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
     start_rule = fmt::format("the first frame at or after --start {:.4g} s", start_s);
   } else {
     try {
-      start_s = compare::MovementStartTime(video, video_bend, cost_options.comparison);
+      start_s = fit::MovementStartTime(video, video_bend, cost_options.comparison);
     } catch (const InputError& e) {
       throw InputError(where, e.what());
     }
     start_rule = "the last frame at or before the movement's onset";
   }
   try {
-    start_s = compare::StartFrameTime(video, start_s);
+    start_s = fit::StartFrameTime(video, start_s);
   } catch (const InputError& e) {
     throw InputError(where, e.what());
   }
@@ -318,17 +318,17 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
   }
   Scenario start_scenario;
   try {
-    start_scenario = compare::ScenarioFromVideo(video, start_s, rest);
+    start_scenario = fit::ScenarioFromVideo(video, start_s, rest);
   } catch (const InputError& e) {
     throw InputError(where, e.what());
   }
   const nlohmann::json document = io::ScenarioToJson(start_scenario);
 
-  std::vector<compare::FitParameter> parameters;
+  std::vector<fit::FitParameter> parameters;
   std::vector<bool> scalar;
   for (const std::string& name : request.parameters) {
     const Eigen::VectorXd value = RequireNumericField(document, name);
-    compare::FitParameter parameter;
+    fit::FitParameter parameter;
     parameter.name = name;
     parameter.initial = value;
     if (const BoundText* bound = FindBound(bounds, name)) {
@@ -340,9 +340,9 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
     parameters.push_back(parameter);
   }
 
-  const compare::FitCost cost = [&] {
+  const fit::FitCost cost = [&] {
     try {
-      return compare::FitCost(video, video_bend, start_s, cost_options);
+      return fit::FitCost(video, video_bend, start_s, cost_options);
     } catch (const InputError& e) {
       throw InputError(where, e.what());
     }
@@ -357,8 +357,8 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
     io::ApplyOverrides(fields, fitted, source);
     return io::ParseScenario(fitted, source);
   };
-  const compare::FitModel model = [&](const std::vector<Eigen::VectorXd>& values,
-                                      std::string& failure) -> std::optional<ArmTrajectory> {
+  const fit::FitModel model = [&](const std::vector<Eigen::VectorXd>& values,
+                                  std::string& failure) -> std::optional<ArmTrajectory> {
     simulation::SimulationResult run;
     try {  // a value the scenario or the simulator refuses is a failed evaluation
       run = simulation::Simulate(scenario_for(values));
@@ -374,9 +374,9 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
     return std::move(run.trajectory);
   };
 
-  compare::FitOptions options = request.options;
+  fit::FitOptions options = request.options;
   ProgressLine progress(!quiet);
-  options.progress = [&](const compare::FitProgress& p) {
+  options.progress = [&](const fit::FitProgress& p) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     progress.Update(fmt::format("fit: {} simulations, {} / {} searches done, best cost {}, {:.0f} s", p.evaluations,
                                 p.starts_done, p.starts, p.best_cost ? fmt::format("{:.4g}", *p.best_cost) : "-",
@@ -386,9 +386,9 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
             CostText(cost_options.weights), options.starts, start_rule);
   SessionFit fit;
   fit.start_s = start_s;
-  fit.result = compare::FitParameters(model, parameters, cost, options);
+  fit.result = fit::FitParameters(model, parameters, cost, options);
   progress.Finish();
-  const compare::FitResult& result = fit.result;
+  const fit::FitResult& result = fit.result;
 
   // The fitted scenario, its simulation, and fit.json.
   const Scenario fitted = scenario_for(result.best);
@@ -420,9 +420,9 @@ SessionFit FitSession(const SessionInputs& inputs, const fs::path& out, const Fi
   report.cost = result.cost;
   report.evaluations = static_cast<int>(result.evaluations.size());
   report.starts = static_cast<int>(result.starts.size());
-  report.uncertainty_method = compare::kFitUncertaintyMethod;
-  for (const compare::CostProfile& profile : result.profiles) {
-    const compare::FitParameter& p = parameters[static_cast<std::size_t>(profile.parameter)];
+  report.uncertainty_method = fit::kFitUncertaintyMethod;
+  for (const fit::CostProfile& profile : result.profiles) {
+    const fit::FitParameter& p = parameters[static_cast<std::size_t>(profile.parameter)];
     const int c = profile.component;
     compare::FitReport::Component component;
     component.name = p.size() == 1 ? p.name : fmt::format("{}[{}]", p.name, c);

@@ -1,6 +1,6 @@
 #pragma once
 // Fitting a session for the commands (`fit`, and `run --fit`): a scenario
-// started from the video, the named fields fitted by compare/fit.h with an
+// started from the video, the named fields fitted by fit/fit.h with an
 // in-process simulation per evaluation, and fit.json, the fitted
 // scenario.json and its simulation.json written into the output folder.
 
@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "app/session_run.h"
-#include "compare/fit.h"
 #include "compare/report.h"
 #include "core/io/overrides.h"
+#include "fit/fit.h"
 
 namespace octoarm::app {
 
@@ -27,7 +27,7 @@ struct FitRequest {
   std::optional<std::string> scenario;      // the fields not fitted; unset: Table I.
   std::vector<io::Override> overrides;      // --set on that scenario.
   std::optional<double> start_s;            // unset: the video's movement onset.
-  compare::FitOptions options;
+  fit::FitOptions options;
 };
 
 // The fit's command-line options, shared by `fit` (--params) and `run` (--fit).
@@ -37,7 +37,7 @@ struct FitCommandLine {
   std::string cost = "path,profile,kappa";
   std::string scenario;
   std::optional<double> start_s;
-  compare::FitOptions options;
+  fit::FitOptions options;
 };
 // Adds `params_flag` (--params or --fit) and the options that tune a fit.
 // `with_jobs`: also --jobs for the parallel searches (`run` has its own --jobs for sessions).
@@ -51,7 +51,7 @@ FitRequest MakeFitRequest(const FitCommandLine& line, const std::string& params_
 // scenario of the fields not fitted (its target unset when it must be fitted).
 struct FitPlan {
   FitRequest request;
-  compare::FitCostWeights weights;
+  fit::FitCostWeights weights;
   std::vector<std::pair<std::string, nlohmann::json>> bounds;
   Scenario rest;
 };
@@ -62,7 +62,7 @@ struct FitPlan {
 FitPlan PlanFit(const FitRequest& request);
 
 struct SessionFit {
-  compare::FitResult result;
+  fit::FitResult result;
   compare::FitReport report;  // the report's fit section.
   double start_s = 0;         // the video time of the simulation's t = 0.
 };

@@ -10,9 +10,9 @@
 
 #include "app/stage_body.h"
 #include "compare/compare.h"
-#include "compare/fit.h"
 #include "core/io/output_writer.h"
 #include "core/scenario.h"
+#include "fit/fit.h"
 #include "reconstruction/reconstruction.h"
 #include "simulation/equilibrium.h"
 #include "simulation/pursuit.h"
@@ -43,11 +43,11 @@ void RecordSkipped(nlohmann::json& body, const std::string& stage, const std::st
                    const std::string& reason);
 // What fit.json is made of.
 struct FitFileInputs {
-  const std::vector<compare::FitParameter>* parameters = nullptr;
+  const std::vector<fit::FitParameter>* parameters = nullptr;
   const std::vector<bool>* scalar = nullptr;  // per parameter: one number (not an array) in the scenario.
-  const compare::FitResult* result = nullptr;
-  compare::FitCostWeights weights;
-  const compare::FitOptions* options = nullptr;
+  const fit::FitResult* result = nullptr;
+  fit::FitCostWeights weights;
+  const fit::FitOptions* options = nullptr;
   double start_s = 0;
   std::string start_rule;
   double wall_seconds = 0;

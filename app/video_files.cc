@@ -244,8 +244,8 @@ nlohmann::json ComparisonBody(const compare::ComparisonResult& result) {
 }
 
 nlohmann::json FitBody(const FitFileInputs& fit) {
-  const compare::FitResult& result = *fit.result;
-  const std::vector<compare::FitParameter>& parameters = *fit.parameters;
+  const fit::FitResult& result = *fit.result;
+  const std::vector<fit::FitParameter>& parameters = *fit.parameters;
   // A parameter's value: a number, or an array for a field of several;
   // an infinite sigma (not determined) as null.
   auto value = [&](std::size_t i, const Eigen::VectorXd& v) -> nlohmann::json {
@@ -269,9 +269,9 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
   }
   nlohmann::json terms = nlohmann::json::object();
   const double weights[] = {fit.weights.path, fit.weights.profile, fit.weights.kappa, fit.weights.centerline};
-  for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
+  for (int term = 0; term < fit::FitCost::kTermCount; ++term) {
     if (weights[term] > 0) {
-      terms[compare::FitCost::TermName(term)] = {{"weight", weights[term]}, {"cost", result.term_costs[term]}};
+      terms[fit::FitCost::TermName(term)] = {{"weight", weights[term]}, {"cost", result.term_costs[term]}};
     }
   }
   nlohmann::json intervals = nlohmann::json::object(), identified = nlohmann::json::object();
@@ -285,7 +285,7 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
     for (Eigen::Index c = 0; c < result.covariance.cols(); ++c) covariance.back()[c] = result.covariance(r, c);
   }
   nlohmann::json starts = nlohmann::json::array();
-  for (const compare::FitStart& start : result.starts) {
+  for (const fit::FitStart& start : result.starts) {
     starts.push_back({{"initial", keyed(start.initial)},
                       {"final", keyed(start.final)},
                       {"cost", start.cost ? nlohmann::json(*start.cost) : nlohmann::json()},
@@ -293,7 +293,7 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
                       {"termination", start.termination}});
   }
   nlohmann::json profiles = nlohmann::json::array();
-  for (const compare::CostProfile& profile : result.profiles) {
+  for (const fit::CostProfile& profile : result.profiles) {
     nlohmann::json costs = nlohmann::json::array();
     for (const std::optional<double>& c : profile.costs) costs.push_back(c ? nlohmann::json(*c) : nlohmann::json());
     profiles.push_back({{"parameter", parameters[static_cast<std::size_t>(profile.parameter)].name},
@@ -303,14 +303,14 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
   }
   nlohmann::json evaluations = nlohmann::json::array();
   int failed = 0;
-  for (const compare::FitEvaluation& e : result.evaluations) {
+  for (const fit::FitEvaluation& e : result.evaluations) {
     nlohmann::json row = {{"start", e.start},
                           {"kind", e.kind},
                           {"parameters", keyed(e.values)},
                           {"cost", e.cost ? nlohmann::json(*e.cost) : nlohmann::json()}};
     if (e.cost) {
-      for (int term = 0; term < compare::FitCost::kTermCount; ++term) {
-        if (weights[term] > 0) row["terms"][compare::FitCost::TermName(term)] = e.term_costs[term];
+      for (int term = 0; term < fit::FitCost::kTermCount; ++term) {
+        if (weights[term] > 0) row["terms"][fit::FitCost::TermName(term)] = e.term_costs[term];
       }
     } else {
       row["failure"] = e.failure;
@@ -318,7 +318,7 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
     }
     evaluations.push_back(row);
   }
-  const compare::FitOptions& options = *fit.options;
+  const fit::FitOptions& options = *fit.options;
   const std::string brief = fmt::format("cost {:.4g} after {} simulations ({} failed), {} searches", result.cost,
                                         result.evaluations.size(), failed, result.starts.size());
   return {
@@ -328,7 +328,7 @@ nlohmann::json FitBody(const FitFileInputs& fit) {
       {"cost_terms", terms},
       {"uncertainty",
        {{"method", "gauss_newton"},
-        {"description", compare::kFitUncertaintyMethod},
+        {"description", fit::kFitUncertaintyMethod},
         {"sigma", keyed(result.sigma)},
         {"interval_2sigma", intervals},
         {"identified", identified},

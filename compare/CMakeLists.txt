@@ -22,14 +22,11 @@ add_custom_command(OUTPUT ${web_assets_cc}
   VERBATIM)
 
 # The compare stage: bend-speed profiles of video and simulation, bell fits,
-# agreement metrics, and the fit of scenario parameters to a video.
+# agreement metrics, and the pages that show them.
 octoarm_add_library(NAME compare
-  SRCS compare.cc figures.cc fit.cc report.cc vega.cc ${web_assets_cc}
+  SRCS compare.cc figures.cc report.cc vega.cc ${web_assets_cc}
   PUBLIC_LINK_LIBS octoarm::core octoarm::analysis
-  PRIVATE_LINK_LIBS Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json)
-# Out of the unity build's batches: `octoarm` links the other objects, and
-# a batch holding the fit would load Ceres into it.
-set_source_files_properties(fit.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  PRIVATE_LINK_LIBS fmt::fmt nlohmann_json::nlohmann_json)
 
 # The versions the page names, as the lockfile pins them.
 file(READ ${web}/package-lock.json lock)
@@ -43,6 +40,5 @@ set_property(SOURCE vega.cc APPEND PROPERTY COMPILE_DEFINITIONS "OCTOARM_PLOT_LI
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${web}/package-lock.json)
 
 octoarm_add_test(NAME compare/compare_test SRCS compare_test.cc LINK_LIBS octoarm::compare)
-octoarm_add_test(NAME compare/fit_test SRCS fit_test.cc LINK_LIBS octoarm::compare)
 octoarm_add_test(NAME compare/metrics_test SRCS metrics_test.cc LINK_LIBS octoarm::compare)
 octoarm_add_test(NAME compare/report_test SRCS report_test.cc LINK_LIBS octoarm::compare nlohmann_json::nlohmann_json)

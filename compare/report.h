@@ -18,8 +18,9 @@
 
 namespace octoarm::compare {
 
-// The report's section on a fit (compare/fit.h): the parameters with their
-// intervals, the cost along each one, and the bend paths.
+// The report's section on a fit of scenario parameters to the video, as
+// numbers: the parameters with their intervals, the cost along each one,
+// and the bend paths.
 struct FitReport {
   std::string cost_terms;  // e.g. "path x 1, profile x 1".
   std::string start_rule;  // how the video time of simulation t = 0 was chosen.
