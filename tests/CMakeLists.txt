@@ -4,7 +4,7 @@
 add_test(NAME layering/every_library_stays_in_its_layer
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 # The check itself must catch each kind of violation in a fixture tree, and
-# pass a stage's test that reads files.
+# pass a stage's test that reads files and the fit on top of compare.
 foreach(case
     "stage_including_another|tracking/tracker.cc includes simulation/"
     "renderer_including_a_stage|synth/renderer.cc includes tracking/"
@@ -12,7 +12,11 @@ foreach(case
     "stage_writing_files|compare/compare.cc includes core/io/"
     "stage_test_using_another_stage|simulation/cases_test.cc includes tracking/"
     "stage_linking_another_stage|reconstruction/CMakeLists.txt links tracking"
-    "stage_library_linking_the_file_formats|the reconstruction library links the file formats")
+    "stage_library_linking_the_file_formats|the reconstruction library links the file formats"
+    "stage_including_the_fit|compare/report.h includes fit/"
+    "stage_linking_the_fit|compare/CMakeLists.txt links fit"
+    "fit_including_the_simulation|fit/search.cc includes simulation/"
+    "fit_linking_the_simulation|fit/CMakeLists.txt links simulation")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 expected)
@@ -23,6 +27,9 @@ foreach(case
 endforeach()
 add_test(NAME layering/allows_a_stage_test_to_read_files
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/testdata/layering_allowed
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+add_test(NAME layering/allows_the_fit_to_build_on_compare
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/testdata/layering_allowed_fit
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 
 octoarm_add_test(NAME tests/cli_test SRCS cli_test.cc LINK_LIBS octoarm::io)

@@ -5,13 +5,17 @@
 #   core/analysis   bend track, low-pass                       -> core
 #   core/io         file formats                               -> core, core/analysis
 #   simulation, tracking, reconstruction, compare (stages)     -> core, core/analysis, core/log
+#   fit             the inverse problem over the simulation    -> core, core/analysis, core/log, compare
 #   synth           the renderer of synthetic sessions         -> core, core/analysis, core/log, core/io
 #   app/, tests/, bench/ may use everything.
 #
-# A stage's tests (*_test.cc) may also read files (core/io) and use the
-# shared test helpers (tests/testing); they still may not use another stage
-# or synth. The CMakeLists.txt of a stage, of synth and of core may not link
-# a stage or synth other than itself.
+# Nothing includes fit/ but app/, tests/, bench/ and the fit itself.
+#
+# A stage's or the fit's tests (*_test.cc) may also read files (core/io) and
+# use the shared test helpers (tests/testing); they still may not use what
+# their library may not. A CMakeLists.txt of core, a stage, the fit or synth
+# links no stage, fit or synth that its sources may not include, and the
+# library of a stage or of the fit does not link the file formats.
 #
 # Usage: cmake -DROOT=<repository or fixture root> -P check_layering.cmake
 
@@ -24,10 +28,11 @@ set(allowed_core/io core core/analysis core/io)
 foreach(stage ${stages})
   set(allowed_${stage} core core/analysis core/log ${stage})
 endforeach()
+set(allowed_fit core core/analysis core/log compare fit)
 set(allowed_synth core core/analysis core/log core/io synth)
 set(test_extras core/io tests)
-set(layers core/log core/analysis core/io core ${stages} synth)
-set(known_roots core ${stages} synth app tests bench)
+set(layers core/log core/analysis core/io core ${stages} fit synth)
+set(known_roots core ${stages} fit synth app tests bench)
 set(violations "")
 
 # The layer an include path ("core/io/x.h") or a source path belongs to.
@@ -43,7 +48,7 @@ function(layer_of path out)
   set(${out} "${first}" PARENT_SCOPE)
 endfunction()
 
-foreach(root_folder core synth ${stages})
+foreach(root_folder core synth ${stages} fit)
   if(NOT IS_DIRECTORY "${ROOT}/${root_folder}")
     continue()
   endif()
@@ -72,19 +77,21 @@ foreach(root_folder core synth ${stages})
   endforeach()
 endforeach()
 
-# Link lines: no library links a stage or synth other than itself, and a
-# stage's library does not link the file formats (its tests may).
-foreach(folder core core/log core/analysis core/io synth ${stages})
+# Link lines: no library links a stage, the fit or synth that its layer may
+# not include, and the library of a stage or of the fit does not link the
+# file formats (their tests may).
+foreach(folder core core/log core/analysis core/io synth ${stages} fit)
   if(NOT EXISTS "${ROOT}/${folder}/CMakeLists.txt")
     continue()
   endif()
   file(READ "${ROOT}/${folder}/CMakeLists.txt" listing)
-  foreach(other ${stages} synth)
-    if(NOT other STREQUAL folder AND listing MATCHES "octoarm(::|_)${other}[^_a-z]")
+  foreach(other ${stages} fit synth)
+    if(NOT other IN_LIST allowed_${folder} AND NOT other STREQUAL folder
+       AND listing MATCHES "octoarm(::|_)${other}[^_a-z]")
       list(APPEND violations "${folder}/CMakeLists.txt links ${other}")
     endif()
   endforeach()
-  if(folder IN_LIST stages)
+  if(folder IN_LIST stages OR folder STREQUAL "fit")
     string(REGEX MATCHALL "octoarm_add_library\\([^)]*\\)" library_calls "${listing}")
     if(library_calls MATCHES "octoarm(::|_)io[^_a-z]")
       list(APPEND violations "${folder}/CMakeLists.txt: the ${folder} library links the file formats (octoarm::io)")

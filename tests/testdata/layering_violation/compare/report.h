@@ -1,0 +1,3 @@
+// Fixture for the layering check: a stage that reaches up into the fit.
+#include "compare/compare.h"
+#include "fit/fit.h"
