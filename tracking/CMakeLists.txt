@@ -6,6 +6,8 @@ find_package(Threads REQUIRED)
 octoarm_add_library(NAME tracking
   SRCS
     video_source.cc
+    background_model.cc
+    colour_model.cc
     segmenter.cc
     skeleton.cc
     centerline_extractor.cc
@@ -21,4 +23,6 @@ octoarm_add_test(NAME tracking/bad_input_test SRCS bad_input_test.cc LINK_LIBS o
 octoarm_add_test(NAME tracking/skeleton_test SRCS skeleton_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/tip_filter_test SRCS tip_filter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/segmenter_test SRCS segmenter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/background_model_test SRCS background_model_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/colour_model_test SRCS colour_model_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/ordered_parallel_map_test SRCS ordered_parallel_map_test.cc LINK_LIBS Threads::Threads)

@@ -1,34 +1,21 @@
 #pragma once
-// Tracking-internal: background subtraction and binarization. The background is the session's image of the empty scene
-// or an estimate from the video; each frame is scaled to the background's brightness (flicker), differenced,
-// thresholded by Otsu, cleaned by morphology, and reduced to the connected component at the arm's base with its holes
-// filled. Without a background (a still photograph, or a clip in which the arm holds still), each frame is segmented
-// from itself: a per-frame colour model of arm and scene (GrabCut) seeded at the base, the marks and the image border.
+// Tracking-internal: background subtraction and binarization. Each frame is
+// scaled to the background's brightness (flicker), differenced, thresholded
+// by Otsu, cleaned by morphology, and reduced to the connected component at
+// the arm's base with its holes filled. Without a background (a still
+// photograph, or a clip in which the arm holds still), each frame is
+// segmented from itself: a per-frame colour model of arm and scene (GrabCut)
+// seeded at the base, the marks and the image border.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <optional>
-#include <string>
 #include <vector>
 
+#include "tracking/background_model.h"  // the background subtracted: the session's image or the estimate.
 #include "tracking/tracking.h"
 
 namespace octoarm::tracking {
-
-// Loads the background image; throws InputError naming the file when it
-// cannot be read or its size differs from the video's.
-cv::Mat LoadBackgroundImage(const std::string& path, cv::Size frame_size, int channels);
-
-// The empty scene estimated from sample frames (8-bit, their channels):
-// a per-pixel temporal median of brightness-normalised frames, recomputed
-// without the pixels where the arm was seen; pixels the arm covers in every
-// sample (near the base) are recognised by their arm-like appearance,
-// connected to `base_px`, and filled from the surrounding background.
-// Empty when the samples cannot give the empty scene: fewer than two,
-// nothing moves in them, or the arm at `base_px` does not stand out of the
-// estimate in most of them (it held still there, and the estimate kept it).
-cv::Mat EstimateBackground(const std::vector<cv::Mat>& samples, const Eigen::Vector2d& base_px,
-                           const SegmenterOptions& options);
 
 // The connected component at the base: the arm, holes filled.
 struct ArmComponent {
@@ -77,6 +64,37 @@ class Segmenter {
   SegmenterOptions options_;
   double search_radius_px_;
 };
+
+// The segmenter's steps, which the background estimate repeats on its samples.
+
+// Grid step [px] of the sparse grid of pixels that estimates a frame's
+// brightness gain (and the scene's noise in the background estimate).
+inline constexpr int kGainGridPx = 4;
+// Grid points kGainGridPx / 2 + i * kGainGridPx within `extent` pixels.
+inline int GridCount(int extent) {
+  return extent > kGainGridPx / 2 ? (extent - kGainGridPx / 2 - 1) / kGainGridPx + 1 : 0;
+}
+
+// Median of the ratio frame / background over the sparse grid: the arm
+// covers a small part of the image, so the median follows the illumination only.
+double BrightnessGain(const cv::Mat& frame, const cv::Mat& background);
+
+// max over channels of |frame - gain * background|, smoothed by a Gaussian
+// of side `blur_px` (1: none).
+cv::Mat SmoothedDifference(const cv::Mat& frame, const cv::Mat& background, double gain, int blur_px);
+
+// The per-frame threshold: Otsu splits the difference histogram into
+// background and arm; the threshold is Otsu's, or lower when the background
+// class is tight: `noise_sigmas` of its standard deviations above its mean.
+// A low threshold keeps the thin, low-contrast tip; the centre of a chord
+// across the arm is unbiased by the level anyway (both edges move alike).
+double ChooseThreshold(const cv::Mat& difference, double noise_sigmas);
+
+// 255 where `difference` exceeds `threshold`, one-pixel cracks closed.
+cv::Mat CleanMask(const cv::Mat& difference, double threshold);
+
+// The label of the component with a pixel nearest to `base` within `radius`; 0: none.
+int LabelNearBase(const cv::Mat& labels, const Eigen::Vector2d& base, double radius);
 
 // Otsu's threshold of a 256-bin histogram: the level t maximising the
 // between-class variance of {<= t} and {> t}.
