@@ -12,6 +12,7 @@ octoarm_add_library(NAME tracking
     skeleton.cc
     centerline_extractor.cc
     tracker.cc
+    base_tracking.cc
     tip_filter.cc
     overlay.cc
   PUBLIC_LINK_LIBS octoarm::core
@@ -24,5 +25,6 @@ octoarm_add_test(NAME tracking/skeleton_test SRCS skeleton_test.cc LINK_LIBS oct
 octoarm_add_test(NAME tracking/tip_filter_test SRCS tip_filter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/segmenter_test SRCS segmenter_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/background_model_test SRCS background_model_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
+octoarm_add_test(NAME tracking/base_tracking_test SRCS base_tracking_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/colour_model_test SRCS colour_model_test.cc LINK_LIBS octoarm::tracking ${OpenCV_LIBS})
 octoarm_add_test(NAME tracking/ordered_parallel_map_test SRCS ordered_parallel_map_test.cc LINK_LIBS Threads::Threads)

@@ -66,7 +66,5 @@ class FrameTracker {
 
 // The reason of a frame whose arm has left a base that session.json holds fixed.
 inline constexpr char kBaseAwayReason[] = "base away from base_px (base: fixed)";
-// The reason of a frame whose tracked base end leaves its neighbours' path.
-inline constexpr char kBaseJumpReason[] = "base end off its neighbours' path";
 
 }  // namespace octoarm::tracking
