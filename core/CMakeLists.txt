@@ -1,8 +1,11 @@
 # The project's vocabulary: units, errors, the options check, the scenario,
 # session, centerline and trajectory types, the camera models (the planar view;
 # the perspective camera and triangulation of multi-view 3D), statistics and
-# polylines, the frame spool. Eigen only; what reads and writes files is core/io, the bend and
+# polylines, the frame spool, the worker threads and the parallel loop over
+# indices. Eigen and the threads library only; what reads and writes files is core/io, the bend and
 # low-pass analysis core/analysis, the logging wrapper core/log.
+find_package(Threads REQUIRED)
+
 octoarm_add_library(NAME core
   SRCS
     camera.cc
@@ -15,7 +18,7 @@ octoarm_add_library(NAME core
     statistics.cc
     trajectory.cc
     version.cc
-  PUBLIC_LINK_LIBS Eigen3::Eigen)
+  PUBLIC_LINK_LIBS Eigen3::Eigen Threads::Threads)
 target_compile_definitions(octoarm_core PRIVATE OCTOARM_VERSION="${PROJECT_VERSION}")
 
 octoarm_add_test(NAME core/camera_test SRCS camera_test.cc LINK_LIBS octoarm::core)
@@ -27,6 +30,7 @@ octoarm_add_test(NAME core/polyline_test SRCS polyline_test.cc LINK_LIBS octoarm
 octoarm_add_test(NAME core/frame_spool_test SRCS frame_spool_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/check_test SRCS check_test.cc LINK_LIBS octoarm::core)
 octoarm_add_test(NAME core/trajectory_test SRCS trajectory_test.cc LINK_LIBS octoarm::core)
+octoarm_add_test(NAME core/parallel_test SRCS parallel_test.cc LINK_LIBS octoarm::core)
 
 add_subdirectory(log)
 add_subdirectory(analysis)
