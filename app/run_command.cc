@@ -4,11 +4,9 @@
 // reported and the others go on.
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <thread>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -21,6 +19,7 @@
 #include "core/io/output_writer.h"
 #include "core/io/trajectory_io.h"
 #include "core/log/logging.h"
+#include "core/parallel.h"
 #include "tracking/tracking.h"
 
 namespace fs = std::filesystem;
@@ -68,7 +67,7 @@ int RunMain(int argc, char** argv) {
   app.add_option("sessions", arguments, "session folders, or folders of session folders")->required();
   AddOverrideOption(app, overrides);
   AddFitOptions(app, fit_line, "--fit", /*with_jobs=*/false);
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = WorkerCount(0);
   app.add_option("--jobs", jobs, "sessions run in parallel (default: the machine's cores)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -103,11 +102,10 @@ int RunMain(int argc, char** argv) {
     }
     // Progress lines of parallel sessions would overwrite one another.
     const bool quiet = common.quiet || jobs > 1;
-    std::vector<compare::IndexRow> rows(sessions.size());
     auto run_session = [&](std::size_t i) {
       const std::string& name = names[i];
       log::Info("session {} / {}: {}", i + 1, sessions.size(), sessions[i].string());
-      compare::IndexRow& row = rows[i];
+      compare::IndexRow row;
       row.session = name;
       try {
         const SessionInputs inputs = LoadSessionInputs(sessions[i].string());
@@ -143,17 +141,10 @@ int RunMain(int argc, char** argv) {
         row.error = e.what();
         std::fprintf(stderr, "error: %s\n", e.what());
       }
+      return row;
     };
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i = next++; i < sessions.size(); i = next++) run_session(i);
-    };
-    std::vector<std::thread> threads;
-    const int workers = std::min<int>(jobs, static_cast<int>(sessions.size()));
-    if (workers > 1) tracking::TrackerThreadsForConcurrentSessions();
-    for (int t = 1; t < workers; ++t) threads.emplace_back(worker);
-    worker();
-    for (std::thread& thread : threads) thread.join();
+    if (std::min<std::size_t>(jobs, sessions.size()) > 1) tracking::TrackerThreadsForConcurrentSessions();
+    const std::vector<compare::IndexRow> rows = ParallelFor(sessions.size(), jobs, run_session);
     const int failures =
         static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const auto& row) { return !row.error.empty(); }));
     std::printf("%s\n", WriteIndex(out, rows).string().c_str());

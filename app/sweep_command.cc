@@ -6,13 +6,10 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <thread>
 
 #include "app/cli.h"
 #include "app/commands.h"
@@ -22,6 +19,7 @@
 #include "core/error.h"
 #include "core/io/output_writer.h"
 #include "core/log/logging.h"
+#include "core/parallel.h"
 #include "simulation/simulation.h"
 
 namespace fs = std::filesystem;
@@ -132,32 +130,16 @@ std::string RunPoints(const std::string& scenario_path, const std::vector<io::Ov
   std::vector<Scenario> scenarios;
   for (std::size_t i = first; i < last; ++i) scenarios.push_back(grid.ScenarioAt(scenario_path, overrides, i));
   log::Info("sweep {}: points {} to {} of {}", scenario_path, first, last - 1, grid.size());
-  std::vector<Row> rows(last - first);
   ProgressLine progress(!quiet);
-  std::mutex mutex;
+  std::mutex progress_mutex;
   std::size_t done = 0;
-  std::exception_ptr failure;
-  std::atomic<std::size_t> next{first};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < last; i = next++) {
-      try {
-        Row row = SimulatePoint(scenarios[i - first], grid, i);
-        const std::lock_guard lock(mutex);
-        rows[i - first] = std::move(row);
-        progress.Update(fmt::format("sweep: {} / {} points", ++done, last - first));
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = last;  // the other threads stop after their point
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& thread : threads) thread.join();
+  const std::vector<Row> rows = ParallelFor(last - first, jobs, [&](std::size_t k) {
+    Row row = SimulatePoint(scenarios[k], grid, first + k);
+    const std::lock_guard lock(progress_mutex);
+    progress.Update(fmt::format("sweep: {} / {} points", ++done, last - first));
+    return row;
+  });
   progress.Finish();
-  if (failure) std::rethrow_exception(failure);
   std::string csv = CsvLine(rows[0].columns);
   for (const Row& row : rows) csv += CsvLine(row.cells);
   return csv;
@@ -221,7 +203,7 @@ int SweepMain(int argc, char** argv) {
   CommonOptions common;
   std::string scenario_path, points_text;
   std::vector<std::string> sweeps, overrides, parts;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = WorkerCount(0);
   app.add_option("scenario", scenario_path, "scenario file (octoarm.scenario/1)")->required();
   app.add_option("--sweep", sweeps,
                  "a field and its values: field=v1,v2,..., field=first:last:step, or vectors separated by ';' "
@@ -264,8 +246,7 @@ int SweepMain(int argc, char** argv) {
     } else {
       const auto [first, last] = points_text.empty() ? std::pair<std::size_t, std::size_t>{0, grid.size()}
                                                      : ParsePoints(points_text, grid.size());
-      csv = RunPoints(scenario_path, ParseOverrides(overrides), grid, first, last,
-                      std::min<int>(jobs, static_cast<int>(last - first)), common.quiet);
+      csv = RunPoints(scenario_path, ParseOverrides(overrides), grid, first, last, jobs, common.quiet);
     }
     fs::create_directories(common.out);
     io::WriteFileAtomic(out, csv);

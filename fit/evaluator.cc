@@ -1,9 +1,8 @@
 #include "fit/evaluator.h"
 
 #include <algorithm>
-#include <thread>
 
-#include "fit/parallel_for.h"
+#include "core/parallel.h"
 
 namespace octoarm::fit {
 
@@ -51,7 +50,7 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> DifferencePoints(const Eigen::Vector
 
 Evaluator::Evaluator(const FitModel& model, const ParameterSpace& space, const FitCost& cost, const FitOptions& options)
     : model_(model), space_(space), cost_(cost), options_(options) {
-  jobs_ = options.jobs > 0 ? options.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  jobs_ = WorkerCount(options.jobs);
   progress_.starts = options.starts;
 }
 
@@ -88,10 +87,7 @@ std::vector<Evaluator::Outcome> Evaluator::EvaluateAll(const std::vector<Eigen::
                                                        std::vector<FitEvaluation>& log) {
   std::vector<Outcome> outcomes(points.size());
   std::vector<std::vector<FitEvaluation>> logs(points.size());
-  ParallelFor(static_cast<int>(points.size()), jobs_, [&](int i) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    outcomes[k] = Evaluate(points[k], kind, -1, logs[k]);
-  });
+  ParallelFor(points.size(), jobs_, [&](std::size_t k) { outcomes[k] = Evaluate(points[k], kind, -1, logs[k]); });
   AppendLogs(logs, log);
   return outcomes;
 }

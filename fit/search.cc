@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/parallel.h"
 #include "core/random.h"
-#include "fit/parallel_for.h"
 
 namespace octoarm::fit {
 namespace {
@@ -125,9 +125,8 @@ std::vector<Eigen::VectorXd> StartPoints(const ParameterSpace& space, const FitO
 void SearchFromStarts(Evaluator& evaluator, const std::vector<Eigen::VectorXd>& start_points, FitResult& result) {
   result.starts.resize(start_points.size());
   std::vector<std::vector<FitEvaluation>> logs(start_points.size());
-  ParallelFor(static_cast<int>(start_points.size()), evaluator.jobs(), [&](int s) {
-    const std::size_t i = static_cast<std::size_t>(s);
-    result.starts[i] = SearchFrom(evaluator, s, start_points[i], logs[i]);
+  ParallelFor(start_points.size(), evaluator.jobs(), [&](std::size_t i) {
+    result.starts[i] = SearchFrom(evaluator, static_cast<int>(i), start_points[i], logs[i]);
     evaluator.StartDone();
   });
   AppendLogs(logs, result.evaluations);

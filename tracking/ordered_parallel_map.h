@@ -3,8 +3,8 @@
 // thread produces items in order, `threads` workers map them in parallel,
 // and the calling thread consumes the results in the producer's order.
 //
-// Not cv::parallel_for_: it splits a range known in advance and returns when
-// all of it is done, in no order, while here the items are decoded frames
+// Not ParallelFor (core/parallel.h) or cv::parallel_for_: they split a range
+// known in advance and return when all of it is done, in no order, while here the items are decoded frames
 // that arrive one by one (the length may be unknown until the video ends),
 // must be bounded in memory, and must reach the in-order consumer (the tip
 // check, the overlay writer) as soon as their predecessors have.
@@ -16,10 +16,10 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <type_traits>
 #include <utility>
-#include <vector>
+
+#include "core/parallel.h"
 
 namespace octoarm::tracking {
 
@@ -145,25 +145,16 @@ void OrderedParallelMap(int threads, int capacity, Produce&& produce, Work&& wor
   using Result = std::invoke_result_t<Work&, Item&&>;
   ordered_parallel_map_detail::Pipeline<Item, Result> pipeline(std::max(1, capacity));
   {
-    std::thread producer;
-    std::vector<std::thread> workers;
+    WorkerThreads group;
     // However this scope is left (a thread that cannot start, an allocation
-    // failure outside `consume`), every started thread is stopped and joined
-    // before the pipeline they use is destroyed.
-    struct JoinAll {
+    // failure outside `consume`), the pipeline is stopped before its threads
+    // are joined, and they are joined before the pipeline is destroyed.
+    struct StopOnExit {
       ordered_parallel_map_detail::Pipeline<Item, Result>& pipeline;
-      std::thread& producer;
-      std::vector<std::thread>& workers;
-      ~JoinAll() {
-        pipeline.Stop();
-        if (producer.joinable()) producer.join();
-        for (std::thread& worker : workers) {
-          if (worker.joinable()) worker.join();
-        }
-      }
-    } join_all{pipeline, producer, workers};
-    producer = std::thread([&] { pipeline.RunProducer(produce); });
-    for (int w = 0; w < std::max(1, threads); ++w) workers.emplace_back([&] { pipeline.RunWorker(work); });
+      ~StopOnExit() { pipeline.Stop(); }
+    } stop_on_exit{pipeline};
+    group.Start([&] { pipeline.RunProducer(produce); });
+    for (int w = 0; w < std::max(1, threads); ++w) group.Start([&] { pipeline.RunWorker(work); });
     pipeline.RunConsumer(consume);
   }
   if (pipeline.failure()) std::rethrow_exception(pipeline.failure());

@@ -12,7 +12,6 @@
 #include <opencv2/core/utility.hpp>
 #include <optional>
 #include <set>
-#include <thread>
 #include <utility>
 
 #include "core/camera.h"
@@ -20,6 +19,7 @@
 #include "core/frame_spool.h"
 #include "core/limits.h"
 #include "core/log/logging.h"
+#include "core/parallel.h"
 #include "core/polyline.h"
 #include "core/statistics.h"
 #include "tracking/centerline_extractor.h"
@@ -136,7 +136,7 @@ struct Pass {
 void CheckMemory(const Session& session, const OpenedVideo& video, const TrackingOptions& options) {
   const cv::Size size = video.info.size;
   const double pixels = static_cast<double>(size.width) * size.height;
-  const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int workers = WorkerCount(options.threads);
   const double images = options.segmenter.background_samples + 2.0 * (options.queue_frames + workers);
   const double image_bytes = images * pixels * (std::max(1, video.info.channels) + 3 * sizeof(float));
   if (const auto excess =
@@ -277,7 +277,7 @@ void TrackFrames(OpenedVideo& video, const FrameTracker& tracker, const MarkerTa
     overlay = std::make_unique<OverlayWriter>(overlay_path, video.fps, video.info.size, options.overlay_codec);
   }
   const bool keep_images = overlay != nullptr;
-  const int workers = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int workers = WorkerCount(options.threads);
   const int total = video.info.last ? *video.info.last - video.info.first + 1 : 0;
   ScopedOpenCvThreads opencv_threads(1);
   InOrderFrames in_order(options.tip_filter, overlay.get(), pass);
