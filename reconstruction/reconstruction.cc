@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/log/logging.h"
+#include "core/polyline.h"
 #include "core/random.h"
 #include "core/statistics.h"
 #include "reconstruction/bridging.h"
@@ -130,10 +131,7 @@ std::vector<int> Pilot(const Problem& p, bool arclengths_given) {
 double PointsPerMeter(const CenterlineTrack& track) {
   std::vector<double> density;
   for (const TrackedFrame& frame : track.frames) {
-    double length_m = 0.0;
-    for (std::size_t i = 1; i < frame.centerline_m.size(); ++i) {
-      length_m += (frame.centerline_m[i] - frame.centerline_m[i - 1]).norm();
-    }
+    const double length_m = PolylineLength(frame.centerline_m);
     if (length_m > 0.0) density.push_back(static_cast<double>(frame.centerline_m.size() - 1) / length_m);
   }
   return density.empty() ? 0.0 : Median(density);

@@ -390,5 +390,27 @@ TEST(Reconstruct, TheBaseTurnTestHoldsAClampedBaseAndFitsATurningBaseInEveryFram
   EXPECT_LT(c.curvature_rmse_per_m, 0.5 * d.curvature_rmse_per_m);
 }
 
+// How weakly the base turn test tells a fixed offset of the base tangent
+// from base curvature (docs/reconstruction.md, "The base angle"): a clamp
+// 0.03 or 0.05 rad off the lab x axis is held along it, 0.1 rad is told.
+TEST(Reconstruct, TheBaseTurnTestHoldsSmallOffsetsOfTheClampAndTellsATenthOfARadian) {
+  TravellingBendOptions o = ShortClip();
+  o.centerline_points = 101;
+  o.centerline_noise_px = 0.5;
+  ReconstructionOptions tested;
+  tested.base_turn_test = true;
+  for (const auto& [offset_rad, source] : std::vector<std::pair<double, BaseAngleSource>>{
+           {0.03, BaseAngleSource::kHeld}, {0.05, BaseAngleSource::kHeld}, {0.1, BaseAngleSource::kFitted}}) {
+    o.base_angle_rad = offset_rad;
+    const SyntheticTrack clamped = MakeTravellingBendTrack(o);
+    char name[64];
+    std::snprintf(name, sizeof name, "clamp %.2f rad off the axis, tested", offset_rad);
+    const auto [result, accuracy] = ReconstructAndCompare(name, clamped, o.travel_s, std::nullopt, tested);
+    std::printf("%s: statistic %.2f against %.2f\n", name, result.summary.base_turn_statistic.value(),
+                result.summary.base_turn_threshold.value());
+    EXPECT_EQ(result.summary.base_angle_source, source) << offset_rad << " rad";
+  }
+}
+
 }  // namespace
 }  // namespace octoarm::reconstruction

@@ -105,20 +105,18 @@ struct ClampedArc {
   ClampedArc() {
     grid = RodGrid::Make(RodParameters{}, 100);
     const double length = grid.length_m;
+    // theta(s) = kappa_0 (s - s^2 / 2L), its positions by the midpoint rule
+    // at kSteps steps between tracked points (well under a micrometre off).
     TrackedFrame frame;
-    double theta = 0.0;
     Eigen::Vector2d point = Eigen::Vector2d::Zero();
-    constexpr int kPoints = 101, kSteps = 200;  // kSteps midpoint steps between points.
+    constexpr int kPoints = 101, kSteps = 200;
+    const double ds = length / ((kPoints - 1) * kSteps);
     frame.centerline_m.push_back(point);
-    for (int j = 1; j < kPoints; ++j) {
-      for (int step = 0; step < kSteps; ++step) {
-        const double ds = length / ((kPoints - 1) * kSteps);
-        const double s = ((j - 1) * kSteps + step + 0.5) * ds;
-        const double mid = theta + 0.5 * ds * kBaseKappa * (1 - s / length);
-        point += ds * Eigen::Vector2d(std::cos(mid), std::sin(mid));
-        theta += ds * kBaseKappa * (1 - s / length);
-      }
-      frame.centerline_m.push_back(point);
+    for (int step = 0; step < (kPoints - 1) * kSteps; ++step) {
+      const double s = (step + 0.5) * ds;
+      const double theta = kBaseKappa * (s - s * s / (2 * length));
+      point += ds * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+      if ((step + 1) % kSteps == 0) frame.centerline_m.push_back(point);
     }
     data = CenterlineData(frame, 136);
     start = StateFromPolyline(grid, frame.centerline_m);
@@ -163,12 +161,10 @@ double Rms(const std::vector<double>& values) {
 // off at the base, the first centimetre within 2 % RMS.
 TEST(FreeBaseLayer, KeepsAClampedArmsBaseCurvature) {
   const ClampedArc arc;
-  const double layer = FreeBaseLayerLength(arc.grid, arc.weights);
-  const double kernel =
-      std::pow(arc.grid.bending_stiffness_n_m2[0] / (3e3 * arc.weights.centerline_points_per_m), 0.25);
-  EXPECT_NEAR(layer, 3 * std::numbers::pi / (2 * std::numbers::sqrt2) * kernel, 1e-12);
-  EXPECT_GT(layer, 4 * arc.grid.element_length_m);
-  EXPECT_LT(layer, 5 * arc.grid.element_length_m);
+  // Table I's base: EI(0) = E pi r^4 / 4 = 1e4 pi 1e-8 / 4 = 7.854e-5 N m^2;
+  // k = 3e3 N/m * 500 /m = 1.5e6 N/m^2; l = (EI / k)^(1/4) = 2.690 mm, and
+  // the first zero 3 pi / (2 sqrt 2) l = 8.963 mm.
+  EXPECT_NEAR(FreeBaseLayerLength(arc.grid, arc.weights), 8.963e-3, 1e-6);
   FrameWeights moment_free = arc.weights;
   moment_free.centerline_points_per_m = 0.0;  // no layer: the elastic term everywhere.
   EXPECT_EQ(FreeBaseLayerLength(arc.grid, moment_free), 0.0);

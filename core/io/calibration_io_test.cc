@@ -6,6 +6,9 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/testing/temp_dir.h"
@@ -219,19 +222,19 @@ TEST_F(DltFile, MalformedFilesNameFileLineAndColumn) {
   std::string path = Write(ten_rows.substr(ten_rows.find('\n') + 1));
   EXPECT_EQ(ErrorOf(path),
             path + ": expected 11 rows of coefficients (L1 to L11), after an optional header row, got 10 rows");
-  std::string text = csv;
-  const std::size_t line4 = [&] {
-    std::size_t at = 0;
-    for (int i = 0; i < 3; ++i) at = text.find('\n', at) + 1;
-    return at;
-  }();
-  text.replace(text.find(',', line4) + 1, text.find('\n', line4) - text.find(',', line4) - 1, "abc");
-  path = Write(text);
-  EXPECT_EQ(ErrorOf(path), path + ":4: column 2 (B), L3: expected a number, got 'abc'");
-  text = csv;
-  text.replace(text.find(',', line4) + 1, text.find('\n', line4) - text.find(',', line4) - 1, "");
-  path = Write(text);
-  EXPECT_EQ(ErrorOf(path), path + ":4: column 2 (B), L3: expected a number, got an empty cell");
+  // Line 4 (L3) with its second cell replaced by `cell`, or `cell` appended.
+  std::size_t line4 = 0;
+  for (int i = 0; i < 3; ++i) line4 = csv.find('\n', line4) + 1;
+  const std::size_t comma = csv.find(',', line4), end = csv.find('\n', line4);
+  const auto with_cell = [&](const std::string& cell) { return csv.substr(0, comma + 1) + cell + csv.substr(end); };
+  for (const auto& [cell, error] : std::vector<std::pair<std::string, std::string>>{
+           {"abc", "column 2 (B), L3: expected a number, got 'abc'"},
+           {"", "column 2 (B), L3: expected a number, got an empty cell"},
+           {"inf", "column 2 (B), L3: expected a number, got 'inf'"},
+           {csv.substr(comma + 1, end - comma - 1) + ",7", "expected 2 columns (as in line 1), got 3"}}) {
+    path = Write(with_cell(cell));
+    EXPECT_EQ(ErrorOf(path), path + ":4: " + error);
+  }
   std::string empty_column;
   for (std::size_t at = 0; at < csv.size();) {
     const std::size_t end = csv.find('\n', at);
@@ -240,14 +243,6 @@ TEST_F(DltFile, MalformedFilesNameFileLineAndColumn) {
   }
   path = Write(empty_column);
   EXPECT_EQ(ErrorOf(path), path + ": column 3 is empty");
-  text = csv;
-  text.insert(text.find('\n', line4), ",7");
-  path = Write(text);
-  EXPECT_EQ(ErrorOf(path), path + ":4: expected 2 columns (as in line 1), got 3");
-  text = csv;
-  text.replace(text.find(',', line4) + 1, text.find('\n', line4) - text.find(',', line4) - 1, "inf");
-  path = Write(text);
-  EXPECT_EQ(ErrorOf(path), path + ":4: column 2 (B), L3: expected a number, got 'inf'");
   path = Write(DltCsv({"A", "A"}, dlt_));
   EXPECT_EQ(ErrorOf(path), path + ":1: column 2: camera name \"A\" is also column 1's");
   path = Write(DltCsv({"A", ""}, dlt_));
